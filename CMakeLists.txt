@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+project(strata VERSION 0.1.0 LANGUAGES CXX)
+
+# strata: a Vulkan 1.3 multi-fragment rendering engine built around a render graph.
+# One build; the options below choose what is built beside the engine library.
+option(STRATA_BUILD_GPU "Build the Vulkan layer, passes and GPU tools (needs Vulkan, glslang)" ON)
+option(STRATA_BUILD_TOOLS "Build vkbench and the other command-line tools" ON)
+option(STRATA_BUILD_TESTS "Build the test suite (GoogleTest, CTest)" ON)
+option(STRATA_BUILD_VIEWER "Build the optional GLFW viewer" OFF)
+option(STRATA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+
+if(STRATA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+
+find_package(Vulkan 1.3 REQUIRED)  # headers for the graph core; loader for the GPU layer
+if(STRATA_BUILD_GPU)
+  find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+endif()
+
+# Warnings are errors in our own code only.
+set(STRATA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
+
+add_subdirectory(engine)
+if(STRATA_BUILD_GPU AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/passes/CMakeLists.txt)
+  add_subdirectory(shaders)
+  add_subdirectory(passes)
+endif()
+if(STRATA_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(STRATA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- package config: find_package(strata) from an installed tree -------------------
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/strataConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/strataConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/strataConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/strataConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/strataConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata)
+install(EXPORT strataTargets NAMESPACE strata:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata)

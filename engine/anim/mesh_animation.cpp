@@ -1,0 +1,95 @@
+#include "anim/mesh_animation.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "core/error.h"
+#include "scene/obj.h"
+
+namespace strata::anim {
+namespace fs = std::filesystem;
+
+void validateAnimation(const MeshAnimation& anim, const std::string& source) {
+  if (anim.rest.cols() == 0) throw InputError(source, "animation has no vertices");
+  if (anim.faces.cols() == 0) throw InputError(source, "animation has no faces");
+  if (anim.poses.empty()) throw InputError(source, "animation has no poses (empty sequence)");
+  if (!anim.rest.allFinite()) throw InputError(source, "rest pose has a non-finite coordinate");
+  for (std::size_t p = 0; p < anim.poses.size(); ++p) {
+    if (anim.poses[p].cols() != anim.rest.cols())
+      throw InputError(source, "pose " + std::to_string(p) + " has " + std::to_string(anim.poses[p].cols()) +
+                                   " vertices, the rest pose " + std::to_string(anim.rest.cols()));
+    if (!anim.poses[p].allFinite())
+      throw InputError(source, "pose " + std::to_string(p) + " has a non-finite coordinate");
+  }
+  if (anim.faces.minCoeff() < 0 || anim.faces.maxCoeff() >= anim.rest.cols())
+    throw InputError(source, "a face index is out of range");
+}
+
+namespace {
+
+// Splits "mesh_0012.obj" into ("mesh_", 12); names without a number get -1.
+std::pair<std::string, long long> splitNumber(const std::string& stem) {
+  std::size_t e = stem.size();
+  while (e > 0 && !std::isdigit(static_cast<unsigned char>(stem[e - 1]))) --e;
+  std::size_t b = e;
+  while (b > 0 && std::isdigit(static_cast<unsigned char>(stem[b - 1]))) --b;
+  if (b == e) return {stem, -1};
+  return {stem.substr(0, b), std::stoll(stem.substr(b, std::min<std::size_t>(e - b, 18)))};
+}
+
+Eigen::Matrix3Xd toMatrix(const Mesh& m) {
+  Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(m.positions.size()));
+  for (std::size_t i = 0; i < m.positions.size(); ++i)
+    out.col(static_cast<Eigen::Index>(i)) = Eigen::Vector3d(m.positions[i].x, m.positions[i].y, m.positions[i].z);
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> listObjFrames(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "not a folder of OBJ frames");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".obj") files.push_back(e.path());
+  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+    auto sa = splitNumber(a.stem().string()), sb = splitNumber(b.stem().string());
+    return sa != sb ? sa < sb : a < b;
+  });
+  std::vector<std::string> out;
+  for (const auto& f : files) out.push_back(f.string());
+  return out;
+}
+
+MeshAnimation loadObjSequence(const std::string& dirIn) {
+  fs::path dir = fs::path(dirIn).lexically_normal();
+  if (dir.filename().empty()) dir = dir.parent_path();
+  const std::vector<std::string> frames = listObjFrames(dir.string());
+  if (frames.empty()) throw InputError(dir.string(), "no .obj frames in the folder (empty sequence)");
+
+  MeshAnimation anim;
+  anim.name = dir.filename().string();
+  const fs::path restPath = dir.parent_path() / (dir.filename().string() + ".obj");
+  std::error_code ec;
+  const Mesh rest = loadObj(fs::exists(restPath, ec) ? restPath.string() : frames.front());
+  anim.rest = toMatrix(rest);
+  anim.faces.resize(3, static_cast<Eigen::Index>(rest.triangleCount()));
+  for (std::size_t t = 0; t < rest.triangleCount(); ++t)
+    for (int c = 0; c < 3; ++c) anim.faces(c, static_cast<Eigen::Index>(t)) = static_cast<int>(rest.indices[3 * t + c]);
+
+  anim.poses.reserve(frames.size());
+  for (const std::string& f : frames) {
+    const Mesh m = loadObj(f);
+    if (m.positions.size() != rest.positions.size())
+      throw InputError(f, "frame has " + std::to_string(m.positions.size()) + " vertices, the rest pose " +
+                              std::to_string(rest.positions.size()));
+    if (m.indices != rest.indices)
+      throw InputError(f, "frame's faces differ from the rest pose's (connectivity must be fixed)");
+    anim.poses.push_back(toMatrix(m));
+  }
+  validateAnimation(anim, dir.string());
+  return anim;
+}
+
+}  // namespace strata::anim

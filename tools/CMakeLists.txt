@@ -1,0 +1,8 @@
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anim/CMakeLists.txt)
+  add_subdirectory(anim)
+endif()
+if(STRATA_BUILD_GPU)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vkbench/CMakeLists.txt)
+    add_subdirectory(vkbench)
+  endif()
+endif()

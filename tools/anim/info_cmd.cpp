@@ -1,0 +1,21 @@
+// strata-anim info --anim DIR: loads an OBJ sequence and prints its sizes.
+#include <cstdio>
+
+#include "anim/mesh_animation.h"
+#include "command.h"
+#include "core/error.h"
+
+namespace {
+int runInfo(const std::vector<std::string>& args) {
+  std::string dir;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--anim" && i + 1 < args.size()) dir = args[++i];
+    else throw strata::InputError("strata-anim info", "unknown or incomplete option '" + args[i] + "'");
+  }
+  if (dir.empty()) throw strata::InputError("strata-anim info", "--anim DIR is required");
+  const auto a = strata::anim::loadObjSequence(dir);
+  std::printf("%s: %d vertices, %d faces, %d poses\n", a.name.c_str(), a.vertexCount(), a.faceCount(), a.poseCount());
+  return 0;
+}
+const strata::tools::RegisterAnimCommand reg("info", {"print the sizes of an OBJ sequence", runInfo});
+}  // namespace
