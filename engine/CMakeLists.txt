@@ -5,6 +5,8 @@
 add_library(strata_core STATIC
   scene/mesh.cpp
   scene/obj.cpp
+  graph/access.cpp
+  graph/graph.cpp
 )
 add_library(strata::core ALIAS strata_core)
 target_include_directories(strata_core PUBLIC
@@ -13,7 +15,7 @@ target_include_directories(strata_core PUBLIC
 target_include_directories(strata_core SYSTEM PUBLIC
   $<BUILD_INTERFACE:${GLM_INCLUDE_DIR}>)
 target_include_directories(strata_core SYSTEM PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
-target_link_libraries(strata_core PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(strata_core PUBLIC nlohmann_json::nlohmann_json Vulkan::Headers)
 target_compile_options(strata_core PRIVATE ${STRATA_WARNINGS})
 set_target_properties(strata_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 

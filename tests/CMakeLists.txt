@@ -7,6 +7,7 @@ set(STRATA_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real d
 
 add_executable(strata_unit_tests
   unit/test_obj.cpp
+  unit/test_graph.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_core GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE
