@@ -5,8 +5,14 @@
 add_library(strata_core STATIC
   scene/mesh.cpp
   scene/obj.cpp
+  scene/ply.cpp
+  scene/gltf.cpp
+  scene/generators.cpp
+  scene/scene.cpp
+  image/image.cpp
   graph/access.cpp
   graph/graph.cpp
+  graph/pass_context.cpp
 )
 add_library(strata::core ALIAS strata_core)
 target_include_directories(strata_core PUBLIC
@@ -25,3 +31,18 @@ install(TARGETS strata_core EXPORT strataTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY core scene image graph gpu anim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strata
   FILES_MATCHING PATTERN "*.h")
+
+if(STRATA_BUILD_GPU)
+  add_library(strata_gpu STATIC
+    gpu/context.cpp
+    gpu/resources.cpp
+    gpu/pipeline.cpp
+    gpu/queries.cpp
+    gpu/graph_executor.cpp
+  )
+  add_library(strata::gpu ALIAS strata_gpu)
+  target_link_libraries(strata_gpu PUBLIC strata_core Vulkan::Vulkan PRIVATE strata_shaders)
+  target_compile_options(strata_gpu PRIVATE ${STRATA_WARNINGS})
+  set_target_properties(strata_gpu PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME gpu)
+  install(TARGETS strata_gpu EXPORT strataTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "graph/graph.h"
+#include "graph/pass_context.h"
 
 using namespace strata::graph;
 
@@ -243,4 +244,25 @@ TEST(Graph, WriteAfterReadIsAnExecutionDependency) {
   ASSERT_NE(w, nullptr);
   EXPECT_EQ(w->srcStages, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
   EXPECT_EQ(g.findPass("overwrite")->dependsOn, (std::vector<uint32_t>{0}));
+}
+
+TEST(Graph, NoDeviceBackendRunsOnlyLivePassesInOrder) {
+  Graph g;
+  ImageHandle color = g.createImage("color", kColor);
+  ImageHandle heat = g.createImage("heat", kColor);
+  std::vector<std::string> calls;
+  struct Data {
+    ImageHandle target;
+  };
+  g.addPass<Data>("heat", [&](PassBuilder& b, Data& d) { d.target = b.write(heat, Access::ColorAttachmentWrite); },
+                  [&](const Data&, PassContext& ctx) { calls.push_back(ctx.passName()); });
+  g.addPass<Data>("draw", [&](PassBuilder& b, Data& d) { d.target = b.write(color, Access::ColorAttachmentWrite); },
+                  [&](const Data& d, PassContext& ctx) {
+                    EXPECT_EQ(d.target, color);
+                    calls.push_back(ctx.passName());
+                  });
+  g.markOutput(color);
+  const auto ran = executeWithoutDevice(g);
+  EXPECT_EQ(ran, (std::vector<std::string>{"draw"}));
+  EXPECT_EQ(calls, (std::vector<std::string>{"draw"}));
 }

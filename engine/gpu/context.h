@@ -1,0 +1,103 @@
+// The Vulkan 1.3 instance and device: validation, the debug messenger that counts messages,
+// device choice by name substring, and detection of the optional features that methods
+// need (each reported by name so a method can say why it is skipped).
+#pragma once
+
+#include <atomic>
+#include <mutex>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+namespace strata::gpu {
+
+struct ContextOptions {
+  bool validation = false;           // VK_LAYER_KHRONOS_validation + debug messenger
+  std::string deviceSubstring;       // pick the first device whose name contains it;
+                                     // empty: $STRATA_DEVICE, else the first 1.3 device
+  bool printMessages = true;         // echo validation messages to stderr
+};
+
+/// Optional capabilities, detected on the physical device and enabled when present.
+struct DeviceFeatures {
+  bool int64BufferAtomics = false;      // shaderBufferInt64Atomics (kb_mdt64)
+  bool fragmentShaderInterlock = false; // VK_EXT_fragment_shader_interlock, pixel interlock
+  bool conditionalRendering = false;    // VK_EXT_conditional_rendering
+  bool float32BufferAtomics = false;    // VK_EXT_shader_atomic_float, buffer add
+  bool geometryShader = false;
+  bool tessellationShader = false;
+  bool fragmentStoresAndAtomics = false;
+  bool shaderClock = false;             // VK_KHR_shader_clock
+  bool occlusionQueryPrecise = false;
+  /// name -> present, for printing and JSON.
+  std::vector<std::pair<std::string, bool>> list() const;
+};
+
+struct MessageCounts {
+  std::atomic<uint32_t> errors{0};
+  std::atomic<uint32_t> warnings{0};
+  std::atomic<uint32_t> infos{0};
+  std::vector<std::string> texts;  // warning and error texts, for test failure output
+  mutable std::mutex mutex;       // guards texts
+};
+
+class Context {
+ public:
+  explicit Context(const ContextOptions& options = {});
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  VkInstance instance() const { return instance_; }
+  VkPhysicalDevice physicalDevice() const { return physical_; }
+  VkDevice device() const { return device_; }
+  VkQueue queue() const { return queue_; }
+  uint32_t queueFamily() const { return queueFamily_; }
+  const VkPhysicalDeviceProperties& properties() const { return props_; }
+  const VkPhysicalDeviceLimits& limits() const { return props_.limits; }
+  const VkPhysicalDeviceMemoryProperties& memoryProperties() const { return memProps_; }
+  const DeviceFeatures& features() const { return features_; }
+  std::string deviceName() const { return props_.deviceName; }
+  std::string driverInfo() const { return driverInfo_; }
+  bool validationEnabled() const { return validation_; }
+  uint32_t timestampValidBits() const { return timestampValidBits_; }
+
+  /// Validation messages seen so far (warnings and errors count as failures in tests).
+  const MessageCounts& messages() const { return messages_; }
+  uint32_t problemCount() const { return messages_.errors + messages_.warnings; }
+
+  /// Records commands into a one-time command buffer, submits, and waits.
+  void submitAndWait(const std::function<void(VkCommandBuffer)>& record);
+  VkCommandPool commandPool() const { return pool_; }
+
+  uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags flags) const;
+
+  /// Debug-utils object name (shows up in validation messages); no-op without validation.
+  void setName(VkObjectType type, uint64_t handle, const std::string& name) const;
+
+ private:
+  static VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                  VkDebugUtilsMessageTypeFlagsEXT types,
+                                                  const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  uint32_t queueFamily_ = 0;
+  uint32_t timestampValidBits_ = 0;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkPhysicalDeviceProperties props_{};
+  VkPhysicalDeviceMemoryProperties memProps_{};
+  DeviceFeatures features_;
+  std::string driverInfo_;
+  bool validation_ = false;
+  bool printMessages_ = true;
+  MessageCounts messages_;
+  PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;
+};
+
+}  // namespace strata::gpu

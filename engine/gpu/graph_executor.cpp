@@ -1,0 +1,163 @@
+#include "gpu/graph_executor.h"
+
+#include "gpu/vk_check.h"
+
+namespace strata::gpu {
+
+using graph::ResourceType;
+
+VulkanPassContext& vulkan(graph::PassContext& ctx) {
+  auto* v = dynamic_cast<VulkanPassContext*>(&ctx);
+  if (!v) throw Error("pass '" + ctx.passName() + "' needs a Vulkan device but runs on the no-device backend");
+  return *v;
+}
+
+GraphExecutor::GraphExecutor(Context& ctx, graph::Graph& graph) : ctx_(ctx), graph_(graph) {
+  descriptors_ = std::make_unique<DescriptorPool>(ctx, 512);
+}
+
+GraphExecutor::~GraphExecutor() {
+  if (fence_) vkDestroyFence(ctx_.device(), fence_, nullptr);
+  if (cmd_) vkFreeCommandBuffers(ctx_.device(), ctx_.commandPool(), 1, &cmd_);
+}
+
+void GraphExecutor::bind(graph::ImageHandle h, const Image& image) {
+  if (!graph_.resource(h).imported) throw Error("bind: '" + graph_.resource(h).name + "' is not imported");
+  bound_[h.index] = Bound{image.handle(), image.view(), image.aspect(), VK_NULL_HANDLE};
+}
+
+void GraphExecutor::bind(graph::BufferHandle h, const Buffer& buffer) {
+  if (!graph_.resource(h).imported) throw Error("bind: '" + graph_.resource(h).name + "' is not imported");
+  if (buffer.size() < graph_.resource(h).buffer.size)
+    throw Error("bind: buffer for '" + graph_.resource(h).name + "' is smaller than declared");
+  bound_[h.index] = Bound{VK_NULL_HANDLE, VK_NULL_HANDLE, 0, buffer.handle()};
+}
+
+const Image& GraphExecutor::transientImage(graph::ImageHandle h) const {
+  auto it = images_.find(h.index);
+  if (it == images_.end()) throw Error("'" + graph_.resource(h).name + "' is not a live transient image");
+  return it->second;
+}
+
+const Buffer& GraphExecutor::transientBuffer(graph::BufferHandle h) const {
+  auto it = buffers_.find(h.index);
+  if (it == buffers_.end()) throw Error("'" + graph_.resource(h).name + "' is not a live transient buffer");
+  return it->second;
+}
+
+VkImage VulkanPassContext::image(graph::ImageHandle h) {
+  auto b = ex_.bound_.find(h.index);
+  if (b != ex_.bound_.end()) return b->second.image;
+  return ex_.transientImage(h).handle();
+}
+VkImageView VulkanPassContext::view(graph::ImageHandle h) {
+  auto b = ex_.bound_.find(h.index);
+  if (b != ex_.bound_.end()) return b->second.view;
+  return ex_.transientImage(h).view();
+}
+VkBuffer VulkanPassContext::buffer(graph::BufferHandle h) {
+  auto b = ex_.bound_.find(h.index);
+  if (b != ex_.bound_.end()) return b->second.buffer;
+  return ex_.transientBuffer(h).handle();
+}
+
+void GraphExecutor::record() {
+  if (!graph_.compiled()) graph_.compile();
+  const auto& resources = graph_.resources();
+
+  // Transient resources, created with exactly the usages their live accesses need.
+  for (uint32_t r = 0; r < resources.size(); ++r) {
+    const graph::Resource& res = resources[r];
+    if (!res.used) continue;
+    if (res.imported) {
+      if (!bound_.count(r)) throw Error("imported resource '" + res.name + "' is not bound to the executor");
+      continue;
+    }
+    if (res.type == ResourceType::Image) {
+      images_.emplace(r, Image(ctx_, {res.name, res.image.width, res.image.height, res.image.format, res.imageUsage},
+                               &memory_));
+    } else {
+      buffers_.emplace(r, Buffer(ctx_, {res.name, res.buffer.size, res.bufferUsage, MemoryKind::Device}, &memory_));
+    }
+  }
+
+  timestamps_ = std::make_unique<TimestampQueries>(ctx_, static_cast<uint32_t>(graph_.order().size()) + 1);
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = ctx_.commandPool();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(ctx_.device(), &ai, &cmd_));
+  VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &fence_));
+
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
+  timestamps_->reset(cmd_);
+  VulkanPassContext pctx(*this, cmd_);
+  for (uint32_t p : graph_.order()) {
+    const graph::Pass& pass = graph_.passes()[p];
+    std::vector<VkImageMemoryBarrier2> imageBarriers;
+    std::vector<VkBufferMemoryBarrier2> bufferBarriers;
+    for (const graph::Barrier& b : pass.barriers) {
+      const graph::Resource& res = resources[b.resource];
+      if (res.type == ResourceType::Image) {
+        VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+        ib.srcStageMask = b.srcStages;
+        ib.srcAccessMask = b.srcAccess;
+        ib.dstStageMask = b.dstStages;
+        ib.dstAccessMask = b.dstAccess;
+        ib.oldLayout = b.oldLayout;
+        ib.newLayout = b.newLayout;
+        ib.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        graph::ImageHandle h{b.resource};
+        ib.image = pctx.image(h);
+        const VkImageAspectFlags aspect = bound_.count(b.resource) ? bound_[b.resource].aspect
+                                                                   : transientImage(h).aspect();
+        ib.subresourceRange = {aspect, 0, 1, 0, 1};
+        imageBarriers.push_back(ib);
+      } else {
+        VkBufferMemoryBarrier2 bb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+        bb.srcStageMask = b.srcStages;
+        bb.srcAccessMask = b.srcAccess;
+        bb.dstStageMask = b.dstStages;
+        bb.dstAccessMask = b.dstAccess;
+        bb.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        bb.buffer = pctx.buffer(graph::BufferHandle{b.resource});
+        bb.size = VK_WHOLE_SIZE;
+        bufferBarriers.push_back(bb);
+      }
+    }
+    if (!imageBarriers.empty() || !bufferBarriers.empty()) {
+      VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+      di.imageMemoryBarrierCount = static_cast<uint32_t>(imageBarriers.size());
+      di.pImageMemoryBarriers = imageBarriers.data();
+      di.bufferMemoryBarrierCount = static_cast<uint32_t>(bufferBarriers.size());
+      di.pBufferMemoryBarriers = bufferBarriers.data();
+      vkCmdPipelineBarrier2(cmd_, &di);
+    }
+    pctx.name_ = pass.name;
+    timestamps_->begin(cmd_, pass.name);
+    pass.execute(pctx);
+    timestamps_->end(cmd_, pass.name);
+  }
+  VK_CHECK(vkEndCommandBuffer(cmd_));
+}
+
+std::vector<PassTiming> GraphExecutor::run() {
+  if (!cmd_) record();
+  VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  cbi.commandBuffer = cmd_;
+  VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  si.commandBufferInfoCount = 1;
+  si.pCommandBufferInfos = &cbi;
+  VK_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
+  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &si, fence_));
+  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+  std::vector<PassTiming> out;
+  for (const auto& [name, ms] : timestamps_->resultsMs()) out.push_back({name, ms});
+  return out;
+}
+
+}  // namespace strata::gpu

@@ -1,0 +1,93 @@
+// Runs a compiled render graph on a Vulkan device: creates the transient resources with the
+// usages derived from the declared accesses, binds the imported ones, records every live
+// pass with its barriers and a named timestamp pair into one command buffer, and submits it
+// as often as asked (vkbench's frames) reading the per-pass GPU times after each.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gpu/context.h"
+#include "gpu/pipeline.h"
+#include "gpu/queries.h"
+#include "gpu/resources.h"
+#include "graph/graph.h"
+#include "graph/pass_context.h"
+
+namespace strata::gpu {
+
+struct PassTiming {
+  std::string pass;
+  double gpuMs = 0.0;
+};
+
+class GraphExecutor {
+ public:
+  GraphExecutor(Context& ctx, graph::Graph& graph);
+  ~GraphExecutor();
+  GraphExecutor(const GraphExecutor&) = delete;
+  GraphExecutor& operator=(const GraphExecutor&) = delete;
+
+  /// Binds an imported resource to its backend object (before record()).
+  void bind(graph::ImageHandle h, const Image& image);
+  void bind(graph::BufferHandle h, const Buffer& buffer);
+
+  /// Compiles the graph if needed, allocates transient resources and records the commands.
+  void record();
+  /// Submits the recorded commands, waits, and returns the time of each live pass.
+  std::vector<PassTiming> run();
+
+  /// Bytes held by the graph's transient resources.
+  VkDeviceSize transientBytes() const { return memory_.current(); }
+  const Image& transientImage(graph::ImageHandle h) const;
+  const Buffer& transientBuffer(graph::BufferHandle h) const;
+  DescriptorPool& descriptors() { return *descriptors_; }
+  Context& context() { return ctx_; }
+
+ private:
+  friend class VulkanPassContext;
+  Context& ctx_;
+  graph::Graph& graph_;
+  MemoryAccount memory_;
+  std::map<uint32_t, Image> images_;
+  std::map<uint32_t, Buffer> buffers_;
+  struct Bound {
+    VkImage image = VK_NULL_HANDLE;
+    VkImageView view = VK_NULL_HANDLE;
+    VkImageAspectFlags aspect = 0;
+    VkBuffer buffer = VK_NULL_HANDLE;
+  };
+  std::map<uint32_t, Bound> bound_;
+  std::unique_ptr<DescriptorPool> descriptors_;
+  std::unique_ptr<TimestampQueries> timestamps_;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+};
+
+/// The PassContext the executor hands to execute callbacks; gpu-specific extras on top.
+class VulkanPassContext final : public graph::PassContext {
+ public:
+  VulkanPassContext(GraphExecutor& ex, VkCommandBuffer cmd) : ex_(ex), cmd_(cmd) {}
+  VkCommandBuffer cmd() override { return cmd_; }
+  VkImage image(graph::ImageHandle h) override;
+  VkImageView view(graph::ImageHandle h) override;
+  VkBuffer buffer(graph::BufferHandle h) override;
+  const std::string& passName() const override { return name_; }
+  Context& context() { return ex_.ctx_; }
+  /// A descriptor set from the executor's pool (lives as long as the executor).
+  VkDescriptorSet allocateSet(const DescriptorSetLayout& layout) { return ex_.descriptors_->allocate(layout); }
+
+ private:
+  friend class GraphExecutor;
+  GraphExecutor& ex_;
+  VkCommandBuffer cmd_;
+  std::string name_;
+};
+
+/// The Vulkan pass context behind a graph::PassContext (the executor is the only backend
+/// that records real commands).
+VulkanPassContext& vulkan(graph::PassContext& ctx);
+
+}  // namespace strata::gpu

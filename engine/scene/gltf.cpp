@@ -1,0 +1,233 @@
+#include "scene/gltf.h"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat4x4.hpp>
+
+// tinygltf's implementation lives in this one translation unit of the engine. Textures are
+// not needed: image loading is replaced by a callback that keeps nothing.
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#define TINYGLTF_NOEXCEPTION
+#include <tiny_gltf.h>
+
+#include "core/error.h"
+
+namespace strata {
+namespace {
+
+bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+// Element i of an accessor as `comps` floats (or integers as floats), bounds-checked.
+class AccessorView {
+ public:
+  AccessorView(const tinygltf::Model& m, int index, const std::string& src, const std::string& what) : src_(src) {
+    if (index < 0 || index >= static_cast<int>(m.accessors.size()))
+      throw InputError(src, what + " refers to accessor " + std::to_string(index) + ", which does not exist");
+    const tinygltf::Accessor& a = m.accessors[index];
+    if (a.sparse.isSparse) throw InputError(src, what + ": sparse accessors are not supported");
+    if (a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size()))
+      throw InputError(src, what + ": accessor " + std::to_string(index) + " has no valid bufferView");
+    const tinygltf::BufferView& bv = m.bufferViews[a.bufferView];
+    if (bv.buffer < 0 || bv.buffer >= static_cast<int>(m.buffers.size()))
+      throw InputError(src, what + ": bufferView " + std::to_string(a.bufferView) + " has no valid buffer");
+    const tinygltf::Buffer& buf = m.buffers[bv.buffer];
+    count_ = a.count;
+    type_ = a.componentType;
+    comps_ = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
+    const int csize = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType));
+    if (comps_ <= 0 || csize <= 0) throw InputError(src, what + ": accessor " + std::to_string(index) + " has a bad type");
+    elemSize_ = static_cast<size_t>(comps_ * csize);
+    stride_ = bv.byteStride ? bv.byteStride : elemSize_;
+    const size_t start = bv.byteOffset + a.byteOffset;
+    const size_t need = count_ == 0 ? 0 : start + stride_ * (count_ - 1) + elemSize_;
+    if (bv.byteOffset + bv.byteLength > buf.data.size() || need > bv.byteOffset + bv.byteLength)
+      throw InputError(src, what + ": accessor " + std::to_string(index) + " reads past the end of its buffer (" +
+                                std::to_string(buf.data.size()) + " bytes; missing or short .bin?)");
+    data_ = buf.data.data() + start;
+  }
+  size_t count() const { return count_; }
+  int components() const { return comps_; }
+  int componentType() const { return type_; }
+  double get(size_t i, int c) const {
+    const unsigned char* p = data_ + i * stride_;
+    switch (type_) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, p + 4 * c, 4); return v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[c];
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p + 2 * c, 2); return v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p + 4 * c, 4); return v; }
+      case TINYGLTF_COMPONENT_TYPE_BYTE: return static_cast<int8_t>(p[c]);
+      case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p + 2 * c, 2); return v; }
+      default: throw InputError(src_, "accessor with an unsupported component type " + std::to_string(type_));
+    }
+  }
+
+ private:
+  std::string src_;
+  const unsigned char* data_ = nullptr;
+  size_t count_ = 0, stride_ = 0, elemSize_ = 0;
+  int comps_ = 0, type_ = 0;
+};
+
+glm::mat4 nodeMatrix(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) {
+    glm::mat4 m;
+    for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = static_cast<float>(n.matrix[i]);
+    return m;
+  }
+  glm::mat4 m(1.0f);
+  if (n.translation.size() == 3)
+    m = glm::translate(m, glm::vec3(static_cast<float>(n.translation[0]), static_cast<float>(n.translation[1]),
+                                    static_cast<float>(n.translation[2])));
+  if (n.rotation.size() == 4)
+    m *= glm::mat4_cast(glm::quat(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),
+                                  static_cast<float>(n.rotation[1]), static_cast<float>(n.rotation[2])));
+  if (n.scale.size() == 3)
+    m = glm::scale(m, glm::vec3(static_cast<float>(n.scale[0]), static_cast<float>(n.scale[1]),
+                                static_cast<float>(n.scale[2])));
+  return m;
+}
+
+void appendPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& prim, const glm::mat4& world,
+                     const std::string& src, const std::string& what, Mesh& out) {
+  auto pos = prim.attributes.find("POSITION");
+  if (pos == prim.attributes.end()) throw InputError(src, what + " has no POSITION attribute");
+  AccessorView pv(model, pos->second, src, what + " POSITION");
+  if (pv.components() != 3 || pv.componentType() != TINYGLTF_COMPONENT_TYPE_FLOAT)
+    throw InputError(src, what + " POSITION is not a float VEC3 accessor");
+  const uint32_t base = static_cast<uint32_t>(out.positions.size());
+  const glm::mat3 normalMat = glm::transpose(glm::inverse(glm::mat3(world)));
+  for (size_t i = 0; i < pv.count(); ++i) {
+    const glm::vec3 p(pv.get(i, 0), pv.get(i, 1), pv.get(i, 2));
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw InputError(src, what + " vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or Inf)");
+    out.positions.push_back(glm::vec3(world * glm::vec4(p, 1.0f)));
+  }
+  auto nrm = prim.attributes.find("NORMAL");
+  bool haveNormals = false;
+  if (nrm != prim.attributes.end()) {
+    AccessorView nv(model, nrm->second, src, what + " NORMAL");
+    if (nv.count() != pv.count() || nv.components() != 3)
+      throw InputError(src, what + " NORMAL count or type does not match POSITION");
+    bool finite = true;
+    for (size_t i = 0; i < nv.count() && finite; ++i)
+      finite = std::isfinite(nv.get(i, 0)) && std::isfinite(nv.get(i, 1)) && std::isfinite(nv.get(i, 2));
+    if (!finite) throw InputError(src, what + " NORMAL has a non-finite value");
+    for (size_t i = 0; i < nv.count(); ++i) {
+      glm::vec3 n = normalMat * glm::vec3(nv.get(i, 0), nv.get(i, 1), nv.get(i, 2));
+      const float len = glm::length(n);
+      out.normals.push_back(len > 0.0f ? n / len : glm::vec3(0, 0, 1));
+    }
+    haveNormals = true;
+  }
+  if (!haveNormals) out.normals.resize(out.positions.size(), glm::vec3(0.0f));  // recomputed below
+
+  std::vector<uint32_t> idx;
+  if (prim.indices >= 0) {
+    AccessorView iv(model, prim.indices, src, what + " indices");
+    if (iv.components() != 1 || (iv.componentType() != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                                 iv.componentType() != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                                 iv.componentType() != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+      throw InputError(src, what + " indices are not an unsigned scalar accessor");
+    for (size_t i = 0; i < iv.count(); ++i) {
+      const double v = iv.get(i, 0);
+      if (v >= static_cast<double>(pv.count()))
+        throw InputError(src, what + " index " + std::to_string(i) + " = " + std::to_string(static_cast<long long>(v)) +
+                                  " is out of range (" + std::to_string(pv.count()) + " vertices)");
+      idx.push_back(static_cast<uint32_t>(v));
+    }
+  } else {
+    for (size_t i = 0; i < pv.count(); ++i) idx.push_back(static_cast<uint32_t>(i));
+  }
+  const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+  auto tri = [&](uint32_t a, uint32_t b, uint32_t c) { out.indices.insert(out.indices.end(), {base + a, base + b, base + c}); };
+  if (mode == TINYGLTF_MODE_TRIANGLES) {
+    if (idx.size() % 3 != 0) throw InputError(src, what + " has a triangle list whose length is not a multiple of 3");
+    for (size_t i = 0; i + 2 < idx.size(); i += 3) tri(idx[i], idx[i + 1], idx[i + 2]);
+  } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+    for (size_t i = 0; i + 2 < idx.size(); ++i)
+      if (i % 2 == 0) tri(idx[i], idx[i + 1], idx[i + 2]);
+      else tri(idx[i + 1], idx[i], idx[i + 2]);
+  } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+    for (size_t i = 1; i + 1 < idx.size(); ++i) tri(idx[0], idx[i], idx[i + 1]);
+  } else {
+    throw InputError(src, what + " uses primitive mode " + std::to_string(mode) +
+                              " (points or lines); only triangle meshes can be rendered");
+  }
+}
+
+}  // namespace
+
+Mesh loadGltf(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "cannot open file");
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&ignoreImage, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool binary = std::filesystem::path(path).extension() == ".glb";
+  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!ok || !err.empty()) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    throw InputError(path, "invalid glTF: " + (err.empty() ? std::string("parse failed") : err));
+  }
+  for (const std::string& ext : model.extensionsRequired)
+    throw InputError(path, "requires the glTF extension " + ext + ", which is not supported");
+
+  Mesh out;
+  out.name = std::filesystem::path(path).filename().string();
+  std::vector<int> state(model.nodes.size(), 0);  // 0 unvisited, 1 on the stack, 2 done
+  std::function<void(int, const glm::mat4&)> visit = [&](int n, const glm::mat4& parent) {
+    if (n < 0 || n >= static_cast<int>(model.nodes.size()))
+      throw InputError(path, "refers to node " + std::to_string(n) + ", which does not exist");
+    if (state[n] == 1) throw InputError(path, "node " + std::to_string(n) + " is its own ancestor (a cycle in the node hierarchy)");
+    if (state[n] == 2) throw InputError(path, "node " + std::to_string(n) + " has more than one parent");
+    state[n] = 1;
+    const tinygltf::Node& node = model.nodes[n];
+    const glm::mat4 world = parent * nodeMatrix(node);
+    if (node.mesh >= 0) {
+      if (node.mesh >= static_cast<int>(model.meshes.size()))
+        throw InputError(path, "node " + std::to_string(n) + " refers to mesh " + std::to_string(node.mesh) + ", which does not exist");
+      const tinygltf::Mesh& mesh = model.meshes[node.mesh];
+      for (size_t p = 0; p < mesh.primitives.size(); ++p)
+        appendPrimitive(model, mesh.primitives[p], world, path,
+                        "mesh " + std::to_string(node.mesh) + " ('" + mesh.name + "') primitive " + std::to_string(p), out);
+    }
+    for (int c : node.children) visit(c, world);
+    state[n] = 2;
+  };
+  std::vector<int> roots;
+  if (model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size())) {
+    roots = model.scenes[model.defaultScene].nodes;
+  } else if (!model.scenes.empty()) {
+    roots = model.scenes[0].nodes;
+  } else {
+    std::vector<bool> isChild(model.nodes.size(), false);
+    for (const auto& node : model.nodes)
+      for (int c : node.children)
+        if (c >= 0 && c < static_cast<int>(isChild.size())) isChild[c] = true;
+    for (size_t i = 0; i < model.nodes.size(); ++i)
+      if (!isChild[i]) roots.push_back(static_cast<int>(i));
+  }
+  for (int r : roots) visit(r, glm::mat4(1.0f));
+  if (out.indices.empty()) throw InputError(path, "contains no triangle meshes to render");
+  // Normals: keep the file's where all primitives had them, else recompute them all.
+  bool anyZero = false;
+  for (const auto& n : out.normals) anyZero = anyZero || (n == glm::vec3(0.0f));
+  if (anyZero) computeNormals(out);
+  validateMesh(out, path);
+  return out;
+}
+
+}  // namespace strata

@@ -1,0 +1,289 @@
+#include "scene/scene.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "scene/generators.h"
+#include "scene/gltf.h"
+#include "scene/obj.h"
+#include "scene/ply.h"
+
+namespace strata {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+glm::mat4 Camera::view() const { return glm::lookAt(eye, target, up); }
+
+glm::mat4 Camera::projection(float aspect) const {
+  glm::mat4 p = glm::perspectiveRH_ZO(glm::radians(fovyDegrees), aspect, nearPlane, farPlane);
+  p[1][1] *= -1.0f;  // Vulkan's y points down
+  return p;
+}
+
+size_t Scene::triangleCount() const {
+  size_t n = 0;
+  for (const auto& o : objects) n += meshes[o.mesh].triangleCount();
+  return n;
+}
+
+void Scene::bounds(glm::vec3& lo, glm::vec3& hi) const {
+  lo = glm::vec3(std::numeric_limits<float>::max());
+  hi = glm::vec3(-std::numeric_limits<float>::max());
+  for (const auto& o : objects)
+    for (const glm::vec3& p : meshes[o.mesh].positions) {
+      const glm::vec3 w = glm::vec3(o.transform * glm::vec4(p, 1.0f));
+      lo = glm::min(lo, w);
+      hi = glm::max(hi, w);
+    }
+}
+
+Camera frameBounds(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& dir, float fovyDegrees) {
+  Camera c;
+  const glm::vec3 centre = 0.5f * (lo + hi);
+  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  const float dist = radius / std::sin(glm::radians(fovyDegrees) * 0.5f) * 1.05f;
+  c.target = centre;
+  c.eye = centre + glm::normalize(dir) * dist;
+  c.fovyDegrees = fovyDegrees;
+  c.nearPlane = std::max(dist - radius * 1.1f, dist * 0.01f);
+  c.farPlane = dist + radius * 1.1f;
+  c.up = std::abs(glm::normalize(dir).y) > 0.99f ? glm::vec3(0, 0, -1) : glm::vec3(0, 1, 0);
+  return c;
+}
+
+namespace {
+
+// Typed access to the JSON with errors that name the file and the JSON path.
+struct Ctx {
+  std::string source;
+  std::string baseDir;
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw InputError(source, where + ": " + what);
+  }
+  float number(const json& j, const std::string& where) const {
+    if (!j.is_number()) fail(where, "expected a number, got " + std::string(j.type_name()));
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) fail(where, "not a finite number");
+    return static_cast<float>(v);
+  }
+  uint32_t count(const json& j, const std::string& where, uint32_t lo, uint32_t hi) const {
+    if (!j.is_number_integer() && !j.is_number_unsigned()) fail(where, "expected an integer, got " + std::string(j.type_name()));
+    const long long v = j.get<long long>();
+    if (v < lo || v > hi) fail(where, "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+    return static_cast<uint32_t>(v);
+  }
+  template <int N>
+  glm::vec<N, float> vec(const json& j, const std::string& where) const {
+    if (!j.is_array() || j.size() != N) fail(where, "expected an array of " + std::to_string(N) + " numbers");
+    glm::vec<N, float> v;
+    for (int i = 0; i < N; ++i) v[i] = number(j[i], where + "[" + std::to_string(i) + "]");
+    return v;
+  }
+  std::string string(const json& j, const std::string& where) const {
+    if (!j.is_string()) fail(where, "expected a string, got " + std::string(j.type_name()));
+    return j.get<std::string>();
+  }
+  std::string path(const json& j, const std::string& where) const {
+    fs::path p = string(j, where);
+    return (p.is_absolute() ? p : fs::path(baseDir) / p).lexically_normal().string();
+  }
+};
+
+void checkKeys(const Ctx& c, const json& j, const std::string& where, std::initializer_list<const char*> allowed) {
+  if (!j.is_object()) c.fail(where, "expected an object, got " + std::string(j.type_name()));
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || it.key() == a;
+    if (!ok) c.fail(where, "unknown key '" + it.key() + "'");
+  }
+}
+
+Mesh meshFrom(const Ctx& c, const json& j, const std::string& where) {
+  checkKeys(c, j, where, {"generator", "obj", "ply", "gltf", "n", "spacing", "count", "size", "seed", "slices",
+                          "stacks", "major", "minor", "major_segments", "minor_segments"});
+  int sources = 0;
+  for (const char* k : {"generator", "obj", "ply", "gltf"}) sources += j.contains(k) ? 1 : 0;
+  if (sources != 1) c.fail(where, "needs exactly one of 'generator', 'obj', 'ply', 'gltf'");
+  try {
+    if (j.contains("obj")) return loadObj(c.path(j["obj"], where + ".obj"));
+    if (j.contains("ply")) return loadPly(c.path(j["ply"], where + ".ply"));
+    if (j.contains("gltf")) return loadGltf(c.path(j["gltf"], where + ".gltf"));
+  } catch (const InputError& e) {
+    // Keep the mesh file's own message, and say which scene asked for it.
+    throw InputError(e.source(), e.problem() + " (mesh " + where + " of scene " + c.source + ")");
+  }
+  const std::string g = c.string(j["generator"], where + ".generator");
+  auto opt = [&](const char* key, float def) { return j.contains(key) ? c.number(j[key], where + "." + key) : def; };
+  auto optN = [&](const char* key, uint32_t def, uint32_t lo, uint32_t hi) {
+    return j.contains(key) ? c.count(j[key], where + "." + key, lo, hi) : def;
+  };
+  if (g == "quad") return makeQuad();
+  if (g == "cube") return makeCube();
+  if (g == "sphere") return makeSphere(optN("slices", 48, 3, 4096), optN("stacks", 24, 2, 4096));
+  if (g == "torus")
+    return makeTorus(opt("major", 1.0f), opt("minor", 0.35f), optN("major_segments", 64, 3, 4096),
+                     optN("minor_segments", 24, 3, 4096));
+  if (g == "parallel_quads") return makeParallelQuads(optN("n", 8, 1, 4096), opt("spacing", 0.1f));
+  if (g == "triangle_soup")
+    return makeTriangleSoup(optN("count", 1000, 1, 10000000), opt("size", 0.4f), optN("seed", 1, 0, 0xffffffffu));
+  c.fail(where + ".generator", "unknown generator '" + g +
+                                   "' (quad, cube, sphere, torus, parallel_quads, triangle_soup)");
+}
+
+glm::mat4 transformFrom(const Ctx& c, const json& o, const std::string& where) {
+  glm::mat4 m(1.0f);
+  if (o.contains("translate")) m = glm::translate(m, c.vec<3>(o["translate"], where + ".translate"));
+  if (o.contains("rotate_deg")) {
+    const glm::vec3 r = c.vec<3>(o["rotate_deg"], where + ".rotate_deg");
+    m = glm::rotate(m, glm::radians(r.z), {0, 0, 1});
+    m = glm::rotate(m, glm::radians(r.y), {0, 1, 0});
+    m = glm::rotate(m, glm::radians(r.x), {1, 0, 0});
+  }
+  if (o.contains("scale")) {
+    const json& s = o["scale"];
+    const glm::vec3 sv = s.is_number() ? glm::vec3(c.number(s, where + ".scale")) : c.vec<3>(s, where + ".scale");
+    if (sv.x == 0.0f || sv.y == 0.0f || sv.z == 0.0f) c.fail(where + ".scale", "a zero scale makes the object degenerate");
+    m = glm::scale(m, sv);
+  }
+  return m;
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& text, const std::string& source, const std::string& baseDir) {
+  Ctx c{source, baseDir};
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(source, std::string("malformed JSON: ") + e.what());
+  }
+  checkKeys(c, j, "scene", {"name", "camera", "background", "meshes", "objects", "description"});
+  Scene s;
+  s.source = source;
+  s.name = j.contains("name") ? c.string(j["name"], "name") : fs::path(source).stem().string();
+  if (j.contains("background")) s.background = c.vec<4>(j["background"], "background");
+
+  if (!j.contains("meshes") || !j["meshes"].is_object() || j["meshes"].empty())
+    c.fail("meshes", "a scene needs a non-empty object 'meshes' (name -> mesh source)");
+  std::vector<std::string> names;
+  for (auto it = j["meshes"].begin(); it != j["meshes"].end(); ++it) {
+    Mesh m = meshFrom(c, it.value(), "meshes." + it.key());
+    m.name = it.key();
+    if (m.normals.empty()) computeNormals(m);
+    validateMesh(m, source);
+    s.meshes.push_back(std::move(m));
+    names.push_back(it.key());
+  }
+  if (!j.contains("objects") || !j["objects"].is_array() || j["objects"].empty())
+    c.fail("objects", "a scene needs a non-empty array 'objects'");
+  for (size_t i = 0; i < j["objects"].size(); ++i) {
+    const json& o = j["objects"][i];
+    const std::string where = "objects[" + std::to_string(i) + "]";
+    checkKeys(c, o, where, {"name", "mesh", "translate", "rotate_deg", "scale", "color", "alpha"});
+    SceneObject obj;
+    const std::string mesh = c.string(o.value("mesh", json()), where + ".mesh");
+    auto it = std::find(names.begin(), names.end(), mesh);
+    if (it == names.end()) c.fail(where + ".mesh", "no mesh named '" + mesh + "' in 'meshes'");
+    obj.mesh = static_cast<uint32_t>(it - names.begin());
+    obj.name = o.contains("name") ? c.string(o["name"], where + ".name") : mesh + "#" + std::to_string(i);
+    obj.transform = transformFrom(c, o, where);
+    if (o.contains("color")) obj.color = glm::vec4(c.vec<3>(o["color"], where + ".color"), 1.0f);
+    if (o.contains("alpha")) {
+      obj.color.a = c.number(o["alpha"], where + ".alpha");
+      if (obj.color.a < 0.0f || obj.color.a > 1.0f) c.fail(where + ".alpha", "must be in [0, 1]");
+    }
+    s.objects.push_back(obj);
+  }
+
+  glm::vec3 lo, hi;
+  s.bounds(lo, hi);
+  if (!j.contains("camera") || (j["camera"].is_string() && j["camera"] == "auto")) {
+    s.camera = frameBounds(lo, hi, {0.6f, 0.5f, 1.0f}, 45.0f);
+  } else {
+    const json& cj = j["camera"];
+    checkKeys(c, cj, "camera", {"eye", "target", "up", "fovy_deg", "near", "far"});
+    s.camera.eye = c.vec<3>(cj.value("eye", json()), "camera.eye");
+    if (cj.contains("target")) s.camera.target = c.vec<3>(cj["target"], "camera.target");
+    if (cj.contains("up")) s.camera.up = c.vec<3>(cj["up"], "camera.up");
+    if (cj.contains("fovy_deg")) s.camera.fovyDegrees = c.number(cj["fovy_deg"], "camera.fovy_deg");
+    if (cj.contains("near")) s.camera.nearPlane = c.number(cj["near"], "camera.near");
+    if (cj.contains("far")) s.camera.farPlane = c.number(cj["far"], "camera.far");
+    if (!(s.camera.fovyDegrees > 1.0f && s.camera.fovyDegrees < 179.0f)) c.fail("camera.fovy_deg", "must be in (1, 179)");
+    if (!(s.camera.nearPlane > 0.0f && s.camera.farPlane > s.camera.nearPlane))
+      c.fail("camera", "needs 0 < near < far");
+    if (glm::length(s.camera.eye - s.camera.target) == 0.0f) c.fail("camera", "eye and target coincide");
+  }
+  return s;
+}
+
+Scene loadScene(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "cannot open scene file");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return parseScene(ss.str(), path, fs::path(path).parent_path().string());
+}
+
+namespace {
+
+// The built-in scenes, in the same JSON the files use, so both paths share one parser.
+const char* kDefaultScene = R"json({
+  "name": "default",
+  "description": "overlapping translucent solids in front of 8 parallel quads: a few depth layers everywhere",
+  "background": [0.08, 0.08, 0.1, 1.0],
+  "meshes": {
+    "sphere": {"generator": "sphere", "slices": 64, "stacks": 32},
+    "torus": {"generator": "torus", "major": 1.0, "minor": 0.35},
+    "cube": {"generator": "cube"},
+    "layers": {"generator": "parallel_quads", "n": 8, "spacing": 0.15}
+  },
+  "objects": [
+    {"name": "sphere", "mesh": "sphere", "translate": [-0.9, 0.2, 0.4], "scale": 0.9, "color": [0.9, 0.3, 0.2], "alpha": 0.5},
+    {"name": "torus", "mesh": "torus", "translate": [0.8, 0.1, 0.5], "rotate_deg": [70, 10, 0], "color": [0.2, 0.7, 0.3], "alpha": 0.6},
+    {"name": "cube", "mesh": "cube", "translate": [0.1, -0.2, -0.3], "rotate_deg": [25, 35, 0], "scale": 0.7, "color": [0.25, 0.45, 0.9], "alpha": 0.4},
+    {"name": "layers", "mesh": "layers", "translate": [0, 0, -1.2], "scale": [2.2, 1.6, 1.0], "color": [0.85, 0.85, 0.8], "alpha": 0.25}
+  ],
+  "camera": {"eye": [0.0, 0.8, 6.0], "target": [0.0, 0.0, -0.3], "fovy_deg": 45, "near": 1.0, "far": 20.0}
+})json";
+
+const char* kQuadsScene = R"json({
+  "name": "quads",
+  "description": "n = 16 parallel quads filling the centre of the frame: exactly 16 fragments per covered pixel",
+  "meshes": {"layers": {"generator": "parallel_quads", "n": 16, "spacing": 0.1}},
+  "objects": [{"name": "layers", "mesh": "layers", "color": [0.9, 0.8, 0.3], "alpha": 0.2}],
+  "camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "fovy_deg": 45, "near": 0.5, "far": 10}
+})json";
+
+const char* kCubesScene = R"json({
+  "name": "cubes",
+  "description": "three partially overlapping cubes (thesis Fig. 6.8 layout)",
+  "meshes": {"cube": {"generator": "cube"}},
+  "objects": [
+    {"name": "a", "mesh": "cube", "translate": [-0.5, 0, 0], "color": [0.9, 0.2, 0.2], "alpha": 0.5},
+    {"name": "b", "mesh": "cube", "translate": [0.5, 0, 0], "color": [0.2, 0.9, 0.2], "alpha": 0.5},
+    {"name": "c", "mesh": "cube", "translate": [0, 0.5, -0.5], "color": [0.2, 0.2, 0.9], "alpha": 0.5}
+  ],
+  "camera": {"eye": [2.5, 2.0, 5.0], "target": [0, 0.2, 0], "fovy_deg": 45, "near": 1.0, "far": 20}
+})json";
+
+}  // namespace
+
+std::vector<std::string> builtinSceneNames() { return {"default", "quads", "cubes"}; }
+
+Scene builtinScene(const std::string& name) {
+  const char* text = name == "default" ? kDefaultScene : name == "quads" ? kQuadsScene : name == "cubes" ? kCubesScene : nullptr;
+  if (!text) throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes)");
+  return parseScene(text, "<built-in:" + name + ">", ".");
+}
+
+}  // namespace strata

@@ -1,0 +1,62 @@
+// A scene: meshes, objects (a mesh with a transform, a colour and an alpha), a camera and a
+// background. Read from a JSON scene file (format in assets/scenes/README.md) or built in.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "scene/mesh.h"
+
+namespace strata {
+
+struct Camera {
+  glm::vec3 eye{0.0f, 0.0f, 5.0f};
+  glm::vec3 target{0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fovyDegrees = 45.0f;
+  float nearPlane = 0.1f;
+  float farPlane = 100.0f;
+
+  glm::mat4 view() const;
+  /// Vulkan clip space: depth in [0, 1], y down.
+  glm::mat4 projection(float aspect) const;
+};
+
+struct SceneObject {
+  std::string name;
+  uint32_t mesh = 0;                // index into Scene::meshes
+  glm::mat4 transform{1.0f};
+  glm::vec4 color{0.8f, 0.8f, 0.8f, 1.0f};  // rgb, alpha (1 = opaque)
+};
+
+struct Scene {
+  std::string name;
+  std::string source;  // the file it came from, or "<built-in:NAME>"
+  std::vector<Mesh> meshes;
+  std::vector<SceneObject> objects;
+  Camera camera;
+  glm::vec4 background{0.08f, 0.08f, 0.1f, 1.0f};
+
+  size_t triangleCount() const;  // over all objects
+  /// World-space bounds of all objects.
+  void bounds(glm::vec3& lo, glm::vec3& hi) const;
+};
+
+/// Loads a JSON scene file; mesh paths are relative to the file. Throws InputError naming
+/// the file (and the JSON path inside it) for every problem.
+Scene loadScene(const std::string& path);
+/// Parses scene JSON; `source` names it in messages, `baseDir` resolves relative paths.
+Scene parseScene(const std::string& json, const std::string& source, const std::string& baseDir);
+
+/// Names of the built-in scenes, and one of them by name ("default" first).
+std::vector<std::string> builtinSceneNames();
+Scene builtinScene(const std::string& name);
+
+/// A camera that frames the scene's bounds from the direction (eye - target) of `dir`.
+Camera frameBounds(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& dir, float fovyDegrees);
+
+}  // namespace strata

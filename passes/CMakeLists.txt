@@ -1,0 +1,18 @@
+# strata_passes: one folder per method or effect (pass nodes), plus common/ (scene upload,
+# readback) and the method registry.
+add_library(strata_passes STATIC
+  method.cpp
+  common/scene_gpu.cpp
+  common/readback.cpp
+  zbuffer/zbuffer_pass.cpp
+)
+add_library(strata::passes ALIAS strata_passes)
+target_include_directories(strata_passes PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/strata/passes>)
+target_link_libraries(strata_passes PUBLIC strata_gpu)
+target_compile_options(strata_passes PRIVATE ${STRATA_WARNINGS})
+set_target_properties(strata_passes PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME passes)
+install(TARGETS strata_passes EXPORT strataTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strata/passes
+  FILES_MATCHING PATTERN "*.h")

@@ -1,0 +1,148 @@
+#include "common/scene_gpu.h"
+
+#include <cstring>
+#include <numeric>
+
+#include <glm/gtc/matrix_inverse.hpp>
+
+#include "core/error.h"
+#include "gpu/graph_executor.h"
+
+namespace strata::passes {
+namespace {
+
+// Mirrors DrawRecord and FrameUniforms of shaders/include/scene_draw.glsl.
+struct DrawRecordCpu {
+  glm::mat4 model;
+  glm::mat4 normalMatrix;
+  glm::vec4 color;
+  uint32_t ids[4];
+};
+static_assert(sizeof(DrawRecordCpu) == 160);
+
+struct FrameUniformsCpu {
+  glm::mat4 viewProj;
+  glm::vec4 eye;
+  glm::vec4 viewport;
+};
+
+}  // namespace
+
+SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32_t height,
+                   std::vector<uint32_t> drawOrder)
+    : background_(scene.background), width_(width), height_(height) {
+  if (scene.objects.empty()) throw InputError(scene.source, "scene has no objects");
+  if (drawOrder.empty()) {
+    drawOrder.resize(scene.objects.size());
+    std::iota(drawOrder.begin(), drawOrder.end(), 0u);
+  }
+  if (drawOrder.size() != scene.objects.size()) throw Error("SceneGpu: draw order does not match the objects");
+
+  // One vertex and one index range per mesh; objects refer to them.
+  std::vector<float> vtx;
+  std::vector<uint32_t> idx;
+  std::vector<std::pair<uint32_t, int32_t>> meshRange;  // firstIndex, vertexOffset
+  for (const Mesh& m : scene.meshes) {
+    if (m.normals.size() != m.positions.size()) throw Error("SceneGpu: mesh '" + m.name + "' has no normals");
+    meshRange.emplace_back(static_cast<uint32_t>(idx.size()), static_cast<int32_t>(vtx.size() / 6));
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+      vtx.insert(vtx.end(), {m.positions[i].x, m.positions[i].y, m.positions[i].z});
+      vtx.insert(vtx.end(), {m.normals[i].x, m.normals[i].y, m.normals[i].z});
+    }
+    idx.insert(idx.end(), m.indices.begin(), m.indices.end());
+  }
+
+  std::vector<DrawRecordCpu> records;
+  uint32_t primitiveBase = 0;
+  for (uint32_t d = 0; d < drawOrder.size(); ++d) {
+    const uint32_t o = drawOrder[d];
+    if (o >= scene.objects.size()) throw Error("SceneGpu: draw order names object " + std::to_string(o));
+    const SceneObject& obj = scene.objects[o];
+    const Mesh& m = scene.meshes.at(obj.mesh);
+    const float det = glm::determinant(glm::mat3(obj.transform));
+    if (!std::isfinite(det) || std::abs(det) < 1e-20f)
+      throw InputError(scene.source, "object '" + obj.name + "' has a singular transform");
+    DrawRecordCpu r{};
+    r.model = obj.transform;
+    r.normalMatrix = glm::mat4(glm::inverseTranspose(glm::mat3(obj.transform)));
+    r.color = obj.color;
+    r.ids[0] = primitiveBase;
+    r.ids[1] = o;
+    records.push_back(r);
+    const uint32_t tris = static_cast<uint32_t>(m.triangleCount());
+    draws_.push_back({meshRange[obj.mesh].first, tris * 3, meshRange[obj.mesh].second, primitiveBase});
+    if (primitiveBase > UINT32_MAX - tris - 1) throw InputError(scene.source, "more than 2^32 triangles in one frame");
+    primitiveBase += tris;
+  }
+  triangles_ = primitiveBase;
+
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  viewProj_ = scene.camera.projection(aspect) * scene.camera.view();
+  FrameUniformsCpu fu{viewProj_, glm::vec4(scene.camera.eye, 1.0f),
+                      glm::vec4(static_cast<float>(width), static_cast<float>(height), 1.0f / static_cast<float>(width),
+                                1.0f / static_cast<float>(height))};
+
+  using gpu::BufferInfo;
+  vertices_ = gpu::Buffer(ctx, BufferInfo{"scene.vertices", vtx.size() * 4, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  vertices_.upload(vtx.data(), vtx.size() * 4);
+  indices_ = gpu::Buffer(ctx, BufferInfo{"scene.indices", idx.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  indices_.upload(idx.data(), idx.size() * 4);
+  drawRecords_ = gpu::Buffer(ctx, BufferInfo{"scene.draws", records.size() * sizeof(DrawRecordCpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  drawRecords_.upload(records.data(), records.size() * sizeof(DrawRecordCpu));
+  frame_ = gpu::Buffer(ctx, BufferInfo{"scene.frame", sizeof(FrameUniformsCpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT}, &memory_);
+  frame_.upload(&fu, sizeof(fu));
+}
+
+SceneGpu::Handles SceneGpu::importInto(graph::Graph& g) const {
+  // The uploads above were transfers, finished before the graph runs (submitAndWait).
+  const graph::ImportState uploaded{graph::Access::TransferDst, false};
+  return {g.importBuffer("scene.vertices", {vertices_.size()}, uploaded),
+          g.importBuffer("scene.indices", {indices_.size()}, uploaded),
+          g.importBuffer("scene.draws", {drawRecords_.size()}, uploaded),
+          g.importBuffer("scene.frame", {frame_.size()}, uploaded)};
+}
+
+void SceneGpu::bind(gpu::GraphExecutor& ex, const Handles& h) const {
+  ex.bind(h.vertices, vertices_);
+  ex.bind(h.indices, indices_);
+  ex.bind(h.draws, drawRecords_);
+  ex.bind(h.frame, frame_);
+}
+
+void SceneGpu::declareReads(graph::PassBuilder& b, const Handles& h) const {
+  b.read(h.vertices, graph::Access::VertexBuffer);
+  b.read(h.indices, graph::Access::IndexBuffer);
+  b.read(h.draws, graph::Access::StorageReadVertex);
+  b.read(h.frame, graph::Access::UniformBuffer);
+}
+
+std::vector<gpu::Binding> SceneGpu::bindings(VkShaderStageFlags stages) {
+  return {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, stages}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages}};
+}
+
+void SceneGpu::writeDescriptors(gpu::Context& ctx, VkDescriptorSet set) const {
+  gpu::DescriptorWriter()
+      .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, frame_.handle())
+      .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, drawRecords_.handle())
+      .update(ctx, set);
+}
+
+void SceneGpu::recordDraws(VkCommandBuffer cmd, VkPipelineLayout layout) const {
+  VkDeviceSize zero = 0;
+  VkBuffer vb = vertices_.handle();
+  vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+  vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
+  for (uint32_t d = 0; d < draws_.size(); ++d) {
+    vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_ALL, 0, sizeof(uint32_t), &d);
+    vkCmdDrawIndexed(cmd, draws_[d].indexCount, 1, draws_[d].firstIndex, draws_[d].vertexOffset, 0);
+  }
+}
+
+void setViewport(VkCommandBuffer cmd, uint32_t width, uint32_t height) {
+  VkViewport vp{0.0f, 0.0f, static_cast<float>(width), static_cast<float>(height), 0.0f, 1.0f};
+  VkRect2D sc{{0, 0}, {width, height}};
+  vkCmdSetViewport(cmd, 0, 1, &vp);
+  vkCmdSetScissor(cmd, 0, 1, &sc);
+}
+
+}  // namespace strata::passes

@@ -1,0 +1,78 @@
+// A scene's geometry on the GPU, shared by every pass that draws it: one vertex buffer
+// (position + normal, interleaved), one index buffer, the per-draw records and the frame
+// uniforms of shaders/include/scene_draw.glsl. Imported into a graph, so the graph never
+// owns or culls them.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "gpu/pipeline.h"
+#include "gpu/resources.h"
+
+namespace strata::gpu {
+class GraphExecutor;
+}
+#include "graph/graph.h"
+#include "scene/scene.h"
+
+namespace strata::passes {
+
+struct DrawRange {
+  uint32_t firstIndex;
+  uint32_t indexCount;
+  int32_t vertexOffset;
+  uint32_t primitiveBase;  // triangles of the draws before this one in the frame
+};
+
+class SceneGpu {
+ public:
+  /// Uploads the scene. `drawOrder` permutes the objects' submission order (empty: as in
+  /// the scene); primitive ids follow the submission order.
+  SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32_t height,
+           std::vector<uint32_t> drawOrder = {});
+
+  /// Imports the buffers into `g` (once per graph) and returns their handles.
+  struct Handles {
+    graph::BufferHandle vertices, indices, draws, frame;
+  };
+  Handles importInto(graph::Graph& g) const;
+  void bind(gpu::GraphExecutor& ex, const Handles& h) const;
+
+  /// Declares the reads every geometry pass makes.
+  void declareReads(graph::PassBuilder& b, const Handles& h) const;
+
+  /// The set-0 layout of scene_draw.glsl: binding 0 frame UBO, binding 1 draw records.
+  static std::vector<gpu::Binding> bindings(VkShaderStageFlags stages);
+  /// Writes bindings 0 and 1 of a set that uses `bindings()`.
+  void writeDescriptors(gpu::Context& ctx, VkDescriptorSet set) const;
+
+  /// Binds vertex and index buffers and issues every draw (push constant: draw index).
+  void recordDraws(VkCommandBuffer cmd, VkPipelineLayout layout) const;
+
+  uint32_t width() const { return width_; }
+  uint32_t height() const { return height_; }
+  const glm::mat4& viewProj() const { return viewProj_; }
+  const glm::vec4& background() const { return background_; }
+  uint64_t triangleCount() const { return triangles_; }
+  const std::vector<DrawRange>& draws() const { return draws_; }
+  VkDeviceSize bytesHeld() const { return memory_.current(); }
+
+  static constexpr uint32_t kVertexStride = 24;  // vec3 position, vec3 normal
+
+ private:
+  gpu::MemoryAccount memory_;
+  gpu::Buffer vertices_, indices_, drawRecords_, frame_;
+  std::vector<DrawRange> draws_;
+  glm::mat4 viewProj_{1.0f};
+  glm::vec4 background_{0.0f};
+  uint32_t width_, height_;
+  uint64_t triangles_ = 0;
+};
+
+/// Sets viewport and scissor to the full extent.
+void setViewport(VkCommandBuffer cmd, uint32_t width, uint32_t height);
+
+}  // namespace strata::passes

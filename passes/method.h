@@ -1,0 +1,58 @@
+// The method registry: every multi-fragment method the engine offers registers its name,
+// family, thesis section, geometry passes, memory formula and capabilities here, so vkbench,
+// the tests and a scene's method selection all read one table.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/scene_gpu.h"
+#include "gpu/context.h"
+#include "graph/graph.h"
+
+namespace strata::passes {
+
+struct Capabilities {
+  bool exact = false;             // reports exactly the rasterized fragments it claims to
+  bool bounded = false;           // keeps at most a fixed number per pixel (counts the rest)
+  bool coplanarityAware = false;  // keeps coplanar fragments apart by primitive id
+  bool needsInt64Atomics = false;
+  bool needsInterlock = false;
+  bool needsConditionalRendering = false;
+};
+
+/// Per-method parameters (specialization constants in the shaders).
+struct MethodParams {
+  uint32_t k = 8;          // k-buffer depth
+  uint32_t slots = 16;     // fixed A-buffer slots per pixel
+  uint32_t counters = 30;  // S-buffer shared counters S
+};
+
+/// A method instance: adds its passes to a graph and returns the colour image it produces.
+class Method {
+ public:
+  virtual ~Method() = default;
+  virtual graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) = 0;
+  /// Bytes the method holds outside the graph's transient resources.
+  virtual VkDeviceSize ownBytes() const { return 0; }
+};
+
+struct MethodInfo {
+  std::string name;
+  std::string family;
+  std::string thesis;       // section of the thesis
+  std::string passes;       // geometry passes, as a formula
+  std::string memory;       // per-pixel storage, as a formula
+  Capabilities caps;
+  std::function<std::unique_ptr<Method>(gpu::Context&, const MethodParams&)> create;
+};
+
+const std::vector<MethodInfo>& methodRegistry();
+/// Throws InputError("--methods", ...) naming the known methods when `name` is unknown.
+const MethodInfo& findMethod(const std::string& name);
+/// Empty if the device can run the method, else why not (the missing feature by name).
+std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f);
+
+}  // namespace strata::passes

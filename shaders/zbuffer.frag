@@ -1,0 +1,16 @@
+#version 460
+// Z-buffer (thesis 2.4): the nearest fragment of each pixel, opaque, by the depth test.
+#extension GL_GOOGLE_include_directive : require
+#include "scene_draw.glsl"
+#include "shading.glsl"
+
+layout(location = 0) in vec3 vNormal;
+layout(location = 1) in vec3 vWorld;
+layout(location = 0) out vec4 outColor;
+
+layout(constant_id = 0) const float kAmbient = 0.25;
+
+void main() {
+  DrawRecord d = draws[pc.drawIndex];
+  outColor = vec4(headlight(d.color.rgb, vNormal, vWorld, frame.eye.xyz, kAmbient), 1.0);
+}

@@ -1,0 +1,228 @@
+// vkbench: compares multi-fragment methods side by side on one scene, in one process.
+//   vkbench [--scene FILE|builtin:NAME] [--methods a,b,...] [--size WxH] [--frames N]
+//           [--warmup N] [--json FILE] [--png DIR] [--dot DIR] [--device SUBSTRING]
+//           [--validation] [--list]
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench.h"
+#include "core/error.h"
+
+namespace {
+
+using strata::InputError;
+
+struct Args {
+  std::string scene = "builtin:default";
+  std::vector<std::string> methods{"zbuffer"};
+  uint32_t width = 1024, height = 768;
+  uint32_t frames = 5, warmup = 1;
+  std::string json, pngDir, dotDir, device;
+  bool validation = false, list = false;
+  strata::passes::MethodParams params;
+};
+
+void usage() {
+  std::printf(
+      "usage: vkbench [options]\n"
+      "  --scene FILE|builtin:NAME  scene file (JSON) or a built-in scene (default: builtin:default)\n"
+      "  --methods a,b,...          methods to compare (default: zbuffer; --list shows all)\n"
+      "  --size WxH                 viewport (default 1024x768)\n"
+      "  --frames N                 measured frames, median reported (default 5)\n"
+      "  --warmup N                 unmeasured frames first (default 1)\n"
+      "  --k K --slots N --counters S  method parameters (k-buffer depth, A-buffer slots, S-buffer counters)\n"
+      "  --json FILE                write all results as JSON\n"
+      "  --png DIR                  write each method's frame as DIR/<scene>_<method>.png\n"
+      "  --dot DIR                  write each method's compiled graph as DIR/<method>.dot\n"
+      "  --device SUBSTRING         pick the Vulkan device by name (also $STRATA_DEVICE)\n"
+      "  --validation               enable the Khronos validation layer\n"
+      "  --list                     list the methods, their capabilities and device support\n");
+}
+
+uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, uint32_t hi) {
+  char* end = nullptr;
+  const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || v[0] == '-' || n < lo || n > hi)
+    throw InputError(opt, "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + v + "'");
+  return static_cast<uint32_t>(n);
+}
+
+Args parseArgs(int argc, char** argv) {
+  Args a;
+  auto value = [&](int& i) -> std::string {
+    if (i + 1 >= argc) throw InputError(argv[i], "needs a value");
+    return argv[++i];
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string o = argv[i];
+    if (o == "--help" || o == "-h") {
+      usage();
+      std::exit(0);
+    } else if (o == "--scene") a.scene = value(i);
+    else if (o == "--methods") {
+      a.methods.clear();
+      std::stringstream ss(value(i));
+      for (std::string m; std::getline(ss, m, ',');)
+        if (!m.empty()) a.methods.push_back(m);
+      if (a.methods.empty()) throw InputError("--methods", "no method named");
+      for (const auto& m : a.methods) strata::passes::findMethod(m);  // unknown names fail early
+    } else if (o == "--size") {
+      const std::string v = value(i);
+      const size_t x = v.find('x');
+      if (x == std::string::npos) throw InputError("--size", "expected WxH, got '" + v + "'");
+      a.width = parseCount("--size", v.substr(0, x), 1, 16384);
+      a.height = parseCount("--size", v.substr(x + 1), 1, 16384);
+    } else if (o == "--frames") a.frames = parseCount(o, value(i), 1, 100000);
+    else if (o == "--warmup") a.warmup = parseCount(o, value(i), 0, 100000);
+    else if (o == "--k") a.params.k = parseCount(o, value(i), 1, 1024);
+    else if (o == "--slots") a.params.slots = parseCount(o, value(i), 1, 4096);
+    else if (o == "--counters") a.params.counters = parseCount(o, value(i), 1, 4096);
+    else if (o == "--json") a.json = value(i);
+    else if (o == "--png") a.pngDir = value(i);
+    else if (o == "--dot") a.dotDir = value(i);
+    else if (o == "--device") a.device = value(i);
+    else if (o == "--validation") a.validation = true;
+    else if (o == "--list") a.list = true;
+    else throw InputError(o, "unknown option (see --help)");
+  }
+  return a;
+}
+
+std::string humanBytes(uint64_t b) {
+  char buf[32];
+  if (b >= (1ull << 20)) std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(b) / (1 << 20));
+  else std::snprintf(buf, sizeof buf, "%.1f KiB", static_cast<double>(b) / 1024.0);
+  return buf;
+}
+
+int listMethods(strata::gpu::Context& ctx) {
+  std::printf("device: %s (%s)\n\n", ctx.deviceName().c_str(), ctx.driverInfo().c_str());
+  std::printf("%-14s %-12s %-7s %-10s %-22s %-40s %s\n", "method", "family", "thesis", "passes", "memory/pixel",
+              "capabilities", "on this device");
+  for (const auto& m : strata::passes::methodRegistry()) {
+    std::string caps;
+    auto add = [&](bool b, const char* n) {
+      if (b) caps += std::string(caps.empty() ? "" : ",") + n;
+    };
+    add(m.caps.exact, "exact");
+    add(m.caps.bounded, "bounded");
+    add(m.caps.coplanarityAware, "coplanarity-aware");
+    add(m.caps.needsInt64Atomics, "int64-atomics");
+    add(m.caps.needsInterlock, "interlock");
+    add(m.caps.needsConditionalRendering, "conditional-rendering");
+    const std::string why = strata::passes::unsupportedReason(m, ctx.features());
+    std::printf("%-14s %-12s %-7s %-10s %-22s %-40s %s\n", m.name.c_str(), m.family.c_str(), m.thesis.c_str(),
+                m.passes.c_str(), m.memory.c_str(), caps.c_str(), why.empty() ? "supported" : ("skipped: " + why).c_str());
+  }
+  std::printf("\ndevice features:\n");
+  for (const auto& [name, on] : ctx.features().list()) std::printf("  %-30s %s\n", name.c_str(), on ? "yes" : "no");
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  const Args a = parseArgs(argc, argv);
+  strata::gpu::ContextOptions co;
+  co.validation = a.validation;
+  co.deviceSubstring = a.device;
+  strata::gpu::Context ctx(co);
+  if (a.list) return listMethods(ctx);
+
+  strata::Scene scene = a.scene.rfind("builtin:", 0) == 0 ? strata::builtinScene(a.scene.substr(8))
+                                                          : strata::loadScene(a.scene);
+  const char* threads = std::getenv("LP_NUM_THREADS");
+  std::printf("vkbench: scene '%s' (%zu objects, %zu triangles), %ux%u, %u frames (+%u warm-up)\n", scene.name.c_str(),
+              scene.objects.size(), scene.triangleCount(), a.width, a.height, a.frames, a.warmup);
+  std::printf("device: %s | driver: %s | LP_NUM_THREADS=%s\n", ctx.deviceName().c_str(), ctx.driverInfo().c_str(),
+              threads ? threads : "(unset)");
+  std::printf("GPU times are medians over the measured frames (min..max); on lavapipe they are CPU time.\n\n");
+
+  strata::tools::BenchOptions bo;
+  bo.width = a.width;
+  bo.height = a.height;
+  bo.frames = a.frames;
+  bo.warmup = a.warmup;
+  bo.params = a.params;
+
+  nlohmann::json out{{"tool", "vkbench"},
+                     {"device", ctx.deviceName()},
+                     {"driver", ctx.driverInfo()},
+                     {"LP_NUM_THREADS", threads ? nlohmann::json(threads) : nlohmann::json(nullptr)},
+                     {"validation", a.validation},
+                     {"scene",
+                      {{"name", scene.name},
+                       {"source", scene.source},
+                       {"objects", scene.objects.size()},
+                       {"triangles", scene.triangleCount()}}},
+                     {"width", a.width},
+                     {"height", a.height},
+                     {"frames", a.frames},
+                     {"warmup", a.warmup},
+                     {"params", {{"k", a.params.k}, {"slots", a.params.slots}, {"counters", a.params.counters}}}};
+  nlohmann::json methods = nlohmann::json::array();
+
+  std::printf("%-14s %-22s %12s %22s %12s\n", "method", "pass", "GPU ms", "(min..max)", "bytes held");
+  std::printf("%s\n", std::string(86, '-').c_str());
+  for (const std::string& m : a.methods) {
+    const strata::tools::MethodResult r = strata::tools::runMethod(ctx, scene, m, bo);
+    methods.push_back(strata::tools::toJson(r));
+    if (!r.supported) {
+      std::printf("%-14s skipped: %s\n", m.c_str(), r.skipReason.c_str());
+      continue;
+    }
+    for (const auto& p : r.passes) {
+      char range[64];
+      std::snprintf(range, sizeof range, "(%.3f..%.3f)", p.gpuMs.min, p.gpuMs.max);
+      std::printf("%-14s %-22s %12.3f %22s\n", m.c_str(), p.name.c_str(), p.gpuMs.median, range);
+    }
+    char range[64];
+    std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);
+    std::printf("%-14s %-22s %12.3f %22s %12s\n", m.c_str(), "total (w/o readback)", r.totalGpuMs.median, range,
+                humanBytes(r.bytesHeld).c_str());
+    std::printf("%-14s %-22s %12.3f\n", m.c_str(), "CPU wall per frame", r.cpuWallMs.median);
+    if (!a.pngDir.empty()) {
+      const std::string file = (std::filesystem::path(a.pngDir) / (scene.name + "_" + m + ".png")).string();
+      strata::writePng(file, r.frame);
+      std::printf("%-14s frame -> %s\n", m.c_str(), file.c_str());
+      methods.back()["png"] = file;
+    }
+    if (!a.dotDir.empty()) {
+      std::filesystem::create_directories(a.dotDir);
+      const std::string file = (std::filesystem::path(a.dotDir) / (m + ".dot")).string();
+      std::ofstream(file) << r.dot;
+      methods.back()["dot"] = file;
+    }
+  }
+  out["methods"] = methods;
+  if (a.validation) {
+    out["validation_messages"] = ctx.problemCount();
+    std::printf("\nvalidation: %u warnings/errors\n", ctx.problemCount());
+  }
+  if (!a.json.empty()) {
+    const auto parent = std::filesystem::path(a.json).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    std::ofstream f(a.json);
+    if (!f) throw InputError(a.json, "cannot write the JSON file");
+    f << out.dump(2) << "\n";
+    std::printf("results -> %s\n", a.json.c_str());
+  }
+  return a.validation && ctx.problemCount() ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const strata::Error& e) {
+    std::fprintf(stderr, "vkbench: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vkbench: internal error: %s\n", e.what());
+    return 3;
+  }
+}
