@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -166,6 +167,53 @@ void appendPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
   }
 }
 
+// tinygltf accepts many schema violations in fields it does not need (a number where a name
+// belongs, a string where an object does). A file that breaks the schema is broken: check
+// the types of the common properties before loading, and name the JSON path at fault.
+void checkSchema(const nlohmann::json& j, const std::string& where, const std::string& key, const std::string& src) {
+  auto fail = [&](const std::string& what) { throw InputError(src, "invalid glTF: " + where + " " + what); };
+  if (key == "extensions" || key == "extras") return;
+  if (key == "name" || key == "uri" || key == "mimeType" || key == "generator" || key == "version")
+    if (!j.is_string()) fail("must be a string");
+  if (key == "index" || key == "texCoord" || key == "bufferView" || key == "buffer" || key == "count" ||
+      key == "byteOffset" || key == "byteLength" || key == "byteStride" || key == "mesh" || key == "skin" ||
+      key == "camera" || key == "material" || key == "indices" || key == "source" || key == "sampler" || key == "scene")
+    if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<long long>() >= 0)) fail("must be a non-negative integer");
+  if (key == "scale" || key == "strength" || key == "alphaCutoff" || key == "metallicFactor" || key == "roughnessFactor")
+    if (!j.is_number() && !(key == "scale" && j.is_array())) fail("must be a number");
+  if (key == "pbrMetallicRoughness" || key == "normalTexture" || key == "occlusionTexture" || key == "emissiveTexture" ||
+      key == "baseColorTexture" || key == "metallicRoughnessTexture" || key == "attributes" || key == "asset")
+    if (!j.is_object()) fail("must be an object");
+  if (key == "primitives" || key == "nodes" || key == "children" || key == "meshes" || key == "accessors" ||
+      key == "bufferViews" || key == "buffers" || key == "materials" || key == "textures" || key == "images" ||
+      key == "scenes" || key == "samplers" || key == "targets" || key == "weights" || key == "translation" ||
+      key == "rotation" || key == "matrix")
+    if (!j.is_array()) fail("must be an array");
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) checkSchema(it.value(), where + "." + it.key(), it.key(), src);
+  } else if (j.is_array() && key != "targets") {
+    for (size_t i = 0; i < j.size(); ++i) checkSchema(j[i], where + "[" + std::to_string(i) + "]", "", src);
+  }
+}
+
+void checkSchemaOfFile(const std::string& path, bool binary) {
+  std::ifstream f(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), {});
+  std::string text = bytes;
+  if (binary) {
+    // GLB: 12-byte header, then the JSON chunk (length, type 'JSON', data).
+    if (bytes.size() < 20) throw InputError(path, "invalid glTF: truncated GLB header");
+    uint32_t len = 0;
+    std::memcpy(&len, bytes.data() + 12, 4);
+    if (20 + static_cast<size_t>(len) > bytes.size()) throw InputError(path, "invalid glTF: truncated GLB JSON chunk");
+    text = bytes.substr(20, len);
+  }
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw InputError(path, "invalid glTF: the JSON does not parse");
+  if (!j.is_object()) throw InputError(path, "invalid glTF: the top level is not a JSON object");
+  checkSchema(j, "$", "", path);
+}
+
 }  // namespace
 
 Mesh loadGltf(const std::string& path) {
@@ -176,6 +224,7 @@ Mesh loadGltf(const std::string& path) {
   tinygltf::Model model;
   std::string err, warn;
   const bool binary = std::filesystem::path(path).extension() == ".glb";
+  checkSchemaOfFile(path, binary);
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                          : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok || !err.empty()) {
