@@ -41,3 +41,11 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   gtest_discover_tests(strata_image_tests PROPERTIES LABELS image DISCOVERY_TIMEOUT 60
     ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
 endif()
+
+if(STRATA_BUILD_GPU)
+  add_test(NAME embed.find_package
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+            -DWORK_DIR=${CMAKE_BINARY_DIR}/embed_test -P ${CMAKE_CURRENT_SOURCE_DIR}/embed/run_embed_test.cmake)
+  set_tests_properties(embed.find_package PROPERTIES LABELS embed TIMEOUT 600
+    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
+endif()
