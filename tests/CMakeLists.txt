@@ -49,3 +49,34 @@ if(STRATA_BUILD_GPU)
   set_tests_properties(embed.find_package PROPERTIES LABELS embed TIMEOUT 600
     ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
 endif()
+
+# Command-line behaviour of the tools: the main job works, bad input gets one message
+# naming the file and the problem, and a non-zero exit.
+function(strata_cli_test name rc regex)
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} "-DCMD=${ARGN}" -DEXPECT_RC=${rc} "-DEXPECT_OUTPUT=${regex}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_cli.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
+endfunction()
+if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
+  set(VKB $<TARGET_FILE:vkbench>)
+  set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad)
+  strata_cli_test(vkbench_default 0 "zbuffer +total.*validation: 0 warnings/errors.*results ->"
+    ${VKB} --validation --size 320x240 --frames 2 --json ${CMAKE_BINARY_DIR}/cli/default.json --png ${CMAKE_BINARY_DIR}/cli)
+  strata_cli_test(vkbench_list 0 "zbuffer +z-buffer.*supported.*shaderBufferInt64Atomics" ${VKB} --list)
+  strata_cli_test(vkbench_missing_scene 1 "error: /nonexistent/scene.json: cannot open scene file"
+    ${VKB} --scene /nonexistent/scene.json)
+  strata_cli_test(vkbench_bad_json 1 "error: ${BAD}/truncated.json: malformed JSON" ${VKB} --scene ${BAD}/truncated.json)
+  strata_cli_test(vkbench_wrong_type 1 "error: ${BAD}/wrong_type.json: objects\\[0\\].color\\[1\\]: expected a number"
+    ${VKB} --scene ${BAD}/wrong_type.json)
+  strata_cli_test(vkbench_nan_obj 1 "error: ${BAD}/nan.obj:2: non-finite coordinate" ${VKB} --scene ${BAD}/nan_scene.json)
+  strata_cli_test(vkbench_truncated_obj 1 "error: ${BAD}/truncated.obj:3: vertex record with fewer than 3" ${VKB} --scene ${BAD}/truncated_scene.json)
+  strata_cli_test(vkbench_unknown_method 1 "error: --methods: unknown method 'abuffer' \\(known: zbuffer" ${VKB} --methods abuffer)
+  strata_cli_test(vkbench_bad_size 1 "error: --size: expected an integer in 1..65536" ${VKB} --size 0x10)
+  strata_cli_test(vkbench_size_over_limit 1 "error: image .zbuffer.color.: size 20000x100 is outside 1..[0-9]+ \\(maxImageDimension2D\\)" ${VKB} --size 20000x100 --frames 1)
+  strata_cli_test(vkbench_unknown_option 1 "error: --frame: unknown option" ${VKB} --frame 3)
+endif()
+if(STRATA_BUILD_TOOLS)
+  strata_cli_test(anim_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
+    $<TARGET_FILE:strata-anim> info --anim /nonexistent/seq)
+endif()

@@ -2,6 +2,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "gpu/pipeline.h"
 #include "gpu/queries.h"
 #include "gpu/resources.h"
 #include "gpu_test.h"
@@ -134,4 +135,39 @@ TEST(GpuValidation, TheMessengerCountsAnInvalidCall) {
   vkCreateBuffer(c.device(), &bci, nullptr, &b);
   if (b) vkDestroyBuffer(c.device(), b, nullptr);
   EXPECT_GT(c.messages().errors.load(), 0u);
+}
+
+TEST_F(GpuCore, ComputePipelineWithSpecializationConstants) {
+  // fill_u32.comp takes its workgroup size from constant 0 (LocalSizeId: needs maintenance4,
+  // LAVAPIPE.md) and its default value from constant 1.
+  gpu::DescriptorSetLayout setLayout(ctx(), {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
+  gpu::PipelineLayout layout(ctx(), {setLayout.handle()}, 12, VK_SHADER_STAGE_COMPUTE_BIT);
+  gpu::Pipeline fill(ctx(), "fill_u32.comp", layout.handle(), gpu::SpecConstants().set(0, 64u).set(1, 0xdeadbeefu));
+  gpu::DescriptorPool pool(ctx(), 2);
+  const uint32_t n = 1000;
+  gpu::Buffer b(ctx(), {"words", n * 4 + 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT});
+  VkDescriptorSet set = pool.allocate(setLayout);
+  gpu::DescriptorWriter().buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, b.handle()).update(ctx(), set);
+  ctx().submitAndWait([&](VkCommandBuffer cmd) {
+    vkCmdFillBuffer(cmd, b.handle(), 0, VK_WHOLE_SIZE, 1u);
+    VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    mb.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
+    mb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    mb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    mb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    di.memoryBarrierCount = 1;
+    di.pMemoryBarriers = &mb;
+    vkCmdPipelineBarrier2(cmd, &di);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fill.handle());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.handle(), 0, 1, &set, 0, nullptr);
+    const uint32_t params[3] = {n, 1u, 0u};
+    vkCmdPushConstants(cmd, layout.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, 12, params);
+    vkCmdDispatch(cmd, (n + 63) / 64, 1, 1);
+  });
+  const auto bytes = b.download();
+  std::vector<uint32_t> w(bytes.size() / 4);
+  std::memcpy(w.data(), bytes.data(), bytes.size());
+  for (uint32_t i = 0; i < n; ++i) ASSERT_EQ(w[i], 0xdeadbeefu) << i;
+  for (uint32_t i = n; i < w.size(); ++i) EXPECT_EQ(w[i], 1u) << "wrote past count at " << i;
 }

@@ -75,8 +75,8 @@ Args parseArgs(int argc, char** argv) {
       const std::string v = value(i);
       const size_t x = v.find('x');
       if (x == std::string::npos) throw InputError("--size", "expected WxH, got '" + v + "'");
-      a.width = parseCount("--size", v.substr(0, x), 1, 16384);
-      a.height = parseCount("--size", v.substr(x + 1), 1, 16384);
+      a.width = parseCount("--size", v.substr(0, x), 1, 65536);
+      a.height = parseCount("--size", v.substr(x + 1), 1, 65536);
     } else if (o == "--frames") a.frames = parseCount(o, value(i), 1, 100000);
     else if (o == "--warmup") a.warmup = parseCount(o, value(i), 0, 100000);
     else if (o == "--k") a.params.k = parseCount(o, value(i), 1, 1024);

@@ -1,0 +1,17 @@
+#version 460
+// Fills a uint buffer with a value: clears counters and heads before capture passes.
+// The workgroup size and the default value are specialization constants.
+layout(local_size_x_id = 0) in;
+layout(constant_id = 1) const uint kDefaultValue = 0u;
+
+layout(set = 0, binding = 0, std430) writeonly buffer Target { uint words[]; };
+layout(push_constant) uniform Params {
+  uint count;
+  uint useDefault;  // 1: write kDefaultValue, 0: write value
+  uint value;
+} params;
+
+void main() {
+  uint i = gl_GlobalInvocationID.x;
+  if (i < params.count) words[i] = params.useDefault != 0u ? kDefaultValue : params.value;
+}

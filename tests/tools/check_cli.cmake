@@ -1,0 +1,15 @@
+# Runs a command line and checks its exit code and that its output matches a regex.
+#   -DCMD="prog;arg;..." -DEXPECT_RC=N -DEXPECT_OUTPUT=regex
+execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(all "${out}${err}")
+if(NOT "${rc}" STREQUAL "${EXPECT_RC}")
+  message(FATAL_ERROR "exit code ${rc}, expected ${EXPECT_RC}; output:\n${all}")
+endif()
+if(DEFINED EXPECT_OUTPUT AND NOT all MATCHES "${EXPECT_OUTPUT}")
+  message(FATAL_ERROR "output does not match '${EXPECT_OUTPUT}':\n${all}")
+endif()
+string(REGEX MATCHALL "\n" lines "${err}")
+list(LENGTH lines nerr)
+if(NOT "${EXPECT_RC}" STREQUAL "0" AND nerr GREATER 1)
+  message(FATAL_ERROR "a failure must print one message, got ${nerr} lines on stderr:\n${err}")
+endif()
