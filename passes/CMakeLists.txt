@@ -5,6 +5,12 @@ add_library(strata_passes STATIC
   common/scene_gpu.cpp
   common/readback.cpp
   zbuffer/zbuffer_pass.cpp
+  common/fragment_capture.cpp
+  common/exact_sizing.cpp
+  ab_fixed/ab_fixed.cpp
+  ab_linked/ab_linked.cpp
+  ab_prefix/ab_prefix.cpp
+  sbuffer/sbuffer.cpp
 )
 add_library(strata::passes ALIAS strata_passes)
 target_include_directories(strata_passes PUBLIC

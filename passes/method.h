@@ -28,12 +28,16 @@ struct MethodParams {
   uint32_t k = 8;          // k-buffer depth
   uint32_t slots = 16;     // fixed A-buffer slots per pixel
   uint32_t counters = 30;  // S-buffer shared counters S
+  uint32_t poolPerPixel = 8;   // ab_linked: node pool sized for this many fragments per pixel
+  uint32_t maxResolve = 256;   // resolve: the longest per-pixel list it sorts (the rest is counted)
 };
 
 /// A method instance: adds its passes to a graph and returns the colour image it produces.
 class Method {
  public:
   virtual ~Method() = default;
+  /// Work that must precede building the graph (e.g. a count pass that sizes exact storage).
+  virtual void prepare(const SceneGpu& /*scene*/) {}
   virtual graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) = 0;
   /// Bytes the method holds outside the graph's transient resources.
   virtual VkDeviceSize ownBytes() const { return 0; }

@@ -1,7 +1,7 @@
 # Every .vert/.frag/.comp/.geom here is compiled to SPIR-V at build time (glslangValidator,
 # Vulkan 1.3) and embedded in the strata_shaders library, so the engine finds its shaders
 # wherever it is installed. gpu::shaderCode("zbuffer.frag") returns the words.
-file(GLOB STRATA_SHADER_SOURCES CONFIGURE_DEPENDS
+file(GLOB_RECURSE STRATA_SHADER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.vert ${CMAKE_CURRENT_SOURCE_DIR}/*.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/*.comp ${CMAKE_CURRENT_SOURCE_DIR}/*.geom)
 set(SPV_DIR ${CMAKE_CURRENT_BINARY_DIR}/spv)
@@ -9,13 +9,22 @@ file(MAKE_DIRECTORY ${SPV_DIR})
 set(headers)
 set(entries)
 set(includes)
-foreach(src ${STRATA_SHADER_SOURCES})
-  get_filename_component(name ${src} NAME)
+# strata_shader(NAME SOURCE [DEFINES...]): compiles SOURCE as the embedded shader NAME.
+macro(strata_shader name src)
   string(MAKE_C_IDENTIFIER "spv_${name}" var)
   set(out ${SPV_DIR}/${name}.h)
+  set(stage_args)
+  if(NOT name MATCHES "\\.(vert|frag|comp|geom)$")
+    message(FATAL_ERROR "shader name ${name} needs a stage suffix")
+  endif()
+  string(REGEX MATCH "[a-z]+$" stage ${name})
+  set(defs)
+  foreach(d ${ARGN})
+    list(APPEND defs -D${d})
+  endforeach()
   add_custom_command(OUTPUT ${out}
-    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -I${CMAKE_CURRENT_SOURCE_DIR}/include
-            --vn ${var} --depfile ${out}.d -o ${out} ${src}
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -S ${stage} -I${CMAKE_CURRENT_SOURCE_DIR}/include
+            ${defs} --vn ${var} --depfile ${out}.d -o ${out} ${src}
     DEPENDS ${src}
     DEPFILE ${out}.d
     COMMENT "GLSL -> SPIR-V ${name}"
@@ -23,6 +32,18 @@ foreach(src ${STRATA_SHADER_SOURCES})
   list(APPEND headers ${out})
   string(APPEND includes "#include \"${name}.h\"\n")
   string(APPEND entries "    {\"${name}\", ${var}, sizeof(${var}) / sizeof(uint32_t)},\n")
+endmacro()
+foreach(src ${STRATA_SHADER_SOURCES})
+  get_filename_component(name ${src} NAME)
+  strata_shader(${name} ${src})
+endforeach()
+# Resolve variants: every capture x every effect from one template (resolve.glsl).
+foreach(capture ab_fixed ab_linked ab_prefix sbuffer)
+  string(TOUPPER ${capture} CAP)
+  foreach(effect oit layer heat digest)
+    string(TOUPPER ${effect} EFF)
+    strata_shader(resolve_${capture}_${effect}.comp ${CMAKE_CURRENT_SOURCE_DIR}/resolve.glsl CAPTURE_${CAP} EFFECT_${EFF})
+  endforeach()
 endforeach()
 configure_file(shader_registry.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shader_registry.cpp @ONLY)
 add_library(strata_shaders STATIC ${CMAKE_CURRENT_BINARY_DIR}/shader_registry.cpp ${headers})

@@ -1,0 +1,25 @@
+#include "ab_fixed/ab_fixed.h"
+
+namespace strata::passes {
+
+AbFixedMethod::AbFixedMethod(gpu::Context& ctx, const MethodParams& p) : FragmentCapture(ctx, "ab_fixed", p) {
+  storageSpec_.set(1, p.slots);
+}
+
+void AbFixedMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
+  const uint64_t pixels = uint64_t(scene.width()) * scene.height();
+  pixelWords = g.createBuffer("ab_fixed.counts", {pixels * 4});
+  nodes = g.createBuffer("ab_fixed.slots", {pixels * params_.slots * 16});
+  createStats(g);
+  addClearPass(g, "ab_fixed.clear", {{pixelWords, 0u}, {statsBuffer, 0u}});
+  addGeometryPass(g, scene, h, "ab_fixed.store", "ab_fixed_store.frag",
+                  {{pixelWords, graph::Access::StorageReadWriteFragment},
+                   {nodes, graph::Access::StorageWriteFragment},
+                   {statsBuffer, graph::Access::StorageReadWriteFragment}});
+}
+
+uint64_t AbFixedMethod::bytesNeeded(uint64_t fragments, uint32_t w, uint32_t h) const {
+  return uint64_t(w) * h * 4 + fragments * 16;
+}
+
+}  // namespace strata::passes

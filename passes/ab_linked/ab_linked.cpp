@@ -1,0 +1,30 @@
+#include "ab_linked/ab_linked.h"
+
+#include "core/error.h"
+
+namespace strata::passes {
+
+AbLinkedMethod::AbLinkedMethod(gpu::Context& ctx, const MethodParams& p) : FragmentCapture(ctx, "ab_linked", p) {}
+
+void AbLinkedMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
+  const uint64_t pixels = uint64_t(scene.width()) * scene.height();
+  const uint64_t capacity = pixels * params_.poolPerPixel;
+  if (capacity >= 0xffffffffull) throw InputError("--pool", "node pool of more than 2^32 - 1 nodes");
+  storageSpec_.set(2, static_cast<uint32_t>(capacity));
+  pixelWords = g.createBuffer("ab_linked.heads", {pixels * 4});
+  nodes = g.createBuffer("ab_linked.nodes", {capacity * 16});
+  linkWords = g.createBuffer("ab_linked.next", {capacity * 4});
+  createStats(g);
+  addClearPass(g, "ab_linked.clear", {{pixelWords, 0xffffffffu}, {statsBuffer, 0u}});
+  addGeometryPass(g, scene, h, "ab_linked.store", "ab_linked_store.frag",
+                  {{pixelWords, graph::Access::StorageReadWriteFragment},
+                   {nodes, graph::Access::StorageWriteFragment},
+                   {linkWords, graph::Access::StorageWriteFragment},
+                   {statsBuffer, graph::Access::StorageReadWriteFragment}});
+}
+
+uint64_t AbLinkedMethod::bytesNeeded(uint64_t fragments, uint32_t w, uint32_t h) const {
+  return uint64_t(w) * h * 4 + fragments * 20;
+}
+
+}  // namespace strata::passes

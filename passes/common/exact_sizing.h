@@ -1,0 +1,15 @@
+// Exact-storage methods (PreCalc, S-buffer) allocate the node buffer from a count pass, as
+// the thesis does (5.1.1): this runs the scene's count pass once, outside the measured
+// graph, and returns the total fragment count F. The measured graph still runs its own
+// count pass every frame; a store that finds more fragments than F counts them as overflow.
+#pragma once
+
+#include <cstdint>
+
+#include "common/scene_gpu.h"
+
+namespace strata::passes {
+
+uint64_t countFragments(gpu::Context& ctx, const SceneGpu& scene);
+
+}  // namespace strata::passes

@@ -1,0 +1,219 @@
+#include "common/fragment_capture.h"
+
+#include <cstring>
+
+#include "core/error.h"
+#include "gpu/graph_executor.h"
+
+namespace strata::passes {
+
+using graph::Access;
+
+const char* effectName(Effect e) {
+  switch (e) {
+    case Effect::Transparency: return "oit";
+    case Effect::Layer: return "layer";
+    case Effect::Heatmap: return "heat";
+    case Effect::Digest: return "digest";
+  }
+  return "?";
+}
+
+namespace {
+constexpr VkShaderStageFlags kStorageStages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
+std::vector<gpu::Binding> storageBindings() {
+  std::vector<gpu::Binding> b;
+  for (uint32_t i : {0u, 1u, 2u, 3u, 7u}) b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageStages});
+  return b;
+}
+constexpr uint32_t kResolvePushBytes = 32;  // vec4 background, width, height, layer, pad
+}  // namespace
+
+FragmentCapture::FragmentCapture(gpu::Context& ctx, std::string captureName, const MethodParams& params)
+    : ctx_(ctx),
+      name_(std::move(captureName)),
+      params_(params),
+      sceneLayout_(ctx, SceneGpu::bindings(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT)),
+      storageLayout_(ctx, storageBindings()),
+      emptyLayout_(ctx, {}),
+      resolveLayout_(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
+                           {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
+      geometryLayout_(ctx, {sceneLayout_.handle(), storageLayout_.handle()}, sizeof(uint32_t)),
+      computeLayout_(ctx, {emptyLayout_.handle(), storageLayout_.handle()}, 16, VK_SHADER_STAGE_COMPUTE_BIT),
+      resolveLayoutPipe_(ctx, {resolveLayout_.handle(), storageLayout_.handle()}, kResolvePushBytes,
+                         VK_SHADER_STAGE_COMPUTE_BIT) {
+  if (params.maxResolve == 0 || params.maxResolve > 1024)
+    throw InputError("--max-resolve", "must be in 1..1024 (per-pixel local array of the resolve)");
+}
+
+FragmentCapture::~FragmentCapture() = default;
+
+graph::ImageHandle FragmentCapture::build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
+  capture(g, scene, h);
+  return resolve(g, scene, Effect::Transparency).image;
+}
+
+graph::BufferHandle FragmentCapture::createStats(graph::Graph& g) {
+  statsBuffer = g.createBuffer(name_ + ".stats", {16});
+  return statsBuffer;
+}
+
+void FragmentCapture::writeStorage(gpu::Context& ctx, VkDescriptorSet set, graph::PassContext& pc) const {
+  // Bindings a capture does not use get the stats buffer, so every binding is valid.
+  gpu::DescriptorWriter w;
+  const graph::BufferHandle handles[] = {pixelWords, nodes, linkWords, sharedCounters, statsBuffer};
+  const uint32_t bindings[] = {0, 1, 2, 3, 7};
+  for (int i = 0; i < 5; ++i) {
+    const graph::BufferHandle hnd = handles[i].valid() ? handles[i] : statsBuffer;
+    w.buffer(bindings[i], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(hnd));
+  }
+  w.update(ctx, set);
+}
+
+void FragmentCapture::declareUses(graph::PassBuilder& b, const std::vector<Use>& uses, Access statsAccess) const {
+  // The stats buffer is bound in every set (it stands in for unused bindings): declare it.
+  bool statsDeclared = false;
+  for (const Use& u : uses) {
+    if (isWrite(u.access)) b.write(u.buffer, u.access);
+    else b.read(u.buffer, u.access);
+    statsDeclared = statsDeclared || u.buffer == statsBuffer;
+  }
+  if (!statsDeclared) b.write(statsBuffer, statsAccess);
+}
+
+void FragmentCapture::addClearPass(graph::Graph& g, const std::string& pass,
+                                   std::vector<std::pair<graph::BufferHandle, uint32_t>> fills) {
+  struct Data {};
+  g.addPass<Data>(
+      pass,
+      [&](graph::PassBuilder& b, Data&) {
+        for (const auto& [buf, word] : fills) b.write(buf, Access::TransferDst);
+      },
+      [fills](const Data&, graph::PassContext& pc) {
+        for (const auto& [buf, word] : fills) vkCmdFillBuffer(pc.cmd(), pc.buffer(buf), 0, VK_WHOLE_SIZE, word);
+      });
+}
+
+void FragmentCapture::addGeometryPass(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h,
+                                      const std::string& pass, const std::string& fragmentShader, std::vector<Use> uses) {
+  gpu::GraphicsPipelineDesc d;
+  d.vertexShader = "zbuffer.vert";
+  d.fragmentShader = fragmentShader;
+  d.fragmentSpec = storageSpec_;
+  d.layout = geometryLayout_.handle();
+  d.depthTest = false;
+  d.depthWrite = false;
+  d.vertexStride = SceneGpu::kVertexStride;
+  d.attributes = {{0, VK_FORMAT_R32G32B32_SFLOAT, 0}, {1, VK_FORMAT_R32G32B32_SFLOAT, 12}};
+  pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, d));
+  const VkPipeline pipeline = pipelines_.back()->handle();
+  gpu::OcclusionQueries* query = firstGeometryPass_ ? occlusion_ : nullptr;
+  firstGeometryPass_ = false;
+  struct Data {};
+  g.addPass<Data>(
+      pass,
+      [&](graph::PassBuilder& b, Data&) {
+        scene.declareReads(b, h);
+        declareUses(b, uses, Access::StorageReadWriteFragment);
+        if (query) b.sideEffect();
+      },
+      [this, &scene, pipeline, query](const Data&, graph::PassContext& pc) {
+        auto& vk = gpu::vulkan(pc);
+        const VkDescriptorSet sets[2] = {vk.allocateSet(sceneLayout_), vk.allocateSet(storageLayout_)};
+        scene.writeDescriptors(ctx_, sets[0]);
+        writeStorage(ctx_, sets[1], pc);
+        const VkCommandBuffer cmd = pc.cmd();
+        if (query) query->reset(cmd);
+        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        ri.renderArea = {{0, 0}, {scene.width(), scene.height()}};
+        ri.layerCount = 1;
+        vkCmdBeginRendering(cmd, &ri);
+        setViewport(cmd, scene.width(), scene.height());
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, sets, 0, nullptr);
+        if (query) query->begin(cmd, "generated");
+        scene.recordDraws(cmd, geometryLayout_.handle());
+        if (query) query->end(cmd, "generated");
+        vkCmdEndRendering(cmd);
+      });
+}
+
+void FragmentCapture::addComputePass(graph::Graph& g, const std::string& pass, const std::string& shader,
+                                     std::vector<Use> uses, uint32_t groups, std::vector<uint32_t> pushWords) {
+  pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, shader, computeLayout_.handle(), storageSpec_));
+  const VkPipeline pipeline = pipelines_.back()->handle();
+  struct Data {};
+  g.addPass<Data>(
+      pass,
+      [&](graph::PassBuilder& b, Data&) {
+        declareUses(b, uses, Access::StorageReadWriteCompute);
+      },
+      [this, pipeline, groups, pushWords](const Data&, graph::PassContext& pc) {
+        auto& vk = gpu::vulkan(pc);
+        const VkDescriptorSet set = vk.allocateSet(storageLayout_);
+        writeStorage(ctx_, set, pc);
+        const VkCommandBuffer cmd = pc.cmd();
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, computeLayout_.handle(), 1, 1, &set, 0, nullptr);
+        if (!pushWords.empty())
+          vkCmdPushConstants(cmd, computeLayout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                             static_cast<uint32_t>(pushWords.size() * 4), pushWords.data());
+        vkCmdDispatch(cmd, groups, 1, 1);
+      });
+}
+
+ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, Effect effect, uint32_t layer) {
+  gpu::SpecConstants spec = storageSpec_;
+  spec.set(0, params_.maxResolve);
+  const std::string shader = "resolve_" + name_ + "_" + effectName(effect) + ".comp";
+  pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, shader, resolveLayoutPipe_.handle(), spec));
+  const VkPipeline pipeline = pipelines_.back()->handle();
+  const uint32_t w = scene.width(), hgt = scene.height();
+  struct Data {
+    graph::ImageHandle image;
+    graph::BufferHandle digests;
+  };
+  const std::string pass = name_ + ".resolve_" + effectName(effect) + (effect == Effect::Layer ? std::to_string(layer) : "");
+  const Data& out = g.addPass<Data>(
+      pass,
+      [&](graph::PassBuilder& b, Data& d) {
+        for (graph::BufferHandle hnd : {pixelWords, nodes, linkWords, sharedCounters})
+          if (hnd.valid()) b.read(hnd, Access::StorageReadCompute);
+        b.write(statsBuffer, Access::StorageReadWriteCompute);
+        if (effect == Effect::Digest) {
+          d.digests = b.write(b.createBuffer(pass + ".digests", {uint64_t(w) * hgt * 16}), Access::StorageWriteCompute);
+        } else {
+          d.image = b.write(b.createImage(pass + ".image", {w, hgt, VK_FORMAT_R8G8B8A8_UNORM}), Access::StorageWriteCompute);
+        }
+      },
+      [this, &scene, pipeline, w, hgt, layer](const Data& d, graph::PassContext& pc) {
+        auto& vk = gpu::vulkan(pc);
+        const VkDescriptorSet sets[2] = {vk.allocateSet(resolveLayout_), vk.allocateSet(storageLayout_)};
+        writeStorage(ctx_, sets[1], pc);
+        // The digest variant writes no image and the others no digests: bind what exists,
+        // and the stats buffer / a transient image stand-in never used by that variant.
+        gpu::DescriptorWriter wr;
+        wr.buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.digests.valid() ? d.digests : statsBuffer));
+        if (d.image.valid()) wr.storageImage(0, pc.view(d.image));
+        wr.update(ctx_, sets[0]);
+        const VkCommandBuffer cmd = pc.cmd();
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, resolveLayoutPipe_.handle(), 0, 2, sets, 0, nullptr);
+        struct {
+          float bg[4];
+          uint32_t width, height, layer, pad;
+        } push{{scene.background().r, scene.background().g, scene.background().b, 1.0f}, w, hgt, layer, 0};
+        vkCmdPushConstants(cmd, resolveLayoutPipe_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+        vkCmdDispatch(cmd, (w + 7) / 8, (hgt + 7) / 8, 1);
+      });
+  return {out.image, out.digests};
+}
+
+CaptureStats FragmentCapture::stats(const gpu::GraphExecutor& ex) const {
+  const auto bytes = ex.transientBuffer(statsBuffer).download();
+  CaptureStats s;
+  std::memcpy(&s, bytes.data(), sizeof(s));
+  return s;
+}
+
+}  // namespace strata::passes

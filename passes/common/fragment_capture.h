@@ -1,0 +1,95 @@
+// The shared skeleton of every method that stores a pixel's fragments (A-buffers now, the
+// k-buffers later): the set-1 storage of shaders/include/capture_storage.glsl, geometry
+// passes that draw the scene into it, and resolve passes that pair the capture's fetch
+// include with an effect include (resolve_<capture>_<effect>.comp). Subclasses add only what
+// differs: their buffers and their capture passes.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gpu/pipeline.h"
+#include "gpu/queries.h"
+#include "method.h"
+
+namespace strata::gpu {
+class GraphExecutor;
+}
+
+namespace strata::passes {
+
+enum class Effect { Transparency, Layer, Heatmap, Digest };
+const char* effectName(Effect e);
+
+/// The counters of capture_stats.glsl after a run.
+struct CaptureStats {
+  uint32_t geometryOverflow = 0;
+  uint32_t resolveOverflow = 0;
+  uint32_t nodeCounter = 0;
+  uint32_t totalStored = 0;
+};
+
+struct ResolveOutputs {
+  graph::ImageHandle image;     // RGBA8 (not for Effect::Digest)
+  graph::BufferHandle digests;  // uvec4 per pixel (Effect::Digest only)
+};
+
+class FragmentCapture : public Method {
+ public:
+  FragmentCapture(gpu::Context& ctx, std::string captureName, const MethodParams& params);
+  ~FragmentCapture() override;
+
+  /// Capture, then transparency.
+  graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) override;
+  /// Adds the capture passes (once per graph).
+  virtual void capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) = 0;
+  /// Adds a resolve pass with `effect` reading the capture; `layer` is the layer view's
+  /// layer or the heat map's full-scale count.
+  ResolveOutputs resolve(graph::Graph& g, const SceneGpu& scene, Effect effect, uint32_t layer = 0);
+
+  /// Counts the samples of the first geometry pass in this occlusion scope ("generated").
+  void countSamplesWith(gpu::OcclusionQueries* q) { occlusion_ = q; }
+  CaptureStats stats(const gpu::GraphExecutor& ex) const;
+  /// Bytes exact storage of `fragments` fragments would need with this method's layout.
+  virtual uint64_t bytesNeeded(uint64_t fragments, uint32_t width, uint32_t height) const = 0;
+  const std::string& captureName() const { return name_; }
+
+  // The storage buffers, for tests and the reference (invalid when the method has none).
+  graph::BufferHandle pixelWords, nodes, linkWords, sharedCounters, statsBuffer;
+
+ protected:
+  struct Use {
+    graph::BufferHandle buffer;
+    graph::Access access;
+  };
+  /// A pass that clears storage: each buffer filled with its word.
+  void addClearPass(graph::Graph& g, const std::string& pass, std::vector<std::pair<graph::BufferHandle, uint32_t>> fills);
+  /// A geometry pass drawing the scene with `fragmentShader` into the storage it declares.
+  void addGeometryPass(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const std::string& pass,
+                       const std::string& fragmentShader, std::vector<Use> uses);
+  /// A compute pass over the storage (set 1), one dispatch of `groups` workgroups.
+  void addComputePass(graph::Graph& g, const std::string& pass, const std::string& shader, std::vector<Use> uses,
+                      uint32_t groups, std::vector<uint32_t> pushWords);
+  void declareUses(graph::PassBuilder& b, const std::vector<Use>& uses, graph::Access statsAccess) const;
+  void writeStorage(gpu::Context& ctx, VkDescriptorSet set, graph::PassContext& pc) const;
+  graph::BufferHandle createStats(graph::Graph& g);
+
+  gpu::Context& ctx_;
+  std::string name_;
+  MethodParams params_;
+  gpu::SpecConstants storageSpec_;  // ids 1..3 of capture_storage.glsl
+  gpu::DescriptorSetLayout sceneLayout_;
+  gpu::DescriptorSetLayout storageLayout_;
+  gpu::DescriptorSetLayout emptyLayout_;
+  gpu::DescriptorSetLayout resolveLayout_;
+  gpu::PipelineLayout geometryLayout_;
+  gpu::PipelineLayout computeLayout_;
+  gpu::PipelineLayout resolveLayoutPipe_;
+  std::vector<std::unique_ptr<gpu::Pipeline>> pipelines_;
+  gpu::OcclusionQueries* occlusion_ = nullptr;
+  bool firstGeometryPass_ = true;
+};
+
+}  // namespace strata::passes

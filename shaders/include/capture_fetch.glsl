@@ -1,0 +1,58 @@
+// How each A-buffer capture hands a pixel's fragments to a resolve (the "capture include"
+// of ARCHITECTURE.md). fetchFragments(p, stored) copies at most kMaxFragments of pixel p's
+// stored fragments into list[] and returns how many it copied; `stored` is how many the
+// capture holds for p (more than copied: the resolve counts the rest as overflow).
+#ifndef STRATA_CAPTURE_FETCH_GLSL
+#define STRATA_CAPTURE_FETCH_GLSL
+#include "capture_storage.glsl"
+
+#if defined(CAPTURE_AB_FIXED)
+uint fetchFragments(uint p, out uint stored) {
+  stored = min(pixelWords[p], kSlots);
+  uint n = min(stored, kMaxFragments);
+  for (uint i = 0u; i < n; ++i) list[i] = nodes[p * kSlots + i];
+  return n;
+}
+#elif defined(CAPTURE_AB_LINKED)
+// The walk is bounded (LAVAPIPE.md: loops stop silently after 65,535 iterations): a list
+// longer than kMaxWalk reports kMaxWalk stored and the resolve counts the excess it saw.
+const uint kMaxWalk = 16384u;
+uint fetchFragments(uint p, out uint stored) {
+  uint node = pixelWords[p];
+  uint n = 0u;
+  stored = 0u;
+  for (uint i = 0u; i < kMaxWalk && node != kNoFragment; ++i) {
+    if (n < kMaxFragments) list[n++] = nodes[node];
+    ++stored;
+    node = linkWords[node];
+  }
+  return n;
+}
+#elif defined(CAPTURE_AB_PREFIX)
+uint fetchFragments(uint p, out uint stored) {
+  uint count = pixelWords[p];
+  uint start = linkWords[p] - count;  // the store pass advanced the offset past the bin
+  uint end = min(start + count, kCapacity);
+  stored = end > start ? end - start : 0u;
+  uint n = min(stored, kMaxFragments);
+  for (uint i = 0u; i < n; ++i) list[i] = nodes[start + i];
+  return n;
+}
+#elif defined(CAPTURE_SBUFFER)
+uint fetchFragments(uint p, out uint stored) {
+  uint count = pixelWords[p];
+  uint h = p % kCounters;
+  uint first = linkWords[p] - count + sharedCounters[kCounters + h];  // A(p) of the first fragment
+  uint total = sharedCounters[2u * kCounters];
+  uint start = h <= kCounters / 2u ? first : total - first - count;  // eq. 5.2, G2 grows downwards
+  uint end = min(start + count, kCapacity);
+  stored = end > start ? end - start : 0u;
+  uint n = min(stored, kMaxFragments);
+  for (uint i = 0u; i < n; ++i) list[i] = nodes[start + i];
+  return n;
+}
+#else
+#error "no capture selected"
+#endif
+
+#endif

@@ -1,0 +1,19 @@
+// Set-1 storage of the A-buffer captures. Each capture uses the bindings it needs:
+//   0 counts (ab_fixed, ab_prefix, sbuffer) or heads (ab_linked), one uint per pixel
+//   1 nodes: the stored fragments
+//   2 next (ab_linked), offsets (ab_prefix) or addresses (sbuffer), one uint per node/pixel
+//   3 sbuffer shared counters: C[0..S-1], Cpr[S..2S-1], total at [2S]
+//   7 stats (capture_stats.glsl)
+#ifndef STRATA_CAPTURE_STORAGE_GLSL
+#define STRATA_CAPTURE_STORAGE_GLSL
+#include "fragment.glsl"
+#include "capture_stats.glsl"
+layout(set = 1, binding = 0, std430) buffer PixelWords { uint pixelWords[]; };
+layout(set = 1, binding = 1, std430) buffer Nodes { Fragment nodes[]; };
+layout(set = 1, binding = 2, std430) buffer LinkWords { uint linkWords[]; };
+layout(set = 1, binding = 3, std430) buffer SharedCounters { uint sharedCounters[]; };
+
+layout(constant_id = 1) const uint kSlots = 16;        // ab_fixed: slots per pixel
+layout(constant_id = 2) const uint kCapacity = 1u;     // node pool size (ab_linked, ab_prefix, sbuffer)
+layout(constant_id = 3) const uint kCounters = 30u;    // sbuffer: S
+#endif

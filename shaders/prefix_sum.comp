@@ -1,0 +1,71 @@
+#version 460
+// Exclusive prefix sum of n uints in three dispatches (PreCalc's memory offsets over every
+// pixel, empty ones too): kPhase 0 scans blocks of 1024 in shared memory and writes the
+// block totals, 1 scans the block totals in one workgroup (bounded loop over chunks),
+// 2 adds each block's base.
+layout(local_size_x = 256) in;
+layout(constant_id = 0) const uint kPhase = 0u;
+
+layout(set = 0, binding = 0, std430) readonly buffer Input { uint inputs[]; };
+layout(set = 0, binding = 1, std430) buffer Output { uint outputs[]; };
+layout(set = 0, binding = 2, std430) buffer Blocks { uint blocks[]; };
+layout(push_constant) uniform Params { uint n; uint blockCount; } params;
+
+shared uint partial[256];
+
+// Scans 4 consecutive values per thread; returns the thread's exclusive base and the total.
+uint scanWorkgroup(inout uint v[4], out uint total) {
+  uint t = gl_LocalInvocationID.x;
+  uint sum = 0u;
+  for (int k = 0; k < 4; ++k) {
+    uint x = v[k];
+    v[k] = sum;
+    sum += x;
+  }
+  partial[t] = sum;
+  barrier();
+  // Hillis-Steele inclusive scan over the 256 thread sums (8 steps).
+  for (uint offset = 1u; offset < 256u; offset <<= 1u) {
+    uint add = t >= offset ? partial[t - offset] : 0u;
+    barrier();
+    partial[t] += add;
+    barrier();
+  }
+  total = partial[255];
+  return partial[t] - sum;
+}
+
+void main() {
+  uint t = gl_LocalInvocationID.x;
+  if (kPhase == 0u) {
+    uint base = gl_WorkGroupID.x * 1024u + t * 4u;
+    uint v[4];
+    for (int k = 0; k < 4; ++k) v[k] = base + uint(k) < params.n ? inputs[base + uint(k)] : 0u;
+    uint total;
+    uint threadBase = scanWorkgroup(v, total);
+    for (int k = 0; k < 4; ++k)
+      if (base + uint(k) < params.n) outputs[base + uint(k)] = threadBase + v[k];
+    if (t == 0u) blocks[gl_WorkGroupID.x] = total;
+  } else if (kPhase == 1u) {
+    uint carry = 0u;
+    uint chunks = (params.blockCount + 1023u) / 1024u;
+    for (uint c = 0u; c < chunks; ++c) {
+      uint base = c * 1024u + t * 4u;
+      uint v[4];
+      for (int k = 0; k < 4; ++k) v[k] = base + uint(k) < params.blockCount ? blocks[base + uint(k)] : 0u;
+      uint total;
+      uint threadBase = scanWorkgroup(v, total);
+      barrier();
+      for (int k = 0; k < 4; ++k)
+        if (base + uint(k) < params.blockCount) blocks[base + uint(k)] = carry + threadBase + v[k];
+      carry += total;
+      barrier();
+    }
+    if (t == 0u) blocks[params.blockCount] = carry;  // the grand total
+  } else {
+    uint base = gl_WorkGroupID.x * 1024u + t * 4u;
+    uint add = blocks[gl_WorkGroupID.x];
+    for (int k = 0; k < 4; ++k)
+      if (base + uint(k) < params.n) outputs[base + uint(k)] += add;
+  }
+}

@@ -1,0 +1,41 @@
+#version 460
+// Resolve: one capture include (how to fetch a pixel's fragments) and one effect include
+// (what to do with the sorted list), chosen by -DCAPTURE_* and -DEFFECT_* when
+// shaders/CMakeLists.txt compiles this file into resolve_<capture>_<effect>.comp.spv.
+// N captures x M effects cost N + M pieces of code.
+#extension GL_GOOGLE_include_directive : require
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(constant_id = 0) const uint kMaxFragments = 256u;  // local list capacity
+
+#include "fragment.glsl"
+Fragment list[kMaxFragments];
+
+layout(set = 0, binding = 0, rgba8) uniform writeonly image2D outImage;
+layout(set = 0, binding = 1, std430) writeonly buffer Digests { uvec4 digests[]; };
+layout(push_constant) uniform ResolveParams {
+  vec4 background;
+  uint width;
+  uint height;
+  uint layer;  // layer view: which layer; heat map: the count shown as red
+  uint pad;
+} rp;
+uint pixel;
+
+#include "capture_fetch.glsl"
+#include "sort.glsl"
+#include "effects.glsl"
+
+void main() {
+  uvec2 xy = gl_GlobalInvocationID.xy;
+  if (xy.x >= rp.width || xy.y >= rp.height) return;
+  pixel = xy.y * rp.width + xy.x;
+  uint stored;
+  uint n = fetchFragments(pixel, stored);
+  if (stored > n) atomicAdd(stats.resolveOverflow, stored - n);
+  sortFragments(n);
+  vec4 c = applyEffect(n, stored);
+#if !defined(EFFECT_DIGEST)
+  imageStore(outImage, ivec2(xy), c);
+#endif
+}
