@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
+#include "common/fragment_capture.h"
 #include "common/readback.h"
+#include <cstring>
 #include "gpu/graph_executor.h"
 
 namespace strata::tools {
@@ -19,7 +22,31 @@ Stats statsOf(std::vector<double> v) {
   return s;
 }
 
-MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string& name, const BenchOptions& opt) {
+bool isAnalysisPass(const std::string& pass) {
+  return pass == "readback" || (pass.size() > 15 && pass.compare(pass.size() - 15, 15, ".resolve_digest") == 0);
+}
+
+passes::ReferenceFrame referenceFor(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt) {
+  passes::SceneGpu sceneGpu(ctx, scene, opt.width, opt.height);
+  return passes::captureReference(ctx, sceneGpu);
+}
+
+MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string& name, const BenchOptions& opt,
+                       const passes::ReferenceFrame* ref) {
+  const std::string why = passes::unsupportedReason(passes::findMethod(name), ctx.features());
+  if (!why.empty()) {
+    MethodResult r;
+    r.method = name;
+    r.supported = false;
+    r.skipReason = why;
+    return r;
+  }
+  passes::SceneGpu sceneGpu(ctx, scene, opt.width, opt.height);
+  return runMethodOn(ctx, sceneGpu, name, opt, ref);
+}
+
+MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, const std::string& name,
+                         const BenchOptions& opt, const passes::ReferenceFrame* ref) {
   MethodResult r;
   r.method = name;
   const passes::MethodInfo& info = passes::findMethod(name);
@@ -28,13 +55,20 @@ MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string&
     r.supported = false;
     return r;
   }
-  passes::SceneGpu sceneGpu(ctx, scene, opt.width, opt.height);
   std::unique_ptr<passes::Method> method = info.create(ctx, opt.params);
 
+  method->prepare(sceneGpu);
   graph::Graph g;
   const auto handles = sceneGpu.importInto(g);
   const graph::ImageHandle color = method->build(g, sceneGpu, handles);
   passes::Readback readback(ctx, g, color);
+  auto* capture = dynamic_cast<passes::FragmentCapture*>(method.get());
+  graph::BufferHandle digests;
+  if (ref && capture) {
+    digests = capture->resolve(g, sceneGpu, passes::Effect::Digest).digests;
+    g.markOutput(digests);
+    g.markOutput(capture->statsBuffer);
+  }
   g.compile();
   r.dot = g.toDot();
 
@@ -59,7 +93,7 @@ MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string&
     for (size_t i = 0; i < timings.size(); ++i) {
       // The readback copy is the benchmark's, not the method's: report it apart.
       perPass[i].push_back(timings[i].gpuMs);
-      if (timings[i].pass != "readback") total += timings[i].gpuMs;
+      if (!isAnalysisPass(timings[i].pass)) total += timings[i].gpuMs;
     }
     totals.push_back(total);
     walls.push_back(wall);
@@ -67,9 +101,42 @@ MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string&
   for (size_t i = 0; i < names.size(); ++i) r.passes.push_back({names[i], statsOf(perPass[i])});
   r.totalGpuMs = statsOf(totals);
   r.cpuWallMs = statsOf(walls);
-  r.bytesHeld = ex.transientBytes() + method->ownBytes();
+  // The digest buffer is the benchmark's, not the method's.
+  r.bytesHeld = ex.transientBytes() + method->ownBytes() - (digests.valid() ? ex.transientBuffer(digests).allocatedBytes() : 0);
   r.sceneBytes = sceneGpu.bytesHeld();
   r.frame = readback.image();
+  if (!ref) return r;
+
+  // Accuracy against the reference.
+  Accuracy& a = r.accuracy;
+  a.computed = true;
+  a.generated = ref->generated;
+  a.pixels = uint64_t(ref->width) * ref->height;
+  a.transparencyError = compareImages(r.frame, ref->transparency, {1, 0.0});
+  if (capture) {
+    a.bytesNeeded = capture->bytesNeeded(ref->total(), ref->width, ref->height);
+    a.geometryOverflow = capture->stats(ex).geometryOverflow;
+    const auto bytes = ex.transientBuffer(digests).download();
+    std::vector<uint32_t> d(bytes.size() / 4);
+    std::memcpy(d.data(), bytes.data(), d.size() * 4);
+    for (uint64_t p = 0; p < a.pixels; ++p) {
+      const uint32_t* q = &d[p * 4];  // digest x, y, sorted n, stored
+      a.captured += q[2];
+      a.resolveOverflow += q[3] - q[2];
+      const uint32_t refCount = ref->count(static_cast<uint32_t>(p));
+      if (q[2] == refCount && q[3] == refCount && q[0] == ref->digests[p][0] && q[1] == ref->digests[p][1]) ++a.exactPixels;
+    }
+  } else {
+    // A single-layer method: it keeps the nearest fragment of every covered pixel, so it
+    // is exact exactly where the reference has at most one fragment.
+    a.bytesNeeded = r.bytesHeld;
+    for (uint64_t p = 0; p < a.pixels; ++p) {
+      const uint32_t n = ref->count(static_cast<uint32_t>(p));
+      a.captured += n > 0 ? 1 : 0;
+      a.exactPixels += n <= 1 ? 1 : 0;
+    }
+  }
+  a.hitRatio = a.generated ? static_cast<double>(a.captured) / static_cast<double>(a.generated) : 1.0;
   return r;
 }
 
@@ -93,6 +160,21 @@ nlohmann::json toJson(const MethodResult& r) {
   j["cpu_wall_ms"] = stats(r.cpuWallMs);
   j["bytes_held"] = r.bytesHeld;
   j["scene_bytes"] = r.sceneBytes;
+  if (r.accuracy.computed) {
+    const Accuracy& a = r.accuracy;
+    j["accuracy"] = {{"generated_fragments", a.generated},
+                     {"captured_fragments", a.captured},
+                     {"hit_ratio", a.hitRatio},
+                     {"exact_pixels", a.exactPixels},
+                     {"pixels", a.pixels},
+                     {"exact_pixel_share", a.pixels ? double(a.exactPixels) / double(a.pixels) : 1.0},
+                     {"geometry_overflow", a.geometryOverflow},
+                     {"resolve_overflow", a.resolveOverflow},
+                     {"transparency_max_abs", a.transparencyError.maxChannelDifference},
+                     {"transparency_rmse", a.transparencyError.rmse},
+                     {"transparency_psnr_db", std::isinf(a.transparencyError.psnr) ? json(nullptr) : json(a.transparencyError.psnr)},
+                     {"bytes_needed", a.bytesNeeded}};
+  }
   return j;
 }
 

@@ -10,6 +10,7 @@
 #include "gpu/context.h"
 #include "image/image.h"
 #include "method.h"
+#include "reference/reference.h"
 #include "scene/scene.h"
 
 namespace strata::tools {
@@ -24,6 +25,20 @@ struct PassResult {
   Stats gpuMs;
 };
 
+/// Accuracy against the exact reference (METHODS.md "Accuracy").
+struct Accuracy {
+  bool computed = false;
+  uint64_t generated = 0;         // fragments rasterized (occlusion query of the reference)
+  uint64_t captured = 0;          // fragments the method delivered to its resolve
+  double hitRatio = 0.0;          // Rh = captured / generated
+  uint64_t exactPixels = 0;       // pixels whose sorted list equals the reference's
+  uint64_t pixels = 0;
+  uint64_t geometryOverflow = 0;  // fragments the capture could not store
+  uint64_t resolveOverflow = 0;   // stored fragments the resolve could not sort
+  ImageCompareResult transparencyError;  // against the reference composite
+  uint64_t bytesNeeded = 0;       // exact storage of the generated fragments in the method's layout
+};
+
 struct MethodResult {
   std::string method;
   bool supported = true;
@@ -35,6 +50,7 @@ struct MethodResult {
   uint64_t sceneBytes = 0;     // the scene's buffers (shared by all methods)
   std::string dot;             // the compiled graph
   ImageRGBA8 frame;
+  Accuracy accuracy;
 };
 
 struct BenchOptions {
@@ -43,7 +59,20 @@ struct BenchOptions {
   passes::MethodParams params;
 };
 
-MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string& method, const BenchOptions& opt);
+/// Runs one method; with `reference` (of the same scene, size and draw order) also measures
+/// its accuracy.
+MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string& method, const BenchOptions& opt,
+                       const passes::ReferenceFrame* reference = nullptr);
+
+/// As runMethod, on a scene already uploaded (with its draw order).
+MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& scene, const std::string& method,
+                         const BenchOptions& opt, const passes::ReferenceFrame* reference = nullptr);
+
+/// The reference of `scene` at the options' size.
+passes::ReferenceFrame referenceFor(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt);
+
+/// Passes that serve the benchmark, not the method (excluded from the method's total).
+bool isAnalysisPass(const std::string& pass);
 
 nlohmann::json toJson(const MethodResult& r);
 

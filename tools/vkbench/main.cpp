@@ -3,7 +3,9 @@
 //           [--warmup N] [--json FILE] [--png DIR] [--dot DIR] [--device SUBSTRING]
 //           [--validation] [--list]
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -23,7 +25,7 @@ struct Args {
   uint32_t width = 1024, height = 768;
   uint32_t frames = 5, warmup = 1;
   std::string json, pngDir, dotDir, device;
-  bool validation = false, list = false;
+  bool validation = false, list = false, accuracy = true;
   strata::passes::MethodParams params;
 };
 
@@ -41,6 +43,9 @@ void usage() {
       "  --dot DIR                  write each method's compiled graph as DIR/<method>.dot\n"
       "  --device SUBSTRING         pick the Vulkan device by name (also $STRATA_DEVICE)\n"
       "  --validation               enable the Khronos validation layer\n"
+      "  --no-accuracy              skip the exact reference and the accuracy columns\n"
+      "  --pool N                   ab_linked: node pool for N fragments per pixel (default 8)\n"
+      "  --max-resolve N            longest per-pixel list a resolve sorts (default 256)\n"
       "  --list                     list the methods, their capabilities and device support\n");
 }
 
@@ -87,6 +92,9 @@ Args parseArgs(int argc, char** argv) {
     else if (o == "--dot") a.dotDir = value(i);
     else if (o == "--device") a.device = value(i);
     else if (o == "--validation") a.validation = true;
+    else if (o == "--no-accuracy") a.accuracy = false;
+    else if (o == "--pool") a.params.poolPerPixel = parseCount(o, value(i), 1, 4096);
+    else if (o == "--max-resolve") a.params.maxResolve = parseCount(o, value(i), 1, 1024);
     else if (o == "--list") a.list = true;
     else throw InputError(o, "unknown option (see --help)");
   }
@@ -165,10 +173,20 @@ int run(int argc, char** argv) {
                      {"params", {{"k", a.params.k}, {"slots", a.params.slots}, {"counters", a.params.counters}}}};
   nlohmann::json methods = nlohmann::json::array();
 
+  std::unique_ptr<strata::passes::ReferenceFrame> ref;
+  if (a.accuracy) {
+    ref = std::make_unique<strata::passes::ReferenceFrame>(strata::tools::referenceFor(ctx, scene, bo));
+    std::printf("reference: %llu fragments (occlusion query agrees), max %u per pixel\n\n",
+                static_cast<unsigned long long>(ref->total()), ref->maxPerPixel);
+    out["reference"] = {{"fragments", ref->total()}, {"max_per_pixel", ref->maxPerPixel}};
+  }
+  std::vector<strata::tools::MethodResult> results;
+
   std::printf("%-14s %-22s %12s %22s %12s\n", "method", "pass", "GPU ms", "(min..max)", "bytes held");
   std::printf("%s\n", std::string(86, '-').c_str());
   for (const std::string& m : a.methods) {
-    const strata::tools::MethodResult r = strata::tools::runMethod(ctx, scene, m, bo);
+    results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
+    const strata::tools::MethodResult& r = results.back();
     methods.push_back(strata::tools::toJson(r));
     if (!r.supported) {
       std::printf("%-14s skipped: %s\n", m.c_str(), r.skipReason.c_str());
@@ -195,6 +213,41 @@ int run(int argc, char** argv) {
       const std::string file = (std::filesystem::path(a.dotDir) / (m + ".dot")).string();
       std::ofstream(file) << r.dot;
       methods.back()["dot"] = file;
+    }
+  }
+  if (ref) {
+    std::printf("\naccuracy against the exact reference (%llu fragments):\n",
+                static_cast<unsigned long long>(ref->total()));
+    std::printf("%-14s %8s %10s %10s %10s %8s %9s %10s %12s %12s\n", "method", "Rh", "exact px", "geom ovf",
+                "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
+    for (const auto& r : results) {
+      if (!r.supported) continue;
+      const auto& acc = r.accuracy;
+      char psnr[32];
+      if (std::isinf(acc.transparencyError.psnr)) std::snprintf(psnr, sizeof psnr, "inf");
+      else std::snprintf(psnr, sizeof psnr, "%.2f dB", acc.transparencyError.psnr);
+      std::printf("%-14s %8.4f %9.2f%% %10llu %10llu %8d %9.3f %10s %12s %12s\n", r.method.c_str(), acc.hitRatio,
+                  100.0 * double(acc.exactPixels) / double(std::max<uint64_t>(acc.pixels, 1)),
+                  static_cast<unsigned long long>(acc.geometryOverflow),
+                  static_cast<unsigned long long>(acc.resolveOverflow), acc.transparencyError.maxChannelDifference,
+                  acc.transparencyError.rmse, psnr, humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
+    }
+    // Time ratios within this run (lavapipe times are CPU times: only ratios compare).
+    const strata::tools::MethodResult* base = nullptr;
+    const strata::tools::MethodResult* zb = nullptr;
+    for (const auto& r : results) {
+      if (r.method == "ab_fixed" && r.supported) base = &r;
+      if (r.method == "zbuffer" && r.supported) zb = &r;
+    }
+    if (base || zb) {
+      std::printf("\ntime ratios (median total GPU ms):\n");
+      for (const auto& r : results) {
+        if (!r.supported) continue;
+        std::printf("%-14s", r.method.c_str());
+        if (base) std::printf("  x%.2f of ab_fixed", r.totalGpuMs.median / base->totalGpuMs.median);
+        if (zb) std::printf("  x%.2f of zbuffer", r.totalGpuMs.median / zb->totalGpuMs.median);
+        std::printf("\n");
+      }
     }
   }
   out["methods"] = methods;

@@ -1,0 +1,106 @@
+#include "reference/reference.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "ab_prefix/ab_prefix.h"
+#include "core/error.h"
+#include "gpu/graph_executor.h"
+#include "gpu/queries.h"
+
+namespace strata::passes {
+
+std::array<uint32_t, 2> digestOf(const FragmentWords* f, uint32_t n) {
+  uint32_t x = 2166136261u, y = 374761393u;
+  for (uint32_t i = 0; i < n; ++i) {
+    x = (x ^ f[i][0]) * 16777619u;
+    x = (x ^ f[i][2]) * 16777619u;
+    y = (y ^ f[i][2]) * 2246822519u;
+    y = (y ^ f[i][0]) * 3266489917u;
+    y ^= y >> 15;
+  }
+  return {x, y};
+}
+
+std::array<float, 3> compositeOf(const FragmentWords* f, uint32_t n, const glm::vec4& bg) {
+  float c[3] = {0, 0, 0};
+  float t = 1.0f;
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t rgba = f[i][1];
+    const float a = static_cast<float>((rgba >> 24) & 0xffu) / 255.0f;
+    for (int k = 0; k < 3; ++k) c[k] += t * a * (static_cast<float>((rgba >> (8 * k)) & 0xffu) / 255.0f);
+    t *= 1.0f - a;
+  }
+  return {c[0] + t * bg.r, c[1] + t * bg.g, c[2] + t * bg.b};
+}
+
+namespace {
+std::vector<uint32_t> words(const std::vector<uint8_t>& bytes) {
+  std::vector<uint32_t> w(bytes.size() / 4);
+  std::memcpy(w.data(), bytes.data(), w.size() * 4);
+  return w;
+}
+}  // namespace
+
+ReferenceFrame captureReference(gpu::Context& ctx, const SceneGpu& scene) {
+  MethodParams params;
+  AbPrefixMethod capture(ctx, params);
+  gpu::OcclusionQueries query(ctx, 1);
+  capture.countSamplesWith(&query);
+  capture.prepare(scene);
+
+  graph::Graph g;
+  const auto h = scene.importInto(g);
+  capture.capture(g, scene, h);
+  for (graph::BufferHandle b : {capture.pixelWords, capture.linkWords, capture.nodes, capture.statsBuffer}) g.markOutput(b);
+  gpu::GraphExecutor ex(ctx, g);
+  scene.bind(ex, h);
+  ex.run();
+
+  ReferenceFrame ref;
+  ref.width = scene.width();
+  ref.height = scene.height();
+  ref.generated = query.results().at("generated");
+  const CaptureStats stats = capture.stats(ex);
+  const std::vector<uint32_t> counts = words(ex.transientBuffer(capture.pixelWords).download());
+  const std::vector<uint32_t> ends = words(ex.transientBuffer(capture.linkWords).download());
+  const std::vector<uint32_t> nodes = words(ex.transientBuffer(capture.nodes).download());
+  const uint32_t pixels = ref.width * ref.height;
+  uint64_t counted = 0;
+  for (uint32_t p = 0; p < pixels; ++p) counted += counts[p];
+  if (stats.geometryOverflow != 0 || counted != capture.capacity())
+    throw Error("reference capture lost fragments: " + std::to_string(stats.geometryOverflow) + " overflowed, " +
+                std::to_string(counted) + " counted for a pool sized " + std::to_string(capture.capacity()));
+  if (counted != ref.generated)
+    throw Error("reference capture disagrees with the occlusion query: per-pixel counts sum to " +
+                std::to_string(counted) + ", the query saw " + std::to_string(ref.generated) + " samples");
+
+  ref.begin.resize(pixels + 1);
+  ref.fragments.resize(counted);
+  ref.digests.resize(pixels);
+  ref.transparency.width = ref.width;
+  ref.transparency.height = ref.height;
+  ref.transparency.pixels.resize(size_t(pixels) * 4);
+  uint32_t at = 0;
+  for (uint32_t p = 0; p < pixels; ++p) {
+    ref.begin[p] = at;
+    const uint32_t n = counts[p];
+    const uint32_t start = ends[p] - n;  // the store pass advanced the offset past the bin
+    if (uint64_t(start) + n > counted) throw Error("reference capture: pixel " + std::to_string(p) + " points past the pool");
+    for (uint32_t i = 0; i < n; ++i)
+      std::memcpy(ref.fragments[at + i].data(), &nodes[size_t(start + i) * 4], 16);
+    std::sort(ref.fragments.begin() + at, ref.fragments.begin() + at + n, fragmentLess);
+    ref.digests[p] = digestOf(ref.fragments.data() + at, n);
+    const auto c = compositeOf(ref.fragments.data() + at, n, scene.background());
+    uint8_t* px = &ref.transparency.pixels[size_t(p) * 4];
+    for (int k = 0; k < 3; ++k) px[k] = static_cast<uint8_t>(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255.0f));
+    px[3] = 255;
+    ref.maxPerPixel = std::max(ref.maxPerPixel, n);
+    at += n;
+  }
+  ref.begin[pixels] = at;
+  return ref;
+}
+
+}  // namespace strata::passes

@@ -1,0 +1,45 @@
+// The exact reference every method is checked against (METHODS.md "Accuracy"): every
+// rasterized fragment of the frame, sorted on the CPU by (depth, primitive id). Taken from
+// an exact capture with room for all fragments (ab_prefix sized by a count pass) and checked
+// against an occlusion query: the sum of per-pixel counts must equal the samples generated.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "common/scene_gpu.h"
+#include "image/image.h"
+
+namespace strata::passes {
+
+using FragmentWords = std::array<uint32_t, 4>;  // the uvec4 of shaders/include/fragment.glsl
+
+struct ReferenceFrame {
+  uint32_t width = 0, height = 0;
+  uint64_t generated = 0;             // occlusion-query samples of the count pass
+  std::vector<uint32_t> begin;        // W*H + 1: pixel p's fragments are [begin[p], begin[p+1])
+  std::vector<FragmentWords> fragments;
+  std::vector<std::array<uint32_t, 2>> digests;  // per pixel, as effect "digest" computes it
+  uint32_t maxPerPixel = 0;
+  ImageRGBA8 transparency;            // order-independent transparency composited on the CPU
+
+  uint32_t count(uint32_t pixel) const { return begin[pixel + 1] - begin[pixel]; }
+  uint64_t total() const { return fragments.size(); }
+};
+
+/// Captures and sorts the reference for `scene` as uploaded (its draw order included).
+/// Throws strata::Error if the capture and the occlusion query disagree.
+ReferenceFrame captureReference(gpu::Context& ctx, const SceneGpu& scene);
+
+/// The digest of a sorted list (shaders/include/fragment.glsl, digestStep).
+std::array<uint32_t, 2> digestOf(const FragmentWords* frags, uint32_t n);
+/// Front-to-back premultiplied compositing, as effect "oit" computes it.
+std::array<float, 3> compositeOf(const FragmentWords* frags, uint32_t n, const glm::vec4& background);
+
+/// Orders by (depth bits, primitive id): the reference order.
+inline bool fragmentLess(const FragmentWords& a, const FragmentWords& b) {
+  return a[0] < b[0] || (a[0] == b[0] && a[2] < b[2]);
+}
+
+}  // namespace strata::passes

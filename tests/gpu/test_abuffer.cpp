@@ -1,0 +1,179 @@
+// The A-buffer family against the exact reference on lavapipe, validation on: bit-exact
+// lists where a method has room, exact overflow counts where it has not, draw order and
+// primitive order shuffled so the sort is proven (LAVAPIPE.md: arrival order is submission
+// order on lavapipe).
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "bench.h"
+#include "common/fragment_capture.h"
+#include "gpu_test.h"
+#include "reference/reference.h"
+#include "scene/generators.h"
+
+using namespace strata;
+using strata::testing::GpuTest;
+
+namespace {
+
+constexpr uint32_t kW = 128, kH = 96;
+
+// Reverses and shuffles the triangles of every mesh (same geometry, other primitive order).
+Scene shuffledTriangles(Scene s, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (Mesh& m : s.meshes) {
+    std::vector<uint32_t> tri(m.triangleCount());
+    std::iota(tri.begin(), tri.end(), 0u);
+    std::shuffle(tri.begin(), tri.end(), rng);
+    std::vector<uint32_t> idx;
+    for (uint32_t t : tri) idx.insert(idx.end(), {m.indices[3 * t], m.indices[3 * t + 1], m.indices[3 * t + 2]});
+    m.indices = idx;
+  }
+  return s;
+}
+
+tools::BenchOptions options(uint32_t slots = 16, uint32_t pool = 8, uint32_t maxResolve = 256) {
+  tools::BenchOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.frames = 1;
+  o.warmup = 0;
+  o.params.slots = slots;
+  o.params.poolPerPixel = pool;
+  o.params.maxResolve = maxResolve;
+  return o;
+}
+
+const char* const kMethods[] = {"ab_fixed", "ab_linked", "ab_prefix", "sbuffer"};
+
+}  // namespace
+
+using ABuffer = GpuTest;
+
+TEST_F(ABuffer, ReferenceMatchesTheOcclusionQueryAndTheAnalyticQuads) {
+  // 16 parallel quads: every covered pixel holds one fragment per quad that covers it, in
+  // quad order (quad i is triangles 2i and 2i+1 of the one draw: ids 2i+1, 2i+2).
+  const Scene scene = builtinScene("quads");
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  EXPECT_EQ(ref.total(), ref.generated);
+  EXPECT_EQ(ref.maxPerPixel, 16u);
+  uint64_t full = 0;
+  for (uint32_t p = 0; p < kW * kH; ++p) {
+    const uint32_t n = ref.count(p);
+    for (uint32_t i = 0; i < n; ++i) {
+      const auto& f = ref.fragments[ref.begin[p] + i];
+      // Farther quads project inside nearer ones, so the k-th fragment is quad k's.
+      ASSERT_EQ((f[2] - 1) / 2, i) << "pixel " << p;
+      if (i > 0) ASSERT_GT(f[0], ref.fragments[ref.begin[p] + i - 1][0]);
+    }
+    full += n == 16 ? 1 : 0;
+  }
+  EXPECT_GT(full, 1000u);
+}
+
+TEST_F(ABuffer, EveryMethodEqualsTheReferenceBitForBitWithShuffledOrders) {
+  for (const char* sceneName : {"default", "cubes", "quads"}) {
+    const Scene base = builtinScene(sceneName);
+    const Scene scene = shuffledTriangles(base, 1234);
+    std::vector<uint32_t> order(scene.objects.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::reverse(order.begin(), order.end());
+    // The reference and the methods see the same upload (draw order reversed).
+    passes::SceneGpu sg(ctx(), scene, kW, kH, order);
+    const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+    ASSERT_GT(ref.total(), 0u);
+    for (const char* m : kMethods) {
+      tools::BenchOptions o = options(ref.maxPerPixel, (ref.total() + kW * kH - 1) / (kW * kH) + 1);
+      const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, o, &ref);
+      const auto& a = r.accuracy;
+      EXPECT_EQ(a.exactPixels, a.pixels) << m << " on " << sceneName;
+      EXPECT_EQ(a.captured, ref.total()) << m << " on " << sceneName;
+      EXPECT_EQ(a.geometryOverflow, 0u) << m;
+      EXPECT_EQ(a.resolveOverflow, 0u) << m;
+      EXPECT_LE(a.transparencyError.maxChannelDifference, 1) << m << " on " << sceneName << ": " << a.transparencyError.summary();
+    }
+  }
+}
+
+TEST_F(ABuffer, FixedSlotsCountEveryFragmentThatDidNotFit) {
+  const Scene scene = builtinScene("quads");
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  const uint32_t slots = 5;
+  uint64_t expectedOverflow = 0, kept = 0, exact = 0;
+  for (uint32_t p = 0; p < kW * kH; ++p) {
+    const uint32_t n = ref.count(p);
+    expectedOverflow += n > slots ? n - slots : 0;
+    kept += std::min(n, slots);
+    exact += n <= slots ? 1 : 0;
+  }
+  ASSERT_GT(expectedOverflow, 0u);
+  const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "ab_fixed", options(slots), &ref);
+  EXPECT_EQ(r.accuracy.geometryOverflow, expectedOverflow);
+  EXPECT_EQ(r.accuracy.captured, kept);
+  // Which fragments a full pixel keeps depends on arrival order, so only the pixels that fit
+  // are guaranteed exact.
+  EXPECT_GE(r.accuracy.exactPixels, exact);
+  EXPECT_NEAR(r.accuracy.hitRatio, double(kept) / double(ref.total()), 1e-12);
+}
+
+TEST_F(ABuffer, FullLinkedPoolIsCountedExactly) {
+  const Scene scene = builtinScene("quads");
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  const uint64_t capacity = uint64_t(kW) * kH * 1;  // pool for one fragment per pixel
+  ASSERT_GT(ref.total(), capacity);
+  const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "ab_linked", options(16, 1), &ref);
+  EXPECT_EQ(r.accuracy.geometryOverflow, ref.total() - capacity);
+  EXPECT_EQ(r.accuracy.captured, capacity);
+}
+
+TEST_F(ABuffer, ResolveCountsWhatItCannotSort) {
+  const Scene scene = builtinScene("quads");
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  const uint32_t maxResolve = 6;
+  uint64_t expected = 0;
+  for (uint32_t p = 0; p < kW * kH; ++p) expected += ref.count(p) > maxResolve ? ref.count(p) - maxResolve : 0;
+  for (const char* m : {"ab_prefix", "sbuffer"}) {
+    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, options(16, 8, maxResolve), &ref);
+    EXPECT_EQ(r.accuracy.resolveOverflow, expected) << m;
+    EXPECT_EQ(r.accuracy.geometryOverflow, 0u) << m;
+    EXPECT_EQ(r.accuracy.captured, ref.total() - expected) << m;
+  }
+}
+
+TEST_F(ABuffer, SBufferIsExactForAnyCounterCount) {
+  const Scene scene = shuffledTriangles(builtinScene("default"), 99);
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  for (uint32_t s : {1u, 2u, 3u, 30u, 257u}) {
+    tools::BenchOptions o = options();
+    o.params.counters = s;
+    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "sbuffer", o, &ref);
+    EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << "S = " << s;
+    EXPECT_EQ(r.accuracy.geometryOverflow, 0u) << "S = " << s;
+  }
+}
+
+TEST_F(ABuffer, HeavyPixelsAreSortedWithTheHeapPath) {
+  // 200 quads: lists far above the insertion-sort threshold, still exact.
+  Scene scene;
+  scene.source = "<test:200 quads>";
+  scene.meshes.push_back(makeParallelQuads(200, 0.01f));
+  scene.objects.push_back(SceneObject{"quads", 0, glm::mat4(1.0f), {0.9f, 0.9f, 0.9f, 0.05f}});
+  scene.camera.eye = {0, 0, 4};
+  scene.camera.nearPlane = 0.5f;
+  scene = shuffledTriangles(scene, 5);
+  passes::SceneGpu sg(ctx(), scene, 64, 48);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  ASSERT_EQ(ref.maxPerPixel, 200u);
+  tools::BenchOptions o = options();
+  o.width = 64;
+  o.height = 48;
+  const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "ab_prefix", o, &ref);
+  EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels);
+  EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1);
+}
