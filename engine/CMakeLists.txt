@@ -7,6 +7,7 @@ add_library(strata_core STATIC
   scene/obj.cpp
   scene/ply.cpp
   scene/gltf.cpp
+  scene/js_mesh.cpp
   scene/generators.cpp
   scene/scene.cpp
   image/image.cpp

@@ -77,7 +77,9 @@ void GraphExecutor::record() {
       images_.emplace(r, Image(ctx_, {res.name, res.image.width, res.image.height, res.image.format, res.imageUsage},
                                &memory_));
     } else {
-      buffers_.emplace(r, Buffer(ctx_, {res.name, res.buffer.size, res.bufferUsage, MemoryKind::Device}, &memory_));
+      buffers_.emplace(r, Buffer(ctx_, {res.name, res.buffer.size, res.bufferUsage, MemoryKind::Device,
+                                        res.buffer.splitStorageBinding},
+                                 &memory_));
     }
   }
 

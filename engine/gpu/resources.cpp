@@ -115,11 +115,17 @@ std::vector<uint8_t> Buffer::download() const {
   return out;
 }
 
-std::vector<std::pair<VkDeviceSize, VkDeviceSize>> Buffer::storageRanges() const {
+VkDeviceSize Buffer::rangeBytes(const Context& ctx, VkDeviceSize elementSize) {
+  // A multiple of both the element size and the offset alignment, within the binding limit.
+  const VkDeviceSize maxRange = ctx.limits().maxStorageBufferRange;
+  VkDeviceSize unit = ctx.limits().minStorageBufferOffsetAlignment;
+  while (unit % elementSize) unit += ctx.limits().minStorageBufferOffsetAlignment;
+  return maxRange - maxRange % unit;
+}
+
+std::vector<std::pair<VkDeviceSize, VkDeviceSize>> Buffer::storageRanges(VkDeviceSize elementSize) const {
   std::vector<std::pair<VkDeviceSize, VkDeviceSize>> out;
-  const VkDeviceSize maxRange = ctx_->limits().maxStorageBufferRange;
-  const VkDeviceSize align = ctx_->limits().minStorageBufferOffsetAlignment;
-  const VkDeviceSize step = maxRange - maxRange % align;
+  const VkDeviceSize step = rangeBytes(*ctx_, elementSize);
   for (VkDeviceSize off = 0; off < size_; off += step) out.emplace_back(off, std::min(step, size_ - off));
   return out;
 }

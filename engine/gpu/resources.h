@@ -62,7 +62,10 @@ class Buffer {
   /// Reads the whole buffer back (staging copy for device-local memory).
   std::vector<uint8_t> download() const;
   /// The (offset, range) pieces, each within maxStorageBufferRange, that bind this buffer.
-  std::vector<std::pair<VkDeviceSize, VkDeviceSize>> storageRanges() const;
+  /// Every piece but the last holds rangeBytes(elementSize) bytes: a whole number of elements.
+  std::vector<std::pair<VkDeviceSize, VkDeviceSize>> storageRanges(VkDeviceSize elementSize = 4) const;
+  /// Bytes of each full range for elements of `elementSize` bytes.
+  static VkDeviceSize rangeBytes(const Context& ctx, VkDeviceSize elementSize);
 
  private:
   void release();

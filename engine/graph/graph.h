@@ -39,6 +39,7 @@ struct ImageDesc {
 
 struct BufferDesc {
   VkDeviceSize size = 0;
+  bool splitStorageBinding = false;  // may exceed one storage binding; bound as ranges
 };
 
 /// What an imported resource holds when the graph starts, so the first barrier is right.

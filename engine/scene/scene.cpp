@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -13,6 +14,7 @@
 #include "core/error.h"
 #include "scene/generators.h"
 #include "scene/gltf.h"
+#include "scene/js_mesh.h"
 #include "scene/obj.h"
 #include "scene/ply.h"
 
@@ -108,15 +110,16 @@ void checkKeys(const Ctx& c, const json& j, const std::string& where, std::initi
 }
 
 Mesh meshFrom(const Ctx& c, const json& j, const std::string& where) {
-  checkKeys(c, j, where, {"generator", "obj", "ply", "gltf", "n", "spacing", "count", "size", "seed", "slices",
+  checkKeys(c, j, where, {"generator", "obj", "ply", "gltf", "js", "n", "coverage", "aspect", "spacing", "count", "size", "seed", "slices",
                           "stacks", "major", "minor", "major_segments", "minor_segments"});
   int sources = 0;
-  for (const char* k : {"generator", "obj", "ply", "gltf"}) sources += j.contains(k) ? 1 : 0;
-  if (sources != 1) c.fail(where, "needs exactly one of 'generator', 'obj', 'ply', 'gltf'");
+  for (const char* k : {"generator", "obj", "ply", "gltf", "js"}) sources += j.contains(k) ? 1 : 0;
+  if (sources != 1) c.fail(where, "needs exactly one of 'generator', 'obj', 'ply', 'gltf', 'js'");
   try {
     if (j.contains("obj")) return loadObj(c.path(j["obj"], where + ".obj"));
     if (j.contains("ply")) return loadPly(c.path(j["ply"], where + ".ply"));
     if (j.contains("gltf")) return loadGltf(c.path(j["gltf"], where + ".gltf"));
+    if (j.contains("js")) return loadJsMesh(c.path(j["js"], where + ".js"));
   } catch (const InputError& e) {
     // Keep the mesh file's own message, and say which scene asked for it.
     throw InputError(e.source(), e.problem() + " (mesh " + where + " of scene " + c.source + ")");
@@ -278,11 +281,86 @@ const char* kCubesScene = R"json({
 
 }  // namespace
 
-std::vector<std::string> builtinSceneNames() { return {"default", "quads", "cubes"}; }
+std::vector<std::string> builtinSceneNames() { return {"default", "quads", "cubes", "synthetic"}; }
 
-Scene builtinScene(const std::string& name) {
+Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed) {
+  Scene s;
+  s.name = "synthetic";
+  s.source = "<built-in:synthetic?n=" + std::to_string(n) + "&pd=" + std::to_string(pd) + ">";
+  s.camera.eye = {0, 0, 0};
+  s.camera.target = {0, 0, -1};
+  s.camera.fovyDegrees = 45.0f;
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 20.0f;
+  Mesh m;
+  m.name = "synthetic";
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> depth(2.0f, 18.0f);
+  // Every quad spans the same normalized-device rectangle [-e, e]^2 with e^2 = pd.
+  const float e = std::sqrt(pd);
+  const float t = std::tan(glm::radians(s.camera.fovyDegrees) * 0.5f);
+  std::vector<float> depths(n);
+  for (float& d : depths) d = depth(rng);  // drawn in this (random) order
+  for (float d : depths) {
+    const float hy = e * d * t, hx = hy * aspect;
+    const uint32_t base = static_cast<uint32_t>(m.positions.size());
+    for (glm::vec3 p : {glm::vec3(-hx, -hy, -d), glm::vec3(hx, -hy, -d), glm::vec3(hx, hy, -d), glm::vec3(-hx, hy, -d)}) {
+      m.positions.push_back(p);
+      m.normals.push_back({0, 0, 1});
+    }
+    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  }
+  s.meshes.push_back(std::move(m));
+  s.objects.push_back(SceneObject{"synthetic", 0, glm::mat4(1.0f), {0.9f, 0.7f, 0.3f, 0.1f}});
+  return s;
+}
+
+namespace {
+// "name?key=value&key=value" -> name and a lookup that reports unknown keys.
+struct BuiltinSpec {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> args;
+};
+BuiltinSpec parseSpec(const std::string& spec) {
+  BuiltinSpec b;
+  const size_t q = spec.find('?');
+  b.name = spec.substr(0, q);
+  if (q == std::string::npos) return b;
+  std::stringstream ss(spec.substr(q + 1));
+  for (std::string kv; std::getline(ss, kv, '&');) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw InputError("builtin:" + spec, "parameter '" + kv + "' is not key=value");
+    b.args.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  return b;
+}
+double specNumber(const std::string& spec, const std::string& key, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end || !(x >= lo && x <= hi))
+    throw InputError("builtin:" + spec, key + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
+}  // namespace
+
+Scene builtinScene(const std::string& spec, float aspect) {
+  const BuiltinSpec b = parseSpec(spec);
+  if (b.name == "synthetic") {
+    uint32_t n = 32;
+    float pd = 0.5f;
+    uint64_t seed = 1;
+    for (const auto& [k, v] : b.args) {
+      if (k == "n") n = static_cast<uint32_t>(specNumber(spec, k, v, 1, 65536));
+      else if (k == "pd") pd = static_cast<float>(specNumber(spec, k, v, 0.0001, 1.0));
+      else if (k == "seed") seed = static_cast<uint64_t>(specNumber(spec, k, v, 0, 4294967295.0));
+      else throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (n, pd, seed)");
+    }
+    return makeSyntheticScene(n, pd, aspect, seed);
+  }
+  if (!b.args.empty()) throw InputError("builtin:" + spec, "this built-in scene takes no parameters");
+  const std::string& name = b.name;
   const char* text = name == "default" ? kDefaultScene : name == "quads" ? kQuadsScene : name == "cubes" ? kCubesScene : nullptr;
-  if (!text) throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes)");
+  if (!text) throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes, synthetic)");
   return parseScene(text, "<built-in:" + name + ">", ".");
 }
 

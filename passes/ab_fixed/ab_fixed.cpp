@@ -9,7 +9,7 @@ AbFixedMethod::AbFixedMethod(gpu::Context& ctx, const MethodParams& p) : Fragmen
 void AbFixedMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   const uint64_t pixels = uint64_t(scene.width()) * scene.height();
   pixelWords = g.createBuffer("ab_fixed.counts", {pixels * 4});
-  nodes = g.createBuffer("ab_fixed.slots", {pixels * params_.slots * 16});
+  createNodes(g, "ab_fixed.slots", pixels * params_.slots);
   createStats(g);
   addClearPass(g, "ab_fixed.clear", {{pixelWords, 0u}, {statsBuffer, 0u}});
   addGeometryPass(g, scene, h, "ab_fixed.store", "ab_fixed_store.frag",

@@ -12,7 +12,7 @@ void AbLinkedMethod::capture(graph::Graph& g, const SceneGpu& scene, const Scene
   if (capacity >= 0xffffffffull) throw InputError("--pool", "node pool of more than 2^32 - 1 nodes");
   storageSpec_.set(2, static_cast<uint32_t>(capacity));
   pixelWords = g.createBuffer("ab_linked.heads", {pixels * 4});
-  nodes = g.createBuffer("ab_linked.nodes", {capacity * 16});
+  createNodes(g, "ab_linked.nodes", capacity);
   linkWords = g.createBuffer("ab_linked.next", {capacity * 4});
   createStats(g);
   addClearPass(g, "ab_linked.clear", {{pixelWords, 0xffffffffu}, {statsBuffer, 0u}});

@@ -25,7 +25,7 @@ void AbPrefixMethod::capture(graph::Graph& g, const SceneGpu& scene, const Scene
   const uint32_t blocks = (pixels + 1023) / 1024;
   pixelWords = g.createBuffer("ab_prefix.counts", {uint64_t(pixels) * 4});
   linkWords = g.createBuffer("ab_prefix.offsets", {uint64_t(pixels) * 4});
-  nodes = g.createBuffer("ab_prefix.nodes", {std::max<uint64_t>(capacity_, 1) * 16});
+  createNodes(g, "ab_prefix.nodes", capacity_);
   const graph::BufferHandle blockSums = g.createBuffer("ab_prefix.block_sums", {uint64_t(blocks + 1) * 4});
   createStats(g);
   addClearPass(g, "ab_prefix.clear", {{pixelWords, 0u}, {statsBuffer, 0u}});

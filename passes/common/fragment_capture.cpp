@@ -23,7 +23,7 @@ namespace {
 constexpr VkShaderStageFlags kStorageStages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 std::vector<gpu::Binding> storageBindings() {
   std::vector<gpu::Binding> b;
-  for (uint32_t i : {0u, 1u, 2u, 3u, 7u}) b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageStages});
+  for (uint32_t i : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u}) b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageStages});
   return b;
 }
 constexpr uint32_t kResolvePushBytes = 32;  // vec4 background, width, height, layer, pad
@@ -53,6 +53,19 @@ graph::ImageHandle FragmentCapture::build(graph::Graph& g, const SceneGpu& scene
   return resolve(g, scene, Effect::Transparency).image;
 }
 
+graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::string& name, uint64_t count) {
+  rangeBytes_ = gpu::Buffer::rangeBytes(ctx_, 16);
+  if (params_.bindingLimit) rangeBytes_ = std::min<uint64_t>(rangeBytes_, params_.bindingLimit - params_.bindingLimit % 256);
+  nodeBytes_ = std::max<uint64_t>(count, 1) * 16;
+  if (nodeBytes_ > kMaxNodeRanges * rangeBytes_)
+    throw DeviceLimitError("node pool '" + name + "' needs " + std::to_string(nodeBytes_ >> 20) + " MiB, more than " +
+                           std::to_string(kMaxNodeRanges) + " storage bindings of maxStorageBufferRange (" +
+                           std::to_string(rangeBytes_ >> 20) + " MiB each) can address");
+  storageSpec_.set(4, static_cast<uint32_t>(rangeBytes_ / 16));
+  nodes = g.createBuffer(name, {nodeBytes_, true});
+  return nodes;
+}
+
 graph::BufferHandle FragmentCapture::createStats(graph::Graph& g) {
   statsBuffer = g.createBuffer(name_ + ".stats", {16});
   return statsBuffer;
@@ -61,11 +74,22 @@ graph::BufferHandle FragmentCapture::createStats(graph::Graph& g) {
 void FragmentCapture::writeStorage(gpu::Context& ctx, VkDescriptorSet set, graph::PassContext& pc) const {
   // Bindings a capture does not use get the stats buffer, so every binding is valid.
   gpu::DescriptorWriter w;
-  const graph::BufferHandle handles[] = {pixelWords, nodes, linkWords, sharedCounters, statsBuffer};
-  const uint32_t bindings[] = {0, 1, 2, 3, 7};
-  for (int i = 0; i < 5; ++i) {
+  const graph::BufferHandle handles[] = {pixelWords, linkWords, sharedCounters, statsBuffer};
+  const uint32_t bindings[] = {0, 2, 3, 7};
+  for (int i = 0; i < 4; ++i) {
     const graph::BufferHandle hnd = handles[i].valid() ? handles[i] : statsBuffer;
     w.buffer(bindings[i], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(hnd));
+  }
+  // The node pool as ranges (binding 1, 4, 5, 6); ranges past its end repeat the first.
+  const uint32_t nodeBindings[kMaxNodeRanges] = {1, 4, 5, 6};
+  for (uint32_t r = 0; r < kMaxNodeRanges; ++r) {
+    if (!nodes.valid()) {
+      w.buffer(nodeBindings[r], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(statsBuffer));
+      continue;
+    }
+    const uint64_t off = uint64_t(r) * rangeBytes_ < nodeBytes_ ? uint64_t(r) * rangeBytes_ : 0;
+    w.buffer(nodeBindings[r], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(nodes), off,
+             std::min<uint64_t>(rangeBytes_, nodeBytes_ - off));
   }
   w.update(ctx, set);
 }

@@ -75,6 +75,10 @@ class FragmentCapture : public Method {
   void declareUses(graph::PassBuilder& b, const std::vector<Use>& uses, graph::Access statsAccess) const;
   void writeStorage(gpu::Context& ctx, VkDescriptorSet set, graph::PassContext& pc) const;
   graph::BufferHandle createStats(graph::Graph& g);
+  /// The node pool of `count` fragments, bound as up to four ranges of one binding's limit
+  /// each; larger pools are refused with a DeviceLimitError naming the limit.
+  graph::BufferHandle createNodes(graph::Graph& g, const std::string& name, uint64_t count);
+  static constexpr uint32_t kMaxNodeRanges = 4;
 
   gpu::Context& ctx_;
   std::string name_;
@@ -90,6 +94,8 @@ class FragmentCapture : public Method {
   std::vector<std::unique_ptr<gpu::Pipeline>> pipelines_;
   gpu::OcclusionQueries* occlusion_ = nullptr;
   bool firstGeometryPass_ = true;
+  uint64_t nodeBytes_ = 0;
+  uint64_t rangeBytes_ = 0;
 };
 
 }  // namespace strata::passes

@@ -20,7 +20,7 @@ void SBufferMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneG
   pixelWords = g.createBuffer("sbuffer.counts", {uint64_t(pixels) * 4});
   linkWords = g.createBuffer("sbuffer.addresses", {uint64_t(pixels) * 4});
   sharedCounters = g.createBuffer("sbuffer.shared_counters", {uint64_t(2 * params_.counters + 1) * 4});
-  nodes = g.createBuffer("sbuffer.nodes", {std::max<uint64_t>(capacity_, 1) * 16});
+  createNodes(g, "sbuffer.nodes", capacity_);
   createStats(g);
   using graph::Access;
   addClearPass(g, "sbuffer.clear", {{pixelWords, 0u}, {sharedCounters, 0u}, {statsBuffer, 0u}});

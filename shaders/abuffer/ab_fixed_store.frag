@@ -9,6 +9,6 @@
 void main() {
   uint p = pixelIndex();
   uint i = atomicAdd(pixelWords[p], 1u);
-  if (i < kSlots) nodes[p * kSlots + i] = makeFragment();
+  if (i < kSlots) storeNode(p * kSlots + i, makeFragment());
   else atomicAdd(stats.geometryOverflow, 1u);
 }

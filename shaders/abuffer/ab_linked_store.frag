@@ -8,7 +8,7 @@
 void main() {
   uint node = atomicAdd(stats.nodeCounter, 1u);
   if (node < kCapacity) {
-    nodes[node] = makeFragment();
+    storeNode(node, makeFragment());
     linkWords[node] = atomicExchange(pixelWords[pixelIndex()], node);
   } else {
     atomicAdd(stats.geometryOverflow, 1u);

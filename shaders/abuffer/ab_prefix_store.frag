@@ -7,6 +7,6 @@
 
 void main() {
   uint node = atomicAdd(linkWords[pixelIndex()], 1u);
-  if (node < kCapacity) nodes[node] = makeFragment();
+  if (node < kCapacity) storeNode(node, makeFragment());
   else atomicAdd(stats.geometryOverflow, 1u);
 }

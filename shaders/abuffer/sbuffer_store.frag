@@ -13,6 +13,6 @@ void main() {
   uint a = atomicAdd(linkWords[p], 1u) + sharedCounters[kCounters + h];
   uint total = sharedCounters[2u * kCounters];
   uint node = h <= kCounters / 2u ? a : total - 1u - a;
-  if (node < kCapacity) nodes[node] = makeFragment();
+  if (node < kCapacity) storeNode(node, makeFragment());
   else atomicAdd(stats.geometryOverflow, 1u);
 }

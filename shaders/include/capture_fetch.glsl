@@ -10,7 +10,7 @@
 uint fetchFragments(uint p, out uint stored) {
   stored = min(pixelWords[p], kSlots);
   uint n = min(stored, kMaxFragments);
-  for (uint i = 0u; i < n; ++i) list[i] = nodes[p * kSlots + i];
+  for (uint i = 0u; i < n; ++i) list[i] = loadNode(p * kSlots + i);
   return n;
 }
 #elif defined(CAPTURE_AB_LINKED)
@@ -22,7 +22,7 @@ uint fetchFragments(uint p, out uint stored) {
   uint n = 0u;
   stored = 0u;
   for (uint i = 0u; i < kMaxWalk && node != kNoFragment; ++i) {
-    if (n < kMaxFragments) list[n++] = nodes[node];
+    if (n < kMaxFragments) list[n++] = loadNode(node);
     ++stored;
     node = linkWords[node];
   }
@@ -35,7 +35,7 @@ uint fetchFragments(uint p, out uint stored) {
   uint end = min(start + count, kCapacity);
   stored = end > start ? end - start : 0u;
   uint n = min(stored, kMaxFragments);
-  for (uint i = 0u; i < n; ++i) list[i] = nodes[start + i];
+  for (uint i = 0u; i < n; ++i) list[i] = loadNode(start + i);
   return n;
 }
 #elif defined(CAPTURE_SBUFFER)
@@ -48,7 +48,7 @@ uint fetchFragments(uint p, out uint stored) {
   uint end = min(start + count, kCapacity);
   stored = end > start ? end - start : 0u;
   uint n = min(stored, kMaxFragments);
-  for (uint i = 0u; i < n; ++i) list[i] = nodes[start + i];
+  for (uint i = 0u; i < n; ++i) list[i] = loadNode(start + i);
   return n;
 }
 #else

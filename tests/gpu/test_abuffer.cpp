@@ -7,6 +7,7 @@
 #include <random>
 
 #include "bench.h"
+#include "core/error.h"
 #include "common/fragment_capture.h"
 #include "gpu_test.h"
 #include "reference/reference.h"
@@ -176,4 +177,32 @@ TEST_F(ABuffer, HeavyPixelsAreSortedWithTheHeapPath) {
   const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "ab_prefix", o, &ref);
   EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels);
   EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1);
+}
+
+TEST_F(ABuffer, NodePoolsSplitAcrossBindingRangesStayExact) {
+  // The same code path that binds pools over lavapipe's 128 MiB limit, with the range capped
+  // at 160 KiB so a small frame spans all four ranges.
+  const Scene scene = shuffledTriangles(builtinScene("quads"), 3);
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  constexpr uint64_t kRange = 160 * 1024;
+  ASSERT_GT(ref.total() * 16, 3 * kRange);
+  ASSERT_LT(ref.total() * 16, 4 * kRange);
+  for (const char* m : {"ab_prefix", "sbuffer", "ab_linked"}) {
+    tools::BenchOptions o = options(16, 3);
+    o.params.bindingLimit = kRange;
+    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, o, &ref);
+    if (std::string(m) == "ab_linked") {
+      // A pool of 3 per pixel, short of the frame's fragments: the excess is counted.
+      ASSERT_GT(ref.total(), kW * kH * 3u);
+      EXPECT_EQ(r.accuracy.geometryOverflow, ref.total() - kW * kH * 3u);
+      EXPECT_EQ(r.accuracy.captured, kW * kH * 3u);
+      continue;
+    }
+    EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m;
+  }
+  // More than four ranges is refused by name.
+  tools::BenchOptions o = options();
+  o.params.bindingLimit = 4096;
+  EXPECT_THROW(tools::runMethodOn(ctx(), sg, "ab_prefix", o, &ref), DeviceLimitError);
 }

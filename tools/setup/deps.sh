@@ -1,20 +1,31 @@
 #!/usr/bin/env bash
 # Installs everything strata needs from Debian 12 packages. Idempotent; needs root (or sudo).
 set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 packages=(
   build-essential cmake ninja-build pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libtinygltf-dev libeigen3-dev nlohmann-json3-dev libstb-dev libgtest-dev
   assimp-testmodels  # real glTF/PLY models (and broken ones) for scenes and tests
 )
+command -v npm >/dev/null || packages+=(npm)  # fetches the Stanford bunny (npm package "bunny")
 if [ "${STRATA_VIEWER:-0}" = "1" ]; then packages+=(libglfw3-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+fetch_npm() {
+  # The Stanford bunny for the bunny-in-a-cube scene, into third_party/ (not committed).
+  if [ ! -f "$root/third_party/npm/node_modules/bunny/index.js" ]; then
+    echo "deps: fetching the npm package bunny"
+    npm install --prefix "$root/third_party/npm" --no-audit --no-fund --silent bunny@1.0.1 >/dev/null ||
+      echo "deps: could not fetch the npm package bunny; the bunny scene and its tests will be skipped" >&2
+  fi
+}
 if [ ${#missing[@]} -eq 0 ]; then
   echo "deps: all ${#packages[@]} packages already installed"
+  fetch_npm
   exit 0
 fi
 SUDO=""
@@ -26,3 +37,4 @@ echo "deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fetch_npm

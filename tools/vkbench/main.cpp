@@ -140,7 +140,8 @@ int run(int argc, char** argv) {
   strata::gpu::Context ctx(co);
   if (a.list) return listMethods(ctx);
 
-  strata::Scene scene = a.scene.rfind("builtin:", 0) == 0 ? strata::builtinScene(a.scene.substr(8))
+  const float aspect = static_cast<float>(a.width) / static_cast<float>(a.height);
+  strata::Scene scene = a.scene.rfind("builtin:", 0) == 0 ? strata::builtinScene(a.scene.substr(8), aspect)
                                                           : strata::loadScene(a.scene);
   const char* threads = std::getenv("LP_NUM_THREADS");
   std::printf("vkbench: scene '%s' (%zu objects, %zu triangles), %ux%u, %u frames (+%u warm-up)\n", scene.name.c_str(),
@@ -185,7 +186,16 @@ int run(int argc, char** argv) {
   std::printf("%-14s %-22s %12s %22s %12s\n", "method", "pass", "GPU ms", "(min..max)", "bytes held");
   std::printf("%s\n", std::string(86, '-').c_str());
   for (const std::string& m : a.methods) {
-    results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
+    try {
+      results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
+    } catch (const strata::DeviceLimitError& e) {
+      // A method that cannot fit on this device says so; the others still run.
+      strata::tools::MethodResult skipped;
+      skipped.method = m;
+      skipped.supported = false;
+      skipped.skipReason = std::string("does not fit: ") + e.what();
+      results.push_back(skipped);
+    }
     const strata::tools::MethodResult& r = results.back();
     methods.push_back(strata::tools::toJson(r));
     if (!r.supported) {
