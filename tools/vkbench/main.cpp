@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bench.h"
+#include "charts.h"
 #include "core/error.h"
 
 namespace {
@@ -24,7 +25,7 @@ struct Args {
   std::vector<std::string> methods{"zbuffer"};
   uint32_t width = 1024, height = 768;
   uint32_t frames = 5, warmup = 1;
-  std::string json, pngDir, dotDir, device;
+  std::string json, pngDir, dotDir, device, csv, chartsDir, sweep;
   bool validation = false, list = false, accuracy = true;
   strata::passes::MethodParams params;
 };
@@ -46,7 +47,11 @@ void usage() {
       "  --no-accuracy              skip the exact reference and the accuracy columns\n"
       "  --pool N                   ab_linked: node pool for N fragments per pixel (default 8)\n"
       "  --max-resolve N            longest per-pixel list a resolve sorts (default 256)\n"
-      "  --list                     list the methods, their capabilities and device support\n");
+      "  --list                     list the methods, their capabilities and device support\n"
+      "  --sweep KIND[:v1,v2,..]    repeat over resolution (WxH values), counters (S) or density (pd,\n"
+      "                             synthetic scene only); default values when none are given\n"
+      "  --csv FILE                 write one row per (sweep point, method)\n"
+      "  --charts DIR               write accuracy-vs-time and memory charts (SVG)\n");
 }
 
 uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, uint32_t hi) {
@@ -96,6 +101,9 @@ Args parseArgs(int argc, char** argv) {
     else if (o == "--pool") a.params.poolPerPixel = parseCount(o, value(i), 1, 4096);
     else if (o == "--max-resolve") a.params.maxResolve = parseCount(o, value(i), 1, 1024);
     else if (o == "--list") a.list = true;
+    else if (o == "--sweep") a.sweep = value(i);
+    else if (o == "--csv") a.csv = value(i);
+    else if (o == "--charts") a.chartsDir = value(i);
     else throw InputError(o, "unknown option (see --help)");
   }
   return a;
@@ -132,6 +140,179 @@ int listMethods(strata::gpu::Context& ctx) {
   return 0;
 }
 
+
+using strata::tools::MethodResult;
+
+// One configuration (scene, size, parameters): the reference, every method, both tables.
+struct Configuration {
+  std::vector<MethodResult> results;
+  nlohmann::json methods = nlohmann::json::array();
+  nlohmann::json reference;
+};
+
+Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& scene, const Args& a,
+                               const strata::tools::BenchOptions& bo, bool quiet) {
+  Configuration c;
+  std::unique_ptr<strata::passes::ReferenceFrame> ref;
+  if (a.accuracy) {
+    ref = std::make_unique<strata::passes::ReferenceFrame>(strata::tools::referenceFor(ctx, scene, bo));
+    c.reference = {{"fragments", ref->total()}, {"max_per_pixel", ref->maxPerPixel}};
+    if (!quiet)
+      std::printf("reference: %llu fragments (occlusion query agrees), max %u per pixel\n\n",
+                  static_cast<unsigned long long>(ref->total()), ref->maxPerPixel);
+    if (!a.pngDir.empty())
+      strata::writePng((std::filesystem::path(a.pngDir) / (scene.name + "_reference.png")).string(), ref->transparency);
+  }
+  if (!quiet) {
+    std::printf("%-14s %-22s %12s %22s %12s\n", "method", "pass", "GPU ms", "(min..max)", "bytes held");
+    std::printf("%s\n", std::string(86, '-').c_str());
+  }
+  for (const std::string& m : a.methods) {
+    try {
+      c.results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
+    } catch (const strata::DeviceLimitError& e) {
+      // A method that cannot fit on this device says so; the others still run.
+      MethodResult skipped;
+      skipped.method = m;
+      skipped.supported = false;
+      skipped.skipReason = std::string("does not fit: ") + e.what();
+      c.results.push_back(skipped);
+    }
+    const MethodResult& r = c.results.back();
+    c.methods.push_back(strata::tools::toJson(r));
+    if (!r.supported) {
+      std::printf("%-14s skipped: %s\n", m.c_str(), r.skipReason.c_str());
+      continue;
+    }
+    if (!a.pngDir.empty()) {
+      const std::string file = (std::filesystem::path(a.pngDir) / (scene.name + "_" + m + ".png")).string();
+      strata::writePng(file, r.frame);
+      c.methods.back()["png"] = file;
+      if (ref && r.frame.width == ref->transparency.width && r.frame.height == ref->transparency.height) {
+        const std::string diff = (std::filesystem::path(a.pngDir) / (scene.name + "_" + m + "_diff.png")).string();
+        strata::writePng(diff, strata::diffImage(r.frame, ref->transparency));
+        c.methods.back()["diff_png"] = diff;
+      }
+    }
+    if (!a.dotDir.empty()) {
+      std::filesystem::create_directories(a.dotDir);
+      const std::string file = (std::filesystem::path(a.dotDir) / (m + ".dot")).string();
+      std::ofstream(file) << r.dot;
+      c.methods.back()["dot"] = file;
+    }
+    if (quiet) continue;
+    for (const auto& p : r.passes) {
+      char range[64];
+      std::snprintf(range, sizeof range, "(%.3f..%.3f)", p.gpuMs.min, p.gpuMs.max);
+      std::printf("%-14s %-22s %12.3f %22s%s\n", m.c_str(), p.name.c_str(), p.gpuMs.median, range,
+                  strata::tools::isAnalysisPass(p.name) ? "  (analysis, not in total)" : "");
+    }
+    char range[64];
+    std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);
+    std::printf("%-14s %-22s %12.3f %22s %12s\n", m.c_str(), "total", r.totalGpuMs.median, range,
+                humanBytes(r.bytesHeld).c_str());
+  }
+  if (!ref || quiet) return c;
+  std::printf("\naccuracy against the exact reference (%llu fragments):\n", static_cast<unsigned long long>(ref->total()));
+  std::printf("%-14s %8s %10s %10s %11s %8s %9s %10s %12s %12s\n", "method", "Rh", "exact px", "geom ovf",
+              "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
+  for (const auto& r : c.results) {
+    if (!r.supported) continue;
+    const auto& acc = r.accuracy;
+    char psnr[32];
+    if (std::isinf(acc.transparencyError.psnr)) std::snprintf(psnr, sizeof psnr, "inf");
+    else std::snprintf(psnr, sizeof psnr, "%.2f dB", acc.transparencyError.psnr);
+    std::printf("%-14s %8.4f %9.2f%% %10llu %11llu %8d %9.3f %10s %12s %12s\n", r.method.c_str(), acc.hitRatio,
+                100.0 * double(acc.exactPixels) / double(std::max<uint64_t>(acc.pixels, 1)),
+                static_cast<unsigned long long>(acc.geometryOverflow), static_cast<unsigned long long>(acc.resolveOverflow),
+                acc.transparencyError.maxChannelDifference, acc.transparencyError.rmse, psnr,
+                humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
+  }
+  // Time ratios within this run (lavapipe times are CPU times: only ratios compare).
+  const MethodResult *base = nullptr, *zb = nullptr;
+  for (const auto& r : c.results) {
+    if (r.method == "ab_fixed" && r.supported) base = &r;
+    if (r.method == "zbuffer" && r.supported) zb = &r;
+  }
+  if (base || zb) {
+    std::printf("\ntime ratios (median total GPU ms, this run):\n");
+    for (const auto& r : c.results) {
+      if (!r.supported) continue;
+      std::printf("%-14s", r.method.c_str());
+      if (base) std::printf("  x%.2f of ab_fixed", r.totalGpuMs.median / base->totalGpuMs.median);
+      if (zb) std::printf("  x%.2f of zbuffer", r.totalGpuMs.median / zb->totalGpuMs.median);
+      std::printf("\n");
+    }
+  }
+  return c;
+}
+
+struct SweepPoint {
+  std::string label;
+  uint32_t width, height, counters;
+  float density;  // < 0: the scene as given
+};
+
+std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
+  const size_t colon = a.sweep.find(':');
+  const std::string kind = a.sweep.substr(0, colon);
+  std::vector<std::string> values;
+  if (colon != std::string::npos) {
+    std::stringstream ss(a.sweep.substr(colon + 1));
+    for (std::string v; std::getline(ss, v, ',');)
+      if (!v.empty()) values.push_back(v);
+  }
+  std::vector<SweepPoint> pts;
+  const SweepPoint base{"", a.width, a.height, a.params.counters, -1.0f};
+  if (kind == "resolution") {
+    if (values.empty()) values = {"256x192", "512x384", "1024x768"};
+    for (const auto& v : values) {
+      const size_t x = v.find('x');
+      if (x == std::string::npos) throw InputError("--sweep resolution", "expected WxH values, got '" + v + "'");
+      SweepPoint p = base;
+      p.width = parseCount("--sweep resolution", v.substr(0, x), 1, 65536);
+      p.height = parseCount("--sweep resolution", v.substr(x + 1), 1, 65536);
+      p.label = v;
+      pts.push_back(p);
+    }
+  } else if (kind == "counters") {
+    if (values.empty()) values = {"1", "2", "4", "8", "16", "30", "64", "128", "256"};
+    for (const auto& v : values) {
+      SweepPoint p = base;
+      p.counters = parseCount("--sweep counters", v, 1, 4096);
+      p.label = "S=" + v;
+      pts.push_back(p);
+    }
+  } else if (kind == "density") {
+    if (!synthetic) throw InputError("--sweep density", "needs --scene builtin:synthetic (pd is its parameter)");
+    if (values.empty()) values = {"0.1", "0.25", "0.5", "0.75", "1"};
+    for (const auto& v : values) {
+      char* end = nullptr;
+      const double d = std::strtod(v.c_str(), &end);
+      if (*end || !(d > 0 && d <= 1)) throw InputError("--sweep density", "pd must be in (0, 1], got '" + v + "'");
+      SweepPoint p = base;
+      p.density = static_cast<float>(d);
+      p.label = "pd=" + v;
+      pts.push_back(p);
+    }
+  } else {
+    throw InputError("--sweep", "unknown sweep '" + kind + "' (resolution, counters, density)");
+  }
+  return pts;
+}
+
+// "synthetic?n=64&pd=0.5" with pd replaced (or added).
+std::string withDensity(const std::string& spec, float pd) {
+  const size_t q = spec.find('?');
+  std::string out = spec.substr(0, q) + "?";
+  if (q != std::string::npos) {
+    std::stringstream ss(spec.substr(q + 1));
+    for (std::string kv; std::getline(ss, kv, '&');)
+      if (kv.rfind("pd=", 0) != 0) out += kv + "&";
+  }
+  return out + "pd=" + std::to_string(pd);
+}
+
 int run(int argc, char** argv) {
   const Args a = parseArgs(argc, argv);
   strata::gpu::ContextOptions co;
@@ -140,9 +321,14 @@ int run(int argc, char** argv) {
   strata::gpu::Context ctx(co);
   if (a.list) return listMethods(ctx);
 
-  const float aspect = static_cast<float>(a.width) / static_cast<float>(a.height);
-  strata::Scene scene = a.scene.rfind("builtin:", 0) == 0 ? strata::builtinScene(a.scene.substr(8), aspect)
-                                                          : strata::loadScene(a.scene);
+  const bool builtin = a.scene.rfind("builtin:", 0) == 0;
+  auto loadSceneFor = [&](uint32_t w, uint32_t h, float density) {
+    const float aspect = static_cast<float>(w) / static_cast<float>(h);
+    if (!builtin) return strata::loadScene(a.scene);
+    const std::string spec = a.scene.substr(8);
+    return strata::builtinScene(density > 0 ? withDensity(spec, density) : spec, aspect);
+  };
+  const strata::Scene scene = loadSceneFor(a.width, a.height, -1.0f);
   const char* threads = std::getenv("LP_NUM_THREADS");
   std::printf("vkbench: scene '%s' (%zu objects, %zu triangles), %ux%u, %u frames (+%u warm-up)\n", scene.name.c_str(),
               scene.objects.size(), scene.triangleCount(), a.width, a.height, a.frames, a.warmup);
@@ -171,96 +357,75 @@ int run(int argc, char** argv) {
                      {"height", a.height},
                      {"frames", a.frames},
                      {"warmup", a.warmup},
-                     {"params", {{"k", a.params.k}, {"slots", a.params.slots}, {"counters", a.params.counters}}}};
-  nlohmann::json methods = nlohmann::json::array();
-
-  std::unique_ptr<strata::passes::ReferenceFrame> ref;
-  if (a.accuracy) {
-    ref = std::make_unique<strata::passes::ReferenceFrame>(strata::tools::referenceFor(ctx, scene, bo));
-    std::printf("reference: %llu fragments (occlusion query agrees), max %u per pixel\n\n",
-                static_cast<unsigned long long>(ref->total()), ref->maxPerPixel);
-    out["reference"] = {{"fragments", ref->total()}, {"max_per_pixel", ref->maxPerPixel}};
+                     {"params",
+                      {{"k", a.params.k},
+                       {"slots", a.params.slots},
+                       {"counters", a.params.counters},
+                       {"pool_per_pixel", a.params.poolPerPixel},
+                       {"max_resolve", a.params.maxResolve}}}};
+  std::vector<MethodResult> chartResults;
+  std::ofstream csv;
+  if (!a.csv.empty()) {
+    const auto parent = std::filesystem::path(a.csv).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    csv.open(a.csv);
+    if (!csv) throw InputError(a.csv, "cannot write the CSV file");
+    csv << "sweep,value,width,height,counters,method,supported,total_gpu_ms,min_gpu_ms,max_gpu_ms,bytes_held,bytes_needed,"
+           "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse\n";
   }
-  std::vector<strata::tools::MethodResult> results;
-
-  std::printf("%-14s %-22s %12s %22s %12s\n", "method", "pass", "GPU ms", "(min..max)", "bytes held");
-  std::printf("%s\n", std::string(86, '-').c_str());
-  for (const std::string& m : a.methods) {
-    try {
-      results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
-    } catch (const strata::DeviceLimitError& e) {
-      // A method that cannot fit on this device says so; the others still run.
-      strata::tools::MethodResult skipped;
-      skipped.method = m;
-      skipped.supported = false;
-      skipped.skipReason = std::string("does not fit: ") + e.what();
-      results.push_back(skipped);
-    }
-    const strata::tools::MethodResult& r = results.back();
-    methods.push_back(strata::tools::toJson(r));
-    if (!r.supported) {
-      std::printf("%-14s skipped: %s\n", m.c_str(), r.skipReason.c_str());
-      continue;
-    }
-    for (const auto& p : r.passes) {
-      char range[64];
-      std::snprintf(range, sizeof range, "(%.3f..%.3f)", p.gpuMs.min, p.gpuMs.max);
-      std::printf("%-14s %-22s %12.3f %22s\n", m.c_str(), p.name.c_str(), p.gpuMs.median, range);
-    }
-    char range[64];
-    std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);
-    std::printf("%-14s %-22s %12.3f %22s %12s\n", m.c_str(), "total (w/o readback)", r.totalGpuMs.median, range,
-                humanBytes(r.bytesHeld).c_str());
-    std::printf("%-14s %-22s %12.3f\n", m.c_str(), "CPU wall per frame", r.cpuWallMs.median);
-    if (!a.pngDir.empty()) {
-      const std::string file = (std::filesystem::path(a.pngDir) / (scene.name + "_" + m + ".png")).string();
-      strata::writePng(file, r.frame);
-      std::printf("%-14s frame -> %s\n", m.c_str(), file.c_str());
-      methods.back()["png"] = file;
-    }
-    if (!a.dotDir.empty()) {
-      std::filesystem::create_directories(a.dotDir);
-      const std::string file = (std::filesystem::path(a.dotDir) / (m + ".dot")).string();
-      std::ofstream(file) << r.dot;
-      methods.back()["dot"] = file;
-    }
-  }
-  if (ref) {
-    std::printf("\naccuracy against the exact reference (%llu fragments):\n",
-                static_cast<unsigned long long>(ref->total()));
-    std::printf("%-14s %8s %10s %10s %10s %8s %9s %10s %12s %12s\n", "method", "Rh", "exact px", "geom ovf",
-                "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
-    for (const auto& r : results) {
-      if (!r.supported) continue;
+  auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
+    if (!csv.is_open()) return;
+    for (const auto& r : c.results) {
       const auto& acc = r.accuracy;
-      char psnr[32];
-      if (std::isinf(acc.transparencyError.psnr)) std::snprintf(psnr, sizeof psnr, "inf");
-      else std::snprintf(psnr, sizeof psnr, "%.2f dB", acc.transparencyError.psnr);
-      std::printf("%-14s %8.4f %9.2f%% %10llu %10llu %8d %9.3f %10s %12s %12s\n", r.method.c_str(), acc.hitRatio,
-                  100.0 * double(acc.exactPixels) / double(std::max<uint64_t>(acc.pixels, 1)),
-                  static_cast<unsigned long long>(acc.geometryOverflow),
-                  static_cast<unsigned long long>(acc.resolveOverflow), acc.transparencyError.maxChannelDifference,
-                  acc.transparencyError.rmse, psnr, humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
+      csv << sweep << "," << p.label << "," << p.width << "," << p.height << "," << p.counters << "," << r.method << ","
+          << (r.supported ? 1 : 0) << "," << r.totalGpuMs.median << "," << r.totalGpuMs.min << "," << r.totalGpuMs.max
+          << "," << r.bytesHeld << "," << acc.bytesNeeded << "," << acc.hitRatio << ","
+          << (acc.pixels ? double(acc.exactPixels) / double(acc.pixels) : 0.0) << "," << acc.geometryOverflow << ","
+          << acc.resolveOverflow << "," << acc.transparencyError.rmse << "\n";
     }
-    // Time ratios within this run (lavapipe times are CPU times: only ratios compare).
-    const strata::tools::MethodResult* base = nullptr;
-    const strata::tools::MethodResult* zb = nullptr;
-    for (const auto& r : results) {
-      if (r.method == "ab_fixed" && r.supported) base = &r;
-      if (r.method == "zbuffer" && r.supported) zb = &r;
+  };
+
+  if (a.sweep.empty()) {
+    Configuration c = runConfiguration(ctx, scene, a, bo, false);
+    out["methods"] = c.methods;
+    if (!c.reference.is_null()) out["reference"] = c.reference;
+    writeCsv("none", SweepPoint{"-", a.width, a.height, a.params.counters, -1.0f}, c);
+    chartResults = c.results;
+  } else {
+    const std::vector<SweepPoint> pts = sweepPoints(a, builtin && scene.name == "synthetic");
+    nlohmann::json sweep = nlohmann::json::array();
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const SweepPoint& p = pts[i];
+      std::fprintf(stderr, "[%zu/%zu] %s ...\n", i + 1, pts.size(), p.label.c_str());
+      strata::tools::BenchOptions pbo = bo;
+      pbo.width = p.width;
+      pbo.height = p.height;
+      pbo.params.counters = p.counters;
+      const strata::Scene ps = loadSceneFor(p.width, p.height, p.density);
+      const Configuration c = runConfiguration(ctx, ps, a, pbo, true);
+      std::printf("%-12s", p.label.c_str());
+      for (const auto& r : c.results)
+        if (r.supported) std::printf("  %s %.2f ms", r.method.c_str(), r.totalGpuMs.median);
+        else std::printf("  %s skipped", r.method.c_str());
+      std::printf("\n");
+      sweep.push_back({{"point", p.label}, {"width", p.width}, {"height", p.height}, {"counters", p.counters},
+                       {"density", p.density > 0 ? nlohmann::json(p.density) : nlohmann::json(nullptr)},
+                       {"reference", c.reference}, {"methods", c.methods}});
+      writeCsv(a.sweep.substr(0, a.sweep.find(':')), p, c);
+      chartResults = c.results;
     }
-    if (base || zb) {
-      std::printf("\ntime ratios (median total GPU ms):\n");
-      for (const auto& r : results) {
-        if (!r.supported) continue;
-        std::printf("%-14s", r.method.c_str());
-        if (base) std::printf("  x%.2f of ab_fixed", r.totalGpuMs.median / base->totalGpuMs.median);
-        if (zb) std::printf("  x%.2f of zbuffer", r.totalGpuMs.median / zb->totalGpuMs.median);
-        std::printf("\n");
-      }
-    }
+    out["sweep"] = sweep;
   }
-  out["methods"] = methods;
+  if (!a.chartsDir.empty() && a.accuracy) {
+    std::filesystem::create_directories(a.chartsDir);
+    const auto dir = std::filesystem::path(a.chartsDir);
+    std::ofstream(dir / (scene.name + "_accuracy_time.svg"))
+        << strata::tools::accuracyTimeChart(chartResults, "accuracy against time: " + scene.name);
+    std::ofstream(dir / (scene.name + "_memory.svg"))
+        << strata::tools::memoryChart(chartResults, "memory allocated and needed: " + scene.name);
+    std::printf("charts -> %s\n", a.chartsDir.c_str());
+  }
+  if (csv.is_open()) std::printf("rows -> %s\n", a.csv.c_str());
   if (a.validation) {
     out["validation_messages"] = ctx.problemCount();
     std::printf("\nvalidation: %u warnings/errors\n", ctx.problemCount());
