@@ -50,7 +50,14 @@ FragmentCapture::~FragmentCapture() = default;
 
 graph::ImageHandle FragmentCapture::build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   capture(g, scene, h);
-  return resolve(g, scene, Effect::Transparency).image;
+  return resolve(g, scene, effectFromName(params_.effect), params_.layer).image;
+}
+
+Effect effectFromName(const std::string& name) {
+  if (name == "oit") return Effect::Transparency;
+  if (name == "layer") return Effect::Layer;
+  if (name == "heat") return Effect::Heatmap;
+  throw InputError("--effect", "unknown effect '" + name + "' (oit, layer:N, heat:N)");
 }
 
 graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::string& name, uint64_t count) {

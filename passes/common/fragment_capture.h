@@ -22,6 +22,8 @@ namespace strata::passes {
 
 enum class Effect { Transparency, Layer, Heatmap, Digest };
 const char* effectName(Effect e);
+/// "oit", "layer", "heat" (the image effects); throws InputError for others.
+Effect effectFromName(const std::string& name);
 
 /// The counters of capture_stats.glsl after a run.
 struct CaptureStats {

@@ -56,6 +56,77 @@ TEST_P(ZBufferGolden, MatchesTheGolden) {
   EXPECT_TRUE(cmp.passed) << cmp.summary() << "; images written to " << out << ".{actual,expected,diff}.png";
 }
 
+// Transparency, layer view and heat map of every A-buffer method against one golden per
+// (effect, scene): the methods must agree with each other, not only with themselves.
+struct EffectCase {
+  const char* method;
+  const char* effect;  // oit, layer:N, heat:N
+  const char* sceneName;
+  const char* scene;
+};
+
+class EffectGolden : public strata::testing::GpuTest, public ::testing::WithParamInterface<EffectCase> {};
+
+TEST_P(EffectGolden, MatchesTheGolden) {
+  const EffectCase& c = GetParam();
+  const std::string spec = c.scene;
+  Scene scene;
+  if (spec.rfind("builtin:", 0) == 0) {
+    scene = builtinScene(spec.substr(8));
+  } else {
+    const fs::path file = fs::path(STRATA_SOURCE_DIR) / spec;
+    try {
+      scene = loadScene(file.string());
+    } catch (const InputError& e) {
+      GTEST_SKIP() << "scene input not installed (tools/setup/deps.sh installs it): " << e.what();
+    }
+  }
+  tools::BenchOptions opt;
+  opt.width = 256;
+  opt.height = 192;
+  opt.frames = 1;
+  opt.warmup = 0;
+  opt.params.slots = 64;
+  opt.params.poolPerPixel = 16;
+  const std::string effect = c.effect;
+  const size_t colon = effect.find(':');
+  opt.params.effect = effect.substr(0, colon);
+  if (colon != std::string::npos) opt.params.layer = static_cast<uint32_t>(std::stoul(effect.substr(colon + 1)));
+  const tools::MethodResult r = tools::runMethod(ctx(), scene, c.method, opt);
+  ASSERT_TRUE(r.supported) << r.skipReason;
+  std::string tag = opt.params.effect + (colon != std::string::npos ? effect.substr(colon + 1) : "");
+  const fs::path golden = fs::path(STRATA_SOURCE_DIR) / "tests/golden" / (tag + "_" + c.sceneName + ".png");
+  if (std::getenv("STRATA_UPDATE_GOLDENS")) {
+    if (std::string(c.method) == "ab_prefix") writePng(golden.string(), r.frame);
+    GTEST_SKIP() << "golden rewritten from ab_prefix: " << golden;
+  }
+  ASSERT_TRUE(fs::exists(golden)) << "missing golden " << golden << " (STRATA_UPDATE_GOLDENS=1 writes it)";
+  const fs::path out = fs::current_path() / "image_failures" / (std::string(c.method) + "_" + tag + "_" + c.sceneName);
+  fs::create_directories(out.parent_path());
+  const ImageCompareResult cmp = compareWithGolden(r.frame, golden.string(), out.string(), {1, 0.0});
+  EXPECT_TRUE(cmp.passed) << cmp.summary() << "; images written to " << out << ".{actual,expected,diff}.png";
+}
+
+std::vector<EffectCase> effectCases() {
+  std::vector<EffectCase> v;
+  for (const char* m : {"ab_prefix", "ab_fixed", "ab_linked", "sbuffer"}) {
+    v.push_back({m, "oit", "default", "builtin:default"});
+    v.push_back({m, "oit", "cubes", "builtin:cubes"});
+    v.push_back({m, "oit", "engine", "assets/scenes/engine.json"});
+    v.push_back({m, "oit", "bunny", "assets/scenes/bunny_cube.json"});
+    v.push_back({m, "layer:1", "default", "builtin:default"});
+    v.push_back({m, "heat:24", "engine", "assets/scenes/engine.json"});
+  }
+  return v;
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, EffectGolden, ::testing::ValuesIn(effectCases()), [](const auto& info) {
+  std::string n = std::string(info.param.method) + "_" + info.param.effect + "_" + info.param.sceneName;
+  for (char& ch : n)
+    if (ch == ':') ch = '_';
+  return n;
+});
+
 INSTANTIATE_TEST_SUITE_P(Scenes, ZBufferGolden,
                          ::testing::Values(GoldenCase{"default", "builtin:default"}, GoldenCase{"cubes", "builtin:cubes"},
                                            GoldenCase{"quads", "builtin:quads"},

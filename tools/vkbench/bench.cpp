@@ -112,7 +112,8 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   a.computed = true;
   a.generated = ref->generated;
   a.pixels = uint64_t(ref->width) * ref->height;
-  a.transparencyError = compareImages(r.frame, ref->transparency, {1, 0.0});
+  // The image error is the transparency's: only measured when the frame is transparency.
+  if (opt.params.effect == "oit") a.transparencyError = compareImages(r.frame, ref->transparency, {1, 0.0});
   if (capture) {
     a.bytesNeeded = capture->bytesNeeded(ref->total(), ref->width, ref->height);
     a.geometryOverflow = capture->stats(ex).geometryOverflow;

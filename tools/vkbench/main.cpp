@@ -14,6 +14,7 @@
 
 #include "bench.h"
 #include "charts.h"
+#include "common/fragment_capture.h"
 #include "core/error.h"
 
 namespace {
@@ -51,7 +52,9 @@ void usage() {
       "  --sweep KIND[:v1,v2,..]    repeat over resolution (WxH values), counters (S) or density (pd,\n"
       "                             synthetic scene only); default values when none are given\n"
       "  --csv FILE                 write one row per (sweep point, method)\n"
-      "  --charts DIR               write accuracy-vs-time and memory charts (SVG)\n");
+      "  --charts DIR               write accuracy-vs-time and memory charts (SVG)\n"
+      "  --effect E                 what the fragment methods resolve to: oit (default), layer:N (the\n"
+      "                             N-th nearest layer), heat:N (depth complexity, red at N)\n");
 }
 
 uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, uint32_t hi) {
@@ -102,6 +105,14 @@ Args parseArgs(int argc, char** argv) {
     else if (o == "--max-resolve") a.params.maxResolve = parseCount(o, value(i), 1, 1024);
     else if (o == "--list") a.list = true;
     else if (o == "--sweep") a.sweep = value(i);
+    else if (o == "--effect") {
+      const std::string v = value(i);
+      const size_t colon = v.find(':');
+      a.params.effect = v.substr(0, colon);
+      if (colon != std::string::npos) a.params.layer = parseCount("--effect", v.substr(colon + 1), 0, 1u << 20);
+      else if (a.params.effect == "heat") a.params.layer = 16;
+      strata::passes::effectFromName(a.params.effect);  // unknown names fail early
+    }
     else if (o == "--csv") a.csv = value(i);
     else if (o == "--charts") a.chartsDir = value(i);
     else throw InputError(o, "unknown option (see --help)");
