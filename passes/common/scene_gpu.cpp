@@ -32,6 +32,13 @@ SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32
                    std::vector<uint32_t> drawOrder)
     : background_(scene.background), width_(width), height_(height) {
   if (scene.objects.empty()) throw InputError(scene.source, "scene has no objects");
+  const VkPhysicalDeviceLimits& lim = ctx.limits();
+  const uint32_t maxW = std::min(lim.maxFramebufferWidth, lim.maxViewportDimensions[0]);
+  const uint32_t maxH = std::min(lim.maxFramebufferHeight, lim.maxViewportDimensions[1]);
+  if (width == 0 || height == 0 || width > maxW || height > maxH)
+    throw DeviceLimitError("viewport " + std::to_string(width) + "x" + std::to_string(height) + " is outside 1.." +
+                           std::to_string(maxW) + " x 1.." + std::to_string(maxH) +
+                           " (maxFramebufferWidth/Height, maxViewportDimensions)");
   if (drawOrder.empty()) {
     drawOrder.resize(scene.objects.size());
     std::iota(drawOrder.begin(), drawOrder.end(), 0u);

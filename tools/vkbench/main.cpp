@@ -449,6 +449,16 @@ int run(int argc, char** argv) {
     f << out.dump(2) << "\n";
     std::printf("results -> %s\n", a.json.c_str());
   }
+  // A method that did not fit is a failed request: the others ran and were reported, but the
+  // run as a whole says so and exits non-zero.
+  std::string unfit;
+  for (const auto& m : out.contains("methods") ? out["methods"] : nlohmann::json::array())
+    if (m.contains("skip_reason") && m["skip_reason"].get<std::string>().rfind("does not fit", 0) == 0)
+      unfit += (unfit.empty() ? "" : "; ") + m["method"].get<std::string>() + " " + m["skip_reason"].get<std::string>();
+  if (!unfit.empty()) {
+    std::fprintf(stderr, "vkbench: error: %s\n", unfit.c_str());
+    return 1;
+  }
   return a.validation && ctx.problemCount() ? 1 : 0;
 }
 
