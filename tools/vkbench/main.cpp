@@ -49,8 +49,9 @@ void usage() {
       "  --pool N                   ab_linked: node pool for N fragments per pixel (default 8)\n"
       "  --max-resolve N            longest per-pixel list a resolve sorts (default 256)\n"
       "  --list                     list the methods, their capabilities and device support\n"
-      "  --sweep KIND[:v1,v2,..]    repeat over resolution (WxH values), counters (S) or density (pd,\n"
-      "                             synthetic scene only); default values when none are given\n"
+      "  --sweep KIND[:v1,v2,..]    repeat over resolution (WxH values), counters (S), density (pd,\n"
+      "                             synthetic scene only) or zoom (camera distance divided by the\n"
+      "                             value: sparse to dense); default values when none are given\n"
       "  --csv FILE                 write one row per (sweep point, method)\n"
       "  --charts DIR               write accuracy-vs-time and memory charts (SVG)\n"
       "  --effect E                 what the fragment methods resolve to: oit (default), layer:N (the\n"
@@ -262,6 +263,7 @@ struct SweepPoint {
   std::string label;
   uint32_t width, height, counters;
   float density;  // < 0: the scene as given
+  float zoom = 1.0f;  // camera moved towards its target by this factor
 };
 
 std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
@@ -306,8 +308,21 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
       p.label = "pd=" + v;
       pts.push_back(p);
     }
+  } else if (kind == "zoom") {
+    // From sparse to dense (thesis Fig. 5.3): the camera closes in, the object fills and then
+    // overflows the viewport, clipped at its borders.
+    if (values.empty()) values = {"1", "1.5", "2", "3", "4"};
+    for (const auto& v : values) {
+      char* end = nullptr;
+      const double z = std::strtod(v.c_str(), &end);
+      if (*end || !(z >= 0.1 && z <= 100)) throw InputError("--sweep zoom", "zoom must be in [0.1, 100], got '" + v + "'");
+      SweepPoint p = base;
+      p.zoom = static_cast<float>(z);
+      p.label = "zoom=" + v;
+      pts.push_back(p);
+    }
   } else {
-    throw InputError("--sweep", "unknown sweep '" + kind + "' (resolution, counters, density)");
+    throw InputError("--sweep", "unknown sweep '" + kind + "' (resolution, counters, density, zoom)");
   }
   return pts;
 }
@@ -412,7 +427,11 @@ int run(int argc, char** argv) {
       pbo.width = p.width;
       pbo.height = p.height;
       pbo.params.counters = p.counters;
-      const strata::Scene ps = loadSceneFor(p.width, p.height, p.density);
+      strata::Scene ps = loadSceneFor(p.width, p.height, p.density);
+      if (p.zoom != 1.0f) {
+        ps.camera.eye = ps.camera.target + (ps.camera.eye - ps.camera.target) / p.zoom;
+        ps.camera.nearPlane = std::min(ps.camera.nearPlane, 0.05f);
+      }
       const Configuration c = runConfiguration(ctx, ps, a, pbo, true);
       std::printf("%-12s", p.label.c_str());
       for (const auto& r : c.results)
