@@ -37,8 +37,12 @@ foreach(src ${STRATA_SHADER_SOURCES})
   get_filename_component(name ${src} NAME)
   strata_shader(${name} ${src})
 endforeach()
+# k-buffer store variants from one template: spin lock, pixel interlock, no lock.
+strata_shader(kplus_store_lock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl KPLUS)
+strata_shader(kplus_store_interlock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl INTERLOCK)
+strata_shader(kbuffer_store.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl NOLOCK)
 # Resolve variants: every capture x every effect from one template (resolve.glsl).
-foreach(capture ab_fixed ab_linked ab_prefix sbuffer)
+foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kplus_sb)
   string(TOUPPER ${capture} CAP)
   foreach(effect oit layer heat digest)
     string(TOUPPER ${effect} EFF)

@@ -7,6 +7,7 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(constant_id = 0) const uint kMaxFragments = 256u;  // local list capacity
+layout(constant_id = 9) const uint kKeepNearest = 0xffffffffu;  // kb_ab_*: the k nearest of the full list
 
 #include "fragment.glsl"
 Fragment list[kMaxFragments];
@@ -34,6 +35,11 @@ void main() {
   uint n = fetchFragments(pixel, stored);
   if (stored > n) atomicAdd(stats.resolveOverflow, stored - n);
   sortFragments(n);
+  // A k-buffer reports the k nearest: the rest of a full A-buffer list is dropped by design.
+  if (n > kKeepNearest) {
+    n = kKeepNearest;
+    stored = min(stored, kKeepNearest);
+  }
   vec4 c = applyEffect(n, stored);
 #if !defined(EFFECT_DIGEST)
   imageStore(outImage, ivec2(xy), c);

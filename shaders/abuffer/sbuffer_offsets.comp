@@ -5,10 +5,12 @@
 layout(local_size_x = 256) in;
 #include "capture_storage.glsl"
 layout(push_constant) uniform Params { uint n; } params;
+layout(constant_id = 8) const uint kBoundByK = 0u;
 
 void main() {
   uint p = gl_GlobalInvocationID.x;
   if (p >= params.n) return;
-  uint c = pixelWords[p];
+  // kplus_sb sizes each pixel's region by the bounded count min(f(p), k) (7.1.3).
+  uint c = kBoundByK != 0u ? min(pixelWords[p], kK) : pixelWords[p];
   linkWords[p] = c > 0u ? atomicAdd(sharedCounters[p % kCounters], c) : 0u;
 }

@@ -51,6 +51,40 @@ uint fetchFragments(uint p, out uint stored) {
   for (uint i = 0u; i < n; ++i) list[i] = loadNode(start + i);
   return n;
 }
+#elif defined(CAPTURE_KBUFFER)
+// kplus_array, kplus_heap and the classic k-buffer: k slots per pixel, fill in pixelWords.
+uint fetchFragments(uint p, out uint stored) {
+  stored = min(pixelWords[p], kK);
+  uint n = min(stored, kMaxFragments);
+  for (uint i = 0u; i < n; ++i) list[i] = loadNode(p * kK + i);
+  return n;
+}
+#elif defined(CAPTURE_KB_MDT)
+// Slots whose key survived pass 1 and whose payload pass 2 wrote (primitive id != 0).
+uint fetchFragments(uint p, out uint stored) {
+  uint n = 0u;
+  stored = 0u;
+  for (uint i = 0u; i < kK; ++i) {
+    if (linkWords[p * kK + i] == kNoFragment) break;
+    Fragment f = loadNode(p * kK + i);
+    if (fragmentPrimitive(f) == 0u) continue;
+    ++stored;
+    if (n < kMaxFragments) list[n++] = f;
+  }
+  return n;
+}
+#elif defined(CAPTURE_KPLUS_SB)
+uint fetchFragments(uint p, out uint stored) {
+  uint cap = min(pixelWords[p], kK);
+  uint h = p % kCounters;
+  uint a = linkWords[p] + sharedCounters[kCounters + h];
+  uint total = sharedCounters[2u * kCounters];
+  uint base = h <= kCounters / 2u ? a : total - a - cap;
+  stored = base + cap <= kCapacity ? min(fillWords[p], cap) : 0u;
+  uint n = min(stored, kMaxFragments);
+  for (uint i = 0u; i < n; ++i) list[i] = loadNode(base + i);
+  return n;
+}
 #else
 #error "no capture selected"
 #endif

@@ -5,22 +5,30 @@
 //   2 next (ab_linked), offsets (ab_prefix) or addresses (sbuffer), one uint per node/pixel
 //   3 sbuffer shared counters: C[0..S-1], Cpr[S..2S-1], total at [2S]
 //   7 stats (capture_stats.glsl)
+//   8 per-pixel semaphores (k+-buffer spin locks), 9 per-pixel fill counters (kplus_sb)
+// Buffers are coherent: the k+-buffer reads and writes them inside a critical section that
+// other invocations enter after it (Alg. 7.6).
 #ifndef STRATA_CAPTURE_STORAGE_GLSL
 #define STRATA_CAPTURE_STORAGE_GLSL
 #include "fragment.glsl"
 #include "capture_stats.glsl"
-layout(set = 1, binding = 0, std430) buffer PixelWords { uint pixelWords[]; };
-layout(set = 1, binding = 1, std430) buffer Nodes0 { Fragment nodes0[]; };
-layout(set = 1, binding = 4, std430) buffer Nodes1 { Fragment nodes1[]; };
-layout(set = 1, binding = 5, std430) buffer Nodes2 { Fragment nodes2[]; };
-layout(set = 1, binding = 6, std430) buffer Nodes3 { Fragment nodes3[]; };
-layout(set = 1, binding = 2, std430) buffer LinkWords { uint linkWords[]; };
-layout(set = 1, binding = 3, std430) buffer SharedCounters { uint sharedCounters[]; };
+layout(set = 1, binding = 0, std430) coherent buffer PixelWords { uint pixelWords[]; };
+layout(set = 1, binding = 1, std430) coherent buffer Nodes0 { Fragment nodes0[]; };
+layout(set = 1, binding = 4, std430) coherent buffer Nodes1 { Fragment nodes1[]; };
+layout(set = 1, binding = 5, std430) coherent buffer Nodes2 { Fragment nodes2[]; };
+layout(set = 1, binding = 6, std430) coherent buffer Nodes3 { Fragment nodes3[]; };
+layout(set = 1, binding = 2, std430) coherent buffer LinkWords { uint linkWords[]; };
+layout(set = 1, binding = 3, std430) coherent buffer SharedCounters { uint sharedCounters[]; };
+layout(set = 1, binding = 8, std430) coherent buffer LockWords { uint lockWords[]; };
+layout(set = 1, binding = 9, std430) coherent buffer FillWords { uint fillWords[]; };
 
 layout(constant_id = 1) const uint kSlots = 16;        // ab_fixed: slots per pixel
 layout(constant_id = 2) const uint kCapacity = 1u;     // node pool size (ab_linked, ab_prefix, sbuffer)
 layout(constant_id = 3) const uint kCounters = 30u;    // sbuffer: S
 layout(constant_id = 4) const uint kNodesPerRange = 0x7fffffffu;  // nodes per binding range
+layout(constant_id = 5) const uint kK = 8u;             // k-buffer depth
+layout(constant_id = 6) const uint kSpinLimit = 4096u;  // bounded spinning (LAVAPIPE.md loop cap)
+layout(constant_id = 7) const uint kUseHeap = 0u;       // k+-buffer: 0 max-array, 1 max-heap, 2 per pixel (K+B-SB)
 
 Fragment loadNode(uint i) {
   uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;
