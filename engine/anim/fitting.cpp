@@ -1,0 +1,290 @@
+#include "anim/fitting.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
+#include "core/error.h"
+
+namespace strata::anim {
+
+const char* toString(SkinModel m) { return m == SkinModel::Lbs ? "lbs" : "dqs"; }
+const char* toString(FitMethod m) { return m == FitMethod::RestPose ? "rest" : "p2p"; }
+
+Affine34 identityAffine() {
+  Affine34 m = Affine34::Zero();
+  m.leftCols<3>().setIdentity();
+  return m;
+}
+
+Affine34 compose(const Affine34& a, const Affine34& b) {
+  Affine34 r;
+  r.leftCols<3>() = a.leftCols<3>() * b.leftCols<3>();
+  r.col(3) = a.leftCols<3>() * b.col(3) + a.col(3);
+  return r;
+}
+
+namespace {
+
+const Affine34& priorOf(const BonePose& prior, std::size_t b, const Affine34& fallback) {
+  return b < prior.size() ? prior[b] : fallback;
+}
+
+// Normal equations of the all-bones affine fit. The design row of vertex j is
+// a_j = [w_1j (s_j, 1), ..., w_Bj (s_j, 1)] (4B entries, at most 16 non-zero: 4 influences);
+// the three target coordinates share G = sum_j a_j a_j^T, so one factorisation serves
+// all three right-hand sides, and in rest-pose fitting (source = rest for every pose)
+// all poses.
+class AffineSolver {
+ public:
+  AffineSolver(const Eigen::Matrix3Xd& source, const SkinWeights& w, double regularization)
+      : source_(source), w_(w), bones_(w.boneCount) {
+    const int n4 = 4 * bones_;
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n4, n4);
+    for (int j = 0; j < w.vertexCount(); ++j) {
+      const Eigen::Vector4d s(source(0, j), source(1, j), source(2, j), 1.0);
+      for (int a = 0; a < kMaxInfluences; ++a) {
+        const double wa = w.weight(a, j);
+        if (wa == 0.0) continue;
+        for (int b = 0; b < kMaxInfluences; ++b) {
+          const double wb = w.weight(b, j);
+          if (wb == 0.0) continue;
+          g.block<4, 4>(4 * w.bone(a, j), 4 * w.bone(b, j)).noalias() += (wa * wb) * (s * s.transpose());
+        }
+      }
+    }
+    // Tikhonov toward the prior: lambda_b = r * (mean diagonal of bone b's block) plus a
+    // floor r * 1e-3 * (mean over all bones) so that a bone without any vertex is still
+    // determined (it then equals the prior exactly).
+    double meanDiag = g.diagonal().mean();
+    if (!(meanDiag > 0)) meanDiag = 1.0;
+    lambda_.resize(bones_);
+    for (int b = 0; b < bones_; ++b) {
+      lambda_[b] = regularization * (g.block<4, 4>(4 * b, 4 * b).trace() / 4.0 + 1e-3 * meanDiag);
+      g.block<4, 4>(4 * b, 4 * b).diagonal().array() += lambda_[b];
+    }
+    ldlt_.compute(g);
+  }
+
+  BonePose solve(const Eigen::Matrix3Xd& target, const BonePose& prior) const {
+    const Affine34 id = identityAffine();
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(4 * bones_, 3);
+    for (int j = 0; j < w_.vertexCount(); ++j) {
+      const Eigen::Vector4d s(source_(0, j), source_(1, j), source_(2, j), 1.0);
+      const Eigen::RowVector3d d = target.col(j).transpose();
+      for (int a = 0; a < kMaxInfluences; ++a) {
+        const double wa = w_.weight(a, j);
+        if (wa != 0.0) rhs.block<4, 3>(4 * w_.bone(a, j), 0).noalias() += (wa * s) * d;
+      }
+    }
+    for (int b = 0; b < bones_; ++b)
+      rhs.block<4, 3>(4 * b, 0) += lambda_[static_cast<std::size_t>(b)] *
+                                   priorOf(prior, static_cast<std::size_t>(b), id).transpose();
+    const Eigen::MatrixXd x = ldlt_.solve(rhs);
+    BonePose out(static_cast<std::size_t>(bones_));
+    for (int b = 0; b < bones_; ++b) out[static_cast<std::size_t>(b)] = x.block<4, 3>(4 * b, 0).transpose();
+    return out;
+  }
+
+ private:
+  const Eigen::Matrix3Xd& source_;
+  const SkinWeights& w_;
+  int bones_;
+  std::vector<double> lambda_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+};
+
+DualQuatPose dualQuatsOf(const BonePose& bones) {
+  DualQuatPose q;
+  q.reserve(bones.size());
+  for (const auto& m : bones) q.push_back(DualQuat::fromMatrix(m));  // already rigid (fitRigidBones)
+  return q;
+}
+
+void checkInputs(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd>& targets, const SkinWeights& w) {
+  if (targets.empty()) throw InputError("skin fit", "no poses to fit");
+  validateWeights(w, static_cast<int>(rest.cols()), "skin fit weights");
+  if (!rest.allFinite()) throw InputError("skin fit", "rest pose has a non-finite coordinate");
+  for (std::size_t t = 0; t < targets.size(); ++t)
+    if (targets[t].cols() != rest.cols() || !targets[t].allFinite())
+      throw InputError("skin fit", "pose " + std::to_string(t) + " has a wrong vertex count or a non-finite value");
+}
+
+}  // namespace
+
+BonePose fitAffineBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                        double regularization, const BonePose& prior) {
+  return AffineSolver(source, w, regularization).solve(target, prior);
+}
+
+BonePose fitRigidBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                       double regularization, const BonePose& prior) {
+  const int nb = w.boneCount;
+  std::vector<double> sw(static_cast<std::size_t>(nb), 0.0);
+  std::vector<Eigen::Vector3d> ss(static_cast<std::size_t>(nb), Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> st(static_cast<std::size_t>(nb), Eigen::Vector3d::Zero());
+  std::vector<Eigen::Matrix3d> sst(static_cast<std::size_t>(nb), Eigen::Matrix3d::Zero());
+  std::vector<double> sss(static_cast<std::size_t>(nb), 0.0);
+  for (int j = 0; j < w.vertexCount(); ++j)
+    for (int a = 0; a < kMaxInfluences; ++a) {
+      const double wa = w.weight(a, j);
+      if (wa == 0.0) continue;
+      const auto b = static_cast<std::size_t>(w.bone(a, j));
+      sw[b] += wa;
+      ss[b] += wa * source.col(j);
+      st[b] += wa * target.col(j);
+      sst[b].noalias() += wa * source.col(j) * target.col(j).transpose();
+      sss[b] += wa * source.col(j).squaredNorm();
+    }
+  const Affine34 id = identityAffine();
+  BonePose out(static_cast<std::size_t>(nb));
+  for (std::size_t b = 0; b < out.size(); ++b) {
+    const Affine34& p = priorOf(prior, b, id);
+    if (!(sw[b] > 0)) {  // a bone that drives no vertex keeps its prior
+      out[b] = p;
+      continue;
+    }
+    const Eigen::Vector3d cs = ss[b] / sw[b], ct = st[b] / sw[b];
+    // Weighted cross-covariance H = sum w (s - cs)(t - ct)^T; max tr(R H) is Kabsch. The
+    // prior adds lambda tr(R R0^T), i.e. H += lambda R0^T: when H is rank deficient
+    // (collinear or single-vertex bones) the free rotation is taken from the prior.
+    Eigen::Matrix3d h = sst[b] - sw[b] * cs * ct.transpose();
+    const double spread = std::max(sss[b] - sw[b] * cs.squaredNorm(), 0.0);
+    const double lambda = regularization * spread + 1e-12 * (spread + 1e-300);
+    h += lambda * p.leftCols<3>().transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d v = svd.matrixV();
+    if ((v * svd.matrixU().transpose()).determinant() < 0) v.col(2) *= -1.0;  // reflection -> rotation
+    Eigen::Matrix3d r = v * svd.matrixU().transpose();
+    if (!r.allFinite()) r = p.leftCols<3>();
+    out[b].leftCols<3>() = r;
+    out[b].col(3) = ct - r * cs;
+  }
+  return out;
+}
+
+Eigen::Matrix3Xd applyBones(const SkinFit& fit, const Eigen::Matrix3Xd& source, const BonePose& bones) {
+  return fit.model == SkinModel::Lbs ? skinLbs(source, fit.weights, bones)
+                                     : skinDqs(source, fit.weights, dualQuatsOf(bones));
+}
+
+namespace {
+void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const std::function<void(int, int)>& progress) {
+  const int k = static_cast<int>(targets.size());
+  fit.transforms.assign(static_cast<std::size_t>(k), {});
+  const double reg = fit.regularization;
+  if (fit.method == FitMethod::RestPose) {
+    // Baseline: M^t from the rest pose, independently per pose (prior: pose t-1's fit).
+    std::unique_ptr<AffineSolver> solver;
+    if (fit.model == SkinModel::Lbs) solver = std::make_unique<AffineSolver>(fit.rest, fit.weights, reg);
+    for (int t = 0; t < k; ++t) {
+      const BonePose prior = t > 0 ? fit.transforms[static_cast<std::size_t>(t - 1)] : BonePose{};
+      fit.transforms[static_cast<std::size_t>(t)] =
+          solver ? solver->solve(targets[static_cast<std::size_t>(t)], prior)
+                 : fitRigidBones(fit.rest, targets[static_cast<std::size_t>(t)], fit.weights, reg, prior);
+      if (progress) progress(t + 1, k);
+    }
+    return;
+  }
+  // Eq. 4.7-4.8: Q^t maps pose t-1 to pose t. The source is the reproduced pose t-1
+  // (closed loop), so reproduce() gives back exactly what was fitted. Prior: identity,
+  // the natural transform between two close poses (temporal coherence).
+  Eigen::Matrix3Xd source = fit.rest;
+  for (int t = 0; t < k; ++t) {
+    const Eigen::Matrix3Xd& target = targets[static_cast<std::size_t>(t)];
+    BonePose q = fit.model == SkinModel::Lbs ? fitAffineBones(source, target, fit.weights, reg)
+                                             : fitRigidBones(source, target, fit.weights, reg);
+    source = applyBones(fit, source, q);
+    fit.transforms[static_cast<std::size_t>(t)] = std::move(q);
+    if (progress) progress(t + 1, k);
+  }
+}
+}  // namespace
+
+SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd>& targets, const SkinWeights& w,
+                const FitOptions& options) {
+  checkInputs(rest, targets, w);
+  if (!(options.regularization >= 0) || !std::isfinite(options.regularization))
+    throw InputError("skin fit", "regularization must be a finite value >= 0");
+  SkinFit fit;
+  fit.model = options.model;
+  fit.method = options.method;
+  fit.rest = rest;
+  fit.weights = w;
+  fit.regularization = options.regularization;
+  fitInto(fit, targets, options.progress);
+  return fit;
+}
+
+SkinFit fitSkin(const MeshAnimation& anim, const SkinWeights& w, const FitOptions& options) {
+  return fitSkin(anim.rest, anim.poses, w, options);
+}
+
+void refitTransforms(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
+                     const std::function<void(int, int)>& progress) {
+  checkInputs(fit.rest, targets, fit.weights);
+  fitInto(fit, targets, progress);
+}
+
+Affine34 blendedTransform(const SkinFit& fit, const BonePose& bones, int vertex) {
+  if (fit.model == SkinModel::Lbs) return blendMatrix(fit.weights, vertex, bones);
+  return blendDualQuat(fit.weights, vertex, dualQuatsOf(bones)).toMatrix();
+}
+
+void forEachVertexTransform(const SkinFit& fit, const std::function<void(int, const std::vector<Affine34>&)>& f) {
+  const int n = static_cast<int>(fit.rest.cols());
+  std::vector<Affine34> tj(static_cast<std::size_t>(n), identityAffine());
+  std::vector<DualQuat> oj(fit.model == SkinModel::Dqs ? static_cast<std::size_t>(n) : 0, DualQuat::identity());
+  for (int t = 0; t < fit.poseCount(); ++t) {
+    const BonePose& bones = fit.transforms[static_cast<std::size_t>(t)];
+    if (fit.model == SkinModel::Lbs) {
+      for (int j = 0; j < n; ++j) {
+        const Affine34 b = blendMatrix(fit.weights, j, bones);
+        // Eq. 4.9 (p2p): T_j^t = (sum_b w_bj Q_b^t) T_j^(t-1); eq. 4.2 (rest): T_j^t = sum_b w_bj M_b^t.
+        tj[static_cast<std::size_t>(j)] =
+            fit.method == FitMethod::PoseToPose ? compose(b, tj[static_cast<std::size_t>(j)]) : b;
+      }
+    } else {
+      const DualQuatPose dq = dualQuatsOf(bones);
+      for (int j = 0; j < n; ++j) {
+        const DualQuat b = blendDualQuat(fit.weights, j, dq);
+        auto& o = oj[static_cast<std::size_t>(j)];
+        // Eq. 4.10: O_j^t = DLB(Q^t) O_j^(t-1); eq. 4.11's I_j^t is its conjugate inverse,
+        // so the sandwich O v I is the rigid map of the unit dual quaternion O.
+        o = fit.method == FitMethod::PoseToPose ? (b * o).normalized() : b;
+        tj[static_cast<std::size_t>(j)] = o.toMatrix();
+      }
+    }
+    f(t, tj);
+  }
+}
+
+std::vector<Eigen::Matrix3Xd> reproduce(const SkinFit& fit) {
+  std::vector<Eigen::Matrix3Xd> out;
+  out.reserve(static_cast<std::size_t>(fit.poseCount()));
+  forEachVertexTransform(fit, [&](int, const std::vector<Affine34>& tj) {
+    Eigen::Matrix3Xd p(3, fit.rest.cols());
+    for (Eigen::Index j = 0; j < fit.rest.cols(); ++j) {
+      const Affine34& m = tj[static_cast<std::size_t>(j)];
+      p.col(j) = m.leftCols<3>() * fit.rest.col(j) + m.col(3);
+    }
+    out.push_back(std::move(p));
+  });
+  return out;
+}
+
+std::vector<Eigen::Matrix3Xd> reproduceSequential(const SkinFit& fit) {
+  std::vector<Eigen::Matrix3Xd> out;
+  Eigen::Matrix3Xd source = fit.rest;
+  for (const BonePose& bones : fit.transforms) {
+    Eigen::Matrix3Xd p = applyBones(fit, fit.method == FitMethod::PoseToPose ? source : fit.rest, bones);
+    source = p;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace strata::anim

@@ -1,0 +1,99 @@
+// Transformation fitting of thesis 4.1.1: rest-pose fitting (the classic baseline: pose t
+// from the rest pose, eq. 4.1-4.5) and pose-to-pose fitting (eq. 4.7-4.8: pose t from
+// pose t-1), affine for LBS and rigid for DQS; reproduction of any pose from the rest pose
+// by the recursion of eq. 4.9-4.11.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "anim/mesh_animation.h"
+#include "anim/skinning.h"
+
+namespace strata::anim {
+
+enum class SkinModel { Lbs, Dqs };
+enum class FitMethod { RestPose, PoseToPose };
+
+const char* toString(SkinModel m);
+const char* toString(FitMethod m);
+
+struct FitOptions {
+  SkinModel model = SkinModel::Lbs;
+  FitMethod method = FitMethod::PoseToPose;
+  /// Relative Tikhonov weight: every bone's unknowns are pulled toward a prior transform
+  /// with weight `regularization` x (the bone's own mean normal-matrix diagonal). Keeps
+  /// bones with few or coplanar/collinear vertices (rank-deficient normal equations)
+  /// solvable and NaN-free, and changes well-determined bones by O(regularization).
+  double regularization = 1e-7;
+  /// Called after each fitted pose with (poses done, pose count).
+  std::function<void(int, int)> progress;
+};
+
+/// A fitted skinning representation. For FitMethod::RestPose transforms[t] are M^t (rest ->
+/// pose t); for PoseToPose they are Q^t (pose t-1 -> pose t; Q^0 from the rest pose, the
+/// thesis' Q^1). With SkinModel::Dqs every transform is rigid (rotation part orthonormal,
+/// det +1) and is used as a dual quaternion.
+struct SkinFit {
+  SkinModel model = SkinModel::Lbs;
+  FitMethod method = FitMethod::PoseToPose;
+  Eigen::Matrix3Xd rest;  // reference pose (corrected in place by vertex corrections)
+  SkinWeights weights;
+  std::vector<BonePose> transforms;
+  double regularization = 1e-7;
+
+  int poseCount() const { return static_cast<int>(transforms.size()); }
+  int boneCount() const { return weights.boneCount; }
+};
+
+/// Weighted affine fit of all bones at once: argmin_M sum_j |sum_b w_bj M_b [s_j;1] - d_j|^2
+/// + Tikhonov toward `prior` (identity when empty). Normal equations (4B x 4B, shared by
+/// the three coordinates) solved by LDLT.
+BonePose fitAffineBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                        double regularization, const BonePose& prior = {});
+/// Per bone rigid fit by weighted Kabsch (SVD of the weighted cross-covariance, weights
+/// w_bj), reflections removed (det fixed to +1), a Tikhonov term toward `prior`'s rotation
+/// so that degenerate (collinear, single-vertex, empty) bones stay determined.
+BonePose fitRigidBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                       double regularization, const BonePose& prior = {});
+
+/// Fits every pose of `targets` (the original poses). Pose-to-pose fitting is closed loop:
+/// Q^t maps the *reproduced* pose t-1 to the original pose t, so a fitting error of one
+/// pose is corrected at the next instead of accumulating along the chain (the composed
+/// transforms never drift beyond a per-pose fit's error).
+SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd>& targets, const SkinWeights& w,
+                const FitOptions& options);
+SkinFit fitSkin(const MeshAnimation& anim, const SkinWeights& w, const FitOptions& options);
+
+/// Refits fit.transforms for the current fit.rest and fit.weights (used after weight
+/// corrections).
+void refitTransforms(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
+                     const std::function<void(int, int)>& progress = {});
+
+/// One pose's bone transform applied to a vertex by the fit's model: LBS blend (eq. 4.2) or
+/// DLB (eq. 4.4) as an affine 3x4 (rigid for DQS).
+Affine34 blendedTransform(const SkinFit& fit, const BonePose& bones, int vertex);
+
+/// Calls f(t, T) for t = 0..k-1 with T[j] the per-vertex transform from the rest pose to
+/// pose t: for RestPose the blend of M^t; for PoseToPose the recursion T_j^t =
+/// (sum_b w_bj Q_b^t) T_j^(t-1) of eq. 4.9 (LBS) or O_j^t = DLB(Q^t) O_j^(t-1) of eq.
+/// 4.10-4.11 (DQS, composed as unit dual quaternions, renormalised each step).
+void forEachVertexTransform(const SkinFit& fit, const std::function<void(int, const std::vector<Affine34>&)>& f);
+
+/// All poses reproduced from fit.rest through forEachVertexTransform.
+std::vector<Eigen::Matrix3Xd> reproduce(const SkinFit& fit);
+
+/// The same poses by applying the fitted transforms step by step (eq. 4.7-4.8 literally:
+/// pose t skinned from pose t-1). Equal to reproduce() up to rounding; a check on eq. 4.9.
+std::vector<Eigen::Matrix3Xd> reproduceSequential(const SkinFit& fit);
+
+/// Applies one pose's bones to `source` by the fit's model (LBS or DQS).
+Eigen::Matrix3Xd applyBones(const SkinFit& fit, const Eigen::Matrix3Xd& source, const BonePose& bones);
+
+Affine34 compose(const Affine34& a, const Affine34& b);  // a after b
+Affine34 identityAffine();
+
+}  // namespace strata::anim
