@@ -58,8 +58,8 @@ SkinTestData makeRigidChain(const ChainOptions& o) {
     const int b = std::clamp(static_cast<int>(std::floor(x)), 0, o.bones - 1);
     // Nearest interior joint and the blend across it (smoothstep of the signed distance).
     const int joint = std::clamp(static_cast<int>(std::lround(x)), 1, std::max(1, o.bones - 1));
-    const double s = (x - joint) / o.blendWidth;
-    if (o.bones > 1 && std::abs(s) < 1.0) {
+    const double s = o.blendWidth > 0 ? (x - joint) / o.blendWidth : 2.0;
+    if (o.bones > 1 && o.blendWidth > 0 && std::abs(s) < 1.0) {
       const double u = 0.5 * (s + 1.0), child = u * u * (3.0 - 2.0 * u);
       d.weights.bone(0, j) = child >= 0.5 ? joint : joint - 1;
       d.weights.bone(1, j) = child >= 0.5 ? joint - 1 : joint;
@@ -115,6 +115,36 @@ MeshAnimation makeDeformableTube(int poses, int rings, int ringVertices) {
       q.z() += 0.2 * std::sin(2.0 * ph) * x * x * 0.2;
       q.x() *= 1.0 + 0.1 * std::sin(ph);                                     // stretch
       p.col(j) = q;
+    }
+    a.poses.push_back(std::move(p));
+  }
+  return a;
+}
+
+MeshAnimation makeWindingTube(int poses, double turns, int rings, int ringVertices) {
+  const double length = 4.0;
+  Tube tube = makeTube(length, rings, ringVertices, 0.3);
+  MeshAnimation a;
+  a.name = "winding-tube";
+  a.rest = tube.rest;
+  a.faces = tube.faces;
+  for (int t = 0; t < poses; ++t) {
+    const double u = poses > 1 ? static_cast<double>(t + 1) / poses : 1.0;
+    const double kappa = 0.6 * u;  // arc curvature grows over time
+    Eigen::Matrix3Xd p(3, a.rest.cols());
+    for (Eigen::Index j = 0; j < a.rest.cols(); ++j) {
+      const Eigen::Vector3d v = a.rest.col(j);
+      const double x = v.x();
+      const double twist = 2.0 * M_PI * turns * u * (x / length);
+      const double c = std::cos(twist), s = std::sin(twist);
+      const double y = c * v.y() - s * v.z(), z = s * v.y() + c * v.z();
+      // Bend in the x-y plane: the axis point at arc length x, the cross-section's y
+      // along the arc normal.
+      const double ang = kappa * x;
+      const double r = 1.0 / kappa;
+      const Eigen::Vector3d axis(r * std::sin(ang), r * (1.0 - std::cos(ang)), 0.0);
+      const Eigen::Vector3d normal(-std::sin(ang), std::cos(ang), 0.0);
+      p.col(j) = axis + y * normal + Eigen::Vector3d(0, 0, z);
     }
     a.poses.push_back(std::move(p));
   }

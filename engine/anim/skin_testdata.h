@@ -39,4 +39,10 @@ SkinTestData makeRigidChain(const ChainOptions& options);
 /// bones cannot reproduce it exactly (the "highly deformable" case of chapter 4).
 MeshAnimation makeDeformableTube(int poses, int rings = 40, int ringVertices = 12);
 
+/// A tube that winds up far from its rest shape: the twist about its axis grows along x
+/// and over time to `turns` full turns at the tip in the last pose, while the tube bends
+/// into an arc. The case where rest-pose fitting suffers most (blending bone transforms
+/// that differ by large rotations) and pose-to-pose fitting only blends small steps.
+MeshAnimation makeWindingTube(int poses, double turns = 1.0, int rings = 40, int ringVertices = 12);
+
 }  // namespace strata::anim
