@@ -162,7 +162,7 @@ std::vector<int> clusterByTrajectories(const MeshAnimation& a, const ClusterOpti
   const auto nb = vertexNeighbours(a.faces, n);
   enforceConnectivity(label, nb, opt.bones);
   for (int it = 0; it < opt.iterations; ++it) {
-    const auto motions = labelMotions(a, label, opt.bones, poses, 1e-7);
+    const auto motions = labelMotions(a, label, opt.bones, poses, 1e-9);
     std::vector<int> next(label.size());
     std::vector<double> best(label.size(), std::numeric_limits<double>::infinity());
     std::vector<int> used(static_cast<std::size_t>(opt.bones), 0);

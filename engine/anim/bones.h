@@ -29,7 +29,7 @@ std::vector<int> clusterByTrajectories(const MeshAnimation& anim, const ClusterO
 
 struct SegmentWeightOptions {
   int samplePoses = 24;
-  double regularization = 1e-7;
+  double regularization = 1e-9;
 };
 
 /// Bones at segments: segment s becomes bone s (ids must be 0..S-1, every id used). Each

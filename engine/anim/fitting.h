@@ -28,7 +28,7 @@ struct FitOptions {
   /// with weight `regularization` x (the bone's own mean normal-matrix diagonal). Keeps
   /// bones with few or coplanar/collinear vertices (rank-deficient normal equations)
   /// solvable and NaN-free, and changes well-determined bones by O(regularization).
-  double regularization = 1e-7;
+  double regularization = 1e-9;
   /// Called after each fitted pose with (poses done, pose count).
   std::function<void(int, int)> progress;
 };
@@ -43,7 +43,7 @@ struct SkinFit {
   Eigen::Matrix3Xd rest;  // reference pose (corrected in place by vertex corrections)
   SkinWeights weights;
   std::vector<BonePose> transforms;
-  double regularization = 1e-7;
+  double regularization = 1e-9;
 
   int poseCount() const { return static_cast<int>(transforms.size()); }
   int boneCount() const { return weights.boneCount; }

@@ -54,7 +54,15 @@ struct Trs {
   Eigen::Quaterniond parentRot, childRot;
 };
 
-Trs decompose(const Affine34& m) {
+Trs decompose(const Affine34& m, bool rigidBone) {
+  if (rigidBone) {  // DQS bones are rotations: no scale, the joint node stays identity
+    Trs r;
+    r.t = m.col(3);
+    r.s = Eigen::Vector3d::Ones();
+    r.parentRot = Eigen::Quaterniond(Eigen::Matrix3d(m.leftCols<3>())).normalized();
+    r.childRot = Eigen::Quaterniond::Identity();
+    return r;
+  }
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(m.leftCols<3>(), Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d u = svd.matrixU(), v = svd.matrixV();
   if (u.determinant() < 0) u.col(2) *= -1;
@@ -164,7 +172,7 @@ GltfExportReport exportGltf(const std::string& path, const SkinFit& fit, const E
     std::vector<float> tr, rot, sc, crot;
     Eigen::Quaterniond prevP, prevC;
     for (std::size_t t = 0; t < k; ++t) {
-      const Trs d = decompose(bones[t][b]);
+      const Trs d = decompose(bones[t][b], fit.model == SkinModel::Dqs);
       for (int i = 0; i < 3; ++i) tr.push_back(static_cast<float>(d.t[i]));
       for (int i = 0; i < 3; ++i) sc.push_back(static_cast<float>(d.s[i]));
       pushQuat(rot, d.parentRot, t ? &prevP : nullptr);
@@ -173,7 +181,7 @@ GltfExportReport exportGltf(const std::string& path, const SkinFit& fit, const E
       prevC = Eigen::Quaterniond(crot[crot.size() - 1], crot[crot.size() - 4], crot[crot.size() - 3], crot[crot.size() - 2]);
     }
     const int parentNode = static_cast<int>(2 + 2 * b), jointNode = parentNode + 1;
-    const Trs d0 = decompose(bones[0][b]);
+    const Trs d0 = decompose(bones[0][b], fit.model == SkinModel::Dqs);
     nodes.push_back({{"name", "bone" + std::to_string(b) + "_frame"},
                      {"children", {jointNode}},
                      {"translation", {d0.t.x(), d0.t.y(), d0.t.z()}},
