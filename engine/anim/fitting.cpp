@@ -197,7 +197,7 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const s
     const Eigen::Matrix3Xd& target = targets[static_cast<std::size_t>(t)];
     BonePose q = fit.model == SkinModel::Lbs ? fitAffineBones(source, target, fit.weights, reg)
                                              : fitRigidBones(source, target, fit.weights, reg);
-    source = applyBones(fit, source, q);
+    source = fit.closedLoop ? applyBones(fit, source, q) : target;
     fit.transforms[static_cast<std::size_t>(t)] = std::move(q);
     if (progress) progress(t + 1, k);
   }
@@ -215,6 +215,7 @@ SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd
   fit.rest = rest;
   fit.weights = w;
   fit.regularization = options.regularization;
+  fit.closedLoop = options.closedLoop;
   fitInto(fit, targets, options.progress);
   return fit;
 }

@@ -29,6 +29,10 @@ struct FitOptions {
   /// bones with few or coplanar/collinear vertices (rank-deficient normal equations)
   /// solvable and NaN-free, and changes well-determined bones by O(regularization).
   double regularization = 1e-9;
+  /// Pose-to-pose only: true fits Q^t from the reproduced pose t-1 (closed loop, the
+  /// default); false from the original pose t-1 (open loop, eq. 4.7 read literally), kept
+  /// to measure how much the reproduction then drifts.
+  bool closedLoop = true;
   /// Called after each fitted pose with (poses done, pose count).
   std::function<void(int, int)> progress;
 };
@@ -44,6 +48,7 @@ struct SkinFit {
   SkinWeights weights;
   std::vector<BonePose> transforms;
   double regularization = 1e-9;
+  bool closedLoop = true;
 
   int poseCount() const { return static_cast<int>(transforms.size()); }
   int boneCount() const { return weights.boneCount; }

@@ -112,6 +112,10 @@ TEST(SkinFitting, LongChainDoesNotDrift) {
     EXPECT_LT(last, 1.5 * first) << toString(model);
     const SkinFit direct = fitSkin(d.anim, d.weights, opts(model, FitMethod::RestPose));
     EXPECT_LT(erms(d.anim, f), 1.5 * erms(d.anim, direct)) << toString(model);
+    // Fitting from the original pose t-1 (open loop) lets the fitting errors accumulate.
+    FitOptions open = opts(model, FitMethod::PoseToPose);
+    open.closedLoop = false;
+    EXPECT_GT(erms(d.anim, fitSkin(d.anim, d.weights, open)), erms(d.anim, f)) << toString(model);
   }
 }
 

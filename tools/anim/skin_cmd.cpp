@@ -2,6 +2,7 @@
 // chapter 4) and writes it as glTF 2.0 with a skin and an animation.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -81,6 +82,7 @@ int runSkin(const std::vector<std::string>& args) {
     else if (a == "--bones") bones = parseInt(a, value(), 1);
     else if (a == "--poses") poses = parseInt(a, value(), 1);
     else if (a == "--segments") segFile = value();
+    else if (a == "--open-loop") fo.closedLoop = false;
     else if (a == "--weights") {
       weightsSource = value();
       if (weightsSource != "segments" && weightsSource != "ground-truth")
@@ -122,6 +124,11 @@ int runSkin(const std::vector<std::string>& args) {
   if (weightsSource == "segments" && bones == 0 && segFile.empty())
     throw InputError(kCmd, "--bones N (or --segments FILE) is required");
 
+  {  // fail before a long fit, not after it
+    const std::filesystem::path parent = std::filesystem::absolute(out).parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(parent, ec)) throw InputError(out, "output folder does not exist");
+  }
   Stopwatch sw;
   GroundTruthSkin gt;
   MeshAnimation anim;
@@ -182,6 +189,6 @@ int runSkin(const std::vector<std::string>& args) {
 const strata::tools::RegisterAnimCommand reg(
     "skin", {"fit LBS/DQS skinning (rest-pose or pose-to-pose, corrections) and write glTF: --anim DIR --bones N "
              "--method {rest,p2p} --model {lbs,dqs} [--corrections vertex,weights] [--poses K] [--segments FILE] "
-             "[--weights segments|ground-truth] --out FILE",
+             "[--weights segments|ground-truth] [--open-loop] --out FILE",
              runSkin});
 }  // namespace
