@@ -172,6 +172,86 @@ Eigen::Matrix3Xd applyBones(const SkinFit& fit, const Eigen::Matrix3Xd& source, 
 }
 
 namespace {
+
+// One forward sweep of the sequence-level refinement of PoseToPose LBS (FitOptions::
+// refineSweeps). Per vertex the cost-to-go q_t(x) = x^T H x - 2 g^T x (+ const) of the
+// poses t..k-1 given x_j^t = x, stored as 6 + 3 numbers per vertex and pose.
+void refineSweep(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const std::function<void(int, int)>& progress) {
+  const int k = fit.poseCount();
+  const int n = static_cast<int>(fit.rest.cols());
+  const int nb = fit.boneCount();
+  const SkinWeights& w = fit.weights;
+  std::vector<Eigen::Matrix<double, 9, Eigen::Dynamic>> cost(static_cast<std::size_t>(k));
+  {
+    std::vector<Eigen::Matrix3d> h(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
+    std::vector<Eigen::Vector3d> g(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j) g[static_cast<std::size_t>(j)] = targets[static_cast<std::size_t>(k - 1)].col(j);
+    for (int t = k - 1; t >= 0; --t) {
+      if (t < k - 1) {
+        const BonePose& next = fit.transforms[static_cast<std::size_t>(t + 1)];
+        for (int j = 0; j < n; ++j) {
+          const Affine34 step = blendMatrix(w, j, next);
+          const Eigen::Matrix3d nn = step.leftCols<3>();
+          auto& hj = h[static_cast<std::size_t>(j)];
+          auto& gj = g[static_cast<std::size_t>(j)];
+          gj = targets[static_cast<std::size_t>(t)].col(j) + nn.transpose() * (gj - hj * step.col(3));
+          hj = Eigen::Matrix3d::Identity() + nn.transpose() * hj * nn;
+        }
+      }
+      auto& c = cost[static_cast<std::size_t>(t)];
+      c.resize(9, n);
+      for (int j = 0; j < n; ++j) {
+        const auto& hj = h[static_cast<std::size_t>(j)];
+        c.col(j) << hj(0, 0), hj(1, 1), hj(2, 2), hj(0, 1), hj(0, 2), hj(1, 2), g[static_cast<std::size_t>(j)];
+      }
+    }
+  }
+  Eigen::Matrix3Xd source = fit.rest;  // x^(t-1) with the already refined steps
+  const int dim = 12 * nb;
+  for (int t = 0; t < k; ++t) {
+    const auto& c = cost[static_cast<std::size_t>(t)];
+    Eigen::MatrixXd lhs = Eigen::MatrixXd::Zero(dim, dim);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(dim);
+    for (int j = 0; j < n; ++j) {
+      Eigen::Matrix3d hj;
+      hj << c(0, j), c(3, j), c(4, j), c(3, j), c(1, j), c(5, j), c(4, j), c(5, j), c(2, j);
+      const Eigen::Vector3d gj = c.col(j).tail<3>();
+      const Eigen::Vector4d s(source(0, j), source(1, j), source(2, j), 1.0);
+      const Eigen::Matrix4d ss = s * s.transpose();
+      for (int a = 0; a < kMaxInfluences; ++a) {
+        const double wa = w.weight(a, j);
+        if (wa == 0.0) continue;
+        const int ba = w.bone(a, j);
+        // rhs block a: w_a vec(g s^T) (column-major vec of a 3x4 matrix).
+        for (int cc = 0; cc < 4; ++cc) rhs.segment<3>(12 * ba + 3 * cc) += (wa * s[cc]) * gj;
+        for (int b = 0; b < kMaxInfluences; ++b) {
+          const double wb = w.weight(b, j);
+          if (wb == 0.0) continue;
+          const int bb = w.bone(b, j);
+          // block (a, b): w_a w_b (s s^T) kron H.
+          for (int c1 = 0; c1 < 4; ++c1)
+            for (int c2 = 0; c2 < 4; ++c2)
+              lhs.block<3, 3>(12 * ba + 3 * c1, 12 * bb + 3 * c2).noalias() += (wa * wb * ss(c1, c2)) * hj;
+        }
+      }
+    }
+    BonePose& q = fit.transforms[static_cast<std::size_t>(t)];
+    double meanDiag = lhs.diagonal().mean();
+    if (!(meanDiag > 0)) meanDiag = 1.0;
+    for (int b = 0; b < nb; ++b) {
+      const double lambda = fit.regularization * (lhs.block<12, 12>(12 * b, 12 * b).trace() / 12.0 + 1e-3 * meanDiag);
+      lhs.block<12, 12>(12 * b, 12 * b).diagonal().array() += lambda;
+      rhs.segment<12>(12 * b) += lambda * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(q[static_cast<std::size_t>(b)].data());
+    }
+    const Eigen::VectorXd x = lhs.ldlt().solve(rhs);
+    if (x.allFinite())
+      for (int b = 0; b < nb; ++b)
+        q[static_cast<std::size_t>(b)] = Eigen::Map<const Affine34>(x.data() + 12 * b);
+    source = skinLbs(source, w, q);
+    if (progress) progress(t + 1, k);
+  }
+}
+
 void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const std::function<void(int, int)>& progress) {
   const int k = static_cast<int>(targets.size());
   fit.transforms.assign(static_cast<std::size_t>(k), {});
@@ -201,6 +281,8 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const s
     fit.transforms[static_cast<std::size_t>(t)] = std::move(q);
     if (progress) progress(t + 1, k);
   }
+  if (fit.model == SkinModel::Lbs)
+    for (int sweep = 0; sweep < fit.refineSweeps; ++sweep) refineSweep(fit, targets, progress);
 }
 }  // namespace
 
@@ -216,6 +298,7 @@ SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd
   fit.weights = w;
   fit.regularization = options.regularization;
   fit.closedLoop = options.closedLoop;
+  fit.refineSweeps = std::max(0, options.refineSweeps);
   fitInto(fit, targets, options.progress);
   return fit;
 }

@@ -33,6 +33,15 @@ struct FitOptions {
   /// default); false from the original pose t-1 (open loop, eq. 4.7 read literally), kept
   /// to measure how much the reproduction then drifts.
   bool closedLoop = true;
+  /// Pose-to-pose LBS only (an extension, not in the thesis): after the greedy pass, this
+  /// many forward sweeps of block coordinate descent on the whole sequence's error. Q^t
+  /// moves every later pose, so each block step minimises sum_{s>=t} |x_j^s - v_j^s|^2
+  /// over Q^t. With the later steps fixed x_j^s is affine in x_j^t, so the cost-to-go of
+  /// each vertex is a quadratic x^T H_j^t x - 2 g_j^t . x, found by a backward recursion
+  /// (H^t = I + N^T H^(t+1) N, g^t = v^t + N^T (g^(t+1) - H^(t+1) d) for the step x -> N x + d);
+  /// the block step is then one linear least squares (12B unknowns). Each step is exact
+  /// (with the Tikhonov term toward the current Q^t), so the total error never rises.
+  int refineSweeps = 0;
   /// Called after each fitted pose with (poses done, pose count).
   std::function<void(int, int)> progress;
 };
@@ -49,6 +58,7 @@ struct SkinFit {
   std::vector<BonePose> transforms;
   double regularization = 1e-9;
   bool closedLoop = true;
+  int refineSweeps = 0;
 
   int poseCount() const { return static_cast<int>(transforms.size()); }
   int boneCount() const { return weights.boneCount; }

@@ -223,3 +223,24 @@ TEST(SkinBones, RejectsBadSegmentsAndBoneCounts) {
   co.bones = d.anim.vertexCount() + 1;
   EXPECT_THROW(clusterByTrajectories(d.anim, co), strata::InputError);
 }
+
+TEST(SkinFitting, SequenceRefinementNeverRaisesTheError) {
+  // FitOptions::refineSweeps (p2p LBS): block coordinate descent on the whole sequence,
+  // each step exact, so the error falls monotonically from the greedy closed-loop fit.
+  const MeshAnimation a = makeDeformableTube(20, 20, 8);
+  ClusterOptions co;
+  co.bones = 5;
+  const SkinWeights w = weightsFromSegments(a, clusterByTrajectories(a, co));
+  double previous = 1e300;
+  for (int sweeps : {0, 1, 2, 4}) {
+    FitOptions o = opts(SkinModel::Lbs, FitMethod::PoseToPose);
+    o.refineSweeps = sweeps;
+    const SkinFit f = fitSkin(a, w, o);
+    const double e = erms(a, f);
+    EXPECT_LE(e, previous + 1e-9) << sweeps;
+    if (sweeps == 1) EXPECT_LT(e, 0.97 * previous);
+    previous = e;
+    const auto r = reproduce(f), s = reproduceSequential(f);
+    for (std::size_t t = 0; t < r.size(); ++t) ASSERT_LT((r[t] - s[t]).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}

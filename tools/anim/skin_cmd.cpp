@@ -83,6 +83,7 @@ int runSkin(const std::vector<std::string>& args) {
     else if (a == "--poses") poses = parseInt(a, value(), 1);
     else if (a == "--segments") segFile = value();
     else if (a == "--open-loop") fo.closedLoop = false;
+    else if (a == "--refine") fo.refineSweeps = parseInt(a, value(), 0);
     else if (a == "--weights") {
       weightsSource = value();
       if (weightsSource != "segments" && weightsSource != "ground-truth")
@@ -162,6 +163,8 @@ int runSkin(const std::vector<std::string>& args) {
     std::printf("  weights         %8.3f s\n", sw.lap());
   }
 
+  if (fo.refineSweeps > 0 && (fo.method != FitMethod::PoseToPose || fo.model != SkinModel::Lbs))
+    throw InputError(kCmd, "--refine applies to --method p2p --model lbs only");
   fo.progress = [](int d, int t) { progressLine("fit", d, t); };
   SkinFit fit = fitSkin(anim, weights, fo);
   std::printf("  fit %-4s %-3s    %8.3f s\n", toString(fo.method), toString(fo.model), sw.lap());
@@ -189,6 +192,6 @@ int runSkin(const std::vector<std::string>& args) {
 const strata::tools::RegisterAnimCommand reg(
     "skin", {"fit LBS/DQS skinning (rest-pose or pose-to-pose, corrections) and write glTF: --anim DIR --bones N "
              "--method {rest,p2p} --model {lbs,dqs} [--corrections vertex,weights] [--poses K] [--segments FILE] "
-             "[--weights segments|ground-truth] [--open-loop] --out FILE",
+             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] --out FILE",
              runSkin});
 }  // namespace
