@@ -5,6 +5,7 @@
 #include <memory>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include "core/error.h"
@@ -166,6 +167,114 @@ BonePose fitRigidBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& t
   return out;
 }
 
+double refineDqsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                      BonePose& bones, int iterations, double regularization) {
+  const int n = static_cast<int>(source.cols());
+  const int nb = w.boneCount;
+  auto squaredError = [&](const BonePose& b) {
+    return (skinDqs(source, w, dualQuatsOf(b)) - target).squaredNorm();
+  };
+  double err = squaredError(bones);
+  if (iterations <= 0 || n == 0) return err;
+  // Pivot of each bone's rotation parameters: its weighted centroid (decouples rotation
+  // from translation); finite-difference steps relative to the model size.
+  std::vector<Eigen::Vector3d> centre(static_cast<std::size_t>(nb), Eigen::Vector3d::Zero());
+  std::vector<double> mass(static_cast<std::size_t>(nb), 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int a = 0; a < kMaxInfluences; ++a) {
+      const auto b = static_cast<std::size_t>(w.bone(a, j));
+      centre[b] += w.weight(a, j) * source.col(j);
+      mass[b] += w.weight(a, j);
+    }
+  for (std::size_t b = 0; b < centre.size(); ++b)
+    if (mass[b] > 0) centre[b] /= mass[b];
+  const Eigen::Vector3d mean = source.rowwise().mean();  // evaluated once (lazily it is O(n^2))
+  const double scale = std::max((source.colwise() - mean).colwise().norm().maxCoeff(), 1e-12);
+  const double hRot = 1e-6, hTr = 1e-6 * scale;
+  // A perturbation p (6) of bone b: x -> R(p_rot) (x - c) + c + p_tr applied after the bone.
+  auto perturb = [&](const Affine34& m, const Eigen::Matrix<double, 6, 1>& p, const Eigen::Vector3d& c) {
+    const double angle = p.head<3>().norm();
+    Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+    if (angle > 0) r = Eigen::AngleAxisd(angle, p.head<3>() / angle).toRotationMatrix();
+    Affine34 d;
+    d.leftCols<3>() = r;
+    d.col(3) = c - r * c + p.tail<3>();
+    return compose(d, m);
+  };
+  double mu = 1e-3;
+  const int dim = 6 * nb;
+  for (int it = 0; it < iterations; ++it) {
+    const DualQuatPose dq = dualQuatsOf(bones);
+    // The 6 perturbed dual quaternions of every bone.
+    std::vector<DualQuat> pert(static_cast<std::size_t>(dim));
+    for (int b = 0; b < nb; ++b)
+      for (int p = 0; p < 6; ++p) {
+        Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
+        v[p] = p < 3 ? hRot : hTr;
+        // The bone's centroid after the bone's motion: where its rotation pivots now.
+        const Affine34& m = bones[static_cast<std::size_t>(b)];
+        const Eigen::Vector3d c = m.leftCols<3>() * centre[static_cast<std::size_t>(b)] + m.col(3);
+        pert[static_cast<std::size_t>(6 * b + p)] = DualQuat::fromMatrix(nearestRigid(perturb(m, v, c)));
+      }
+    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(dim, dim);
+    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(dim);
+    DualQuatPose local = dq;
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector3d base = blendDualQuat(w, j, dq).transformPoint(source.col(j));
+      const Eigen::Vector3d r = base - target.col(j);
+      Eigen::Matrix<double, 3, 24> jac;
+      int idx[24];
+      int cols = 0;
+      for (int a = 0; a < kMaxInfluences; ++a) {
+        if (w.weight(a, j) == 0.0) continue;
+        const int b = w.bone(a, j);
+        bool seen = false;
+        for (int c = 0; c < cols; c += 6) seen |= idx[c] == 6 * b;
+        if (seen) continue;
+        for (int p = 0; p < 6; ++p) {
+          local[static_cast<std::size_t>(b)] = pert[static_cast<std::size_t>(6 * b + p)];
+          const Eigen::Vector3d moved = blendDualQuat(w, j, local).transformPoint(source.col(j));
+          jac.col(cols) = (moved - base) / (p < 3 ? hRot : hTr);
+          idx[cols++] = 6 * b + p;
+        }
+        local[static_cast<std::size_t>(b)] = dq[static_cast<std::size_t>(b)];
+      }
+      for (int x = cols; x < 24; ++x) jac.col(x).setZero();
+      const Eigen::Matrix<double, 24, 24> local2 = jac.transpose() * jac;  // fixed size: no allocation
+      const Eigen::Matrix<double, 24, 1> localR = jac.transpose() * r;
+      for (int x = 0; x < cols; ++x) {
+        jtr[idx[x]] += localR[x];
+        for (int y = 0; y < cols; ++y) jtj(idx[x], idx[y]) += local2(x, y);
+      }
+    }
+    const double meanDiag = std::max(jtj.diagonal().mean(), 1e-300);
+    bool improved = false;
+    for (int attempt = 0; attempt < 4 && !improved; ++attempt) {
+      Eigen::MatrixXd a = jtj;
+      a.diagonal() += mu * jtj.diagonal() + Eigen::VectorXd::Constant(dim, (regularization + 1e-12) * meanDiag);
+      const Eigen::VectorXd step = a.ldlt().solve(-jtr);
+      if (!step.allFinite()) break;
+      BonePose trial = bones;
+      for (int b = 0; b < nb; ++b) {
+        const Affine34& m = bones[static_cast<std::size_t>(b)];
+        const Eigen::Vector3d c = m.leftCols<3>() * centre[static_cast<std::size_t>(b)] + m.col(3);
+        trial[static_cast<std::size_t>(b)] = nearestRigid(perturb(m, step.segment<6>(6 * b), c));
+      }
+      const double e = squaredError(trial);
+      if (e < err) {
+        bones = std::move(trial);
+        err = e;
+        mu = std::max(mu / 3.0, 1e-9);
+        improved = true;
+      } else {
+        mu *= 8.0;
+      }
+    }
+    if (!improved) break;
+  }
+  return err;
+}
+
 Eigen::Matrix3Xd applyBones(const SkinFit& fit, const Eigen::Matrix3Xd& source, const BonePose& bones) {
   return fit.model == SkinModel::Lbs ? skinLbs(source, fit.weights, bones)
                                      : skinDqs(source, fit.weights, dualQuatsOf(bones));
@@ -262,9 +371,10 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const s
     if (fit.model == SkinModel::Lbs) solver = std::make_unique<AffineSolver>(fit.rest, fit.weights, reg);
     for (int t = 0; t < k; ++t) {
       const BonePose prior = t > 0 ? fit.transforms[static_cast<std::size_t>(t - 1)] : BonePose{};
-      fit.transforms[static_cast<std::size_t>(t)] =
-          solver ? solver->solve(targets[static_cast<std::size_t>(t)], prior)
-                 : fitRigidBones(fit.rest, targets[static_cast<std::size_t>(t)], fit.weights, reg, prior);
+      const Eigen::Matrix3Xd& target = targets[static_cast<std::size_t>(t)];
+      BonePose bones = solver ? solver->solve(target, prior) : fitRigidBones(fit.rest, target, fit.weights, reg, prior);
+      if (!solver) refineDqsBones(fit.rest, target, fit.weights, bones, fit.dqsIterations, reg);
+      fit.transforms[static_cast<std::size_t>(t)] = std::move(bones);
       if (progress) progress(t + 1, k);
     }
     return;
@@ -277,6 +387,7 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const s
     const Eigen::Matrix3Xd& target = targets[static_cast<std::size_t>(t)];
     BonePose q = fit.model == SkinModel::Lbs ? fitAffineBones(source, target, fit.weights, reg)
                                              : fitRigidBones(source, target, fit.weights, reg);
+    if (fit.model == SkinModel::Dqs) refineDqsBones(source, target, fit.weights, q, fit.dqsIterations, reg);
     source = fit.closedLoop ? applyBones(fit, source, q) : target;
     fit.transforms[static_cast<std::size_t>(t)] = std::move(q);
     if (progress) progress(t + 1, k);
@@ -299,6 +410,8 @@ SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd
   fit.regularization = options.regularization;
   fit.closedLoop = options.closedLoop;
   fit.refineSweeps = std::max(0, options.refineSweeps);
+  fit.dqsIterations = options.dqsIterations >= 0 ? options.dqsIterations
+                                                 : (options.method == FitMethod::RestPose ? 1 : 0);
   fitInto(fit, targets, options.progress);
   return fit;
 }

@@ -42,6 +42,13 @@ struct FitOptions {
   /// the block step is then one linear least squares (12B unknowns). Each step is exact
   /// (with the Tikhonov term toward the current Q^t), so the total error never rises.
   int refineSweeps = 0;
+  /// DQS only: Levenberg-Marquardt iterations on the actual DQS objective after the
+  /// per-bone Kabsch start (which ignores the blend), 6 parameters per bone (rotation about
+  /// the bone's weighted centroid, translation), Jacobian by forward differences; a step
+  /// is kept only when it lowers the pose's error. 0 = Kabsch only; -1 = automatic: 1 for
+  /// rest-pose fits (on horse the 2nd and 3rd add < 0.1 %), 0 for p2p (measured on samba and pcow: the greedy per-step gain of
+  /// p2p raises the whole sequence's error there, on horse it lowers it).
+  int dqsIterations = -1;
   /// Called after each fitted pose with (poses done, pose count).
   std::function<void(int, int)> progress;
 };
@@ -59,6 +66,7 @@ struct SkinFit {
   double regularization = 1e-9;
   bool closedLoop = true;
   int refineSweeps = 0;
+  int dqsIterations = 0;  // resolved (never -1)
 
   int poseCount() const { return static_cast<int>(transforms.size()); }
   int boneCount() const { return weights.boneCount; }
@@ -104,6 +112,11 @@ std::vector<Eigen::Matrix3Xd> reproduce(const SkinFit& fit);
 /// The same poses by applying the fitted transforms step by step (eq. 4.7-4.8 literally:
 /// pose t skinned from pose t-1). Equal to reproduce() up to rounding; a check on eq. 4.9.
 std::vector<Eigen::Matrix3Xd> reproduceSequential(const SkinFit& fit);
+
+/// Improves rigid bones in place for the DQS objective sum_j |DLB(bones)_j(s_j) - d_j|^2
+/// (see FitOptions::dqsIterations). Returns the final squared error.
+double refineDqsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                      BonePose& bones, int iterations, double regularization);
 
 /// Applies one pose's bones to `source` by the fit's model (LBS or DQS).
 Eigen::Matrix3Xd applyBones(const SkinFit& fit, const Eigen::Matrix3Xd& source, const BonePose& bones);

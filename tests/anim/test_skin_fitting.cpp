@@ -244,3 +244,20 @@ TEST(SkinFitting, SequenceRefinementNeverRaisesTheError) {
     for (std::size_t t = 0; t < r.size(); ++t) ASSERT_LT((r[t] - s[t]).cwiseAbs().maxCoeff(), 1e-9);
   }
 }
+
+TEST(SkinFitting, DqsRefinementImprovesOnKabsch) {
+  // A DQS-skinned chain with blend zones: per-bone Kabsch ignores the blend; the
+  // Levenberg-Marquardt iterations on the DQS objective recover the bones far better.
+  ChainOptions o;
+  o.model = SkinModel::Dqs;
+  o.poses = 6;
+  const SkinTestData d = makeRigidChain(o);
+  FitOptions kabsch = opts(SkinModel::Dqs, FitMethod::RestPose);
+  kabsch.dqsIterations = 0;
+  FitOptions lm = kabsch;
+  lm.dqsIterations = 5;
+  const double e0 = erms(d.anim, fitSkin(d.anim, d.weights, kabsch));
+  const double e1 = erms(d.anim, fitSkin(d.anim, d.weights, lm));
+  EXPECT_LT(e1, 0.5 * e0);
+  EXPECT_LT(e1, 0.05);
+}

@@ -84,6 +84,7 @@ int runSkin(const std::vector<std::string>& args) {
     else if (a == "--segments") segFile = value();
     else if (a == "--open-loop") fo.closedLoop = false;
     else if (a == "--refine") fo.refineSweeps = parseInt(a, value(), 0);
+    else if (a == "--dqs-iterations") fo.dqsIterations = parseInt(a, value(), 0);
     else if (a == "--weights") {
       weightsSource = value();
       if (weightsSource != "segments" && weightsSource != "ground-truth")
@@ -192,6 +193,6 @@ int runSkin(const std::vector<std::string>& args) {
 const strata::tools::RegisterAnimCommand reg(
     "skin", {"fit LBS/DQS skinning (rest-pose or pose-to-pose, corrections) and write glTF: --anim DIR --bones N "
              "--method {rest,p2p} --model {lbs,dqs} [--corrections vertex,weights] [--poses K] [--segments FILE] "
-             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] --out FILE",
+             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] [--dqs-iterations N] --out FILE",
              runSkin});
 }  // namespace
