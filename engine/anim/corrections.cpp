@@ -149,14 +149,29 @@ CorrectionReport correctWeights(SkinFit& fit, const std::vector<Eigen::Matrix3Xd
     for (int a = 0; a < m; ++a) nw[slots[static_cast<std::size_t>(a)]] = x[a];
     fit.weights.weight.col(j) = nw;
   }
-  refitTransforms(fit, targets);
-  rep.ermsAfter = ermsOf(fit, targets, fit.rest);
-  if (!(rep.ermsAfter <= rep.ermsBefore)) {
-    fit.weights = oldWeights;
-    fit.transforms = oldTransforms;
-    rep.accepted = false;
-    rep.ermsAfter = rep.ermsBefore;
+  // Step back along the segment old -> new weights (a convex combination of convex
+  // weights stays convex) while the refitted error does not fall: the p2p surrogate of
+  // eq. 4.13 can overshoot. Keep the best of the tried steps, or the old fit.
+  const SkinWeights newWeights = fit.weights;
+  double best = rep.ermsBefore;
+  SkinWeights bestWeights = oldWeights;
+  std::vector<BonePose> bestTransforms = oldTransforms;
+  for (double alpha : {1.0, 0.5, 0.25}) {
+    fit.weights.weight = oldWeights.weight + alpha * (newWeights.weight - oldWeights.weight);
+    refitTransforms(fit, targets);
+    const double e = ermsOf(fit, targets, fit.rest);
+    if (e < best) {
+      best = e;
+      bestWeights = fit.weights;
+      bestTransforms = fit.transforms;
+      rep.step = alpha;
+      break;  // the largest step that helps
+    }
   }
+  fit.weights = bestWeights;
+  fit.transforms = bestTransforms;
+  rep.accepted = best < rep.ermsBefore;
+  rep.ermsAfter = best;
   return rep;
 }
 

@@ -30,6 +30,7 @@ struct CorrectionReport {
   double ermsBefore = 0;
   double ermsAfter = 0;
   bool accepted = true;  // false: the step raised the error and was undone
+  double step = 1.0;     // weight corrections: the fraction of the correction kept
 };
 
 /// Eq. 4.12 (LBS) / eq. 4.16 (DQS): per vertex, the displacement e_j of the rest pose that
@@ -45,8 +46,8 @@ CorrectionReport correctRestVertices(SkinFit& fit, const std::vector<Eigen::Matr
 /// (eq. 4.17) the dual quaternion blend is linearised: each bone's rigid map of the vertex
 /// is blended linearly; this is exact when the influencing bones agree and a first-order
 /// approximation otherwise. The transforms are then refitted for the new weights (the p2p
-/// chain depends on them), and the step is undone if the error rose (the p2p surrogate is
-/// not the reproduction error). Run before correctRestVertices, as 4.1.2 prescribes.
+/// chain depends on them). If the error rose (the p2p surrogate is not the reproduction
+/// error) half and a quarter of the correction are tried; if none helps it is undone. Run before correctRestVertices, as 4.1.2 prescribes.
 CorrectionReport correctWeights(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets);
 
 }  // namespace strata::anim

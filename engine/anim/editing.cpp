@@ -16,9 +16,10 @@ void editPose(SkinFit& fit, int e, const Eigen::Matrix3Xd& edited) {
     for (int t = 0; t < e; ++t) source = applyBones(fit, source, fit.transforms[static_cast<std::size_t>(t)]);
   }
   const BonePose prior = fit.transforms[static_cast<std::size_t>(e)];
-  fit.transforms[static_cast<std::size_t>(e)] =
-      fit.model == SkinModel::Lbs ? fitAffineBones(source, edited, fit.weights, fit.regularization, prior)
-                                  : fitRigidBones(source, edited, fit.weights, fit.regularization, prior);
+  BonePose q = fit.model == SkinModel::Lbs ? fitAffineBones(source, edited, fit.weights, fit.regularization, prior)
+                                           : fitRigidBones(source, edited, fit.weights, fit.regularization, prior);
+  if (fit.model == SkinModel::Dqs) refineDqsBones(source, edited, fit.weights, q, fit.dqsIterations, fit.regularization);
+  fit.transforms[static_cast<std::size_t>(e)] = std::move(q);
 }
 
 void editRestPose(SkinFit& fit, const Eigen::Matrix3Xd& newRest) {

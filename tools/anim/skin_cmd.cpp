@@ -174,8 +174,10 @@ int runSkin(const std::vector<std::string>& args) {
   sw.lap();
   if (weightCorr) {
     const CorrectionReport r = correctWeights(fit, anim.poses);
-    std::printf("  weight corr.    %8.3f s  E_RMS %.4f -> %.4f%s\n", sw.lap(), r.ermsBefore, r.ermsAfter,
-                r.accepted ? "" : "  (raised the error: undone)");
+    char note[64] = "";
+    if (!r.accepted) std::snprintf(note, sizeof note, "  (raised the error: undone)");
+    else if (r.step < 1.0) std::snprintf(note, sizeof note, "  (%.2f of the correction kept)", r.step);
+    std::printf("  weight corr.    %8.3f s  E_RMS %.4f -> %.4f%s\n", sw.lap(), r.ermsBefore, r.ermsAfter, note);
   }
   if (vertexCorr) {
     const CorrectionReport r = correctRestVertices(fit, anim.poses);
