@@ -45,7 +45,9 @@ TEST(SkinEditing, PoseEditPropagatesByEq418) {
   EXPECT_LT((after[static_cast<std::size_t>(e)] - edited).cwiseAbs().maxCoeff(), 1e-6);
   // Only Q^e changed.
   for (int t = 0; t < fit.poseCount(); ++t)
-    if (t != e) EXPECT_EQ(ed.transforms[static_cast<std::size_t>(t)], fit.transforms[static_cast<std::size_t>(t)]);
+    if (t != e) {
+      EXPECT_EQ(ed.transforms[static_cast<std::size_t>(t)], fit.transforms[static_cast<std::size_t>(t)]);
+    }
   // Later poses: T_j^t = T_j^(t,e+1) (sum_b w Q~^e) T_j^(e-1,1) v_j (eq. 4.18, products of eq. 4.19).
   for (int t = e + 1; t < fit.poseCount(); ++t) {
     EXPECT_GT((after[static_cast<std::size_t>(t)] - before[static_cast<std::size_t>(t)]).cwiseAbs().maxCoeff(), 0.05);

@@ -238,7 +238,9 @@ TEST(SkinFitting, SequenceRefinementNeverRaisesTheError) {
     const SkinFit f = fitSkin(a, w, o);
     const double e = erms(a, f);
     EXPECT_LE(e, previous + 1e-9) << sweeps;
-    if (sweeps == 1) EXPECT_LT(e, 0.97 * previous);
+    if (sweeps == 1) {
+      EXPECT_LT(e, 0.97 * previous);
+    }
     previous = e;
     const auto r = reproduce(f), s = reproduceSequential(f);
     for (std::size_t t = 0; t < r.size(); ++t) ASSERT_LT((r[t] - s[t]).cwiseAbs().maxCoeff(), 1e-9);
