@@ -11,6 +11,7 @@ add_library(strata_passes STATIC
   ab_linked/ab_linked.cpp
   ab_prefix/ab_prefix.cpp
   sbuffer/sbuffer.cpp
+  kbuffer/kplus.cpp
   reference/reference.cpp
 )
 add_library(strata::passes ALIAS strata_passes)

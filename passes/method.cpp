@@ -4,6 +4,7 @@
 #include "ab_fixed/ab_fixed.h"
 #include "ab_linked/ab_linked.h"
 #include "ab_prefix/ab_prefix.h"
+#include "kbuffer/kplus.h"
 #include "sbuffer/sbuffer.h"
 #include "zbuffer/zbuffer_pass.h"
 
@@ -23,6 +24,46 @@ const std::vector<MethodInfo>& methodRegistry() {
       {"sbuffer", "a-buffer", "5.1", "2 + S counters", "8 B + 16 B/fragment (exact)",
        Capabilities{true, false, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<SBufferMethod>(ctx, p); }},
+      // k-buffers: k nearest per pixel. Capabilities: exact (the k nearest), bounded.
+      {"kplus_array", "k+-buffer", "7.1.1-7.1.2", "1", "8 + 16k B (spin lock)", Capabilities{true, true, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) {
+         return std::make_unique<KPlusMethod>(ctx, p, false, KPlusMethod::Sync::SpinLock);
+       }},
+      {"kplus_heap", "k+-buffer", "7.1.2, Alg. 7.7", "1", "8 + 16k B (spin lock)", Capabilities{true, true, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) {
+         return std::make_unique<KPlusMethod>(ctx, p, true, KPlusMethod::Sync::SpinLock);
+       }},
+      {"kplus_array_il", "k+-buffer", "7.1.1 (pixel sync)", "1", "4 + 16k B (interlock)", Capabilities{true, true, true, false, true, false},
+       [](gpu::Context& ctx, const MethodParams& p) {
+         return std::make_unique<KPlusMethod>(ctx, p, false, KPlusMethod::Sync::Interlock);
+       }},
+      {"kplus_heap_il", "k+-buffer", "7.1.1 (pixel sync)", "1", "4 + 16k B (interlock)", Capabilities{true, true, true, false, true, false},
+       [](gpu::Context& ctx, const MethodParams& p) {
+         return std::make_unique<KPlusMethod>(ctx, p, true, KPlusMethod::Sync::Interlock);
+       }},
+      {"kplus_sb", "k+-buffer", "7.1.3", "2 + S counters", "16 B + 16 B x min(f(p), k)", Capabilities{true, true, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KPlusSBufferMethod>(ctx, p); }},
+      {"kbuffer", "k-buffer", "1.3.3", "1", "4 + 16k B (no sync)", Capabilities{false, true, false, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) {
+         return std::make_unique<KPlusMethod>(ctx, p, false, KPlusMethod::Sync::None);
+       }},
+      {"kb_mdt", "k-buffer", "1.3.3", "2", "20k B (32-bit keys)", Capabilities{false, true, false, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KbMdtMethod>(ctx, p); }},
+      {"kb_ab_fixed", "k-buffer", "7.2", "1", "as ab_fixed", Capabilities{true, true, true, false, false, false},
+       [](gpu::Context& ctx, MethodParams p) {
+         p.keepNearest = true;
+         return std::make_unique<AbFixedMethod>(ctx, p);
+       }},
+      {"kb_ab_linked", "k-buffer", "7.2", "1", "as ab_linked", Capabilities{true, true, true, false, false, false},
+       [](gpu::Context& ctx, MethodParams p) {
+         p.keepNearest = true;
+         return std::make_unique<AbLinkedMethod>(ctx, p);
+       }},
+      {"kb_ab_sbuffer", "k-buffer", "7.2", "2 + S counters", "as sbuffer", Capabilities{true, true, true, false, false, false},
+       [](gpu::Context& ctx, MethodParams p) {
+         p.keepNearest = true;
+         return std::make_unique<SBufferMethod>(ctx, p);
+       }},
   };
   return registry;
 }

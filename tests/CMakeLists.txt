@@ -24,6 +24,7 @@ if(STRATA_BUILD_GPU)
     gpu/test_gpu_core.cpp
     gpu/test_zbuffer.cpp
     gpu/test_abuffer.cpp
+    gpu/test_kbuffer.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )
   target_include_directories(strata_gpu_tests PRIVATE gpu ${CMAKE_SOURCE_DIR}/tools/vkbench)

@@ -3,6 +3,11 @@
 namespace strata::passes {
 
 AbFixedMethod::AbFixedMethod(gpu::Context& ctx, const MethodParams& p) : FragmentCapture(ctx, "ab_fixed", p) {
+  if (p.keepNearest) {
+    // kb_ab_* (thesis 7.2): the k nearest selected from the full A-buffer at resolve.
+    keep_ = p.k;
+    keepInResolve_ = true;
+  }
   storageSpec_.set(1, p.slots);
 }
 

@@ -7,6 +7,11 @@
 namespace strata::passes {
 
 AbPrefixMethod::AbPrefixMethod(gpu::Context& ctx, const MethodParams& p) : FragmentCapture(ctx, "ab_prefix", p) {
+  if (p.keepNearest) {
+    // kb_ab_* (thesis 7.2): the k nearest selected from the full A-buffer at resolve.
+    keep_ = p.k;
+    keepInResolve_ = true;
+  }
   scanLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
       ctx, std::vector<gpu::Binding>{{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
                                      {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},

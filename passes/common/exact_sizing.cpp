@@ -1,5 +1,6 @@
 #include "common/exact_sizing.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "common/fragment_capture.h"
@@ -24,7 +25,7 @@ class CountOnly final : public FragmentCapture {
 
 }  // namespace
 
-uint64_t countFragments(gpu::Context& ctx, const SceneGpu& scene) {
+uint64_t countFragments(gpu::Context& ctx, const SceneGpu& scene, uint32_t bound) {
   CountOnly counter(ctx);
   graph::Graph g;
   const auto h = scene.importInto(g);
@@ -37,7 +38,7 @@ uint64_t countFragments(gpu::Context& ctx, const SceneGpu& scene) {
   for (size_t i = 0; i + 4 <= bytes.size(); i += 4) {
     uint32_t c;
     std::memcpy(&c, bytes.data() + i, 4);
-    total += c;
+    total += std::min(c, bound);
   }
   return total;
 }

@@ -10,6 +10,7 @@
 
 namespace strata::passes {
 
-uint64_t countFragments(gpu::Context& ctx, const SceneGpu& scene);
+/// Sum over pixels of min(f(p), bound): F itself with no bound, K+B-SB's storage with k.
+uint64_t countFragments(gpu::Context& ctx, const SceneGpu& scene, uint32_t bound = UINT32_MAX);
 
 }  // namespace strata::passes

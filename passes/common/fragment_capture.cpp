@@ -23,7 +23,7 @@ namespace {
 constexpr VkShaderStageFlags kStorageStages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 std::vector<gpu::Binding> storageBindings() {
   std::vector<gpu::Binding> b;
-  for (uint32_t i : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u}) b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageStages});
+  for (uint32_t i : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u}) b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageStages});
   return b;
 }
 constexpr uint32_t kResolvePushBytes = 32;  // vec4 background, width, height, layer, pad
@@ -42,6 +42,7 @@ FragmentCapture::FragmentCapture(gpu::Context& ctx, std::string captureName, con
       computeLayout_(ctx, {emptyLayout_.handle(), storageLayout_.handle()}, 16, VK_SHADER_STAGE_COMPUTE_BIT),
       resolveLayoutPipe_(ctx, {resolveLayout_.handle(), storageLayout_.handle()}, kResolvePushBytes,
                          VK_SHADER_STAGE_COMPUTE_BIT) {
+  fetchName_ = name_;
   if (params.maxResolve == 0 || params.maxResolve > 1024)
     throw InputError("--max-resolve", "must be in 1..1024 (per-pixel local array of the resolve)");
 }
@@ -81,9 +82,9 @@ graph::BufferHandle FragmentCapture::createStats(graph::Graph& g) {
 void FragmentCapture::writeStorage(gpu::Context& ctx, VkDescriptorSet set, graph::PassContext& pc) const {
   // Bindings a capture does not use get the stats buffer, so every binding is valid.
   gpu::DescriptorWriter w;
-  const graph::BufferHandle handles[] = {pixelWords, linkWords, sharedCounters, statsBuffer};
-  const uint32_t bindings[] = {0, 2, 3, 7};
-  for (int i = 0; i < 4; ++i) {
+  const graph::BufferHandle handles[] = {pixelWords, linkWords, sharedCounters, statsBuffer, lockWords, fillWords};
+  const uint32_t bindings[] = {0, 2, 3, 7, 8, 9};
+  for (int i = 0; i < 6; ++i) {
     const graph::BufferHandle hnd = handles[i].valid() ? handles[i] : statsBuffer;
     w.buffer(bindings[i], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(hnd));
   }
@@ -110,6 +111,12 @@ void FragmentCapture::declareUses(graph::PassBuilder& b, const std::vector<Use>&
     statsDeclared = statsDeclared || u.buffer == statsBuffer;
   }
   if (!statsDeclared) b.write(statsBuffer, statsAccess);
+}
+
+void FragmentCapture::setK(uint32_t k, uint32_t heapMode) {
+  if (k == 0 || k > 1024) throw InputError("--k", "k must be in 1..1024");
+  keep_ = k;
+  storageSpec_.set(5, k).set(6, 4096u).set(7, heapMode);
 }
 
 void FragmentCapture::addClearPass(graph::Graph& g, const std::string& pass,
@@ -196,7 +203,8 @@ void FragmentCapture::addComputePass(graph::Graph& g, const std::string& pass, c
 ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, Effect effect, uint32_t layer) {
   gpu::SpecConstants spec = storageSpec_;
   spec.set(0, params_.maxResolve);
-  const std::string shader = "resolve_" + name_ + "_" + effectName(effect) + ".comp";
+  if (keepInResolve_) spec.set(9, keep_);
+  const std::string shader = "resolve_" + fetchName_ + "_" + effectName(effect) + ".comp";
   pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, shader, resolveLayoutPipe_.handle(), spec));
   const VkPipeline pipeline = pipelines_.back()->handle();
   const uint32_t w = scene.width(), hgt = scene.height();
@@ -204,11 +212,11 @@ ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, 
     graph::ImageHandle image;
     graph::BufferHandle digests;
   };
-  const std::string pass = name_ + ".resolve_" + effectName(effect) + (effect == Effect::Layer ? std::to_string(layer) : "");
+  const std::string pass = (keepInResolve_ ? "kb_" : "") + name_ + ".resolve_" + effectName(effect) + (effect == Effect::Layer ? std::to_string(layer) : "");
   const Data& out = g.addPass<Data>(
       pass,
       [&](graph::PassBuilder& b, Data& d) {
-        for (graph::BufferHandle hnd : {pixelWords, nodes, linkWords, sharedCounters})
+        for (graph::BufferHandle hnd : {pixelWords, nodes, linkWords, sharedCounters, lockWords, fillWords})
           if (hnd.valid()) b.read(hnd, Access::StorageReadCompute);
         b.write(statsBuffer, Access::StorageReadWriteCompute);
         if (effect == Effect::Digest) {

@@ -58,8 +58,12 @@ class FragmentCapture : public Method {
   virtual uint64_t bytesNeeded(uint64_t fragments, uint32_t width, uint32_t height) const = 0;
   const std::string& captureName() const { return name_; }
 
+  /// How many fragments per pixel the method reports at most (the k of a k-buffer); the
+  /// accuracy is measured against the reference's k nearest.
+  uint32_t keptPerPixel() const { return keep_; }
+
   // The storage buffers, for tests and the reference (invalid when the method has none).
-  graph::BufferHandle pixelWords, nodes, linkWords, sharedCounters, statsBuffer;
+  graph::BufferHandle pixelWords, nodes, linkWords, sharedCounters, statsBuffer, lockWords, fillWords;
 
  protected:
   struct Use {
@@ -68,6 +72,8 @@ class FragmentCapture : public Method {
   };
   /// A pass that clears storage: each buffer filled with its word.
   void addClearPass(graph::Graph& g, const std::string& pass, std::vector<std::pair<graph::BufferHandle, uint32_t>> fills);
+  /// k-buffer parameters: k (spec 5), the spin bound (6), array/heap/per-pixel (7).
+  void setK(uint32_t k, uint32_t heapMode);
   /// A geometry pass drawing the scene with `fragmentShader` into the storage it declares.
   void addGeometryPass(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const std::string& pass,
                        const std::string& fragmentShader, std::vector<Use> uses);
@@ -96,6 +102,9 @@ class FragmentCapture : public Method {
   std::vector<std::unique_ptr<gpu::Pipeline>> pipelines_;
   gpu::OcclusionQueries* occlusion_ = nullptr;
   bool firstGeometryPass_ = true;
+  std::string fetchName_;             // the capture include of its resolves (default: name_)
+  uint32_t keep_ = UINT32_MAX;        // k: what the method reports per pixel at most
+  bool keepInResolve_ = false;        // kb_ab_*: the resolve cuts the sorted list to keep_
   uint64_t nodeBytes_ = 0;
   uint64_t rangeBytes_ = 0;
 };

@@ -6,6 +6,11 @@
 namespace strata::passes {
 
 SBufferMethod::SBufferMethod(gpu::Context& ctx, const MethodParams& p) : FragmentCapture(ctx, "sbuffer", p) {
+  if (p.keepNearest) {
+    // kb_ab_* (thesis 7.2): the k nearest selected from the full A-buffer at resolve.
+    keep_ = p.k;
+    keepInResolve_ = true;
+  }
   if (p.counters == 0) throw InputError("--counters", "the S-buffer needs at least one shared counter");
   storageSpec_.set(3, p.counters);
 }

@@ -6,6 +6,7 @@
 
 #include "common/fragment_capture.h"
 #include "common/readback.h"
+#include <algorithm>
 #include <cstring>
 #include "gpu/graph_executor.h"
 
@@ -112,8 +113,23 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   a.computed = true;
   a.generated = ref->generated;
   a.pixels = uint64_t(ref->width) * ref->height;
+  // A k-buffer is measured against the reference's k nearest of every pixel: its lists, its
+  // Rh within the first k, and k-layer transparency.
+  const uint32_t kept = capture ? capture->keptPerPixel() : UINT32_MAX;
+  const bool bounded = capture && kept < ref->maxPerPixel;
+  uint64_t expected = 0;  // fragments an exact method of this kind delivers
+  ImageRGBA8 expectedImage = ref->transparency;
+  for (uint64_t p = 0; p < a.pixels; ++p) {
+    const uint32_t n = std::min(ref->count(static_cast<uint32_t>(p)), kept);
+    expected += n;
+    if (bounded && n < ref->count(static_cast<uint32_t>(p))) {
+      const auto c = passes::compositeOf(ref->fragments.data() + ref->begin[p], n, sceneGpu.background());
+      for (int k = 0; k < 3; ++k)
+        expectedImage.pixels[p * 4 + k] = static_cast<uint8_t>(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255.0f));
+    }
+  }
   // The image error is the transparency's: only measured when the frame is transparency.
-  if (opt.params.effect == "oit") a.transparencyError = compareImages(r.frame, ref->transparency, {1, 0.0});
+  if (opt.params.effect == "oit") a.transparencyError = compareImages(r.frame, expectedImage, {1, 0.0});
   if (capture) {
     a.bytesNeeded = capture->bytesNeeded(ref->total(), ref->width, ref->height);
     a.geometryOverflow = capture->stats(ex).geometryOverflow;
@@ -124,8 +140,10 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
       const uint32_t* q = &d[p * 4];  // digest x, y, sorted n, stored
       a.captured += q[2];
       a.resolveOverflow += q[3] - q[2];
-      const uint32_t refCount = ref->count(static_cast<uint32_t>(p));
-      if (q[2] == refCount && q[3] == refCount && q[0] == ref->digests[p][0] && q[1] == ref->digests[p][1]) ++a.exactPixels;
+      const uint32_t refCount = std::min(ref->count(static_cast<uint32_t>(p)), kept);
+      const std::array<uint32_t, 2> want =
+          bounded ? passes::digestOf(ref->fragments.data() + ref->begin[p], refCount) : ref->digests[p];
+      if (q[2] == refCount && q[3] == refCount && q[0] == want[0] && q[1] == want[1]) ++a.exactPixels;
     }
   } else {
     // A single-layer method: it keeps the nearest fragment of every covered pixel, so it
@@ -137,7 +155,10 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
       a.exactPixels += n <= 1 ? 1 : 0;
     }
   }
-  a.hitRatio = a.generated ? static_cast<double>(a.captured) / static_cast<double>(a.generated) : 1.0;
+  a.expected = expected;
+  // Rh: for unbounded methods captured / generated; for a k-buffer within the first k.
+  const uint64_t denom = bounded ? expected : a.generated;
+  a.hitRatio = denom ? static_cast<double>(a.captured) / static_cast<double>(denom) : 1.0;
   return r;
 }
 
@@ -166,6 +187,7 @@ nlohmann::json toJson(const MethodResult& r) {
     j["accuracy"] = {{"generated_fragments", a.generated},
                      {"captured_fragments", a.captured},
                      {"hit_ratio", a.hitRatio},
+                     {"expected_fragments", a.expected},
                      {"exact_pixels", a.exactPixels},
                      {"pixels", a.pixels},
                      {"exact_pixel_share", a.pixels ? double(a.exactPixels) / double(a.pixels) : 1.0},

@@ -30,7 +30,8 @@ struct Accuracy {
   bool computed = false;
   uint64_t generated = 0;         // fragments rasterized (occlusion query of the reference)
   uint64_t captured = 0;          // fragments the method delivered to its resolve
-  double hitRatio = 0.0;          // Rh = captured / generated
+  uint64_t expected = 0;          // what an exact method of this kind delivers (k nearest for k-buffers)
+  double hitRatio = 0.0;          // Rh = captured / generated (k-buffers: / expected)
   uint64_t exactPixels = 0;       // pixels whose sorted list equals the reference's
   uint64_t pixels = 0;
   uint64_t geometryOverflow = 0;  // fragments the capture could not store
