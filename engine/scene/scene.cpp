@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <functional>
 #include <random>
 #include <sstream>
 
@@ -283,7 +284,7 @@ const char* kCubesScene = R"json({
 
 std::vector<std::string> builtinSceneNames() { return {"default", "quads", "cubes", "synthetic"}; }
 
-Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed) {
+Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival) {
   Scene s;
   s.name = "synthetic";
   s.source = "<built-in:synthetic?n=" + std::to_string(n) + "&pd=" + std::to_string(pd) + ">";
@@ -301,6 +302,8 @@ Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed) {
   const float t = std::tan(glm::radians(s.camera.fovyDegrees) * 0.5f);
   std::vector<float> depths(n);
   for (float& d : depths) d = depth(rng);  // drawn in this (random) order
+  if (arrival == Arrival::FrontToBack) std::sort(depths.begin(), depths.end());
+  if (arrival == Arrival::BackToFront) std::sort(depths.begin(), depths.end(), std::greater<>());
   for (float d : depths) {
     const float hy = e * d * t, hx = hy * aspect;
     const uint32_t base = static_cast<uint32_t>(m.positions.size());
@@ -349,13 +352,19 @@ Scene builtinScene(const std::string& spec, float aspect) {
     uint32_t n = 32;
     float pd = 0.5f;
     uint64_t seed = 1;
+    Arrival arrival = Arrival::Random;
     for (const auto& [k, v] : b.args) {
       if (k == "n") n = static_cast<uint32_t>(specNumber(spec, k, v, 1, 65536));
       else if (k == "pd") pd = static_cast<float>(specNumber(spec, k, v, 0.0001, 1.0));
       else if (k == "seed") seed = static_cast<uint64_t>(specNumber(spec, k, v, 0, 4294967295.0));
-      else throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (n, pd, seed)");
+      else if (k == "order") {
+        if (v == "random") arrival = Arrival::Random;
+        else if (v == "sorted") arrival = Arrival::FrontToBack;
+        else if (v == "reverse") arrival = Arrival::BackToFront;
+        else throw InputError("builtin:" + spec, "order must be random, sorted or reverse");
+      } else throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (n, pd, seed, order)");
     }
-    return makeSyntheticScene(n, pd, aspect, seed);
+    return makeSyntheticScene(n, pd, aspect, seed, arrival);
   }
   if (!b.args.empty()) throw InputError("builtin:" + spec, "this built-in scene takes no parameters");
   const std::string& name = b.name;

@@ -53,14 +53,17 @@ Scene loadScene(const std::string& path);
 Scene parseScene(const std::string& json, const std::string& source, const std::string& baseDir);
 
 /// Names of the built-in scenes, and one of them by name ("default" first). "synthetic" takes
-/// parameters: "synthetic?n=64&pd=0.5&seed=1". `aspect` is the viewport's width / height.
+/// parameters: "synthetic?n=64&pd=0.5&seed=1&order=random|sorted|reverse". `aspect` is the
+/// viewport's width / height.
 std::vector<std::string> builtinSceneNames();
 Scene builtinScene(const std::string& name, float aspect = 4.0f / 3.0f);
 
 /// The synthetic scene of thesis 7.2: n quads at random depths, drawn in random order, that
 /// all project onto one centred rectangle covering the share `pd` of the viewport, so the
 /// covered pixels receive exactly n fragments each, in random arrival order.
-Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed);
+/// `arrival`: random (the thesis' case), front to back (depth-sorted) or back to front.
+enum class Arrival { Random, FrontToBack, BackToFront };
+Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival = Arrival::Random);
 
 /// A camera that frames the scene's bounds from the direction (eye - target) of `dir`.
 Camera frameBounds(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& dir, float fovyDegrees);

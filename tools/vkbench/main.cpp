@@ -51,7 +51,7 @@ void usage() {
       "  --list                     list the methods, their capabilities and device support\n"
       "  --sweep KIND[:v1,v2,..]    repeat over resolution (WxH values), counters (S), density (pd,\n"
       "                             synthetic scene only) or zoom (camera distance divided by the\n"
-      "                             value: sparse to dense); default values when none are given\n"
+      "                             value: sparse to dense) or k; default values when none are given\n"
       "  --csv FILE                 write one row per (sweep point, method)\n"
       "  --charts DIR               write accuracy-vs-time and memory charts (SVG)\n"
       "  --effect E                 what the fragment methods resolve to: oit (default), layer:N (the\n"
@@ -264,6 +264,7 @@ struct SweepPoint {
   uint32_t width, height, counters;
   float density;  // < 0: the scene as given
   float zoom = 1.0f;  // camera moved towards its target by this factor
+  uint32_t k = 0;     // 0: as given
 };
 
 std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
@@ -308,6 +309,15 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
       p.label = "pd=" + v;
       pts.push_back(p);
     }
+  } else if (kind == "k") {
+    // Thesis Fig. 7.5: the k-buffers as k grows (on the synthetic scene, n = 128).
+    if (values.empty()) values = {"4", "8", "16", "32", "64"};
+    for (const auto& v : values) {
+      SweepPoint p = base;
+      p.k = parseCount("--sweep k", v, 1, 1024);
+      p.label = "k=" + v;
+      pts.push_back(p);
+    }
   } else if (kind == "zoom") {
     // From sparse to dense (thesis Fig. 5.3): the camera closes in, the object fills and then
     // overflows the viewport, clipped at its borders.
@@ -322,7 +332,7 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
       pts.push_back(p);
     }
   } else {
-    throw InputError("--sweep", "unknown sweep '" + kind + "' (resolution, counters, density, zoom)");
+    throw InputError("--sweep", "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k)");
   }
   return pts;
 }
@@ -396,14 +406,15 @@ int run(int argc, char** argv) {
     if (!parent.empty()) std::filesystem::create_directories(parent);
     csv.open(a.csv);
     if (!csv) throw InputError(a.csv, "cannot write the CSV file");
-    csv << "sweep,value,width,height,counters,method,supported,total_gpu_ms,min_gpu_ms,max_gpu_ms,bytes_held,bytes_needed,"
+    csv << "sweep,value,width,height,counters,k,method,supported,total_gpu_ms,min_gpu_ms,max_gpu_ms,bytes_held,bytes_needed,"
            "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse\n";
   }
   auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
     if (!csv.is_open()) return;
     for (const auto& r : c.results) {
       const auto& acc = r.accuracy;
-      csv << sweep << "," << p.label << "," << p.width << "," << p.height << "," << p.counters << "," << r.method << ","
+      csv << sweep << "," << p.label << "," << p.width << "," << p.height << "," << p.counters << ","
+          << (p.k ? p.k : a.params.k) << "," << r.method << ","
           << (r.supported ? 1 : 0) << "," << r.totalGpuMs.median << "," << r.totalGpuMs.min << "," << r.totalGpuMs.max
           << "," << r.bytesHeld << "," << acc.bytesNeeded << "," << acc.hitRatio << ","
           << (acc.pixels ? double(acc.exactPixels) / double(acc.pixels) : 0.0) << "," << acc.geometryOverflow << ","
@@ -427,6 +438,7 @@ int run(int argc, char** argv) {
       pbo.width = p.width;
       pbo.height = p.height;
       pbo.params.counters = p.counters;
+      if (p.k) pbo.params.k = p.k;
       strata::Scene ps = loadSceneFor(p.width, p.height, p.density);
       if (p.zoom != 1.0f) {
         ps.camera.eye = ps.camera.target + (ps.camera.eye - ps.camera.target) / p.zoom;
