@@ -85,3 +85,10 @@ if(STRATA_BUILD_TOOLS)
   strata_cli_test(anim_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
     $<TARGET_FILE:strata-anim> info --anim /nonexistent/seq)
 endif()
+if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
+  strata_cli_test(vkbench_sweep_csv 0 "k=2 +kplus_array [0-9.]+ ms +kplus_heap.*rows ->"
+    ${VKB} --scene "builtin:synthetic?n=8&pd=0.3" --methods kplus_array,kplus_heap --size 64x48 --frames 1 --sweep k:2,4
+    --csv ${CMAKE_BINARY_DIR}/cli/k.csv)
+  strata_cli_test(vkbench_bad_effect 1 "error: --effect: unknown effect 'glow'" ${VKB} --effect glow)
+  strata_cli_test(vkbench_bad_builtin 1 "error: builtin:synthetic\\?n=0: n must be a number in" ${VKB} --scene "builtin:synthetic?n=0")
+endif()
