@@ -49,6 +49,8 @@ const std::vector<MethodInfo>& methodRegistry() {
        }},
       {"kb_mdt", "k-buffer", "1.3.3", "2", "20k B (32-bit keys)", Capabilities{false, true, false, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KbMdtMethod>(ctx, p); }},
+      {"kb_mdt64", "k-buffer", "1.3.3 (future)", "1", "8k B (64-bit depth:colour)", Capabilities{false, true, false, true, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KbMdt64Method>(ctx, p); }},
       {"kb_ab_fixed", "k-buffer", "7.2", "1", "as ab_fixed", Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, MethodParams p) {
          p.keepNearest = true;

@@ -42,7 +42,7 @@ strata_shader(kplus_store_lock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_st
 strata_shader(kplus_store_interlock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl INTERLOCK)
 strata_shader(kbuffer_store.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl NOLOCK)
 # Resolve variants: every capture x every effect from one template (resolve.glsl).
-foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kplus_sb)
+foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kb_mdt64 kplus_sb)
   string(TOUPPER ${capture} CAP)
   foreach(effect oit layer heat digest)
     string(TOUPPER ${effect} EFF)

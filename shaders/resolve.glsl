@@ -4,6 +4,9 @@
 // shaders/CMakeLists.txt compiles this file into resolve_<capture>_<effect>.comp.spv.
 // N captures x M effects cost N + M pieces of code.
 #extension GL_GOOGLE_include_directive : require
+#if defined(CAPTURE_KB_MDT64)
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#endif
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(constant_id = 0) const uint kMaxFragments = 256u;  // local list capacity

@@ -61,6 +61,9 @@ class FragmentCapture : public Method {
   /// How many fragments per pixel the method reports at most (the k of a k-buffer); the
   /// accuracy is measured against the reference's k nearest.
   uint32_t keptPerPixel() const { return keep_; }
+  /// False for methods whose fragments carry no primitive id (kb_mdt64): their lists are
+  /// compared with the reference by depth alone.
+  bool keepsPrimitiveIds() const { return keepsPrimitiveIds_; }
 
   // The storage buffers, for tests and the reference (invalid when the method has none).
   graph::BufferHandle pixelWords, nodes, linkWords, sharedCounters, statsBuffer, lockWords, fillWords;
@@ -105,6 +108,7 @@ class FragmentCapture : public Method {
   std::string fetchName_;             // the capture include of its resolves (default: name_)
   uint32_t keep_ = UINT32_MAX;        // k: what the method reports per pixel at most
   bool keepInResolve_ = false;        // kb_ab_*: the resolve cuts the sorted list to keep_
+  bool keepsPrimitiveIds_ = true;
   uint64_t nodeBytes_ = 0;
   uint64_t rangeBytes_ = 0;
 };

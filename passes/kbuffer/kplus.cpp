@@ -49,6 +49,21 @@ void KbMdtMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu
 
 uint64_t KbMdtMethod::bytesNeeded(uint64_t, uint32_t w, uint32_t h) const { return uint64_t(w) * h * 20ull * keep_; }
 
+KbMdt64Method::KbMdt64Method(gpu::Context& ctx, const MethodParams& p) : FragmentCapture(ctx, "kb_mdt64", p) {
+  setK(p.k, 0);
+  keepsPrimitiveIds_ = false;
+}
+
+void KbMdt64Method::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
+  const uint64_t pixels = uint64_t(scene.width()) * scene.height();
+  linkWords = g.createBuffer("kb_mdt64.keys", {pixels * keep_ * 8});
+  createStats(g);
+  addClearPass(g, "kb_mdt64.clear", {{linkWords, 0xffffffffu}, {statsBuffer, 0u}});
+  addGeometryPass(g, scene, h, "kb_mdt64.store", "kb_mdt64_store.frag", {{linkWords, Access::StorageReadWriteFragment}});
+}
+
+uint64_t KbMdt64Method::bytesNeeded(uint64_t, uint32_t w, uint32_t h) const { return uint64_t(w) * h * 8ull * keep_; }
+
 KPlusSBufferMethod::KPlusSBufferMethod(gpu::Context& ctx, const MethodParams& p) : FragmentCapture(ctx, "kplus_sb", p) {
   if (p.counters == 0) throw InputError("--counters", "the S-buffer needs at least one shared counter");
   setK(p.k, 2u);

@@ -33,6 +33,15 @@ class KbMdtMethod final : public FragmentCapture {
   uint64_t bytesNeeded(uint64_t fragments, uint32_t w, uint32_t h) const override;
 };
 
+/// kb_mdt64: one pass, depth:colour keys in 64-bit atomicMin cascades (needs
+/// shaderBufferInt64Atomics). No primitive id fits: ties in depth are ordered by colour.
+class KbMdt64Method final : public FragmentCapture {
+ public:
+  KbMdt64Method(gpu::Context& ctx, const MethodParams& p);
+  void capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) override;
+  uint64_t bytesNeeded(uint64_t fragments, uint32_t w, uint32_t h) const override;
+};
+
 /// K+B-SB (7.1.3): count pass, S-buffer offsets for exactly sum(min(f(p), k)) slots, and a
 /// locked store into each pixel's region, array or heap per pixel (heap if f(p) > k > 16).
 class KPlusSBufferMethod final : public FragmentCapture {

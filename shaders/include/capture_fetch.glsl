@@ -73,6 +73,20 @@ uint fetchFragments(uint p, out uint stored) {
   }
   return n;
 }
+#elif defined(CAPTURE_KB_MDT64)
+// 64-bit keys (depth : colour); the primitive id is not kept (0).
+layout(set = 1, binding = 2, std430) buffer Keys64 { uint64_t keys64[]; };
+uint fetchFragments(uint p, out uint stored) {
+  uint n = 0u;
+  stored = 0u;
+  for (uint i = 0u; i < kK; ++i) {
+    uint64_t key = keys64[p * kK + i];
+    if (key == 0xffffffffffffffffUL) break;
+    ++stored;
+    if (n < kMaxFragments) list[n++] = uvec4(uint(key >> 32), uint(key & 0xffffffffUL), 0u, 0u);
+  }
+  return n;
+}
 #elif defined(CAPTURE_KPLUS_SB)
 uint fetchFragments(uint p, out uint stored) {
   uint cap = min(pixelWords[p], kK);

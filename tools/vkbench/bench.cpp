@@ -141,8 +141,16 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
       a.captured += q[2];
       a.resolveOverflow += q[3] - q[2];
       const uint32_t refCount = std::min(ref->count(static_cast<uint32_t>(p)), kept);
-      const std::array<uint32_t, 2> want =
+      std::array<uint32_t, 2> want =
           bounded ? passes::digestOf(ref->fragments.data() + ref->begin[p], refCount) : ref->digests[p];
+      if (!capture->keepsPrimitiveIds()) {
+        // Without primitive ids only the depths can be compared: the digest over (depth, 0)
+        // does not depend on the order of equal depths.
+        std::vector<passes::FragmentWords> f(ref->fragments.begin() + ref->begin[p],
+                                             ref->fragments.begin() + ref->begin[p] + refCount);
+        for (auto& w : f) w[2] = 0;
+        want = passes::digestOf(f.data(), refCount);
+      }
       if (q[2] == refCount && q[3] == refCount && q[0] == want[0] && q[1] == want[1]) ++a.exactPixels;
     }
   } else {
