@@ -1,0 +1,48 @@
+// p2p-cleaning (thesis 3.1.2, Alg. 3.2, eq. 3.1-3.4): progressive decimation of the
+// over-segmentation from the last pose to the first, with the resolution parameter h.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "anim/mesh_graph.h"
+#include "anim/oversegmentation.h"
+
+namespace strata::anim {
+
+/// What the cleaning needs besides h, computed once for any number of h values: per pose
+/// the area of each cluster C_p (eq. 3.1) and of each segment of the prefix
+/// over-segmentation segment(., p-1) (eq. 3.2).
+struct CleaningContext {
+  const MeshGraph* graph = nullptr;
+  const std::vector<Partition>* poses = nullptr;
+  const OverSegmentation* os = nullptr;
+  std::vector<std::vector<double>> clusterArea;  // [pose][cluster]
+  std::vector<std::vector<double>> levelArea;    // [pose][segment of levels[pose]]
+};
+
+CleaningContext prepareCleaning(const MeshGraph& g, const std::vector<Partition>& posePartitions,
+                                const OverSegmentation& os);
+
+struct CleaningOptions {
+  double h = 0.05;               // in [0, 1]
+  std::uint64_t shuffleSeed = 0;  // != 0: visit segments and apply reductions in a random order (tests Lemma 3.1)
+};
+
+struct CleaningStats {
+  int reductions = 0;  // segments absorbed, all poses
+  int rounds = 0;      // reduction rounds, all poses
+};
+
+/// Runs R_p(h) for p = last .. first on the final over-segmentation and returns the
+/// cleaned segmentation (canonical labels). Within a pose, areas are those at the start of
+/// the pose (Alg. 3.2 leaves a(S_B) unchanged after an absorption) and each merged group
+/// keeps the cav and area of its largest member. Every eligible S_A (eq. 3.1, 3.2) points
+/// to its largest neighbour S_B of equal cav[1, p-1], different cav[p] and larger area
+/// (eq. 3.3, 3.4; ties to the smaller first vertex); the pointers form a forest since areas
+/// grow along them, and all of a round's pointers are applied at once; rounds repeat
+/// until no S_A has an S_B. So the result of a pose does not depend on the order of the
+/// reductions (Lemma 3.1) by construction.
+Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& options, CleaningStats* stats = nullptr);
+
+}  // namespace strata::anim
