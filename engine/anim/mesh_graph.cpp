@@ -1,5 +1,7 @@
 #include "anim/mesh_graph.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <deque>

@@ -43,7 +43,7 @@ ProceduralAnimation makeCylinderChain(int segments, const CylinderChainOptions& 
   for (int r = 0; r + 1 < rings; ++r)
     for (int s = 0; s < o.sides; ++s) {
       const int s1 = (s + 1) % o.sides;
-      addQuad(tris, r * o.sides + s, (r + 1) * o.sides + s, (r + 1) * o.sides + s1, r * o.sides + s1);
+      addQuad(tris, r * o.sides + s, r * o.sides + s1, (r + 1) * o.sides + s1, (r + 1) * o.sides + s);
     }
   if (o.caps) {
     const int c0 = static_cast<int>(pts.size());
@@ -72,7 +72,10 @@ ProceduralAnimation makeCylinderChain(int segments, const CylinderChainOptions& 
     std::vector<Eigen::Isometry3d> T(static_cast<std::size_t>(segments));
     Eigen::Isometry3d parent = Eigen::Isometry3d::Identity();
     for (int b = 0; b < segments; ++b) {
-      const double angle = amp * std::sin(2.0 * std::numbers::pi * (p + 1) / o.poses + 1.3 * b);
+      // Always bent the same way (0.3 .. 1 of the amplitude), so that the cumulative angles of
+      // adjacent bones differ in every pose: each pose alone can separate all bones.
+      const double wave = 0.5 + 0.5 * std::sin(2.0 * std::numbers::pi * (p + 1) / o.poses + 1.3 * b);
+      const double angle = amp * (0.3 + 0.7 * wave);
       const Eigen::Vector3d joint(o.segmentLength * b, 0.0, 0.0);
       Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
       local.translate(joint);
@@ -105,7 +108,7 @@ ProceduralAnimation makeBendingBar(int lengthCells, int poses, double maxAngleDe
   for (int r = 0; r < rings; ++r)
     for (int s = 0; s < 4; ++s) out.anim.rest.col(r * 4 + s) = Eigen::Vector3d(len * r / lengthCells, ys[s], zs[s]);
   for (int r = 0; r + 1 < rings; ++r)
-    for (int s = 0; s < 4; ++s) addQuad(tris, r * 4 + s, (r + 1) * 4 + s, (r + 1) * 4 + (s + 1) % 4, r * 4 + (s + 1) % 4);
+    for (int s = 0; s < 4; ++s) addQuad(tris, r * 4 + s, r * 4 + (s + 1) % 4, (r + 1) * 4 + (s + 1) % 4, (r + 1) * 4 + s);
   out.anim.faces = toFaces(tris);
   for (int p = 0; p < poses; ++p) {
     const double total = maxAngleDeg * std::numbers::pi / 180.0 * (p + 1) / poses;

@@ -28,13 +28,14 @@ struct CylinderChainOptions {
   double radius = 0.15;
   double segmentLength = 1.0;
   int poses = 12;
-  double maxAngleDeg = 50.0;  // amplitude of each joint's bend
+  double maxAngleDeg = 30.0;  // amplitude of each joint's bend (keep segments * amplitude < 180)
   bool caps = true;           // close both ends with a fan around a centre vertex
 };
 
 /// A tube along +x made of `segments` rigid segments; joint b (b >= 1) sits at
 /// x = b * segmentLength and bends bone b relative to bone b-1 about the z axis by
-/// maxAngle * sin(2 pi p / poses + 1.3 b) (the root bone also rotates). Every vertex
+/// maxAngle * (0.3 + 0.7 (0.5 + 0.5 sin(2 pi (p+1) / poses + 1.3 b))) (the root bone also
+/// rotates about x = 0), so adjacent bones' rotation angles differ in every pose. Every vertex
 /// belongs to one bone and moves rigidly with it; only the faces between the last ring of
 /// one segment and the first ring of the next stretch.
 ProceduralAnimation makeCylinderChain(int segments, const CylinderChainOptions& options = {});

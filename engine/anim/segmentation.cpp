@@ -1,0 +1,69 @@
+#include "anim/segmentation.h"
+
+#include <chrono>
+
+#include "anim/mesh_animation.h"
+#include "core/error.h"
+
+namespace strata::anim {
+
+namespace {
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - start_).count();
+    start_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+}  // namespace
+
+SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& g, const SegmentationOptions& o) {
+  validateAnimation(anim, anim.name.empty() ? "animation" : anim.name);
+  if (g.vertexCount != anim.vertexCount()) throw InputError("segmentation", "graph and animation differ in vertex count");
+  if (o.partition.clusters < 1) throw InputError("--clusters", "must be at least 1");
+  for (double h : o.h)
+    if (!(h >= 0.0 && h <= 1.0)) throw InputError("--h", "every h must be in [0, 1]");
+  SegmentationResult r;
+  Stopwatch sw;
+  r.feature = computeFeature(anim, o.feature);
+  r.timings.feature = sw.lap();
+  r.posePartitions = partitionPoses(g, r.feature, o.partition);
+  r.timings.clustering = sw.lap();
+  r.overSegmentation = overSegmentLevels(g, r.posePartitions);
+  r.timings.overSegmentation = sw.lap();
+  const CleaningContext ctx = prepareCleaning(g, r.posePartitions, r.overSegmentation);
+  for (double h : o.h) {
+    Resolution res;
+    res.h = h;
+    res.segments = p2pClean(ctx, {h, 0}, &res.stats);
+    r.resolutions.push_back(std::move(res));
+  }
+  r.timings.cleaning = sw.lap();
+  r.poseColours = colourSequence(g, r.posePartitions);
+  r.timings.poseColours = sw.lap();
+  for (std::size_t i = 0; i < r.resolutions.size(); ++i)
+    r.resolutions[i].colours = i == 0 ? colourFirst(g, r.resolutions[0].segments)
+                                      : propagateColours(g, r.resolutions[i - 1].segments, r.resolutions[i - 1].colours,
+                                                         r.resolutions[i].segments);
+  r.timings.resolutionColours = sw.lap();
+  if (o.variable) {
+    r.variable = variableSegmentation(g, r.posePartitions);
+    r.timings.variable = sw.lap();
+    r.variableColours = colourSequence(g, r.variable);
+    r.timings.variableColours = sw.lap();
+  }
+  if (o.baseline) {
+    const Eigen::VectorXd mean = meanFeature(r.feature);
+    r.baselineKMeans = kMeans1D(mean, o.partition.clusters);
+    r.baselineGrowing = regionGrowing(g, mean, o.partition.clusters, o.partition.iterations);
+    r.timings.baseline = sw.lap();
+  }
+  return r;
+}
+
+}  // namespace strata::anim

@@ -1,0 +1,244 @@
+// strata-anim segment: the multi-resolution segmentation of thesis ch. 3 on an OBJ
+// sequence, with the step timings of Table 3.1. Writes the per-vertex segment ids of each
+// resolution and their colours as JSON, and optionally per-vertex-coloured PLY frames.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "anim/mesh_animation.h"
+#include "anim/segmentation.h"
+#include "anim/subdivision.h"
+#include "command.h"
+#include "core/error.h"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace strata::anim;
+const char* kCmd = "strata-anim segment";
+
+const char* kUsage =
+    "usage: strata-anim segment --anim DIR [options]\n"
+    "  --anim DIR            OBJ sequence folder (rest pose DIR.obj beside it)\n"
+    "  --clusters N          clusters per pose (default 10)\n"
+    "  --h H[,H...]          p2p-cleaning parameters in [0,1], one resolution each (default 0.01,0.05,0.1)\n"
+    "  --method M            hierarchical (default) | growing\n"
+    "  --feature F           rotation (default) | velocity | acceleration\n"
+    "  --reference R         rest (default) | previous: reference pose of the rotation angle\n"
+    "  --poses N             use only the first N poses\n"
+    "  --subdivide-to V      midpoint-subdivide every pose to about V vertices first\n"
+    "  --threads N           worker threads (default: all cores)\n"
+    "  --out FILE            JSON output (segment id per vertex per resolution, colours, timings)\n"
+    "  --with-poses          also write the per-pose partitions and their colours to the JSON\n"
+    "  --export-frames DIR   write per-vertex-coloured PLY frames (one per resolution, plus the pose partition)\n"
+    "  --frames LIST         frames to export, e.g. 0,10,47 (default: first, middle, last)\n";
+
+int parseInt(const std::string& opt, const std::string& v, int lo, int hi) {
+  try {
+    std::size_t used = 0;
+    const long long x = std::stoll(v, &used);
+    if (used != v.size() || x < lo || x > hi) throw std::invalid_argument(v);
+    return static_cast<int>(x);
+  } catch (const std::exception&) {
+    throw strata::InputError(opt, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
+  }
+}
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+std::vector<double> parseHList(const std::string& v) {
+  std::vector<double> hs;
+  for (const std::string& item : splitList(v)) {
+    try {
+      std::size_t used = 0;
+      const double h = std::stod(item, &used);
+      if (used != item.size() || !(h >= 0.0 && h <= 1.0)) throw std::invalid_argument(item);
+      hs.push_back(h);
+    } catch (const std::exception&) {
+      throw strata::InputError("--h", "expected numbers in [0, 1] separated by commas, got '" + v + "'");
+    }
+  }
+  if (hs.empty()) throw strata::InputError("--h", "no value given");
+  return hs;
+}
+
+void writePly(const fs::path& path, const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xi& faces, const Partition& labels,
+              const SegmentColours& colours) {
+  std::ofstream f(path);
+  if (!f) throw strata::InputError(path.string(), "cannot write");
+  f << "ply\nformat ascii 1.0\ncomment strata segmentation colours\nelement vertex " << x.cols()
+    << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+    << "element face " << faces.cols() << "\nproperty list uchar int vertex_indices\nend_header\n";
+  const auto byte = [](float c) { return static_cast<int>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); };
+  for (Eigen::Index v = 0; v < x.cols(); ++v) {
+    const Rgb c = colours.colour[static_cast<std::size_t>(labels[static_cast<std::size_t>(v)])];
+    f << static_cast<float>(x(0, v)) << ' ' << static_cast<float>(x(1, v)) << ' ' << static_cast<float>(x(2, v)) << ' '
+      << byte(c.r) << ' ' << byte(c.g) << ' ' << byte(c.b) << '\n';
+  }
+  for (Eigen::Index t = 0; t < faces.cols(); ++t) f << "3 " << faces(0, t) << ' ' << faces(1, t) << ' ' << faces(2, t) << '\n';
+  if (!f) throw strata::InputError(path.string(), "write failed");
+}
+
+nlohmann::json coloursJson(const SegmentColours& c) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Rgb& x : c.colour) a.push_back({x.r, x.g, x.b});
+  return a;
+}
+
+int runSegment(const std::vector<std::string>& args) {
+  std::string dir, out, exportDir, framesArg;
+  SegmentationOptions o;
+  int poseLimit = 0, subdivideTo = 0;
+  bool withPoses = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw strata::InputError(kCmd, "option " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--anim") dir = value();
+    else if (a == "--clusters") o.partition.clusters = parseInt(a, value(), 1, 100000);
+    else if (a == "--h") o.h = parseHList(value());
+    else if (a == "--method") o.partition.method = parsePartitionMethod(value());
+    else if (a == "--feature") o.feature.kind = parseFeatureKind(value());
+    else if (a == "--reference") {
+      const std::string& r = value();
+      if (r == "rest") o.feature.reference = ReferencePose::Rest;
+      else if (r == "previous") o.feature.reference = ReferencePose::Previous;
+      else throw strata::InputError(a, "expected rest or previous, got '" + r + "'");
+    } else if (a == "--poses") poseLimit = parseInt(a, value(), 1, 1 << 30);
+    else if (a == "--subdivide-to") subdivideTo = parseInt(a, value(), 1, 50'000'000);
+    else if (a == "--threads") {
+      o.partition.threads = parseInt(a, value(), 0, 1024);
+      o.feature.threads = o.partition.threads;
+    } else if (a == "--out") out = value();
+    else if (a == "--with-poses") withPoses = true;
+    else if (a == "--export-frames") exportDir = value();
+    else if (a == "--frames") framesArg = value();
+    else throw strata::InputError(kCmd, "unknown option '" + a + "' (see --help)");
+  }
+  if (dir.empty()) throw strata::InputError(kCmd, "--anim DIR is required (see --help)");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  MeshAnimation anim = loadObjSequence(dir);
+  if (poseLimit > 0 && poseLimit < anim.poseCount()) anim.poses.resize(static_cast<std::size_t>(poseLimit));
+  if (subdivideTo > anim.vertexCount()) anim = subdivideToVertexCount(anim, subdivideTo);
+  const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::vector<int> frames;
+  if (!framesArg.empty())
+    for (const std::string& s : splitList(framesArg)) frames.push_back(parseInt("--frames", s, 0, anim.poseCount() - 1));
+  else
+    frames = {0, anim.poseCount() / 2, anim.poseCount() - 1};
+
+  const MeshGraph g = buildMeshGraph(anim);
+  const bool longRun = static_cast<long long>(anim.poseCount()) * anim.vertexCount() > 300'000;
+  if (longRun)
+    o.partition.progress = [tty = isatty(fileno(stderr)) != 0](int done, int total) {
+      // On a terminal one line rewritten in place; in a log every quarter.
+      if (tty) std::fprintf(stderr, "\rclustering poses %d/%d", done, total);
+      else if (done == total || (4 * done / total) != (4 * (done - 1) / total))
+        std::fprintf(stderr, "clustering poses %d/%d\n", done, total);
+      if (tty && done == total) std::fputc('\n', stderr);
+    };
+  const SegmentationResult r = segmentAnimation(anim, g, o);
+  const SegmentationTimings& t = r.timings;
+
+  std::printf("%s: %d vertices, %d faces, %d poses, %d clusters/pose (%s, %s), load %.3f s\n", anim.name.c_str(),
+              anim.vertexCount(), anim.faceCount(), anim.poseCount(), o.partition.clusters,
+              partitionMethodName(o.partition.method), featureName(o.feature.kind), loadSeconds);
+  std::printf("Table 3.1 (seconds)\n");
+  std::printf("  per-pose clustering: feature %.4f  clustering %.4f  propagate colours %.4f\n", t.feature, t.clustering,
+              t.poseColours);
+  std::printf("  over-segmentation:   %.4f (%d segments)\n", t.overSegmentation, r.overSegmentation.segmentCount());
+  std::printf("  p2p-cleaning:        %.4f for %zu resolutions:", t.cleaning, r.resolutions.size());
+  for (const auto& res : r.resolutions) std::printf("  h=%g -> %d", res.h, labelCount(res.segments));
+  std::printf("\n  resolution colours:  %.4f\n", t.resolutionColours);
+  if (o.variable) {
+    int maxSegs = 0;
+    for (const auto& v : r.variable) maxSegs = std::max(maxSegs, labelCount(v));
+    std::printf("  variable:            %.4f (up to %d segments)  propagate colours %.4f\n", t.variable, maxSegs,
+                t.variableColours);
+  }
+  std::printf("  baseline (global):   %.4f (k-means %d, region growing %d segments)\n", t.baseline,
+              labelCount(r.baselineKMeans), labelCount(r.baselineGrowing));
+  std::printf("  total off-line:      %.4f (feature + clustering + over-segmentation + cleaning)\n", t.totalOffline());
+
+  if (!out.empty()) {
+    nlohmann::json j;
+    j["animation"] = anim.name;
+    j["vertices"] = anim.vertexCount();
+    j["faces"] = anim.faceCount();
+    j["poses"] = anim.poseCount();
+    j["clusters"] = o.partition.clusters;
+    j["method"] = partitionMethodName(o.partition.method);
+    j["feature"] = featureName(o.feature.kind);
+    j["over_segmentation"] = {{"segments", r.overSegmentation.segmentCount()}, {"vertex_segment", r.overSegmentation.segments()}};
+    nlohmann::json res = nlohmann::json::array();
+    for (const auto& x : r.resolutions)
+      res.push_back({{"h", x.h},
+                     {"segments", labelCount(x.segments)},
+                     {"reductions", x.stats.reductions},
+                     {"vertex_segment", x.segments},
+                     {"segment_colour", coloursJson(x.colours)}});
+    j["resolutions"] = res;
+    j["baseline"] = {{"kmeans", r.baselineKMeans}, {"region_growing", r.baselineGrowing}};
+    if (withPoses) {
+      nlohmann::json poses = nlohmann::json::array();
+      for (std::size_t p = 0; p < r.posePartitions.size(); ++p)
+        poses.push_back({{"vertex_cluster", r.posePartitions[p]}, {"cluster_colour", coloursJson(r.poseColours[p])}});
+      j["pose_partitions"] = poses;
+    }
+    j["timings_s"] = {{"load", loadSeconds},
+                      {"feature", t.feature},
+                      {"clustering", t.clustering},
+                      {"pose_colours", t.poseColours},
+                      {"over_segmentation", t.overSegmentation},
+                      {"cleaning", t.cleaning},
+                      {"resolution_colours", t.resolutionColours},
+                      {"variable", t.variable},
+                      {"variable_colours", t.variableColours},
+                      {"baseline", t.baseline},
+                      {"total_offline", t.totalOffline()}};
+    j["colour_space"] = "linear RGB in [0,1], per segment; index with vertex_segment";
+    std::ofstream f(out);
+    if (!f) throw strata::InputError(out, "cannot write the JSON output");
+    f << j.dump() << '\n';
+    if (!f) throw strata::InputError(out, "write failed");
+  }
+  if (!exportDir.empty()) {
+    std::error_code ec;
+    fs::create_directories(exportDir, ec);
+    if (ec) throw strata::InputError(exportDir, "cannot create the folder: " + ec.message());
+    for (int fr : frames) {
+      char name[64];
+      const Eigen::Matrix3Xd& x = anim.poses[static_cast<std::size_t>(fr)];
+      std::snprintf(name, sizeof name, "frame%04d_pose.ply", fr);
+      writePly(fs::path(exportDir) / name, x, anim.faces, r.posePartitions[static_cast<std::size_t>(fr)],
+               r.poseColours[static_cast<std::size_t>(fr)]);
+      for (std::size_t k = 0; k < r.resolutions.size(); ++k) {
+        std::snprintf(name, sizeof name, "frame%04d_res%zu.ply", fr, k);
+        writePly(fs::path(exportDir) / name, x, anim.faces, r.resolutions[k].segments, r.resolutions[k].colours);
+      }
+    }
+    std::printf("wrote %zu PLY files to %s\n", frames.size() * (1 + r.resolutions.size()), exportDir.c_str());
+  }
+  return 0;
+}
+
+const strata::tools::RegisterAnimCommand reg("segment", {"multi-resolution segmentation (thesis ch. 3), JSON + timings", runSegment});
+}  // namespace
