@@ -1,55 +1,93 @@
-// The pipeline end to end on the procedural chain: the known bones are recovered.
-#include <algorithm>
-#include <map>
-
+// The pipeline end to end on the procedural animations: the chain's known bones are
+// recovered; the deformable ones give connected, finite, monotone results.
 #include <gtest/gtest.h>
 
 #include "anim/procedural.h"
 #include "anim/segmentation.h"
+#include "core/error.h"
+#include "seg_test_util.h"
 
 using namespace strata::anim;
+using strata::anim::test::purity;
+using strata::anim::test::refines;
 
-namespace {
-// Fraction of vertices whose segment's majority bone is their own bone.
-double purity(const Partition& seg, const std::vector<int>& bone) {
-  std::map<std::pair<int, int>, int> n;
-  for (std::size_t v = 0; v < seg.size(); ++v) ++n[{seg[v], bone[v]}];
-  std::map<int, int> best;
-  for (const auto& [k, c] : n) best[k.first] = std::max(best[k.first], c);
-  int good = 0;
-  for (const auto& [s, c] : best) good += c;
-  return static_cast<double>(good) / static_cast<double>(seg.size());
-}
-}  // namespace
-
-TEST(SegPipeline, CylinderChainBonesRecovered) {
+TEST(SegPipeline, CylinderChainBonesRecoveredByBothPartitionings) {
   for (PartitionMethod m : {PartitionMethod::Hierarchical, PartitionMethod::RegionGrowing}) {
+    SCOPED_TRACE(partitionMethodName(m));
     const ProceduralAnimation c = makeCylinderChain(5);
     const MeshGraph g = buildMeshGraph(c.anim);
     SegmentationOptions o;
     o.partition.method = m;
     o.partition.clusters = 5;
-    o.h = {0.0, 0.05, 0.2};
+    o.h = {0.0, 0.2};
     const SegmentationResult r = segmentAnimation(c.anim, g, o);
-    std::printf("%s: overseg %d segs;", partitionMethodName(m), r.overSegmentation.segmentCount());
-    for (const auto& res : r.resolutions) std::printf(" h=%g: %d segs purity %.3f;", res.h, labelCount(res.segments), purity(res.segments, c.vertexBone));
-    std::printf("\n");
-    const auto& last = r.resolutions.back().segments;
-    std::map<std::pair<int,int>,int> n;
-    for (std::size_t v = 0; v < last.size(); ++v) ++n[{last[v], c.vertexBone[v]}];
-    for (const auto& [k, cnt] : n) std::printf("seg %d bone %d: %d\n", k.first, k.second, cnt);
-    {
-      const int ns = labelCount(last);
-      std::vector<int> sz(ns,0), rep(ns,-1); for (std::size_t v=0; v<last.size(); ++v) { ++sz[last[v]]; if (rep[last[v]]<0) rep[last[v]]=v; }
-      for (int s = 0; s < ns; ++s) if (sz[s] < 10) {
-        int v = rep[s]; std::printf("small seg %d (v %d, bone %d):", s, v, c.vertexBone[v]);
-        for (int p = 0; p < c.anim.poseCount(); ++p) std::printf(" %d", r.posePartitions[p][v]);
-        std::printf("\n");
-        g.forNeighbours(v, [&](int w){ if (last[w]!=s) { std::printf("   nb seg %d (size %d, bone %d):", last[w], sz[last[w]], c.vertexBone[w]); for (int p = 0; p < c.anim.poseCount(); ++p) std::printf(" %d", r.posePartitions[p][w]); std::printf("\n");}});
-        for (int p = 0; p < c.anim.poseCount(); ++p) { std::vector<int> cs(10,0); for (std::size_t u=0;u<last.size();++u) ++cs[r.posePartitions[p][u]]; std::printf(" [%d %d %d %d %d]", cs[0],cs[1],cs[2],cs[3],cs[4]); }
-        std::printf("\n");
-      }
-    }
-    for (int p = 0; p < 3; ++p) { std::printf("pose %d:", p); for (int b = 0; b < 5; ++b) { double s=0; int m=0; for (std::size_t v=0; v<last.size(); ++v) if (c.vertexBone[v]==b) {s+=r.feature[p][v]; ++m;} std::printf(" %.3f", s/m);} std::printf(" | labels %d\n", labelCount(r.posePartitions[p])); }
+    // Without cleaning the over-segmentation is finer than the bones (joint rings flicker
+    // between neighbouring clusters), and exact up to those rings.
+    EXPECT_GT(r.overSegmentation.segmentCount(), 5);
+    EXPECT_GT(purity(r.overSegmentation.segments(), c.vertexBone), 0.99);
+    EXPECT_EQ(r.resolutions[0].segments, canonical(r.overSegmentation.segments()));  // h = 0 removes nothing
+    // Cleaning removes them: one segment per bone, misassigned vertices only on joint rings.
+    const Partition& s = r.resolutions[1].segments;
+    EXPECT_EQ(labelCount(s), 5);
+    EXPECT_GT(purity(s, c.vertexBone), 0.98);
+    EXPECT_TRUE(labelsConnected(g, s));
+    EXPECT_TRUE(refines(r.overSegmentation.segments(), s));
   }
+}
+
+TEST(SegPipeline, ChainWithMoreClustersThanBones) {
+  // 8 clusters per pose on 4 bones: the extra clusters are bands around the joints. A band
+  // that is a whole cluster of its pose is not "small within its cluster" (eq. 3.1), so it
+  // survives small h; larger h removes it (and h = 1 removes everything).
+  const ProceduralAnimation c = makeCylinderChain(4);
+  const MeshGraph g = buildMeshGraph(c.anim);
+  SegmentationOptions o;
+  o.partition.clusters = 8;
+  o.h = {0.3, 0.6, 1.0};
+  const SegmentationResult r = segmentAnimation(c.anim, g, o);
+  EXPECT_LT(labelCount(r.resolutions[0].segments), r.overSegmentation.segmentCount());
+  EXPECT_LE(labelCount(r.resolutions[1].segments), 8);
+  EXPECT_GT(purity(r.resolutions[1].segments, c.vertexBone), 0.95);
+  EXPECT_EQ(labelCount(r.resolutions[2].segments), 1);
+}
+
+TEST(SegPipeline, DeformableAnimationsGiveConnectedMonotoneResolutions) {
+  for (const ProceduralAnimation& a : {makeWavingFlag(20, 10, 10), makeBendingBar(30, 6)}) {
+    SCOPED_TRACE(a.anim.name);
+    const MeshGraph g = buildMeshGraph(a.anim);
+    SegmentationOptions o;
+    o.partition.clusters = 6;
+    o.h = {0.0, 0.01, 0.05, 0.1, 0.2, 0.5, 1.0};
+    const SegmentationResult r = segmentAnimation(a.anim, g, o);
+    for (const auto& f : r.feature) EXPECT_TRUE(f.allFinite());
+    for (const auto& p : r.posePartitions) {
+      EXPECT_TRUE(labelsConnected(g, p));
+      EXPECT_LE(labelCount(p), 6);
+    }
+    int previous = r.overSegmentation.segmentCount();
+    for (const auto& res : r.resolutions) {
+      EXPECT_TRUE(labelsConnected(g, res.segments));
+      EXPECT_TRUE(refines(r.overSegmentation.segments(), res.segments));
+      EXPECT_LE(labelCount(res.segments), previous) << "h = " << res.h;
+      previous = labelCount(res.segments);
+      EXPECT_EQ(res.colours.colour.size(), static_cast<std::size_t>(labelCount(res.segments)));
+    }
+    EXPECT_EQ(r.variable.size(), r.posePartitions.size());
+    EXPECT_EQ(labelCount(r.baselineKMeans), 6);
+    EXPECT_TRUE(labelsConnected(g, r.baselineGrowing));
+  }
+}
+
+TEST(SegPipeline, RejectsBadOptions) {
+  const ProceduralAnimation c = makeCylinderChain(2);
+  const MeshGraph g = buildMeshGraph(c.anim);
+  SegmentationOptions o;
+  o.h = {1.5};
+  EXPECT_THROW(segmentAnimation(c.anim, g, o), strata::InputError);
+  o.h = {0.1};
+  o.partition.clusters = 0;
+  EXPECT_THROW(segmentAnimation(c.anim, g, o), strata::InputError);
+  o.partition.clusters = 2;
+  const MeshGraph other = buildMeshGraph(makeCylinderChain(3).anim);
+  EXPECT_THROW(segmentAnimation(c.anim, other, o), strata::InputError);
 }
