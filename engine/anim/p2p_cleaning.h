@@ -45,4 +45,17 @@ struct CleaningStats {
 /// reductions (Lemma 3.1) by construction.
 Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& options, CleaningStats* stats = nullptr);
 
+/// Nested multi-resolution segmentations (3.2.4) for the values `hs` (any order): the
+/// result for the i-th smallest h is the coarsest partition refined by both
+/// p2pClean(h_i) and the result for h_{i-1}, so the resolutions are nested and their
+/// segment counts never increase with h. (p2pClean alone is not monotone in h in general:
+/// a merge at a late pose under a larger h can make a segment too large to be absorbed at
+/// an earlier pose; the tests show such a case.) Returned in the order of `hs`.
+std::vector<Partition> multiResolution(const CleaningContext& ctx, const std::vector<double>& hs,
+                                       std::vector<CleaningStats>* stats = nullptr);
+
+/// The coarsest partition that both a and b refine (union of the two equivalence
+/// relations), for partitions with connected labels.
+Partition unionClosure(const MeshGraph& g, const Partition& a, const Partition& b);
+
 }  // namespace strata::anim
