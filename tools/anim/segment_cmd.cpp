@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "anim/gltf_animation.h"
 #include "anim/mesh_animation.h"
 #include "anim/segmentation.h"
 #include "anim/subdivision.h"
@@ -23,8 +24,10 @@ using namespace strata::anim;
 const char* kCmd = "strata-anim segment";
 
 const char* kUsage =
-    "usage: strata-anim segment --anim DIR [options]\n"
+    "usage: strata-anim segment (--anim DIR | --gltf FILE) [options]\n"
     "  --anim DIR            OBJ sequence folder (rest pose DIR.obj beside it)\n"
+    "  --gltf FILE           or a glTF 2.0 file (.gltf/.glb): skins and morph targets baked to poses\n"
+    "  --gltf-poses N        poses sampled from the glTF animation (default: 24 per second)\n"
     "  --clusters N          clusters per pose (default 10)\n"
     "  --h H[,H...]          p2p-cleaning parameters in [0,1], one resolution each (default 0.01,0.05,0.1)\n"
     "  --method M            hierarchical (default) | growing\n"
@@ -97,7 +100,8 @@ nlohmann::json coloursJson(const SegmentColours& c) {
 }
 
 int runSegment(const std::vector<std::string>& args) {
-  std::string dir, out, exportDir, framesArg;
+  std::string dir, gltf, out, exportDir, framesArg;
+  GltfBakeOptions bake;
   SegmentationOptions o;
   int poseLimit = 0, subdivideTo = 0;
   bool withPoses = false;
@@ -111,6 +115,8 @@ int runSegment(const std::vector<std::string>& args) {
       std::fputs(kUsage, stdout);
       return 0;
     } else if (a == "--anim") dir = value();
+    else if (a == "--gltf") gltf = value();
+    else if (a == "--gltf-poses") bake.poses = parseInt(a, value(), 1, 10000);
     else if (a == "--clusters") o.partition.clusters = parseInt(a, value(), 1, 100000);
     else if (a == "--h") o.h = parseHList(value());
     else if (a == "--method") o.partition.method = parsePartitionMethod(value());
@@ -131,10 +137,10 @@ int runSegment(const std::vector<std::string>& args) {
     else if (a == "--frames") framesArg = value();
     else throw strata::InputError(kCmd, "unknown option '" + a + "' (see --help)");
   }
-  if (dir.empty()) throw strata::InputError(kCmd, "--anim DIR is required (see --help)");
+  if (dir.empty() == gltf.empty()) throw strata::InputError(kCmd, "give one of --anim DIR or --gltf FILE (see --help)");
 
   const auto t0 = std::chrono::steady_clock::now();
-  MeshAnimation anim = loadObjSequence(dir);
+  MeshAnimation anim = dir.empty() ? loadGltfAnimation(gltf, bake) : loadObjSequence(dir);
   if (poseLimit > 0 && poseLimit < anim.poseCount()) anim.poses.resize(static_cast<std::size_t>(poseLimit));
   if (subdivideTo > anim.vertexCount()) anim = subdivideToVertexCount(anim, subdivideTo);
   const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
