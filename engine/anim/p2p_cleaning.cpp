@@ -134,38 +134,4 @@ Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& o, Cleanin
   return cur;
 }
 
-Partition unionClosure(const MeshGraph& g, const Partition& a, const Partition& b) {
-  if (static_cast<int>(a.size()) != g.vertexCount || static_cast<int>(b.size()) != g.vertexCount)
-    throw InputError("union closure", "partition sizes differ from the vertex count");
-  UnionFind uf(g.vertexCount);
-  for (const auto& [u, v] : g.edges)
-    if (a[static_cast<std::size_t>(u)] == a[static_cast<std::size_t>(v)] || b[static_cast<std::size_t>(u)] == b[static_cast<std::size_t>(v)]) {
-      const int ru = uf.find(u), rv = uf.find(v);
-      if (ru != rv) uf.parent[static_cast<std::size_t>(std::max(ru, rv))] = std::min(ru, rv);
-    }
-  Partition out(static_cast<std::size_t>(g.vertexCount));
-  for (int v = 0; v < g.vertexCount; ++v) out[static_cast<std::size_t>(v)] = uf.find(v);
-  canonicalize(out);
-  return out;
-}
-
-std::vector<Partition> multiResolution(const CleaningContext& ctx, const std::vector<double>& hs,
-                                       std::vector<CleaningStats>* stats) {
-  std::vector<std::size_t> order(hs.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return hs[a] < hs[b]; });
-  std::vector<Partition> out(hs.size());
-  if (stats) stats->assign(hs.size(), {});
-  const Partition* previous = nullptr;
-  for (std::size_t i : order) {
-    CleaningStats st;
-    Partition p = p2pClean(ctx, {hs[i], 0}, &st);
-    if (previous) p = unionClosure(*ctx.graph, p, *previous);
-    if (stats) (*stats)[i] = st;
-    out[i] = std::move(p);
-    previous = &out[i];
-  }
-  return out;
-}
-
 }  // namespace strata::anim

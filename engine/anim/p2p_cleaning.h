@@ -45,17 +45,11 @@ struct CleaningStats {
 /// reductions (Lemma 3.1) by construction.
 Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& options, CleaningStats* stats = nullptr);
 
-/// Nested multi-resolution segmentations (3.2.4) for the values `hs` (any order): the
-/// result for the i-th smallest h is the coarsest partition refined by both
-/// p2pClean(h_i) and the result for h_{i-1}, so the resolutions are nested and their
-/// segment counts never increase with h. (p2pClean alone is not monotone in h in general:
-/// a merge at a late pose under a larger h can make a segment too large to be absorbed at
-/// an earlier pose; the tests show such a case.) Returned in the order of `hs`.
-std::vector<Partition> multiResolution(const CleaningContext& ctx, const std::vector<double>& hs,
-                                       std::vector<CleaningStats>* stats = nullptr);
-
-/// The coarsest partition that both a and b refine (union of the two equivalence
-/// relations), for partitions with connected labels.
-Partition unionClosure(const MeshGraph& g, const Partition& a, const Partition& b);
+/// Multi-resolution (3.2.4) is p2pClean for each h. Larger h removes larger parts, and
+/// the segment count falls steadily with h on a coarse scale (the tests check a doubling
+/// grid), but it is not strictly monotone: a merge at a late pose under a larger h can make
+/// a segment too large to be absorbed at an earlier pose (the tests count such steps on a
+/// fine grid). An earlier version nested the resolutions by uniting each with the previous
+/// one; that over-merged (whole legs of horse-gallop went into the body) and was dropped.
 
 }  // namespace strata::anim

@@ -37,17 +37,10 @@ SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& 
   r.overSegmentation = overSegmentLevels(g, r.posePartitions);
   r.timings.overSegmentation = sw.lap();
   const CleaningContext ctx = prepareCleaning(g, r.posePartitions, r.overSegmentation);
-  std::vector<CleaningStats> stats;
-  std::vector<Partition> levels = o.nested ? multiResolution(ctx, o.h, &stats) : std::vector<Partition>{};
-  for (std::size_t i = 0; i < o.h.size(); ++i) {
+  for (double h : o.h) {
     Resolution res;
-    res.h = o.h[i];
-    if (o.nested) {
-      res.segments = std::move(levels[i]);
-      res.stats = stats[i];
-    } else {
-      res.segments = p2pClean(ctx, {o.h[i], 0}, &res.stats);
-    }
+    res.h = h;
+    res.segments = p2pClean(ctx, {h, 0}, &res.stats);
     r.resolutions.push_back(std::move(res));
   }
   r.timings.cleaning = sw.lap();

@@ -22,7 +22,6 @@ struct SegmentationOptions {
   FeatureOptions feature;
   PosePartitionOptions partition;
   std::vector<double> h = {0.01, 0.05, 0.1};  // one cleaned resolution per value
-  bool nested = true;  // nested resolutions (multiResolution); false: p2pClean per h independently
   bool variable = true;                       // also compute the variable segmentation (3.2.3)
   bool baseline = true;                       // also compute the global baselines
 };

@@ -99,39 +99,40 @@ TEST(SegCleaning, ResultIsIndependentOfReductionOrderAndClusterIds) {  // Lemma 
   }
 }
 
-TEST(SegCleaning, NestedResolutionsAreMonotoneInH) {
-  const ProceduralAnimation a = makeWavingFlag(30, 15, 16);
-  const MeshGraph g = buildMeshGraph(a.anim);
-  for (PartitionMethod m : {PartitionMethod::Hierarchical, PartitionMethod::RegionGrowing}) {
-    PosePartitionOptions po;
-    po.method = m;
-    po.clusters = 8;
-    const std::vector<Partition> poses = partitionPoses(g, computeFeature(a.anim), po);
-    const OverSegmentation os = overSegmentLevels(g, poses);
-    const CleaningContext ctx = prepareCleaning(g, poses, os);
-    EXPECT_EQ(p2pClean(ctx, {0.0, 0}), canonical(os.segments()));
-    std::vector<double> hs;
-    for (int i = 40; i >= 0; --i) hs.push_back(i / 40.0);  // any order
-    const std::vector<Partition> res = multiResolution(ctx, hs);
-    const Partition* finer = &os.segments();
-    int independentIncreases = 0, previousIndependent = os.segmentCount();
-    for (int i = 40; i >= 0; --i) {  // increasing h
-      const Partition& c = res[static_cast<std::size_t>(i)];
-      EXPECT_TRUE(refines(*finer, c)) << "h = " << hs[static_cast<std::size_t>(i)];
-      EXPECT_LE(labelCount(c), labelCount(*finer));
-      EXPECT_TRUE(labelsConnected(g, c));
-      // Each nested resolution is at least as coarse as the thesis rule alone at that h.
-      const Partition independent = p2pClean(ctx, {hs[static_cast<std::size_t>(i)], 0});
-      EXPECT_TRUE(refines(independent, c));
-      EXPECT_TRUE(refines(os.segments(), independent));
-      independentIncreases += labelCount(independent) > previousIndependent;
-      previousIndependent = labelCount(independent);
-      finer = &c;
+TEST(SegCleaning, ResolutionFallsWithH) {
+  // On a doubling grid of h the segment count never increases; on a fine grid it may
+  // (rarely, by a few segments: see p2p_cleaning.h), which is counted and bounded here.
+  for (const ProceduralAnimation& a : {makeWavingFlag(30, 15, 16), makeCylinderChain(6)}) {
+    SCOPED_TRACE(a.anim.name);
+    const MeshGraph g = buildMeshGraph(a.anim);
+    for (PartitionMethod m : {PartitionMethod::Hierarchical, PartitionMethod::RegionGrowing}) {
+      PosePartitionOptions po;
+      po.method = m;
+      po.clusters = 8;
+      const std::vector<Partition> poses = partitionPoses(g, computeFeature(a.anim), po);
+      const OverSegmentation os = overSegmentLevels(g, poses);
+      const CleaningContext ctx = prepareCleaning(g, poses, os);
+      EXPECT_EQ(p2pClean(ctx, {0.0, 0}), canonical(os.segments()));
+      int previous = os.segmentCount();
+      for (double h : {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0}) {
+        const Partition c = p2pClean(ctx, {h, 0});
+        EXPECT_LE(labelCount(c), previous) << "h = " << h;
+        EXPECT_TRUE(labelsConnected(g, c));
+        EXPECT_TRUE(refines(os.segments(), c));
+        previous = labelCount(c);
+      }
+      EXPECT_EQ(previous, 1);  // h = 1: every segment is small enough to go
+      int increases = 0, worst = 0;
+      previous = os.segmentCount();
+      for (int i = 1; i <= 40; ++i) {
+        const int n = labelCount(p2pClean(ctx, {i / 40.0, 0}));
+        if (n > previous) ++increases, worst = std::max(worst, n - previous);
+        previous = n;
+      }
+      EXPECT_LE(increases, 8);
+      std::printf("[%s, %s] fine grid: %d increases, largest +%d\n", a.anim.name.c_str(), partitionMethodName(m),
+                  increases, worst);
     }
-    EXPECT_EQ(labelCount(res[0]), 1);  // h = 1: every eligible segment goes
-    // The thesis rule alone is only roughly monotone: count how often it is not.
-    std::printf("[%s] p2pClean alone: %d increases of the segment count over 40 h steps\n",
-                partitionMethodName(m), independentIncreases);
   }
 }
 

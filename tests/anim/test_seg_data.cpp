@@ -51,11 +51,12 @@ void checkSegmentation(const MeshAnimation& a, int clusters, int minSegments, in
     EXPECT_TRUE(labelsConnected(g, p));
     EXPECT_LE(labelCount(p), clusters);
   }
-  const Partition* finer = &r.overSegmentation.segments();
+  int previous = r.overSegmentation.segmentCount();
   for (const auto& res : r.resolutions) {
     EXPECT_TRUE(labelsConnected(g, res.segments));
-    EXPECT_TRUE(refines(*finer, res.segments));
-    finer = &res.segments;
+    EXPECT_TRUE(refines(r.overSegmentation.segments(), res.segments));
+    EXPECT_LE(labelCount(res.segments), previous) << "h = " << res.h;
+    previous = labelCount(res.segments);
   }
   const int coarse = labelCount(r.resolutions.back().segments);
   EXPECT_GE(coarse, minSegments);
