@@ -211,7 +211,10 @@ SegmentColours propagateColours(const MeshGraph& g, const Partition& past, const
       const Rgb a = pastColours.colour[static_cast<std::size_t>(cv[0].second)];
       const Rgb b = pastColours.colour[static_cast<std::size_t>(cv[1].second)];
       const Rgb mix{0.5f * (a.r + b.r), 0.5f * (a.g + b.g), 0.5f * (a.b + b.b)};
-      if (!complementary(a, b) && !close(a, b) && !conflicts(f, mix)) {
+      // A mix of mixes drifts to grey over the frames: keep only saturated mixes.
+      const float mx = std::max({mix.r, mix.g, mix.b}), mn = std::min({mix.r, mix.g, mix.b});
+      const bool saturated = mx > 0 && (mx - mn) / mx >= 0.6f;
+      if (!complementary(a, b) && !close(a, b) && saturated && !conflicts(f, mix)) {
         c.colour[static_cast<std::size_t>(f)] = mix;
         c.paletteIndex[static_cast<std::size_t>(f)] = -1;
         set = true;

@@ -37,7 +37,8 @@ SegmentColours colourFirst(const MeshGraph& g, const Partition& p, int ring = 1)
 /// past labels (by decreasing overlap area) that no other future label covers more and
 /// whose colour is not taken and does not conflict with a coloured neighbour; else a new
 /// palette colour if it covers one past label, else the mix of its two largest past
-/// labels' colours unless they are complementary or the mix conflicts (then a new one).
+/// labels' colours unless they are complementary, the mix is unsaturated (greyish: HSV
+/// saturation < 0.6) or it conflicts (then a new palette colour).
 SegmentColours propagateColours(const MeshGraph& g, const Partition& past, const SegmentColours& pastColours,
                                 const Partition& future);
 
