@@ -63,6 +63,17 @@ SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& 
     r.baselineGrowing = regionGrowing(g, mean, o.partition.clusters, o.partition.iterations);
     r.timings.baseline = sw.lap();
   }
+  if (o.realtime && !o.h.empty()) {
+    // 3.2.2: every arriving pose partition is joined with the running over-segmentation and
+    // the result is cleaned again, as a viewer of a streamed animation would do.
+    RealtimeSegmenter rt(g);
+    for (const Partition& p : r.posePartitions) {
+      rt.addPose(p);
+      const CleaningContext c = prepareCleaning(g, rt.posePartitions(), rt.overSegmentation());
+      r.realtimeFinal = p2pClean(c, {o.h.front(), 0});
+    }
+    r.timings.realtime = sw.lap();
+  }
   return r;
 }
 

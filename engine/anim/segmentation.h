@@ -24,6 +24,7 @@ struct SegmentationOptions {
   std::vector<double> h = {0.01, 0.05, 0.1};  // one cleaned resolution per value
   bool variable = true;                       // also compute the variable segmentation (3.2.3)
   bool baseline = true;                       // also compute the global baselines
+  bool realtime = false;  // also replay the poses as a stream: join + clean (first h) at every arrival (3.2.2)
 };
 
 /// Seconds per step, as the columns of Table 3.1.
@@ -37,6 +38,7 @@ struct SegmentationTimings {
   double variableColours = 0;   // its colour propagation
   double resolutionColours = 0; // colours of the cleaned resolutions
   double baseline = 0;          // k-means + region growing on the mean feature
+  double realtime = 0;          // the streamed replay: all arrivals' joins and cleanings (not the features)
   double totalOffline() const { return feature + clustering + overSegmentation + cleaning; }
 };
 
@@ -56,6 +58,7 @@ struct SegmentationResult {
   std::vector<Partition> variable;
   std::vector<SegmentColours> variableColours;
   Partition baselineKMeans, baselineGrowing;
+  Partition realtimeFinal;  // the streamed result after the last pose (equals resolutions[0])
   SegmentationTimings timings;
 };
 

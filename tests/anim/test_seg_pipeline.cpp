@@ -78,6 +78,18 @@ TEST(SegPipeline, DeformableAnimationsGiveConnectedMonotoneResolutions) {
   }
 }
 
+TEST(SegPipeline, StreamedReplayEndsWithTheOfflineResult) {  // 3.2.2
+  const ProceduralAnimation c = makeCylinderChain(4);
+  const MeshGraph g = buildMeshGraph(c.anim);
+  SegmentationOptions o;
+  o.partition.clusters = 4;
+  o.h = {0.2};
+  o.realtime = true;
+  const SegmentationResult r = segmentAnimation(c.anim, g, o);
+  EXPECT_EQ(r.realtimeFinal, r.resolutions[0].segments);
+  EXPECT_GT(r.timings.realtime, 0.0);
+}
+
 TEST(SegPipeline, RejectsBadOptions) {
   const ProceduralAnimation c = makeCylinderChain(2);
   const MeshGraph g = buildMeshGraph(c.anim);

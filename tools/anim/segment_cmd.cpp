@@ -35,6 +35,7 @@ const char* kUsage =
     "  --reference R         rest (default) | previous: reference pose of the rotation angle\n"
     "  --poses N             use only the first N poses\n"
     "  --subdivide-to V      midpoint-subdivide every pose to about V vertices first\n"
+    "  --realtime            also time the streamed (real-time, 3.2.2) replay: join + clean at every pose\n"
     "  --threads N           worker threads (default: all cores)\n"
     "  --out FILE            JSON output (segment id per vertex per resolution, colours, timings)\n"
     "  --with-poses          also write the per-pose partitions and their colours to the JSON\n"
@@ -133,6 +134,7 @@ int runSegment(const std::vector<std::string>& args) {
       o.feature.threads = o.partition.threads;
     } else if (a == "--out") out = value();
     else if (a == "--with-poses") withPoses = true;
+    else if (a == "--realtime") o.realtime = true;
     else if (a == "--export-frames") exportDir = value();
     else if (a == "--frames") framesArg = value();
     else throw strata::InputError(kCmd, "unknown option '" + a + "' (see --help)");
@@ -183,6 +185,10 @@ int runSegment(const std::vector<std::string>& args) {
   std::printf("  baseline (global):   %.4f (k-means %d, region growing %d segments)\n", t.baseline,
               labelCount(r.baselineKMeans), labelCount(r.baselineGrowing));
   std::printf("  total off-line:      %.4f (feature + clustering + over-segmentation + cleaning)\n", t.totalOffline());
+  if (o.realtime)
+    std::printf("  real-time replay:    %.4f (join + clean h=%g at each of %d arrivals; %.4f per pose; + feature and clustering %.4f per pose)\n",
+                t.realtime, o.h.front(), anim.poseCount(), t.realtime / anim.poseCount(),
+                (t.feature + t.clustering) / anim.poseCount());
 
   if (!out.empty()) {
     nlohmann::json j;
@@ -219,6 +225,7 @@ int runSegment(const std::vector<std::string>& args) {
                       {"variable", t.variable},
                       {"variable_colours", t.variableColours},
                       {"baseline", t.baseline},
+                      {"realtime_replay", t.realtime},
                       {"total_offline", t.totalOffline()}};
     j["colour_space"] = "linear RGB in [0,1], per segment; index with vertex_segment";
     std::ofstream f(out);
