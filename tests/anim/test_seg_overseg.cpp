@@ -110,6 +110,21 @@ TEST(SegOverSeg, CombineThroughABijectiveVertexMap) {
   EXPECT_THROW(combineSegmentations(f.g, segA, segB, std::vector<int>(5, 0)), strata::InputError);
 }
 
+TEST(SegOverSeg, CombineVelocityAndAccelerationSegmentations) {  // 3.2.5, Fig. 3.7 (top)
+  Fixture f;
+  const Eigen::VectorXd vel = meanFeature(computeFeature(f.flag.anim, {FeatureKind::Velocity}));
+  const Eigen::VectorXd acc = meanFeature(computeFeature(f.flag.anim, {FeatureKind::Acceleration}));
+  const Partition sv = regionGrowing(f.g, vel, 4), sa = regionGrowing(f.g, acc, 4);
+  std::vector<int> identity(static_cast<std::size_t>(f.g.vertexCount));
+  std::iota(identity.begin(), identity.end(), 0);
+  const Partition both = combineSegmentations(f.g, sv, sa, identity);
+  EXPECT_TRUE(refines(both, sv));
+  EXPECT_TRUE(refines(both, sa));
+  EXPECT_TRUE(labelsConnected(f.g, both));
+  EXPECT_GE(labelCount(both), std::max(labelCount(sv), labelCount(sa)));
+  EXPECT_EQ(canonical(both), canonical(combineSegmentations(f.g, sa, sv, identity)));  // either order
+}
+
 TEST(SegOverSeg, EditingJoinsOnlyTheEditedPose) {  // 3.2.6
   Fixture f;
   const Partition final = overSegment(f.g, f.poses);
