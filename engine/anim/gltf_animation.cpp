@@ -1,6 +1,9 @@
-// The one translation unit that compiles tinygltf. Images are neither decoded nor read
-// (the engine has its own stb use): a no-op image loader keeps embedded images from
-// failing the load.
+// The translation unit of strata_anim that compiles tinygltf. Images are neither decoded
+// nor read (the engine has its own stb use): a no-op image loader keeps embedded images
+// from failing the load. The namespace is renamed so that this private copy cannot clash
+// with another TINYGLTF_IMPLEMENTATION linked into the same program (a test or a tool that
+// compiles its own): tinygltf's other symbols are inline or internal.
+#define tinygltf strata_tinygltf_private
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
