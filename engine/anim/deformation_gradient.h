@@ -22,10 +22,11 @@ struct DeformationGradient {
   FaceStatus status = FaceStatus::Ok;
 };
 
-/// A triangle is treated as degenerate when |e1 x e2| <= relEps * max(|e1|, |e2|, |e3|)^2,
-/// i.e. when its smallest angle is of the order of relEps (scale invariant), or when its
-/// coordinates are not finite.
-inline constexpr double kDegenerateRelEps = 1e-10;
+/// A triangle is treated as degenerate when its coordinates are not finite or when
+/// |e1 x e2| <= relEps * max(|e1|, |e2|, |e3|)^2, i.e. when its smallest angle is below about
+/// relEps radians (scale invariant): past that, the inverse in eq. 2.2 amplifies the input's
+/// rounding by more than 1 / relEps.
+inline constexpr double kDegenerateRelEps = 1e-8;
 
 /// The fourth vertex along the normal (Sumner & Popovic): v4 = v1 + n / sqrt(|n|),
 /// n = (v2 - v1) x (v3 - v1). Returns false for a degenerate triangle.

@@ -82,6 +82,18 @@ TEST(SegDeformation, DegenerateFacesAreReportedNotNaN) {
   EXPECT_TRUE(ok.X.allFinite());
 }
 
+TEST(SegDeformation, NearDegenerateFacesAboveTheThresholdStayAccurate) {
+  // A sliver of relative height 1e-6 (well above the 1e-8 threshold), rotated rigidly with
+  // pose coordinates rounded to float precision as in OBJ files: the angle stays close.
+  const Vector3d P(0.2, 0.1, 0.0), Q(1.2, 0.1, 0.0), S(0.7, 0.1 + 1e-6, 0.0);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Vector3d(0.3, -1, 0.2).normalized()).toRotationMatrix();
+  const auto f = [](const Vector3d& x) { return Vector3d(x.cast<float>().cast<double>()); };
+  const DeformationGradient g = deformationGradient(P, Q, S, f(R * P), f(R * Q), f(R * S));
+  ASSERT_EQ(g.status, FaceStatus::Ok);
+  EXPECT_TRUE(g.X.allFinite());
+  EXPECT_NEAR(rotationAngle(polarRotation(g.X)), 0.4, 0.05);
+}
+
 TEST(SegDeformation, VertexAnglesSkipDegenerateFacesAndStayFinite) {
   // Two good triangles and one degenerate (vertex 4 repeated), plus a vertex (5) whose only
   // face is degenerate: it borrows its neighbours' mean.
