@@ -9,11 +9,10 @@
 
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
-
 #include "anim/gltf_animation.h"
 #include "anim/mesh_animation.h"
 #include "anim/segmentation.h"
+#include "anim/segmentation_io.h"
 #include "anim/subdivision.h"
 #include "command.h"
 #include "core/error.h"
@@ -75,29 +74,6 @@ std::vector<double> parseHList(const std::string& v) {
   }
   if (hs.empty()) throw strata::InputError("--h", "no value given");
   return hs;
-}
-
-void writePly(const fs::path& path, const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xi& faces, const Partition& labels,
-              const SegmentColours& colours) {
-  std::ofstream f(path);
-  if (!f) throw strata::InputError(path.string(), "cannot write");
-  f << "ply\nformat ascii 1.0\ncomment strata segmentation colours\nelement vertex " << x.cols()
-    << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
-    << "element face " << faces.cols() << "\nproperty list uchar int vertex_indices\nend_header\n";
-  const auto byte = [](float c) { return static_cast<int>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); };
-  for (Eigen::Index v = 0; v < x.cols(); ++v) {
-    const Rgb c = colours.colour[static_cast<std::size_t>(labels[static_cast<std::size_t>(v)])];
-    f << static_cast<float>(x(0, v)) << ' ' << static_cast<float>(x(1, v)) << ' ' << static_cast<float>(x(2, v)) << ' '
-      << byte(c.r) << ' ' << byte(c.g) << ' ' << byte(c.b) << '\n';
-  }
-  for (Eigen::Index t = 0; t < faces.cols(); ++t) f << "3 " << faces(0, t) << ' ' << faces(1, t) << ' ' << faces(2, t) << '\n';
-  if (!f) throw strata::InputError(path.string(), "write failed");
-}
-
-nlohmann::json coloursJson(const SegmentColours& c) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const Rgb& x : c.colour) a.push_back({x.r, x.g, x.b});
-  return a;
 }
 
 int runSegment(const std::vector<std::string>& args) {
@@ -191,47 +167,13 @@ int runSegment(const std::vector<std::string>& args) {
                 (t.feature + t.clustering) / anim.poseCount());
 
   if (!out.empty()) {
-    nlohmann::json j;
-    j["animation"] = anim.name;
-    j["vertices"] = anim.vertexCount();
-    j["faces"] = anim.faceCount();
-    j["poses"] = anim.poseCount();
-    j["clusters"] = o.partition.clusters;
-    j["method"] = partitionMethodName(o.partition.method);
-    j["feature"] = featureName(o.feature.kind);
-    j["over_segmentation"] = {{"segments", r.overSegmentation.segmentCount()}, {"vertex_segment", r.overSegmentation.segments()}};
-    nlohmann::json res = nlohmann::json::array();
-    for (const auto& x : r.resolutions)
-      res.push_back({{"h", x.h},
-                     {"segments", labelCount(x.segments)},
-                     {"reductions", x.stats.reductions},
-                     {"vertex_segment", x.segments},
-                     {"segment_colour", coloursJson(x.colours)}});
-    j["resolutions"] = res;
-    j["baseline"] = {{"kmeans", r.baselineKMeans}, {"region_growing", r.baselineGrowing}};
-    if (withPoses) {
-      nlohmann::json poses = nlohmann::json::array();
-      for (std::size_t p = 0; p < r.posePartitions.size(); ++p)
-        poses.push_back({{"vertex_cluster", r.posePartitions[p]}, {"cluster_colour", coloursJson(r.poseColours[p])}});
-      j["pose_partitions"] = poses;
-    }
-    j["timings_s"] = {{"load", loadSeconds},
-                      {"feature", t.feature},
-                      {"clustering", t.clustering},
-                      {"pose_colours", t.poseColours},
-                      {"over_segmentation", t.overSegmentation},
-                      {"cleaning", t.cleaning},
-                      {"resolution_colours", t.resolutionColours},
-                      {"variable", t.variable},
-                      {"variable_colours", t.variableColours},
-                      {"baseline", t.baseline},
-                      {"realtime_replay", t.realtime},
-                      {"total_offline", t.totalOffline()}};
-    j["colour_space"] = "linear RGB in [0,1], per segment; index with vertex_segment";
-    std::ofstream f(out);
-    if (!f) throw strata::InputError(out, "cannot write the JSON output");
-    f << j.dump() << '\n';
-    if (!f) throw strata::InputError(out, "write failed");
+    SegmentationJsonInfo info;
+    info.clusters = o.partition.clusters;
+    info.method = partitionMethodName(o.partition.method);
+    info.feature = featureName(o.feature.kind);
+    info.withPoses = withPoses;
+    info.loadSeconds = loadSeconds;
+    writeSegmentationJson(out, anim, r, info);
   }
   if (!exportDir.empty()) {
     std::error_code ec;
@@ -241,11 +183,11 @@ int runSegment(const std::vector<std::string>& args) {
       char name[64];
       const Eigen::Matrix3Xd& x = anim.poses[static_cast<std::size_t>(fr)];
       std::snprintf(name, sizeof name, "frame%04d_pose.ply", fr);
-      writePly(fs::path(exportDir) / name, x, anim.faces, r.posePartitions[static_cast<std::size_t>(fr)],
+      writeColouredPly((fs::path(exportDir) / name).string(), x, anim.faces, r.posePartitions[static_cast<std::size_t>(fr)],
                r.poseColours[static_cast<std::size_t>(fr)]);
       for (std::size_t k = 0; k < r.resolutions.size(); ++k) {
         std::snprintf(name, sizeof name, "frame%04d_res%zu.ply", fr, k);
-        writePly(fs::path(exportDir) / name, x, anim.faces, r.resolutions[k].segments, r.resolutions[k].colours);
+        writeColouredPly((fs::path(exportDir) / name).string(), x, anim.faces, r.resolutions[k].segments, r.resolutions[k].colours);
       }
     }
     std::printf("wrote %zu PLY files to %s\n", frames.size() * (1 + r.resolutions.size()), exportDir.c_str());
