@@ -28,35 +28,68 @@ bool fourthVertex(const Eigen::Vector3d& v1, const Eigen::Vector3d& v2, const Ei
   return true;
 }
 
-DeformationGradient deformationGradient(const Eigen::Vector3d& r1, const Eigen::Vector3d& r2,
-                                        const Eigen::Vector3d& r3, const Eigen::Vector3d& d1,
+namespace {
+// [v2-v1 v3-v1 v4-v1] of eq. 2.1; false for a degenerate triangle.
+bool frame(const Eigen::Vector3d& v1, const Eigen::Vector3d& v2, const Eigen::Vector3d& v3, double relEps,
+           Eigen::Matrix3d& m) {
+  Eigen::Vector3d v4;
+  if (!fourthVertex(v1, v2, v3, v4, relEps)) return false;
+  m << v2 - v1, v3 - v1, v4 - v1;
+  return true;
+}
+
+// The inverse of a reference frame. The frame is invertible: its third column is orthogonal
+// to the first two, which are independent (non-degenerate triangle); the check guards the
+// rounding of extreme inputs.
+bool invertFrame(const Eigen::Matrix3d& m, Eigen::Matrix3d& inv) {
+  bool ok = false;
+  double det = 0;
+  m.computeInverseAndDetWithCheck(inv, det, ok, 0.0);
+  return ok && inv.allFinite();
+}
+
+DeformationGradient gradientFromInverse(const Eigen::Matrix3d& inverse, const Eigen::Vector3d& d1,
                                         const Eigen::Vector3d& d2, const Eigen::Vector3d& d3, double relEps) {
   DeformationGradient g;
-  Eigen::Vector3d r4, d4;
-  if (!fourthVertex(r1, r2, r3, r4, relEps)) {
-    g.status = FaceStatus::DegenerateReference;
-    return g;
-  }
-  if (!fourthVertex(d1, d2, d3, d4, relEps)) {
+  Eigen::Matrix3d Vd;
+  if (!frame(d1, d2, d3, relEps, Vd)) {
     g.status = FaceStatus::DegeneratePose;
     return g;
   }
-  Eigen::Matrix3d Vr, Vd;  // eq. 2.1: X_f Vr = Vd
-  Vr << r2 - r1, r3 - r1, r4 - r1;
-  Vd << d2 - d1, d3 - d1, d4 - d1;
-  // Vr is invertible: its third column is orthogonal to the first two, which are
-  // independent (non-degenerate reference). Eq. 2.2.
-  Eigen::FullPivLU<Eigen::Matrix3d> lu(Vr);
-  if (!lu.isInvertible()) {
-    g.status = FaceStatus::DegenerateReference;
-    return g;
-  }
-  g.X = Vd * lu.inverse();
+  g.X = Vd * inverse;  // eq. 2.2
   if (!g.X.allFinite()) {
     g.X.setIdentity();
     g.status = FaceStatus::DegeneratePose;
   }
   return g;
+}
+}  // namespace
+
+DeformationGradient deformationGradient(const Eigen::Vector3d& r1, const Eigen::Vector3d& r2,
+                                        const Eigen::Vector3d& r3, const Eigen::Vector3d& d1,
+                                        const Eigen::Vector3d& d2, const Eigen::Vector3d& d3, double relEps) {
+  Eigen::Matrix3d Vr, inv;
+  if (!frame(r1, r2, r3, relEps, Vr) || !invertFrame(Vr, inv)) {
+    DeformationGradient g;
+    g.status = FaceStatus::DegenerateReference;
+    return g;
+  }
+  return gradientFromInverse(inv, d1, d2, d3, relEps);
+}
+
+ReferenceFrames referenceFrames(const Eigen::Matrix3Xi& faces, const Eigen::Matrix3Xd& reference, double relEps) {
+  ReferenceFrames r;
+  r.inverse.assign(static_cast<std::size_t>(faces.cols()), Eigen::Matrix3d::Identity());
+  r.status.assign(static_cast<std::size_t>(faces.cols()), FaceStatus::DegenerateReference);
+  for (Eigen::Index f = 0; f < faces.cols(); ++f) {
+    Eigen::Matrix3d Vr, inv;
+    if (frame(reference.col(faces(0, f)), reference.col(faces(1, f)), reference.col(faces(2, f)), relEps, Vr) &&
+        invertFrame(Vr, inv)) {
+      r.inverse[static_cast<std::size_t>(f)] = inv;
+      r.status[static_cast<std::size_t>(f)] = FaceStatus::Ok;
+    }
+  }
+  return r;
 }
 
 Eigen::Matrix3d polarRotation(const Eigen::Matrix3d& X) {
@@ -73,29 +106,37 @@ double rotationAngle(const Eigen::Matrix3d& R) {
   return std::isfinite(c) ? std::acos(c) : 0.0;
 }
 
-Eigen::VectorXd faceRotationAngles(const Eigen::Matrix3Xi& faces, const Eigen::Matrix3Xd& reference,
+Eigen::VectorXd faceRotationAngles(const Eigen::Matrix3Xi& faces, const ReferenceFrames& reference,
                                    const Eigen::Matrix3Xd& pose, std::vector<bool>* valid) {
   Eigen::VectorXd theta(faces.cols());
   if (valid) valid->assign(static_cast<std::size_t>(faces.cols()), false);
   for (Eigen::Index f = 0; f < faces.cols(); ++f) {
-    const int a = faces(0, f), b = faces(1, f), c = faces(2, f);
-    const DeformationGradient g =
-        deformationGradient(reference.col(a), reference.col(b), reference.col(c), pose.col(a), pose.col(b), pose.col(c));
-    if (g.status != FaceStatus::Ok) {
-      theta[f] = std::numeric_limits<double>::quiet_NaN();
-      continue;
-    }
+    theta[f] = std::numeric_limits<double>::quiet_NaN();
+    if (reference.status[static_cast<std::size_t>(f)] != FaceStatus::Ok) continue;
+    const DeformationGradient g = gradientFromInverse(reference.inverse[static_cast<std::size_t>(f)], pose.col(faces(0, f)),
+                                                      pose.col(faces(1, f)), pose.col(faces(2, f)), kDegenerateRelEps);
+    if (g.status != FaceStatus::Ok) continue;
     theta[f] = rotationAngle(polarRotation(g.X));
     if (valid) (*valid)[static_cast<std::size_t>(f)] = true;
   }
   return theta;
 }
 
+Eigen::VectorXd faceRotationAngles(const Eigen::Matrix3Xi& faces, const Eigen::Matrix3Xd& reference,
+                                   const Eigen::Matrix3Xd& pose, std::vector<bool>* valid) {
+  return faceRotationAngles(faces, referenceFrames(faces, reference), pose, valid);
+}
+
 Eigen::VectorXd vertexRotationAngles(const Eigen::Matrix3Xi& faces, const Eigen::Matrix3Xd& reference,
+                                     const Eigen::Matrix3Xd& pose) {
+  return vertexRotationAngles(faces, referenceFrames(faces, reference), pose);
+}
+
+Eigen::VectorXd vertexRotationAngles(const Eigen::Matrix3Xi& faces, const ReferenceFrames& reference,
                                      const Eigen::Matrix3Xd& pose) {
   std::vector<bool> valid;
   const Eigen::VectorXd tf = faceRotationAngles(faces, reference, pose, &valid);
-  const Eigen::Index V = reference.cols();
+  const Eigen::Index V = pose.cols();
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(V);
   Eigen::VectorXi count = Eigen::VectorXi::Zero(V);
   for (Eigen::Index f = 0; f < faces.cols(); ++f) {

@@ -49,6 +49,24 @@ Eigen::Matrix3d polarRotation(const Eigen::Matrix3d& X);
 /// rounding never produces NaN.
 double rotationAngle(const Eigen::Matrix3d& R);
 
+/// The reference half of eq. 2.2 for every face, [v2-v1 v3-v1 v4-v1]^-1, computed once per
+/// reference pose and reused for every pose measured against it.
+struct ReferenceFrames {
+  std::vector<Eigen::Matrix3d> inverse;  // identity where status != Ok
+  std::vector<FaceStatus> status;        // Ok or DegenerateReference
+};
+ReferenceFrames referenceFrames(const Eigen::Matrix3Xi& faces, const Eigen::Matrix3Xd& reference,
+                                double relEps = kDegenerateRelEps);
+
+/// Per-face rotation angles of `pose` against the reference frames; faces whose gradient
+/// is not Ok get NaN here and `valid[f] = false`.
+Eigen::VectorXd faceRotationAngles(const Eigen::Matrix3Xi& faces, const ReferenceFrames& reference,
+                                   const Eigen::Matrix3Xd& pose, std::vector<bool>* valid = nullptr);
+
+/// theta_v from precomputed reference frames (see below).
+Eigen::VectorXd vertexRotationAngles(const Eigen::Matrix3Xi& faces, const ReferenceFrames& reference,
+                                     const Eigen::Matrix3Xd& pose);
+
 /// Per-face rotation angles of `pose` against `reference` (both 3 x V); faces whose
 /// gradient is not Ok get NaN here and `valid[f] = false`.
 Eigen::VectorXd faceRotationAngles(const Eigen::Matrix3Xi& faces, const Eigen::Matrix3Xd& reference,

@@ -14,11 +14,15 @@ FeatureSequence computeFeature(const MeshAnimation& anim, const FeatureOptions& 
     if (p < 0) return anim.rest;
     return anim.poses[static_cast<std::size_t>(std::min(p, P - 1))];
   };
+  ReferenceFrames restFrames;  // eq. 2.2's reference half, shared by all poses
+  if (o.kind == FeatureKind::RotationAngle && o.reference == ReferencePose::Rest)
+    restFrames = referenceFrames(anim.faces, anim.rest);
   parallelFor(P, o.threads, [&](int p) {
     Eigen::VectorXd f;
     switch (o.kind) {
       case FeatureKind::RotationAngle:
-        f = vertexRotationAngles(anim.faces, o.reference == ReferencePose::Rest ? anim.rest : pose(p - 1), pose(p));
+        f = o.reference == ReferencePose::Rest ? vertexRotationAngles(anim.faces, restFrames, pose(p))
+                                               : vertexRotationAngles(anim.faces, pose(p - 1), pose(p));
         break;
       case FeatureKind::Velocity:
         f = (pose(p) - pose(p - 1)).colwise().norm().transpose();
