@@ -67,6 +67,10 @@ struct LabelGraph {
 };
 
 LabelGraph labelGraph(const MeshGraph& g, const Partition& p, int ring) {
+  if (static_cast<int>(p.size()) != g.vertexCount) throw InputError("colours", "partition size differs from the vertex count");
+  for (int l : p)
+    if (l < 0 || static_cast<std::size_t>(l) >= p.size())
+      throw InputError("colours", "labels must be dense, in [0, vertex count) (use canonicalize)");
   LabelGraph lg;
   lg.n = labelCount(p);
   lg.adj.resize(static_cast<std::size_t>(lg.n));
@@ -157,6 +161,9 @@ SegmentColours propagateColours(const MeshGraph& g, const Partition& past, const
                                 const Partition& future) {
   if (static_cast<int>(past.size()) != g.vertexCount || static_cast<int>(future.size()) != g.vertexCount)
     throw InputError("colour propagation", "partition sizes differ from the vertex count");
+  for (int l : past)
+    if (l < 0 || static_cast<std::size_t>(l) >= past.size())
+      throw InputError("colour propagation", "past labels must be dense, in [0, vertex count)");
   const int np = labelCount(past);
   if (static_cast<int>(pastColours.colour.size()) < np)
     throw InputError("colour propagation", "fewer past colours than past labels");

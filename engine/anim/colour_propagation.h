@@ -28,6 +28,9 @@ struct SegmentColours {
   std::vector<int> paletteIndex;  // per label; -1 for a mixed colour
 };
 
+/// Partitions here have dense labels (0..n-1, as every partition of this module has);
+/// colours are indexed by label.
+///
 /// Rest-pose colouring: BFS over the label adjacency graph from the largest-area label;
 /// each label takes the next palette colour (cyclically) not used by a coloured neighbour
 /// (ring 1, or ring 2 with ring = 2).

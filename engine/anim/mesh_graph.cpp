@@ -6,6 +6,7 @@
 #include <cmath>
 #include <deque>
 #include <string>
+#include <unordered_map>
 
 #include "anim/mesh_animation.h"
 #include "core/error.h"
@@ -61,14 +62,26 @@ MeshGraph buildMeshGraph(const Eigen::Matrix3Xi& faces, const Eigen::Matrix3Xd& 
 MeshGraph buildMeshGraph(const MeshAnimation& anim) { return buildMeshGraph(anim.faces, anim.rest); }
 
 int canonicalize(Partition& p) {
-  std::vector<int> map;
-  int next = 0;
-  for (int& l : p) {
+  int maxLabel = -1;
+  for (int l : p) {
     if (l < 0) throw InputError("partition", "negative label " + std::to_string(l));
-    if (static_cast<std::size_t>(l) >= map.size()) map.resize(static_cast<std::size_t>(l) + 1, -1);
-    int& m = map[static_cast<std::size_t>(l)];
-    if (m < 0) m = next++;
-    l = m;
+    maxLabel = std::max(maxLabel, l);
+  }
+  int next = 0;
+  if (static_cast<std::size_t>(maxLabel) <= 4 * p.size() + 16) {  // dense labels: a table
+    std::vector<int> map(static_cast<std::size_t>(maxLabel) + 1, -1);
+    for (int& l : p) {
+      int& m = map[static_cast<std::size_t>(l)];
+      if (m < 0) m = next++;
+      l = m;
+    }
+  } else {  // sparse labels (e.g. ids from elsewhere): a hash map, never a huge table
+    std::unordered_map<int, int> map;
+    for (int& l : p) {
+      auto [it, fresh] = map.emplace(l, next);
+      if (fresh) ++next;
+      l = it->second;
+    }
   }
   return next;
 }

@@ -17,10 +17,12 @@ CleaningContext prepareCleaning(const MeshGraph& g, const std::vector<Partition>
                                          " levels for " + std::to_string(posePartitions.size()) + " poses");
   CleaningContext c;
   c.graph = &g;
-  c.poses = &posePartitions;
   c.os = &os;
   for (std::size_t p = 0; p < posePartitions.size(); ++p) {
-    c.clusterArea.push_back(labelAreas(g, posePartitions[p], labelCount(posePartitions[p])));
+    if (static_cast<int>(posePartitions[p].size()) != g.vertexCount)
+      throw InputError("p2p-cleaning", "pose " + std::to_string(p) + "'s partition size differs from the vertex count");
+    c.poses.push_back(canonical(posePartitions[p]));
+    c.clusterArea.push_back(labelAreas(g, c.poses.back(), labelCount(c.poses.back())));
     c.levelArea.push_back(labelAreas(g, os.levels[p], labelCount(os.levels[p])));
   }
   return c;
@@ -47,10 +49,10 @@ struct UnionFind {
 
 Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& o, CleaningStats* stats) {
   if (!(o.h >= 0.0 && o.h <= 1.0)) throw InputError("p2p-cleaning", "h must be in [0, 1]");
-  if (ctx.graph == nullptr || ctx.poses == nullptr || ctx.os == nullptr)
+  if (ctx.graph == nullptr || ctx.os == nullptr || ctx.os->levels.size() != ctx.poses.size() + 1)
     throw InputError("p2p-cleaning", "context not prepared");
   const MeshGraph& g = *ctx.graph;
-  const std::vector<Partition>& poses = *ctx.poses;
+  const std::vector<Partition>& poses = ctx.poses;
   const OverSegmentation& os = *ctx.os;
   std::mt19937_64 rng(o.shuffleSeed);
   CleaningStats st;

@@ -15,7 +15,7 @@ namespace strata::anim {
 /// over-segmentation segment(., p-1) (eq. 3.2).
 struct CleaningContext {
   const MeshGraph* graph = nullptr;
-  const std::vector<Partition>* poses = nullptr;
+  std::vector<Partition> poses;                   // the pose partitions, relabelled 0..n-1
   const OverSegmentation* os = nullptr;
   std::vector<std::vector<double>> clusterArea;  // [pose][cluster]
   std::vector<std::vector<double>> levelArea;    // [pose][segment of levels[pose]]

@@ -137,6 +137,14 @@ TEST(SegOverSeg, EditingJoinsOnlyTheEditedPose) {  // 3.2.6
   EXPECT_EQ(canonical(editSegmentation(f.g, final, edited)), canonical(overSegment(f.g, all)));
 }
 
+TEST(SegOverSeg, CanonicalLabelsFromSparseIds) {
+  Partition p = {2000000000, 7, 2000000000, 7, 3};
+  EXPECT_EQ(canonicalize(p), 3);
+  EXPECT_EQ(p, (Partition{0, 1, 0, 1, 2}));
+  Partition bad = {0, -1};
+  EXPECT_THROW(canonicalize(bad), strata::InputError);
+}
+
 TEST(SegOverSeg, RejectsMismatchedPartitions) {
   Fixture f;
   EXPECT_THROW(overSegment(f.g, {Partition(3, 0)}), strata::InputError);
