@@ -94,7 +94,8 @@ Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& o, Cleanin
     std::vector<int> order(static_cast<std::size_t>(r));
     std::iota(order.begin(), order.end(), 0);
     // Each round merges at least one group or stops: at most r rounds.
-    for (int round = 0; round < r; ++round) {
+    const int rounds = o.maxRounds > 0 ? std::min(o.maxRounds, r) : r;
+    for (int round = 0; round < rounds; ++round) {
       if (o.shuffleSeed != 0) {
         std::shuffle(adj.begin(), adj.end(), rng);
         std::shuffle(order.begin(), order.end(), rng);

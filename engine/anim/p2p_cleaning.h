@@ -27,6 +27,7 @@ CleaningContext prepareCleaning(const MeshGraph& g, const std::vector<Partition>
 struct CleaningOptions {
   double h = 0.05;               // in [0, 1]
   std::uint64_t shuffleSeed = 0;  // != 0: visit segments and apply reductions in a random order (tests Lemma 3.1)
+  int maxRounds = 1;              // reduction rounds per pose (1: each S_A examined once, as in Alg. 3.2); 0: until none applies
 };
 
 struct CleaningStats {
@@ -37,19 +38,20 @@ struct CleaningStats {
 /// Runs R_p(h) for p = last .. first on the final over-segmentation and returns the
 /// cleaned segmentation (canonical labels). Within a pose, areas are those at the start of
 /// the pose (Alg. 3.2 leaves a(S_B) unchanged after an absorption) and each merged group
-/// keeps the cav and area of its largest member. Every eligible S_A (eq. 3.1, 3.2) points
-/// to its largest neighbour S_B of equal cav[1, p-1], different cav[p] and larger area
-/// (eq. 3.3, 3.4; ties to the smaller first vertex); the pointers form a forest since areas
-/// grow along them, and all of a round's pointers are applied at once; rounds repeat
-/// until no S_A has an S_B. So the result of a pose does not depend on the order of the
-/// reductions (Lemma 3.1) by construction.
+/// keeps the cav and area of its largest member. In a round, every eligible S_A (eq. 3.1,
+/// 3.2) points to its largest neighbour S_B of equal cav[1, p-1], different cav[p] and
+/// larger area (eq. 3.3, 3.4; ties to the smaller first vertex); the pointers form a forest
+/// since areas grow along them, and all of a round's pointers are applied at once, so the
+/// result does not depend on the order of the reductions (Lemma 3.1) by construction. By
+/// default there is one round per pose: each S_A is examined once against the neighbourhood
+/// at the start of the pose, as Alg. 3.2's loop examines each S_A once. maxRounds = 0 repeats
+/// rounds until no S_A has an S_B (more merging, but the segment count then jumps around at
+/// small h on real data: see SEGMENTATION.md).
 Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& options, CleaningStats* stats = nullptr);
 
-/// Multi-resolution (3.2.4) is p2pClean for each h. Larger h removes larger parts, and
-/// the segment count falls steadily with h on a coarse scale (the tests check a doubling
-/// grid), but it is not strictly monotone: a merge at a late pose under a larger h can make
-/// a segment too large to be absorbed at an earlier pose (the tests count such steps on a
-/// fine grid). An earlier version nested the resolutions by uniting each with the previous
-/// one; that over-merged (whole legs of horse-gallop went into the body) and was dropped.
+/// Multi-resolution (3.2.4) is p2pClean for each h. Larger h removes larger parts; the
+/// segment count falls with h (tested on doubling and fine grids), though the rule does not
+/// guarantee it: a merge at a late pose under a larger h can make a segment too large to be
+/// absorbed at an earlier pose.
 
 }  // namespace strata::anim

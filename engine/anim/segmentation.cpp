@@ -40,7 +40,7 @@ SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& 
   for (double h : o.h) {
     Resolution res;
     res.h = h;
-    res.segments = p2pClean(ctx, {h, 0}, &res.stats);
+    res.segments = p2pClean(ctx, {h, 0, o.cleaningRounds}, &res.stats);
     r.resolutions.push_back(std::move(res));
   }
   r.timings.cleaning = sw.lap();
@@ -70,7 +70,7 @@ SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& 
     for (const Partition& p : r.posePartitions) {
       rt.addPose(p);
       const CleaningContext c = prepareCleaning(g, rt.posePartitions(), rt.overSegmentation());
-      r.realtimeFinal = p2pClean(c, {o.h.front(), 0});
+      r.realtimeFinal = p2pClean(c, {o.h.front(), 0, o.cleaningRounds});
     }
     r.timings.realtime = sw.lap();
   }

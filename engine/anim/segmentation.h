@@ -22,6 +22,7 @@ struct SegmentationOptions {
   FeatureOptions feature;
   PosePartitionOptions partition;
   std::vector<double> h = {0.01, 0.05, 0.1};  // one cleaned resolution per value
+  int cleaningRounds = 1;                      // CleaningOptions::maxRounds
   bool variable = true;                       // also compute the variable segmentation (3.2.3)
   bool baseline = true;                       // also compute the global baselines
   bool realtime = false;  // also replay the poses as a stream: join + clean (first h) at every arrival (3.2.2)

@@ -85,16 +85,18 @@ TEST(SegCleaning, ResultIsIndependentOfReductionOrderAndClusterIds) {  // Lemma 
     const OverSegmentation os = overSegmentLevels(g, poses);
     const CleaningContext ctx = prepareCleaning(g, poses, os);
     std::mt19937 rng(11);
-    for (double h : {0.01, 0.05, 0.2, 0.6}) {
+    for (double h : {0.01, 0.05, 0.2, 0.6})
+    for (int rounds : {1, 0}) {  // one round per pose (default) and rounds until none applies
       CleaningStats st;
-      const Partition reference = p2pClean(ctx, {h, 0}, &st);
+      const Partition reference = p2pClean(ctx, {h, 0, rounds}, &st);
       EXPECT_EQ(os.segmentCount() - labelCount(reference), st.reductions);
-      for (std::uint64_t seed = 1; seed <= 12; ++seed) EXPECT_EQ(p2pClean(ctx, {h, seed}), reference) << h << " " << seed;
+      for (std::uint64_t seed = 1; seed <= 12; ++seed)
+        EXPECT_EQ(p2pClean(ctx, {h, seed, rounds}), reference) << h << " " << seed << " " << rounds;
       // Other cluster ids for the same partitions: same result.
       std::vector<Partition> renamed = poses;
       for (Partition& p : renamed) p = relabel(p, rng);
       const OverSegmentation os2 = overSegmentLevels(g, renamed);
-      EXPECT_EQ(p2pClean(prepareCleaning(g, renamed, os2), {h, 99}), reference);
+      EXPECT_EQ(p2pClean(prepareCleaning(g, renamed, os2), {h, 99, rounds}), reference);
     }
   }
 }
@@ -102,6 +104,8 @@ TEST(SegCleaning, ResultIsIndependentOfReductionOrderAndClusterIds) {  // Lemma 
 TEST(SegCleaning, ResolutionFallsWithH) {
   // On a doubling grid of h the segment count never increases; on a fine grid it may
   // (rarely, by a few segments: see p2p_cleaning.h), which is counted and bounded here.
+  // (With rounds until none applies, maxRounds = 0, real data breaks even the doubling
+  // grid: samba, 10 clusters, h = 0.0005 -> 1893 segments but h = 0.001 -> 2679.)
   for (const ProceduralAnimation& a : {makeWavingFlag(30, 15, 16), makeCylinderChain(6)}) {
     SCOPED_TRACE(a.anim.name);
     const MeshGraph g = buildMeshGraph(a.anim);
@@ -121,7 +125,7 @@ TEST(SegCleaning, ResolutionFallsWithH) {
         EXPECT_TRUE(refines(os.segments(), c));
         previous = labelCount(c);
       }
-      EXPECT_EQ(previous, 1);  // h = 1: every segment is small enough to go
+      EXPECT_LE(previous, 4);  // h = 1: every segment is eligible; one round per pose leaves a few
       int increases = 0, worst = 0;
       previous = os.segmentCount();
       for (int i = 1; i <= 40; ++i) {
@@ -129,7 +133,7 @@ TEST(SegCleaning, ResolutionFallsWithH) {
         if (n > previous) ++increases, worst = std::max(worst, n - previous);
         previous = n;
       }
-      EXPECT_LE(increases, 8);
+      EXPECT_LE(increases, 4);
       std::printf("[%s, %s] fine grid: %d increases, largest +%d\n", a.anim.name.c_str(), partitionMethodName(m),
                   increases, worst);
     }

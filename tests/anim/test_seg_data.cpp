@@ -63,8 +63,17 @@ void checkSegmentation(const MeshAnimation& a, int clusters, int minSegments, in
   EXPECT_LE(coarse, maxSegments);
   // Lemma 3.1 on real data: a shuffled reduction order gives the same result.
   const CleaningContext ctx = prepareCleaning(g, r.posePartitions, r.overSegmentation);
-  const Partition ref = p2pClean(ctx, {0.05, 0});
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) EXPECT_EQ(p2pClean(ctx, {0.05, seed}), ref);
+  // Resolution falls with h on a doubling grid (default: one reduction round per pose).
+  int last = r.overSegmentation.segmentCount();
+  for (double h : {0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5}) {
+    const int n = labelCount(p2pClean(ctx, {h, 0}));
+    EXPECT_LE(n, last) << a.name << " h = " << h;
+    last = n;
+  }
+  for (int rounds : {1, 0}) {
+    const Partition ref = p2pClean(ctx, {0.05, 0, rounds});
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) EXPECT_EQ(p2pClean(ctx, {0.05, seed, rounds}), ref);
+  }
   std::printf("%s: %d vertices, %d poses: over-segmentation %d, h = 0.05 -> %d segments\n", a.name.c_str(),
               a.vertexCount(), a.poseCount(), r.overSegmentation.segmentCount(), coarse);
 }

@@ -38,7 +38,7 @@ TEST(SegPipeline, CylinderChainBonesRecoveredByBothPartitionings) {
 TEST(SegPipeline, ChainWithMoreClustersThanBones) {
   // 8 clusters per pose on 4 bones: the extra clusters are bands around the joints. A band
   // that is a whole cluster of its pose is not "small within its cluster" (eq. 3.1), so it
-  // survives small h; larger h removes it (and h = 1 removes everything).
+  // survives small h; larger h removes it (and h = 1 leaves less than the bones).
   const ProceduralAnimation c = makeCylinderChain(4);
   const MeshGraph g = buildMeshGraph(c.anim);
   SegmentationOptions o;
@@ -48,7 +48,7 @@ TEST(SegPipeline, ChainWithMoreClustersThanBones) {
   EXPECT_LT(labelCount(r.resolutions[0].segments), r.overSegmentation.segmentCount());
   EXPECT_LE(labelCount(r.resolutions[1].segments), 8);
   EXPECT_GT(purity(r.resolutions[1].segments, c.vertexBone), 0.95);
-  EXPECT_EQ(labelCount(r.resolutions[2].segments), 1);
+  EXPECT_LT(labelCount(r.resolutions[2].segments), 4);
 }
 
 TEST(SegPipeline, DeformableAnimationsGiveConnectedMonotoneResolutions) {

@@ -29,6 +29,7 @@ const char* kUsage =
     "  --gltf-poses N        poses sampled from the glTF animation (default: 24 per second)\n"
     "  --clusters N          clusters per pose (default 10)\n"
     "  --h H[,H...]          p2p-cleaning parameters in [0,1], one resolution each (default 0.01,0.05,0.1)\n"
+    "  --rounds R            p2p-cleaning reduction rounds per pose (default 1; 0: until none applies)\n"
     "  --method M            hierarchical (default) | growing\n"
     "  --feature F           rotation (default) | velocity | acceleration\n"
     "  --reference R         rest (default) | previous: reference pose of the rotation angle\n"
@@ -111,6 +112,7 @@ int runSegment(const std::vector<std::string>& args) {
     } else if (a == "--out") out = value();
     else if (a == "--with-poses") withPoses = true;
     else if (a == "--realtime") o.realtime = true;
+    else if (a == "--rounds") o.cleaningRounds = parseInt(a, value(), 0, 1 << 30);
     else if (a == "--export-frames") exportDir = value();
     else if (a == "--frames") framesArg = value();
     else throw strata::InputError(kCmd, "unknown option '" + a + "' (see --help)");
