@@ -21,7 +21,7 @@ struct MeshAnimation;
 struct SegmentationOptions {
   FeatureOptions feature;
   PosePartitionOptions partition;
-  std::vector<double> h = {0.01, 0.05, 0.1};  // one cleaned resolution per value
+  std::vector<double> h = {0.05, 0.1, 0.2};   // one cleaned resolution per value
   int cleaningRounds = 1;                      // CleaningOptions::maxRounds
   bool variable = true;                       // also compute the variable segmentation (3.2.3)
   bool baseline = true;                       // also compute the global baselines

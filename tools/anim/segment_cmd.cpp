@@ -28,7 +28,7 @@ const char* kUsage =
     "  --gltf FILE           or a glTF 2.0 file (.gltf/.glb): skins and morph targets baked to poses\n"
     "  --gltf-poses N        poses sampled from the glTF animation (default: 24 per second)\n"
     "  --clusters N          clusters per pose (default 10)\n"
-    "  --h H[,H...]          p2p-cleaning parameters in [0,1], one resolution each (default 0.01,0.05,0.1)\n"
+    "  --h H[,H...]          p2p-cleaning parameters in [0,1], one resolution each (default 0.05,0.1,0.2)\n"
     "  --rounds R            p2p-cleaning reduction rounds per pose (default 1; 0: until none applies)\n"
     "  --method M            hierarchical (default) | growing\n"
     "  --feature F           rotation (default) | velocity | acceleration\n"
