@@ -12,6 +12,7 @@ add_library(strata_passes STATIC
   ab_prefix/ab_prefix.cpp
   sbuffer/sbuffer.cpp
   reference/reference.cpp
+  skinning/skinning_pass.cpp
 )
 add_library(strata::passes ALIAS strata_passes)
 target_include_directories(strata_passes PUBLIC

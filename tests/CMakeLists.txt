@@ -24,10 +24,11 @@ if(STRATA_BUILD_GPU)
     gpu/test_gpu_core.cpp
     gpu/test_zbuffer.cpp
     gpu/test_abuffer.cpp
+    gpu/test_skinning.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )
   target_include_directories(strata_gpu_tests PRIVATE gpu ${CMAKE_SOURCE_DIR}/tools/vkbench)
-  target_link_libraries(strata_gpu_tests PRIVATE strata_passes GTest::gtest_main)
+  target_link_libraries(strata_gpu_tests PRIVATE strata_passes strata_anim GTest::gtest_main)
   target_compile_definitions(strata_gpu_tests PRIVATE
     STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_TEST_DATA_DIR="${STRATA_TEST_DATA_DIR}")
   gtest_discover_tests(strata_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60

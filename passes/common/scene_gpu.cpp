@@ -52,6 +52,7 @@ SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32
   for (const Mesh& m : scene.meshes) {
     if (m.normals.size() != m.positions.size()) throw Error("SceneGpu: mesh '" + m.name + "' has no normals");
     meshRange.emplace_back(static_cast<uint32_t>(idx.size()), static_cast<int32_t>(vtx.size() / 6));
+    meshVertices_.emplace_back(static_cast<uint32_t>(vtx.size() / 6), static_cast<uint32_t>(m.positions.size()));
     for (size_t i = 0; i < m.positions.size(); ++i) {
       vtx.insert(vtx.end(), {m.positions[i].x, m.positions[i].y, m.positions[i].z});
       vtx.insert(vtx.end(), {m.normals[i].x, m.normals[i].y, m.normals[i].z});
@@ -98,6 +99,14 @@ SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32
   drawRecords_.upload(records.data(), records.size() * sizeof(DrawRecordCpu));
   frame_ = gpu::Buffer(ctx, BufferInfo{"scene.frame", sizeof(FrameUniformsCpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT}, &memory_);
   frame_.upload(&fu, sizeof(fu));
+}
+
+void SceneGpu::updateMeshVertices(uint32_t mesh, const std::vector<float>& positionNormal) {
+  const auto [first, count] = meshVertices_.at(mesh);
+  if (positionNormal.size() != static_cast<size_t>(count) * 6)
+    throw Error("SceneGpu: mesh " + std::to_string(mesh) + " has " + std::to_string(count) + " vertices, got " +
+                std::to_string(positionNormal.size() / 6));
+  vertices_.upload(positionNormal.data(), positionNormal.size() * 4, static_cast<VkDeviceSize>(first) * kVertexStride);
 }
 
 SceneGpu::Handles SceneGpu::importInto(graph::Graph& g) const {

@@ -60,12 +60,24 @@ class SceneGpu {
   const std::vector<DrawRange>& draws() const { return draws_; }
   VkDeviceSize bytesHeld() const { return memory_.current(); }
 
+  /// The interleaved vertex buffer (kVertexStride bytes per vertex, vertex and storage
+  /// usage) behind Handles::vertices. A pass that writes it (GPU skinning) declares the
+  /// write on Handles::vertices; the geometry passes' VertexBuffer reads then follow it.
+  const gpu::Buffer& vertexBuffer() const { return vertices_; }
+  /// First vertex and vertex count of scene mesh `mesh` in vertexBuffer().
+  uint32_t meshFirstVertex(uint32_t mesh) const { return meshVertices_.at(mesh).first; }
+  uint32_t meshVertexCount(uint32_t mesh) const { return meshVertices_.at(mesh).second; }
+  /// Overwrites mesh `mesh`'s vertices (6 floats each: position, normal) from the host,
+  /// between runs of a graph (a staging copy that has finished when this returns).
+  void updateMeshVertices(uint32_t mesh, const std::vector<float>& positionNormal);
+
   static constexpr uint32_t kVertexStride = 24;  // vec3 position, vec3 normal
 
  private:
   gpu::MemoryAccount memory_;
   gpu::Buffer vertices_, indices_, drawRecords_, frame_;
   std::vector<DrawRange> draws_;
+  std::vector<std::pair<uint32_t, uint32_t>> meshVertices_;  // first vertex, count
   glm::mat4 viewProj_{1.0f};
   glm::vec4 background_{0.0f};
   uint32_t width_, height_;

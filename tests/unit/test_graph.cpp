@@ -77,6 +77,42 @@ TEST(Graph, ImportedWriteIsSideEffectSoUploadIsNotCulled) {
   EXPECT_FALSE(g.findPass("skin")->culled);
 }
 
+TEST(Graph, SkinPassWritingImportedVerticesIsKeptAndOrdersTheDraw) {
+  // The GPU skinning pass (passes/skinning) alone in a graph, writing the imported scene
+  // vertex buffer: a root, never culled. A draw reading the same buffer as vertex input
+  // follows it with a compute-write -> vertex-attribute-read barrier.
+  Graph g;
+  BufferHandle verts = g.importBuffer("scene.vertices", {24 * 100}, ImportState{Access::TransferDst, false});
+  BufferHandle bones = g.importBuffer("skin.bones", {48 * 4}, ImportState{Access::TransferDst, false});
+  g.addPass<Empty>("skin", [&](PassBuilder& b, Empty&) {
+        b.read(bones, Access::StorageReadCompute);
+        b.write(verts, Access::StorageWriteCompute);
+      }, [](const Empty&, PassContext&) {});
+  g.compile();
+  EXPECT_FALSE(g.findPass("skin")->culled);
+  EXPECT_EQ(orderNames(g), (std::vector<std::string>{"skin"}));
+
+  Graph g2;
+  verts = g2.importBuffer("scene.vertices", {24 * 100}, ImportState{Access::TransferDst, false});
+  g2.addPass<Empty>("skin", [&](PassBuilder& b, Empty&) { b.write(verts, Access::StorageWriteCompute); },
+                    [](const Empty&, PassContext&) {});
+  ImageHandle color;
+  g2.addPass<Empty>("draw", [&](PassBuilder& b, Empty&) {
+        b.read(verts, Access::VertexBuffer);
+        color = b.write(b.createImage("color", kColor), Access::ColorAttachmentWrite);
+      }, [](const Empty&, PassContext&) {});
+  g2.markOutput(color);
+  g2.compile();
+  EXPECT_EQ(orderNames(g2), (std::vector<std::string>{"skin", "draw"}));
+  const Barrier* b = barrierFor(g2, "draw", verts.index);
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(b->srcStages, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  EXPECT_TRUE(b->srcAccess & VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  EXPECT_TRUE(b->dstStages & VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT);
+  EXPECT_TRUE(b->dstAccess & VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT);
+  EXPECT_EQ(g2.findPass("draw")->dependsOn, (std::vector<uint32_t>{0}));
+}
+
 TEST(Graph, ProducersOfLivePassesAreKeptTransitively) {
   Graph g;
   BufferHandle counts = g.createBuffer("counts", {256});
