@@ -85,3 +85,11 @@ if(STRATA_BUILD_TOOLS)
   strata_cli_test(anim_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
     $<TARGET_FILE:strata-anim> info --anim /nonexistent/seq)
 endif()
+if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
+  strata_cli_test(anim_play_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
+    $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/play)
+  strata_cli_test(anim_play_bad_frames 1 "error: strata-anim play: --frames A:B needs A < B, got '4:2'"
+    $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --frames 4:2 --out ${CMAKE_BINARY_DIR}/cli/play)
+  strata_cli_test(anim_play_no_out 1 "error: strata-anim play: --out DIR is required"
+    $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs)
+endif()
