@@ -13,6 +13,7 @@ add_library(strata_passes STATIC
   sbuffer/sbuffer.cpp
   kbuffer/kplus.cpp
   reference/reference.cpp
+  skinning/skinning_pass.cpp
 )
 add_library(strata::passes ALIAS strata_passes)
 target_include_directories(strata_passes PUBLIC

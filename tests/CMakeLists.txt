@@ -25,10 +25,11 @@ if(STRATA_BUILD_GPU)
     gpu/test_zbuffer.cpp
     gpu/test_abuffer.cpp
     gpu/test_kbuffer.cpp
+    gpu/test_skinning.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )
   target_include_directories(strata_gpu_tests PRIVATE gpu ${CMAKE_SOURCE_DIR}/tools/vkbench)
-  target_link_libraries(strata_gpu_tests PRIVATE strata_passes GTest::gtest_main)
+  target_link_libraries(strata_gpu_tests PRIVATE strata_passes strata_anim GTest::gtest_main)
   target_compile_definitions(strata_gpu_tests PRIVATE
     STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_TEST_DATA_DIR="${STRATA_TEST_DATA_DIR}")
   gtest_discover_tests(strata_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60
@@ -91,4 +92,18 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
     --csv ${CMAKE_BINARY_DIR}/cli/k.csv)
   strata_cli_test(vkbench_bad_effect 1 "error: --effect: unknown effect 'glow'" ${VKB} --effect glow)
   strata_cli_test(vkbench_bad_builtin 1 "error: builtin:synthetic\\?n=0: n must be a number in" ${VKB} --scene "builtin:synthetic?n=0")
+endif()
+if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
+  strata_cli_test(anim_play_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
+    $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/play)
+  strata_cli_test(anim_play_bad_frames 1 "error: strata-anim play: --frames A:B needs A < B, got '4:2'"
+    $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --frames 4:2 --out ${CMAKE_BINARY_DIR}/cli/play)
+  strata_cli_test(anim_play_no_out 1 "error: strata-anim play: --out DIR is required"
+    $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs)
+endif()
+if(STRATA_BUILD_TOOLS)
+  strata_cli_test(anim_segment_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
+    $<TARGET_FILE:strata-anim> segment --anim /nonexistent/seq --clusters 8 --out ${CMAKE_BINARY_DIR}/cli/seg.json)
+  strata_cli_test(anim_skin_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
+    $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
 endif()

@@ -1,10 +1,6 @@
-// The translation unit of strata_anim that compiles tinygltf. Images are neither decoded
-// nor read (the engine has its own stb use): a no-op image loader keeps embedded images
-// from failing the load. The namespace is renamed so that this private copy cannot clash
-// with another TINYGLTF_IMPLEMENTATION linked into the same program (a test or a tool that
-// compiles its own): tinygltf's other symbols are inline or internal.
-#define tinygltf strata_tinygltf_private
-#define TINYGLTF_IMPLEMENTATION
+// glTF animations baked to poses. tinygltf's implementation is compiled once, in strata_core
+// (engine/scene/gltf.cpp), with the same configuration as here: images are neither decoded
+// nor read, and a no-op image loader keeps embedded images from failing the load.
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
 #define TINYGLTF_NO_EXTERNAL_IMAGE

@@ -17,7 +17,6 @@
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
 #define TINYGLTF_NO_EXTERNAL_IMAGE
-#define TINYGLTF_NOEXCEPTION
 #include <tiny_gltf.h>
 
 #include "core/error.h"
