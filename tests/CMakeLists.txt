@@ -107,3 +107,10 @@ if(STRATA_BUILD_TOOLS)
   strata_cli_test(anim_skin_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
     $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
 endif()
+if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU AND EXISTS ${STRATA_TEST_DATA_DIR}/anim/pcow)
+  # Real data: segment pcow and render its segments through the engine.
+  strata_cli_test(anim_segment_png_pcow 0 "rendered 2 PNG frames"
+    $<TARGET_FILE:strata-anim> segment --anim ${STRATA_TEST_DATA_DIR}/anim/pcow --clusters 8 --h 0.2 --frames 0,100
+    --poses 120 --out ${CMAKE_BINARY_DIR}/cli/pcow_seg/seg.json --png ${CMAKE_BINARY_DIR}/cli/pcow_seg)
+  set_tests_properties(cli.anim_segment_png_pcow PROPERTIES LABELS "data")
+endif()

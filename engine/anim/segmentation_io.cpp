@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -60,6 +61,11 @@ void writeSegmentationJson(const std::string& path, const MeshAnimation& anim, c
                     {"realtime_replay", t.realtime},
                     {"total_offline", t.totalOffline()}};
   j["colour_space"] = "linear RGB in [0,1], per segment; index with vertex_segment";
+  {
+    std::error_code ec;
+    const auto parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  }
   std::ofstream f(path);
   if (!f) throw InputError(path, "cannot write the JSON output");
   f << j.dump() << '\n';

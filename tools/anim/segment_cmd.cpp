@@ -13,6 +13,7 @@
 #include "anim/mesh_animation.h"
 #include "anim/segmentation.h"
 #include "anim/segmentation_io.h"
+#include "segment_render.h"
 #include "anim/subdivision.h"
 #include "command.h"
 #include "core/error.h"
@@ -40,6 +41,7 @@ const char* kUsage =
     "  --out FILE            JSON output (segment id per vertex per resolution, colours, timings)\n"
     "  --with-poses          also write the per-pose partitions and their colours to the JSON\n"
     "  --export-frames DIR   write per-vertex-coloured PLY frames (one per resolution, plus the pose partition)\n"
+    "  --png DIR             render the frames (see --frames) of every resolution to PNG through the engine\n"
     "  --frames LIST         frames to export, e.g. 0,10,47 (default: first, middle, last)\n";
 
 int parseInt(const std::string& opt, const std::string& v, int lo, int hi) {
@@ -78,7 +80,7 @@ std::vector<double> parseHList(const std::string& v) {
 }
 
 int runSegment(const std::vector<std::string>& args) {
-  std::string dir, gltf, out, exportDir, framesArg;
+  std::string dir, gltf, out, exportDir, framesArg, pngDir;
   GltfBakeOptions bake;
   SegmentationOptions o;
   int poseLimit = 0, subdivideTo = 0;
@@ -114,6 +116,7 @@ int runSegment(const std::vector<std::string>& args) {
     else if (a == "--realtime") o.realtime = true;
     else if (a == "--rounds") o.cleaningRounds = parseInt(a, value(), 0, 1 << 30);
     else if (a == "--export-frames") exportDir = value();
+    else if (a == "--png") pngDir = value();
     else if (a == "--frames") framesArg = value();
     else throw strata::InputError(kCmd, "unknown option '" + a + "' (see --help)");
   }
@@ -193,6 +196,21 @@ int runSegment(const std::vector<std::string>& args) {
       }
     }
     std::printf("wrote %zu PLY files to %s\n", frames.size() * (1 + r.resolutions.size()), exportDir.c_str());
+  }
+  if (!pngDir.empty()) {
+    std::error_code ec;
+    fs::create_directories(pngDir, ec);
+    if (ec) throw strata::InputError(pngDir, "cannot create the folder: " + ec.message());
+    std::vector<strata::tools::SegmentFrame> shots;
+    for (int fr : frames)
+      for (std::size_t k = 0; k < r.resolutions.size(); ++k) {
+        char name[64];
+        std::snprintf(name, sizeof name, "frame%04d_res%zu.png", fr, k);
+        shots.push_back({(fs::path(pngDir) / name).string(), &anim.poses[static_cast<std::size_t>(fr)],
+                         &r.resolutions[k].segments, &r.resolutions[k].colours});
+      }
+    strata::tools::renderSegmentFrames(anim.faces, shots, 640, 480);
+    std::printf("rendered %zu PNG frames to %s (Z-buffer pass)\n", shots.size(), pngDir.c_str());
   }
   return 0;
 }
