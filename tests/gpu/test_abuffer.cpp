@@ -10,29 +10,18 @@
 #include "core/error.h"
 #include "common/fragment_capture.h"
 #include "gpu_test.h"
+#include "test_scenes.h"
 #include "reference/reference.h"
 #include "scene/generators.h"
 
 using namespace strata;
 using strata::testing::GpuTest;
+using strata::testing::shuffledTriangles;
 
 namespace {
 
 constexpr uint32_t kW = 128, kH = 96;
 
-// Reverses and shuffles the triangles of every mesh (same geometry, other primitive order).
-Scene shuffledTriangles(Scene s, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  for (Mesh& m : s.meshes) {
-    std::vector<uint32_t> tri(m.triangleCount());
-    std::iota(tri.begin(), tri.end(), 0u);
-    std::shuffle(tri.begin(), tri.end(), rng);
-    std::vector<uint32_t> idx;
-    for (uint32_t t : tri) idx.insert(idx.end(), {m.indices[3 * t], m.indices[3 * t + 1], m.indices[3 * t + 2]});
-    m.indices = idx;
-  }
-  return s;
-}
 
 tools::BenchOptions options(uint32_t slots = 16, uint32_t pool = 8, uint32_t maxResolve = 256) {
   tools::BenchOptions o;

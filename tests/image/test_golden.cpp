@@ -14,6 +14,26 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A built-in scene or a scene file under the source tree. False (with the reason) when the
+// file's inputs are not installed: assimp-testmodels or the npm bunny, which
+// tools/setup/deps.sh installs. Any other problem with the scene is an error.
+bool loadTestScene(const std::string& spec, Scene& scene, std::string& missing) {
+  if (spec.rfind("builtin:", 0) == 0) {
+    scene = builtinScene(spec.substr(8));
+    return true;
+  }
+  try {
+    scene = loadScene((fs::path(STRATA_SOURCE_DIR) / spec).string());
+    return true;
+  } catch (const InputError& e) {
+    const std::string src = e.source();
+    const bool external = src.rfind("/usr/share/assimp/", 0) == 0 || src.find("third_party/npm/") != std::string::npos;
+    if (!external || fs::exists(src)) throw;
+    missing = "scene input not installed (tools/setup/deps.sh installs it): " + std::string(e.what());
+    return false;
+  }
+}
+
 struct GoldenCase {
   const char* name;
   const char* scene;  // builtin:NAME or a path under the source tree
@@ -23,19 +43,9 @@ class ZBufferGolden : public strata::testing::GpuTest, public ::testing::WithPar
 
 TEST_P(ZBufferGolden, MatchesTheGolden) {
   const GoldenCase& c = GetParam();
-  const std::string spec = c.scene;
   Scene scene;
-  if (spec.rfind("builtin:", 0) == 0) {
-    scene = builtinScene(spec.substr(8));
-  } else {
-    const fs::path file = fs::path(STRATA_SOURCE_DIR) / spec;
-    try {
-      scene = loadScene(file.string());
-    } catch (const InputError& e) {
-      if (!fs::exists("/usr/share/assimp/models")) GTEST_SKIP() << "assimp-testmodels not installed: " << e.what();
-      throw;
-    }
-  }
+  std::string missing;
+  if (!loadTestScene(c.scene, scene, missing)) GTEST_SKIP() << missing;
   tools::BenchOptions opt;
   opt.width = 256;
   opt.height = 192;
@@ -69,18 +79,9 @@ class EffectGolden : public strata::testing::GpuTest, public ::testing::WithPara
 
 TEST_P(EffectGolden, MatchesTheGolden) {
   const EffectCase& c = GetParam();
-  const std::string spec = c.scene;
   Scene scene;
-  if (spec.rfind("builtin:", 0) == 0) {
-    scene = builtinScene(spec.substr(8));
-  } else {
-    const fs::path file = fs::path(STRATA_SOURCE_DIR) / spec;
-    try {
-      scene = loadScene(file.string());
-    } catch (const InputError& e) {
-      GTEST_SKIP() << "scene input not installed (tools/setup/deps.sh installs it): " << e.what();
-    }
-  }
+  std::string missing;
+  if (!loadTestScene(c.scene, scene, missing)) GTEST_SKIP() << missing;
   tools::BenchOptions opt;
   opt.width = 256;
   opt.height = 192;
