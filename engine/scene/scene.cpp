@@ -284,7 +284,7 @@ const char* kCubesScene = R"json({
 
 std::vector<std::string> builtinSceneNames() { return {"default", "quads", "cubes", "synthetic"}; }
 
-Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival) {
+Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival, uint32_t tessellation) {
   Scene s;
   s.name = "synthetic";
   s.source = "<built-in:synthetic?n=" + std::to_string(n) + "&pd=" + std::to_string(pd) + ">";
@@ -304,14 +304,21 @@ Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arri
   for (float& d : depths) d = depth(rng);  // drawn in this (random) order
   if (arrival == Arrival::FrontToBack) std::sort(depths.begin(), depths.end());
   if (arrival == Arrival::BackToFront) std::sort(depths.begin(), depths.end(), std::greater<>());
+  const uint32_t L = std::max(tessellation, 1u);
   for (float d : depths) {
     const float hy = e * d * t, hx = hy * aspect;
     const uint32_t base = static_cast<uint32_t>(m.positions.size());
-    for (glm::vec3 p : {glm::vec3(-hx, -hy, -d), glm::vec3(hx, -hy, -d), glm::vec3(hx, hy, -d), glm::vec3(-hx, hy, -d)}) {
-      m.positions.push_back(p);
-      m.normals.push_back({0, 0, 1});
-    }
-    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    for (uint32_t j = 0; j <= L; ++j)
+      for (uint32_t i = 0; i <= L; ++i) {
+        const float u = static_cast<float>(i) / static_cast<float>(L), v = static_cast<float>(j) / static_cast<float>(L);
+        m.positions.emplace_back(-hx + 2.0f * hx * u, -hy + 2.0f * hy * v, -d);
+        m.normals.emplace_back(0, 0, 1);
+      }
+    for (uint32_t j = 0; j < L; ++j)
+      for (uint32_t i = 0; i < L; ++i) {
+        const uint32_t a = base + j * (L + 1) + i, b = a + 1, c = a + L + 1, dd = c + 1;
+        m.indices.insert(m.indices.end(), {a, b, dd, a, dd, c});
+      }
   }
   s.meshes.push_back(std::move(m));
   s.objects.push_back(SceneObject{"synthetic", 0, glm::mat4(1.0f), {0.9f, 0.7f, 0.3f, 0.1f}});
@@ -353,6 +360,7 @@ Scene builtinScene(const std::string& spec, float aspect) {
     float pd = 0.5f;
     uint64_t seed = 1;
     Arrival arrival = Arrival::Random;
+    uint32_t tess = 1;
     for (const auto& [k, v] : b.args) {
       if (k == "n") n = static_cast<uint32_t>(specNumber(spec, k, v, 1, 65536));
       else if (k == "pd") pd = static_cast<float>(specNumber(spec, k, v, 0.0001, 1.0));
@@ -362,9 +370,11 @@ Scene builtinScene(const std::string& spec, float aspect) {
         else if (v == "sorted") arrival = Arrival::FrontToBack;
         else if (v == "reverse") arrival = Arrival::BackToFront;
         else throw InputError("builtin:" + spec, "order must be random, sorted or reverse");
-      } else throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (n, pd, seed, order)");
+      } else if (k == "tess") {
+        tess = static_cast<uint32_t>(specNumber(spec, k, v, 1, 256));
+      } else throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (n, pd, seed, order, tess)");
     }
-    return makeSyntheticScene(n, pd, aspect, seed, arrival);
+    return makeSyntheticScene(n, pd, aspect, seed, arrival, tess);
   }
   if (!b.args.empty()) throw InputError("builtin:" + spec, "this built-in scene takes no parameters");
   const std::string& name = b.name;

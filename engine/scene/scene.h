@@ -53,7 +53,7 @@ Scene loadScene(const std::string& path);
 Scene parseScene(const std::string& json, const std::string& source, const std::string& baseDir);
 
 /// Names of the built-in scenes, and one of them by name ("default" first). "synthetic" takes
-/// parameters: "synthetic?n=64&pd=0.5&seed=1&order=random|sorted|reverse". `aspect` is the
+/// parameters: "synthetic?n=64&pd=0.5&seed=1&order=random|sorted|reverse&tess=1". `aspect` is the
 /// viewport's width / height.
 std::vector<std::string> builtinSceneNames();
 Scene builtinScene(const std::string& name, float aspect = 4.0f / 3.0f);
@@ -63,7 +63,10 @@ Scene builtinScene(const std::string& name, float aspect = 4.0f / 3.0f);
 /// covered pixels receive exactly n fragments each, in random arrival order.
 /// `arrival`: random (the thesis' case), front to back (depth-sorted) or back to front.
 enum class Arrival { Random, FrontToBack, BackToFront };
-Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival = Arrival::Random);
+/// `tessellation` L splits every quad into L x L cells (2 L^2 triangles): the same fragments
+/// from more, smaller primitives (thesis Fig. 7.8).
+Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival = Arrival::Random,
+                         uint32_t tessellation = 1);
 
 /// A camera that frames the scene's bounds from the direction (eye - target) of `dir`.
 Camera frameBounds(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& dir, float fovyDegrees);

@@ -61,5 +61,8 @@ TEST(SegIo, JsonAndPlyRoundTrip) {
 
   EXPECT_THROW(writeColouredPly((dir / "g.ply").string(), c.anim.poses[0], c.anim.faces, Partition(3, 0), r.resolutions[1].colours),
                strata::InputError);
-  EXPECT_THROW(writeSegmentationJson((dir / "no" / "such" / "dir.json").string(), c.anim, r, info), strata::InputError);
+  // A missing folder is created; a path below a regular file cannot be written.
+  EXPECT_NO_THROW(writeSegmentationJson((dir / "new" / "folder" / "seg.json").string(), c.anim, r, info));
+  std::ofstream(dir / "plain.txt") << "not a folder";
+  EXPECT_THROW(writeSegmentationJson((dir / "plain.txt" / "seg.json").string(), c.anim, r, info), strata::InputError);
 }

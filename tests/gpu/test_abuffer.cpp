@@ -3,8 +3,11 @@
 // primitive order shuffled so the sort is proven (LAVAPIPE.md: arrival order is submission
 // order on lavapipe).
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <random>
+
+#include <glm/glm.hpp>
 
 #include "bench.h"
 #include "core/error.h"
@@ -194,4 +197,67 @@ TEST_F(ABuffer, NodePoolsSplitAcrossBindingRangesStayExact) {
   tools::BenchOptions o = options();
   o.params.bindingLimit = 4096;
   EXPECT_THROW(tools::runMethodOn(ctx(), sg, "ab_prefix", o, &ref), DeviceLimitError);
+}
+
+TEST_F(ABuffer, ReferenceMatchesACpuRasterizationOfTheOverlappingCubes) {
+  // A CPU computation of the same rasterization: every triangle projected in double
+  // precision, pixel centres tested by edge functions. Pixels whose centre lies within
+  // 1e-3 pixel of an edge (where the rasterizer's tie rule decides) are left out, and so are
+  // orders between fragments whose depths differ by less than 1e-6.
+  const Scene scene = builtinScene("cubes");
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  struct CpuFragment {
+    double depth;
+    uint32_t prim;
+  };
+  std::vector<std::vector<CpuFragment>> cpu(kW * kH);
+  std::vector<bool> ambiguous(kW * kH, false);
+  const glm::dmat4 vp(sg.viewProj());
+  uint32_t prim = 0;
+  for (const SceneObject& o : scene.objects) {
+    const Mesh& m = scene.meshes[o.mesh];
+    for (size_t t = 0; t < m.triangleCount(); ++t) {
+      ++prim;
+      glm::dvec3 s[3];
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec4 c = vp * glm::dmat4(o.transform) * glm::dvec4(glm::dvec3(m.positions[m.indices[3 * t + k]]), 1.0);
+        s[k] = {(c.x / c.w * 0.5 + 0.5) * kW, (c.y / c.w * 0.5 + 0.5) * kH, c.z / c.w};
+      }
+      const double area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+      if (std::abs(area) < 1e-12) continue;
+      for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x) {
+          const glm::dvec2 pc(x + 0.5, y + 0.5);
+          double e[3], dist = 1e9;
+          for (int k = 0; k < 3; ++k) {
+            const glm::dvec3 &a = s[k], &b = s[(k + 1) % 3];
+            e[k] = (b.x - a.x) * (pc.y - a.y) - (b.y - a.y) * (pc.x - a.x);
+            dist = std::min(dist, std::abs(e[k]) / std::hypot(b.x - a.x, b.y - a.y));
+          }
+          const bool inside = (e[0] >= 0 && e[1] >= 0 && e[2] >= 0) || (e[0] <= 0 && e[1] <= 0 && e[2] <= 0);
+          if (dist < 1e-3) ambiguous[y * kW + x] = true;
+          if (!inside) continue;
+          // Barycentric weights of the centre: e[k] is opposite vertex (k + 2) % 3.
+          const double w0 = e[1] / area, w1 = e[2] / area, w2 = e[0] / area;
+          cpu[y * kW + x].push_back({w0 * s[0].z + w1 * s[1].z + w2 * s[2].z, prim});
+        }
+    }
+  }
+  uint64_t checked = 0, layered = 0;
+  for (uint32_t p = 0; p < kW * kH; ++p) {
+    if (ambiguous[p]) continue;
+    auto& c = cpu[p];
+    ASSERT_EQ(c.size(), ref.count(p)) << "pixel " << p % kW << "," << p / kW;
+    std::sort(c.begin(), c.end(), [](const CpuFragment& a, const CpuFragment& b) { return a.depth < b.depth; });
+    for (uint32_t i = 0; i < c.size(); ++i) {
+      const uint32_t gpuPrim = ref.fragments[ref.begin[p] + i][2];
+      const bool tie = (i > 0 && c[i].depth - c[i - 1].depth < 1e-6) || (i + 1 < c.size() && c[i + 1].depth - c[i].depth < 1e-6);
+      if (!tie) EXPECT_EQ(gpuPrim, c[i].prim) << "pixel " << p % kW << "," << p / kW << " layer " << i;
+    }
+    ++checked;
+    layered += c.size() > 1 ? 1 : 0;
+  }
+  EXPECT_GT(checked, uint64_t(kW) * kH * 9 / 10);
+  EXPECT_GT(layered, 1000u);
 }

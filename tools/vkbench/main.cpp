@@ -51,7 +51,8 @@ void usage() {
       "  --list                     list the methods, their capabilities and device support\n"
       "  --sweep KIND[:v1,v2,..]    repeat over resolution (WxH values), counters (S), density (pd,\n"
       "                             synthetic scene only) or zoom (camera distance divided by the\n"
-      "                             value: sparse to dense) or k; default values when none are given\n"
+      "                             value: sparse to dense), k, or the synthetic scene's n, tess, order;\n"
+      "                             default values when none are given\n"
       "  --csv FILE                 write one row per (sweep point, method)\n"
       "  --charts DIR               write accuracy-vs-time and memory charts (SVG)\n"
       "  --effect E                 what the fragment methods resolve to: oit (default), layer:N (the\n"
@@ -265,6 +266,7 @@ struct SweepPoint {
   float density;  // < 0: the scene as given
   float zoom = 1.0f;  // camera moved towards its target by this factor
   uint32_t k = 0;     // 0: as given
+  std::string sceneKey, sceneValue;  // a synthetic-scene parameter to set (n, tess, order)
 };
 
 std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
@@ -309,6 +311,21 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
       p.label = "pd=" + v;
       pts.push_back(p);
     }
+  } else if (kind == "n" || kind == "tess" || kind == "order") {
+    // Synthetic-scene parameters: fragments per pixel (Fig. 7.6), tessellation (Fig. 7.8),
+    // arrival order.
+    if (!synthetic) throw InputError("--sweep " + kind, "needs --scene builtin:synthetic");
+    if (values.empty())
+      values = kind == "n" ? std::vector<std::string>{"16", "64", "256", "1024"}
+               : kind == "tess" ? std::vector<std::string>{"1", "4", "16", "64"}
+                                : std::vector<std::string>{"sorted", "random", "reverse"};
+    for (const auto& v : values) {
+      SweepPoint p = base;
+      p.sceneKey = kind;
+      p.sceneValue = v;
+      p.label = kind + "=" + v;
+      pts.push_back(p);
+    }
   } else if (kind == "k") {
     // Thesis Fig. 7.5: the k-buffers as k grows (on the synthetic scene, n = 128).
     if (values.empty()) values = {"4", "8", "16", "32", "64"};
@@ -332,25 +349,28 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
       pts.push_back(p);
     }
   } else {
-    throw InputError("--sweep", "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k)");
+    throw InputError("--sweep", "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k, n, tess, order)");
   }
   return pts;
 }
 
-// "synthetic?n=64&pd=0.5" with pd replaced (or added).
-std::string withDensity(const std::string& spec, float pd) {
+// "synthetic?n=64&pd=0.5" with one parameter replaced (or added).
+std::string withParam(const std::string& spec, const std::string& key, const std::string& value) {
   const size_t q = spec.find('?');
   std::string out = spec.substr(0, q) + "?";
   if (q != std::string::npos) {
     std::stringstream ss(spec.substr(q + 1));
     for (std::string kv; std::getline(ss, kv, '&');)
-      if (kv.rfind("pd=", 0) != 0) out += kv + "&";
+      if (kv.rfind(key + "=", 0) != 0) out += kv + "&";
   }
-  return out + "pd=" + std::to_string(pd);
+  return out + key + "=" + value;
 }
 
 int run(int argc, char** argv) {
-  const Args a = parseArgs(argc, argv);
+  Args a = parseArgs(argc, argv);
+#ifndef NDEBUG
+  a.validation = true;  // debug builds run with the validation layer
+#endif
   strata::gpu::ContextOptions co;
   co.validation = a.validation;
   co.deviceSubstring = a.device;
@@ -358,13 +378,13 @@ int run(int argc, char** argv) {
   if (a.list) return listMethods(ctx);
 
   const bool builtin = a.scene.rfind("builtin:", 0) == 0;
-  auto loadSceneFor = [&](uint32_t w, uint32_t h, float density) {
+  auto loadSceneFor = [&](uint32_t w, uint32_t h, const std::string& key, const std::string& value) {
     const float aspect = static_cast<float>(w) / static_cast<float>(h);
     if (!builtin) return strata::loadScene(a.scene);
     const std::string spec = a.scene.substr(8);
-    return strata::builtinScene(density > 0 ? withDensity(spec, density) : spec, aspect);
+    return strata::builtinScene(key.empty() ? spec : withParam(spec, key, value), aspect);
   };
-  const strata::Scene scene = loadSceneFor(a.width, a.height, -1.0f);
+  const strata::Scene scene = loadSceneFor(a.width, a.height, "", "");
   const char* threads = std::getenv("LP_NUM_THREADS");
   std::printf("vkbench: scene '%s' (%zu objects, %zu triangles), %ux%u, %u frames (+%u warm-up)\n", scene.name.c_str(),
               scene.objects.size(), scene.triangleCount(), a.width, a.height, a.frames, a.warmup);
@@ -407,7 +427,7 @@ int run(int argc, char** argv) {
     csv.open(a.csv);
     if (!csv) throw InputError(a.csv, "cannot write the CSV file");
     csv << "sweep,value,width,height,counters,k,method,supported,total_gpu_ms,min_gpu_ms,max_gpu_ms,bytes_held,bytes_needed,"
-           "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse\n";
+           "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib\n";
   }
   auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
     if (!csv.is_open()) return;
@@ -418,7 +438,8 @@ int run(int argc, char** argv) {
           << (r.supported ? 1 : 0) << "," << r.totalGpuMs.median << "," << r.totalGpuMs.min << "," << r.totalGpuMs.max
           << "," << r.bytesHeld << "," << acc.bytesNeeded << "," << acc.hitRatio << ","
           << (acc.pixels ? double(acc.exactPixels) / double(acc.pixels) : 0.0) << "," << acc.geometryOverflow << ","
-          << acc.resolveOverflow << "," << acc.transparencyError.rmse << "\n";
+          << acc.resolveOverflow << "," << acc.transparencyError.rmse << ","
+          << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << "\n";
     }
   };
 
@@ -439,7 +460,8 @@ int run(int argc, char** argv) {
       pbo.height = p.height;
       pbo.params.counters = p.counters;
       if (p.k) pbo.params.k = p.k;
-      strata::Scene ps = loadSceneFor(p.width, p.height, p.density);
+      strata::Scene ps = p.density > 0 ? loadSceneFor(p.width, p.height, "pd", std::to_string(p.density))
+                                       : loadSceneFor(p.width, p.height, p.sceneKey, p.sceneValue);
       if (p.zoom != 1.0f) {
         ps.camera.eye = ps.camera.target + (ps.camera.eye - ps.camera.target) / p.zoom;
         ps.camera.nearPlane = std::min(ps.camera.nearPlane, 0.05f);
