@@ -1,9 +1,9 @@
 #include "method.h"
 
-#include "core/error.h"
 #include "ab_fixed/ab_fixed.h"
 #include "ab_linked/ab_linked.h"
 #include "ab_prefix/ab_prefix.h"
+#include "core/error.h"
 #include "kbuffer/kplus.h"
 #include "sbuffer/sbuffer.h"
 #include "zbuffer/zbuffer_pass.h"
@@ -14,9 +14,11 @@ const std::vector<MethodInfo>& methodRegistry() {
   static const std::vector<MethodInfo> registry = {
       {"zbuffer", "z-buffer", "2.4", "1", "depth + colour", Capabilities{false, true, false, false, false, false},
        [](gpu::Context& ctx, const MethodParams&) { return std::make_unique<ZBufferMethod>(ctx); }},
-      {"ab_fixed", "a-buffer", "2.4.2", "1", "4 + 16*slots B (fixed)", Capabilities{true, true, true, false, false, false},
+      {"ab_fixed", "a-buffer", "2.4.2", "1", "4 + 16*slots B (fixed)",
+       Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<AbFixedMethod>(ctx, p); }},
-      {"ab_linked", "a-buffer", "2.4.2", "1", "4 B + 20 B/node (pool)", Capabilities{true, true, true, false, false, false},
+      {"ab_linked", "a-buffer", "2.4.2", "1", "4 B + 20 B/node (pool)",
+       Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<AbLinkedMethod>(ctx, p); }},
       {"ab_prefix", "a-buffer", "2.4.2, 5.2", "2 + prefix sum", "8 B + 16 B/fragment (exact)",
        Capabilities{true, false, true, false, false, false},
@@ -25,31 +27,38 @@ const std::vector<MethodInfo>& methodRegistry() {
        Capabilities{true, false, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<SBufferMethod>(ctx, p); }},
       // k-buffers: k nearest per pixel. Capabilities: exact (the k nearest), bounded.
-      {"kplus_array", "k+-buffer", "7.1.1-7.1.2", "1", "8 + 16k B (spin lock)", Capabilities{true, true, true, false, false, false},
+      {"kplus_array", "k+-buffer", "7.1.1-7.1.2", "1", "8 + 16k B (spin lock)",
+       Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) {
          return std::make_unique<KPlusMethod>(ctx, p, false, KPlusMethod::Sync::SpinLock);
        }},
-      {"kplus_heap", "k+-buffer", "7.1.2, Alg. 7.7", "1", "8 + 16k B (spin lock)", Capabilities{true, true, true, false, false, false},
+      {"kplus_heap", "k+-buffer", "7.1.2, Alg. 7.7", "1", "8 + 16k B (spin lock)",
+       Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) {
          return std::make_unique<KPlusMethod>(ctx, p, true, KPlusMethod::Sync::SpinLock);
        }},
-      {"kplus_array_il", "k+-buffer", "7.1.1 (pixel sync)", "1", "4 + 16k B (interlock)", Capabilities{true, true, true, false, true, false},
+      {"kplus_array_il", "k+-buffer", "7.1.1 (pixel sync)", "1", "4 + 16k B (interlock)",
+       Capabilities{true, true, true, false, true, false},
        [](gpu::Context& ctx, const MethodParams& p) {
          return std::make_unique<KPlusMethod>(ctx, p, false, KPlusMethod::Sync::Interlock);
        }},
-      {"kplus_heap_il", "k+-buffer", "7.1.1 (pixel sync)", "1", "4 + 16k B (interlock)", Capabilities{true, true, true, false, true, false},
+      {"kplus_heap_il", "k+-buffer", "7.1.1 (pixel sync)", "1", "4 + 16k B (interlock)",
+       Capabilities{true, true, true, false, true, false},
        [](gpu::Context& ctx, const MethodParams& p) {
          return std::make_unique<KPlusMethod>(ctx, p, true, KPlusMethod::Sync::Interlock);
        }},
-      {"kplus_sb", "k+-buffer", "7.1.3", "2 + S counters", "16 B + 16 B x min(f(p), k)", Capabilities{true, true, true, false, false, false},
+      {"kplus_sb", "k+-buffer", "7.1.3", "2 + S counters", "16 B + 16 B x min(f(p), k)",
+       Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KPlusSBufferMethod>(ctx, p); }},
-      {"kbuffer", "k-buffer", "1.3.3", "1", "4 + 16k B (no sync)", Capabilities{false, true, false, false, false, false},
+      {"kbuffer", "k-buffer", "1.3.3", "1", "4 + 16k B (no sync)",
+       Capabilities{false, true, false, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) {
          return std::make_unique<KPlusMethod>(ctx, p, false, KPlusMethod::Sync::None);
        }},
       {"kb_mdt", "k-buffer", "1.3.3", "2", "20k B (32-bit keys)", Capabilities{false, true, false, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KbMdtMethod>(ctx, p); }},
-      {"kb_mdt64", "k-buffer", "1.3.3 (future)", "1", "8k B (64-bit depth:colour)", Capabilities{false, true, false, true, false, false},
+      {"kb_mdt64", "k-buffer", "1.3.3 (future)", "1", "8k B (64-bit depth:colour)",
+       Capabilities{false, true, false, true, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KbMdt64Method>(ctx, p); }},
       {"kb_ab_fixed", "k-buffer", "7.2", "1", "as ab_fixed", Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, MethodParams p) {
@@ -61,7 +70,8 @@ const std::vector<MethodInfo>& methodRegistry() {
          p.keepNearest = true;
          return std::make_unique<AbLinkedMethod>(ctx, p);
        }},
-      {"kb_ab_sbuffer", "k-buffer", "7.2", "2 + S counters", "as sbuffer", Capabilities{true, true, true, false, false, false},
+      {"kb_ab_sbuffer", "k-buffer", "7.2", "2 + S counters", "as sbuffer",
+       Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, MethodParams p) {
          p.keepNearest = true;
          return std::make_unique<SBufferMethod>(ctx, p);

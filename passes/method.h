@@ -25,9 +25,9 @@ struct Capabilities {
 
 /// Per-method parameters (specialization constants in the shaders).
 struct MethodParams {
-  uint32_t k = 8;          // k-buffer depth
-  uint32_t slots = 16;     // fixed A-buffer slots per pixel
-  uint32_t counters = 30;  // S-buffer shared counters S
+  uint32_t k = 8;              // k-buffer depth
+  uint32_t slots = 16;         // fixed A-buffer slots per pixel
+  uint32_t counters = 30;      // S-buffer shared counters S
   uint32_t poolPerPixel = 8;   // ab_linked: node pool sized for this many fragments per pixel
   uint32_t maxResolve = 256;   // resolve: the longest per-pixel list it sorts (the rest is counted)
   uint64_t bindingLimit = 0;   // bytes per storage binding range; 0: the device's maxStorageBufferRange
@@ -50,9 +50,9 @@ class Method {
 struct MethodInfo {
   std::string name;
   std::string family;
-  std::string thesis;       // section of the thesis
-  std::string passes;       // geometry passes, as a formula
-  std::string memory;       // per-pixel storage, as a formula
+  std::string thesis;  // section of the thesis
+  std::string passes;  // geometry passes, as a formula
+  std::string memory;  // per-pixel storage, as a formula
   Capabilities caps;
   std::function<std::unique_ptr<Method>(gpu::Context&, const MethodParams&)> create;
 };

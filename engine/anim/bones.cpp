@@ -39,7 +39,8 @@ std::vector<int> samplePoseIndices(int poses, int wanted) {
     std::iota(idx.begin(), idx.end(), 0);
     return idx;
   }
-  for (int i = 0; i < wanted; ++i) idx.push_back(static_cast<int>((static_cast<long long>(i) * (poses - 1)) / std::max(1, wanted - 1)));
+  for (int i = 0; i < wanted; ++i)
+    idx.push_back(static_cast<int>((static_cast<long long>(i) * (poses - 1)) / std::max(1, wanted - 1)));
   idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
   return idx;
 }
@@ -68,7 +69,8 @@ double trajectoryError(const MeshAnimation& a, const std::vector<BonePose>& moti
   double e = 0;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const Affine34& m = motions[i][static_cast<std::size_t>(bone)];
-    e += (m.leftCols<3>() * a.rest.col(j) + m.col(3) - a.poses[static_cast<std::size_t>(poses[i])].col(j)).squaredNorm();
+    e +=
+        (m.leftCols<3>() * a.rest.col(j) + m.col(3) - a.poses[static_cast<std::size_t>(poses[i])].col(j)).squaredNorm();
   }
   return e;
 }
@@ -92,7 +94,8 @@ void enforceConnectivity(std::vector<int>& label, const std::vector<std::vector<
         stack.pop_back();
         ++compSize[static_cast<std::size_t>(c)];
         for (int u : nb[static_cast<std::size_t>(v)])
-          if (comp[static_cast<std::size_t>(u)] < 0 && label[static_cast<std::size_t>(u)] == label[static_cast<std::size_t>(s)]) {
+          if (comp[static_cast<std::size_t>(u)] < 0 &&
+              label[static_cast<std::size_t>(u)] == label[static_cast<std::size_t>(s)]) {
             comp[static_cast<std::size_t>(u)] = c;
             stack.push_back(u);
           }
@@ -112,8 +115,9 @@ void enforceConnectivity(std::vector<int>& label, const std::vector<std::vector<
     std::vector<int> target(compSize.size(), -1);
     for (std::size_t c = 0; c < compSize.size(); ++c) {
       if (largest[static_cast<std::size_t>(compLabel[c])] == static_cast<int>(c) || contact[c].empty()) continue;
-      target[c] = std::max_element(contact[c].begin(), contact[c].end(),
-                                   [](const auto& x, const auto& y) { return x.second < y.second; })->first;
+      target[c] = std::max_element(contact[c].begin(), contact[c].end(), [](const auto& x, const auto& y) {
+                    return x.second < y.second;
+                  })->first;
     }
     for (int v = 0; v < n; ++v) {
       const int t = target[static_cast<std::size_t>(comp[static_cast<std::size_t>(v)])];
@@ -206,8 +210,8 @@ SkinWeights weightsFromSegments(const MeshAnimation& a, const std::vector<int>& 
   }
   for (int s = 0; s < count; ++s)
     if (!used[static_cast<std::size_t>(s)])
-      throw InputError("segment weights", "segment ids must be 0..S-1 with every id used; " + std::to_string(s) +
-                                              " is missing");
+      throw InputError("segment weights",
+                       "segment ids must be 0..S-1 with every id used; " + std::to_string(s) + " is missing");
   const std::vector<int> poses = samplePoseIndices(a.poseCount(), opt.samplePoses);
   const auto motions = labelMotions(a, segment, count, poses, opt.regularization);
   const auto nb = vertexNeighbours(a.faces, n);
@@ -215,7 +219,8 @@ SkinWeights weightsFromSegments(const MeshAnimation& a, const std::vector<int>& 
   for (int v = 0; v < n; ++v)
     for (int u : nb[static_cast<std::size_t>(v)])
       if (segment[static_cast<std::size_t>(u)] != segment[static_cast<std::size_t>(v)])
-        adj[static_cast<std::size_t>(segment[static_cast<std::size_t>(v)])].insert(segment[static_cast<std::size_t>(u)]);
+        adj[static_cast<std::size_t>(segment[static_cast<std::size_t>(v)])].insert(
+            segment[static_cast<std::size_t>(u)]);
 
   SkinWeights w;
   w.resize(n, count);
@@ -295,8 +300,8 @@ Eigen::MatrixXd readDmat(const std::string& path) {
   for (long long c = 0; c < cols; ++c)
     for (long long r = 0; r < rows; ++r)
       if (!(in >> m(r, c)))
-        throw InputError(path, "DMAT ends after " + std::to_string(c * rows + r) + " of " +
-                                   std::to_string(cols * rows) + " values");
+        throw InputError(
+            path, "DMAT ends after " + std::to_string(c * rows + r) + " of " + std::to_string(cols * rows) + " values");
   if (!m.allFinite()) throw InputError(path, "non-finite value");
   return m;
 }
@@ -324,7 +329,8 @@ GroundTruthSkin loadGroundTruthSkin(const std::string& dir) {
   Eigen::MatrixXd a(12 * k, nb);
   for (Eigen::Index t = 0; t < k; ++t)
     for (int b = 0; b < nb; ++b) {
-      const Eigen::Matrix<double, 4, 3> tm = gt.transforms[static_cast<std::size_t>(t)][static_cast<std::size_t>(b)].transpose();
+      const Eigen::Matrix<double, 4, 3> tm =
+          gt.transforms[static_cast<std::size_t>(t)][static_cast<std::size_t>(b)].transpose();
       for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 3; ++c) a(12 * t + 3 * r + c, b) = tm(r, c);
     }

@@ -14,8 +14,8 @@ namespace strata::anim {
 
 struct ClusterOptions {
   int bones = 10;
-  int iterations = 8;     // rigid re-assignment rounds
-  int samplePoses = 24;   // poses used for the trajectories (evenly spaced; all when fewer)
+  int iterations = 8;    // rigid re-assignment rounds
+  int samplePoses = 24;  // poses used for the trajectories (evenly spaced; all when fewer)
 };
 
 /// A stand-in for the segmentation module (which the skinning only consumes as a

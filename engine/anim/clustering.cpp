@@ -51,7 +51,8 @@ Partition seededRegionGrowing(const MeshGraph& g, const Eigen::VectorXd& feature
   std::priority_queue<QItem, std::vector<QItem>, std::greater<QItem>> q;
   for (std::size_t r = 0; r < seeds.size(); ++r) {
     const int s = seeds[r];
-    if (s < 0 || s >= g.vertexCount || !inMask(s)) throw InputError("region growing", "a seed is outside the mesh or mask");
+    if (s < 0 || s >= g.vertexCount || !inMask(s))
+      throw InputError("region growing", "a seed is outside the mesh or mask");
     q.push({0.0, s, static_cast<int>(r)});
   }
   // Each vertex is pushed at most once per incident edge plus once as a seed: bounded.
@@ -76,7 +77,8 @@ Partition hierarchicalClustering(const MeshGraph& g, const Eigen::VectorXd& feat
   int count = labelCount(label);
 
   std::vector<std::vector<int>> members(static_cast<std::size_t>(count));
-  for (int v = 0; v < g.vertexCount; ++v) members[static_cast<std::size_t>(label[static_cast<std::size_t>(v)])].push_back(v);
+  for (int v = 0; v < g.vertexCount; ++v)
+    members[static_cast<std::size_t>(label[static_cast<std::size_t>(v)])].push_back(v);
   std::vector<char> splittable(members.size(), 1);
   const auto sse = [&](const std::vector<int>& m) {
     double s = 0, s2 = 0;
@@ -95,7 +97,8 @@ Partition hierarchicalClustering(const MeshGraph& g, const Eigen::VectorXd& feat
   for (int guard = 0; count < clusters && guard < 2 * clusters + count + 1; ++guard) {
     int best = -1;
     for (std::size_t c = 0; c < members.size(); ++c)
-      if (splittable[c] && members[c].size() >= 2 && (best < 0 || clusterSse[c] > clusterSse[static_cast<std::size_t>(best)]))
+      if (splittable[c] && members[c].size() >= 2 &&
+          (best < 0 || clusterSse[c] > clusterSse[static_cast<std::size_t>(best)]))
         best = static_cast<int>(c);
     if (best < 0) break;
     std::vector<int>& m = members[static_cast<std::size_t>(best)];

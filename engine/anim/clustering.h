@@ -48,8 +48,8 @@ Partition kMeans1D(const Eigen::VectorXd& feature, int clusters, int iterations 
 struct PosePartitionOptions {
   PartitionMethod method = PartitionMethod::Hierarchical;
   int clusters = 10;
-  int iterations = 5;  // region growing only
-  int threads = 0;     // 0: all cores
+  int iterations = 5;                                 // region growing only
+  int threads = 0;                                    // 0: all cores
   std::function<void(int done, int total)> progress;  // called from worker threads, serialised
 };
 

@@ -43,9 +43,12 @@ float hueDegrees(const Rgb& c) {
   const float mx = std::max({c.r, c.g, c.b}), mn = std::min({c.r, c.g, c.b}), d = mx - mn;
   if (d <= 1e-6f) return -1.0f;  // grey: no hue
   float h;
-  if (mx == c.r) h = 60.0f * std::fmod((c.g - c.b) / d + 6.0f, 6.0f);
-  else if (mx == c.g) h = 60.0f * ((c.b - c.r) / d + 2.0f);
-  else h = 60.0f * ((c.r - c.g) / d + 4.0f);
+  if (mx == c.r)
+    h = 60.0f * std::fmod((c.g - c.b) / d + 6.0f, 6.0f);
+  else if (mx == c.g)
+    h = 60.0f * ((c.b - c.r) / d + 2.0f);
+  else
+    h = 60.0f * ((c.r - c.g) / d + 4.0f);
   return h;
 }
 
@@ -67,7 +70,8 @@ struct LabelGraph {
 };
 
 LabelGraph labelGraph(const MeshGraph& g, const Partition& p, int ring) {
-  if (static_cast<int>(p.size()) != g.vertexCount) throw InputError("colours", "partition size differs from the vertex count");
+  if (static_cast<int>(p.size()) != g.vertexCount)
+    throw InputError("colours", "partition size differs from the vertex count");
   for (int l : p)
     if (l < 0 || static_cast<std::size_t>(l) >= p.size())
       throw InputError("colours", "labels must be dense, in [0, vertex count) (use canonicalize)");
@@ -173,7 +177,7 @@ SegmentColours propagateColours(const MeshGraph& g, const Partition& past, const
   std::map<std::pair<int, int>, double> overlapMap;
   for (int v = 0; v < g.vertexCount; ++v)
     overlapMap[{future[static_cast<std::size_t>(v)], past[static_cast<std::size_t>(v)]}] += g.vertexArea[v];
-  std::vector<std::vector<std::pair<double, int>>> covers(static_cast<std::size_t>(nf));  // per future: (area, past)
+  std::vector<std::vector<std::pair<double, int>>> covers(static_cast<std::size_t>(nf));   // per future: (area, past)
   std::vector<std::pair<double, int>> maxCover(static_cast<std::size_t>(np), {-1.0, -1});  // per past: (area, future)
   for (const auto& [fp, a] : overlapMap) {
     covers[static_cast<std::size_t>(fp.first)].emplace_back(a, fp.second);
@@ -184,7 +188,9 @@ SegmentColours propagateColours(const MeshGraph& g, const Partition& past, const
   double rootArea = -1.0;
   for (int f = 0; f < nf; ++f) {
     auto& cv = covers[static_cast<std::size_t>(f)];
-    std::sort(cv.begin(), cv.end(), [](const auto& x, const auto& y) { return x.first != y.first ? x.first > y.first : x.second < y.second; });
+    std::sort(cv.begin(), cv.end(), [](const auto& x, const auto& y) {
+      return x.first != y.first ? x.first > y.first : x.second < y.second;
+    });
     if (!cv.empty() && cv.front().first > rootArea) rootArea = cv.front().first, root = f;
   }
   SegmentColours c;
@@ -208,8 +214,9 @@ SegmentColours propagateColours(const MeshGraph& g, const Partition& past, const
       const Rgb col = pastColours.colour[static_cast<std::size_t>(pc)];
       if (conflicts(f, col)) continue;
       c.colour[static_cast<std::size_t>(f)] = col;
-      c.paletteIndex[static_cast<std::size_t>(f)] =
-          pc < static_cast<int>(pastColours.paletteIndex.size()) ? pastColours.paletteIndex[static_cast<std::size_t>(pc)] : -1;
+      c.paletteIndex[static_cast<std::size_t>(f)] = pc < static_cast<int>(pastColours.paletteIndex.size())
+                                                        ? pastColours.paletteIndex[static_cast<std::size_t>(pc)]
+                                                        : -1;
       taken[static_cast<std::size_t>(pc)] = 1;
       set = true;
       break;

@@ -142,7 +142,8 @@ CorrectionReport correctWeights(SkinFit& fit, const std::vector<Eigen::Matrix3Xd
     for (int a = 0; a < m; ++a) {
       hs[a] = h[static_cast<std::size_t>(j)][slots[static_cast<std::size_t>(a)]];
       for (int b = 0; b < m; ++b)
-        gs(a, b) = g[static_cast<std::size_t>(j)](slots[static_cast<std::size_t>(a)], slots[static_cast<std::size_t>(b)]);
+        gs(a, b) =
+            g[static_cast<std::size_t>(j)](slots[static_cast<std::size_t>(a)], slots[static_cast<std::size_t>(b)]);
     }
     const Eigen::VectorXd x = solveConvexWeights(gs, hs);
     Eigen::Vector4d nw = Eigen::Vector4d::Zero();

@@ -47,7 +47,8 @@ CorrectionReport correctRestVertices(SkinFit& fit, const std::vector<Eigen::Matr
 /// is blended linearly; this is exact when the influencing bones agree and a first-order
 /// approximation otherwise. The transforms are then refitted for the new weights (the p2p
 /// chain depends on them). If the error rose (the p2p surrogate is not the reproduction
-/// error) half and a quarter of the correction are tried; if none helps it is undone. Run before correctRestVertices, as 4.1.2 prescribes.
+/// error) half and a quarter of the correction are tried; if none helps it is undone. Run before correctRestVertices,
+/// as 4.1.2 prescribes.
 CorrectionReport correctWeights(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets);
 
 }  // namespace strata::anim

@@ -1,8 +1,8 @@
 #include "anim/deformation_gradient.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -65,9 +65,9 @@ DeformationGradient gradientFromInverse(const Eigen::Matrix3d& inverse, const Ei
 }
 }  // namespace
 
-DeformationGradient deformationGradient(const Eigen::Vector3d& r1, const Eigen::Vector3d& r2,
-                                        const Eigen::Vector3d& r3, const Eigen::Vector3d& d1,
-                                        const Eigen::Vector3d& d2, const Eigen::Vector3d& d3, double relEps) {
+DeformationGradient deformationGradient(const Eigen::Vector3d& r1, const Eigen::Vector3d& r2, const Eigen::Vector3d& r3,
+                                        const Eigen::Vector3d& d1, const Eigen::Vector3d& d2, const Eigen::Vector3d& d3,
+                                        double relEps) {
   Eigen::Matrix3d Vr, inv;
   if (!frame(r1, r2, r3, relEps, Vr) || !invertFrame(Vr, inv)) {
     DeformationGradient g;
@@ -113,8 +113,9 @@ Eigen::VectorXd faceRotationAngles(const Eigen::Matrix3Xi& faces, const Referenc
   for (Eigen::Index f = 0; f < faces.cols(); ++f) {
     theta[f] = std::numeric_limits<double>::quiet_NaN();
     if (reference.status[static_cast<std::size_t>(f)] != FaceStatus::Ok) continue;
-    const DeformationGradient g = gradientFromInverse(reference.inverse[static_cast<std::size_t>(f)], pose.col(faces(0, f)),
-                                                      pose.col(faces(1, f)), pose.col(faces(2, f)), kDegenerateRelEps);
+    const DeformationGradient g =
+        gradientFromInverse(reference.inverse[static_cast<std::size_t>(f)], pose.col(faces(0, f)),
+                            pose.col(faces(1, f)), pose.col(faces(2, f)), kDegenerateRelEps);
     if (g.status != FaceStatus::Ok) continue;
     theta[f] = rotationAngle(polarRotation(g.X));
     if (valid) (*valid)[static_cast<std::size_t>(f)] = true;
@@ -149,7 +150,8 @@ Eigen::VectorXd vertexRotationAngles(const Eigen::Matrix3Xi& faces, const Refere
   Eigen::VectorXd tv(V);
   bool orphans = false;
   for (Eigen::Index v = 0; v < V; ++v) {
-    if (count[v] > 0) tv[v] = sum[v] / count[v];
+    if (count[v] > 0)
+      tv[v] = sum[v] / count[v];
     else {
       tv[v] = std::numeric_limits<double>::quiet_NaN();
       orphans = true;

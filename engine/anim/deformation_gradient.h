@@ -35,9 +35,8 @@ bool fourthVertex(const Eigen::Vector3d& v1, const Eigen::Vector3d& v2, const Ei
 
 /// X_f = [v2'-v1' v3'-v1' v4'-v1'] [v2-v1 v3-v1 v4-v1]^-1 (eq. 2.1-2.2), reference triangle
 /// (r1, r2, r3), deformed (d1, d2, d3).
-DeformationGradient deformationGradient(const Eigen::Vector3d& r1, const Eigen::Vector3d& r2,
-                                        const Eigen::Vector3d& r3, const Eigen::Vector3d& d1,
-                                        const Eigen::Vector3d& d2, const Eigen::Vector3d& d3,
+DeformationGradient deformationGradient(const Eigen::Vector3d& r1, const Eigen::Vector3d& r2, const Eigen::Vector3d& r3,
+                                        const Eigen::Vector3d& d1, const Eigen::Vector3d& d2, const Eigen::Vector3d& d3,
                                         double relEps = kDegenerateRelEps);
 
 /// Rotational part R_f of X_f = U S V^T = (U V^T)(V S V^T) (polar decomposition by SVD).

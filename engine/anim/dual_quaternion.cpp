@@ -30,9 +30,7 @@ Affine34 DualQuat::toMatrix() const {
   return m;
 }
 
-Eigen::Vector3d DualQuat::transformPoint(const Eigen::Vector3d& x) const {
-  return real * x + translation();
-}
+Eigen::Vector3d DualQuat::transformPoint(const Eigen::Vector3d& x) const { return real * x + translation(); }
 
 DualQuat DualQuat::operator*(const DualQuat& b) const {
   DualQuat r;

@@ -6,7 +6,8 @@ namespace strata::anim {
 
 void editPose(SkinFit& fit, int e, const Eigen::Matrix3Xd& edited) {
   if (e < 0 || e >= fit.poseCount())
-    throw InputError("pose edit", "pose " + std::to_string(e) + " is outside 0.." + std::to_string(fit.poseCount() - 1));
+    throw InputError("pose edit",
+                     "pose " + std::to_string(e) + " is outside 0.." + std::to_string(fit.poseCount() - 1));
   if (edited.cols() != fit.rest.cols() || !edited.allFinite())
     throw InputError("pose edit", "edited pose must have " + std::to_string(fit.rest.cols()) +
                                       " finite vertices, got " + std::to_string(edited.cols()));
@@ -18,7 +19,8 @@ void editPose(SkinFit& fit, int e, const Eigen::Matrix3Xd& edited) {
   const BonePose prior = fit.transforms[static_cast<std::size_t>(e)];
   BonePose q = fit.model == SkinModel::Lbs ? fitAffineBones(source, edited, fit.weights, fit.regularization, prior)
                                            : fitRigidBones(source, edited, fit.weights, fit.regularization, prior);
-  if (fit.model == SkinModel::Dqs) refineDqsBones(source, edited, fit.weights, q, fit.dqsIterations, fit.regularization);
+  if (fit.model == SkinModel::Dqs)
+    refineDqsBones(source, edited, fit.weights, q, fit.dqsIterations, fit.regularization);
   fit.transforms[static_cast<std::size_t>(e)] = std::move(q);
 }
 
@@ -31,7 +33,8 @@ void editRestPose(SkinFit& fit, const Eigen::Matrix3Xd& newRest) {
 
 Affine34 composedRange(const SkinFit& fit, int vertex, int t0, int t1) {
   Affine34 m = identityAffine();
-  for (int t = t0; t <= t1; ++t) m = compose(blendMatrix(fit.weights, vertex, fit.transforms[static_cast<std::size_t>(t)]), m);
+  for (int t = t0; t <= t1; ++t)
+    m = compose(blendMatrix(fit.weights, vertex, fit.transforms[static_cast<std::size_t>(t)]), m);
   return m;
 }
 

@@ -54,9 +54,12 @@ FeatureKind parseFeatureKind(const std::string& name) {
 
 const char* featureName(FeatureKind k) {
   switch (k) {
-    case FeatureKind::RotationAngle: return "rotation";
-    case FeatureKind::Velocity: return "velocity";
-    case FeatureKind::Acceleration: return "acceleration";
+    case FeatureKind::RotationAngle:
+      return "rotation";
+    case FeatureKind::Velocity:
+      return "velocity";
+    case FeatureKind::Acceleration:
+      return "acceleration";
   }
   return "?";
 }

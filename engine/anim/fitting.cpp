@@ -82,8 +82,8 @@ class AffineSolver {
       }
     }
     for (int b = 0; b < bones_; ++b)
-      rhs.block<4, 3>(4 * b, 0) += lambda_[static_cast<std::size_t>(b)] *
-                                   priorOf(prior, static_cast<std::size_t>(b), id).transpose();
+      rhs.block<4, 3>(4 * b, 0) +=
+          lambda_[static_cast<std::size_t>(b)] * priorOf(prior, static_cast<std::size_t>(b), id).transpose();
     const Eigen::MatrixXd x = ldlt_.solve(rhs);
     BonePose out(static_cast<std::size_t>(bones_));
     for (int b = 0; b < bones_; ++b) out[static_cast<std::size_t>(b)] = x.block<4, 3>(4 * b, 0).transpose();
@@ -171,9 +171,7 @@ double refineDqsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& ta
                       BonePose& bones, int iterations, double regularization) {
   const int n = static_cast<int>(source.cols());
   const int nb = w.boneCount;
-  auto squaredError = [&](const BonePose& b) {
-    return (skinDqs(source, w, dualQuatsOf(b)) - target).squaredNorm();
-  };
+  auto squaredError = [&](const BonePose& b) { return (skinDqs(source, w, dualQuatsOf(b)) - target).squaredNorm(); };
   double err = squaredError(bones);
   if (iterations <= 0 || n == 0) return err;
   // Pivot of each bone's rotation parameters: its weighted centroid (decouples rotation
@@ -285,7 +283,8 @@ namespace {
 // One forward sweep of the sequence-level refinement of PoseToPose LBS (FitOptions::
 // refineSweeps). Per vertex the cost-to-go q_t(x) = x^T H x - 2 g^T x (+ const) of the
 // poses t..k-1 given x_j^t = x, stored as 6 + 3 numbers per vertex and pose.
-void refineSweep(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const std::function<void(int, int)>& progress) {
+void refineSweep(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
+                 const std::function<void(int, int)>& progress) {
   const int k = fit.poseCount();
   const int n = static_cast<int>(fit.rest.cols());
   const int nb = fit.boneCount();
@@ -350,18 +349,19 @@ void refineSweep(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, con
     for (int b = 0; b < nb; ++b) {
       const double lambda = fit.regularization * (lhs.block<12, 12>(12 * b, 12 * b).trace() / 12.0 + 1e-3 * meanDiag);
       lhs.block<12, 12>(12 * b, 12 * b).diagonal().array() += lambda;
-      rhs.segment<12>(12 * b) += lambda * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(q[static_cast<std::size_t>(b)].data());
+      rhs.segment<12>(12 * b) +=
+          lambda * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(q[static_cast<std::size_t>(b)].data());
     }
     const Eigen::VectorXd x = lhs.ldlt().solve(rhs);
     if (x.allFinite())
-      for (int b = 0; b < nb; ++b)
-        q[static_cast<std::size_t>(b)] = Eigen::Map<const Affine34>(x.data() + 12 * b);
+      for (int b = 0; b < nb; ++b) q[static_cast<std::size_t>(b)] = Eigen::Map<const Affine34>(x.data() + 12 * b);
     source = skinLbs(source, w, q);
     if (progress) progress(t + 1, k);
   }
 }
 
-void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const std::function<void(int, int)>& progress) {
+void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
+             const std::function<void(int, int)>& progress) {
   const int k = static_cast<int>(targets.size());
   fit.transforms.assign(static_cast<std::size_t>(k), {});
   const double reg = fit.regularization;
@@ -410,8 +410,8 @@ SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd
   fit.regularization = options.regularization;
   fit.closedLoop = options.closedLoop;
   fit.refineSweeps = std::max(0, options.refineSweeps);
-  fit.dqsIterations = options.dqsIterations >= 0 ? options.dqsIterations
-                                                 : (options.method == FitMethod::RestPose ? 1 : 0);
+  fit.dqsIterations =
+      options.dqsIterations >= 0 ? options.dqsIterations : (options.method == FitMethod::RestPose ? 1 : 0);
   fitInto(fit, targets, options.progress);
   return fit;
 }

@@ -46,8 +46,8 @@ struct FitOptions {
   /// per-bone Kabsch start (which ignores the blend), 6 parameters per bone (rotation about
   /// the bone's weighted centroid, translation), Jacobian by forward differences; a step
   /// is kept only when it lowers the pose's error. 0 = Kabsch only; -1 = automatic: 1 for
-  /// rest-pose fits (on horse the 2nd and 3rd add < 0.1 %), 0 for p2p (measured on samba and pcow: the greedy per-step gain of
-  /// p2p raises the whole sequence's error there, on horse it lowers it).
+  /// rest-pose fits (on horse the 2nd and 3rd add < 0.1 %), 0 for p2p (measured on samba and pcow: the greedy per-step
+  /// gain of p2p raises the whole sequence's error there, on horse it lowers it).
   int dqsIterations = -1;
   /// Called after each fitted pose with (poses done, pose count).
   std::function<void(int, int)> progress;

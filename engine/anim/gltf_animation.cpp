@@ -40,28 +40,60 @@ std::vector<double> readAccessor(const tinygltf::Model& m, int index, int& compo
   const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
   components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
   const int csize = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType));
-  if (components <= 0 || csize <= 0) throw InputError(src, "accessor " + std::to_string(index) + " has an unknown type");
+  if (components <= 0 || csize <= 0)
+    throw InputError(src, "accessor " + std::to_string(index) + " has an unknown type");
   const std::size_t n = a.count;
   if (n > (1u << 28)) throw InputError(src, "accessor " + std::to_string(index) + " is too large");
   std::vector<double> out(n * static_cast<std::size_t>(components), 0.0);
   const auto decode = [&](const unsigned char* p) -> double {
     switch (a.componentType) {
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
-      case TINYGLTF_COMPONENT_TYPE_DOUBLE: { double d; std::memcpy(&d, p, 8); return d; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a.normalized ? *p / 255.0 : *p;
-      case TINYGLTF_COMPONENT_TYPE_BYTE: { const auto v = static_cast<signed char>(*p); return a.normalized ? std::max(v / 127.0, -1.0) : v; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return a.normalized ? v / 65535.0 : v; }
-      case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return a.normalized ? std::max(v / 32767.0, -1.0) : v; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p, 4); return v; }
-      case TINYGLTF_COMPONENT_TYPE_INT: { int32_t v; std::memcpy(&v, p, 4); return v; }
-      default: throw InputError(src, "accessor " + std::to_string(index) + " has an unknown component type");
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float f;
+        std::memcpy(&f, p, 4);
+        return f;
+      }
+      case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
+        double d;
+        std::memcpy(&d, p, 8);
+        return d;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return a.normalized ? *p / 255.0 : *p;
+      case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const auto v = static_cast<signed char>(*p);
+        return a.normalized ? std::max(v / 127.0, -1.0) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t v;
+        std::memcpy(&v, p, 2);
+        return a.normalized ? v / 65535.0 : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t v;
+        std::memcpy(&v, p, 2);
+        return a.normalized ? std::max(v / 32767.0, -1.0) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        uint32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_INT: {
+        int32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      default:
+        throw InputError(src, "accessor " + std::to_string(index) + " has an unknown component type");
     }
   };
   const auto readView = [&](int viewIndex, std::size_t byteOffset, std::size_t count, int comps, int compSize,
                             const auto& store) {
-    if (viewIndex < 0 || viewIndex >= static_cast<int>(m.bufferViews.size())) throw InputError(src, "buffer view index out of range");
+    if (viewIndex < 0 || viewIndex >= static_cast<int>(m.bufferViews.size()))
+      throw InputError(src, "buffer view index out of range");
     const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(viewIndex)];
-    if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size())) throw InputError(src, "buffer index out of range");
+    if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size()))
+      throw InputError(src, "buffer index out of range");
     const std::vector<unsigned char>& data = m.buffers[static_cast<std::size_t>(v.buffer)].data;
     const std::size_t elem = static_cast<std::size_t>(comps * compSize);
     const std::size_t stride = v.byteStride ? v.byteStride : elem;
@@ -73,7 +105,8 @@ std::vector<double> readAccessor(const tinygltf::Model& m, int index, int& compo
   };
   if (a.bufferView >= 0)
     readView(a.bufferView, a.byteOffset, n, components, csize, [&](std::size_t i, const unsigned char* p) {
-      for (int c = 0; c < components; ++c) out[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] = decode(p + c * csize);
+      for (int c = 0; c < components; ++c)
+        out[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] = decode(p + c * csize);
     });
   if (a.sparse.isSparse) {
     const std::size_t sn = static_cast<std::size_t>(std::max(a.sparse.count, 0));
@@ -83,15 +116,22 @@ std::vector<double> readAccessor(const tinygltf::Model& m, int index, int& compo
     readView(a.sparse.indices.bufferView, static_cast<std::size_t>(a.sparse.indices.byteOffset), sn, 1, isize,
              [&](std::size_t i, const unsigned char* p) {
                uint32_t v = 0;
-               if (isize == 1) v = *p;
-               else if (isize == 2) { uint16_t s; std::memcpy(&s, p, 2); v = s; }
-               else std::memcpy(&v, p, 4);
+               if (isize == 1)
+                 v = *p;
+               else if (isize == 2) {
+                 uint16_t s;
+                 std::memcpy(&s, p, 2);
+                 v = s;
+               } else
+                 std::memcpy(&v, p, 4);
                idx[i] = v;
              });
     readView(a.sparse.values.bufferView, static_cast<std::size_t>(a.sparse.values.byteOffset), sn, components, csize,
              [&](std::size_t i, const unsigned char* p) {
                if (idx[i] >= n) throw InputError(src, "sparse accessor index out of range");
-               for (int c = 0; c < components; ++c) out[idx[i] * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] = decode(p + c * csize);
+               for (int c = 0; c < components; ++c)
+                 out[idx[i] * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] =
+                     decode(p + c * csize);
              });
   }
   for (double x : out)
@@ -124,11 +164,13 @@ std::vector<double> sample(const Channel& c, double t) {
   const bool cubic = c.interpolation == "CUBICSPLINE";
   const auto value = [&](std::size_t i, std::size_t part) {  // part: 0 in-tangent, 1 value, 2 out-tangent
     const std::size_t base = cubic ? (i * 3 + part) * w : i * w;
-    return std::vector<double>(c.values.begin() + static_cast<long>(base), c.values.begin() + static_cast<long>(base + w));
+    return std::vector<double>(c.values.begin() + static_cast<long>(base),
+                               c.values.begin() + static_cast<long>(base + w));
   };
   if (t <= c.times.front() || k == 1) return value(0, 1);
   if (t >= c.times.back()) return value(k - 1, 1);
-  const std::size_t i = static_cast<std::size_t>(std::upper_bound(c.times.begin(), c.times.end(), t) - c.times.begin()) - 1;
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(c.times.begin(), c.times.end(), t) - c.times.begin()) - 1;
   const double t0 = c.times[i], t1 = c.times[i + 1], dt = t1 - t0;
   const double u = dt > 0 ? (t - t0) / dt : 0.0;
   std::vector<double> out(w);
@@ -137,7 +179,8 @@ std::vector<double> sample(const Channel& c, double t) {
     const auto p0 = value(i, 1), m0 = value(i, 2), p1 = value(i + 1, 1), m1 = value(i + 1, 0);
     const double u2 = u * u, u3 = u2 * u;
     for (std::size_t j = 0; j < w; ++j)
-      out[j] = (2 * u3 - 3 * u2 + 1) * p0[j] + (u3 - 2 * u2 + u) * dt * m0[j] + (-2 * u3 + 3 * u2) * p1[j] + (u3 - u2) * dt * m1[j];
+      out[j] = (2 * u3 - 3 * u2 + 1) * p0[j] + (u3 - 2 * u2 + u) * dt * m0[j] + (-2 * u3 + 3 * u2) * p1[j] +
+               (u3 - u2) * dt * m1[j];
     return out;
   }
   const auto a = value(i, 1), b = value(i + 1, 1);
@@ -174,9 +217,9 @@ struct Primitive {
 MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& o) {
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(
-      [](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; },
-      nullptr);
+  loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+                           void*) { return true; },
+                        nullptr);
   std::string err, warn;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "no such glTF file");
@@ -191,7 +234,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
   for (std::size_t i = 0; i < N; ++i)
     for (int c : model.nodes[i].children) {
       if (c < 0 || static_cast<std::size_t>(c) >= N) throw InputError(path, "node child index out of range");
-      if (parent[static_cast<std::size_t>(c)] >= 0) throw InputError(path, "node " + std::to_string(c) + " has two parents");
+      if (parent[static_cast<std::size_t>(c)] >= 0)
+        throw InputError(path, "node " + std::to_string(c) + " has two parents");
       parent[static_cast<std::size_t>(c)] = static_cast<int>(i);
     }
   std::vector<int> depthOrder;  // parents before children; a cycle leaves nodes out
@@ -199,13 +243,16 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
     std::vector<int> depth(N, -1);
     for (std::size_t i = 0; i < N; ++i) {
       int d = 0, x = static_cast<int>(i);
-      while (parent[static_cast<std::size_t>(x)] >= 0 && d <= static_cast<int>(N)) x = parent[static_cast<std::size_t>(x)], ++d;
+      while (parent[static_cast<std::size_t>(x)] >= 0 && d <= static_cast<int>(N))
+        x = parent[static_cast<std::size_t>(x)], ++d;
       if (d > static_cast<int>(N)) throw InputError(path, "node hierarchy has a cycle");
       depth[i] = d;
     }
     depthOrder.resize(N);
     for (std::size_t i = 0; i < N; ++i) depthOrder[i] = static_cast<int>(i);
-    std::stable_sort(depthOrder.begin(), depthOrder.end(), [&](int a, int b) { return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)]; });
+    std::stable_sort(depthOrder.begin(), depthOrder.end(), [&](int a, int b) {
+      return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)];
+    });
   }
   std::vector<NodeState> rest(N);
   for (std::size_t i = 0; i < N; ++i) {
@@ -227,7 +274,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
   std::vector<char> inScene(N, 0);
   const int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
   if (!model.scenes.empty()) {
-    if (static_cast<std::size_t>(sceneIndex) >= model.scenes.size()) throw InputError(path, "default scene out of range");
+    if (static_cast<std::size_t>(sceneIndex) >= model.scenes.size())
+      throw InputError(path, "default scene out of range");
     std::vector<int> stack(model.scenes[static_cast<std::size_t>(sceneIndex)].nodes);
     for (std::size_t guard = 0; !stack.empty() && guard <= N; ++guard) {
       std::vector<int> next;
@@ -266,7 +314,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
         auto tp = t.find("POSITION");
         if (tp != t.end()) {
           const std::vector<double> y = readAccessor(model, tp->second, comps, path);
-          if (comps != 3 || y.size() != 3 * V) throw InputError(path, "morph target POSITION size differs from POSITION");
+          if (comps != 3 || y.size() != 3 * V)
+            throw InputError(path, "morph target POSITION size differs from POSITION");
           for (std::size_t v = 0; v < V; ++v) d[v] = Eigen::Vector3d(y[3 * v], y[3 * v + 1], y[3 * v + 2]);
         }
         q.targets.push_back(std::move(d));
@@ -278,7 +327,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
         const std::vector<double> w = readAccessor(model, wt->second, comps, path);
         if (comps != 4 || w.size() != 4 * V) throw InputError(path, "WEIGHTS_0 is not one VEC4 per vertex");
         for (std::size_t v = 0; v < V; ++v) {
-          q.joints.push_back({static_cast<int>(j[4 * v]), static_cast<int>(j[4 * v + 1]), static_cast<int>(j[4 * v + 2]), static_cast<int>(j[4 * v + 3])});
+          q.joints.push_back({static_cast<int>(j[4 * v]), static_cast<int>(j[4 * v + 1]),
+                              static_cast<int>(j[4 * v + 2]), static_cast<int>(j[4 * v + 3])});
           q.weights.push_back({w[4 * v], w[4 * v + 1], w[4 * v + 2], w[4 * v + 3]});
         }
       }
@@ -325,7 +375,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
     const tinygltf::Animation& an = model.animations[static_cast<std::size_t>(o.animation)];
     bool first = true;
     for (const tinygltf::AnimationChannel& ch : an.channels) {
-      if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= an.samplers.size()) throw InputError(path, "channel sampler out of range");
+      if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= an.samplers.size())
+        throw InputError(path, "channel sampler out of range");
       if (ch.target_node < 0 || static_cast<std::size_t>(ch.target_node) >= N) continue;
       const tinygltf::AnimationSampler& sm = an.samplers[static_cast<std::size_t>(ch.sampler)];
       Channel c;
@@ -360,15 +411,22 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
       for (const Channel& c : channels) {
         const std::vector<double> v = sample(c, t);
         NodeState& s = state[static_cast<std::size_t>(c.node)];
-        if (c.path == "translation") s.t = Eigen::Vector3d(v[0], v[1], v[2]), s.useMatrix = false;
-        else if (c.path == "rotation") s.r = Eigen::Quaterniond(v[3], v[0], v[1], v[2]), s.useMatrix = false;
-        else if (c.path == "scale") s.s = Eigen::Vector3d(v[0], v[1], v[2]), s.useMatrix = false;
-        else if (c.path == "weights") s.weights = v;
+        if (c.path == "translation")
+          s.t = Eigen::Vector3d(v[0], v[1], v[2]), s.useMatrix = false;
+        else if (c.path == "rotation")
+          s.r = Eigen::Quaterniond(v[3], v[0], v[1], v[2]), s.useMatrix = false;
+        else if (c.path == "scale")
+          s.s = Eigen::Vector3d(v[0], v[1], v[2]), s.useMatrix = false;
+        else if (c.path == "weights")
+          s.weights = v;
       }
     std::vector<Eigen::Matrix4d> global(N, Eigen::Matrix4d::Identity());
     for (int i : depthOrder) {
       const Eigen::Matrix4d local = localMatrix(state[static_cast<std::size_t>(i)]);
-      global[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(i)] >= 0 ? global[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])] * local : local;
+      global[static_cast<std::size_t>(i)] =
+          parent[static_cast<std::size_t>(i)] >= 0
+              ? global[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])] * local
+              : local;
     }
     std::vector<Eigen::Vector3d> out;
     for (const Primitive& q : prims) {
@@ -378,11 +436,13 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
       std::vector<Eigen::Matrix4d> jm;
       if (skinned) {
         const auto s = static_cast<std::size_t>(n.skin);
-        for (std::size_t j = 0; j < skinJoints[s].size(); ++j) jm.push_back(global[static_cast<std::size_t>(skinJoints[s][j])] * inverseBind[s][j]);
+        for (std::size_t j = 0; j < skinJoints[s].size(); ++j)
+          jm.push_back(global[static_cast<std::size_t>(skinJoints[s][j])] * inverseBind[s][j]);
       }
       for (std::size_t v = 0; v < q.positions.size(); ++v) {
         Eigen::Vector3d p = q.positions[v];
-        for (std::size_t k = 0; k < q.targets.size() && k < w.size(); ++k) p += w[k] * q.targets[k][v];  // morph targets
+        for (std::size_t k = 0; k < q.targets.size() && k < w.size(); ++k)
+          p += w[k] * q.targets[k][v];  // morph targets
         Eigen::Vector4d h(p.x(), p.y(), p.z(), 1.0);
         Eigen::Vector4d r = Eigen::Vector4d::Zero();
         if (skinned) {  // linear blend skinning (eq. 2.3) with the file's weights
@@ -391,7 +451,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
             const int j = q.joints[v][static_cast<std::size_t>(k)];
             const double wk = q.weights[v][static_cast<std::size_t>(k)];
             if (wk == 0.0) continue;
-            if (j < 0 || static_cast<std::size_t>(j) >= jm.size()) throw InputError(path, "a JOINTS_0 index is out of range");
+            if (j < 0 || static_cast<std::size_t>(j) >= jm.size())
+              throw InputError(path, "a JOINTS_0 index is out of range");
             r += wk * (jm[static_cast<std::size_t>(j)] * h);
             total += wk;
           }
@@ -428,11 +489,15 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
     const double eps = 1e-6 * std::max((hi - lo).norm(), 1e-12);
     std::map<std::array<long long, 3>, std::vector<int>> cells;
     for (std::size_t v = 0; v < V; ++v) {
-      const std::array<long long, 3> key = {std::llround(restPts[v].x() / eps), std::llround(restPts[v].y() / eps), std::llround(restPts[v].z() / eps)};
+      const std::array<long long, 3> key = {std::llround(restPts[v].x() / eps), std::llround(restPts[v].y() / eps),
+                                            std::llround(restPts[v].z() / eps)};
       auto& list = cells[key];
       for (int u : list) {
         bool same = true;
-        for (int p = 0; p < P && same; ++p) same = (posePts[static_cast<std::size_t>(p)][v] - posePts[static_cast<std::size_t>(p)][static_cast<std::size_t>(u)]).norm() <= 10 * eps;
+        for (int p = 0; p < P && same; ++p)
+          same = (posePts[static_cast<std::size_t>(p)][v] -
+                  posePts[static_cast<std::size_t>(p)][static_cast<std::size_t>(u)])
+                     .norm() <= 10 * eps;
         if (same) {
           map[v] = u;
           break;

@@ -11,11 +11,11 @@
 namespace strata::anim {
 
 struct GltfBakeOptions {
-  int animation = 0;   // index into the file's animations (ignored when it has none)
-  int poses = 0;       // number of poses sampled over the animation's time range; 0: fps * duration + 1
-  double fps = 24.0;   // used when poses == 0
+  int animation = 0;  // index into the file's animations (ignored when it has none)
+  int poses = 0;      // number of poses sampled over the animation's time range; 0: fps * duration + 1
+  double fps = 24.0;  // used when poses == 0
   int maxPoses = 10000;
-  bool weld = true;    // merge vertices split only by attributes (same rest position and same motion)
+  bool weld = true;  // merge vertices split only by attributes (same rest position and same motion)
 };
 
 /// Loads a .gltf or .glb file and bakes its animation. All triangle primitives of the

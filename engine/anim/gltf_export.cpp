@@ -78,7 +78,7 @@ Trs decompose(const Affine34& m, bool rigidBone) {
 }
 
 void pushQuat(std::vector<float>& out, const Eigen::Quaterniond& q, const Eigen::Quaterniond* previous) {
-  Eigen::Vector4d c = q.coeffs();  // x y z w, glTF's order
+  Eigen::Vector4d c = q.coeffs();                         // x y z w, glTF's order
   if (previous && previous->coeffs().dot(c) < 0) c = -c;  // shortest path between keys
   for (int i = 0; i < 4; ++i) out.push_back(static_cast<float>(c[i]));
 }
@@ -126,9 +126,11 @@ GltfExportReport exportGltf(const std::string& path, const SkinFit& fit, const E
 
   std::vector<float> pos(3 * n);
   for (std::size_t j = 0; j < n; ++j)
-    for (int c = 0; c < 3; ++c) pos[3 * j + static_cast<std::size_t>(c)] = static_cast<float>(fit.rest(c, static_cast<Eigen::Index>(j)));
+    for (int c = 0; c < 3; ++c)
+      pos[3 * j + static_cast<std::size_t>(c)] = static_cast<float>(fit.rest(c, static_cast<Eigen::Index>(j)));
   const int aPos = accessor(buf.view(pos.data(), pos.size() * 4, views, 34962), 5126, n, "VEC3");
-  const Eigen::Vector3f lo = fit.rest.rowwise().minCoeff().cast<float>(), hi = fit.rest.rowwise().maxCoeff().cast<float>();
+  const Eigen::Vector3f lo = fit.rest.rowwise().minCoeff().cast<float>(),
+                        hi = fit.rest.rowwise().maxCoeff().cast<float>();
   accessors[static_cast<std::size_t>(aPos)]["min"] = {lo.x(), lo.y(), lo.z()};
   accessors[static_cast<std::size_t>(aPos)]["max"] = {hi.x(), hi.y(), hi.z()};
 
@@ -140,8 +142,10 @@ GltfExportReport exportGltf(const std::string& path, const SkinFit& fit, const E
   if (fit.boneCount() > 65535) throw InputError(path, "more than 65535 bones");
   for (std::size_t j = 0; j < n; ++j)
     for (int s = 0; s < kMaxInfluences; ++s) {
-      joints[4 * j + static_cast<std::size_t>(s)] = static_cast<std::uint16_t>(fit.weights.bone(s, static_cast<Eigen::Index>(j)));
-      weights[4 * j + static_cast<std::size_t>(s)] = static_cast<float>(fit.weights.weight(s, static_cast<Eigen::Index>(j)));
+      joints[4 * j + static_cast<std::size_t>(s)] =
+          static_cast<std::uint16_t>(fit.weights.bone(s, static_cast<Eigen::Index>(j)));
+      weights[4 * j + static_cast<std::size_t>(s)] =
+          static_cast<float>(fit.weights.weight(s, static_cast<Eigen::Index>(j)));
     }
   const int aJ = accessor(buf.view(joints.data(), joints.size() * 2, views, 34962), 5123, n, "VEC4");
   const int aW = accessor(buf.view(weights.data(), weights.size() * 4, views, 34962), 5126, n, "VEC4");
@@ -178,7 +182,8 @@ GltfExportReport exportGltf(const std::string& path, const SkinFit& fit, const E
       pushQuat(rot, d.parentRot, t ? &prevP : nullptr);
       pushQuat(crot, d.childRot, t ? &prevC : nullptr);
       prevP = Eigen::Quaterniond(rot[rot.size() - 1], rot[rot.size() - 4], rot[rot.size() - 3], rot[rot.size() - 2]);
-      prevC = Eigen::Quaterniond(crot[crot.size() - 1], crot[crot.size() - 4], crot[crot.size() - 3], crot[crot.size() - 2]);
+      prevC = Eigen::Quaterniond(crot[crot.size() - 1], crot[crot.size() - 4], crot[crot.size() - 3],
+                                 crot[crot.size() - 2]);
     }
     const int parentNode = static_cast<int>(2 + 2 * b), jointNode = parentNode + 1;
     const Trs d0 = decompose(bones[0][b], fit.model == SkinModel::Dqs);

@@ -15,8 +15,8 @@ struct GltfExportOptions {
 struct GltfExportReport {
   int bones = 0;
   int poses = 0;
-  bool projected = false;   // p2p: bone transforms are the rest-pose projection (see below)
-  double exportErms = 0;    // E_RMS of what a glTF viewer shows (LBS of the exported bones)
+  bool projected = false;  // p2p: bone transforms are the rest-pose projection (see below)
+  double exportErms = 0;   // E_RMS of what a glTF viewer shows (LBS of the exported bones)
 };
 
 /// glTF skinning is standard LBS of per-joint rest -> pose matrices. Each bone b becomes

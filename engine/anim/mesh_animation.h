@@ -11,9 +11,9 @@ namespace strata::anim {
 
 struct MeshAnimation {
   std::string name;
-  Eigen::Matrix3Xd rest;               // 3 x V rest (reference) pose
+  Eigen::Matrix3Xd rest;                // 3 x V rest (reference) pose
   std::vector<Eigen::Matrix3Xd> poses;  // P poses, each 3 x V
-  Eigen::Matrix3Xi faces;              // 3 x F triangles, indices into the vertices
+  Eigen::Matrix3Xi faces;               // 3 x F triangles, indices into the vertices
 
   int vertexCount() const { return static_cast<int>(rest.cols()); }
   int faceCount() const { return static_cast<int>(faces.cols()); }

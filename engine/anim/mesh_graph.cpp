@@ -46,7 +46,8 @@ MeshGraph buildMeshGraph(const Eigen::Matrix3Xi& faces, const Eigen::Matrix3Xd& 
   }
   g.offsets.assign(static_cast<std::size_t>(g.vertexCount) + 1, 0);
   for (int v = 0; v < g.vertexCount; ++v)
-    g.offsets[static_cast<std::size_t>(v) + 1] = g.offsets[static_cast<std::size_t>(v)] + degree[static_cast<std::size_t>(v)];
+    g.offsets[static_cast<std::size_t>(v) + 1] =
+        g.offsets[static_cast<std::size_t>(v)] + degree[static_cast<std::size_t>(v)];
   g.neighbours.resize(static_cast<std::size_t>(g.offsets.back()));
   std::vector<int> fill(g.offsets.begin(), g.offsets.end() - 1);
   for (const auto& [a, b] : g.edges) {
@@ -136,7 +137,8 @@ bool labelsConnected(const MeshGraph& g, const Partition& p) {
 
 std::vector<double> labelAreas(const MeshGraph& g, const Partition& p, int count) {
   std::vector<double> a(static_cast<std::size_t>(std::max(count, 0)), 0.0);
-  for (int v = 0; v < g.vertexCount; ++v) a[static_cast<std::size_t>(p[static_cast<std::size_t>(v)])] += g.vertexArea[v];
+  for (int v = 0; v < g.vertexCount; ++v)
+    a[static_cast<std::size_t>(p[static_cast<std::size_t>(v)])] += g.vertexArea[v];
   return a;
 }
 

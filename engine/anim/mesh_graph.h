@@ -16,10 +16,10 @@ struct MeshAnimation;
 /// Undirected vertex adjacency in CSR form plus per-vertex areas.
 struct MeshGraph {
   int vertexCount = 0;
-  std::vector<int> offsets;                 // V + 1
-  std::vector<int> neighbours;              // 2|E|, sorted per vertex
-  std::vector<std::pair<int, int>> edges;   // |E|, (u < v)
-  Eigen::VectorXd vertexArea;               // 1/3 of the incident faces' rest-pose areas
+  std::vector<int> offsets;                // V + 1
+  std::vector<int> neighbours;             // 2|E|, sorted per vertex
+  std::vector<std::pair<int, int>> edges;  // |E|, (u < v)
+  Eigen::VectorXd vertexArea;              // 1/3 of the incident faces' rest-pose areas
 
   template <class F>
   void forNeighbours(int v, F&& f) const {

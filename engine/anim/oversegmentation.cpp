@@ -64,7 +64,7 @@ std::vector<Partition> variableSegmentation(const MeshGraph& g, const std::vecto
   for (std::size_t t = 0; t < posePartitions.size(); ++t) {
     checkSize(g, posePartitions[t], "variable segmentation");
     out.push_back(t + 1 < posePartitions.size() ? join(g, posePartitions[t], posePartitions[t + 1])
-                                                 : equalLabelComponents(g, {&posePartitions[t]}));
+                                                : equalLabelComponents(g, {&posePartitions[t]}));
   }
   return out;
 }
@@ -79,7 +79,9 @@ Partition combineSegmentations(const MeshGraph& gA, const Partition& segA, const
   for (std::size_t v = 0; v < bToA.size(); ++v) {
     const int a = bToA[v];
     if (a < 0 || a >= gA.vertexCount) throw InputError("combine segmentations", "vertex map target out of range");
-    if (hit[static_cast<std::size_t>(a)]) throw InputError("combine segmentations", "vertex map is not bijective (vertex " + std::to_string(a) + " hit twice)");
+    if (hit[static_cast<std::size_t>(a)])
+      throw InputError("combine segmentations",
+                       "vertex map is not bijective (vertex " + std::to_string(a) + " hit twice)");
     hit[static_cast<std::size_t>(a)] = 1;
     moved[static_cast<std::size_t>(a)] = segB[v];
   }

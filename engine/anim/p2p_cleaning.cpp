@@ -13,8 +13,8 @@ namespace strata::anim {
 CleaningContext prepareCleaning(const MeshGraph& g, const std::vector<Partition>& posePartitions,
                                 const OverSegmentation& os) {
   if (os.levels.size() != posePartitions.size() + 1)
-    throw InputError("p2p-cleaning", "the over-segmentation has " + std::to_string(os.levels.size()) +
-                                         " levels for " + std::to_string(posePartitions.size()) + " poses");
+    throw InputError("p2p-cleaning", "the over-segmentation has " + std::to_string(os.levels.size()) + " levels for " +
+                                         std::to_string(posePartitions.size()) + " poses");
   CleaningContext c;
   c.graph = &g;
   c.os = &os;

@@ -15,7 +15,7 @@ namespace strata::anim {
 /// over-segmentation segment(., p-1) (eq. 3.2).
 struct CleaningContext {
   const MeshGraph* graph = nullptr;
-  std::vector<Partition> poses;                   // the pose partitions, relabelled 0..n-1
+  std::vector<Partition> poses;  // the pose partitions, relabelled 0..n-1
   const OverSegmentation* os = nullptr;
   std::vector<std::vector<double>> clusterArea;  // [pose][cluster]
   std::vector<std::vector<double>> levelArea;    // [pose][segment of levels[pose]]
@@ -25,9 +25,9 @@ CleaningContext prepareCleaning(const MeshGraph& g, const std::vector<Partition>
                                 const OverSegmentation& os);
 
 struct CleaningOptions {
-  double h = 0.05;               // in [0, 1]
+  double h = 0.05;                // in [0, 1]
   std::uint64_t shuffleSeed = 0;  // != 0: visit segments and apply reductions in a random order (tests Lemma 3.1)
-  int maxRounds = 1;              // reduction rounds per pose (1: each S_A examined once, as in Alg. 3.2); 0: until none applies
+  int maxRounds = 1;  // reduction rounds per pose (1: each S_A examined once, as in Alg. 3.2); 0: until none applies
 };
 
 struct CleaningStats {

@@ -108,7 +108,8 @@ ProceduralAnimation makeBendingBar(int lengthCells, int poses, double maxAngleDe
   for (int r = 0; r < rings; ++r)
     for (int s = 0; s < 4; ++s) out.anim.rest.col(r * 4 + s) = Eigen::Vector3d(len * r / lengthCells, ys[s], zs[s]);
   for (int r = 0; r + 1 < rings; ++r)
-    for (int s = 0; s < 4; ++s) addQuad(tris, r * 4 + s, r * 4 + (s + 1) % 4, (r + 1) * 4 + (s + 1) % 4, (r + 1) * 4 + s);
+    for (int s = 0; s < 4; ++s)
+      addQuad(tris, r * 4 + s, r * 4 + (s + 1) % 4, (r + 1) * 4 + (s + 1) % 4, (r + 1) * 4 + s);
   out.anim.faces = toFaces(tris);
   for (int p = 0; p < poses; ++p) {
     const double total = maxAngleDeg * std::numbers::pi / 180.0 * (p + 1) / poses;

@@ -24,7 +24,8 @@ class Stopwatch {
 
 SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& g, const SegmentationOptions& o) {
   validateAnimation(anim, anim.name.empty() ? "animation" : anim.name);
-  if (g.vertexCount != anim.vertexCount()) throw InputError("segmentation", "graph and animation differ in vertex count");
+  if (g.vertexCount != anim.vertexCount())
+    throw InputError("segmentation", "graph and animation differ in vertex count");
   if (o.partition.clusters < 1) throw InputError("--clusters", "must be at least 1");
   for (double h : o.h)
     if (!(h >= 0.0 && h <= 1.0)) throw InputError("--h", "every h must be in [0, 1]");

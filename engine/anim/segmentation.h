@@ -21,25 +21,25 @@ struct MeshAnimation;
 struct SegmentationOptions {
   FeatureOptions feature;
   PosePartitionOptions partition;
-  std::vector<double> h = {0.05, 0.1, 0.2};   // one cleaned resolution per value
-  int cleaningRounds = 1;                      // CleaningOptions::maxRounds
-  bool variable = true;                       // also compute the variable segmentation (3.2.3)
-  bool baseline = true;                       // also compute the global baselines
+  std::vector<double> h = {0.05, 0.1, 0.2};  // one cleaned resolution per value
+  int cleaningRounds = 1;                    // CleaningOptions::maxRounds
+  bool variable = true;                      // also compute the variable segmentation (3.2.3)
+  bool baseline = true;                      // also compute the global baselines
   bool realtime = false;  // also replay the poses as a stream: join + clean (first h) at every arrival (3.2.2)
 };
 
 /// Seconds per step, as the columns of Table 3.1.
 struct SegmentationTimings {
-  double feature = 0;           // per-pose feature compute
-  double clustering = 0;        // per-pose partitioning compute
-  double poseColours = 0;       // colour propagation over the pose partitionings
-  double overSegmentation = 0;  // Alg. 3.1 (all prefix levels)
-  double cleaning = 0;          // Alg. 3.2, all h values together
-  double variable = 0;          // variable segmentation compute
-  double variableColours = 0;   // its colour propagation
-  double resolutionColours = 0; // colours of the cleaned resolutions
-  double baseline = 0;          // k-means + region growing on the mean feature
-  double realtime = 0;          // the streamed replay: all arrivals' joins and cleanings (not the features)
+  double feature = 0;            // per-pose feature compute
+  double clustering = 0;         // per-pose partitioning compute
+  double poseColours = 0;        // colour propagation over the pose partitionings
+  double overSegmentation = 0;   // Alg. 3.1 (all prefix levels)
+  double cleaning = 0;           // Alg. 3.2, all h values together
+  double variable = 0;           // variable segmentation compute
+  double variableColours = 0;    // its colour propagation
+  double resolutionColours = 0;  // colours of the cleaned resolutions
+  double baseline = 0;           // k-means + region growing on the mean feature
+  double realtime = 0;           // the streamed replay: all arrivals' joins and cleanings (not the features)
   double totalOffline() const { return feature + clustering + overSegmentation + cleaning; }
 };
 

@@ -31,7 +31,8 @@ void writeSegmentationJson(const std::string& path, const MeshAnimation& anim, c
   j["clusters"] = info.clusters;
   j["method"] = info.method;
   j["feature"] = info.feature;
-  j["over_segmentation"] = {{"segments", r.overSegmentation.segmentCount()}, {"vertex_segment", r.overSegmentation.segments()}};
+  j["over_segmentation"] = {{"segments", r.overSegmentation.segmentCount()},
+                            {"vertex_segment", r.overSegmentation.segments()}};
   nlohmann::json res = nlohmann::json::array();
   for (const auto& x : r.resolutions)
     res.push_back({{"h", x.h},
@@ -44,8 +45,9 @@ void writeSegmentationJson(const std::string& path, const MeshAnimation& anim, c
   if (info.withPoses) {
     nlohmann::json poses = nlohmann::json::array();
     for (std::size_t p = 0; p < r.posePartitions.size(); ++p)
-      poses.push_back({{"vertex_cluster", r.posePartitions[p]},
-                       {"cluster_colour", p < r.poseColours.size() ? coloursJson(r.poseColours[p]) : nlohmann::json::array()}});
+      poses.push_back(
+          {{"vertex_cluster", r.posePartitions[p]},
+           {"cluster_colour", p < r.poseColours.size() ? coloursJson(r.poseColours[p]) : nlohmann::json::array()}});
     j["pose_partitions"] = poses;
   }
   j["timings_s"] = {{"load", info.loadSeconds},
@@ -80,7 +82,8 @@ void writeColouredPly(const std::string& path, const Eigen::Matrix3Xd& x, const 
   std::ofstream f(path);
   if (!f) throw InputError(path, "cannot write");
   f << "ply\nformat ascii 1.0\ncomment strata segmentation colours\nelement vertex " << x.cols()
-    << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+    << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty "
+       "uchar blue\n"
     << "element face " << faces.cols() << "\nproperty list uchar int vertex_indices\nend_header\n";
   const auto byte = [](float c) { return static_cast<int>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); };
   for (Eigen::Index v = 0; v < x.cols(); ++v) {
@@ -88,7 +91,8 @@ void writeColouredPly(const std::string& path, const Eigen::Matrix3Xd& x, const 
     f << static_cast<float>(x(0, v)) << ' ' << static_cast<float>(x(1, v)) << ' ' << static_cast<float>(x(2, v)) << ' '
       << byte(c.r) << ' ' << byte(c.g) << ' ' << byte(c.b) << '\n';
   }
-  for (Eigen::Index t = 0; t < faces.cols(); ++t) f << "3 " << faces(0, t) << ' ' << faces(1, t) << ' ' << faces(2, t) << '\n';
+  for (Eigen::Index t = 0; t < faces.cols(); ++t)
+    f << "3 " << faces(0, t) << ' ' << faces(1, t) << ' ' << faces(2, t) << '\n';
   if (!f) throw InputError(path, "write failed");
 }
 

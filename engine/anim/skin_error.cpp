@@ -18,8 +18,8 @@ BoundingSphere boundingSphere(const Eigen::Matrix3Xd& p) {
 SkinError skinError(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd>& a,
                     const std::vector<Eigen::Matrix3Xd>& b) {
   if (a.size() != b.size() || a.empty())
-    throw InputError("skin error", "original has " + std::to_string(a.size()) + " poses, approximation " +
-                                       std::to_string(b.size()));
+    throw InputError("skin error",
+                     "original has " + std::to_string(a.size()) + " poses, approximation " + std::to_string(b.size()));
   const BoundingSphere sphere = boundingSphere(rest);
   const double scale = sphere.radius > 0 ? 1.0 / sphere.radius : 1.0;
   const Eigen::Index n = rest.cols();

@@ -20,9 +20,9 @@ struct BoundingSphere {
 BoundingSphere boundingSphere(const Eigen::Matrix3Xd& points);
 
 struct SkinError {
-  double erms = 0;          // 1000 * ||A - A'||_F / sqrt(3 n k), model scaled to a unit sphere
-  double distortion = 0;    // 100 * ||A - A'||_F / ||A - E(A)||_F  (E(A): per pose mean vertex)
-  double maxVertex = 0;     // largest vertex distance, in unit-sphere units
+  double erms = 0;        // 1000 * ||A - A'||_F / sqrt(3 n k), model scaled to a unit sphere
+  double distortion = 0;  // 100 * ||A - A'||_F / ||A - E(A)||_F  (E(A): per pose mean vertex)
+  double maxVertex = 0;   // largest vertex distance, in unit-sphere units
 };
 
 /// The scale is 1 / radius of the bounding sphere of the original rest pose (eq. 2.7

@@ -106,14 +106,14 @@ MeshAnimation makeDeformableTube(int poses, int rings, int ringVertices) {
     for (Eigen::Index j = 0; j < a.rest.cols(); ++j) {
       const Eigen::Vector3d v = a.rest.col(j);
       const double x = v.x();
-      const double twist = 0.8 * std::sin(ph) * x;                          // twist grows along x
-      const double bulge = 1.0 + 0.35 * std::sin(3.0 * x - 2.0 * ph);        // travelling bulge
+      const double twist = 0.8 * std::sin(ph) * x;                     // twist grows along x
+      const double bulge = 1.0 + 0.35 * std::sin(3.0 * x - 2.0 * ph);  // travelling bulge
       const double c = std::cos(twist), s = std::sin(twist);
       Eigen::Vector3d q(x, bulge * (c * v.y() - s * v.z()), bulge * (s * v.y() + c * v.z()));
-      const double bend = 0.35 * std::sin(ph + 0.5 * x) * x;                 // curvature varies along x
+      const double bend = 0.35 * std::sin(ph + 0.5 * x) * x;  // curvature varies along x
       q.y() += bend * x * 0.3;
       q.z() += 0.2 * std::sin(2.0 * ph) * x * x * 0.2;
-      q.x() *= 1.0 + 0.1 * std::sin(ph);                                     // stretch
+      q.x() *= 1.0 + 0.1 * std::sin(ph);  // stretch
       p.col(j) = q;
     }
     a.poses.push_back(std::move(p));

@@ -13,9 +13,9 @@ namespace strata::anim {
 
 struct SkinTestData {
   MeshAnimation anim;
-  SkinWeights weights;                // the weights the poses were made with
-  std::vector<BonePose> transforms;   // rest -> pose per pose (rigid)
-  std::vector<int> segment;           // dominant bone of each vertex
+  SkinWeights weights;               // the weights the poses were made with
+  std::vector<BonePose> transforms;  // rest -> pose per pose (rigid)
+  std::vector<int> segment;          // dominant bone of each vertex
 };
 
 struct ChainOptions {
@@ -24,8 +24,8 @@ struct ChainOptions {
   int ringsPerBone = 6;
   int ringVertices = 10;
   double radius = 0.25;
-  double amplitude = 0.6;     // joint angle amplitude (radians)
-  double blendWidth = 0.3;    // half width of the LBS/DQS blend zone around each joint
+  double amplitude = 0.6;   // joint angle amplitude (radians)
+  double blendWidth = 0.3;  // half width of the LBS/DQS blend zone around each joint
   SkinModel model = SkinModel::Lbs;
 };
 

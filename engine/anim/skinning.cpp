@@ -69,8 +69,8 @@ void validateWeights(const SkinWeights& w, int expectedVertices, const std::stri
       sum += x;
     }
     if (std::abs(sum - 1.0) > 1e-6)
-      throw InputError(source, "weights of vertex " + std::to_string(v) + " sum to " + std::to_string(sum) +
-                                   ", not 1 (not convex)");
+      throw InputError(
+          source, "weights of vertex " + std::to_string(v) + " sum to " + std::to_string(sum) + ", not 1 (not convex)");
   }
 }
 
@@ -216,8 +216,8 @@ std::vector<float> skinPackedDqs(const std::vector<float>& rest, const GpuInflue
     // x' = x + 2 r.xyz x (r.xyz x x + r.w x) + 2 (r.w d.xyz - d.w r.xyz + r.xyz x d.xyz)
     const Eigen::Vector3f rv(r[0], r[1], r[2]), dv(d[0], d[1], d[2]);
     const Eigen::Vector3f x(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]);
-    const Eigen::Vector3f p = x + 2.0f * rv.cross(rv.cross(x) + r[3] * x) +
-                              2.0f * (r[3] * dv - d[3] * rv + rv.cross(dv));
+    const Eigen::Vector3f p =
+        x + 2.0f * rv.cross(rv.cross(x) + r[3] * x) + 2.0f * (r[3] * dv - d[3] * rv + rv.cross(dv));
     for (int i = 0; i < 3; ++i) out[3 * v + static_cast<std::size_t>(i)] = p[i];
   }
   return out;

@@ -21,7 +21,7 @@ constexpr int kMaxInfluences = 4;
 /// weights. Unused slots have weight 0 (their index is 0). Weights of a vertex are convex.
 struct SkinWeights {
   int boneCount = 0;
-  Eigen::Matrix<int, kMaxInfluences, Eigen::Dynamic> bone;     // 4 x V
+  Eigen::Matrix<int, kMaxInfluences, Eigen::Dynamic> bone;       // 4 x V
   Eigen::Matrix<double, kMaxInfluences, Eigen::Dynamic> weight;  // 4 x V
 
   int vertexCount() const { return static_cast<int>(bone.cols()); }

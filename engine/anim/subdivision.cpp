@@ -28,7 +28,8 @@ MeshAnimation splitEdges(const MeshAnimation& in, const std::vector<std::uint64_
   const auto refine = [&](const Eigen::Matrix3Xd& x) {
     Eigen::Matrix3Xd y(3, next);
     y.leftCols(V) = x;
-    for (const auto& [k, m] : mid) y.col(m) = 0.5 * (x.col(static_cast<int>(k >> 32)) + x.col(static_cast<int>(k & 0xffffffffu)));
+    for (const auto& [k, m] : mid)
+      y.col(m) = 0.5 * (x.col(static_cast<int>(k >> 32)) + x.col(static_cast<int>(k & 0xffffffffu)));
     return y;
   };
   out.rest = refine(in.rest);

@@ -99,8 +99,9 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::onMessage(VkDebugUtilsMessageSeverityFla
 Context::Context(const ContextOptions& options) : printMessages_(options.printMessages) {
   validation_ = options.validation;
   if (validation_ && !hasLayer("VK_LAYER_KHRONOS_validation"))
-    throw Error("validation requested but VK_LAYER_KHRONOS_validation is not installed (Debian package "
-                "vulkan-validationlayers)");
+    throw Error(
+        "validation requested but VK_LAYER_KHRONOS_validation is not installed (Debian package "
+        "vulkan-validationlayers)");
 
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "strata";

@@ -4,9 +4,9 @@
 #pragma once
 
 #include <atomic>
-#include <mutex>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -15,22 +15,22 @@
 namespace strata::gpu {
 
 struct ContextOptions {
-  bool validation = false;           // VK_LAYER_KHRONOS_validation + debug messenger
-  std::string deviceSubstring;       // pick the first device whose name contains it;
-                                     // empty: $STRATA_DEVICE, else the first 1.3 device
-  bool printMessages = true;         // echo validation messages to stderr
+  bool validation = false;      // VK_LAYER_KHRONOS_validation + debug messenger
+  std::string deviceSubstring;  // pick the first device whose name contains it;
+                                // empty: $STRATA_DEVICE, else the first 1.3 device
+  bool printMessages = true;    // echo validation messages to stderr
 };
 
 /// Optional capabilities, detected on the physical device and enabled when present.
 struct DeviceFeatures {
-  bool int64BufferAtomics = false;      // shaderBufferInt64Atomics (kb_mdt64)
-  bool fragmentShaderInterlock = false; // VK_EXT_fragment_shader_interlock, pixel interlock
-  bool conditionalRendering = false;    // VK_EXT_conditional_rendering
-  bool float32BufferAtomics = false;    // VK_EXT_shader_atomic_float, buffer add
+  bool int64BufferAtomics = false;       // shaderBufferInt64Atomics (kb_mdt64)
+  bool fragmentShaderInterlock = false;  // VK_EXT_fragment_shader_interlock, pixel interlock
+  bool conditionalRendering = false;     // VK_EXT_conditional_rendering
+  bool float32BufferAtomics = false;     // VK_EXT_shader_atomic_float, buffer add
   bool geometryShader = false;
   bool tessellationShader = false;
   bool fragmentStoresAndAtomics = false;
-  bool shaderClock = false;             // VK_KHR_shader_clock
+  bool shaderClock = false;  // VK_KHR_shader_clock
   bool occlusionQueryPrecise = false;
   /// name -> present, for printing and JSON.
   std::vector<std::pair<std::string, bool>> list() const;
@@ -41,7 +41,7 @@ struct MessageCounts {
   std::atomic<uint32_t> warnings{0};
   std::atomic<uint32_t> infos{0};
   std::vector<std::string> texts;  // warning and error texts, for test failure output
-  mutable std::mutex mutex;       // guards texts
+  mutable std::mutex mutex;        // guards texts
 };
 
 class Context {

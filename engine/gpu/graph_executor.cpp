@@ -74,12 +74,13 @@ void GraphExecutor::record() {
       continue;
     }
     if (res.type == ResourceType::Image) {
-      images_.emplace(r, Image(ctx_, {res.name, res.image.width, res.image.height, res.image.format, res.imageUsage},
-                               &memory_));
+      images_.emplace(
+          r, Image(ctx_, {res.name, res.image.width, res.image.height, res.image.format, res.imageUsage}, &memory_));
     } else {
-      buffers_.emplace(r, Buffer(ctx_, {res.name, res.buffer.size, res.bufferUsage, MemoryKind::Device,
-                                        res.buffer.splitStorageBinding},
-                                 &memory_));
+      buffers_.emplace(
+          r,
+          Buffer(ctx_, {res.name, res.buffer.size, res.bufferUsage, MemoryKind::Device, res.buffer.splitStorageBinding},
+                 &memory_));
     }
   }
 
@@ -128,8 +129,8 @@ void GraphExecutor::record() {
         ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
         graph::ImageHandle h{b.resource};
         ib.image = pctx.image(h);
-        const VkImageAspectFlags aspect = bound_.count(b.resource) ? bound_[b.resource].aspect
-                                                                   : transientImage(h).aspect();
+        const VkImageAspectFlags aspect =
+            bound_.count(b.resource) ? bound_[b.resource].aspect : transientImage(h).aspect();
         ib.subresourceRange = {aspect, 0, 1, 0, 1};
         imageBarriers.push_back(ib);
       } else {

@@ -57,8 +57,8 @@ DescriptorSetLayout::DescriptorSetLayout(Context& ctx, const std::vector<Binding
 
 DescriptorSetLayout::~DescriptorSetLayout() { vkDestroyDescriptorSetLayout(ctx_.device(), layout_, nullptr); }
 
-PipelineLayout::PipelineLayout(Context& ctx, const std::vector<VkDescriptorSetLayout>& sets,
-                               uint32_t pushConstantBytes, VkShaderStageFlags pushStages)
+PipelineLayout::PipelineLayout(Context& ctx, const std::vector<VkDescriptorSetLayout>& sets, uint32_t pushConstantBytes,
+                               VkShaderStageFlags pushStages)
     : ctx_(ctx) {
   if (pushConstantBytes > ctx.limits().maxPushConstantsSize)
     throw DeviceLimitError("push constants of " + std::to_string(pushConstantBytes) +
@@ -78,10 +78,20 @@ Pipeline::Pipeline(Context& ctx, const GraphicsPipelineDesc& d) : ctx_(ctx) {
   ShaderModule vs(ctx, d.vertexShader);
   ShaderModule fs(ctx, d.fragmentShader);
   VkPipelineShaderStageCreateInfo stages[2]{};
-  stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT,
-               vs.handle(), "main", d.vertexSpec.info()};
-  stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT,
-               fs.handle(), "main", d.fragmentSpec.info()};
+  stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+               nullptr,
+               0,
+               VK_SHADER_STAGE_VERTEX_BIT,
+               vs.handle(),
+               "main",
+               d.vertexSpec.info()};
+  stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+               nullptr,
+               0,
+               VK_SHADER_STAGE_FRAGMENT_BIT,
+               fs.handle(),
+               "main",
+               d.fragmentSpec.info()};
 
   VkVertexInputBindingDescription vib{0, d.vertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
   std::vector<VkVertexInputAttributeDescription> attrs;
@@ -154,8 +164,13 @@ Pipeline::Pipeline(Context& ctx, const std::string& computeShader, VkPipelineLay
     : ctx_(ctx), bindPoint_(VK_PIPELINE_BIND_POINT_COMPUTE) {
   ShaderModule cs(ctx, computeShader);
   VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT,
-              cs.handle(), "main", spec.info()};
+  ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+              nullptr,
+              0,
+              VK_SHADER_STAGE_COMPUTE_BIT,
+              cs.handle(),
+              "main",
+              spec.info()};
   ci.layout = layout;
   VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline_));
 }
@@ -210,8 +225,10 @@ void DescriptorWriter::update(Context& ctx, VkDescriptorSet set) {
     w.dstArrayElement = p.element;
     w.descriptorCount = 1;
     w.descriptorType = p.type;
-    if (p.isImage) w.pImageInfo = &p.imageInfo;
-    else w.pBufferInfo = &p.bufferInfo;
+    if (p.isImage)
+      w.pImageInfo = &p.imageInfo;
+    else
+      w.pBufferInfo = &p.bufferInfo;
     writes.push_back(w);
   }
   vkUpdateDescriptorSets(ctx.device(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);

@@ -81,7 +81,8 @@ void OcclusionQueries::begin(VkCommandBuffer cmd, const std::string& scope, bool
     if (s == scope) throw Error("occlusion scope '" + scope + "' opened twice");
   if (scopes_.size() >= capacity_) throw Error("occlusion query pool full");
   scopes_.push_back(scope);
-  vkCmdBeginQuery(cmd, pool_, static_cast<uint32_t>(scopes_.size() - 1), precise && ctx_.features().occlusionQueryPrecise ? VK_QUERY_CONTROL_PRECISE_BIT : 0);
+  vkCmdBeginQuery(cmd, pool_, static_cast<uint32_t>(scopes_.size() - 1),
+                  precise && ctx_.features().occlusionQueryPrecise ? VK_QUERY_CONTROL_PRECISE_BIT : 0);
 }
 
 void OcclusionQueries::end(VkCommandBuffer cmd, const std::string& scope) { vkCmdEndQuery(cmd, pool_, indexOf(scope)); }

@@ -52,7 +52,8 @@ Buffer::Buffer(Context& ctx, const BufferInfo& info, MemoryAccount* account)
   }
   VK_CHECK(vkBindBufferMemory(ctx.device(), buffer_, memory_, 0));
   allocated_ = req.size;
-  if (info.memory == MemoryKind::HostVisible) VK_CHECK(vkMapMemory(ctx.device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+  if (info.memory == MemoryKind::HostVisible)
+    VK_CHECK(vkMapMemory(ctx.device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
   ctx.setName(VK_OBJECT_TYPE_BUFFER, reinterpret_cast<uint64_t>(buffer_), info.name);
   if (account_) account_->add(allocated_);
 }

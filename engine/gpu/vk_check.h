@@ -15,9 +15,8 @@ const char* resultName(VkResult r);
 
 }  // namespace strata::gpu
 
-#define VK_CHECK(call)                                                        \
-  do {                                                                        \
-    VkResult vk_check_result_ = (call);                                       \
-    if (vk_check_result_ < 0)                                                 \
-      ::strata::gpu::throwVkError(vk_check_result_, #call, __FILE__, __LINE__); \
+#define VK_CHECK(call)                                                                                  \
+  do {                                                                                                  \
+    VkResult vk_check_result_ = (call);                                                                 \
+    if (vk_check_result_ < 0) ::strata::gpu::throwVkError(vk_check_result_, #call, __FILE__, __LINE__); \
   } while (0)

@@ -18,19 +18,19 @@ enum class Access : uint8_t {
   VertexBuffer,
   IndexBuffer,
   IndirectBuffer,
-  UniformBuffer,             // read in vertex, fragment or compute shaders
-  StorageReadFragment,       // storage buffer or image read in fragment shaders
-  StorageWriteFragment,      // written (including atomics) in fragment shaders
+  UniformBuffer,         // read in vertex, fragment or compute shaders
+  StorageReadFragment,   // storage buffer or image read in fragment shaders
+  StorageWriteFragment,  // written (including atomics) in fragment shaders
   StorageReadWriteFragment,
   StorageReadCompute,
   StorageWriteCompute,
   StorageReadWriteCompute,
-  StorageReadVertex,         // e.g. skinned positions fetched from a storage buffer
+  StorageReadVertex,  // e.g. skinned positions fetched from a storage buffer
   SampledFragment,
   SampledCompute,
   TransferSrc,
   TransferDst,
-  HostRead,                  // a host-visible buffer read on the CPU after the graph ran
+  HostRead,  // a host-visible buffer read on the CPU after the graph ran
   Count
 };
 
@@ -38,7 +38,7 @@ struct AccessInfo {
   std::string_view name;
   VkPipelineStageFlags2 stages;
   VkAccessFlags2 access;
-  VkImageLayout layout;      // for images; storage images are buffer-like: always GENERAL
+  VkImageLayout layout;  // for images; storage images are buffer-like: always GENERAL
   bool writes;
   VkImageUsageFlags imageUsage;
   VkBufferUsageFlags bufferUsage;

@@ -109,7 +109,7 @@ struct SyncState {
   VkAccessFlags2 writeAccess = VK_ACCESS_2_NONE;
   VkPipelineStageFlags2 syncedStages = VK_PIPELINE_STAGE_2_NONE;  // already ordered after it
   VkAccessFlags2 syncedAccess = VK_ACCESS_2_NONE;                 // and made visible to
-  VkPipelineStageFlags2 readStages = VK_PIPELINE_STAGE_2_NONE;     // reads since the last write
+  VkPipelineStageFlags2 readStages = VK_PIPELINE_STAGE_2_NONE;    // reads since the last write
   VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
 };
 
@@ -145,7 +145,8 @@ void Graph::compile() {
         const Resource& res = resources_[ra.resource];
         const int64_t w = lastWriter[ra.resource];
         if (readsContents(ra.access)) {
-          if (w >= 0) producers[p].push_back(static_cast<uint32_t>(w));
+          if (w >= 0)
+            producers[p].push_back(static_cast<uint32_t>(w));
           else if (!res.imported && !isWrite(ra.access))
             throw Error("render graph: pass '" + pass.name + "' reads '" + res.name +
                         "', which no earlier pass writes and which is not imported");
@@ -247,8 +248,10 @@ void Graph::compile() {
       const bool transition = image && s.layout != newLayout;
       const bool afterWrite = s.writeStages != VK_PIPELINE_STAGE_2_NONE;
       const bool unsynced = (info.stages & ~s.syncedStages) != 0 || (info.access & ~s.syncedAccess) != 0;
-      Barrier b{ra.resource, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, info.stages, info.access,
-                image ? s.layout : VK_IMAGE_LAYOUT_UNDEFINED, newLayout};
+      Barrier b{ra.resource,      VK_PIPELINE_STAGE_2_NONE,
+                VK_ACCESS_2_NONE, info.stages,
+                info.access,      image ? s.layout : VK_IMAGE_LAYOUT_UNDEFINED,
+                newLayout};
       bool need = false;
       if (transition || info.writes) {
         // A layout change or a write waits for the reads since the last write (they were
@@ -318,14 +321,18 @@ std::string Graph::toDot() const {
     o << "  p" << p << " [shape=box, label=\"" << escape(pass.name);
     if (culled) o << "\\n(culled)";
     if (pass.sideEffect) o << "\\n(side effect)";
-    o << "\"" << (culled ? ", style=\"dashed,filled\", fillcolor=gray85, fontcolor=gray40" : ", style=filled, fillcolor=lightblue")
+    o << "\""
+      << (culled ? ", style=\"dashed,filled\", fillcolor=gray85, fontcolor=gray40"
+                 : ", style=filled, fillcolor=lightblue")
       << "];\n";
     for (const ResourceAccess& ra : pass.accesses) {
       const std::string label(accessInfo(ra.access).name);
       if (isWrite(ra.access))
-        o << "  p" << p << " -> r" << ra.resource << " [label=\"" << label << "\"" << (culled ? ", style=dashed" : "") << "];\n";
+        o << "  p" << p << " -> r" << ra.resource << " [label=\"" << label << "\"" << (culled ? ", style=dashed" : "")
+          << "];\n";
       if (!isWrite(ra.access) || readsContents(ra.access))
-        o << "  r" << ra.resource << " -> p" << p << " [label=\"" << label << "\"" << (culled ? ", style=dashed" : "") << "];\n";
+        o << "  r" << ra.resource << " -> p" << p << " [label=\"" << label << "\"" << (culled ? ", style=dashed" : "")
+          << "];\n";
     }
   }
   o << "}\n";

@@ -32,7 +32,9 @@ void writePng(const std::string& path, const ImageRGBA8& image) {
 ImageRGBA8 readPng(const std::string& path) {
   int w = 0, h = 0, n = 0;
   unsigned char* data = stbi_load(path.c_str(), &w, &h, &n, 4);
-  if (!data) throw InputError(path, std::string("cannot read PNG: ") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown"));
+  if (!data)
+    throw InputError(path,
+                     std::string("cannot read PNG: ") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown"));
   ImageRGBA8 img;
   img.width = static_cast<uint32_t>(w);
   img.height = static_cast<uint32_t>(h);
@@ -67,7 +69,8 @@ ImageCompareResult compareImages(const ImageRGBA8& a, const ImageRGBA8& e, const
   }
   r.rmse = std::sqrt(sq / (static_cast<double>(r.totalPixels) * 4.0));
   r.psnr = r.rmse == 0.0 ? std::numeric_limits<double>::infinity() : 20.0 * std::log10(255.0 / r.rmse);
-  r.passed = static_cast<double>(r.differentPixels) <= opt.allowedDifferentFraction * static_cast<double>(r.totalPixels);
+  r.passed =
+      static_cast<double>(r.differentPixels) <= opt.allowedDifferentFraction * static_cast<double>(r.totalPixels);
   return r;
 }
 

@@ -23,7 +23,7 @@ void writePng(const std::string& path, const ImageRGBA8& image);
 ImageRGBA8 readPng(const std::string& path);
 
 struct ImageCompareOptions {
-  int channelTolerance = 2;           // |a - b| <= this per channel counts as equal
+  int channelTolerance = 2;  // |a - b| <= this per channel counts as equal
   double allowedDifferentFraction = 0.0;
 };
 

@@ -38,8 +38,10 @@ Mesh makeCube() {
         m.normals.push_back(n);
       }
       // Counter-clockwise seen from outside.
-      if (sign > 0) m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-      else m.indices.insert(m.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+      if (sign > 0)
+        m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+      else
+        m.indices.insert(m.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
     }
   }
   return m;

@@ -7,8 +7,8 @@
 
 namespace strata {
 
-Mesh makeQuad();                                 // [-1,1]^2 at z = 0, facing +z
-Mesh makeCube();                                 // [-1,1]^3, 24 vertices, flat faces
+Mesh makeQuad();                                    // [-1,1]^2 at z = 0, facing +z
+Mesh makeCube();                                    // [-1,1]^3, 24 vertices, flat faces
 Mesh makeSphere(uint32_t slices, uint32_t stacks);  // unit radius
 Mesh makeTorus(float majorRadius, float minorRadius, uint32_t majorSegments, uint32_t minorSegments);
 /// n quads [-1,1]^2 stacked along z at z = -i * spacing (i = 0..n-1): n layers per pixel.

@@ -46,7 +46,8 @@ class AccessorView {
     type_ = a.componentType;
     comps_ = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
     const int csize = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType));
-    if (comps_ <= 0 || csize <= 0) throw InputError(src, what + ": accessor " + std::to_string(index) + " has a bad type");
+    if (comps_ <= 0 || csize <= 0)
+      throw InputError(src, what + ": accessor " + std::to_string(index) + " has a bad type");
     elemSize_ = static_cast<size_t>(comps_ * csize);
     stride_ = bv.byteStride ? bv.byteStride : elemSize_;
     const size_t start = bv.byteOffset + a.byteOffset;
@@ -62,13 +63,32 @@ class AccessorView {
   double get(size_t i, int c) const {
     const unsigned char* p = data_ + i * stride_;
     switch (type_) {
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, p + 4 * c, 4); return v; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[c];
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p + 2 * c, 2); return v; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p + 4 * c, 4); return v; }
-      case TINYGLTF_COMPONENT_TYPE_BYTE: return static_cast<int8_t>(p[c]);
-      case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p + 2 * c, 2); return v; }
-      default: throw InputError(src_, "accessor with an unsupported component type " + std::to_string(type_));
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float v;
+        std::memcpy(&v, p + 4 * c, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return p[c];
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t v;
+        std::memcpy(&v, p + 2 * c, 2);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        uint32_t v;
+        std::memcpy(&v, p + 4 * c, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_BYTE:
+        return static_cast<int8_t>(p[c]);
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t v;
+        std::memcpy(&v, p + 2 * c, 2);
+        return v;
+      }
+      default:
+        throw InputError(src_, "accessor with an unsupported component type " + std::to_string(type_));
     }
   }
 
@@ -93,8 +113,8 @@ glm::mat4 nodeMatrix(const tinygltf::Node& n) {
     m *= glm::mat4_cast(glm::quat(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),
                                   static_cast<float>(n.rotation[1]), static_cast<float>(n.rotation[2])));
   if (n.scale.size() == 3)
-    m = glm::scale(m, glm::vec3(static_cast<float>(n.scale[0]), static_cast<float>(n.scale[1]),
-                                static_cast<float>(n.scale[2])));
+    m = glm::scale(
+        m, glm::vec3(static_cast<float>(n.scale[0]), static_cast<float>(n.scale[1]), static_cast<float>(n.scale[2])));
   return m;
 }
 
@@ -150,14 +170,18 @@ void appendPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
     for (size_t i = 0; i < pv.count(); ++i) idx.push_back(static_cast<uint32_t>(i));
   }
   const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-  auto tri = [&](uint32_t a, uint32_t b, uint32_t c) { out.indices.insert(out.indices.end(), {base + a, base + b, base + c}); };
+  auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
+    out.indices.insert(out.indices.end(), {base + a, base + b, base + c});
+  };
   if (mode == TINYGLTF_MODE_TRIANGLES) {
     if (idx.size() % 3 != 0) throw InputError(src, what + " has a triangle list whose length is not a multiple of 3");
     for (size_t i = 0; i + 2 < idx.size(); i += 3) tri(idx[i], idx[i + 1], idx[i + 2]);
   } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
     for (size_t i = 0; i + 2 < idx.size(); ++i)
-      if (i % 2 == 0) tri(idx[i], idx[i + 1], idx[i + 2]);
-      else tri(idx[i + 1], idx[i], idx[i + 2]);
+      if (i % 2 == 0)
+        tri(idx[i], idx[i + 1], idx[i + 2]);
+      else
+        tri(idx[i + 1], idx[i], idx[i + 2]);
   } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
     for (size_t i = 1; i + 1 < idx.size(); ++i) tri(idx[0], idx[i], idx[i + 1]);
   } else {
@@ -177,11 +201,14 @@ void checkSchema(const nlohmann::json& j, const std::string& where, const std::s
   if (key == "index" || key == "texCoord" || key == "bufferView" || key == "buffer" || key == "count" ||
       key == "byteOffset" || key == "byteLength" || key == "byteStride" || key == "mesh" || key == "skin" ||
       key == "camera" || key == "material" || key == "indices" || key == "source" || key == "sampler" || key == "scene")
-    if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<long long>() >= 0)) fail("must be a non-negative integer");
-  if (key == "scale" || key == "strength" || key == "alphaCutoff" || key == "metallicFactor" || key == "roughnessFactor")
+    if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<long long>() >= 0))
+      fail("must be a non-negative integer");
+  if (key == "scale" || key == "strength" || key == "alphaCutoff" || key == "metallicFactor" ||
+      key == "roughnessFactor")
     if (!j.is_number() && !(key == "scale" && j.is_array())) fail("must be a number");
-  if (key == "pbrMetallicRoughness" || key == "normalTexture" || key == "occlusionTexture" || key == "emissiveTexture" ||
-      key == "baseColorTexture" || key == "metallicRoughnessTexture" || key == "attributes" || key == "asset")
+  if (key == "pbrMetallicRoughness" || key == "normalTexture" || key == "occlusionTexture" ||
+      key == "emissiveTexture" || key == "baseColorTexture" || key == "metallicRoughnessTexture" ||
+      key == "attributes" || key == "asset")
     if (!j.is_object()) fail("must be an object");
   if (key == "primitives" || key == "nodes" || key == "children" || key == "meshes" || key == "accessors" ||
       key == "bufferViews" || key == "buffers" || key == "materials" || key == "textures" || key == "images" ||
@@ -239,18 +266,21 @@ Mesh loadGltf(const std::string& path) {
   std::function<void(int, const glm::mat4&)> visit = [&](int n, const glm::mat4& parent) {
     if (n < 0 || n >= static_cast<int>(model.nodes.size()))
       throw InputError(path, "refers to node " + std::to_string(n) + ", which does not exist");
-    if (state[n] == 1) throw InputError(path, "node " + std::to_string(n) + " is its own ancestor (a cycle in the node hierarchy)");
+    if (state[n] == 1)
+      throw InputError(path, "node " + std::to_string(n) + " is its own ancestor (a cycle in the node hierarchy)");
     if (state[n] == 2) throw InputError(path, "node " + std::to_string(n) + " has more than one parent");
     state[n] = 1;
     const tinygltf::Node& node = model.nodes[n];
     const glm::mat4 world = parent * nodeMatrix(node);
     if (node.mesh >= 0) {
       if (node.mesh >= static_cast<int>(model.meshes.size()))
-        throw InputError(path, "node " + std::to_string(n) + " refers to mesh " + std::to_string(node.mesh) + ", which does not exist");
+        throw InputError(path, "node " + std::to_string(n) + " refers to mesh " + std::to_string(node.mesh) +
+                                   ", which does not exist");
       const tinygltf::Mesh& mesh = model.meshes[node.mesh];
       for (size_t p = 0; p < mesh.primitives.size(); ++p)
         appendPrimitive(model, mesh.primitives[p], world, path,
-                        "mesh " + std::to_string(node.mesh) + " ('" + mesh.name + "') primitive " + std::to_string(p), out);
+                        "mesh " + std::to_string(node.mesh) + " ('" + mesh.name + "') primitive " + std::to_string(p),
+                        out);
     }
     for (int c : node.children) visit(c, world);
     state[n] = 2;

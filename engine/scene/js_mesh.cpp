@@ -21,9 +21,12 @@ Mesh parseJsMesh(const std::string& text, const std::string& src) {
     std::string rhs = text.substr(eq + 1, end == std::string::npos ? std::string::npos : end - eq - 1);
     while (!rhs.empty() && (rhs.back() == ';' || std::isspace(static_cast<unsigned char>(rhs.back())))) rhs.pop_back();
     nlohmann::json value = nlohmann::json::parse(rhs, nullptr, false);
-    if (value.is_discarded()) throw InputError(src, "exports." + name + " is not a JSON array (truncated or malformed)");
-    if (name == "positions") positions = std::move(value);
-    else if (name == "cells") cells = std::move(value);
+    if (value.is_discarded())
+      throw InputError(src, "exports." + name + " is not a JSON array (truncated or malformed)");
+    if (name == "positions")
+      positions = std::move(value);
+    else if (name == "cells")
+      cells = std::move(value);
     at = eq;
   }
   if (!positions.is_array() || positions.empty()) throw InputError(src, "no exports.positions array");
@@ -38,10 +41,12 @@ Mesh parseJsMesh(const std::string& text, const std::string& src) {
   }
   for (size_t i = 0; i < cells.size(); ++i) {
     const auto& c = cells[i];
-    if (!c.is_array() || c.size() < 3) throw InputError(src, "cells[" + std::to_string(i) + "] has fewer than 3 indices");
+    if (!c.is_array() || c.size() < 3)
+      throw InputError(src, "cells[" + std::to_string(i) + "] has fewer than 3 indices");
     std::vector<uint32_t> poly;
     for (const auto& v : c) {
-      if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() >= static_cast<long long>(m.positions.size()))
+      if (!v.is_number_integer() || v.get<long long>() < 0 ||
+          v.get<long long>() >= static_cast<long long>(m.positions.size()))
         throw InputError(src, "cells[" + std::to_string(i) + "] has an index out of range");
       poly.push_back(v.get<uint32_t>());
     }

@@ -11,12 +11,13 @@ namespace strata {
 void validateMesh(const Mesh& mesh, const std::string& source) {
   if (mesh.positions.empty()) throw InputError(source, "mesh '" + mesh.name + "' has no vertices");
   if (mesh.indices.empty() || mesh.indices.size() % 3 != 0)
-    throw InputError(source, "mesh '" + mesh.name + "' has no triangles (or an index count that is not a multiple of 3)");
+    throw InputError(source,
+                     "mesh '" + mesh.name + "' has no triangles (or an index count that is not a multiple of 3)");
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
     const glm::vec3& p = mesh.positions[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw InputError(source, "mesh '" + mesh.name + "' vertex " + std::to_string(i) +
-                                   " has a non-finite coordinate (NaN or Inf)");
+      throw InputError(
+          source, "mesh '" + mesh.name + "' vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or Inf)");
   }
   for (std::size_t i = 0; i < mesh.indices.size(); ++i)
     if (mesh.indices[i] >= mesh.positions.size())
@@ -24,8 +25,8 @@ void validateMesh(const Mesh& mesh, const std::string& source) {
                                    std::to_string(mesh.indices[i]) + " is out of range (" +
                                    std::to_string(mesh.positions.size()) + " vertices)");
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
-    throw InputError(source, "mesh '" + mesh.name + "' has " + std::to_string(mesh.normals.size()) +
-                                 " normals for " + std::to_string(mesh.positions.size()) + " vertices");
+    throw InputError(source, "mesh '" + mesh.name + "' has " + std::to_string(mesh.normals.size()) + " normals for " +
+                                 std::to_string(mesh.positions.size()) + " vertices");
   for (std::size_t i = 0; i < mesh.normals.size(); ++i) {
     const glm::vec3& n = mesh.normals[i];
     if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z))

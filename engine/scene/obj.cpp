@@ -66,8 +66,8 @@ Mesh parseObj(const std::string& text, const std::string& source) {
         const long long n = static_cast<long long>(mesh.positions.size());
         const long long resolved = v > 0 ? v - 1 : n + v;  // negative: relative to the end
         if (resolved < 0 || resolved >= n)
-          throw InputError(where, "face index " + std::to_string(v) + " out of range (" +
-                                      std::to_string(n) + " vertices so far)");
+          throw InputError(
+              where, "face index " + std::to_string(v) + " out of range (" + std::to_string(n) + " vertices so far)");
         poly.push_back(static_cast<uint32_t>(resolved));
       }
       if (poly.size() < 3) throw InputError(where, "face with fewer than 3 vertices");

@@ -83,14 +83,40 @@ class Reader {
     if (swap)
       for (size_t i = 0; i < n / 2; ++i) std::swap(raw[i], raw[n - 1 - i]);
     switch (s) {
-      case Scalar::Int8: return static_cast<int8_t>(raw[0]);
-      case Scalar::UInt8: return raw[0];
-      case Scalar::Int16: { int16_t v; std::memcpy(&v, raw, 2); return v; }
-      case Scalar::UInt16: { uint16_t v; std::memcpy(&v, raw, 2); return v; }
-      case Scalar::Int32: { int32_t v; std::memcpy(&v, raw, 4); return v; }
-      case Scalar::UInt32: { uint32_t v; std::memcpy(&v, raw, 4); return v; }
-      case Scalar::Float32: { float v; std::memcpy(&v, raw, 4); return v; }
-      case Scalar::Float64: { double v; std::memcpy(&v, raw, 8); return v; }
+      case Scalar::Int8:
+        return static_cast<int8_t>(raw[0]);
+      case Scalar::UInt8:
+        return raw[0];
+      case Scalar::Int16: {
+        int16_t v;
+        std::memcpy(&v, raw, 2);
+        return v;
+      }
+      case Scalar::UInt16: {
+        uint16_t v;
+        std::memcpy(&v, raw, 2);
+        return v;
+      }
+      case Scalar::Int32: {
+        int32_t v;
+        std::memcpy(&v, raw, 4);
+        return v;
+      }
+      case Scalar::UInt32: {
+        uint32_t v;
+        std::memcpy(&v, raw, 4);
+        return v;
+      }
+      case Scalar::Float32: {
+        float v;
+        std::memcpy(&v, raw, 4);
+        return v;
+      }
+      case Scalar::Float64: {
+        double v;
+        std::memcpy(&v, raw, 8);
+        return v;
+      }
     }
     return 0.0;
   }
@@ -125,10 +151,14 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
     if (key == "format") {
       std::string f;
       ls >> f;
-      if (f == "ascii") format = Format::Ascii;
-      else if (f == "binary_little_endian") format = Format::BinaryLE;
-      else if (f == "binary_big_endian") format = Format::BinaryBE;
-      else throw InputError(src, "unknown PLY format '" + f + "'");
+      if (f == "ascii")
+        format = Format::Ascii;
+      else if (f == "binary_little_endian")
+        format = Format::BinaryLE;
+      else if (f == "binary_big_endian")
+        format = Format::BinaryBE;
+      else
+        throw InputError(src, "unknown PLY format '" + f + "'");
       haveFormat = true;
     } else if (key == "element") {
       Element e;
@@ -203,8 +233,9 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
           for (int k = 0; k < n; ++k) {
             const double idx = rd.read(p.type);
             if (idx < 0 || idx >= static_cast<double>(mesh.positions.size()))
-              throw InputError(src, "PLY face " + std::to_string(f) + " index " + std::to_string(static_cast<long long>(idx)) +
-                                        " out of range (" + std::to_string(mesh.positions.size()) + " vertices)");
+              throw InputError(src, "PLY face " + std::to_string(f) + " index " +
+                                        std::to_string(static_cast<long long>(idx)) + " out of range (" +
+                                        std::to_string(mesh.positions.size()) + " vertices)");
             poly[k] = static_cast<uint32_t>(idx);
           }
           if (p.name != "vertex_indices" && p.name != "vertex_index") continue;

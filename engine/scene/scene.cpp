@@ -3,8 +3,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <functional>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -79,7 +79,8 @@ struct Ctx {
     return static_cast<float>(v);
   }
   uint32_t count(const json& j, const std::string& where, uint32_t lo, uint32_t hi) const {
-    if (!j.is_number_integer() && !j.is_number_unsigned()) fail(where, "expected an integer, got " + std::string(j.type_name()));
+    if (!j.is_number_integer() && !j.is_number_unsigned())
+      fail(where, "expected an integer, got " + std::string(j.type_name()));
     const long long v = j.get<long long>();
     if (v < lo || v > hi) fail(where, "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
     return static_cast<uint32_t>(v);
@@ -111,8 +112,9 @@ void checkKeys(const Ctx& c, const json& j, const std::string& where, std::initi
 }
 
 Mesh meshFrom(const Ctx& c, const json& j, const std::string& where) {
-  checkKeys(c, j, where, {"generator", "obj", "ply", "gltf", "js", "n", "coverage", "aspect", "spacing", "count", "size", "seed", "slices",
-                          "stacks", "major", "minor", "major_segments", "minor_segments"});
+  checkKeys(c, j, where,
+            {"generator", "obj", "ply", "gltf", "js", "n", "coverage", "aspect", "spacing", "count", "size", "seed",
+             "slices", "stacks", "major", "minor", "major_segments", "minor_segments"});
   int sources = 0;
   for (const char* k : {"generator", "obj", "ply", "gltf", "js"}) sources += j.contains(k) ? 1 : 0;
   if (sources != 1) c.fail(where, "needs exactly one of 'generator', 'obj', 'ply', 'gltf', 'js'");
@@ -139,8 +141,8 @@ Mesh meshFrom(const Ctx& c, const json& j, const std::string& where) {
   if (g == "parallel_quads") return makeParallelQuads(optN("n", 8, 1, 4096), opt("spacing", 0.1f));
   if (g == "triangle_soup")
     return makeTriangleSoup(optN("count", 1000, 1, 10000000), opt("size", 0.4f), optN("seed", 1, 0, 0xffffffffu));
-  c.fail(where + ".generator", "unknown generator '" + g +
-                                   "' (quad, cube, sphere, torus, parallel_quads, triangle_soup)");
+  c.fail(where + ".generator",
+         "unknown generator '" + g + "' (quad, cube, sphere, torus, parallel_quads, triangle_soup)");
 }
 
 glm::mat4 transformFrom(const Ctx& c, const json& o, const std::string& where) {
@@ -155,7 +157,8 @@ glm::mat4 transformFrom(const Ctx& c, const json& o, const std::string& where) {
   if (o.contains("scale")) {
     const json& s = o["scale"];
     const glm::vec3 sv = s.is_number() ? glm::vec3(c.number(s, where + ".scale")) : c.vec<3>(s, where + ".scale");
-    if (sv.x == 0.0f || sv.y == 0.0f || sv.z == 0.0f) c.fail(where + ".scale", "a zero scale makes the object degenerate");
+    if (sv.x == 0.0f || sv.y == 0.0f || sv.z == 0.0f)
+      c.fail(where + ".scale", "a zero scale makes the object degenerate");
     m = glm::scale(m, sv);
   }
   return m;
@@ -222,7 +225,8 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
     if (cj.contains("fovy_deg")) s.camera.fovyDegrees = c.number(cj["fovy_deg"], "camera.fovy_deg");
     if (cj.contains("near")) s.camera.nearPlane = c.number(cj["near"], "camera.near");
     if (cj.contains("far")) s.camera.farPlane = c.number(cj["far"], "camera.far");
-    if (!(s.camera.fovyDegrees > 1.0f && s.camera.fovyDegrees < 179.0f)) c.fail("camera.fovy_deg", "must be in (1, 179)");
+    if (!(s.camera.fovyDegrees > 1.0f && s.camera.fovyDegrees < 179.0f))
+      c.fail("camera.fovy_deg", "must be in (1, 179)");
     if (!(s.camera.nearPlane > 0.0f && s.camera.farPlane > s.camera.nearPlane))
       c.fail("camera", "needs 0 < near < far");
     if (glm::length(s.camera.eye - s.camera.target) == 0.0f) c.fail("camera", "eye and target coincide");
@@ -310,7 +314,8 @@ Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arri
     const uint32_t base = static_cast<uint32_t>(m.positions.size());
     for (uint32_t j = 0; j <= L; ++j)
       for (uint32_t i = 0; i <= L; ++i) {
-        const float u = static_cast<float>(i) / static_cast<float>(L), v = static_cast<float>(j) / static_cast<float>(L);
+        const float u = static_cast<float>(i) / static_cast<float>(L),
+                    v = static_cast<float>(j) / static_cast<float>(L);
         m.positions.emplace_back(-hx + 2.0f * hx * u, -hy + 2.0f * hy * v, -d);
         m.normals.emplace_back(0, 0, 1);
       }
@@ -348,7 +353,8 @@ double specNumber(const std::string& spec, const std::string& key, const std::st
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
   if (v.empty() || *end || !(x >= lo && x <= hi))
-    throw InputError("builtin:" + spec, key + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw InputError("builtin:" + spec,
+                     key + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return x;
 }
 }  // namespace
@@ -362,23 +368,34 @@ Scene builtinScene(const std::string& spec, float aspect) {
     Arrival arrival = Arrival::Random;
     uint32_t tess = 1;
     for (const auto& [k, v] : b.args) {
-      if (k == "n") n = static_cast<uint32_t>(specNumber(spec, k, v, 1, 65536));
-      else if (k == "pd") pd = static_cast<float>(specNumber(spec, k, v, 0.0001, 1.0));
-      else if (k == "seed") seed = static_cast<uint64_t>(specNumber(spec, k, v, 0, 4294967295.0));
+      if (k == "n")
+        n = static_cast<uint32_t>(specNumber(spec, k, v, 1, 65536));
+      else if (k == "pd")
+        pd = static_cast<float>(specNumber(spec, k, v, 0.0001, 1.0));
+      else if (k == "seed")
+        seed = static_cast<uint64_t>(specNumber(spec, k, v, 0, 4294967295.0));
       else if (k == "order") {
-        if (v == "random") arrival = Arrival::Random;
-        else if (v == "sorted") arrival = Arrival::FrontToBack;
-        else if (v == "reverse") arrival = Arrival::BackToFront;
-        else throw InputError("builtin:" + spec, "order must be random, sorted or reverse");
+        if (v == "random")
+          arrival = Arrival::Random;
+        else if (v == "sorted")
+          arrival = Arrival::FrontToBack;
+        else if (v == "reverse")
+          arrival = Arrival::BackToFront;
+        else
+          throw InputError("builtin:" + spec, "order must be random, sorted or reverse");
       } else if (k == "tess") {
         tess = static_cast<uint32_t>(specNumber(spec, k, v, 1, 256));
-      } else throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (n, pd, seed, order, tess)");
+      } else
+        throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (n, pd, seed, order, tess)");
     }
     return makeSyntheticScene(n, pd, aspect, seed, arrival, tess);
   }
   if (!b.args.empty()) throw InputError("builtin:" + spec, "this built-in scene takes no parameters");
   const std::string& name = b.name;
-  const char* text = name == "default" ? kDefaultScene : name == "quads" ? kQuadsScene : name == "cubes" ? kCubesScene : nullptr;
+  const char* text = name == "default" ? kDefaultScene
+                     : name == "quads" ? kQuadsScene
+                     : name == "cubes" ? kCubesScene
+                                       : nullptr;
   if (!text) throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes, synthetic)");
   return parseScene(text, "<built-in:" + name + ">", ".");
 }

@@ -28,7 +28,7 @@ struct Camera {
 
 struct SceneObject {
   std::string name;
-  uint32_t mesh = 0;                // index into Scene::meshes
+  uint32_t mesh = 0;  // index into Scene::meshes
   glm::mat4 transform{1.0f};
   glm::vec4 color{0.8f, 0.8f, 0.8f, 1.0f};  // rgb, alpha (1 = opaque)
 };

@@ -9,7 +9,8 @@ AbLinkedMethod::AbLinkedMethod(gpu::Context& ctx, const MethodParams& p) : Fragm
     // kb_ab_* (thesis 7.2): the k nearest selected from the full A-buffer at resolve.
     keep_ = p.k;
     keepInResolve_ = true;
-  }}
+  }
+}
 
 void AbLinkedMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   const uint64_t pixels = uint64_t(scene.width()) * scene.height();

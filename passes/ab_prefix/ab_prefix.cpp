@@ -16,8 +16,8 @@ AbPrefixMethod::AbPrefixMethod(gpu::Context& ctx, const MethodParams& p) : Fragm
       ctx, std::vector<gpu::Binding>{{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
                                      {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
                                      {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
-  scanPipelineLayout_ = std::make_unique<gpu::PipelineLayout>(ctx, std::vector<VkDescriptorSetLayout>{scanLayout_->handle()},
-                                                              8, VK_SHADER_STAGE_COMPUTE_BIT);
+  scanPipelineLayout_ = std::make_unique<gpu::PipelineLayout>(
+      ctx, std::vector<VkDescriptorSetLayout>{scanLayout_->handle()}, 8, VK_SHADER_STAGE_COMPUTE_BIT);
 }
 
 void AbPrefixMethod::prepare(const SceneGpu& scene) { capacity_ = countFragments(ctx_, scene); }
@@ -34,13 +34,15 @@ void AbPrefixMethod::capture(graph::Graph& g, const SceneGpu& scene, const Scene
   const graph::BufferHandle blockSums = g.createBuffer("ab_prefix.block_sums", {uint64_t(blocks + 1) * 4});
   createStats(g);
   addClearPass(g, "ab_prefix.clear", {{pixelWords, 0u}, {statsBuffer, 0u}});
-  addGeometryPass(g, scene, h, "ab_prefix.count", "count.frag", {{pixelWords, graph::Access::StorageReadWriteFragment}});
+  addGeometryPass(g, scene, h, "ab_prefix.count", "count.frag",
+                  {{pixelWords, graph::Access::StorageReadWriteFragment}});
 
   // Exclusive prefix sum over all W*H counts: three dispatches with barriers between them.
   for (uint32_t phase = 0; phase < 3; ++phase)
     pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, "prefix_sum.comp", scanPipelineLayout_->handle(),
                                                          gpu::SpecConstants().set(0, phase)));
-  const VkPipeline phases[3] = {pipelines_[pipelines_.size() - 3]->handle(), pipelines_[pipelines_.size() - 2]->handle(),
+  const VkPipeline phases[3] = {pipelines_[pipelines_.size() - 3]->handle(),
+                                pipelines_[pipelines_.size() - 2]->handle(),
                                 pipelines_[pipelines_.size() - 1]->handle()};
   struct Data {};
   const graph::BufferHandle counts = pixelWords, offsets = linkWords;
@@ -61,11 +63,13 @@ void AbPrefixMethod::capture(graph::Graph& g, const SceneGpu& scene, const Scene
             .update(ctx_, set);
         const VkCommandBuffer cmd = pc.cmd();
         const uint32_t push[2] = {pixels, blocks};
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scanPipelineLayout_->handle(), 0, 1, &set, 0, nullptr);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scanPipelineLayout_->handle(), 0, 1, &set, 0,
+                                nullptr);
         vkCmdPushConstants(cmd, scanPipelineLayout_->handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, 8, push);
         VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
         mb.srcStageMask = mb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-        mb.srcAccessMask = mb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+        mb.srcAccessMask = mb.dstAccessMask =
+            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
         VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
         di.memoryBarrierCount = 1;
         di.pMemoryBarriers = &mb;

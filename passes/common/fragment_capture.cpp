@@ -11,10 +11,14 @@ using graph::Access;
 
 const char* effectName(Effect e) {
   switch (e) {
-    case Effect::Transparency: return "oit";
-    case Effect::Layer: return "layer";
-    case Effect::Heatmap: return "heat";
-    case Effect::Digest: return "digest";
+    case Effect::Transparency:
+      return "oit";
+    case Effect::Layer:
+      return "layer";
+    case Effect::Heatmap:
+      return "heat";
+    case Effect::Digest:
+      return "digest";
   }
   return "?";
 }
@@ -23,7 +27,8 @@ namespace {
 constexpr VkShaderStageFlags kStorageStages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 std::vector<gpu::Binding> storageBindings() {
   std::vector<gpu::Binding> b;
-  for (uint32_t i : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u}) b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageStages});
+  for (uint32_t i : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u})
+    b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageStages});
   return b;
 }
 constexpr uint32_t kResolvePushBytes = 32;  // vec4 background, width, height, layer, pad
@@ -63,7 +68,8 @@ Effect effectFromName(const std::string& name) {
 
 graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::string& name, uint64_t count) {
   rangeBytes_ = gpu::Buffer::rangeBytes(ctx_, 16);
-  if (params_.bindingLimit) rangeBytes_ = std::min<uint64_t>(rangeBytes_, params_.bindingLimit - params_.bindingLimit % 256);
+  if (params_.bindingLimit)
+    rangeBytes_ = std::min<uint64_t>(rangeBytes_, params_.bindingLimit - params_.bindingLimit % 256);
   nodeBytes_ = std::max<uint64_t>(count, 1) * 16;
   if (nodeBytes_ > kMaxNodeRanges * rangeBytes_)
     throw DeviceLimitError("node pool '" + name + "' needs " + std::to_string(nodeBytes_ >> 20) + " MiB, more than " +
@@ -106,8 +112,10 @@ void FragmentCapture::declareUses(graph::PassBuilder& b, const std::vector<Use>&
   // The stats buffer is bound in every set (it stands in for unused bindings): declare it.
   bool statsDeclared = false;
   for (const Use& u : uses) {
-    if (isWrite(u.access)) b.write(u.buffer, u.access);
-    else b.read(u.buffer, u.access);
+    if (isWrite(u.access))
+      b.write(u.buffer, u.access);
+    else
+      b.read(u.buffer, u.access);
     statsDeclared = statsDeclared || u.buffer == statsBuffer;
   }
   if (!statsDeclared) b.write(statsBuffer, statsAccess);
@@ -133,7 +141,8 @@ void FragmentCapture::addClearPass(graph::Graph& g, const std::string& pass,
 }
 
 void FragmentCapture::addGeometryPass(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h,
-                                      const std::string& pass, const std::string& fragmentShader, std::vector<Use> uses) {
+                                      const std::string& pass, const std::string& fragmentShader,
+                                      std::vector<Use> uses) {
   gpu::GraphicsPipelineDesc d;
   d.vertexShader = "zbuffer.vert";
   d.fragmentShader = fragmentShader;
@@ -182,10 +191,7 @@ void FragmentCapture::addComputePass(graph::Graph& g, const std::string& pass, c
   const VkPipeline pipeline = pipelines_.back()->handle();
   struct Data {};
   g.addPass<Data>(
-      pass,
-      [&](graph::PassBuilder& b, Data&) {
-        declareUses(b, uses, Access::StorageReadWriteCompute);
-      },
+      pass, [&](graph::PassBuilder& b, Data&) { declareUses(b, uses, Access::StorageReadWriteCompute); },
       [this, pipeline, groups, pushWords](const Data&, graph::PassContext& pc) {
         auto& vk = gpu::vulkan(pc);
         const VkDescriptorSet set = vk.allocateSet(storageLayout_);
@@ -212,7 +218,8 @@ ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, 
     graph::ImageHandle image;
     graph::BufferHandle digests;
   };
-  const std::string pass = (keepInResolve_ ? "kb_" : "") + name_ + ".resolve_" + effectName(effect) + (effect == Effect::Layer ? std::to_string(layer) : "");
+  const std::string pass = (keepInResolve_ ? "kb_" : "") + name_ + ".resolve_" + effectName(effect) +
+                           (effect == Effect::Layer ? std::to_string(layer) : "");
   const Data& out = g.addPass<Data>(
       pass,
       [&](graph::PassBuilder& b, Data& d) {
@@ -222,7 +229,8 @@ ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, 
         if (effect == Effect::Digest) {
           d.digests = b.write(b.createBuffer(pass + ".digests", {uint64_t(w) * hgt * 16}), Access::StorageWriteCompute);
         } else {
-          d.image = b.write(b.createImage(pass + ".image", {w, hgt, VK_FORMAT_R8G8B8A8_UNORM}), Access::StorageWriteCompute);
+          d.image =
+              b.write(b.createImage(pass + ".image", {w, hgt, VK_FORMAT_R8G8B8A8_UNORM}), Access::StorageWriteCompute);
         }
       },
       [this, &scene, pipeline, w, hgt, layer](const Data& d, graph::PassContext& pc) {
@@ -237,7 +245,8 @@ ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, 
         wr.update(ctx_, sets[0]);
         const VkCommandBuffer cmd = pc.cmd();
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, resolveLayoutPipe_.handle(), 0, 2, sets, 0, nullptr);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, resolveLayoutPipe_.handle(), 0, 2, sets, 0,
+                                nullptr);
         struct {
           float bg[4];
           uint32_t width, height, layer, pad;

@@ -74,7 +74,8 @@ class FragmentCapture : public Method {
     graph::Access access;
   };
   /// A pass that clears storage: each buffer filled with its word.
-  void addClearPass(graph::Graph& g, const std::string& pass, std::vector<std::pair<graph::BufferHandle, uint32_t>> fills);
+  void addClearPass(graph::Graph& g, const std::string& pass,
+                    std::vector<std::pair<graph::BufferHandle, uint32_t>> fills);
   /// k-buffer parameters: k (spec 5), the spin bound (6), array/heap/per-pixel (7).
   void setK(uint32_t k, uint32_t heapMode);
   /// A geometry pass drawing the scene with `fragmentShader` into the storage it declares.
@@ -105,9 +106,9 @@ class FragmentCapture : public Method {
   std::vector<std::unique_ptr<gpu::Pipeline>> pipelines_;
   gpu::OcclusionQueries* occlusion_ = nullptr;
   bool firstGeometryPass_ = true;
-  std::string fetchName_;             // the capture include of its resolves (default: name_)
-  uint32_t keep_ = UINT32_MAX;        // k: what the method reports per pixel at most
-  bool keepInResolve_ = false;        // kb_ab_*: the resolve cuts the sorted list to keep_
+  std::string fetchName_;       // the capture include of its resolves (default: name_)
+  uint32_t keep_ = UINT32_MAX;  // k: what the method reports per pixel at most
+  bool keepInResolve_ = false;  // kb_ab_*: the resolve cuts the sorted list to keep_
   bool keepsPrimitiveIds_ = true;
   uint64_t nodeBytes_ = 0;
   uint64_t rangeBytes_ = 0;

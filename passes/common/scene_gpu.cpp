@@ -91,13 +91,22 @@ SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32
                                 1.0f / static_cast<float>(height))};
 
   using gpu::BufferInfo;
-  vertices_ = gpu::Buffer(ctx, BufferInfo{"scene.vertices", vtx.size() * 4, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  vertices_ = gpu::Buffer(ctx,
+                          BufferInfo{"scene.vertices", vtx.size() * 4,
+                                     VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT},
+                          &memory_);
   vertices_.upload(vtx.data(), vtx.size() * 4);
-  indices_ = gpu::Buffer(ctx, BufferInfo{"scene.indices", idx.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  indices_ = gpu::Buffer(ctx,
+                         BufferInfo{"scene.indices", idx.size() * 4,
+                                    VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT},
+                         &memory_);
   indices_.upload(idx.data(), idx.size() * 4);
-  drawRecords_ = gpu::Buffer(ctx, BufferInfo{"scene.draws", records.size() * sizeof(DrawRecordCpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  drawRecords_ = gpu::Buffer(
+      ctx, BufferInfo{"scene.draws", records.size() * sizeof(DrawRecordCpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT},
+      &memory_);
   drawRecords_.upload(records.data(), records.size() * sizeof(DrawRecordCpu));
-  frame_ = gpu::Buffer(ctx, BufferInfo{"scene.frame", sizeof(FrameUniformsCpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT}, &memory_);
+  frame_ = gpu::Buffer(ctx, BufferInfo{"scene.frame", sizeof(FrameUniformsCpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT},
+                       &memory_);
   frame_.upload(&fu, sizeof(fu));
 }
 

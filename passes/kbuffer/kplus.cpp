@@ -8,7 +8,12 @@ namespace strata::passes {
 using graph::Access;
 
 KPlusMethod::KPlusMethod(gpu::Context& ctx, const MethodParams& p, bool heap, Sync sync)
-    : FragmentCapture(ctx, sync == Sync::None ? "kbuffer" : heap ? "kplus_heap" : "kplus_array", p), sync_(sync) {
+    : FragmentCapture(ctx,
+                      sync == Sync::None ? "kbuffer"
+                      : heap             ? "kplus_heap"
+                                         : "kplus_array",
+                      p),
+      sync_(sync) {
   fetchName_ = "kbuffer";
   setK(p.k, heap ? 1u : 0u);
 }
@@ -59,7 +64,8 @@ void KbMdt64Method::capture(graph::Graph& g, const SceneGpu& scene, const SceneG
   linkWords = g.createBuffer("kb_mdt64.keys", {pixels * keep_ * 8});
   createStats(g);
   addClearPass(g, "kb_mdt64.clear", {{linkWords, 0xffffffffu}, {statsBuffer, 0u}});
-  addGeometryPass(g, scene, h, "kb_mdt64.store", "kb_mdt64_store.frag", {{linkWords, Access::StorageReadWriteFragment}});
+  addGeometryPass(g, scene, h, "kb_mdt64.store", "kb_mdt64_store.frag",
+                  {{linkWords, Access::StorageReadWriteFragment}});
 }
 
 uint64_t KbMdt64Method::bytesNeeded(uint64_t, uint32_t w, uint32_t h) const { return uint64_t(w) * h * 8ull * keep_; }

@@ -53,7 +53,8 @@ ReferenceFrame captureReference(gpu::Context& ctx, const SceneGpu& scene) {
   graph::Graph g;
   const auto h = scene.importInto(g);
   capture.capture(g, scene, h);
-  for (graph::BufferHandle b : {capture.pixelWords, capture.linkWords, capture.nodes, capture.statsBuffer}) g.markOutput(b);
+  for (graph::BufferHandle b : {capture.pixelWords, capture.linkWords, capture.nodes, capture.statsBuffer})
+    g.markOutput(b);
   gpu::GraphExecutor ex(ctx, g);
   scene.bind(ex, h);
   ex.run();
@@ -87,9 +88,9 @@ ReferenceFrame captureReference(gpu::Context& ctx, const SceneGpu& scene) {
     ref.begin[p] = at;
     const uint32_t n = counts[p];
     const uint32_t start = ends[p] - n;  // the store pass advanced the offset past the bin
-    if (uint64_t(start) + n > counted) throw Error("reference capture: pixel " + std::to_string(p) + " points past the pool");
-    for (uint32_t i = 0; i < n; ++i)
-      std::memcpy(ref.fragments[at + i].data(), &nodes[size_t(start + i) * 4], 16);
+    if (uint64_t(start) + n > counted)
+      throw Error("reference capture: pixel " + std::to_string(p) + " points past the pool");
+    for (uint32_t i = 0; i < n; ++i) std::memcpy(ref.fragments[at + i].data(), &nodes[size_t(start + i) * 4], 16);
     std::sort(ref.fragments.begin() + at, ref.fragments.begin() + at + n, fragmentLess);
     ref.digests[p] = digestOf(ref.fragments.data() + at, n);
     const auto c = compositeOf(ref.fragments.data() + at, n, scene.background());

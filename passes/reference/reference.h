@@ -17,12 +17,12 @@ using FragmentWords = std::array<uint32_t, 4>;  // the uvec4 of shaders/include/
 
 struct ReferenceFrame {
   uint32_t width = 0, height = 0;
-  uint64_t generated = 0;             // occlusion-query samples of the count pass
-  std::vector<uint32_t> begin;        // W*H + 1: pixel p's fragments are [begin[p], begin[p+1])
+  uint64_t generated = 0;       // occlusion-query samples of the count pass
+  std::vector<uint32_t> begin;  // W*H + 1: pixel p's fragments are [begin[p], begin[p+1])
   std::vector<FragmentWords> fragments;
   std::vector<std::array<uint32_t, 2>> digests;  // per pixel, as effect "digest" computes it
   uint32_t maxPerPixel = 0;
-  ImageRGBA8 transparency;            // order-independent transparency composited on the CPU
+  ImageRGBA8 transparency;  // order-independent transparency composited on the CPU
 
   uint32_t count(uint32_t pixel) const { return begin[pixel + 1] - begin[pixel]; }
   uint64_t total() const { return fragments.size(); }

@@ -27,7 +27,8 @@ uint32_t floatsPerBone(SkinningModel m) { return m == SkinningModel::Lbs ? 12u :
 // Validates the input and returns the vertex count.
 uint32_t checkInput(const SkinningInput& in) {
   const size_t v = in.restPositions.size() / 3;
-  if (v == 0 || in.restPositions.size() != 3 * v) throw Error("SkinningPass: rest positions must be 3 floats per vertex");
+  if (v == 0 || in.restPositions.size() != 3 * v)
+    throw Error("SkinningPass: rest positions must be 3 floats per vertex");
   if (in.restNormals.size() != 3 * v) throw Error("SkinningPass: expected one normal per rest vertex");
   if (in.bones.size() != 4 * v || in.weights.size() != 4 * v)
     throw Error("SkinningPass: expected 4 bone indices and 4 weights per vertex");
@@ -82,12 +83,13 @@ SkinningPass::SkinningPass(gpu::Context& ctx, const SkinningInput& in)
   influences_ =
       gpu::Buffer(ctx, BufferInfo{"skin.influences", inf.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
   influences_.upload(inf.data(), inf.size() * 4);
-  bones_ = gpu::Buffer(ctx, BufferInfo{"skin.bones", in.frames.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  bones_ =
+      gpu::Buffer(ctx, BufferInfo{"skin.bones", in.frames.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
   bones_.upload(in.frames.data(), in.frames.size() * 4);
-  params_ = gpu::Buffer(ctx,
-                        BufferInfo{"skin.params", sizeof(ParamsCpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                   gpu::MemoryKind::HostVisible},
-                        &memory_);
+  params_ = gpu::Buffer(
+      ctx,
+      BufferInfo{"skin.params", sizeof(ParamsCpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, gpu::MemoryKind::HostVisible},
+      &memory_);
   setFrame(0, true);
 }
 
@@ -131,8 +133,8 @@ void SkinningPass::build(graph::Graph& g, const Handles& h, graph::BufferHandle 
         b.read(h.params, graph::Access::UniformBuffer);
         // An imported target: the pass is a culling root (STYLE.md, the Filament bug). In
         // place (pose-to-pose) it also reads the previous frame's output.
-        d.target = b.write(target, sequential_ ? graph::Access::StorageReadWriteCompute
-                                               : graph::Access::StorageWriteCompute);
+        d.target =
+            b.write(target, sequential_ ? graph::Access::StorageReadWriteCompute : graph::Access::StorageWriteCompute);
       },
       [this, h, firstVertex](const Data& d, graph::PassContext& pc) {
         gpu::VulkanPassContext& vk = gpu::vulkan(pc);

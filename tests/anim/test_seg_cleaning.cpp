@@ -42,7 +42,8 @@ struct Strip {
 
 TEST(SegCleaning, SmallSplitIsAbsorbedByItsLargerSibling) {
   Strip s;
-  const std::vector<Partition> poses = {s.byColumn({{20, 0}}), s.byColumn({{9, 0}, {20, 1}}), s.byColumn({{10, 0}, {20, 1}})};
+  const std::vector<Partition> poses = {s.byColumn({{20, 0}}), s.byColumn({{9, 0}, {20, 1}}),
+                                        s.byColumn({{10, 0}, {20, 1}})};
   // Over-segmentation: columns [0, 9], [10], [11, 20].
   EXPECT_EQ(labelCount(overSegment(s.g, poses)), 3);
   // h = 0.05: column 10 is larger than 5% of its pose-2 cluster (11 columns): kept.
@@ -86,18 +87,18 @@ TEST(SegCleaning, ResultIsIndependentOfReductionOrderAndClusterIds) {  // Lemma 
     const CleaningContext ctx = prepareCleaning(g, poses, os);
     std::mt19937 rng(11);
     for (double h : {0.01, 0.05, 0.2, 0.6})
-    for (int rounds : {1, 0}) {  // one round per pose (default) and rounds until none applies
-      CleaningStats st;
-      const Partition reference = p2pClean(ctx, {h, 0, rounds}, &st);
-      EXPECT_EQ(os.segmentCount() - labelCount(reference), st.reductions);
-      for (std::uint64_t seed = 1; seed <= 12; ++seed)
-        EXPECT_EQ(p2pClean(ctx, {h, seed, rounds}), reference) << h << " " << seed << " " << rounds;
-      // Other cluster ids for the same partitions: same result.
-      std::vector<Partition> renamed = poses;
-      for (Partition& p : renamed) p = relabel(p, rng);
-      const OverSegmentation os2 = overSegmentLevels(g, renamed);
-      EXPECT_EQ(p2pClean(prepareCleaning(g, renamed, os2), {h, 99, rounds}), reference);
-    }
+      for (int rounds : {1, 0}) {  // one round per pose (default) and rounds until none applies
+        CleaningStats st;
+        const Partition reference = p2pClean(ctx, {h, 0, rounds}, &st);
+        EXPECT_EQ(os.segmentCount() - labelCount(reference), st.reductions);
+        for (std::uint64_t seed = 1; seed <= 12; ++seed)
+          EXPECT_EQ(p2pClean(ctx, {h, seed, rounds}), reference) << h << " " << seed << " " << rounds;
+        // Other cluster ids for the same partitions: same result.
+        std::vector<Partition> renamed = poses;
+        for (Partition& p : renamed) p = relabel(p, rng);
+        const OverSegmentation os2 = overSegmentLevels(g, renamed);
+        EXPECT_EQ(p2pClean(prepareCleaning(g, renamed, os2), {h, 99, rounds}), reference);
+      }
   }
 }
 

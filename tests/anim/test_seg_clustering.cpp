@@ -109,11 +109,13 @@ TEST(SegClustering, ParallelOverPosesEqualsSerial) {
 TEST(SegClustering, SeededRegionGrowingStaysInMask) {
   StepCase s;
   std::vector<char> mask(static_cast<std::size_t>(s.g.vertexCount), 0);
-  for (int v = 0; v < s.g.vertexCount; ++v) mask[static_cast<std::size_t>(v)] = s.truth[static_cast<std::size_t>(v)] ? 1 : 0;
+  for (int v = 0; v < s.g.vertexCount; ++v)
+    mask[static_cast<std::size_t>(v)] = s.truth[static_cast<std::size_t>(v)] ? 1 : 0;
   int seed = 0;
   while (!mask[static_cast<std::size_t>(seed)]) ++seed;
   const Partition p = seededRegionGrowing(s.g, s.f, {seed}, {1.0}, mask);
-  for (int v = 0; v < s.g.vertexCount; ++v) EXPECT_EQ(p[static_cast<std::size_t>(v)], mask[static_cast<std::size_t>(v)] ? 0 : -1);
+  for (int v = 0; v < s.g.vertexCount; ++v)
+    EXPECT_EQ(p[static_cast<std::size_t>(v)], mask[static_cast<std::size_t>(v)] ? 0 : -1);
   EXPECT_THROW(seededRegionGrowing(s.g, s.f, {0}, {1.0}, mask), strata::InputError);  // seed outside the mask
 }
 

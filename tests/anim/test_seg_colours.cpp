@@ -48,7 +48,8 @@ TEST(SegColours, MoreThanTwelveNeighboursUseTheOuterRings) {
   const ProceduralAnimation flag = makeWavingFlag(17, 1, 1);
   const MeshGraph g = buildMeshGraph(flag.anim);
   Partition p(static_cast<std::size_t>(g.vertexCount));
-  for (int v = 0; v < g.vertexCount; ++v) p[static_cast<std::size_t>(v)] = v < 18 ? v : 18;  // bottom row: one label each
+  for (int v = 0; v < g.vertexCount; ++v)
+    p[static_cast<std::size_t>(v)] = v < 18 ? v : 18;  // bottom row: one label each
   const SegmentColours c = colourFirst(g, p, 2);
   EXPECT_TRUE(coloursConflictFree(g, p, c));
   std::set<std::tuple<float, float, float>> used;
@@ -74,7 +75,8 @@ TEST(SegColours, PropagationKeepsColoursOfUnchangedAndSplitClusters) {
   EXPECT_TRUE(coloursConflictFree(g, future, fc));
   const auto colourAt = [&](const Partition& p, const SegmentColours& c, double x) {
     for (int v = 0; v < g.vertexCount; ++v)
-      if (std::abs(flag.anim.rest(0, v) - x) < 1e-9) return c.colour[static_cast<std::size_t>(p[static_cast<std::size_t>(v)])];
+      if (std::abs(flag.anim.rest(0, v) - x) < 1e-9)
+        return c.colour[static_cast<std::size_t>(p[static_cast<std::size_t>(v)])];
     return Rgb{};
   };
   EXPECT_EQ(colourAt(future, fc, 0.0), colourAt(past, pc, 0.0));

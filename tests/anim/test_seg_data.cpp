@@ -110,5 +110,6 @@ TEST(DataSegmentation, SubdividedHorseKeepsTheAnimation) {
   for (int p = 0; p < 2; ++p)
     EXPECT_EQ(s.poses[static_cast<std::size_t>(p)].leftCols(a.vertexCount()), a.poses[static_cast<std::size_t>(p)]);
   const MeshGraph g = buildMeshGraph(s);
-  EXPECT_NEAR(g.vertexArea.sum(), buildMeshGraph(a).vertexArea.sum(), 1e-9 * g.vertexArea.sum());  // flat refinement keeps area
+  EXPECT_NEAR(g.vertexArea.sum(), buildMeshGraph(a).vertexArea.sum(),
+              1e-9 * g.vertexArea.sum());  // flat refinement keeps area
 }

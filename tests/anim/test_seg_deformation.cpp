@@ -21,7 +21,8 @@ const Vector3d A(0.1, 0.2, 0.3), B(1.3, 0.1, -0.2), C(0.4, 1.1, 0.5);
 }
 
 TEST(SegDeformation, IdentityAndTranslationGiveIdentity) {
-  const DeformationGradient g = deformationGradient(A, B, C, A + Vector3d(5, 6, 7), B + Vector3d(5, 6, 7), C + Vector3d(5, 6, 7));
+  const DeformationGradient g =
+      deformationGradient(A, B, C, A + Vector3d(5, 6, 7), B + Vector3d(5, 6, 7), C + Vector3d(5, 6, 7));
   ASSERT_EQ(g.status, FaceStatus::Ok);
   EXPECT_LT((g.X - Eigen::Matrix3d::Identity()).norm(), 1e-12);
   EXPECT_NEAR(rotationAngle(polarRotation(g.X)), 0.0, 1e-7);
@@ -29,7 +30,8 @@ TEST(SegDeformation, IdentityAndTranslationGiveIdentity) {
 
 TEST(SegDeformation, RigidRotationIsRecoveredExactly) {
   for (double deg : {1.0, 30.0, 90.0, 179.0}) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(deg * std::numbers::pi / 180, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(deg * std::numbers::pi / 180, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
     const Vector3d t(0.5, -1, 2);
     const DeformationGradient g = deformationGradient(A, B, C, R * A + t, R * B + t, R * C + t);
     ASSERT_EQ(g.status, FaceStatus::Ok);
@@ -127,9 +129,12 @@ TEST(SegDeformation, ChainFacesCarryTheirBoneAngle) {
     const Eigen::VectorXd tf = faceRotationAngles(c.anim.faces, c.anim.rest, c.anim.poses[static_cast<std::size_t>(p)]);
     for (int f = 0; f < c.anim.faceCount(); ++f) {
       const int b0 = c.vertexBone[static_cast<std::size_t>(c.anim.faces(0, f))];
-      if (b0 != c.vertexBone[static_cast<std::size_t>(c.anim.faces(1, f))] || b0 != c.vertexBone[static_cast<std::size_t>(c.anim.faces(2, f))])
+      if (b0 != c.vertexBone[static_cast<std::size_t>(c.anim.faces(1, f))] ||
+          b0 != c.vertexBone[static_cast<std::size_t>(c.anim.faces(2, f))])
         continue;  // a stretched face across a joint
-      const double expected = Eigen::AngleAxisd(c.boneTransforms[static_cast<std::size_t>(p)][static_cast<std::size_t>(b0)].rotation()).angle();
+      const double expected =
+          Eigen::AngleAxisd(c.boneTransforms[static_cast<std::size_t>(p)][static_cast<std::size_t>(b0)].rotation())
+              .angle();
       EXPECT_NEAR(tf[f], expected, 1e-7);
     }
   }

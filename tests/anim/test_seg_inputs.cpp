@@ -22,7 +22,8 @@ fs::path makeSeq(const std::string& name, const std::vector<std::string>& frames
   fs::remove_all(root);
   fs::create_directories(root / name);
   std::ofstream(root / (name + ".obj")) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
-  for (std::size_t i = 0; i < frames.size(); ++i) std::ofstream(root / name / (std::to_string(i + 1) + ".obj")) << frames[i];
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    std::ofstream(root / name / (std::to_string(i + 1) + ".obj")) << frames[i];
   return root / name;
 }
 const char* kGood = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0.5\nf 1 2 3\nf 2 4 3\n";
@@ -30,10 +31,12 @@ const char* kGood = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0.5\nf 1 2 3\nf 2 4 3\n";
 
 TEST(SegInputs, MalformedSequencesAreRejected) {
   EXPECT_NO_THROW(loadObjSequence(makeSeq("good", {kGood, kGood}).string()));
-  EXPECT_THROW(loadObjSequence(makeSeq("nan", {kGood, "v 0 0 nan\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"}).string()),
-               strata::InputError);
-  EXPECT_THROW(loadObjSequence(makeSeq("faces", {kGood, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 1 4 3\n"}).string()),
-               strata::InputError);
+  EXPECT_THROW(
+      loadObjSequence(makeSeq("nan", {kGood, "v 0 0 nan\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"}).string()),
+      strata::InputError);
+  EXPECT_THROW(
+      loadObjSequence(makeSeq("faces", {kGood, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 1 4 3\n"}).string()),
+      strata::InputError);
   EXPECT_THROW(loadObjSequence(makeSeq("count", {kGood, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"}).string()),
                strata::InputError);
   EXPECT_THROW(loadObjSequence(makeSeq("empty", {}).string()), strata::InputError);
@@ -59,7 +62,7 @@ TEST(SegInputs, FullyDegenerateAnimationSegmentsWithoutNaN) {
   // Every face collapsed in every pose (and one in the rest pose): the feature falls back to
   // finite values and the pipeline still produces connected segments.
   ProceduralAnimation f = makeWavingFlag(6, 3, 3);
-  f.anim.rest.col(1) = f.anim.rest.col(0);  // a zero-area rest face
+  f.anim.rest.col(1) = f.anim.rest.col(0);          // a zero-area rest face
   for (auto& p : f.anim.poses) p.row(1).setZero();  // flatten y: every pose face degenerate
   for (auto& p : f.anim.poses) p.row(2).setZero();
   const MeshGraph g = buildMeshGraph(f.anim);

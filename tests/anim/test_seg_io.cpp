@@ -1,7 +1,7 @@
 // The JSON and PLY outputs of a segmentation read back as written.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -38,7 +38,8 @@ TEST(SegIo, JsonAndPlyRoundTrip) {
   EXPECT_EQ(j["pose_partitions"].size(), static_cast<std::size_t>(c.anim.poseCount()));
   EXPECT_GE(j["timings_s"]["total_offline"].get<double>(), 0.0);
 
-  writeColouredPly((dir / "f.ply").string(), c.anim.poses[0], c.anim.faces, r.resolutions[1].segments, r.resolutions[1].colours);
+  writeColouredPly((dir / "f.ply").string(), c.anim.poses[0], c.anim.faces, r.resolutions[1].segments,
+                   r.resolutions[1].colours);
   std::ifstream ply(dir / "f.ply");
   std::string line;
   int vertices = -1, faces = -1;
@@ -59,7 +60,8 @@ TEST(SegIo, JsonAndPlyRoundTrip) {
   EXPECT_EQ(red, static_cast<int>(std::lround(col.r * 255)));
   EXPECT_NEAR(x, c.anim.poses[0](0, 0), 1e-5);
 
-  EXPECT_THROW(writeColouredPly((dir / "g.ply").string(), c.anim.poses[0], c.anim.faces, Partition(3, 0), r.resolutions[1].colours),
+  EXPECT_THROW(writeColouredPly((dir / "g.ply").string(), c.anim.poses[0], c.anim.faces, Partition(3, 0),
+                                r.resolutions[1].colours),
                strata::InputError);
   // A missing folder is created; a path below a regular file cannot be written.
   EXPECT_NO_THROW(writeSegmentationJson((dir / "new" / "folder" / "seg.json").string(), c.anim, r, info));

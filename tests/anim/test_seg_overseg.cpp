@@ -34,7 +34,8 @@ TEST(SegOverSeg, SegmentsAreMaximalConnectedEqualCavSets) {
   EXPECT_TRUE(labelsConnected(f.g, os));
   for (const auto& [u, v] : f.g.edges) {
     bool sameCav = true;
-    for (const Partition& p : f.poses) sameCav = sameCav && p[static_cast<std::size_t>(u)] == p[static_cast<std::size_t>(v)];
+    for (const Partition& p : f.poses)
+      sameCav = sameCav && p[static_cast<std::size_t>(u)] == p[static_cast<std::size_t>(v)];
     // Def. 3.2: an edge with equal CAV joins one segment; an edge between segments has different CAVs.
     EXPECT_EQ(sameCav, os[static_cast<std::size_t>(u)] == os[static_cast<std::size_t>(v)]);
   }
@@ -48,7 +49,8 @@ TEST(SegOverSeg, LevelsRefineEachOther) {  // Property 3.1
   EXPECT_EQ(labelCount(os.levels[0]), 1);  // the flag is one component
   for (std::size_t i = 1; i < os.levels.size(); ++i) {
     EXPECT_TRUE(refines(os.levels[i], os.levels[i - 1]));
-    EXPECT_EQ(canonical(os.levels[i]), canonical(overSegment(f.g, {f.poses.begin(), f.poses.begin() + static_cast<long>(i)})));
+    EXPECT_EQ(canonical(os.levels[i]),
+              canonical(overSegment(f.g, {f.poses.begin(), f.poses.begin() + static_cast<long>(i)})));
   }
 }
 
@@ -102,7 +104,8 @@ TEST(SegOverSeg, CombineThroughABijectiveVertexMap) {
   const Partition segA = overSegment(f.g, {f.poses.begin(), f.poses.begin() + 5});
   const Partition segBinA = overSegment(f.g, {f.poses.begin() + 5, f.poses.end()});
   Partition segB(static_cast<std::size_t>(V));
-  for (int v = 0; v < V; ++v) segB[static_cast<std::size_t>(v)] = segBinA[static_cast<std::size_t>(bToA[static_cast<std::size_t>(v)])];
+  for (int v = 0; v < V; ++v)
+    segB[static_cast<std::size_t>(v)] = segBinA[static_cast<std::size_t>(bToA[static_cast<std::size_t>(v)])];
   EXPECT_EQ(canonical(combineSegmentations(f.g, segA, segB, bToA)), canonical(overSegment(f.g, f.poses)));
   std::vector<int> notBijective = bToA;
   notBijective[0] = notBijective[1];

@@ -1,6 +1,6 @@
 // Editing (thesis 4.1.3): pose edits propagate by eq. 4.18-4.19; rest-pose edits.
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "anim/editing.h"
 #include "anim/skin_testdata.h"
@@ -41,7 +41,8 @@ TEST(SkinEditing, PoseEditPropagatesByEq418) {
   SkinFit ed = fit;
   editPose(ed, e, edited);
   const auto after = reproduce(ed);
-  for (int t = 0; t < e; ++t) EXPECT_EQ((after[static_cast<std::size_t>(t)] - before[static_cast<std::size_t>(t)]).norm(), 0.0);
+  for (int t = 0; t < e; ++t)
+    EXPECT_EQ((after[static_cast<std::size_t>(t)] - before[static_cast<std::size_t>(t)]).norm(), 0.0);
   EXPECT_LT((after[static_cast<std::size_t>(e)] - edited).cwiseAbs().maxCoeff(), 1e-6);
   // Only Q^e changed.
   for (int t = 0; t < fit.poseCount(); ++t)
@@ -69,7 +70,8 @@ TEST(SkinEditing, DqsPoseEditPropagates) {
   editPose(fit, 2, edited);
   const auto after = reproduce(fit);
   EXPECT_EQ((after[1] - before[1]).norm(), 0.0);
-  EXPECT_LT((after[2] - edited).cwiseAbs().maxCoeff(), 0.05);  // weighted-Kabsch refit of a DQS-blended edit: close, not exact
+  EXPECT_LT((after[2] - edited).cwiseAbs().maxCoeff(),
+            0.05);  // weighted-Kabsch refit of a DQS-blended edit: close, not exact
   EXPECT_GT((after[5] - before[5]).cwiseAbs().maxCoeff(), 0.05);
 }
 

@@ -200,7 +200,8 @@ TEST(SkinBones, TrajectoryClustersAreConnectedAndComplete) {
   for (int c : count) EXPECT_GT(c, 0);
   // The clusters follow the true bones (up to relabeling) for the bulk of the vertices.
   std::vector<std::vector<int>> overlap(4, std::vector<int>(4, 0));
-  for (std::size_t j = 0; j < seg.size(); ++j) ++overlap[static_cast<std::size_t>(seg[j])][static_cast<std::size_t>(d.segment[j])];
+  for (std::size_t j = 0; j < seg.size(); ++j)
+    ++overlap[static_cast<std::size_t>(seg[j])][static_cast<std::size_t>(d.segment[j])];
   int agree = 0;
   for (const auto& row : overlap) agree += *std::max_element(row.begin(), row.end());
   EXPECT_GT(agree, 0.85 * d.anim.vertexCount());

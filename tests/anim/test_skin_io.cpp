@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 // tinygltf's implementation is compiled once, in strata_core (engine/scene/gltf.cpp).
 #define TINYGLTF_NO_STB_IMAGE
@@ -29,7 +29,8 @@ template <typename T>
 const T* accessorData(const tinygltf::Model& m, int index) {
   const auto& a = m.accessors[static_cast<std::size_t>(index)];
   const auto& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
-  return reinterpret_cast<const T*>(m.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset + a.byteOffset);
+  return reinterpret_cast<const T*>(m.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset +
+                                    a.byteOffset);
 }
 
 // Joint world matrix at key k from the exported nodes: parent (T, R, S) * child (R).
@@ -41,10 +42,14 @@ Eigen::Matrix4d jointAt(const tinygltf::Model& m, int joint, int key) {
   for (const auto& ch : m.animations[0].channels) {
     const auto& sm = m.animations[0].samplers[static_cast<std::size_t>(ch.sampler)];
     const float* out = accessorData<float>(m, sm.output);
-    if (ch.target_node == parentNode && ch.target_path == "translation") t = Eigen::Vector3d(out[3 * key], out[3 * key + 1], out[3 * key + 2]);
-    if (ch.target_node == parentNode && ch.target_path == "scale") s = Eigen::Vector3d(out[3 * key], out[3 * key + 1], out[3 * key + 2]);
-    if (ch.target_node == parentNode && ch.target_path == "rotation") rp = Eigen::Quaterniond(out[4 * key + 3], out[4 * key], out[4 * key + 1], out[4 * key + 2]);
-    if (ch.target_node == joint && ch.target_path == "rotation") rc = Eigen::Quaterniond(out[4 * key + 3], out[4 * key], out[4 * key + 1], out[4 * key + 2]);
+    if (ch.target_node == parentNode && ch.target_path == "translation")
+      t = Eigen::Vector3d(out[3 * key], out[3 * key + 1], out[3 * key + 2]);
+    if (ch.target_node == parentNode && ch.target_path == "scale")
+      s = Eigen::Vector3d(out[3 * key], out[3 * key + 1], out[3 * key + 2]);
+    if (ch.target_node == parentNode && ch.target_path == "rotation")
+      rp = Eigen::Quaterniond(out[4 * key + 3], out[4 * key], out[4 * key + 1], out[4 * key + 2]);
+    if (ch.target_node == joint && ch.target_path == "rotation")
+      rc = Eigen::Quaterniond(out[4 * key + 3], out[4 * key], out[4 * key + 1], out[4 * key + 2]);
   }
   if (m.nodes[static_cast<std::size_t>(joint)].rotation.size() == 4 && rc.w() == 1 && rc.vec().isZero()) {
     const auto& r = m.nodes[static_cast<std::size_t>(joint)].rotation;
@@ -77,7 +82,8 @@ void checkExport(const fs::path& path, SkinModel model, FitMethod method, bool b
   ASSERT_EQ(static_cast<int>(m.skins[0].joints.size()), fit.boneCount());
   const auto& prim = m.meshes[0].primitives[0];
   ASSERT_TRUE(prim.attributes.count("JOINTS_0") && prim.attributes.count("WEIGHTS_0"));
-  EXPECT_EQ(static_cast<int>(m.accessors[static_cast<std::size_t>(prim.attributes.at("POSITION"))].count), d.anim.vertexCount());
+  EXPECT_EQ(static_cast<int>(m.accessors[static_cast<std::size_t>(prim.attributes.at("POSITION"))].count),
+            d.anim.vertexCount());
   // Skin the exported rest pose with the exported joints (glTF's LBS) at key 3 and
   // compare with what the fit reproduces (the projection for p2p).
   const float* pos = accessorData<float>(m, prim.attributes.at("POSITION"));
@@ -88,9 +94,8 @@ void checkExport(const fs::path& path, SkinModel model, FitMethod method, bool b
   for (int j : m.skins[0].joints) joints.push_back(jointAt(m, j, key));
   // glTF skinning is LBS: for a rest-pose fit the exported bones blended linearly (also
   // for DQS, whose rigid bones are exported as they are); for p2p the fit's own poses.
-  const Eigen::Matrix3Xd expect = method == FitMethod::PoseToPose
-                                      ? reproduce(fit)[key]
-                                      : skinLbs(fit.rest, fit.weights, fit.transforms[key]);
+  const Eigen::Matrix3Xd expect =
+      method == FitMethod::PoseToPose ? reproduce(fit)[key] : skinLbs(fit.rest, fit.weights, fit.transforms[key]);
   double maxErr = 0;
   for (int v = 0; v < d.anim.vertexCount(); ++v) {
     Eigen::Matrix4d blend = Eigen::Matrix4d::Zero();
@@ -102,9 +107,13 @@ void checkExport(const fs::path& path, SkinModel model, FitMethod method, bool b
 }
 }  // namespace
 
-TEST(SkinGltf, RestPoseLbsExportReproducesTheFit) { checkExport(tmp("lbs.gltf"), SkinModel::Lbs, FitMethod::RestPose, false); }
+TEST(SkinGltf, RestPoseLbsExportReproducesTheFit) {
+  checkExport(tmp("lbs.gltf"), SkinModel::Lbs, FitMethod::RestPose, false);
+}
 TEST(SkinGltf, RestPoseDqsExportAsGlb) { checkExport(tmp("dqs.glb"), SkinModel::Dqs, FitMethod::RestPose, true); }
-TEST(SkinGltf, PoseToPoseExportIsProjected) { checkExport(tmp("p2p.gltf"), SkinModel::Lbs, FitMethod::PoseToPose, false); }
+TEST(SkinGltf, PoseToPoseExportIsProjected) {
+  checkExport(tmp("p2p.gltf"), SkinModel::Lbs, FitMethod::PoseToPose, false);
+}
 
 TEST(SkinGltf, RejectsUnwritablePath) {
   const SkinTestData d = makeRigidChain({});
@@ -135,7 +144,7 @@ TEST(SkinGroundTruthFiles, ReadsTmatAndDmat) {
   write(t, "1 0 0\n0 1 0\n0 0 1\n0.5 0 0\n 0 -1 0\n1 0 0\n0 0 1\n0 0 2\n");
   const BonePose b = readTmat(t.string());
   ASSERT_EQ(b.size(), 2u);
-  EXPECT_EQ(b[0](0, 3), 0.5);  // the 4th row is the translation
+  EXPECT_EQ(b[0](0, 3), 0.5);   // the 4th row is the translation
   EXPECT_EQ(b[1](1, 0), -1.0);  // M = T^T: row-vector convention transposed
   EXPECT_EQ(b[1](2, 3), 2.0);
   const fs::path dm = tmp("a.DMAT");

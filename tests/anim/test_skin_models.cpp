@@ -2,8 +2,8 @@
 // the packed GPU layout, weight validation.
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "anim/dual_quaternion.h"
 #include "anim/fitting.h"

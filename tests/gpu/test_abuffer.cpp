@@ -10,12 +10,12 @@
 #include <glm/glm.hpp>
 
 #include "bench.h"
-#include "core/error.h"
 #include "common/fragment_capture.h"
+#include "core/error.h"
 #include "gpu_test.h"
-#include "test_scenes.h"
 #include "reference/reference.h"
 #include "scene/generators.h"
+#include "test_scenes.h"
 
 using namespace strata;
 using strata::testing::GpuTest;
@@ -24,7 +24,6 @@ using strata::testing::shuffledTriangles;
 namespace {
 
 constexpr uint32_t kW = 128, kH = 96;
-
 
 tools::BenchOptions options(uint32_t slots = 16, uint32_t pool = 8, uint32_t maxResolve = 256) {
   tools::BenchOptions o;
@@ -85,7 +84,8 @@ TEST_F(ABuffer, EveryMethodEqualsTheReferenceBitForBitWithShuffledOrders) {
       EXPECT_EQ(a.captured, ref.total()) << m << " on " << sceneName;
       EXPECT_EQ(a.geometryOverflow, 0u) << m;
       EXPECT_EQ(a.resolveOverflow, 0u) << m;
-      EXPECT_LE(a.transparencyError.maxChannelDifference, 1) << m << " on " << sceneName << ": " << a.transparencyError.summary();
+      EXPECT_LE(a.transparencyError.maxChannelDifference, 1)
+          << m << " on " << sceneName << ": " << a.transparencyError.summary();
     }
   }
 }
@@ -221,7 +221,8 @@ TEST_F(ABuffer, ReferenceMatchesACpuRasterizationOfTheOverlappingCubes) {
       ++prim;
       glm::dvec3 s[3];
       for (int k = 0; k < 3; ++k) {
-        const glm::dvec4 c = vp * glm::dmat4(o.transform) * glm::dvec4(glm::dvec3(m.positions[m.indices[3 * t + k]]), 1.0);
+        const glm::dvec4 c =
+            vp * glm::dmat4(o.transform) * glm::dvec4(glm::dvec3(m.positions[m.indices[3 * t + k]]), 1.0);
         s[k] = {(c.x / c.w * 0.5 + 0.5) * kW, (c.y / c.w * 0.5 + 0.5) * kH, c.z / c.w};
       }
       const double area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
@@ -252,7 +253,8 @@ TEST_F(ABuffer, ReferenceMatchesACpuRasterizationOfTheOverlappingCubes) {
     std::sort(c.begin(), c.end(), [](const CpuFragment& a, const CpuFragment& b) { return a.depth < b.depth; });
     for (uint32_t i = 0; i < c.size(); ++i) {
       const uint32_t gpuPrim = ref.fragments[ref.begin[p] + i][2];
-      const bool tie = (i > 0 && c[i].depth - c[i - 1].depth < 1e-6) || (i + 1 < c.size() && c[i + 1].depth - c[i].depth < 1e-6);
+      const bool tie =
+          (i > 0 && c[i].depth - c[i - 1].depth < 1e-6) || (i + 1 < c.size() && c[i + 1].depth - c[i].depth < 1e-6);
       if (!tie) EXPECT_EQ(gpuPrim, c[i].prim) << "pixel " << p % kW << "," << p / kW << " layer " << i;
     }
     ++checked;

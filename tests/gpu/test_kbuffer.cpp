@@ -8,9 +8,9 @@
 
 #include "bench.h"
 #include "gpu_test.h"
-#include "test_scenes.h"
 #include "reference/reference.h"
 #include "scene/generators.h"
+#include "test_scenes.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -21,7 +21,6 @@ using strata::testing::shuffledTriangles;
 namespace {
 
 constexpr uint32_t kW = 96, kH = 72;
-
 
 tools::BenchOptions options(uint32_t k) {
   tools::BenchOptions o;

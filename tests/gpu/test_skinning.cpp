@@ -32,7 +32,8 @@ Mesh toMesh(const Eigen::Matrix3Xd& pos, const Eigen::Matrix3Xi& faces) {
   Mesh m;
   m.name = "skinned";
   for (int v = 0; v < pos.cols(); ++v)
-    m.positions.emplace_back(static_cast<float>(pos(0, v)), static_cast<float>(pos(1, v)), static_cast<float>(pos(2, v)));
+    m.positions.emplace_back(static_cast<float>(pos(0, v)), static_cast<float>(pos(1, v)),
+                             static_cast<float>(pos(2, v)));
   for (int f = 0; f < faces.cols(); ++f)
     for (int k = 0; k < 3; ++k) m.indices.push_back(static_cast<uint32_t>(faces(k, f)));
   computeNormals(m);
@@ -90,7 +91,8 @@ double maxPositionError(const std::vector<float>& gpu, const std::vector<float>&
 double maxPositionError(const std::vector<float>& gpu, const Eigen::Matrix3Xd& ref) {
   double e = 0;
   for (int v = 0; v < ref.cols(); ++v)
-    for (int i = 0; i < 3; ++i) e = std::max(e, std::abs(gpu[6 * static_cast<size_t>(v) + static_cast<size_t>(i)] - ref(i, v)));
+    for (int i = 0; i < 3; ++i)
+      e = std::max(e, std::abs(gpu[6 * static_cast<size_t>(v) + static_cast<size_t>(i)] - ref(i, v)));
   return e;
 }
 // Angle-free normal error: largest |n_gpu - n_ref| (both unit).
@@ -153,7 +155,8 @@ RandomMesh randomMesh(int vertices, int bones, uint32_t seed) {
     m.rest.col(v) = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 2.0;
     Eigen::Vector3d n(u(rng), u(rng), u(rng));
     n = n.norm() > 1e-3 ? n.normalized() : Eigen::Vector3d::UnitZ();
-    m.normals.insert(m.normals.end(), {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
+    m.normals.insert(m.normals.end(),
+                     {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
     std::vector<int> ids(static_cast<size_t>(bones));
     std::iota(ids.begin(), ids.end(), 0);
     std::shuffle(ids.begin(), ids.end(), rng);
@@ -299,9 +302,11 @@ TEST_F(Skinning, PoseToPoseInPlaceEqualsReproduce) {
     const anim::GpuInfluences inf = anim::packInfluences(fit.weights);
     std::vector<std::vector<float>> frames;
     for (const auto& t : fit.transforms)
-      frames.push_back(model == anim::SkinModel::Lbs ? anim::packBoneMatrices(t) : anim::packDualQuats(anim::toDualQuats(t)));
-    passes::SkinningInput in = makeInput(model == anim::SkinModel::Lbs ? passes::SkinningModel::Lbs : passes::SkinningModel::Dqs,
-                                         flatten(mesh.positions), flatten(mesh.normals), inf, fit.boneCount(), frames);
+      frames.push_back(model == anim::SkinModel::Lbs ? anim::packBoneMatrices(t)
+                                                     : anim::packDualQuats(anim::toDualQuats(t)));
+    passes::SkinningInput in =
+        makeInput(model == anim::SkinModel::Lbs ? passes::SkinningModel::Lbs : passes::SkinningModel::Dqs,
+                  flatten(mesh.positions), flatten(mesh.normals), inf, fit.boneCount(), frames);
     in.sequential = true;
     passes::SkinningPass skin(ctx(), in);
     gpu::Buffer out(ctx(), {"skinned", static_cast<VkDeviceSize>(skin.vertexCount()) * 24,

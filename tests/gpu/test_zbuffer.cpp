@@ -7,8 +7,8 @@
 #include <glm/glm.hpp>
 
 #include "common/readback.h"
-#include "core/error.h"
 #include "common/scene_gpu.h"
+#include "core/error.h"
 #include "gpu/graph_executor.h"
 #include "gpu/queries.h"
 #include "gpu_test.h"
@@ -94,7 +94,8 @@ TEST_F(ZBuffer, OcclusionQueriesCountEveryFragmentWithoutDepthTestAndTheNearestW
   // test (all layers) and the Z-buffer's own image for the nearest layer.
   const Scene scene = builtinScene("quads");
   passes::SceneGpu sg(ctx(), scene, kW, kH);
-  gpu::DescriptorSetLayout setLayout(ctx(), passes::SceneGpu::bindings(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT));
+  gpu::DescriptorSetLayout setLayout(
+      ctx(), passes::SceneGpu::bindings(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT));
   gpu::PipelineLayout layout(ctx(), {setLayout.handle()}, 4);
   gpu::GraphicsPipelineDesc d;
   d.vertexShader = "zbuffer.vert";
@@ -121,8 +122,10 @@ TEST_F(ZBuffer, OcclusionQueriesCountEveryFragmentWithoutDepthTestAndTheNearestW
       "count",
       [&](graph::PassBuilder& b, Data& data) {
         sg.declareReads(b, h);
-        data.color = b.write(b.createImage("scratch", {kW, kH, VK_FORMAT_R8G8B8A8_UNORM}), graph::Access::ColorAttachmentWrite);
-        data.depth = b.write(b.createImage("depth", {kW, kH, VK_FORMAT_D32_SFLOAT}), graph::Access::DepthAttachmentWrite);
+        data.color =
+            b.write(b.createImage("scratch", {kW, kH, VK_FORMAT_R8G8B8A8_UNORM}), graph::Access::ColorAttachmentWrite);
+        data.depth =
+            b.write(b.createImage("depth", {kW, kH, VK_FORMAT_D32_SFLOAT}), graph::Access::DepthAttachmentWrite);
         b.sideEffect();  // the queries are its output
       },
       [&](const Data& data, graph::PassContext& pc) {

@@ -129,8 +129,8 @@ INSTANTIATE_TEST_SUITE_P(Methods, EffectGolden, ::testing::ValuesIn(effectCases(
 });
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ZBufferGolden,
-                         ::testing::Values(GoldenCase{"default", "builtin:default"}, GoldenCase{"cubes", "builtin:cubes"},
-                                           GoldenCase{"quads", "builtin:quads"},
+                         ::testing::Values(GoldenCase{"default", "builtin:default"},
+                                           GoldenCase{"cubes", "builtin:cubes"}, GoldenCase{"quads", "builtin:quads"},
                                            GoldenCase{"engine", "assets/scenes/engine.json"}),
                          [](const auto& info) { return std::string(info.param.name); });
 

@@ -33,14 +33,19 @@ TEST(Graph, CullsPassesNoRootNeeds) {
   ImageHandle color = g.createImage("color", kColor);
   ImageHandle unused = g.createImage("heat", kColor);
   BufferHandle host = g.importBuffer("readback", {64 * 64 * 4});
-  g.addPass<Empty>("draw", [&](PassBuilder& b, Empty&) { b.write(color, Access::ColorAttachmentWrite); },
-                   [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("heatmap", [&](PassBuilder& b, Empty&) { b.write(unused, Access::StorageWriteCompute); },
-                   [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("readback", [&](PassBuilder& b, Empty&) {
+  g.addPass<Empty>(
+      "draw", [&](PassBuilder& b, Empty&) { b.write(color, Access::ColorAttachmentWrite); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "heatmap", [&](PassBuilder& b, Empty&) { b.write(unused, Access::StorageWriteCompute); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "readback",
+      [&](PassBuilder& b, Empty&) {
         b.read(color, Access::TransferSrc);
         b.write(host, Access::TransferDst);
-      }, [](const Empty&, PassContext&) {});
+      },
+      [](const Empty&, PassContext&) {});
   g.compile();
   EXPECT_EQ(orderNames(g), (std::vector<std::string>{"draw", "readback"}));
   EXPECT_TRUE(g.findPass("heatmap")->culled);
@@ -55,11 +60,14 @@ TEST(Graph, SideEffectAndOutputAreRoots) {
   Graph g;
   ImageHandle a = g.createImage("a", kColor);
   ImageHandle b = g.createImage("b", kColor);
-  g.addPass<Empty>("query", [&](PassBuilder& pb, Empty&) { pb.sideEffect(); }, [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("writeA", [&](PassBuilder& pb, Empty&) { pb.write(a, Access::ColorAttachmentWrite); },
-                   [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("writeB", [&](PassBuilder& pb, Empty&) { pb.write(b, Access::ColorAttachmentWrite); },
-                   [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "query", [&](PassBuilder& pb, Empty&) { pb.sideEffect(); }, [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "writeA", [&](PassBuilder& pb, Empty&) { pb.write(a, Access::ColorAttachmentWrite); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "writeB", [&](PassBuilder& pb, Empty&) { pb.write(b, Access::ColorAttachmentWrite); },
+      [](const Empty&, PassContext&) {});
   g.markOutput(b);
   g.compile();
   EXPECT_FALSE(g.findPass("query")->culled);
@@ -71,8 +79,9 @@ TEST(Graph, ImportedWriteIsSideEffectSoUploadIsNotCulled) {
   // A pass that only writes an imported buffer (skinned vertices) must survive (STYLE.md).
   Graph g;
   BufferHandle verts = g.importBuffer("skinned_vertices", {1024});
-  g.addPass<Empty>("skin", [&](PassBuilder& pb, Empty&) { pb.write(verts, Access::StorageWriteCompute); },
-                   [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "skin", [&](PassBuilder& pb, Empty&) { pb.write(verts, Access::StorageWriteCompute); },
+      [](const Empty&, PassContext&) {});
   g.compile();
   EXPECT_FALSE(g.findPass("skin")->culled);
 }
@@ -84,23 +93,30 @@ TEST(Graph, SkinPassWritingImportedVerticesIsKeptAndOrdersTheDraw) {
   Graph g;
   BufferHandle verts = g.importBuffer("scene.vertices", {24 * 100}, ImportState{Access::TransferDst, false});
   BufferHandle bones = g.importBuffer("skin.bones", {48 * 4}, ImportState{Access::TransferDst, false});
-  g.addPass<Empty>("skin", [&](PassBuilder& b, Empty&) {
+  g.addPass<Empty>(
+      "skin",
+      [&](PassBuilder& b, Empty&) {
         b.read(bones, Access::StorageReadCompute);
         b.write(verts, Access::StorageWriteCompute);
-      }, [](const Empty&, PassContext&) {});
+      },
+      [](const Empty&, PassContext&) {});
   g.compile();
   EXPECT_FALSE(g.findPass("skin")->culled);
   EXPECT_EQ(orderNames(g), (std::vector<std::string>{"skin"}));
 
   Graph g2;
   verts = g2.importBuffer("scene.vertices", {24 * 100}, ImportState{Access::TransferDst, false});
-  g2.addPass<Empty>("skin", [&](PassBuilder& b, Empty&) { b.write(verts, Access::StorageWriteCompute); },
-                    [](const Empty&, PassContext&) {});
+  g2.addPass<Empty>(
+      "skin", [&](PassBuilder& b, Empty&) { b.write(verts, Access::StorageWriteCompute); },
+      [](const Empty&, PassContext&) {});
   ImageHandle color;
-  g2.addPass<Empty>("draw", [&](PassBuilder& b, Empty&) {
+  g2.addPass<Empty>(
+      "draw",
+      [&](PassBuilder& b, Empty&) {
         b.read(verts, Access::VertexBuffer);
         color = b.write(b.createImage("color", kColor), Access::ColorAttachmentWrite);
-      }, [](const Empty&, PassContext&) {});
+      },
+      [](const Empty&, PassContext&) {});
   g2.markOutput(color);
   g2.compile();
   EXPECT_EQ(orderNames(g2), (std::vector<std::string>{"skin", "draw"}));
@@ -118,16 +134,23 @@ TEST(Graph, ProducersOfLivePassesAreKeptTransitively) {
   BufferHandle counts = g.createBuffer("counts", {256});
   BufferHandle offsets = g.createBuffer("offsets", {256});
   ImageHandle color = g.createImage("color", kColor);
-  g.addPass<Empty>("count", [&](PassBuilder& b, Empty&) { b.write(counts, Access::StorageReadWriteFragment); },
-                   [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("prefix", [&](PassBuilder& b, Empty&) {
+  g.addPass<Empty>(
+      "count", [&](PassBuilder& b, Empty&) { b.write(counts, Access::StorageReadWriteFragment); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "prefix",
+      [&](PassBuilder& b, Empty&) {
         b.read(counts, Access::StorageReadCompute);
         b.write(offsets, Access::StorageWriteCompute);
-      }, [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("resolve", [&](PassBuilder& b, Empty&) {
+      },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "resolve",
+      [&](PassBuilder& b, Empty&) {
         b.read(offsets, Access::StorageReadFragment);
         b.write(color, Access::ColorAttachmentWrite);
-      }, [](const Empty&, PassContext&) {});
+      },
+      [](const Empty&, PassContext&) {});
   g.markOutput(color);
   g.compile();
   EXPECT_EQ(orderNames(g), (std::vector<std::string>{"count", "prefix", "resolve"}));
@@ -138,10 +161,13 @@ TEST(Graph, ReadingAnUnwrittenTransientIsAnError) {
   Graph g;
   BufferHandle b = g.createBuffer("nothing", {16});
   ImageHandle c = g.createImage("c", kColor);
-  g.addPass<Empty>("reader", [&](PassBuilder& pb, Empty&) {
+  g.addPass<Empty>(
+      "reader",
+      [&](PassBuilder& pb, Empty&) {
         pb.read(b, Access::StorageReadFragment);
         pb.write(c, Access::ColorAttachmentWrite);
-      }, [](const Empty&, PassContext&) {});
+      },
+      [](const Empty&, PassContext&) {});
   g.markOutput(c);
   EXPECT_THROW(g.compile(), strata::Error);
 }
@@ -149,10 +175,14 @@ TEST(Graph, ReadingAnUnwrittenTransientIsAnError) {
 TEST(Graph, DuplicatePassNamesAndMismatchedAccessAreRejected) {
   Graph g;
   ImageHandle c = g.createImage("c", kColor);
-  g.addPass<Empty>("p", [&](PassBuilder&, Empty&) {}, [](const Empty&, PassContext&) {});
-  EXPECT_THROW(g.addPass<Empty>("p", [&](PassBuilder&, Empty&) {}, [](const Empty&, PassContext&) {}), strata::Error);
-  EXPECT_THROW(g.addPass<Empty>("q", [&](PassBuilder& b, Empty&) { b.read(c, Access::ColorAttachmentWrite); },
-                                [](const Empty&, PassContext&) {}),
+  g.addPass<Empty>(
+      "p", [&](PassBuilder&, Empty&) {}, [](const Empty&, PassContext&) {});
+  EXPECT_THROW(g.addPass<Empty>(
+                   "p", [&](PassBuilder&, Empty&) {}, [](const Empty&, PassContext&) {}),
+               strata::Error);
+  EXPECT_THROW(g.addPass<Empty>(
+                   "q", [&](PassBuilder& b, Empty&) { b.read(c, Access::ColorAttachmentWrite); },
+                   [](const Empty&, PassContext&) {}),
                strata::Error);
 }
 
@@ -161,18 +191,27 @@ TEST(Graph, BarriersFromTheAccessTable) {
   ImageHandle color = g.createImage("color", kColor);
   ImageHandle depth = g.createImage("depth", kDepth);
   BufferHandle host = g.importBuffer("host", {64 * 64 * 4});
-  g.addPass<Empty>("draw", [&](PassBuilder& b, Empty&) {
+  g.addPass<Empty>(
+      "draw",
+      [&](PassBuilder& b, Empty&) {
         b.write(color, Access::ColorAttachmentWrite);
         b.write(depth, Access::DepthAttachmentWrite);
-      }, [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("copy", [&](PassBuilder& b, Empty&) {
+      },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "copy",
+      [&](PassBuilder& b, Empty&) {
         b.read(color, Access::TransferSrc);
         b.write(host, Access::TransferDst);
-      }, [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("host", [&](PassBuilder& b, Empty&) {
+      },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "host",
+      [&](PassBuilder& b, Empty&) {
         b.read(host, Access::HostRead);
         b.sideEffect();
-      }, [](const Empty&, PassContext&) {});
+      },
+      [](const Empty&, PassContext&) {});
   g.compile();
 
   // First use of a transient image: UNDEFINED -> attachment layout, nothing to wait for.
@@ -206,18 +245,25 @@ TEST(Graph, StorageImagesAreBufferLikeAndReadsAfterReadsNeedNoBarrier) {
   Graph g;
   ImageHandle counter = g.createImage("counter", {64, 64, VK_FORMAT_R32_UINT});
   ImageHandle out = g.createImage("out", kColor);
-  g.addPass<Empty>("clear", [&](PassBuilder& b, Empty&) { b.write(counter, Access::TransferDst); },
-                   [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("count", [&](PassBuilder& b, Empty&) { b.write(counter, Access::StorageReadWriteFragment); },
-                   [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("store", [&](PassBuilder& b, Empty&) { b.write(counter, Access::StorageReadWriteFragment); },
-                   [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("resolveA", [&](PassBuilder& b, Empty&) { b.read(counter, Access::StorageReadFragment); },
-                   [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("resolveB", [&](PassBuilder& b, Empty&) {
+  g.addPass<Empty>(
+      "clear", [&](PassBuilder& b, Empty&) { b.write(counter, Access::TransferDst); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "count", [&](PassBuilder& b, Empty&) { b.write(counter, Access::StorageReadWriteFragment); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "store", [&](PassBuilder& b, Empty&) { b.write(counter, Access::StorageReadWriteFragment); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "resolveA", [&](PassBuilder& b, Empty&) { b.read(counter, Access::StorageReadFragment); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "resolveB",
+      [&](PassBuilder& b, Empty&) {
         b.read(counter, Access::StorageReadFragment);
         b.write(out, Access::ColorAttachmentWrite);
-      }, [](const Empty&, PassContext&) {});
+      },
+      [](const Empty&, PassContext&) {});
   g.markOutput(out);
   g.compile();
   // resolveA has no output: culled. The rest run in order.
@@ -236,20 +282,30 @@ TEST(Graph, ReadInANewStageAfterAWriteGetsItsOwnBarrier) {
   Graph g;
   BufferHandle verts = g.createBuffer("verts", {1024});
   ImageHandle out = g.createImage("out", kColor);
-  g.addPass<Empty>("skin", [&](PassBuilder& b, Empty&) { b.write(verts, Access::StorageWriteCompute); },
-                   [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("fetchFrag", [&](PassBuilder& b, Empty&) {
+  g.addPass<Empty>(
+      "skin", [&](PassBuilder& b, Empty&) { b.write(verts, Access::StorageWriteCompute); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "fetchFrag",
+      [&](PassBuilder& b, Empty&) {
         b.read(verts, Access::StorageReadFragment);
         b.write(out, Access::ColorAttachmentWrite);
-      }, [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("fetchVert", [&](PassBuilder& b, Empty&) {
+      },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "fetchVert",
+      [&](PassBuilder& b, Empty&) {
         b.read(verts, Access::VertexBuffer);
         b.write(out, Access::ColorAttachmentReadWrite);
-      }, [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("fetchFrag2", [&](PassBuilder& b, Empty&) {
+      },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "fetchFrag2",
+      [&](PassBuilder& b, Empty&) {
         b.read(verts, Access::StorageReadFragment);
         b.write(out, Access::ColorAttachmentReadWrite);
-      }, [](const Empty&, PassContext&) {});
+      },
+      [](const Empty&, PassContext&) {});
   g.markOutput(out);
   g.compile();
   ASSERT_NE(barrierFor(g, "fetchFrag", verts.index), nullptr);
@@ -266,12 +322,16 @@ TEST(Graph, ReadInANewStageAfterAWriteGetsItsOwnBarrier) {
 TEST(Graph, WriteAfterReadIsAnExecutionDependency) {
   Graph g;
   BufferHandle buf = g.importBuffer("buf", {64}, ImportState{Access::TransferDst, false});
-  g.addPass<Empty>("read", [&](PassBuilder& b, Empty&) {
+  g.addPass<Empty>(
+      "read",
+      [&](PassBuilder& b, Empty&) {
         b.read(buf, Access::StorageReadCompute);
         b.sideEffect();
-      }, [](const Empty&, PassContext&) {});
-  g.addPass<Empty>("overwrite", [&](PassBuilder& b, Empty&) { b.write(buf, Access::TransferDst); },
-                   [](const Empty&, PassContext&) {});
+      },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "overwrite", [&](PassBuilder& b, Empty&) { b.write(buf, Access::TransferDst); },
+      [](const Empty&, PassContext&) {});
   g.compile();
   const Barrier* r = barrierFor(g, "read", buf.index);
   ASSERT_NE(r, nullptr);  // the imported state was a transfer write
@@ -290,13 +350,15 @@ TEST(Graph, NoDeviceBackendRunsOnlyLivePassesInOrder) {
   struct Data {
     ImageHandle target;
   };
-  g.addPass<Data>("heat", [&](PassBuilder& b, Data& d) { d.target = b.write(heat, Access::ColorAttachmentWrite); },
-                  [&](const Data&, PassContext& ctx) { calls.push_back(ctx.passName()); });
-  g.addPass<Data>("draw", [&](PassBuilder& b, Data& d) { d.target = b.write(color, Access::ColorAttachmentWrite); },
-                  [&](const Data& d, PassContext& ctx) {
-                    EXPECT_EQ(d.target, color);
-                    calls.push_back(ctx.passName());
-                  });
+  g.addPass<Data>(
+      "heat", [&](PassBuilder& b, Data& d) { d.target = b.write(heat, Access::ColorAttachmentWrite); },
+      [&](const Data&, PassContext& ctx) { calls.push_back(ctx.passName()); });
+  g.addPass<Data>(
+      "draw", [&](PassBuilder& b, Data& d) { d.target = b.write(color, Access::ColorAttachmentWrite); },
+      [&](const Data& d, PassContext& ctx) {
+        EXPECT_EQ(d.target, color);
+        calls.push_back(ctx.passName());
+      });
   g.markOutput(color);
   const auto ran = executeWithoutDevice(g);
   EXPECT_EQ(ran, (std::vector<std::string>{"draw"}));

@@ -78,13 +78,16 @@ TEST(SceneFile, BadInputIsNamedPrecisely) {
   EXPECT_NE(parse(R"({"meshes": {"c": {"generator": "cube"}}, "objects": [{"mesh": "c", "colour": [1,1,1]}]})")
                 .find("unknown key 'colour'"),
             std::string::npos);
-  EXPECT_NE(parse(R"({"meshes": {"c": {"generator": "cube"}}, "objects": [{"mesh": "c", "scale": 0}]})").find("zero scale"),
+  EXPECT_NE(
+      parse(R"({"meshes": {"c": {"generator": "cube"}}, "objects": [{"mesh": "c", "scale": 0}]})").find("zero scale"),
+      std::string::npos);
+  EXPECT_NE(parse(R"({"meshes": {"c": {"obj": "missing.obj"}}, "objects": [{"mesh": "c"}]})")
+                .find("missing.obj: cannot open"),
             std::string::npos);
-  EXPECT_NE(parse(R"({"meshes": {"c": {"obj": "missing.obj"}}, "objects": [{"mesh": "c"}]})").find("missing.obj: cannot open"),
-            std::string::npos);
-  EXPECT_NE(parse(R"({"meshes": {"c": {"generator": "cube"}}, "objects": [{"mesh": "c"}], "camera": {"eye": [0, 0, 0]}})")
-                .find("eye and target coincide"),
-            std::string::npos);
+  EXPECT_NE(
+      parse(R"({"meshes": {"c": {"generator": "cube"}}, "objects": [{"mesh": "c"}], "camera": {"eye": [0, 0, 0]}})")
+          .find("eye and target coincide"),
+      std::string::npos);
   EXPECT_NE(parse(R"({"meshes": {"c": {"generator": "parallel_quads", "n": 1.5}}, "objects": [{"mesh": "c"}]})")
                 .find("expected an integer"),
             std::string::npos);
@@ -92,7 +95,8 @@ TEST(SceneFile, BadInputIsNamedPrecisely) {
 
 TEST(SceneFile, RelativeMeshPathsResolveAgainstTheSceneFile) {
   tempFile("sub/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  const fs::path scene = tempFile("sub/scene.json", R"({"meshes": {"t": {"obj": "tri.obj"}}, "objects": [{"mesh": "t"}]})");
+  const fs::path scene =
+      tempFile("sub/scene.json", R"({"meshes": {"t": {"obj": "tri.obj"}}, "objects": [{"mesh": "t"}]})");
   const Scene s = loadScene(scene.string());
   EXPECT_EQ(s.triangleCount(), 1u);
   EXPECT_EQ(s.meshes[0].normals.size(), 3u);
@@ -108,8 +112,9 @@ TEST(Ply, AsciiAndBinaryCubesLoad) {
 }
 
 TEST(Ply, TruncatedAndMalformedFilesAreRejected) {
-  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                             "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   EXPECT_NE(errorOf([&] { parsePly(header + "0 0 0\n1 0 0\n", "t.ply"); }).find("t.ply: truncated"), std::string::npos);
   EXPECT_NE(errorOf([&] { parsePly(header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "t.ply"); }).find("out of range"),
             std::string::npos);
@@ -118,8 +123,9 @@ TEST(Ply, TruncatedAndMalformedFilesAreRejected) {
   EXPECT_NE(errorOf([&] { parsePly("ply\nformat ascii 1.0\n", "t.ply"); }).find("end_header"), std::string::npos);
   EXPECT_NE(errorOf([&] { parsePly("solid x\n", "t.ply"); }).find("not a PLY"), std::string::npos);
   // A binary body cut short.
-  std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string bin =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
   bin += std::string(20, '\0');
   EXPECT_NE(errorOf([&] { parsePly(bin, "b.ply"); }).find("b.ply: truncated"), std::string::npos);
 }

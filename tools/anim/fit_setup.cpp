@@ -18,7 +18,8 @@ int parseInt(const char* cmd, const std::string& opt, const std::string& v, int 
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != v.size() || x < lo) throw InputError(cmd, opt + " expects an integer >= " + std::to_string(lo) + ", got '" + v + "'");
+  if (used != v.size() || x < lo)
+    throw InputError(cmd, opt + " expects an integer >= " + std::to_string(lo) + ", got '" + v + "'");
   return x;
 }
 
@@ -48,28 +49,41 @@ bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::
     if (i + 1 >= args.size()) throw InputError(cmd, "option " + a + " needs a value");
     return args[++i];
   };
-  if (a == "--anim") s.dir = value();
-  else if (a == "--bones") s.bones = parseInt(cmd, a, value(), 1);
-  else if (a == "--poses") s.poses = parseInt(cmd, a, value(), 1);
-  else if (a == "--segments") s.segFile = value();
-  else if (a == "--open-loop") s.fo.closedLoop = false;
-  else if (a == "--refine") s.fo.refineSweeps = parseInt(cmd, a, value(), 0);
-  else if (a == "--dqs-iterations") s.fo.dqsIterations = parseInt(cmd, a, value(), 0);
+  if (a == "--anim")
+    s.dir = value();
+  else if (a == "--bones")
+    s.bones = parseInt(cmd, a, value(), 1);
+  else if (a == "--poses")
+    s.poses = parseInt(cmd, a, value(), 1);
+  else if (a == "--segments")
+    s.segFile = value();
+  else if (a == "--open-loop")
+    s.fo.closedLoop = false;
+  else if (a == "--refine")
+    s.fo.refineSweeps = parseInt(cmd, a, value(), 0);
+  else if (a == "--dqs-iterations")
+    s.fo.dqsIterations = parseInt(cmd, a, value(), 0);
   else if (a == "--weights") {
     s.weightsSource = value();
     if (s.weightsSource != "segments" && s.weightsSource != "ground-truth")
       throw InputError(cmd, "--weights expects segments or ground-truth, got '" + s.weightsSource + "'");
   } else if (a == "--method") {
     const std::string& v = value();
-    if (v == "rest") s.fo.method = FitMethod::RestPose;
-    else if (v == "p2p") s.fo.method = FitMethod::PoseToPose;
-    else throw InputError(cmd, "--method expects rest or p2p, got '" + v + "'");
+    if (v == "rest")
+      s.fo.method = FitMethod::RestPose;
+    else if (v == "p2p")
+      s.fo.method = FitMethod::PoseToPose;
+    else
+      throw InputError(cmd, "--method expects rest or p2p, got '" + v + "'");
     s.methodSet = true;
   } else if (a == "--model") {
     const std::string& v = value();
-    if (v == "lbs") s.fo.model = SkinModel::Lbs;
-    else if (v == "dqs") s.fo.model = SkinModel::Dqs;
-    else throw InputError(cmd, "--model expects lbs or dqs, got '" + v + "'");
+    if (v == "lbs")
+      s.fo.model = SkinModel::Lbs;
+    else if (v == "dqs")
+      s.fo.model = SkinModel::Dqs;
+    else
+      throw InputError(cmd, "--model expects lbs or dqs, got '" + v + "'");
     s.modelSet = true;
   } else {
     return false;

@@ -9,8 +9,10 @@ namespace {
 int runInfo(const std::vector<std::string>& args) {
   std::string dir;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--anim" && i + 1 < args.size()) dir = args[++i];
-    else throw strata::InputError("strata-anim info", "unknown or incomplete option '" + args[i] + "'");
+    if (args[i] == "--anim" && i + 1 < args.size())
+      dir = args[++i];
+    else
+      throw strata::InputError("strata-anim info", "unknown or incomplete option '" + args[i] + "'");
   }
   if (dir.empty()) throw strata::InputError("strata-anim info", "--anim DIR is required");
   const auto a = strata::anim::loadObjSequence(dir);

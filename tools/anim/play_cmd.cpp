@@ -40,7 +40,8 @@ Mesh meshOf(const Eigen::Matrix3Xd& pos, const Eigen::Matrix3Xi& faces, const st
   m.name = name;
   m.positions.reserve(static_cast<size_t>(pos.cols()));
   for (int v = 0; v < pos.cols(); ++v)
-    m.positions.emplace_back(static_cast<float>(pos(0, v)), static_cast<float>(pos(1, v)), static_cast<float>(pos(2, v)));
+    m.positions.emplace_back(static_cast<float>(pos(0, v)), static_cast<float>(pos(1, v)),
+                             static_cast<float>(pos(2, v)));
   for (int f = 0; f < faces.cols(); ++f)
     for (int k = 0; k < 3; ++k) m.indices.push_back(static_cast<uint32_t>(faces(k, f)));
   computeNormals(m);
@@ -58,8 +59,8 @@ std::vector<float> interleave(const Mesh& m) {
   std::vector<float> out;
   out.reserve(6 * m.positions.size());
   for (size_t i = 0; i < m.positions.size(); ++i)
-    out.insert(out.end(), {m.positions[i].x, m.positions[i].y, m.positions[i].z, m.normals[i].x, m.normals[i].y,
-                           m.normals[i].z});
+    out.insert(out.end(),
+               {m.positions[i].x, m.positions[i].y, m.positions[i].z, m.normals[i].x, m.normals[i].y, m.normals[i].z});
   return out;
 }
 
@@ -75,7 +76,8 @@ passes::SkinningInput skinningInput(const SkinFit& fit, const Mesh& rest) {
   in.weights = inf.weight;
   in.boneCount = static_cast<uint32_t>(fit.boneCount());
   for (const BonePose& pose : fit.transforms) {
-    const std::vector<float> f = fit.model == SkinModel::Lbs ? packBoneMatrices(pose) : packDualQuats(toDualQuats(pose));
+    const std::vector<float> f =
+        fit.model == SkinModel::Lbs ? packBoneMatrices(pose) : packDualQuats(toDualQuats(pose));
     in.frames.insert(in.frames.end(), f.begin(), f.end());
   }
   in.sequential = fit.method == FitMethod::PoseToPose;
@@ -117,11 +119,16 @@ int runPlay(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (parseFitOption(kCmd, args, i, setup)) continue;
-    if (a == "--out") outDir = value();
-    else if (a == "--frames") frames = parseFrames(value());
-    else if (a == "--size") parseSize(value(), width, height);
-    else if (a == "--validation") validation = true;
-    else throw InputError(kCmd, "unknown option '" + a + "'");
+    if (a == "--out")
+      outDir = value();
+    else if (a == "--frames")
+      frames = parseFrames(value());
+    else if (a == "--size")
+      parseSize(value(), width, height);
+    else if (a == "--validation")
+      validation = true;
+    else
+      throw InputError(kCmd, "unknown option '" + a + "'");
   }
   checkFitSetup(kCmd, setup);
   if (outDir.empty()) throw InputError(kCmd, "--out DIR is required (the PNG frames go there)");
@@ -137,8 +144,9 @@ int runPlay(const std::vector<std::string>& args) {
   const SkinFit& fit = fa.fit;
   if (frames.last < 0) frames.last = anim.poseCount();
   if (frames.last > anim.poseCount())
-    throw InputError(kCmd, "--frames " + std::to_string(frames.first) + ":" + std::to_string(frames.last) + ": the animation has " +
-                               std::to_string(anim.poseCount()) + " poses (0.." + std::to_string(anim.poseCount() - 1) + ")");
+    throw InputError(kCmd, "--frames " + std::to_string(frames.first) + ":" + std::to_string(frames.last) +
+                               ": the animation has " + std::to_string(anim.poseCount()) + " poses (0.." +
+                               std::to_string(anim.poseCount() - 1) + ")");
   const std::vector<Eigen::Matrix3Xd> cpu = reproduce(fit);  // the CPU reference of every frame
   const SkinError err = skinError(anim.rest, anim.poses, cpu);
   std::printf("  E_RMS           %8.4f  distortion %.4f %%\n", err.erms, err.distortion);
@@ -156,7 +164,8 @@ int runPlay(const std::vector<std::string>& args) {
     lo = lo.cwiseMin(anim.poses[static_cast<size_t>(t)].rowwise().minCoeff());
     hi = hi.cwiseMax(anim.poses[static_cast<size_t>(t)].rowwise().maxCoeff());
   }
-  const glm::vec3 glo(lo.x(), lo.y(), lo.z()), ghi(hi.x(), hi.y(), hi.z()), ext = ghi - glo, centre = 0.5f * (glo + ghi);
+  const glm::vec3 glo(lo.x(), lo.y(), lo.z()), ghi(hi.x(), hi.y(), hi.z()), ext = ghi - glo,
+                                                                            centre = 0.5f * (glo + ghi);
   // y is up; look along the narrower horizontal axis so the wider one runs across the screen.
   const bool acrossX = ext.x >= ext.z;
   const glm::vec3 right = acrossX ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, -1);
@@ -189,7 +198,7 @@ int runPlay(const std::vector<std::string>& args) {
   const auto h = sg.importInto(g);
   const auto sh = skin.importInto(g);
   skin.build(g, sh, h.vertices, sg.meshFirstVertex(1));  // StorageWriteCompute on the vertex buffer
-  const auto color = zbuffer.build(g, sg, h);             // reads it as VertexBuffer: barrier derived
+  const auto color = zbuffer.build(g, sg, h);            // reads it as VertexBuffer: barrier derived
   passes::Readback rb(ctx, g, color);
   gpu::GraphExecutor ex(ctx, g);
   sg.bind(ex, h);
@@ -214,15 +223,16 @@ int runPlay(const std::vector<std::string>& args) {
     const float* vf = reinterpret_cast<const float*>(bytes.data()) + 6 * static_cast<size_t>(first);
     double e = 0;
     for (uint32_t v = 0; v < count; ++v)
-      for (int k = 0; k < 3; ++k) e = std::max(e, std::abs(vf[6 * v + static_cast<uint32_t>(k)] - cpu[static_cast<size_t>(t)](k, v)));
+      for (int k = 0; k < 3; ++k)
+        e = std::max(e, std::abs(vf[6 * v + static_cast<uint32_t>(k)] - cpu[static_cast<size_t>(t)](k, v)));
     worst = std::max(worst, e);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.png", t);
     writePng((std::filesystem::path(outDir) / name).string(), rb.image());
     ++written;
   }
-  std::printf("  render          %8.3f s  %d frames (skin pass %.3f ms GPU in all), GPU vs CPU max |dv| %.2e\n", sw.lap(),
-              written, gpuTime, worst);
+  std::printf("  render          %8.3f s  %d frames (skin pass %.3f ms GPU in all), GPU vs CPU max |dv| %.2e\n",
+              sw.lap(), written, gpuTime, worst);
   std::printf("frames %d..%d -> %s/frame_NNNN.png (left: original, right: fitted)\n", frames.first, frames.last - 1,
               outDir.c_str());
   if (validation) {

@@ -13,10 +13,10 @@
 #include "anim/mesh_animation.h"
 #include "anim/segmentation.h"
 #include "anim/segmentation_io.h"
-#include "segment_render.h"
 #include "anim/subdivision.h"
 #include "command.h"
 #include "core/error.h"
+#include "segment_render.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -51,7 +51,8 @@ int parseInt(const std::string& opt, const std::string& v, int lo, int hi) {
     if (used != v.size() || x < lo || x > hi) throw std::invalid_argument(v);
     return static_cast<int>(x);
   } catch (const std::exception&) {
-    throw strata::InputError(opt, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
+    throw strata::InputError(
+        opt, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
   }
 }
 
@@ -94,31 +95,51 @@ int runSegment(const std::vector<std::string>& args) {
     if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
       return 0;
-    } else if (a == "--anim") dir = value();
-    else if (a == "--gltf") gltf = value();
-    else if (a == "--gltf-poses") bake.poses = parseInt(a, value(), 1, 10000);
-    else if (a == "--clusters") o.partition.clusters = parseInt(a, value(), 1, 100000);
-    else if (a == "--h") o.h = parseHList(value());
-    else if (a == "--method") o.partition.method = parsePartitionMethod(value());
-    else if (a == "--feature") o.feature.kind = parseFeatureKind(value());
+    } else if (a == "--anim")
+      dir = value();
+    else if (a == "--gltf")
+      gltf = value();
+    else if (a == "--gltf-poses")
+      bake.poses = parseInt(a, value(), 1, 10000);
+    else if (a == "--clusters")
+      o.partition.clusters = parseInt(a, value(), 1, 100000);
+    else if (a == "--h")
+      o.h = parseHList(value());
+    else if (a == "--method")
+      o.partition.method = parsePartitionMethod(value());
+    else if (a == "--feature")
+      o.feature.kind = parseFeatureKind(value());
     else if (a == "--reference") {
       const std::string& r = value();
-      if (r == "rest") o.feature.reference = ReferencePose::Rest;
-      else if (r == "previous") o.feature.reference = ReferencePose::Previous;
-      else throw strata::InputError(a, "expected rest or previous, got '" + r + "'");
-    } else if (a == "--poses") poseLimit = parseInt(a, value(), 1, 1 << 30);
-    else if (a == "--subdivide-to") subdivideTo = parseInt(a, value(), 1, 50'000'000);
+      if (r == "rest")
+        o.feature.reference = ReferencePose::Rest;
+      else if (r == "previous")
+        o.feature.reference = ReferencePose::Previous;
+      else
+        throw strata::InputError(a, "expected rest or previous, got '" + r + "'");
+    } else if (a == "--poses")
+      poseLimit = parseInt(a, value(), 1, 1 << 30);
+    else if (a == "--subdivide-to")
+      subdivideTo = parseInt(a, value(), 1, 50'000'000);
     else if (a == "--threads") {
       o.partition.threads = parseInt(a, value(), 0, 1024);
       o.feature.threads = o.partition.threads;
-    } else if (a == "--out") out = value();
-    else if (a == "--with-poses") withPoses = true;
-    else if (a == "--realtime") o.realtime = true;
-    else if (a == "--rounds") o.cleaningRounds = parseInt(a, value(), 0, 1 << 30);
-    else if (a == "--export-frames") exportDir = value();
-    else if (a == "--png") pngDir = value();
-    else if (a == "--frames") framesArg = value();
-    else throw strata::InputError(kCmd, "unknown option '" + a + "' (see --help)");
+    } else if (a == "--out")
+      out = value();
+    else if (a == "--with-poses")
+      withPoses = true;
+    else if (a == "--realtime")
+      o.realtime = true;
+    else if (a == "--rounds")
+      o.cleaningRounds = parseInt(a, value(), 0, 1 << 30);
+    else if (a == "--export-frames")
+      exportDir = value();
+    else if (a == "--png")
+      pngDir = value();
+    else if (a == "--frames")
+      framesArg = value();
+    else
+      throw strata::InputError(kCmd, "unknown option '" + a + "' (see --help)");
   }
   if (dir.empty() == gltf.empty()) throw strata::InputError(kCmd, "give one of --anim DIR or --gltf FILE (see --help)");
 
@@ -130,7 +151,8 @@ int runSegment(const std::vector<std::string>& args) {
 
   std::vector<int> frames;
   if (!framesArg.empty())
-    for (const std::string& s : splitList(framesArg)) frames.push_back(parseInt("--frames", s, 0, anim.poseCount() - 1));
+    for (const std::string& s : splitList(framesArg))
+      frames.push_back(parseInt("--frames", s, 0, anim.poseCount() - 1));
   else
     frames = {0, anim.poseCount() / 2, anim.poseCount() - 1};
 
@@ -139,7 +161,8 @@ int runSegment(const std::vector<std::string>& args) {
   if (longRun)
     o.partition.progress = [tty = isatty(fileno(stderr)) != 0](int done, int total) {
       // On a terminal one line rewritten in place; in a log every quarter.
-      if (tty) std::fprintf(stderr, "\rclustering poses %d/%d", done, total);
+      if (tty)
+        std::fprintf(stderr, "\rclustering poses %d/%d", done, total);
       else if (done == total || (4 * done / total) != (4 * (done - 1) / total))
         std::fprintf(stderr, "clustering poses %d/%d\n", done, total);
       if (tty && done == total) std::fputc('\n', stderr);
@@ -167,9 +190,11 @@ int runSegment(const std::vector<std::string>& args) {
               labelCount(r.baselineKMeans), labelCount(r.baselineGrowing));
   std::printf("  total off-line:      %.4f (feature + clustering + over-segmentation + cleaning)\n", t.totalOffline());
   if (o.realtime)
-    std::printf("  real-time replay:    %.4f (join + clean h=%g at each of %d arrivals; %.4f per pose; + feature and clustering %.4f per pose)\n",
-                t.realtime, o.h.front(), anim.poseCount(), t.realtime / anim.poseCount(),
-                (t.feature + t.clustering) / anim.poseCount());
+    std::printf(
+        "  real-time replay:    %.4f (join + clean h=%g at each of %d arrivals; %.4f per pose; + feature and "
+        "clustering %.4f per pose)\n",
+        t.realtime, o.h.front(), anim.poseCount(), t.realtime / anim.poseCount(),
+        (t.feature + t.clustering) / anim.poseCount());
 
   if (!out.empty()) {
     SegmentationJsonInfo info;
@@ -188,11 +213,12 @@ int runSegment(const std::vector<std::string>& args) {
       char name[64];
       const Eigen::Matrix3Xd& x = anim.poses[static_cast<std::size_t>(fr)];
       std::snprintf(name, sizeof name, "frame%04d_pose.ply", fr);
-      writeColouredPly((fs::path(exportDir) / name).string(), x, anim.faces, r.posePartitions[static_cast<std::size_t>(fr)],
-               r.poseColours[static_cast<std::size_t>(fr)]);
+      writeColouredPly((fs::path(exportDir) / name).string(), x, anim.faces,
+                       r.posePartitions[static_cast<std::size_t>(fr)], r.poseColours[static_cast<std::size_t>(fr)]);
       for (std::size_t k = 0; k < r.resolutions.size(); ++k) {
         std::snprintf(name, sizeof name, "frame%04d_res%zu.ply", fr, k);
-        writeColouredPly((fs::path(exportDir) / name).string(), x, anim.faces, r.resolutions[k].segments, r.resolutions[k].colours);
+        writeColouredPly((fs::path(exportDir) / name).string(), x, anim.faces, r.resolutions[k].segments,
+                         r.resolutions[k].colours);
       }
     }
     std::printf("wrote %zu PLY files to %s\n", frames.size() * (1 + r.resolutions.size()), exportDir.c_str());
@@ -215,5 +241,6 @@ int runSegment(const std::vector<std::string>& args) {
   return 0;
 }
 
-const strata::tools::RegisterAnimCommand reg("segment", {"multi-resolution segmentation (thesis ch. 3), JSON + timings", runSegment});
+const strata::tools::RegisterAnimCommand reg("segment", {"multi-resolution segmentation (thesis ch. 3), JSON + timings",
+                                                         runSegment});
 }  // namespace

@@ -14,9 +14,9 @@
 namespace strata::tools {
 
 struct SegmentFrame {
-  std::string file;                 // PNG path
+  std::string file;  // PNG path
   const Eigen::Matrix3Xd* positions;
-  const anim::Partition* labels;    // per vertex
+  const anim::Partition* labels;  // per vertex
   const anim::SegmentColours* colours;
 };
 

@@ -37,10 +37,13 @@ void renderSegmentFrames(const Eigen::Matrix3Xi& faces, const std::vector<Segmen
           scene.meshes.back().positions.emplace_back(static_cast<float>((*fr.positions)(0, v)),
                                                      static_cast<float>((*fr.positions)(1, v)),
                                                      static_cast<float>((*fr.positions)(2, v)));
-        const anim::Rgb c = static_cast<size_t>(l) < fr.colours->colour.size() ? fr.colours->colour[static_cast<size_t>(l)]
-                                                                              : anim::Rgb{0.5f, 0.5f, 0.5f};
-        scene.objects.push_back(SceneObject{"segment" + std::to_string(l), static_cast<uint32_t>(scene.meshes.size() - 1),
-                                            glm::mat4(1.0f), {c.r, c.g, c.b, 1.0f}});
+        const anim::Rgb c = static_cast<size_t>(l) < fr.colours->colour.size()
+                                ? fr.colours->colour[static_cast<size_t>(l)]
+                                : anim::Rgb{0.5f, 0.5f, 0.5f};
+        scene.objects.push_back(SceneObject{"segment" + std::to_string(l),
+                                            static_cast<uint32_t>(scene.meshes.size() - 1),
+                                            glm::mat4(1.0f),
+                                            {c.r, c.g, c.b, 1.0f}});
       }
       Mesh& m = scene.meshes[static_cast<size_t>(meshOf[static_cast<size_t>(l)])];
       for (int k = 0; k < 3; ++k) m.indices.push_back(static_cast<uint32_t>(faces(k, t)));

@@ -15,8 +15,8 @@
 #include "anim/mesh_animation.h"
 #include "anim/skin_error.h"
 #include "command.h"
-#include "fit_setup.h"
 #include "core/error.h"
+#include "fit_setup.h"
 
 namespace {
 using namespace strata::anim;
@@ -36,14 +36,18 @@ int runSkin(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (parseFitOption(kCmd, args, i, setup)) continue;
-    if (a == "--out") out = value();
+    if (a == "--out")
+      out = value();
     else if (a == "--corrections") {
       std::stringstream ss(value());
       std::string item;
       while (std::getline(ss, item, ',')) {
-        if (item == "vertex") vertexCorr = true;
-        else if (item == "weights") weightCorr = true;
-        else if (item != "none") throw InputError(kCmd, "--corrections expects a list of vertex,weights, got '" + item + "'");
+        if (item == "vertex")
+          vertexCorr = true;
+        else if (item == "weights")
+          weightCorr = true;
+        else if (item != "none")
+          throw InputError(kCmd, "--corrections expects a list of vertex,weights, got '" + item + "'");
       }
     } else if (a == "--fps") {
       try {
@@ -75,8 +79,10 @@ int runSkin(const std::vector<std::string>& args) {
   if (weightCorr) {
     const CorrectionReport r = correctWeights(fit, anim.poses);
     char note[64] = "";
-    if (!r.accepted) std::snprintf(note, sizeof note, "  (raised the error: undone)");
-    else if (r.step < 1.0) std::snprintf(note, sizeof note, "  (%.2f of the correction kept)", r.step);
+    if (!r.accepted)
+      std::snprintf(note, sizeof note, "  (raised the error: undone)");
+    else if (r.step < 1.0)
+      std::snprintf(note, sizeof note, "  (%.2f of the correction kept)", r.step);
     std::printf("  weight corr.    %8.3f s  E_RMS %.4f -> %.4f%s\n", sw.lap(), r.ermsBefore, r.ermsAfter, note);
   }
   if (vertexCorr) {
@@ -88,7 +94,8 @@ int runSkin(const std::vector<std::string>& args) {
   const GltfExportReport g = exportGltf(out, fit, anim.faces, anim.rest, anim.poses, go);
   std::printf("  export          %8.3f s  %s (%d bones, %d keys%s, glTF-viewer E_RMS %.4f)\n", sw.lap(), out.c_str(),
               g.bones, g.poses, g.projected ? ", p2p projected to rest-pose bones" : "", g.exportErms);
-  std::printf("E_RMS %.4f  distortion %.4f %%  max vertex error %.5f (unit sphere)\n", e.erms, e.distortion, e.maxVertex);
+  std::printf("E_RMS %.4f  distortion %.4f %%  max vertex error %.5f (unit sphere)\n", e.erms, e.distortion,
+              e.maxVertex);
   return 0;
 }
 

@@ -4,10 +4,10 @@
 #include <chrono>
 #include <cmath>
 
-#include "common/fragment_capture.h"
-#include "common/readback.h"
 #include <algorithm>
 #include <cstring>
+#include "common/fragment_capture.h"
+#include "common/readback.h"
 #include "gpu/graph_executor.h"
 
 namespace strata::tools {
@@ -103,7 +103,8 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   r.totalGpuMs = statsOf(totals);
   r.cpuWallMs = statsOf(walls);
   // The digest buffer is the benchmark's, not the method's.
-  r.bytesHeld = ex.transientBytes() + method->ownBytes() - (digests.valid() ? ex.transientBuffer(digests).allocatedBytes() : 0);
+  r.bytesHeld =
+      ex.transientBytes() + method->ownBytes() - (digests.valid() ? ex.transientBuffer(digests).allocatedBytes() : 0);
   r.sceneBytes = sceneGpu.bytesHeld();
   r.frame = readback.image();
   if (!ref) return r;
@@ -192,19 +193,20 @@ nlohmann::json toJson(const MethodResult& r) {
   j["scene_bytes"] = r.sceneBytes;
   if (r.accuracy.computed) {
     const Accuracy& a = r.accuracy;
-    j["accuracy"] = {{"generated_fragments", a.generated},
-                     {"captured_fragments", a.captured},
-                     {"hit_ratio", a.hitRatio},
-                     {"expected_fragments", a.expected},
-                     {"exact_pixels", a.exactPixels},
-                     {"pixels", a.pixels},
-                     {"exact_pixel_share", a.pixels ? double(a.exactPixels) / double(a.pixels) : 1.0},
-                     {"geometry_overflow", a.geometryOverflow},
-                     {"resolve_overflow", a.resolveOverflow},
-                     {"transparency_max_abs", a.transparencyError.maxChannelDifference},
-                     {"transparency_rmse", a.transparencyError.rmse},
-                     {"transparency_psnr_db", std::isinf(a.transparencyError.psnr) ? json(nullptr) : json(a.transparencyError.psnr)},
-                     {"bytes_needed", a.bytesNeeded}};
+    j["accuracy"] = {
+        {"generated_fragments", a.generated},
+        {"captured_fragments", a.captured},
+        {"hit_ratio", a.hitRatio},
+        {"expected_fragments", a.expected},
+        {"exact_pixels", a.exactPixels},
+        {"pixels", a.pixels},
+        {"exact_pixel_share", a.pixels ? double(a.exactPixels) / double(a.pixels) : 1.0},
+        {"geometry_overflow", a.geometryOverflow},
+        {"resolve_overflow", a.resolveOverflow},
+        {"transparency_max_abs", a.transparencyError.maxChannelDifference},
+        {"transparency_rmse", a.transparencyError.rmse},
+        {"transparency_psnr_db", std::isinf(a.transparencyError.psnr) ? json(nullptr) : json(a.transparencyError.psnr)},
+        {"bytes_needed", a.bytesNeeded}};
   }
   return j;
 }

@@ -28,16 +28,16 @@ struct PassResult {
 /// Accuracy against the exact reference (METHODS.md "Accuracy").
 struct Accuracy {
   bool computed = false;
-  uint64_t generated = 0;         // fragments rasterized (occlusion query of the reference)
-  uint64_t captured = 0;          // fragments the method delivered to its resolve
-  uint64_t expected = 0;          // what an exact method of this kind delivers (k nearest for k-buffers)
-  double hitRatio = 0.0;          // Rh = captured / generated (k-buffers: / expected)
-  uint64_t exactPixels = 0;       // pixels whose sorted list equals the reference's
+  uint64_t generated = 0;    // fragments rasterized (occlusion query of the reference)
+  uint64_t captured = 0;     // fragments the method delivered to its resolve
+  uint64_t expected = 0;     // what an exact method of this kind delivers (k nearest for k-buffers)
+  double hitRatio = 0.0;     // Rh = captured / generated (k-buffers: / expected)
+  uint64_t exactPixels = 0;  // pixels whose sorted list equals the reference's
   uint64_t pixels = 0;
-  uint64_t geometryOverflow = 0;  // fragments the capture could not store
-  uint64_t resolveOverflow = 0;   // stored fragments the resolve could not sort
+  uint64_t geometryOverflow = 0;         // fragments the capture could not store
+  uint64_t resolveOverflow = 0;          // stored fragments the resolve could not sort
   ImageCompareResult transparencyError;  // against the reference composite
-  uint64_t bytesNeeded = 0;       // exact storage of the generated fragments in the method's layout
+  uint64_t bytesNeeded = 0;              // exact storage of the generated fragments in the method's layout
 };
 
 struct MethodResult {
@@ -47,9 +47,9 @@ struct MethodResult {
   std::vector<PassResult> passes;
   Stats totalGpuMs;
   Stats cpuWallMs;
-  uint64_t bytesHeld = 0;      // transient graph resources + the method's own
-  uint64_t sceneBytes = 0;     // the scene's buffers (shared by all methods)
-  std::string dot;             // the compiled graph
+  uint64_t bytesHeld = 0;   // transient graph resources + the method's own
+  uint64_t sceneBytes = 0;  // the scene's buffers (shared by all methods)
+  std::string dot;          // the compiled graph
   ImageRGBA8 frame;
   Accuracy accuracy;
 };

@@ -26,7 +26,8 @@ std::string accuracyTimeChart(const std::vector<MethodResult>& results, const st
   o << header(title);
   double lo = 1e30, hi = 0;
   for (const auto& r : results)
-    if (r.supported && r.totalGpuMs.median > 0) lo = std::min(lo, r.totalGpuMs.median), hi = std::max(hi, r.totalGpuMs.median);
+    if (r.supported && r.totalGpuMs.median > 0)
+      lo = std::min(lo, r.totalGpuMs.median), hi = std::max(hi, r.totalGpuMs.median);
   if (hi <= 0) return o.str() + "</svg>\n";
   const double l0 = std::floor(std::log10(lo)), l1 = std::max(std::ceil(std::log10(hi)), l0 + 1);
   const double pw = kW - kLeft - kRight, ph = kH - kTop - kBottom;
@@ -45,8 +46,10 @@ std::string accuracyTimeChart(const std::vector<MethodResult>& results, const st
       << "\" stroke=\"#ddd\"/>\n<text x=\"" << kLeft - 6 << "\" y=\"" << Y(s) + 4 << "\" text-anchor=\"end\">"
       << static_cast<int>(s * 100) << "%</text>\n";
   }
-  o << "<text x=\"" << kLeft + pw / 2 << "\" y=\"" << kH - 18 << "\" text-anchor=\"middle\">median GPU ms per frame (log)</text>\n"
-    << "<text transform=\"translate(20," << kTop + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">pixels exactly right</text>\n";
+  o << "<text x=\"" << kLeft + pw / 2 << "\" y=\"" << kH - 18
+    << "\" text-anchor=\"middle\">median GPU ms per frame (log)</text>\n"
+    << "<text transform=\"translate(20," << kTop + ph / 2
+    << ") rotate(-90)\" text-anchor=\"middle\">pixels exactly right</text>\n";
   int i = 0;
   for (const auto& r : results) {
     if (!r.supported) continue;
@@ -76,9 +79,10 @@ std::string memoryChart(const std::vector<MethodResult>& results, const std::str
     << "\" fill=\"none\" stroke=\"#444\"/>\n";
   for (int k = 0; k <= 4; ++k) {
     const double y = kTop + ph - ph * k / 4.0;
-    o << "<line x1=\"" << kLeft << "\" y1=\"" << y << "\" x2=\"" << kLeft + pw << "\" y2=\"" << y << "\" stroke=\"#ddd\"/>"
-      << "<text x=\"" << kLeft - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << std::round(mib * k / 4.0 * 10) / 10
-      << "</text>\n";
+    o << "<line x1=\"" << kLeft << "\" y1=\"" << y << "\" x2=\"" << kLeft + pw << "\" y2=\"" << y
+      << "\" stroke=\"#ddd\"/>"
+      << "<text x=\"" << kLeft - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">"
+      << std::round(mib * k / 4.0 * 10) / 10 << "</text>\n";
   }
   o << "<text transform=\"translate(20," << kTop + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">MiB</text>\n";
   const double slot = rs.empty() ? pw : pw / rs.size();
@@ -90,10 +94,11 @@ std::string memoryChart(const std::vector<MethodResult>& results, const std::str
       << "\" height=\"" << hn << "\" fill=\"#ff7f0e\"/>\n<text x=\"" << x + bw << "\" y=\"" << kTop + ph + 16
       << "\" text-anchor=\"middle\">" << rs[i]->method << "</text>\n";
   }
-  o << "<rect x=\"" << kW - kRight + 20 << "\" y=\"" << kTop << "\" width=\"10\" height=\"10\" fill=\"#1f77b4\"/><text x=\""
-    << kW - kRight + 36 << "\" y=\"" << kTop + 10 << "\">allocated</text>\n<rect x=\"" << kW - kRight + 20 << "\" y=\""
-    << kTop + 18 << "\" width=\"10\" height=\"10\" fill=\"#ff7f0e\"/><text x=\"" << kW - kRight + 36 << "\" y=\""
-    << kTop + 28 << "\">needed</text>\n";
+  o << "<rect x=\"" << kW - kRight + 20 << "\" y=\"" << kTop
+    << "\" width=\"10\" height=\"10\" fill=\"#1f77b4\"/><text x=\"" << kW - kRight + 36 << "\" y=\"" << kTop + 10
+    << "\">allocated</text>\n<rect x=\"" << kW - kRight + 20 << "\" y=\"" << kTop + 18
+    << "\" width=\"10\" height=\"10\" fill=\"#ff7f0e\"/><text x=\"" << kW - kRight + 36 << "\" y=\"" << kTop + 28
+    << "\">needed</text>\n";
   return o.str() + "</svg>\n";
 }
 

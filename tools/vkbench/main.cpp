@@ -2,12 +2,12 @@
 //   vkbench [--scene FILE|builtin:NAME] [--methods a,b,...] [--size WxH] [--frames N]
 //           [--warmup N] [--json FILE] [--png DIR] [--dot DIR] [--device SUBSTRING]
 //           [--validation] [--list]
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
-#include <memory>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -63,7 +63,8 @@ uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, u
   char* end = nullptr;
   const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
   if (v.empty() || *end != '\0' || v[0] == '-' || n < lo || n > hi)
-    throw InputError(opt, "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + v + "'");
+    throw InputError(opt,
+                     "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + v + "'");
   return static_cast<uint32_t>(n);
 }
 
@@ -78,7 +79,8 @@ Args parseArgs(int argc, char** argv) {
     if (o == "--help" || o == "-h") {
       usage();
       std::exit(0);
-    } else if (o == "--scene") a.scene = value(i);
+    } else if (o == "--scene")
+      a.scene = value(i);
     else if (o == "--methods") {
       a.methods.clear();
       std::stringstream ss(value(i));
@@ -92,40 +94,61 @@ Args parseArgs(int argc, char** argv) {
       if (x == std::string::npos) throw InputError("--size", "expected WxH, got '" + v + "'");
       a.width = parseCount("--size", v.substr(0, x), 1, 65536);
       a.height = parseCount("--size", v.substr(x + 1), 1, 65536);
-    } else if (o == "--frames") a.frames = parseCount(o, value(i), 1, 100000);
-    else if (o == "--warmup") a.warmup = parseCount(o, value(i), 0, 100000);
-    else if (o == "--k") a.params.k = parseCount(o, value(i), 1, 1024);
-    else if (o == "--slots") a.params.slots = parseCount(o, value(i), 1, 4096);
-    else if (o == "--counters") a.params.counters = parseCount(o, value(i), 1, 4096);
-    else if (o == "--json") a.json = value(i);
-    else if (o == "--png") a.pngDir = value(i);
-    else if (o == "--dot") a.dotDir = value(i);
-    else if (o == "--device") a.device = value(i);
-    else if (o == "--validation") a.validation = true;
-    else if (o == "--no-accuracy") a.accuracy = false;
-    else if (o == "--pool") a.params.poolPerPixel = parseCount(o, value(i), 1, 4096);
-    else if (o == "--max-resolve") a.params.maxResolve = parseCount(o, value(i), 1, 1024);
-    else if (o == "--list") a.list = true;
-    else if (o == "--sweep") a.sweep = value(i);
+    } else if (o == "--frames")
+      a.frames = parseCount(o, value(i), 1, 100000);
+    else if (o == "--warmup")
+      a.warmup = parseCount(o, value(i), 0, 100000);
+    else if (o == "--k")
+      a.params.k = parseCount(o, value(i), 1, 1024);
+    else if (o == "--slots")
+      a.params.slots = parseCount(o, value(i), 1, 4096);
+    else if (o == "--counters")
+      a.params.counters = parseCount(o, value(i), 1, 4096);
+    else if (o == "--json")
+      a.json = value(i);
+    else if (o == "--png")
+      a.pngDir = value(i);
+    else if (o == "--dot")
+      a.dotDir = value(i);
+    else if (o == "--device")
+      a.device = value(i);
+    else if (o == "--validation")
+      a.validation = true;
+    else if (o == "--no-accuracy")
+      a.accuracy = false;
+    else if (o == "--pool")
+      a.params.poolPerPixel = parseCount(o, value(i), 1, 4096);
+    else if (o == "--max-resolve")
+      a.params.maxResolve = parseCount(o, value(i), 1, 1024);
+    else if (o == "--list")
+      a.list = true;
+    else if (o == "--sweep")
+      a.sweep = value(i);
     else if (o == "--effect") {
       const std::string v = value(i);
       const size_t colon = v.find(':');
       a.params.effect = v.substr(0, colon);
-      if (colon != std::string::npos) a.params.layer = parseCount("--effect", v.substr(colon + 1), 0, 1u << 20);
-      else if (a.params.effect == "heat") a.params.layer = 16;
+      if (colon != std::string::npos)
+        a.params.layer = parseCount("--effect", v.substr(colon + 1), 0, 1u << 20);
+      else if (a.params.effect == "heat")
+        a.params.layer = 16;
       strata::passes::effectFromName(a.params.effect);  // unknown names fail early
-    }
-    else if (o == "--csv") a.csv = value(i);
-    else if (o == "--charts") a.chartsDir = value(i);
-    else throw InputError(o, "unknown option (see --help)");
+    } else if (o == "--csv")
+      a.csv = value(i);
+    else if (o == "--charts")
+      a.chartsDir = value(i);
+    else
+      throw InputError(o, "unknown option (see --help)");
   }
   return a;
 }
 
 std::string humanBytes(uint64_t b) {
   char buf[32];
-  if (b >= (1ull << 20)) std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(b) / (1 << 20));
-  else std::snprintf(buf, sizeof buf, "%.1f KiB", static_cast<double>(b) / 1024.0);
+  if (b >= (1ull << 20))
+    std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(b) / (1 << 20));
+  else
+    std::snprintf(buf, sizeof buf, "%.1f KiB", static_cast<double>(b) / 1024.0);
   return buf;
 }
 
@@ -146,13 +169,13 @@ int listMethods(strata::gpu::Context& ctx) {
     add(m.caps.needsConditionalRendering, "conditional-rendering");
     const std::string why = strata::passes::unsupportedReason(m, ctx.features());
     std::printf("%-14s %-12s %-7s %-10s %-22s %-40s %s\n", m.name.c_str(), m.family.c_str(), m.thesis.c_str(),
-                m.passes.c_str(), m.memory.c_str(), caps.c_str(), why.empty() ? "supported" : ("skipped: " + why).c_str());
+                m.passes.c_str(), m.memory.c_str(), caps.c_str(),
+                why.empty() ? "supported" : ("skipped: " + why).c_str());
   }
   std::printf("\ndevice features:\n");
   for (const auto& [name, on] : ctx.features().list()) std::printf("  %-30s %s\n", name.c_str(), on ? "yes" : "no");
   return 0;
 }
-
 
 using strata::tools::MethodResult;
 
@@ -226,20 +249,23 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
                 humanBytes(r.bytesHeld).c_str());
   }
   if (!ref || quiet) return c;
-  std::printf("\naccuracy against the exact reference (%llu fragments):\n", static_cast<unsigned long long>(ref->total()));
+  std::printf("\naccuracy against the exact reference (%llu fragments):\n",
+              static_cast<unsigned long long>(ref->total()));
   std::printf("%-14s %8s %10s %10s %11s %8s %9s %10s %12s %12s\n", "method", "Rh", "exact px", "geom ovf",
               "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
   for (const auto& r : c.results) {
     if (!r.supported) continue;
     const auto& acc = r.accuracy;
     char psnr[32];
-    if (std::isinf(acc.transparencyError.psnr)) std::snprintf(psnr, sizeof psnr, "inf");
-    else std::snprintf(psnr, sizeof psnr, "%.2f dB", acc.transparencyError.psnr);
+    if (std::isinf(acc.transparencyError.psnr))
+      std::snprintf(psnr, sizeof psnr, "inf");
+    else
+      std::snprintf(psnr, sizeof psnr, "%.2f dB", acc.transparencyError.psnr);
     std::printf("%-14s %8.4f %9.2f%% %10llu %11llu %8d %9.3f %10s %12s %12s\n", r.method.c_str(), acc.hitRatio,
                 100.0 * double(acc.exactPixels) / double(std::max<uint64_t>(acc.pixels, 1)),
-                static_cast<unsigned long long>(acc.geometryOverflow), static_cast<unsigned long long>(acc.resolveOverflow),
-                acc.transparencyError.maxChannelDifference, acc.transparencyError.rmse, psnr,
-                humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
+                static_cast<unsigned long long>(acc.geometryOverflow),
+                static_cast<unsigned long long>(acc.resolveOverflow), acc.transparencyError.maxChannelDifference,
+                acc.transparencyError.rmse, psnr, humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
   }
   // Time ratios within this run (lavapipe times are CPU times: only ratios compare).
   const MethodResult *base = nullptr, *zb = nullptr;
@@ -263,9 +289,9 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
 struct SweepPoint {
   std::string label;
   uint32_t width, height, counters;
-  float density;  // < 0: the scene as given
-  float zoom = 1.0f;  // camera moved towards its target by this factor
-  uint32_t k = 0;     // 0: as given
+  float density;                     // < 0: the scene as given
+  float zoom = 1.0f;                 // camera moved towards its target by this factor
+  uint32_t k = 0;                    // 0: as given
   std::string sceneKey, sceneValue;  // a synthetic-scene parameter to set (n, tess, order)
 };
 
@@ -316,7 +342,7 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
     // arrival order.
     if (!synthetic) throw InputError("--sweep " + kind, "needs --scene builtin:synthetic");
     if (values.empty())
-      values = kind == "n" ? std::vector<std::string>{"16", "64", "256", "1024"}
+      values = kind == "n"      ? std::vector<std::string>{"16", "64", "256", "1024"}
                : kind == "tess" ? std::vector<std::string>{"1", "4", "16", "64"}
                                 : std::vector<std::string>{"sorted", "random", "reverse"};
     for (const auto& v : values) {
@@ -342,14 +368,16 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
     for (const auto& v : values) {
       char* end = nullptr;
       const double z = std::strtod(v.c_str(), &end);
-      if (*end || !(z >= 0.1 && z <= 100)) throw InputError("--sweep zoom", "zoom must be in [0.1, 100], got '" + v + "'");
+      if (*end || !(z >= 0.1 && z <= 100))
+        throw InputError("--sweep zoom", "zoom must be in [0.1, 100], got '" + v + "'");
       SweepPoint p = base;
       p.zoom = static_cast<float>(z);
       p.label = "zoom=" + v;
       pts.push_back(p);
     }
   } else {
-    throw InputError("--sweep", "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k, n, tess, order)");
+    throw InputError("--sweep",
+                     "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k, n, tess, order)");
   }
   return pts;
 }
@@ -426,7 +454,8 @@ int run(int argc, char** argv) {
     if (!parent.empty()) std::filesystem::create_directories(parent);
     csv.open(a.csv);
     if (!csv) throw InputError(a.csv, "cannot write the CSV file");
-    csv << "sweep,value,width,height,counters,k,method,supported,total_gpu_ms,min_gpu_ms,max_gpu_ms,bytes_held,bytes_needed,"
+    csv << "sweep,value,width,height,counters,k,method,supported,total_gpu_ms,min_gpu_ms,max_gpu_ms,bytes_held,bytes_"
+           "needed,"
            "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib\n";
   }
   auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
@@ -434,11 +463,10 @@ int run(int argc, char** argv) {
     for (const auto& r : c.results) {
       const auto& acc = r.accuracy;
       csv << sweep << "," << p.label << "," << p.width << "," << p.height << "," << p.counters << ","
-          << (p.k ? p.k : a.params.k) << "," << r.method << ","
-          << (r.supported ? 1 : 0) << "," << r.totalGpuMs.median << "," << r.totalGpuMs.min << "," << r.totalGpuMs.max
-          << "," << r.bytesHeld << "," << acc.bytesNeeded << "," << acc.hitRatio << ","
-          << (acc.pixels ? double(acc.exactPixels) / double(acc.pixels) : 0.0) << "," << acc.geometryOverflow << ","
-          << acc.resolveOverflow << "," << acc.transparencyError.rmse << ","
+          << (p.k ? p.k : a.params.k) << "," << r.method << "," << (r.supported ? 1 : 0) << "," << r.totalGpuMs.median
+          << "," << r.totalGpuMs.min << "," << r.totalGpuMs.max << "," << r.bytesHeld << "," << acc.bytesNeeded << ","
+          << acc.hitRatio << "," << (acc.pixels ? double(acc.exactPixels) / double(acc.pixels) : 0.0) << ","
+          << acc.geometryOverflow << "," << acc.resolveOverflow << "," << acc.transparencyError.rmse << ","
           << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << "\n";
     }
   };
@@ -469,12 +497,18 @@ int run(int argc, char** argv) {
       const Configuration c = runConfiguration(ctx, ps, a, pbo, true);
       std::printf("%-12s", p.label.c_str());
       for (const auto& r : c.results)
-        if (r.supported) std::printf("  %s %.2f ms", r.method.c_str(), r.totalGpuMs.median);
-        else std::printf("  %s skipped", r.method.c_str());
+        if (r.supported)
+          std::printf("  %s %.2f ms", r.method.c_str(), r.totalGpuMs.median);
+        else
+          std::printf("  %s skipped", r.method.c_str());
       std::printf("\n");
-      sweep.push_back({{"point", p.label}, {"width", p.width}, {"height", p.height}, {"counters", p.counters},
+      sweep.push_back({{"point", p.label},
+                       {"width", p.width},
+                       {"height", p.height},
+                       {"counters", p.counters},
                        {"density", p.density > 0 ? nlohmann::json(p.density) : nlohmann::json(nullptr)},
-                       {"reference", c.reference}, {"methods", c.methods}});
+                       {"reference", c.reference},
+                       {"methods", c.methods}});
       writeCsv(a.sweep.substr(0, a.sweep.find(':')), p, c);
       chartResults = c.results;
     }
