@@ -20,7 +20,7 @@ struct SegmentFrame {
   const anim::SegmentColours* colours;
 };
 
-/// Renders every frame at width x height with a camera framing the first frame.
+/// Renders every frame at width x height with one camera framing all of them.
 void renderSegmentFrames(const Eigen::Matrix3Xi& faces, const std::vector<SegmentFrame>& frames, uint32_t width,
                          uint32_t height);
 

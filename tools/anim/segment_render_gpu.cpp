@@ -15,7 +15,16 @@ void renderSegmentFrames(const Eigen::Matrix3Xi& faces, const std::vector<Segmen
   if (frames.empty()) return;
   gpu::Context ctx;
   passes::ZBufferMethod zbuffer(ctx);
-  Camera camera;
+  // One camera for all frames, framing the union of their bounds (the animation may travel).
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const SegmentFrame& fr : frames)
+    for (Eigen::Index v = 0; v < fr.positions->cols(); ++v) {
+      const glm::vec3 p(static_cast<float>((*fr.positions)(0, v)), static_cast<float>((*fr.positions)(1, v)),
+                        static_cast<float>((*fr.positions)(2, v)));
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+  const Camera camera = frameBounds(lo, hi, {0.9f, 0.35f, 1.0f}, 40.0f);
   for (size_t f = 0; f < frames.size(); ++f) {
     const SegmentFrame& fr = frames[f];
     // One mesh (and object) per segment label, faces by their first vertex's label.
@@ -49,11 +58,6 @@ void renderSegmentFrames(const Eigen::Matrix3Xi& faces, const std::vector<Segmen
       for (int k = 0; k < 3; ++k) m.indices.push_back(static_cast<uint32_t>(faces(k, t)));
     }
     for (Mesh& m : scene.meshes) computeNormals(m);
-    if (f == 0) {
-      glm::vec3 lo, hi;
-      scene.bounds(lo, hi);
-      camera = frameBounds(lo, hi, {0.9f, 0.35f, 1.0f}, 40.0f);
-    }
     scene.camera = camera;
     passes::SceneGpu sg(ctx, scene, width, height);
     graph::Graph g;
