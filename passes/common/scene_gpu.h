@@ -87,4 +87,9 @@ class SceneGpu {
 /// Sets viewport and scissor to the full extent.
 void setViewport(VkCommandBuffer cmd, uint32_t width, uint32_t height);
 
+/// Begins dynamic rendering into a colour target (cleared to `clearColor`) and a depth
+/// target (cleared to 1, stored when `keepDepth`), and sets the full-extent viewport.
+void beginColorDepthRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, uint32_t width,
+                              uint32_t height, const glm::vec4& clearColor, bool keepDepth = false);
+
 }  // namespace strata::passes

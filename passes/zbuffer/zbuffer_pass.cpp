@@ -45,26 +45,8 @@ graph::ImageHandle ZBufferMethod::build(graph::Graph& g, const SceneGpu& scene, 
         const VkDescriptorSet set = vk.allocateSet(setLayout_);
         scene.writeDescriptors(ctx_, set);
         const VkCommandBuffer cmd = pc.cmd();
-        VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        color.imageView = pc.view(d.color);
-        color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        color.clearValue.color = {{scene.background().r, scene.background().g, scene.background().b, 1.0f}};
-        VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        depth.imageView = pc.view(d.depth);
-        depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-        depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        depth.clearValue.depthStencil = {1.0f, 0};
-        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        ri.renderArea = {{0, 0}, {w, hgt}};
-        ri.layerCount = 1;
-        ri.colorAttachmentCount = 1;
-        ri.pColorAttachments = &color;
-        ri.pDepthAttachment = &depth;
-        vkCmdBeginRendering(cmd, &ri);
-        setViewport(cmd, w, hgt);
+        beginColorDepthRendering(cmd, pc.view(d.color), pc.view(d.depth), w, hgt,
+                                 {scene.background().r, scene.background().g, scene.background().b, 1.0f});
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.handle());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.handle(), 0, 1, &set, 0, nullptr);
         scene.recordDraws(cmd, layout_.handle());

@@ -34,6 +34,16 @@ bool loadTestScene(const std::string& spec, Scene& scene, std::string& missing) 
   }
 }
 
+// The options of every golden image: 256x192, one frame, no warm-up.
+tools::BenchOptions goldenOptions() {
+  tools::BenchOptions opt;
+  opt.width = 256;
+  opt.height = 192;
+  opt.frames = 1;
+  opt.warmup = 0;
+  return opt;
+}
+
 struct GoldenCase {
   const char* name;
   const char* scene;  // builtin:NAME or a path under the source tree
@@ -46,12 +56,7 @@ TEST_P(ZBufferGolden, MatchesTheGolden) {
   Scene scene;
   std::string missing;
   if (!loadTestScene(c.scene, scene, missing)) GTEST_SKIP() << missing;
-  tools::BenchOptions opt;
-  opt.width = 256;
-  opt.height = 192;
-  opt.frames = 1;
-  opt.warmup = 0;
-  const tools::MethodResult r = tools::runMethod(ctx(), scene, "zbuffer", opt);
+  const tools::MethodResult r = tools::runMethod(ctx(), scene, "zbuffer", goldenOptions());
   ASSERT_TRUE(r.supported);
   const fs::path golden = fs::path(STRATA_SOURCE_DIR) / "tests/golden" / (std::string("zbuffer_") + c.name + ".png");
   if (std::getenv("STRATA_UPDATE_GOLDENS")) {
@@ -82,11 +87,7 @@ TEST_P(EffectGolden, MatchesTheGolden) {
   Scene scene;
   std::string missing;
   if (!loadTestScene(c.scene, scene, missing)) GTEST_SKIP() << missing;
-  tools::BenchOptions opt;
-  opt.width = 256;
-  opt.height = 192;
-  opt.frames = 1;
-  opt.warmup = 0;
+  tools::BenchOptions opt = goldenOptions();
   opt.params.slots = 64;
   opt.params.poolPerPixel = 16;
   const std::string effect = c.effect;
