@@ -6,7 +6,6 @@ project(strata VERSION 0.1.0 LANGUAGES CXX)
 option(STRATA_BUILD_GPU "Build the Vulkan layer, passes and GPU tools (needs Vulkan, glslang)" ON)
 option(STRATA_BUILD_TOOLS "Build vkbench and the other command-line tools" ON)
 option(STRATA_BUILD_TESTS "Build the test suite (GoogleTest, CTest)" ON)
-option(STRATA_BUILD_VIEWER "Build the optional GLFW viewer" OFF)
 option(STRATA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -9,7 +9,6 @@ packages=(
   assimp-testmodels  # real glTF/PLY models (and broken ones) for scenes and tests
 )
 command -v npm >/dev/null || packages+=(npm)  # fetches the Stanford bunny (npm package "bunny")
-if [ "${STRATA_VIEWER:-0}" = "1" ]; then packages+=(libglfw3-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do
