@@ -114,3 +114,12 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU AND EXISTS ${STRATA_TEST_DATA_DIR}/an
     --poses 120 --out ${CMAKE_BINARY_DIR}/cli/pcow_seg/seg.json --png ${CMAKE_BINARY_DIR}/cli/pcow_seg)
   set_tests_properties(cli.anim_segment_png_pcow PROPERTIES LABELS "data")
 endif()
+if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
+  # Device choice by name substring, by option and by $STRATA_DEVICE.
+  strata_cli_test(vkbench_device_missing 1 "error: no Vulkan 1.3 device whose name contains 'nosuchgpu' \\(found: "
+    ${VKB} --device nosuchgpu --list)
+  add_test(NAME cli.vkbench_device_env COMMAND ${CMAKE_COMMAND} -E env STRATA_DEVICE=nosuchgpu
+    ${CMAKE_COMMAND} "-DCMD=${VKB};--list" -DEXPECT_RC=1 "-DEXPECT_OUTPUT=contains 'nosuchgpu'"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_cli.cmake)
+  set_tests_properties(cli.vkbench_device_env PROPERTIES LABELS cli ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
+endif()
