@@ -176,7 +176,7 @@ TEST(SkinFitting, RejectsMalformedInput) {
   const FitOptions o = opts(SkinModel::Lbs, FitMethod::PoseToPose);
   EXPECT_THROW(fitSkin(d.anim.rest, {}, d.weights, o), strata::InputError);
   std::vector<Eigen::Matrix3Xd> poses = d.anim.poses;
-  poses[1] = poses[1].leftCols(5);
+  poses[1] = poses[1].leftCols(5).eval();  // eval: assigning a block of itself would read freed memory
   EXPECT_THROW(fitSkin(d.anim.rest, poses, d.weights, o), strata::InputError);
   poses = d.anim.poses;
   poses[2](1, 3) = std::nan("");
