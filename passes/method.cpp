@@ -4,6 +4,7 @@
 #include "ab_linked/ab_linked.h"
 #include "ab_prefix/ab_prefix.h"
 #include "core/error.h"
+#include "f2b/f2b.h"
 #include "kbuffer/kplus.h"
 #include "sbuffer/sbuffer.h"
 #include "zbuffer/zbuffer_pass.h"
@@ -60,6 +61,9 @@ const std::vector<MethodInfo>& methodRegistry() {
       {"kb_mdt64", "k-buffer", "1.3.3 (future)", "1", "8k B (64-bit depth:colour)",
        Capabilities{false, true, false, true, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KbMdt64Method>(ctx, p); }},
+      {"f2b", "depth peeling", "2.4.2", "one per layer", "16 + 8 B (+ layers kept)",
+       Capabilities{false, true, false, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<F2bMethod>(ctx, p); }},
       {"kb_ab_fixed", "k-buffer", "7.2", "1", "as ab_fixed", Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, MethodParams p) {
          p.keepNearest = true;

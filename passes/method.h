@@ -31,6 +31,7 @@ struct MethodParams {
   uint32_t poolPerPixel = 8;   // ab_linked: node pool sized for this many fragments per pixel
   uint32_t maxResolve = 256;   // resolve: the longest per-pixel list it sorts (the rest is counted)
   uint64_t bindingLimit = 0;   // bytes per storage binding range; 0: the device's maxStorageBufferRange
+  uint32_t maxPasses = 64;     // peeling: the bound on geometry passes (reaching it is reported)
   bool keepNearest = false;    // A-buffers: report only the k nearest (kb_ab_*)
   std::string effect = "oit";  // what build() resolves to: oit, layer, heat
   uint32_t layer = 0;          // layer view: which layer; heat map: the count shown as full scale

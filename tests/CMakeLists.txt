@@ -26,6 +26,7 @@ if(STRATA_BUILD_GPU)
     gpu/test_abuffer.cpp
     gpu/test_kbuffer.cpp
     gpu/test_skinning.cpp
+    gpu/test_peeling.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )
   target_include_directories(strata_gpu_tests PRIVATE gpu ${CMAKE_SOURCE_DIR}/tools/vkbench)

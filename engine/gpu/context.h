@@ -64,6 +64,9 @@ class Context {
   std::string driverInfo() const { return driverInfo_; }
   bool validationEnabled() const { return validation_; }
   uint32_t timestampValidBits() const { return timestampValidBits_; }
+  /// VK_EXT_conditional_rendering entry points (null without the feature).
+  PFN_vkCmdBeginConditionalRenderingEXT cmdBeginConditionalRendering = nullptr;
+  PFN_vkCmdEndConditionalRenderingEXT cmdEndConditionalRendering = nullptr;
 
   /// Validation messages seen so far (warnings and errors count as failures in tests).
   const MessageCounts& messages() const { return messages_; }

@@ -30,7 +30,9 @@ enum class Access : uint8_t {
   SampledCompute,
   TransferSrc,
   TransferDst,
-  HostRead,  // a host-visible buffer read on the CPU after the graph ran
+  HostRead,                       // a host-visible buffer read on the CPU after the graph ran
+  ColorAttachmentStorageGeneral,  // rendered to and read as a storage image in one pass (GENERAL)
+  StoragePredicateCompute,        // storage read-write in compute and a conditional-rendering predicate
   Count
 };
 

@@ -54,6 +54,9 @@ class FragmentCapture : public Method {
   /// Counts the samples of the first geometry pass in this occlusion scope ("generated").
   void countSamplesWith(gpu::OcclusionQueries* q) { occlusion_ = q; }
   CaptureStats stats(const gpu::GraphExecutor& ex) const;
+  /// Geometry passes the last run executed, for methods whose count depends on the scene
+  /// (peeling); 0 for methods with a fixed number.
+  virtual uint32_t geometryPassesRun(const CaptureStats&) const { return 0; }
   /// Bytes exact storage of `fragments` fragments would need with this method's layout.
   virtual uint64_t bytesNeeded(uint64_t fragments, uint32_t width, uint32_t height) const = 0;
   const std::string& captureName() const { return name_; }
@@ -61,6 +64,9 @@ class FragmentCapture : public Method {
   /// How many fragments per pixel the method reports at most (the k of a k-buffer); the
   /// accuracy is measured against the reference's k nearest.
   uint32_t keptPerPixel() const { return keep_; }
+  /// What the accuracy is measured against: the k nearest for k-buffers, every fragment for
+  /// methods that claim all of them (peeling, whose slots only bound the storage).
+  uint32_t claimedPerPixel() const { return claimsAll_ ? UINT32_MAX : keep_; }
   /// False for methods whose fragments carry no primitive id (kb_mdt64): their lists are
   /// compared with the reference by depth alone.
   bool keepsPrimitiveIds() const { return keepsPrimitiveIds_; }
@@ -110,6 +116,7 @@ class FragmentCapture : public Method {
   uint32_t keep_ = UINT32_MAX;  // k: what the method reports per pixel at most
   bool keepInResolve_ = false;  // kb_ab_*: the resolve cuts the sorted list to keep_
   bool keepsPrimitiveIds_ = true;
+  bool claimsAll_ = false;
   uint64_t nodeBytes_ = 0;
   uint64_t rangeBytes_ = 0;
 };

@@ -107,6 +107,11 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
       ex.transientBytes() + method->ownBytes() - (digests.valid() ? ex.transientBuffer(digests).allocatedBytes() : 0);
   r.sceneBytes = sceneGpu.bytesHeld();
   r.frame = readback.image();
+  if (capture) {
+    const passes::CaptureStats st = capture->stats(ex);
+    r.geometryPassesRun = capture->geometryPassesRun(st);
+    if (r.geometryPassesRun) r.layersPeeled = st.nodeCounter;
+  }
   if (!ref) return r;
 
   // Accuracy against the reference.
@@ -116,7 +121,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   a.pixels = uint64_t(ref->width) * ref->height;
   // A k-buffer is measured against the reference's k nearest of every pixel: its lists, its
   // Rh within the first k, and k-layer transparency.
-  const uint32_t kept = capture ? capture->keptPerPixel() : UINT32_MAX;
+  const uint32_t kept = capture ? capture->claimedPerPixel() : UINT32_MAX;
   const bool bounded = capture && kept < ref->maxPerPixel;
   uint64_t expected = 0;  // fragments an exact method of this kind delivers
   ImageRGBA8 expectedImage = ref->transparency;
@@ -191,6 +196,10 @@ nlohmann::json toJson(const MethodResult& r) {
   j["cpu_wall_ms"] = stats(r.cpuWallMs);
   j["bytes_held"] = r.bytesHeld;
   j["scene_bytes"] = r.sceneBytes;
+  if (r.geometryPassesRun) {
+    j["geometry_passes_run"] = r.geometryPassesRun;
+    j["layers_peeled"] = r.layersPeeled;
+  }
   if (r.accuracy.computed) {
     const Accuracy& a = r.accuracy;
     j["accuracy"] = {

@@ -52,6 +52,8 @@ struct MethodResult {
   std::string dot;          // the compiled graph
   ImageRGBA8 frame;
   Accuracy accuracy;
+  uint32_t geometryPassesRun = 0;  // peeling: passes the last frame ran (0: fixed by the method)
+  uint32_t layersPeeled = 0;       // peeling: layers found (the deepest pixel's)
 };
 
 struct BenchOptions {

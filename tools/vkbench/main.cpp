@@ -48,6 +48,7 @@ void usage() {
       "  --no-accuracy              skip the exact reference and the accuracy columns\n"
       "  --pool N                   ab_linked: node pool for N fragments per pixel (default 8)\n"
       "  --max-resolve N            longest per-pixel list a resolve sorts (default 256)\n"
+      "  --max-passes N             depth peeling: the bound on geometry passes (default 64)\n"
       "  --list                     list the methods, their capabilities and device support\n"
       "  --sweep KIND[:v1,v2,..]    repeat over resolution (WxH values), counters (S), density (pd,\n"
       "                             synthetic scene only) or zoom (camera distance divided by the\n"
@@ -120,6 +121,8 @@ Args parseArgs(int argc, char** argv) {
       a.params.poolPerPixel = parseCount(o, value(i), 1, 4096);
     else if (o == "--max-resolve")
       a.params.maxResolve = parseCount(o, value(i), 1, 1024);
+    else if (o == "--max-passes")
+      a.params.maxPasses = parseCount(o, value(i), 1, 1024);
     else if (o == "--list")
       a.list = true;
     else if (o == "--sweep")
@@ -247,6 +250,11 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);
     std::printf("%-14s %-22s %12.3f %22s %12s\n", m.c_str(), "total", r.totalGpuMs.median, range,
                 humanBytes(r.bytesHeld).c_str());
+    if (r.geometryPassesRun)
+      std::printf("%-14s geometry passes run: %u for %u layers%s\n", m.c_str(), r.geometryPassesRun, r.layersPeeled,
+                  r.geometryPassesRun >= a.params.maxPasses && r.layersPeeled >= a.params.maxPasses
+                      ? " (reached --max-passes: deeper layers were not peeled)"
+                      : "");
   }
   if (!ref || quiet) return c;
   std::printf("\naccuracy against the exact reference (%llu fragments):\n",
