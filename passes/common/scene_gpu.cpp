@@ -172,12 +172,24 @@ void setViewport(VkCommandBuffer cmd, uint32_t width, uint32_t height) {
 
 void beginColorDepthRendering(VkCommandBuffer cmd, VkImageView colorView, VkImageView depthView, uint32_t width,
                               uint32_t height, const glm::vec4& clearColor, bool keepDepth) {
+  VkClearColorValue clear;
+  clear.float32[0] = clearColor.r;
+  clear.float32[1] = clearColor.g;
+  clear.float32[2] = clearColor.b;
+  clear.float32[3] = clearColor.a;
+  beginColorDepthRendering(cmd, colorView, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, depthView, width, height, clear,
+                           keepDepth);
+}
+
+void beginColorDepthRendering(VkCommandBuffer cmd, VkImageView colorView, VkImageLayout colorLayout,
+                              VkImageView depthView, uint32_t width, uint32_t height, const VkClearColorValue& clear,
+                              bool keepDepth) {
   VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   color.imageView = colorView;
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  color.imageLayout = colorLayout;
   color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  color.clearValue.color = {{clearColor.r, clearColor.g, clearColor.b, clearColor.a}};
+  color.clearValue.color = clear;
   VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   depth.imageView = depthView;
   depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;

@@ -91,5 +91,9 @@ void setViewport(VkCommandBuffer cmd, uint32_t width, uint32_t height);
 /// target (cleared to 1, stored when `keepDepth`), and sets the full-extent viewport.
 void beginColorDepthRendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, uint32_t width,
                               uint32_t height, const glm::vec4& clearColor, bool keepDepth = false);
+/// The same with a raw clear value and the colour target's layout (e.g. an integer target in
+/// GENERAL that a compute step reads between render passes).
+void beginColorDepthRendering(VkCommandBuffer cmd, VkImageView color, VkImageLayout colorLayout, VkImageView depth,
+                              uint32_t width, uint32_t height, const VkClearColorValue& clear, bool keepDepth);
 
 }  // namespace strata::passes

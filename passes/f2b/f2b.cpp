@@ -90,27 +90,9 @@ void F2bMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::
             ci.offset = uint64_t(i) * 4;
             ctx_.cmdBeginConditionalRendering(cmd, &ci);
           }
-          VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-          color.imageView = pc.view(data.target);
-          color.imageLayout = VK_IMAGE_LAYOUT_GENERAL;
-          color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-          color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-          color.clearValue.color.uint32[0] = color.clearValue.color.uint32[1] = 0;
-          color.clearValue.color.uint32[2] = color.clearValue.color.uint32[3] = 0;
-          VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-          depth.imageView = pc.view(data.depth);
-          depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-          depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-          depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-          depth.clearValue.depthStencil = {1.0f, 0};
-          VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-          ri.renderArea = {{0, 0}, {w, ht}};
-          ri.layerCount = 1;
-          ri.colorAttachmentCount = 1;
-          ri.pColorAttachments = &color;
-          ri.pDepthAttachment = &depth;
-          vkCmdBeginRendering(cmd, &ri);
-          setViewport(cmd, w, ht);
+          const VkClearColorValue empty{};  // primitive id 0: no fragment
+          beginColorDepthRendering(cmd, pc.view(data.target), VK_IMAGE_LAYOUT_GENERAL, pc.view(data.depth), w, ht,
+                                   empty, false);
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, peel);
           vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, geo, 0,
                                   nullptr);
