@@ -10,6 +10,20 @@
 namespace strata::anim {
 namespace fs = std::filesystem;
 
+Mesh toMesh(const Eigen::Matrix3Xd& positions, const Eigen::Matrix3Xi& faces, const std::string& name) {
+  Mesh m;
+  m.name = name;
+  m.positions.reserve(static_cast<size_t>(positions.cols()));
+  for (Eigen::Index v = 0; v < positions.cols(); ++v)
+    m.positions.emplace_back(static_cast<float>(positions(0, v)), static_cast<float>(positions(1, v)),
+                             static_cast<float>(positions(2, v)));
+  m.indices.reserve(static_cast<size_t>(faces.cols()) * 3);
+  for (Eigen::Index f = 0; f < faces.cols(); ++f)
+    for (int k = 0; k < 3; ++k) m.indices.push_back(static_cast<uint32_t>(faces(k, f)));
+  computeNormals(m);
+  return m;
+}
+
 void validateAnimation(const MeshAnimation& anim, const std::string& source) {
   if (anim.rest.cols() == 0) throw InputError(source, "animation has no vertices");
   if (anim.faces.cols() == 0) throw InputError(source, "animation has no faces");

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "scene/mesh.h"
+
 namespace strata::anim {
 
 struct MeshAnimation {
@@ -19,6 +21,10 @@ struct MeshAnimation {
   int faceCount() const { return static_cast<int>(faces.cols()); }
   int poseCount() const { return static_cast<int>(poses.size()); }
 };
+
+/// One pose (3 x V positions) and the faces as an engine Mesh with smooth normals, ready for
+/// SceneGpu.
+Mesh toMesh(const Eigen::Matrix3Xd& positions, const Eigen::Matrix3Xi& faces, const std::string& name = "pose");
 
 /// Throws InputError(source, ...) when the animation breaks the contract: no poses, a pose
 /// whose vertex count differs from the rest pose, a non-finite coordinate, a face index out

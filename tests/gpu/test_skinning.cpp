@@ -28,18 +28,6 @@ using strata::testing::GpuTest;
 
 namespace {
 
-Mesh toMesh(const Eigen::Matrix3Xd& pos, const Eigen::Matrix3Xi& faces) {
-  Mesh m;
-  m.name = "skinned";
-  for (int v = 0; v < pos.cols(); ++v)
-    m.positions.emplace_back(static_cast<float>(pos(0, v)), static_cast<float>(pos(1, v)),
-                             static_cast<float>(pos(2, v)));
-  for (int f = 0; f < faces.cols(); ++f)
-    for (int k = 0; k < 3; ++k) m.indices.push_back(static_cast<uint32_t>(faces(k, f)));
-  computeNormals(m);
-  return m;
-}
-
 std::vector<float> flatten(const std::vector<glm::vec3>& v) {
   std::vector<float> out;
   for (const glm::vec3& p : v) out.insert(out.end(), {p.x, p.y, p.z});
@@ -193,7 +181,7 @@ TEST_F(Skinning, LbsEqualsCpuOnRigidChain) {
   anim::ChainOptions co;
   co.model = anim::SkinModel::Lbs;
   const anim::SkinTestData d = anim::makeRigidChain(co);
-  const Mesh mesh = toMesh(d.anim.rest, d.anim.faces);
+  const Mesh mesh = strata::anim::toMesh(d.anim.rest, d.anim.faces);
   const std::vector<float> rest = flatten(mesh.positions), normals = flatten(mesh.normals);
   const anim::GpuInfluences inf = anim::packInfluences(d.weights);
   std::vector<std::vector<float>> frames;
@@ -212,7 +200,7 @@ TEST_F(Skinning, DqsEqualsCpuOnRigidChain) {
   anim::ChainOptions co;
   co.model = anim::SkinModel::Dqs;
   const anim::SkinTestData d = anim::makeRigidChain(co);
-  const Mesh mesh = toMesh(d.anim.rest, d.anim.faces);
+  const Mesh mesh = strata::anim::toMesh(d.anim.rest, d.anim.faces);
   const std::vector<float> rest = flatten(mesh.positions), normals = flatten(mesh.normals);
   const anim::GpuInfluences inf = anim::packInfluences(d.weights);
   std::vector<std::vector<float>> frames;
@@ -298,7 +286,7 @@ TEST_F(Skinning, PoseToPoseInPlaceEqualsReproduce) {
     fo.model = model;
     const anim::SkinFit fit = anim::fitSkin(d.anim, d.weights, fo);
     const std::vector<Eigen::Matrix3Xd> cpu = anim::reproduce(fit);
-    const Mesh mesh = toMesh(fit.rest, d.anim.faces);
+    const Mesh mesh = strata::anim::toMesh(fit.rest, d.anim.faces);
     const anim::GpuInfluences inf = anim::packInfluences(fit.weights);
     std::vector<std::vector<float>> frames;
     for (const auto& t : fit.transforms)
@@ -332,7 +320,7 @@ TEST_F(Skinning, PoseToPoseInPlaceEqualsReproduce) {
 TEST_F(Skinning, SkinPassAloneIsNotCulled) {
   anim::ChainOptions co;
   const anim::SkinTestData d = anim::makeRigidChain(co);
-  const Mesh mesh = toMesh(d.anim.rest, d.anim.faces);
+  const Mesh mesh = strata::anim::toMesh(d.anim.rest, d.anim.faces);
   const anim::GpuInfluences inf = anim::packInfluences(d.weights);
   passes::SkinningPass skin(ctx(), makeInput(passes::SkinningModel::Lbs, flatten(mesh.positions), flatten(mesh.normals),
                                              inf, co.bones, {anim::packBoneMatrices(d.transforms[3])}));
@@ -349,7 +337,7 @@ TEST_F(Skinning, SkinThenZBufferGraphChangesImageBetweenFrames) {
   Scene scene;
   scene.name = "chain";
   scene.source = "<test:chain>";
-  scene.meshes.push_back(toMesh(d.anim.rest, d.anim.faces));
+  scene.meshes.push_back(strata::anim::toMesh(d.anim.rest, d.anim.faces));
   scene.objects.push_back({"chain", 0, glm::mat4(1.0f), {0.9f, 0.6f, 0.3f, 1.0f}});
   scene.camera.eye = {2.0f, 0.0f, 7.0f};
   scene.camera.target = {2.0f, 0.0f, 0.0f};

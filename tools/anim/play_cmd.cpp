@@ -35,19 +35,6 @@ using namespace strata::anim;
 using namespace strata::tools;
 const char* kCmd = "strata-anim play";
 
-Mesh meshOf(const Eigen::Matrix3Xd& pos, const Eigen::Matrix3Xi& faces, const std::string& name) {
-  Mesh m;
-  m.name = name;
-  m.positions.reserve(static_cast<size_t>(pos.cols()));
-  for (int v = 0; v < pos.cols(); ++v)
-    m.positions.emplace_back(static_cast<float>(pos(0, v)), static_cast<float>(pos(1, v)),
-                             static_cast<float>(pos(2, v)));
-  for (int f = 0; f < faces.cols(); ++f)
-    for (int k = 0; k < 3; ++k) m.indices.push_back(static_cast<uint32_t>(faces(k, f)));
-  computeNormals(m);
-  return m;
-}
-
 std::vector<float> flatten(const std::vector<glm::vec3>& v) {
   std::vector<float> out;
   out.reserve(3 * v.size());
@@ -156,8 +143,8 @@ int runPlay(const std::vector<std::string>& args) {
   Scene scene;
   scene.name = anim.name;
   scene.source = setup.dir;
-  scene.meshes.push_back(meshOf(anim.rest, anim.faces, "original"));
-  scene.meshes.push_back(meshOf(fit.rest, anim.faces, "fitted"));
+  scene.meshes.push_back(strata::anim::toMesh(anim.rest, anim.faces, "original"));
+  scene.meshes.push_back(strata::anim::toMesh(fit.rest, anim.faces, "fitted"));
   Eigen::Vector3d lo = anim.poses[static_cast<size_t>(frames.first)].rowwise().minCoeff();
   Eigen::Vector3d hi = anim.poses[static_cast<size_t>(frames.first)].rowwise().maxCoeff();
   for (int t = frames.first; t < frames.last; ++t) {
@@ -213,7 +200,8 @@ int runPlay(const std::vector<std::string>& args) {
   // Pose-to-pose frames depend on the previous one: play from pose 0, write from `first`.
   const int start = skin.sequential() ? 0 : frames.first;
   for (int t = start; t < frames.last; ++t) {
-    sg.updateMeshVertices(0, interleave(meshOf(anim.poses[static_cast<size_t>(t)], anim.faces, "original")));
+    sg.updateMeshVertices(0,
+                          interleave(strata::anim::toMesh(anim.poses[static_cast<size_t>(t)], anim.faces, "original")));
     skin.setFrame(static_cast<uint32_t>(t), t == 0);
     for (const gpu::PassTiming& pt : ex.run())
       if (pt.pass == "skin") gpuTime += pt.gpuMs;
