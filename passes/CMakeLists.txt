@@ -12,7 +12,7 @@ add_library(strata_passes STATIC
   ab_prefix/ab_prefix.cpp
   sbuffer/sbuffer.cpp
   kbuffer/kplus.cpp
-  f2b/f2b.cpp
+  peel/peel.cpp
   reference/reference.cpp
   skinning/skinning_pass.cpp
 )

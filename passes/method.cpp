@@ -4,7 +4,7 @@
 #include "ab_linked/ab_linked.h"
 #include "ab_prefix/ab_prefix.h"
 #include "core/error.h"
-#include "f2b/f2b.h"
+#include "peel/peel.h"
 #include "kbuffer/kplus.h"
 #include "sbuffer/sbuffer.h"
 #include "zbuffer/zbuffer_pass.h"
@@ -61,9 +61,42 @@ const std::vector<MethodInfo>& methodRegistry() {
       {"kb_mdt64", "k-buffer", "1.3.3 (future)", "1", "8k B (64-bit depth:colour)",
        Capabilities{false, true, false, true, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KbMdt64Method>(ctx, p); }},
-      {"f2b", "depth peeling", "2.4.2", "one per layer", "16 + 8 B (+ layers kept)",
+      {"f2b", "depth peeling", "2.4.2", "one per layer (+1)", "64 + 20 B",
        Capabilities{false, true, false, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<F2bMethod>(ctx, p); }},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2b); }},
+      {"dual", "depth peeling", "2.4.2", "1 + one per 2 layers", "64 + 32 B",
+       Capabilities{false, true, false, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Dual); }},
+      {"bun", "depth peeling", "2.4.2", "3 (bounds, keys, payload)", "64 + 20 B x buckets + 32 B x buckets",
+       Capabilities{false, true, false, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Bun); }},
+      {"f2b_2p", "depth peeling", "6.2.1, Alg. 6.3", "1 + 2 per pair of coplanar fragments", "64 + 32 B",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2b2p); }},
+      {"f2b_3p", "depth peeling", "6.2.1", "3 per pair of coplanar fragments (+3)", "64 + 4 + 32 B",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2b3p); }},
+      {"dual_2p", "depth peeling", "6.2.2", "1 + 2 per iteration (2 per end)", "64 + 64 B",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Dual2p); }},
+      {"f2b_ll", "depth peeling", "6.2.3, Alg. 6.4", "2 per layer (+2)", "64 + 4 B + pool",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bLl); }},
+      {"dual_ll", "depth peeling", "6.2.3", "1 + one per 2 layers", "64 B + pool (both ends)",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::DualLl); }},
+      {"bun_ll", "depth peeling", "6.2.4", "2 (bounds, store)", "64 + 4 B x buckets + pool split per bucket",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::BunLl); }},
+      {"f2b_fp", "depth peeling", "6.3.1, Alg. 6.5", "2 per layer (+2)", "64 + 4 + 16 B x slots",
+       Capabilities{false, true, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bFp); }},
+      {"dual_fp", "depth peeling", "6.3.1", "1 + one per 2 layers", "64 + 32 B x slots",
+       Capabilities{false, true, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::DualFp); }},
+      {"f2b_kb", "depth peeling", "6.3.1, Alg. 6.5", "2 per layer (+2)", "64 + 4 + 16 B x slots",
+       Capabilities{false, true, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bKb); }},
       {"kb_ab_fixed", "k-buffer", "7.2", "1", "as ab_fixed", Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, MethodParams p) {
          p.keepNearest = true;

@@ -32,6 +32,9 @@ struct MethodParams {
   uint32_t maxResolve = 256;   // resolve: the longest per-pixel list it sorts (the rest is counted)
   uint64_t bindingLimit = 0;   // bytes per storage binding range; 0: the device's maxStorageBufferRange
   uint32_t maxPasses = 64;     // peeling: the bound on geometry passes (reaching it is reported)
+  uint32_t coplanarSlots = 4;  // f2b_fp, dual_fp, f2b_kb: coplanar fragments per layer (per end)
+  uint32_t buckets = 0;        // bun, bun_ll: depth buckets per pixel (0: the method's default, 8 / 5)
+  bool culling = false;        // peeling: skip objects peeled completely (thesis 6.4)
   bool keepNearest = false;    // A-buffers: report only the k nearest (kb_ab_*)
   std::string effect = "oit";  // what build() resolves to: oit, layer, heat
   uint32_t layer = 0;          // layer view: which layer; heat map: the count shown as full scale

@@ -81,7 +81,7 @@ graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::str
 }
 
 graph::BufferHandle FragmentCapture::createStats(graph::Graph& g) {
-  statsBuffer = g.createBuffer(name_ + ".stats", {16});
+  statsBuffer = g.createBuffer(name_ + ".stats", {sizeof(CaptureStats)});
   return statsBuffer;
 }
 

@@ -31,6 +31,7 @@ struct CaptureStats {
   uint32_t resolveOverflow = 0;
   uint32_t nodeCounter = 0;
   uint32_t totalStored = 0;
+  uint32_t culledDraws = 0;
 };
 
 struct ResolveOutputs {

@@ -1,6 +1,7 @@
 #include "common/scene_gpu.h"
 
 #include <cstring>
+#include <limits>
 #include <numeric>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -79,6 +80,13 @@ SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32
     records.push_back(r);
     const uint32_t tris = static_cast<uint32_t>(m.triangleCount());
     draws_.push_back({meshRange[obj.mesh].first, tris * 3, meshRange[obj.mesh].second, primitiveBase});
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec3& v : m.positions) {
+      const glm::vec3 w = glm::vec3(obj.transform * glm::vec4(v, 1.0f));
+      lo = glm::min(lo, w);
+      hi = glm::max(hi, w);
+    }
+    drawBounds_.emplace_back(lo, hi);
     if (primitiveBase > UINT32_MAX - tris - 1) throw InputError(scene.source, "more than 2^32 triangles in one frame");
     primitiveBase += tris;
   }
@@ -153,14 +161,20 @@ void SceneGpu::writeDescriptors(gpu::Context& ctx, VkDescriptorSet set) const {
 }
 
 void SceneGpu::recordDraws(VkCommandBuffer cmd, VkPipelineLayout layout) const {
+  bindGeometry(cmd);
+  for (uint32_t d = 0; d < draws_.size(); ++d) recordDraw(cmd, layout, d);
+}
+
+void SceneGpu::bindGeometry(VkCommandBuffer cmd) const {
   VkDeviceSize zero = 0;
   VkBuffer vb = vertices_.handle();
   vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
   vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
-  for (uint32_t d = 0; d < draws_.size(); ++d) {
-    vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_ALL, 0, sizeof(uint32_t), &d);
-    vkCmdDrawIndexed(cmd, draws_[d].indexCount, 1, draws_[d].firstIndex, draws_[d].vertexOffset, 0);
-  }
+}
+
+void SceneGpu::recordDraw(VkCommandBuffer cmd, VkPipelineLayout layout, uint32_t d) const {
+  vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_ALL, 0, sizeof(uint32_t), &d);
+  vkCmdDrawIndexed(cmd, draws_[d].indexCount, 1, draws_[d].firstIndex, draws_[d].vertexOffset, 0);
 }
 
 void setViewport(VkCommandBuffer cmd, uint32_t width, uint32_t height) {

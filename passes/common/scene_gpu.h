@@ -51,6 +51,11 @@ class SceneGpu {
 
   /// Binds vertex and index buffers and issues every draw (push constant: draw index).
   void recordDraws(VkCommandBuffer cmd, VkPipelineLayout layout) const;
+  /// The same in pieces: bind once, then issue draw `d` (for per-draw conditional rendering).
+  void bindGeometry(VkCommandBuffer cmd) const;
+  void recordDraw(VkCommandBuffer cmd, VkPipelineLayout layout, uint32_t d) const;
+  /// World-space bounds of draw `d` (its mesh's vertices as uploaded, transformed).
+  const std::pair<glm::vec3, glm::vec3>& drawBounds(uint32_t d) const { return drawBounds_.at(d); }
 
   uint32_t width() const { return width_; }
   uint32_t height() const { return height_; }
@@ -77,6 +82,7 @@ class SceneGpu {
   gpu::MemoryAccount memory_;
   gpu::Buffer vertices_, indices_, drawRecords_, frame_;
   std::vector<DrawRange> draws_;
+  std::vector<std::pair<glm::vec3, glm::vec3>> drawBounds_;
   std::vector<std::pair<uint32_t, uint32_t>> meshVertices_;  // first vertex, count
   glm::mat4 viewProj_{1.0f};
   glm::vec4 background_{0.0f};

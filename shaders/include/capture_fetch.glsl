@@ -51,6 +51,24 @@ uint fetchFragments(uint p, out uint stored) {
   for (uint i = 0u; i < n; ++i) list[i] = loadNode(start + i);
   return n;
 }
+#elif defined(CAPTURE_BUN_LL)
+// BUN-LL (thesis 6.2.4): one list per depth bucket, heads at pixelWords[p * kBuckets + b];
+// the buckets in depth order (the resolve sorts, so each bucket ends up sorted).
+#include "peel_state.glsl"
+const uint kMaxWalk = 16384u;
+uint fetchFragments(uint p, out uint stored) {
+  uint n = 0u;
+  stored = 0u;
+  for (uint b = 0u; b < kBuckets; ++b) {
+    uint node = pixelWords[p * kBuckets + b];
+    for (uint i = 0u; i < kMaxWalk && node != kNoFragment; ++i) {
+      if (n < kMaxFragments) list[n++] = loadNode(node);
+      ++stored;
+      node = linkWords[node];
+    }
+  }
+  return n;
+}
 #elif defined(CAPTURE_KBUFFER)
 // kplus_array, kplus_heap and the classic k-buffer: k slots per pixel, fill in pixelWords.
 uint fetchFragments(uint p, out uint stored) {

@@ -6,6 +6,7 @@ layout(set = 1, binding = 7, std430) buffer CaptureStats {
   uint geometryOverflow;  // fragments the capture pass could not store
   uint resolveOverflow;   // fragments a resolve could not sort (beyond its local array)
   uint nodeCounter;       // linked-list allocation counter
-  uint totalStored;       // S-buffer: total fragments (sum of the shared counters)
+  uint totalStored;       // S-buffer: total fragments; peeling: pixels left at the bound on passes
+  uint culledDraws;       // peeling with culling (thesis 6.4): object draws skipped
 } stats;
 #endif

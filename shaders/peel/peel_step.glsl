@@ -1,0 +1,219 @@
+#version 460
+// The per-pixel step after each iteration of a peeling method (passes/peel), one STEP_*
+// define per method family: keeps the fragments the iteration extracted (appending them to
+// the pixel's list), moves the pixel to its next layer or identifier window, resets the
+// iteration's words, and counts the pixels left to peel into the next iteration's predicate
+// word: conditional rendering skips the iterations after the last one on the GPU, without a
+// CPU round trip (thesis 6.4).
+#extension GL_GOOGLE_include_directive : require
+layout(local_size_x = 64) in;
+#include "peel_state.glsl"
+#if defined(STEP_F2B)
+layout(set = 0, binding = 0, rgba32ui) uniform readonly uimage2D peeled;
+#endif
+layout(push_constant) uniform Params { uint width, height, iteration, maxIterations; } params;
+
+void keep(uint p, uint slot, bool back) { appendLayer(p, loadSlot(p, slot), back); }
+void clearSlot(uint p, uint slot) { storeSlot(p, slot, uvec4(0u)); }
+
+void main() {
+  uint p = gl_GlobalInvocationID.x;
+  if (p >= params.width * params.height) return;
+#if defined(STEP_RESET)
+  // Start of a frame: nothing peeled, every window open, every min/max empty.
+  for (uint w = 0u; w < kStateWords; ++w) STATE(p, w) = 0u;
+  STATE(p, W_F) = kNone;
+  STATE(p, W_FHI) = kNone;
+  STATE(p, W_BHI) = kNone;
+  STATE(p, W_NEXTF) = kNone;
+  STATE(p, W_NFLO) = kNone;
+  STATE(p, W_NBLO) = kNone;
+  for (uint b = 0u; 16u + 5u * b < kStateWords; ++b) lockWords[bucketWord(p, b, 0u)] = kNone;
+  return;
+#endif
+  bool worked = false, more = false;
+#if defined(STEP_RESET)
+#elif defined(STEP_INIT)
+  // After the initial pass: pixels with a fragment start peeling.
+  more = STATE(p, W_F) != kNone;
+#elif defined(STEP_F2B)
+  uvec4 f = imageLoad(peeled, ivec2(p % params.width, p / params.width));
+  if (f.z != 0u) {  // a fragment behind the last layer
+    appendLayer(p, f, false);
+    STATE(p, W_LAST) = f.x;
+    STATE(p, W_STARTED) = 1u;
+    worked = more = true;
+  }
+#elif defined(STEP_LL) || defined(STEP_FP) || defined(STEP_KB)
+  // F2B-LL / -FP / -KB: the layer of this iteration is finished in one go.
+  uint n = STATE(p, W_CNTF);
+  if (n > 0u) {
+#if !defined(STEP_LL)
+    for (uint i = 0u; i < kArrayLength; ++i) {
+      Fragment f = loadSlot(p, i);
+      if (f.z != 0u) appendLayer(p, f, false);
+      clearSlot(p, i);
+    }
+#endif
+    STATE(p, W_LAST) = STATE(p, W_NEXTF);
+    STATE(p, W_STARTED) = 1u;
+    STATE(p, W_CNTF) = 0u;
+    worked = more = true;
+  }
+#elif defined(STEP_3P)
+  // F2B-3P: two fragments of the layer per iteration; the layer is finished when the counter
+  // had at most two left, else the identifier window narrows to (id_min, id_max).
+  uint n = STATE(p, W_CNTF);
+  if (n > 0u) {
+    uint lo = STATE(p, W_NFLO), hi = STATE(p, W_NFHI);
+    keep(p, 0u, false);
+    if (hi != lo) keep(p, 1u, false);
+    clearSlot(p, 0u);
+    clearSlot(p, 1u);
+    if (n <= 2u) {
+      STATE(p, W_LAST) = STATE(p, W_NEXTF);
+      STATE(p, W_STARTED) = 1u;
+      STATE(p, W_FLO) = 0u;
+      STATE(p, W_FHI) = kNone;
+    } else {
+      STATE(p, W_FLO) = lo;
+      STATE(p, W_FHI) = hi;
+    }
+    STATE(p, W_NFLO) = kNone;
+    STATE(p, W_NFHI) = 0u;
+    STATE(p, W_CNTF) = 0u;
+    worked = more = true;
+  }
+#elif defined(STEP_2P)
+  // F2B-2P (Alg. 6.3): as F2B-3P, but the next layer comes from the extraction pass.
+  if (STATE(p, W_F) != kNone) {
+    uint n = STATE(p, W_CNTF), lo = STATE(p, W_NFLO), hi = STATE(p, W_NFHI);
+    if (n > 0u) keep(p, 0u, false);
+    if (n > 0u && hi != lo) keep(p, 1u, false);
+    clearSlot(p, 0u);
+    clearSlot(p, 1u);
+    if (n <= 2u) {
+      STATE(p, W_F) = STATE(p, W_NEXTF);
+      STATE(p, W_FLO) = 0u;
+      STATE(p, W_FHI) = kNone;
+    } else {
+      STATE(p, W_FLO) = lo;
+      STATE(p, W_FHI) = hi;
+    }
+    STATE(p, W_NEXTF) = kNone;
+    STATE(p, W_NFLO) = kNone;
+    STATE(p, W_NFHI) = 0u;
+    STATE(p, W_CNTF) = 0u;
+    worked = true;
+    more = STATE(p, W_F) != kNone;
+  }
+#elif defined(STEP_DUAL) || defined(STEP_DUAL_LL) || defined(STEP_DUAL_FP)
+  // DUAL, DUAL-LL, DUAL-FP: both ends peeled; the next min-max pair replaces them (one layer
+  // left: B = F, the back end rests).
+  uint F = STATE(p, W_F);
+  if (F != kNone) {
+    uint B = STATE(p, W_B);
+#if defined(STEP_DUAL)
+    if (STATE(p, W_CLAIMF) != 0u) keep(p, 0u, false);
+    if (B > F && STATE(p, W_CLAIMB) != 0u) keep(p, 1u, true);
+    clearSlot(p, 0u);
+    clearSlot(p, 1u);
+    STATE(p, W_CLAIMF) = 0u;
+    STATE(p, W_CLAIMB) = 0u;
+#elif defined(STEP_DUAL_FP)
+    uint nf = min(STATE(p, W_CNTF), kArrayLength), nb = min(STATE(p, W_CNTB), kArrayLength);
+    for (uint i = 0u; i < nf; ++i) keep(p, i, false);
+    for (uint i = 0u; i < nb; ++i) keep(p, kArrayLength + i, true);
+    STATE(p, W_CNTF) = 0u;
+    STATE(p, W_CNTB) = 0u;
+#endif
+    uint nextF = STATE(p, W_NEXTF), nextB = STATE(p, W_NEXTB);
+    STATE(p, W_F) = nextF;
+    STATE(p, W_B) = nextF == kNone ? 0u : nextB;
+    STATE(p, W_NEXTF) = kNone;
+    STATE(p, W_NEXTB) = 0u;
+    worked = true;
+    more = nextF != kNone;
+  }
+#elif defined(STEP_DUAL_2P)
+  // DUAL-2P (6.2.2): F2B-2P at both ends. An end whose counter had at most two left moves to
+  // the next min (front) / max (back) strictly between them; with nothing between, a back
+  // end still peeling becomes the front one.
+  uint F = STATE(p, W_F);
+  if (F != kNone) {
+    uint B = STATE(p, W_B);
+    bool backActive = B > F;
+    uint nf = STATE(p, W_CNTF), nb = STATE(p, W_CNTB);
+    uint flo = STATE(p, W_NFLO), fhi = STATE(p, W_NFHI), blo = STATE(p, W_NBLO), bhi = STATE(p, W_NBHI);
+    if (nf > 0u) keep(p, 0u, false);
+    if (nf > 0u && fhi != flo) keep(p, 1u, false);
+    if (backActive && nb > 0u) keep(p, 2u, true);
+    if (backActive && nb > 0u && bhi != blo) keep(p, 3u, true);
+    for (uint i = 0u; i < 4u; ++i) clearSlot(p, i);
+    bool frontDone = nf <= 2u, backDone = !backActive || nb <= 2u;
+    uint nextF = STATE(p, W_NEXTF), nextB = STATE(p, W_NEXTB);
+    bool between = backActive && nextF != kNone;
+    uint newF = F, newB = B;
+    uint wflo = frontDone ? 0u : flo, wfhi = frontDone ? kNone : fhi;
+    uint wblo = backDone ? 0u : blo, wbhi = backDone ? kNone : bhi;
+    if (frontDone && backDone) {
+      newF = between ? nextF : kNone;
+      newB = between ? nextB : 0u;
+    } else if (frontDone) {  // the back end goes on
+      if (between) {
+        newF = nextF;
+      } else {
+        newF = B;
+        newB = B;  // one end left: it peels as the front
+        wflo = wblo;
+        wfhi = wbhi;
+      }
+    } else if (!backDone) {
+      // both go on
+    } else {  // the front goes on, the back moves inwards
+      newB = between ? nextB : F;
+    }
+    STATE(p, W_F) = newF;
+    STATE(p, W_B) = newB;
+    STATE(p, W_FLO) = wflo;
+    STATE(p, W_FHI) = wfhi;
+    STATE(p, W_BLO) = newB > newF ? wblo : 0u;
+    STATE(p, W_BHI) = newB > newF ? wbhi : kNone;
+    STATE(p, W_NEXTF) = kNone;
+    STATE(p, W_NEXTB) = 0u;
+    STATE(p, W_NFLO) = kNone;
+    STATE(p, W_NFHI) = 0u;
+    STATE(p, W_NBLO) = kNone;
+    STATE(p, W_NBHI) = 0u;
+    STATE(p, W_CNTF) = 0u;
+    STATE(p, W_CNTB) = 0u;
+    worked = true;
+    more = newF != kNone;
+  }
+#elif defined(STEP_BUN)
+  // BUN gather: each bucket's min and max fragment are kept; the rest of a bucket is lost,
+  // and counted.
+  for (uint b = 0u; b < kBuckets; ++b) {
+    uint n = lockWords[bucketWord(p, b, 2u)];
+    if (n == 0u) continue;
+    uint kept = 0u;
+    if (lockWords[bucketWord(p, b, 3u)] != 0u) {
+      keep(p, 2u * b, false);
+      ++kept;
+    }
+    if (lockWords[bucketWord(p, b, 4u)] != 0u) {
+      keep(p, 2u * b + 1u, false);
+      ++kept;
+    }
+    if (n > kept) atomicAdd(stats.geometryOverflow, n - kept);
+  }
+#else
+#error "no STEP_ selected"
+#endif
+  if (worked) atomicMax(stats.nodeCounter, params.iteration + 1u);  // iterations that peeled
+  if (more) {
+    atomicAdd(sharedCounters[kPredicateBase + params.iteration + 1u], 1u);
+    // Pixels left when the bound on iterations is reached: reported, never silent.
+    if (params.iteration + 1u == params.maxIterations) atomicAdd(stats.totalStored, 1u);
+  }
+}
