@@ -62,7 +62,7 @@ const std::vector<MethodInfo>& methodRegistry() {
        Capabilities{false, true, false, true, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KbMdt64Method>(ctx, p); }},
       {"f2b", "depth peeling", "2.4.2", "one per layer (+1)", "64 + 20 B",
-       Capabilities{false, true, false, false, false, false},
+       Capabilities{false, true, false, false, false, false, true},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2b); }},
       {"dual", "depth peeling", "2.4.2", "1 + one per 2 layers", "64 + 32 B",
        Capabilities{false, true, false, false, false, false},
@@ -74,13 +74,13 @@ const std::vector<MethodInfo>& methodRegistry() {
        Capabilities{true, false, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2b2p); }},
       {"f2b_3p", "depth peeling", "6.2.1", "3 per pair of coplanar fragments (+3)", "64 + 4 + 32 B",
-       Capabilities{true, false, true, false, false, false},
+       Capabilities{true, false, true, false, false, false, true},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2b3p); }},
       {"dual_2p", "depth peeling", "6.2.2", "1 + 2 per iteration (2 per end)", "64 + 64 B",
        Capabilities{true, false, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Dual2p); }},
       {"f2b_ll", "depth peeling", "6.2.3, Alg. 6.4", "2 per layer (+2)", "64 + 4 B + pool",
-       Capabilities{true, false, true, false, false, false},
+       Capabilities{true, false, true, false, false, false, true},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bLl); }},
       {"dual_ll", "depth peeling", "6.2.3", "1 + one per 2 layers", "64 B + pool (both ends)",
        Capabilities{true, false, true, false, false, false},
@@ -89,13 +89,13 @@ const std::vector<MethodInfo>& methodRegistry() {
        Capabilities{true, false, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::BunLl); }},
       {"f2b_fp", "depth peeling", "6.3.1, Alg. 6.5", "2 per layer (+2)", "64 + 4 + 16 B x slots",
-       Capabilities{false, true, true, false, false, false},
+       Capabilities{false, true, true, false, false, false, true},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bFp); }},
       {"dual_fp", "depth peeling", "6.3.1", "1 + one per 2 layers", "64 + 32 B x slots",
        Capabilities{false, true, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::DualFp); }},
       {"f2b_kb", "depth peeling", "6.3.1, Alg. 6.5", "2 per layer (+2)", "64 + 4 + 16 B x slots",
-       Capabilities{false, true, true, false, false, false},
+       Capabilities{false, true, true, false, false, false, true},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bKb); }},
       {"kb_ab_fixed", "k-buffer", "7.2", "1", "as ab_fixed", Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, MethodParams p) {
@@ -131,6 +131,13 @@ std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f)
   if (m.caps.needsInterlock && !f.fragmentShaderInterlock) return "needs fragmentShaderPixelInterlock";
   if (m.caps.needsConditionalRendering && !f.conditionalRendering) return "needs conditionalRendering";
   return "";
+}
+
+std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f, const MethodParams& p) {
+  std::string why = unsupportedReason(m, f);
+  if (why.empty() && p.culling && !m.caps.culls) why = "no geometry culling (--culling: f2b, f2b_3p, f2b_ll, f2b_fp, f2b_kb)";
+  if (why.empty() && p.culling && !f.conditionalRendering) why = "--culling needs conditionalRendering";
+  return why;
 }
 
 }  // namespace strata::passes

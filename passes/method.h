@@ -21,6 +21,7 @@ struct Capabilities {
   bool needsInt64Atomics = false;
   bool needsInterlock = false;
   bool needsConditionalRendering = false;
+  bool culls = false;  // geometry culling of completely peeled objects (thesis 6.4, --culling)
 };
 
 /// Per-method parameters (specialization constants in the shaders).
@@ -66,5 +67,7 @@ const std::vector<MethodInfo>& methodRegistry();
 const MethodInfo& findMethod(const std::string& name);
 /// Empty if the device can run the method, else why not (the missing feature by name).
 std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f);
+/// As above, and also why not with these parameters (--culling on a method that cannot cull).
+std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f, const MethodParams& p);
 
 }  // namespace strata::passes

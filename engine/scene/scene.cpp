@@ -286,7 +286,7 @@ const char* kCubesScene = R"json({
 
 }  // namespace
 
-std::vector<std::string> builtinSceneNames() { return {"default", "quads", "cubes", "synthetic"}; }
+std::vector<std::string> builtinSceneNames() { return {"default", "quads", "cubes", "synthetic", "peelstack"}; }
 
 Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival, uint32_t tessellation) {
   Scene s;
@@ -359,6 +359,41 @@ double specNumber(const std::string& spec, const std::string& key, const std::st
 }
 }  // namespace
 
+Scene makePeelStackScene(uint32_t front, uint32_t layers, uint32_t slices, float aspect) {
+  // Geometry culling (thesis 6.4, Fig. 6.6): `front` finely tessellated spheres (two layers
+  // each) in front of `layers` parallel quads that cover the whole view. Once a sphere and
+  // the first quad behind it are peeled, the sphere is peeled completely: the culling skips
+  // its triangles for every remaining iteration.
+  Scene s;
+  s.name = "peelstack";
+  s.source = "<built-in:peelstack?front=" + std::to_string(front) + "&layers=" + std::to_string(layers) +
+             "&slices=" + std::to_string(slices) + ">";
+  s.camera.eye = {0, 0, 6};
+  s.camera.target = {0, 0, 0};
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 20.0f;
+  s.meshes.push_back(makeQuad());
+  s.meshes.push_back(makeSphere(slices, slices / 2 + 1));
+  s.meshes[0].name = "quad";
+  s.meshes[1].name = "sphere";
+  // Quads 1.5 .. 3.75 units behind the origin, wide enough to fill the view at that depth.
+  const float halfH = std::tan(glm::radians(s.camera.fovyDegrees) * 0.5f) * 12.0f;
+  for (uint32_t i = 0; i < layers; ++i) {
+    const float z = -1.5f - 2.25f * static_cast<float>(i) / static_cast<float>(std::max(layers - 1, 1u));
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, z));
+    m = glm::scale(m, glm::vec3(halfH * aspect, halfH, 1.0f));
+    const float t = static_cast<float>(i) / static_cast<float>(std::max(layers, 1u));
+    s.objects.push_back(SceneObject{"quad" + std::to_string(i), 0, m, {0.3f + 0.6f * t, 0.5f, 0.9f - 0.6f * t, 0.25f}});
+  }
+  const float xs[4] = {-1.3f, 1.3f, -1.3f, 1.3f}, ys[4] = {0.9f, 0.9f, -0.9f, -0.9f};
+  for (uint32_t i = 0; i < front; ++i) {
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(xs[i], ys[i], 1.0f));
+    m = glm::scale(m, glm::vec3(0.8f));
+    s.objects.push_back(SceneObject{"sphere" + std::to_string(i), 1, m, {0.9f, 0.6f, 0.2f, 0.4f}});
+  }
+  return s;
+}
+
 Scene builtinScene(const std::string& spec, float aspect) {
   const BuiltinSpec b = parseSpec(spec);
   if (b.name == "synthetic") {
@@ -390,13 +425,27 @@ Scene builtinScene(const std::string& spec, float aspect) {
     }
     return makeSyntheticScene(n, pd, aspect, seed, arrival, tess);
   }
+  if (b.name == "peelstack") {
+    uint32_t front = 2, layers = 10, slices = 96;
+    for (const auto& [k, v] : b.args) {
+      if (k == "front")
+        front = static_cast<uint32_t>(specNumber(spec, k, v, 0, 4));
+      else if (k == "layers")
+        layers = static_cast<uint32_t>(specNumber(spec, k, v, 1, 256));
+      else if (k == "slices")
+        slices = static_cast<uint32_t>(specNumber(spec, k, v, 3, 1024));
+      else
+        throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (front, layers, slices)");
+    }
+    return makePeelStackScene(front, layers, slices, aspect);
+  }
   if (!b.args.empty()) throw InputError("builtin:" + spec, "this built-in scene takes no parameters");
   const std::string& name = b.name;
   const char* text = name == "default" ? kDefaultScene
                      : name == "quads" ? kQuadsScene
                      : name == "cubes" ? kCubesScene
                                        : nullptr;
-  if (!text) throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes, synthetic)");
+  if (!text) throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes, synthetic, peelstack)");
   return parseScene(text, "<built-in:" + name + ">", ".");
 }
 

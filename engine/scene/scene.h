@@ -56,6 +56,9 @@ Scene parseScene(const std::string& json, const std::string& source, const std::
 /// parameters: "synthetic?n=64&pd=0.5&seed=1&order=random|sorted|reverse&tess=1". `aspect` is the
 /// viewport's width / height.
 std::vector<std::string> builtinSceneNames();
+/// "peelstack?front=2&layers=10&slices=96": spheres in front of a stack of view-filling quads,
+/// the geometry-culling scene of thesis 6.4 (Fig. 6.6).
+Scene makePeelStackScene(uint32_t front, uint32_t layers, uint32_t slices, float aspect = 4.0f / 3.0f);
 Scene builtinScene(const std::string& name, float aspect = 4.0f / 3.0f);
 
 /// The synthetic scene of thesis 7.2: n quads at random depths, drawn in random order, that

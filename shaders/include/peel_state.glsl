@@ -23,8 +23,9 @@ const uint kNone = 0xffffffffu;
 // State words. Storage variants: F, B = the front / back depth being peeled (F = kNone:
 // pixel finished; the back end is active only while B > F).
 const uint W_F = 0u, W_B = 1u;
-// Z-buffer (hardware depth) variants: the last finished layer's depth and whether any is.
-const uint W_LAST = 0u, W_STARTED = 1u;
+// Z-buffer (hardware depth) variants: the last finished layer's depth and whether any is;
+// DONE once an iteration found nothing left at the pixel.
+const uint W_LAST = 0u, W_STARTED = 1u, W_DONE = 14u;
 // Identifier windows (F2B-2P / DUAL-2P): the fragments at F not peeled yet have ids in
 // (FLO, FHI); at B in (BLO, BHI).
 const uint W_FLO = 2u, W_FHI = 3u, W_BLO = 4u, W_BHI = 5u;

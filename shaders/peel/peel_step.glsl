@@ -43,6 +43,8 @@ void main() {
     STATE(p, W_LAST) = f.x;
     STATE(p, W_STARTED) = 1u;
     worked = more = true;
+  } else {
+    STATE(p, W_DONE) = 1u;
   }
 #elif defined(STEP_LL) || defined(STEP_FP) || defined(STEP_KB)
   // F2B-LL / -FP / -KB: the layer of this iteration is finished in one go.
@@ -59,6 +61,8 @@ void main() {
     STATE(p, W_STARTED) = 1u;
     STATE(p, W_CNTF) = 0u;
     worked = more = true;
+  } else {
+    STATE(p, W_DONE) = 1u;
   }
 #elif defined(STEP_3P)
   // F2B-3P: two fragments of the layer per iteration; the layer is finished when the counter
@@ -83,6 +87,8 @@ void main() {
     STATE(p, W_NFHI) = 0u;
     STATE(p, W_CNTF) = 0u;
     worked = more = true;
+  } else {
+    STATE(p, W_DONE) = 1u;
   }
 #elif defined(STEP_2P)
   // F2B-2P (Alg. 6.3): as F2B-3P, but the next layer comes from the extraction pass.

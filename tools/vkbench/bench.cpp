@@ -1,5 +1,7 @@
 #include "bench.h"
 
+#include "peel/peel.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -34,7 +36,7 @@ passes::ReferenceFrame referenceFor(gpu::Context& ctx, const Scene& scene, const
 
 MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string& name, const BenchOptions& opt,
                        const passes::ReferenceFrame* ref) {
-  const std::string why = passes::unsupportedReason(passes::findMethod(name), ctx.features());
+  const std::string why = passes::unsupportedReason(passes::findMethod(name), ctx.features(), opt.params);
   if (!why.empty()) {
     MethodResult r;
     r.method = name;
@@ -51,7 +53,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   MethodResult r;
   r.method = name;
   const passes::MethodInfo& info = passes::findMethod(name);
-  r.skipReason = passes::unsupportedReason(info, ctx.features());
+  r.skipReason = passes::unsupportedReason(info, ctx.features(), opt.params);
   if (!r.skipReason.empty()) {
     r.supported = false;
     return r;
@@ -111,6 +113,10 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
     const passes::CaptureStats st = capture->stats(ex);
     r.geometryPassesRun = capture->geometryPassesRun(st);
     if (r.geometryPassesRun) r.layersPeeled = st.nodeCounter;
+    if (const auto* peel = dynamic_cast<const passes::PeelMethod*>(capture)) {
+      r.pixelsLeftAtBound = peel->pixelsLeftAtBound(st);
+      r.culledObjectIterations = passes::PeelMethod::culledObjectIterations(st);
+    }
   }
   if (!ref) return r;
 
@@ -198,7 +204,9 @@ nlohmann::json toJson(const MethodResult& r) {
   j["scene_bytes"] = r.sceneBytes;
   if (r.geometryPassesRun) {
     j["geometry_passes_run"] = r.geometryPassesRun;
-    j["layers_peeled"] = r.layersPeeled;
+    j["iterations_run"] = r.layersPeeled;
+    j["pixels_left_at_bound"] = r.pixelsLeftAtBound;
+    j["culled_object_iterations"] = r.culledObjectIterations;
   }
   if (r.accuracy.computed) {
     const Accuracy& a = r.accuracy;

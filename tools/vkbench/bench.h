@@ -53,7 +53,9 @@ struct MethodResult {
   ImageRGBA8 frame;
   Accuracy accuracy;
   uint32_t geometryPassesRun = 0;  // peeling: passes the last frame ran (0: fixed by the method)
-  uint32_t layersPeeled = 0;       // peeling: layers found (the deepest pixel's)
+  uint32_t layersPeeled = 0;       // peeling: iterations that peeled something (F2B: layers)
+  uint32_t pixelsLeftAtBound = 0;  // peeling: pixels with layers left when --max-passes stopped it
+  uint32_t culledObjectIterations = 0;  // peeling with --culling: object draws skipped, per iteration
 };
 
 struct BenchOptions {

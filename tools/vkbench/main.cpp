@@ -49,10 +49,14 @@ void usage() {
       "  --pool N                   ab_linked: node pool for N fragments per pixel (default 8)\n"
       "  --max-resolve N            longest per-pixel list a resolve sorts (default 256)\n"
       "  --max-passes N             depth peeling: the bound on geometry passes (default 64)\n"
+      "  --culling                  depth peeling: skip completely peeled objects (thesis 6.4)\n"
+      "  --coplanar-slots N         f2b_fp, dual_fp, f2b_kb: coplanar fragments per layer (default 4)\n"
+      "  --buckets N                bun, bun_ll: depth buckets per pixel (default 8 / 5)\n"
       "  --list                     list the methods, their capabilities and device support\n"
       "  --sweep KIND[:v1,v2,..]    repeat over resolution (WxH values), counters (S), density (pd,\n"
       "                             synthetic scene only) or zoom (camera distance divided by the\n"
       "                             value: sparse to dense), k, or the synthetic scene's n, tess, order;\n"
+      "                             culling (builtin:peelstack: front=N objects, culling off and on);\n"
       "                             default values when none are given\n"
       "  --csv FILE                 write one row per (sweep point, method)\n"
       "  --charts DIR               write accuracy-vs-time and memory charts (SVG)\n"
@@ -123,6 +127,12 @@ Args parseArgs(int argc, char** argv) {
       a.params.maxResolve = parseCount(o, value(i), 1, 1024);
     else if (o == "--max-passes")
       a.params.maxPasses = parseCount(o, value(i), 1, 1024);
+    else if (o == "--culling")
+      a.params.culling = true;
+    else if (o == "--coplanar-slots")
+      a.params.coplanarSlots = parseCount(o, value(i), 1, 64);
+    else if (o == "--buckets")
+      a.params.buckets = parseCount(o, value(i), 1, 64);
     else if (o == "--list")
       a.list = true;
     else if (o == "--sweep")
@@ -250,11 +260,15 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);
     std::printf("%-14s %-22s %12.3f %22s %12s\n", m.c_str(), "total", r.totalGpuMs.median, range,
                 humanBytes(r.bytesHeld).c_str());
-    if (r.geometryPassesRun)
-      std::printf("%-14s geometry passes run: %u for %u layers%s\n", m.c_str(), r.geometryPassesRun, r.layersPeeled,
-                  r.geometryPassesRun >= a.params.maxPasses && r.layersPeeled >= a.params.maxPasses
-                      ? " (reached --max-passes: deeper layers were not peeled)"
-                      : "");
+    if (r.geometryPassesRun) {
+      std::printf("%-14s geometry passes run: %u (%u iterations peeled)", m.c_str(), r.geometryPassesRun,
+                  r.layersPeeled);
+      if (a.params.culling) std::printf(", culling skipped %u object draws", r.culledObjectIterations);
+      if (r.pixelsLeftAtBound)
+        std::printf(" -- reached --max-passes %u: %u pixels had layers left unpeeled", a.params.maxPasses,
+                    r.pixelsLeftAtBound);
+      std::printf("\n");
+    }
   }
   if (!ref || quiet) return c;
   std::printf("\naccuracy against the exact reference (%llu fragments):\n",
@@ -300,10 +314,11 @@ struct SweepPoint {
   float density;                     // < 0: the scene as given
   float zoom = 1.0f;                 // camera moved towards its target by this factor
   uint32_t k = 0;                    // 0: as given
-  std::string sceneKey, sceneValue;  // a synthetic-scene parameter to set (n, tess, order)
+  std::string sceneKey, sceneValue;  // a built-in scene parameter to set (n, tess, order, front)
+  int culling = -1;                  // peeling: -1 as given, 0 off, 1 on
 };
 
-std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
+std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic, bool peelstack) {
   const size_t colon = a.sweep.find(':');
   const std::string kind = a.sweep.substr(0, colon);
   std::vector<std::string> values;
@@ -360,6 +375,22 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
       p.label = kind + "=" + v;
       pts.push_back(p);
     }
+  } else if (kind == "culling") {
+    // Thesis Fig. 6.6: culling off and on with 0, 1, 2 objects that get completely peeled
+    // (the spheres of builtin:peelstack in front of its quads).
+    if (!peelstack) throw InputError("--sweep culling", "needs --scene builtin:peelstack (front is its parameter)");
+    if (values.empty()) values = {"0", "1", "2"};
+    for (const auto& v : values) {
+      parseCount("--sweep culling", v, 0, 4);
+      for (int on = 0; on < 2; ++on) {
+        SweepPoint p = base;
+        p.sceneKey = "front";
+        p.sceneValue = v;
+        p.culling = on;
+        p.label = "front=" + v + (on ? ",culling" : ",no-culling");
+        pts.push_back(p);
+      }
+    }
   } else if (kind == "k") {
     // Thesis Fig. 7.5: the k-buffers as k grows (on the synthetic scene, n = 128).
     if (values.empty()) values = {"4", "8", "16", "32", "64"};
@@ -385,7 +416,7 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
     }
   } else {
     throw InputError("--sweep",
-                     "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k, n, tess, order)");
+                     "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k, n, tess, order, culling)");
   }
   return pts;
 }
@@ -464,7 +495,8 @@ int run(int argc, char** argv) {
     if (!csv) throw InputError(a.csv, "cannot write the CSV file");
     csv << "sweep,value,width,height,counters,k,method,supported,total_gpu_ms,min_gpu_ms,max_gpu_ms,bytes_held,bytes_"
            "needed,"
-           "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib\n";
+           "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib,generated_fragments,"
+           "geometry_passes_run,culling,culled_object_draws\n";
   }
   auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
     if (!csv.is_open()) return;
@@ -475,7 +507,9 @@ int run(int argc, char** argv) {
           << "," << r.totalGpuMs.min << "," << r.totalGpuMs.max << "," << r.bytesHeld << "," << acc.bytesNeeded << ","
           << acc.hitRatio << "," << (acc.pixels ? double(acc.exactPixels) / double(acc.pixels) : 0.0) << ","
           << acc.geometryOverflow << "," << acc.resolveOverflow << "," << acc.transparencyError.rmse << ","
-          << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << "\n";
+          << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << ","
+          << acc.generated << "," << r.geometryPassesRun << ","
+          << ((p.culling >= 0 ? p.culling == 1 : a.params.culling) ? 1 : 0) << "," << r.culledObjectIterations << "\n";
     }
   };
 
@@ -486,7 +520,8 @@ int run(int argc, char** argv) {
     writeCsv("none", SweepPoint{"-", a.width, a.height, a.params.counters, -1.0f}, c);
     chartResults = c.results;
   } else {
-    const std::vector<SweepPoint> pts = sweepPoints(a, builtin && scene.name == "synthetic");
+    const std::vector<SweepPoint> pts =
+        sweepPoints(a, builtin && scene.name == "synthetic", builtin && scene.name == "peelstack");
     nlohmann::json sweep = nlohmann::json::array();
     for (size_t i = 0; i < pts.size(); ++i) {
       const SweepPoint& p = pts[i];
@@ -496,6 +531,7 @@ int run(int argc, char** argv) {
       pbo.height = p.height;
       pbo.params.counters = p.counters;
       if (p.k) pbo.params.k = p.k;
+      if (p.culling >= 0) pbo.params.culling = p.culling == 1;
       strata::Scene ps = p.density > 0 ? loadSceneFor(p.width, p.height, "pd", std::to_string(p.density))
                                        : loadSceneFor(p.width, p.height, p.sceneKey, p.sceneValue);
       if (p.zoom != 1.0f) {
