@@ -98,3 +98,235 @@ TEST_F(Peeling, TheBoundOnPassesIsReportedAndItsLayersAreExact) {
   EXPECT_EQ(r.accuracy.captured, kept);
   EXPECT_LT(r.accuracy.hitRatio, 1.0);
 }
+
+// ---- The whole peeling family (thesis 2.4.2 and chapter 6) ----
+namespace {
+
+// Per pixel, the number of fragments at each distinct depth, front to back.
+std::vector<std::vector<uint32_t>> layerProfile(const passes::ReferenceFrame& ref) {
+  std::vector<std::vector<uint32_t>> out(ref.width * ref.height);
+  for (uint32_t p = 0; p < ref.width * ref.height; ++p)
+    for (uint32_t i = 0; i < ref.count(p); ++i) {
+      const bool same = i > 0 && ref.fragments[ref.begin[p] + i][0] == ref.fragments[ref.begin[p] + i - 1][0];
+      if (same)
+        ++out[p].back();
+      else
+        out[p].push_back(1);
+    }
+  return out;
+}
+
+// DUAL-2P's iterations at one pixel, simulated on the layer counts: two fragments per end
+// and iteration; an end with at most two left moves inwards; a lone end peels as the front.
+uint32_t dual2pIterations(const std::vector<uint32_t>& c) {
+  if (c.empty()) return 0;
+  int fi = 0, bi = static_cast<int>(c.size()) - 1;
+  int rf = static_cast<int>(c[fi]), rb = static_cast<int>(c[bi]);
+  uint32_t it = 0;
+  while (fi <= bi) {
+    ++it;
+    if (fi == bi) {
+      if (rf <= 2) break;
+      rf -= 2;
+      continue;
+    }
+    const bool fDone = rf <= 2, bDone = rb <= 2, between = bi - fi >= 2;
+    if (!fDone) rf -= 2;
+    if (!bDone) rb -= 2;
+    if (fDone && bDone) {
+      if (!between) break;
+      ++fi;
+      --bi;
+      rf = static_cast<int>(c[fi]);
+      rb = static_cast<int>(c[bi]);
+    } else if (fDone) {
+      if (between) {
+        ++fi;
+        rf = static_cast<int>(c[fi]);
+      } else {
+        fi = bi;
+        rf = rb;
+      }
+    } else if (bDone) {
+      if (between) {
+        --bi;
+        rb = static_cast<int>(c[bi]);
+      } else {
+        bi = fi;
+      }
+    }
+  }
+  return it;
+}
+
+// The geometry passes each method must run on this reference (GPU-side termination).
+uint32_t expectedPasses(const std::string& m, const passes::ReferenceFrame& ref) {
+  uint32_t layers = 0, pairs = 0, halves = 0, dual2p = 0;
+  for (const auto& c : layerProfile(ref)) {
+    layers = std::max<uint32_t>(layers, static_cast<uint32_t>(c.size()));
+    uint32_t s = 0;
+    for (uint32_t n : c) s += (n + 1) / 2;
+    pairs = std::max(pairs, s);
+    halves = std::max<uint32_t>(halves, static_cast<uint32_t>((c.size() + 1) / 2));
+    dual2p = std::max(dual2p, dual2pIterations(c));
+  }
+  if (m == "f2b") return layers + 1;
+  if (m == "f2b_ll" || m == "f2b_fp" || m == "f2b_kb") return 2 * (layers + 1);
+  if (m == "f2b_3p") return 3 * (pairs + 1);
+  if (m == "f2b_2p") return 1 + 2 * pairs;
+  if (m == "dual" || m == "dual_ll" || m == "dual_fp") return 1 + halves;
+  if (m == "dual_2p") return 1 + 2 * dual2p;
+  if (m == "bun") return 3;
+  if (m == "bun_ll") return 2;
+  return 0;
+}
+
+// Every object `copies` times: identical vertex streams (bit-identical depths), or with each
+// triangle's vertices rotated (coplanar only mathematically: LAVAPIPE.md, a few ULP apart).
+Scene withCopies(Scene s, uint32_t copies, bool rotated) {
+  const size_t n = s.objects.size(), meshes = s.meshes.size();
+  if (rotated)
+    for (size_t i = 0; i < meshes; ++i) {
+      Mesh m = s.meshes[i];
+      for (size_t t = 0; t + 2 < m.indices.size(); t += 3) std::rotate(&m.indices[t], &m.indices[t + 1], &m.indices[t + 3]);
+      s.meshes.push_back(m);
+    }
+  for (uint32_t c = 1; c < copies; ++c)
+    for (size_t i = 0; i < n; ++i) {
+      SceneObject o = s.objects[i];
+      if (rotated && c % 2 == 1) o.mesh += static_cast<uint32_t>(meshes);
+      s.objects.push_back(o);
+    }
+  return s;
+}
+
+tools::BenchOptions familyOptions() {
+  tools::BenchOptions o = options();
+  o.params.poolPerPixel = 96;  // the kept layers: every fragment of these small frames
+  return o;
+}
+
+}  // namespace
+
+TEST_F(Peeling, RobustMethodsCaptureEveryCoplanarFragmentInReferenceOrder) {
+  const std::vector<std::pair<std::string, Scene>> scenes = {
+      {"cubes x3 exact", withCopies(builtinScene("cubes"), 3, false)},
+      {"default x2 exact, shuffled", shuffledTriangles(withCopies(builtinScene("default"), 2, false), 5)},
+      {"cubes x2 rotated vertex order", withCopies(builtinScene("cubes"), 2, true)}};
+  for (const auto& [label, scene] : scenes) {
+    passes::SceneGpu sg(ctx(), scene, kW, kH);
+    const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+    ASSERT_GT(ref.total(), 0u);
+    for (const char* m : {"f2b_2p", "f2b_3p", "dual_2p", "f2b_ll", "dual_ll", "bun_ll"}) {
+      const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, familyOptions(), &ref);
+      EXPECT_EQ(r.accuracy.captured, ref.total()) << m << " on " << label;
+      EXPECT_EQ(r.accuracy.hitRatio, 1.0) << m << " on " << label;
+      EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m << " on " << label << ": lists differ from the reference";
+      EXPECT_EQ(r.accuracy.geometryOverflow, 0u) << m << " on " << label;
+      EXPECT_EQ(r.pixelsLeftAtBound, 0u) << m << " on " << label;
+    }
+  }
+}
+
+TEST_F(Peeling, F2bAndDualKeepOneFragmentPerDistinctDepth) {
+  const Scene scene = withCopies(builtinScene("cubes"), 3, false);
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  const DistinctDepths d = distinctDepths(ref);
+  ASSERT_LT(d.total * 2, ref.total()) << "three exact copies: most depths are shared";
+  for (const char* m : {"f2b", "dual"}) {
+    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, familyOptions(), &ref);
+    EXPECT_EQ(r.accuracy.captured, d.total) << m;
+    EXPECT_EQ(r.accuracy.exactPixels, d.pixelsWithoutTies) << m;
+  }
+}
+
+TEST_F(Peeling, FixedArraysKeepUpToTheirLengthAndCountTheRest) {
+  const Scene scene = withCopies(builtinScene("cubes"), 3, false);
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  const auto profile = layerProfile(ref);
+  uint32_t widest = 0;
+  for (const auto& c : profile)
+    for (uint32_t n : c) widest = std::max(widest, n);
+  ASSERT_GT(widest, 3u) << "the cubes share faces: more than three copies' worth at one depth";
+  for (uint32_t slots : {2u, 3u, widest}) {
+    tools::BenchOptions o = familyOptions();
+    o.params.coplanarSlots = slots;
+    uint64_t lost = 0;
+    for (const auto& c : profile)
+      for (uint32_t n : c) lost += n > slots ? n - slots : 0;
+    for (const char* m : {"f2b_fp", "dual_fp", "f2b_kb"}) {
+      const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, o, &ref);
+      EXPECT_EQ(r.accuracy.geometryOverflow, lost) << m << " with " << slots << " slots";
+      EXPECT_EQ(r.accuracy.captured, ref.total() - lost) << m << " with " << slots << " slots";
+      if (lost == 0) EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m << " with " << slots << " slots";
+    }
+  }
+}
+
+TEST_F(Peeling, PassCountsFollowTheDepthComplexityAndHalfOfItForDual) {
+  if (!ctx().features().conditionalRendering) GTEST_SKIP() << "no conditional rendering: no GPU-side termination";
+  const std::vector<std::pair<std::string, Scene>> scenes = {
+      {"default", builtinScene("default")}, {"cubes x3 exact", withCopies(builtinScene("cubes"), 3, false)}};
+  for (const auto& [label, scene] : scenes) {
+    passes::SceneGpu sg(ctx(), scene, kW, kH);
+    const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+    for (const char* m :
+         {"f2b", "dual", "bun", "f2b_2p", "f2b_3p", "dual_2p", "f2b_ll", "dual_ll", "bun_ll", "f2b_fp", "dual_fp", "f2b_kb"}) {
+      const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, familyOptions(), &ref);
+      EXPECT_EQ(r.geometryPassesRun, expectedPasses(m, ref)) << m << " on " << label;
+    }
+  }
+}
+
+TEST_F(Peeling, BunKeepsTwoPerBucketAndCountsTheRest) {
+  const Scene scene = builtinScene("quads");  // 16 layers
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  tools::BenchOptions o = familyOptions();
+  o.params.buckets = 2;
+  const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "bun", o, &ref);
+  EXPECT_EQ(r.accuracy.captured + r.accuracy.geometryOverflow, ref.total()) << "every fragment kept or counted";
+  EXPECT_GT(r.accuracy.geometryOverflow, 0u);
+  uint64_t most = 0;
+  for (uint32_t p = 0; p < kW * kH; ++p) most += std::min(ref.count(p), 4u);
+  EXPECT_LE(r.accuracy.captured, most) << "two buckets keep at most four per pixel";
+}
+
+TEST_F(Peeling, TheBoundIsReportedForEveryLoopingVariant) {
+  const Scene scene = builtinScene("quads");
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  for (const char* m : {"dual_2p", "f2b_ll", "f2b_2p", "dual"}) {
+    tools::BenchOptions o = familyOptions();
+    o.params.maxPasses = 5;
+    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, o, &ref);
+    EXPECT_GT(r.pixelsLeftAtBound, 0u) << m;
+    EXPECT_LE(r.geometryPassesRun, 5u) << m;
+    EXPECT_LT(r.accuracy.hitRatio, 1.0) << m;
+  }
+}
+
+TEST_F(Peeling, CullingSkipsCompletelyPeeledObjectsAndChangesNoFragment) {
+  if (!ctx().features().conditionalRendering) GTEST_SKIP() << "culling needs conditional rendering";
+  const Scene scene = builtinScene("peelstack?front=2&layers=6&slices=24");
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  for (const char* m : {"f2b", "f2b_3p", "f2b_ll", "f2b_fp", "f2b_kb"}) {
+    tools::BenchOptions o = familyOptions();
+    const tools::MethodResult off = tools::runMethodOn(ctx(), sg, m, o, &ref);
+    o.params.culling = true;
+    const tools::MethodResult on = tools::runMethodOn(ctx(), sg, m, o, &ref);
+    EXPECT_EQ(off.culledObjectIterations, 0u) << m;
+    EXPECT_GT(on.culledObjectIterations, 0u) << m << ": the spheres are peeled after three layers";
+    EXPECT_EQ(on.accuracy.captured, ref.total()) << m;
+    EXPECT_EQ(on.accuracy.exactPixels, on.accuracy.pixels) << m;
+    EXPECT_EQ(on.geometryPassesRun, off.geometryPassesRun) << m;
+  }
+  tools::BenchOptions o = familyOptions();
+  o.params.culling = true;
+  const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "dual", o, &ref);
+  EXPECT_FALSE(r.supported);
+  EXPECT_NE(r.skipReason.find("culling"), std::string::npos) << r.skipReason;
+}
