@@ -4,8 +4,8 @@
 #include "ab_linked/ab_linked.h"
 #include "ab_prefix/ab_prefix.h"
 #include "core/error.h"
-#include "peel/peel.h"
 #include "kbuffer/kplus.h"
+#include "peel/peel.h"
 #include "sbuffer/sbuffer.h"
 #include "zbuffer/zbuffer_pass.h"
 
@@ -135,7 +135,8 @@ std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f)
 
 std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f, const MethodParams& p) {
   std::string why = unsupportedReason(m, f);
-  if (why.empty() && p.culling && !m.caps.culls) why = "no geometry culling (--culling: f2b, f2b_3p, f2b_ll, f2b_fp, f2b_kb)";
+  if (why.empty() && p.culling && !m.caps.culls)
+    why = "no geometry culling (--culling: f2b, f2b_3p, f2b_ll, f2b_fp, f2b_kb)";
   if (why.empty() && p.culling && !f.conditionalRendering) why = "--culling needs conditionalRendering";
   return why;
 }

@@ -445,7 +445,8 @@ Scene builtinScene(const std::string& spec, float aspect) {
                      : name == "quads" ? kQuadsScene
                      : name == "cubes" ? kCubesScene
                                        : nullptr;
-  if (!text) throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes, synthetic, peelstack)");
+  if (!text)
+    throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes, synthetic, peelstack)");
   return parseScene(text, "<built-in:" + name + ">", ".");
 }
 

@@ -18,18 +18,30 @@ constexpr uint32_t kNone = 0xffffffffu;
 
 const char* variantName(PeelVariant v) {
   switch (v) {
-    case PeelVariant::F2b: return "f2b";
-    case PeelVariant::Dual: return "dual";
-    case PeelVariant::Bun: return "bun";
-    case PeelVariant::F2b2p: return "f2b_2p";
-    case PeelVariant::F2b3p: return "f2b_3p";
-    case PeelVariant::Dual2p: return "dual_2p";
-    case PeelVariant::F2bLl: return "f2b_ll";
-    case PeelVariant::DualLl: return "dual_ll";
-    case PeelVariant::BunLl: return "bun_ll";
-    case PeelVariant::F2bFp: return "f2b_fp";
-    case PeelVariant::DualFp: return "dual_fp";
-    case PeelVariant::F2bKb: return "f2b_kb";
+    case PeelVariant::F2b:
+      return "f2b";
+    case PeelVariant::Dual:
+      return "dual";
+    case PeelVariant::Bun:
+      return "bun";
+    case PeelVariant::F2b2p:
+      return "f2b_2p";
+    case PeelVariant::F2b3p:
+      return "f2b_3p";
+    case PeelVariant::Dual2p:
+      return "dual_2p";
+    case PeelVariant::F2bLl:
+      return "f2b_ll";
+    case PeelVariant::DualLl:
+      return "dual_ll";
+    case PeelVariant::BunLl:
+      return "bun_ll";
+    case PeelVariant::F2bFp:
+      return "f2b_fp";
+    case PeelVariant::DualFp:
+      return "dual_fp";
+    case PeelVariant::F2bKb:
+      return "f2b_kb";
   }
   return "?";
 }
@@ -86,18 +98,25 @@ void appendBox(std::vector<float>& out, glm::vec3 lo, glm::vec3 hi) {
 
 PeelMethod::Shape PeelMethod::shapeOf(PeelVariant v) {
   switch (v) {
-    case PeelVariant::F2b: return {true, 0, 1, true, true};
+    case PeelVariant::F2b:
+      return {true, 0, 1, true, true};
     case PeelVariant::F2bLl:
     case PeelVariant::F2bFp:
-    case PeelVariant::F2bKb: return {true, 0, 2, true, true};
-    case PeelVariant::F2b3p: return {true, 0, 3, true, true};
+    case PeelVariant::F2bKb:
+      return {true, 0, 2, true, true};
+    case PeelVariant::F2b3p:
+      return {true, 0, 3, true, true};
     case PeelVariant::F2b2p:
-    case PeelVariant::Dual2p: return {false, 1, 2, false, true};
+    case PeelVariant::Dual2p:
+      return {false, 1, 2, false, true};
     case PeelVariant::Dual:
     case PeelVariant::DualLl:
-    case PeelVariant::DualFp: return {false, 1, 1, false, true};
-    case PeelVariant::Bun: return {false, 1, 2, false, false};
-    case PeelVariant::BunLl: return {false, 1, 1, false, false};
+    case PeelVariant::DualFp:
+      return {false, 1, 1, false, true};
+    case PeelVariant::Bun:
+      return {false, 1, 2, false, false};
+    case PeelVariant::BunLl:
+      return {false, 1, 1, false, false};
   }
   return {};
 }
@@ -108,8 +127,8 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
   if (shape_.loop) {
     const uint32_t least = shape_.initPasses + shape_.perIteration;
     if (p.maxPasses < least)
-      throw InputError("--max-passes", name_ + " needs at least " + std::to_string(least) +
-                                           " geometry passes (got " + std::to_string(p.maxPasses) + ")");
+      throw InputError("--max-passes", name_ + " needs at least " + std::to_string(least) + " geometry passes (got " +
+                                           std::to_string(p.maxPasses) + ")");
     maxIterations_ = (p.maxPasses - shape_.initPasses) / shape_.perIteration;
   }
   if (v == PeelVariant::Bun || v == PeelVariant::BunLl) {
@@ -124,13 +143,24 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
   switch (v) {
     case PeelVariant::F2b2p:
     case PeelVariant::F2b3p:
-    case PeelVariant::Dual: slotFragments_ = 2; break;
-    case PeelVariant::Dual2p: slotFragments_ = 4; break;
+    case PeelVariant::Dual:
+      slotFragments_ = 2;
+      break;
+    case PeelVariant::Dual2p:
+      slotFragments_ = 4;
+      break;
     case PeelVariant::F2bFp:
-    case PeelVariant::F2bKb: slotFragments_ = arrayLength_; break;
-    case PeelVariant::DualFp: slotFragments_ = 2 * arrayLength_; break;
-    case PeelVariant::Bun: slotFragments_ = 2 * buckets_; break;
-    default: slotFragments_ = 0;
+    case PeelVariant::F2bKb:
+      slotFragments_ = arrayLength_;
+      break;
+    case PeelVariant::DualFp:
+      slotFragments_ = 2 * arrayLength_;
+      break;
+    case PeelVariant::Bun:
+      slotFragments_ = 2 * buckets_;
+      break;
+    default:
+      slotFragments_ = 0;
   }
   stateWords_ = v == PeelVariant::Bun ? 16 + 5 * buckets_ : 16;
   if (p.culling && !shape_.zbuffer)
@@ -140,8 +170,10 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
   culling_ = p.culling;
   if (culling_ && !ctx.features().conditionalRendering)
     throw InputError("--culling", "needs the conditionalRendering feature, which this device lacks");
-  storageSpec_.set(10, buckets_).set(11, stateWords_).set(12, std::max(slotFragments_, 1u)).set(13,
-                                                                                                std::max(arrayLength_, 1u));
+  storageSpec_.set(10, buckets_)
+      .set(11, stateWords_)
+      .set(12, std::max(slotFragments_, 1u))
+      .set(13, std::max(arrayLength_, 1u));
   fetchName_ = v == PeelVariant::BunLl ? "bun_ll" : "ab_linked";
   claimsAll_ = true;  // every method here claims all fragments; what it loses is counted
   const bool image = v == PeelVariant::F2b;
@@ -187,14 +219,17 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   const uint32_t w = scene.width(), ht = scene.height();
   const uint64_t pixels = uint64_t(w) * ht;
   const uint64_t capacity = std::max<uint64_t>(uint64_t(params_.poolPerPixel) * pixels, 1);
-  if (capacity >= kNone) throw DeviceLimitError(name_ + ": node pool of " + std::to_string(capacity) + " fragments needs 32-bit node indices");
+  if (capacity >= kNone)
+    throw DeviceLimitError(name_ + ": node pool of " + std::to_string(capacity) +
+                           " fragments needs 32-bit node indices");
   storageSpec_.set(2, static_cast<uint32_t>(capacity));
   const uint64_t range = gpu::Buffer::rangeBytes(ctx_, 4);
   auto checked = [&](const std::string& what, uint64_t bytes) {
     if (bytes > range)
       throw DeviceLimitError(name_ + ": " + what + " needs " + std::to_string(bytes >> 20) +
-                             " MiB, more than one storage binding (maxStorageBufferRange, " + std::to_string(range >> 20) +
-                             " MiB) holds at " + std::to_string(w) + "x" + std::to_string(ht));
+                             " MiB, more than one storage binding (maxStorageBufferRange, " +
+                             std::to_string(range >> 20) + " MiB) holds at " + std::to_string(w) + "x" +
+                             std::to_string(ht));
     return bytes;
   };
   const bool bunLl = variant_ == PeelVariant::BunLl;
@@ -203,7 +238,8 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   createNodes(g, name_ + ".nodes", capacity);
   sharedCounters = g.createBuffer(name_ + ".counters", {uint64_t(kPredicateBase + maxIterations_ + 2 + buckets_) * 4});
   lockWords = g.createBuffer(name_ + ".state", {checked("per-pixel state", pixels * stateWords_ * 4)});
-  fillWords = g.createBuffer(name_ + ".slots", {checked("extraction slots", pixels * std::max(slotFragments_, 1u) * 16)});
+  fillWords =
+      g.createBuffer(name_ + ".slots", {checked("extraction slots", pixels * std::max(slotFragments_, 1u) * 16)});
   createStats(g);
   std::vector<std::pair<graph::BufferHandle, uint32_t>> fills = {
       {pixelWords, kNone}, {sharedCounters, 0u}, {fillWords, 0u}, {statsBuffer, 0u}};
@@ -222,20 +258,23 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
       appendBox(boxes, lo, hi);
       bool inside = true;
       for (int c = 0; c < 8; ++c) {
-        const glm::vec4 q = scene.viewProj() * glm::vec4(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z, 1);
+        const glm::vec4 q =
+            scene.viewProj() * glm::vec4(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z, 1);
         inside = inside && q.w > 0 && q.z >= 0 && q.z <= q.w;
       }
       cullable.push_back(inside ? 1u : 0u);
     }
-    boxes_ = std::make_unique<gpu::Buffer>(
-        ctx_, gpu::BufferInfo{name_ + ".boxes", boxes.size() * 4, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                              gpu::MemoryKind::HostVisible},
-        &own_);
+    boxes_ =
+        std::make_unique<gpu::Buffer>(ctx_,
+                                      gpu::BufferInfo{name_ + ".boxes", boxes.size() * 4,
+                                                      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, gpu::MemoryKind::HostVisible},
+                                      &own_);
     boxes_->upload(boxes.data(), boxes.size() * 4);
-    cullable_ = std::make_unique<gpu::Buffer>(
-        ctx_, gpu::BufferInfo{name_ + ".cullable", cullable.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                              gpu::MemoryKind::HostVisible},
-        &own_);
+    cullable_ =
+        std::make_unique<gpu::Buffer>(ctx_,
+                                      gpu::BufferInfo{name_ + ".cullable", cullable.size() * 4,
+                                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryKind::HostVisible},
+                                      &own_);
     cullable_->upload(cullable.data(), cullable.size() * 4);
     if (!boxPool_) {
       VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
@@ -287,8 +326,11 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
     case PeelVariant::F2bLl:
     case PeelVariant::F2bFp:
     case PeelVariant::F2bKb: {
-      const char* eq = variant_ == PeelVariant::F2bLl ? "equal_ll" : variant_ == PeelVariant::F2bFp ? "equal_fp" : "equal_kb";
-      iteration = {{geometry("depth", ZMode::Less, false), ZMode::Less}, {geometry(eq, ZMode::Equal, false), ZMode::Equal}};
+      const char* eq = variant_ == PeelVariant::F2bLl   ? "equal_ll"
+                       : variant_ == PeelVariant::F2bFp ? "equal_fp"
+                                                        : "equal_kb";
+      iteration = {{geometry("depth", ZMode::Less, false), ZMode::Less},
+                   {geometry(eq, ZMode::Equal, false), ZMode::Equal}};
       iterationStep = step(variant_ == PeelVariant::F2bLl ? "ll" : variant_ == PeelVariant::F2bFp ? "fp" : "kb");
       break;
     }
@@ -364,13 +406,12 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
           data.target = b.write(b.createImage(name_ + ".peeled", {w, ht, VK_FORMAT_R32G32B32A32_UINT}),
                                 Access::ColorAttachmentStorageGeneral);
         if (zbuffer)
-          data.depth = b.write(b.createImage(name_ + ".depth", {w, ht, VK_FORMAT_D32_SFLOAT}), Access::DepthAttachmentWrite);
-        std::vector<Use> uses = {{pixelWords, Access::StorageReadWriteCompute},
-                                 {linkWords, Access::StorageReadWriteCompute},
-                                 {nodes, Access::StorageReadWriteCompute},
-                                 {lockWords, Access::StorageReadWriteCompute},
-                                 {fillWords, Access::StorageReadWriteCompute},
-                                 {sharedCounters, Access::StoragePredicateCompute}};
+          data.depth =
+              b.write(b.createImage(name_ + ".depth", {w, ht, VK_FORMAT_D32_SFLOAT}), Access::DepthAttachmentWrite);
+        std::vector<Use> uses = {
+            {pixelWords, Access::StorageReadWriteCompute}, {linkWords, Access::StorageReadWriteCompute},
+            {nodes, Access::StorageReadWriteCompute},      {lockWords, Access::StorageReadWriteCompute},
+            {fillWords, Access::StorageReadWriteCompute},  {sharedCounters, Access::StoragePredicateCompute}};
         if (culling_) {
           uses.push_back({objectPredicates_, Access::StoragePredicateCompute});
           uses.push_back({boxResults_, Access::StorageReadWriteCompute});
@@ -417,7 +458,8 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
             beginNoAttachments(cmd, w, ht);
           }
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, gp.pipeline);
-          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, geo, 0, nullptr);
+          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, geo, 0,
+                                  nullptr);
           recordScene(cmd, scene, perObject, predicates);
           vkCmdEndRendering(cmd);
           fullBarrier(cmd);

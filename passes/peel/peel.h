@@ -43,11 +43,11 @@ class PeelMethod final : public FragmentCapture {
   PeelVariant variant() const { return variant_; }
 
   struct Shape {
-    bool zbuffer;              // hardware depth test finds the next layer (F2B family)
-    uint32_t initPasses;       // geometry passes before the loop
-    uint32_t perIteration;     // geometry passes per iteration
-    bool terminalIteration;    // Z-buffer variants: one more iteration finds nothing left
-    bool loop;                 // multi-pass (BUN and BUN-LL are not)
+    bool zbuffer;            // hardware depth test finds the next layer (F2B family)
+    uint32_t initPasses;     // geometry passes before the loop
+    uint32_t perIteration;   // geometry passes per iteration
+    bool terminalIteration;  // Z-buffer variants: one more iteration finds nothing left
+    bool loop;               // multi-pass (BUN and BUN-LL are not)
   };
   static Shape shapeOf(PeelVariant v);
 

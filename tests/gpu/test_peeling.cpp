@@ -188,7 +188,8 @@ Scene withCopies(Scene s, uint32_t copies, bool rotated) {
   if (rotated)
     for (size_t i = 0; i < meshes; ++i) {
       Mesh m = s.meshes[i];
-      for (size_t t = 0; t + 2 < m.indices.size(); t += 3) std::rotate(&m.indices[t], &m.indices[t + 1], &m.indices[t + 3]);
+      for (size_t t = 0; t + 2 < m.indices.size(); t += 3)
+        std::rotate(&m.indices[t], &m.indices[t + 1], &m.indices[t + 3]);
       s.meshes.push_back(m);
     }
   for (uint32_t c = 1; c < copies; ++c)
@@ -221,7 +222,8 @@ TEST_F(Peeling, RobustMethodsCaptureEveryCoplanarFragmentInReferenceOrder) {
       const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, familyOptions(), &ref);
       EXPECT_EQ(r.accuracy.captured, ref.total()) << m << " on " << label;
       EXPECT_EQ(r.accuracy.hitRatio, 1.0) << m << " on " << label;
-      EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m << " on " << label << ": lists differ from the reference";
+      EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels)
+          << m << " on " << label << ": lists differ from the reference";
       EXPECT_EQ(r.accuracy.geometryOverflow, 0u) << m << " on " << label;
       EXPECT_EQ(r.pixelsLeftAtBound, 0u) << m << " on " << label;
     }
@@ -272,8 +274,8 @@ TEST_F(Peeling, PassCountsFollowTheDepthComplexityAndHalfOfItForDual) {
   for (const auto& [label, scene] : scenes) {
     passes::SceneGpu sg(ctx(), scene, kW, kH);
     const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
-    for (const char* m :
-         {"f2b", "dual", "bun", "f2b_2p", "f2b_3p", "dual_2p", "f2b_ll", "dual_ll", "bun_ll", "f2b_fp", "dual_fp", "f2b_kb"}) {
+    for (const char* m : {"f2b", "dual", "bun", "f2b_2p", "f2b_3p", "dual_2p", "f2b_ll", "dual_ll", "bun_ll", "f2b_fp",
+                          "dual_fp", "f2b_kb"}) {
       const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, familyOptions(), &ref);
       EXPECT_EQ(r.geometryPassesRun, expectedPasses(m, ref)) << m << " on " << label;
     }

@@ -1,16 +1,14 @@
 #include "bench.h"
 
-#include "peel/peel.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-
-#include <algorithm>
 #include <cstring>
+
 #include "common/fragment_capture.h"
 #include "common/readback.h"
 #include "gpu/graph_executor.h"
+#include "peel/peel.h"
 
 namespace strata::tools {
 
