@@ -11,5 +11,5 @@ bash "$root/tools/setup/build.sh"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$root/build/xdg}"
 mkdir -p "$XDG_RUNTIME_DIR" "$root/out"
 "${STRATA_BUILD_DIR:-$root/build}/tools/vkbench/vkbench" --scene builtin:default \
-  --methods zbuffer,ab_fixed,ab_linked,ab_prefix,sbuffer,kplus_array,kplus_heap,kplus_sb,kb_mdt --k 8 \
+  --methods zbuffer,ab_fixed,ab_linked,ab_prefix,sbuffer,kplus_array,kplus_heap,kplus_sb,kb_mdt,f2b,dual,f2b_ll,bun_ll --k 8 \
   --json "$root/out/vkbench.json" --png "$root/out" --dot "$root/out" --charts "$root/out" "$@"
