@@ -36,6 +36,7 @@ struct MethodParams {
   uint32_t coplanarSlots = 4;  // f2b_fp, dual_fp, f2b_kb: coplanar fragments per layer (per end)
   uint32_t buckets = 0;        // bun, bun_ll: depth buckets per pixel (0: the method's default, 8 / 5)
   bool culling = false;        // peeling: skip objects peeled completely (thesis 6.4)
+  bool peelComposite = false;  // peeling: composite transparency pass by pass, keep no layers
   bool keepNearest = false;    // A-buffers: report only the k nearest (kb_ab_*)
   std::string effect = "oit";  // what build() resolves to: oit, layer, heat
   uint32_t layer = 0;          // layer view: which layer; heat map: the count shown as full scale

@@ -32,6 +32,7 @@ struct CaptureStats {
   uint32_t nodeCounter = 0;
   uint32_t totalStored = 0;
   uint32_t culledDraws = 0;
+  uint32_t composited = 0;
 };
 
 struct ResolveOutputs {
@@ -71,6 +72,9 @@ class FragmentCapture : public Method {
   /// False for methods whose fragments carry no primitive id (kb_mdt64): their lists are
   /// compared with the reference by depth alone.
   bool keepsPrimitiveIds() const { return keepsPrimitiveIds_; }
+  /// False for methods that composite as they go and keep no fragment lists (peeling with
+  /// --peel-composite): no resolve can read them; the accuracy is the image's.
+  virtual bool keepsFragments() const { return true; }
 
   // The storage buffers, for tests and the reference (invalid when the method has none).
   graph::BufferHandle pixelWords, nodes, linkWords, sharedCounters, statsBuffer, lockWords, fillWords;

@@ -162,7 +162,13 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
     default:
       slotFragments_ = 0;
   }
-  stateWords_ = v == PeelVariant::Bun ? 16 + 5 * buckets_ : 16;
+  composite_ = p.peelComposite;
+  if (composite_ && v == PeelVariant::BunLl)
+    throw InputError("--peel-composite", "bun_ll sorts its buckets after the store: it has no pass to composite in");
+  if (composite_ && p.effect != "oit")
+    throw InputError("--peel-composite", "composites transparency only; effect '" + p.effect +
+                                             "' needs the kept layers (drop --peel-composite)");
+  stateWords_ = (v == PeelVariant::Bun ? 16 + 5 * buckets_ : 16) + (composite_ ? 8 : 0);
   if (p.culling && !shape_.zbuffer)
     throw InputError("--culling", name_ +
                                       " does not cull: geometry culling (6.4) needs the Z-buffer variants' last peeled "
@@ -173,7 +179,8 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
   storageSpec_.set(10, buckets_)
       .set(11, stateWords_)
       .set(12, std::max(slotFragments_, 1u))
-      .set(13, std::max(arrayLength_, 1u));
+      .set(13, std::max(arrayLength_, 1u))
+      .set(14, composite_ ? 1u : 0u);
   fetchName_ = v == PeelVariant::BunLl ? "bun_ll" : "ab_linked";
   claimsAll_ = true;  // every method here claims all fragments; what it loses is counted
   const bool image = v == PeelVariant::F2b;
@@ -218,7 +225,10 @@ uint64_t PeelMethod::bytesNeeded(uint64_t, uint32_t w, uint32_t h) const {
 void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   const uint32_t w = scene.width(), ht = scene.height();
   const uint64_t pixels = uint64_t(w) * ht;
-  const uint64_t capacity = std::max<uint64_t>(uint64_t(params_.poolPerPixel) * pixels, 1);
+  // The kept layers' pool; in composite mode only the LL variants need one, for one
+  // iteration's fragments at a time (emptied by the step, reset before the next iteration).
+  const bool ll = variant_ == PeelVariant::F2bLl || variant_ == PeelVariant::DualLl;
+  const uint64_t capacity = composite_ && !ll ? 1 : std::max<uint64_t>(uint64_t(params_.poolPerPixel) * pixels, 1);
   if (capacity >= kNone)
     throw DeviceLimitError(name_ + ": node pool of " + std::to_string(capacity) +
                            " fragments needs 32-bit node indices");
@@ -419,7 +429,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
         declareUses(b, uses, Access::StorageReadWriteCompute);
       },
       [this, &scene, init, iteration, initStep, iterationStep, reset, boxPipeline, combine, conditional, colourTarget,
-       w, ht, pixels](const Data& data, graph::PassContext& pc) {
+       w, ht, pixels, ll](const Data& data, graph::PassContext& pc) {
         auto& vk = gpu::vulkan(pc);
         const VkCommandBuffer cmd = pc.cmd();
         const VkDescriptorSet geo[2] = {vk.allocateSet(sceneLayout_), vk.allocateSet(storageLayout_)};
@@ -484,6 +494,10 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
           // variants always run their first iteration.
           const bool predicated = conditional && (i > 0 || !shape_.zbuffer);
           const uint64_t word = uint64_t(kPredicateBase + i) * 4;
+          if (composite_ && ll && i > 0) {  // the pool starts empty for this iteration's layer
+            vkCmdFillBuffer(cmd, pc.buffer(sharedCounters), 0, 12, 0);
+            fullBarrier(cmd);
+          }
           // With culling, each object's draws carry their own predicate (which includes the
           // iteration's): conditional rendering does not nest.
           if (predicated && !culling_) beginPredicate(pc.buffer(sharedCounters), word);
@@ -523,6 +537,46 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
           }
         }
       });
+}
+
+graph::ImageHandle PeelMethod::build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
+  if (!composite_) return FragmentCapture::build(g, scene, h);
+  capture(g, scene, h);
+  pipelines_.push_back(
+      std::make_unique<gpu::Pipeline>(ctx_, "peel_composite.comp", resolveLayoutPipe_.handle(), storageSpec_));
+  const VkPipeline pipeline = pipelines_.back()->handle();
+  const uint32_t w = scene.width(), ht = scene.height();
+  struct Data {
+    graph::ImageHandle image;
+  };
+  const Data& out = g.addPass<Data>(
+      name_ + ".composite",
+      [&](graph::PassBuilder& b, Data& d) {
+        b.read(lockWords, Access::StorageReadCompute);
+        b.write(statsBuffer, Access::StorageReadWriteCompute);
+        d.image =
+            b.write(b.createImage(name_ + ".frame", {w, ht, VK_FORMAT_R8G8B8A8_UNORM}), Access::StorageWriteCompute);
+      },
+      [this, &scene, pipeline, w, ht](const Data& d, graph::PassContext& pc) {
+        auto& vk = gpu::vulkan(pc);
+        const VkDescriptorSet sets[2] = {vk.allocateSet(resolveLayout_), vk.allocateSet(storageLayout_)};
+        gpu::DescriptorWriter()
+            .storageImage(0, pc.view(d.image))
+            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(statsBuffer))
+            .update(ctx_, sets[0]);
+        writeStorage(ctx_, sets[1], pc);
+        const VkCommandBuffer cmd = pc.cmd();
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, resolveLayoutPipe_.handle(), 0, 2, sets, 0,
+                                nullptr);
+        struct {
+          glm::vec4 background;
+          uint32_t width, height, layer, pad;
+        } push{scene.background(), w, ht, 0, 0};
+        vkCmdPushConstants(cmd, resolveLayoutPipe_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+        vkCmdDispatch(cmd, (w + 7) / 8, (ht + 7) / 8, 1);
+      });
+  return out.image;
 }
 
 void PeelMethod::recordScene(VkCommandBuffer cmd, const SceneGpu& scene, bool culled, VkBuffer objectPredicates) const {

@@ -31,6 +31,9 @@ class PeelMethod final : public FragmentCapture {
   void capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) override;
   uint64_t bytesNeeded(uint64_t fragments, uint32_t w, uint32_t h) const override;
   VkDeviceSize ownBytes() const override { return own_.current(); }
+  /// Composite mode: capture, then the frame from the pass-by-pass composite.
+  graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) override;
+  bool keepsFragments() const override { return !composite_; }
   uint32_t geometryPassesRun(const CaptureStats& s) const override;
   /// Iterations that peeled something (layers for F2B and DUAL's pairs of layers).
   uint32_t iterationsRun(const CaptureStats& s) const { return s.nodeCounter; }
@@ -62,6 +65,7 @@ class PeelMethod final : public FragmentCapture {
   uint32_t slotFragments_ = 0;
   uint32_t arrayLength_ = 0;
   bool culling_ = false;
+  bool composite_ = false;
   std::unique_ptr<gpu::DescriptorSetLayout> imageLayout_, cullLayout_;
   std::unique_ptr<gpu::PipelineLayout> stepLayout_, cullCombineLayout_;
   std::unique_ptr<gpu::Buffer> boxes_, cullable_;

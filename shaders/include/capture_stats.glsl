@@ -8,5 +8,6 @@ layout(set = 1, binding = 7, std430) buffer CaptureStats {
   uint nodeCounter;       // linked-list allocation counter
   uint totalStored;       // S-buffer: total fragments; peeling: pixels left at the bound on passes
   uint culledDraws;       // peeling with culling (thesis 6.4): object draws skipped
+  uint composited;        // peeling in composite mode: fragments composited pass by pass
 } stats;
 #endif

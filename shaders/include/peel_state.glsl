@@ -18,6 +18,11 @@ layout(constant_id = 10) const uint kBuckets = 8u;        // BUN / BUN-LL: depth
 layout(constant_id = 11) const uint kStateWords = 16u;    // state words per pixel
 layout(constant_id = 12) const uint kSlotFragments = 2u;  // extracted fragments per pixel
 layout(constant_id = 13) const uint kArrayLength = 8u;    // FP / KB: coplanar fragments per layer
+// Composite mode (--peel-composite): the peeled layers are composited pass by pass into the
+// last 8 state words instead of being kept (front: premultiplied colour sum and
+// transmittance, "under"; back: the same, "over", for the DUAL variants).
+layout(constant_id = 14) const uint kComposite = 0u;
+uint accumWord(uint p, uint w) { return p * kStateWords + kStateWords - 8u + w; }
 
 const uint kNone = 0xffffffffu;
 // State words. Storage variants: F, B = the front / back depth being peeled (F = kNone:

@@ -13,7 +13,78 @@ layout(set = 0, binding = 0, rgba32ui) uniform readonly uimage2D peeled;
 #endif
 layout(push_constant) uniform Params { uint width, height, iteration, maxIterations; } params;
 
-void keep(uint p, uint slot, bool back) { appendLayer(p, loadSlot(p, slot), back); }
+// What this iteration extracted at pixel p: appended to the kept list, or (composite mode)
+// gathered here, sorted by (depth, primitive id) and composited at the end of the step.
+const uint kMaxPending = 128u;
+Fragment pending[kMaxPending];
+bool pendingBack[kMaxPending];
+uint pendingCount = 0u;
+void keepFragment(uint p, Fragment f, bool back) {
+  if (kComposite == 0u) {
+    appendLayer(p, f, back);
+  } else if (pendingCount < kMaxPending) {
+    pending[pendingCount] = f;
+    pendingBack[pendingCount] = back;
+    ++pendingCount;
+  } else {
+    atomicAdd(stats.geometryOverflow, 1u);
+  }
+}
+void keep(uint p, uint slot, bool back) { keepFragment(p, loadSlot(p, slot), back); }
+
+float accum(uint p, uint w) { return uintBitsToFloat(lockWords[accumWord(p, w)]); }
+void setAccum(uint p, uint w, float v) { lockWords[accumWord(p, w)] = floatBitsToUint(v); }
+
+// Front layers front to back, "under": C += T a c, T *= 1 - a. Back layers back to front,
+// "over": Cb = a c + (1 - a) Cb, Tb *= 1 - a. The frame is C + T (Cb + Tb background).
+void compositePending(uint p) {
+  for (uint i = 1u; i < pendingCount; ++i)  // insertion sort by (depth, id)
+    for (uint j = i; j > 0u && fragmentLess(pending[j], pending[j - 1u]); --j) {
+      Fragment t = pending[j];
+      pending[j] = pending[j - 1u];
+      pending[j - 1u] = t;
+      bool b = pendingBack[j];
+      pendingBack[j] = pendingBack[j - 1u];
+      pendingBack[j - 1u] = b;
+    }
+  vec3 c = vec3(accum(p, 0u), accum(p, 1u), accum(p, 2u));
+  float t = accum(p, 3u);
+  vec3 cb = vec3(accum(p, 4u), accum(p, 5u), accum(p, 6u));
+  float tb = accum(p, 7u);
+  for (uint i = 0u; i < pendingCount; ++i) {
+    if (pendingBack[i]) continue;
+    vec4 f = fragmentColor(pending[i]);
+    c += t * f.a * f.rgb;
+    t *= 1.0 - f.a;
+  }
+  for (uint i = pendingCount; i > 0u; --i) {
+    if (!pendingBack[i - 1u]) continue;
+    vec4 f = fragmentColor(pending[i - 1u]);
+    cb = f.a * f.rgb + (1.0 - f.a) * cb;
+    tb *= 1.0 - f.a;
+  }
+  setAccum(p, 0u, c.r);
+  setAccum(p, 1u, c.g);
+  setAccum(p, 2u, c.b);
+  setAccum(p, 3u, t);
+  setAccum(p, 4u, cb.r);
+  setAccum(p, 5u, cb.g);
+  setAccum(p, 6u, cb.b);
+  setAccum(p, 7u, tb);
+  atomicAdd(stats.composited, pendingCount);
+}
+
+// Composite mode, LL variants: this iteration's fragments are the pixel's whole list (the
+// list is emptied after each step and the pool reused by the next iteration).
+void takeList(uint p, uint backDepth, bool dual) {
+  uint node = pixelWords[p];
+  for (uint i = 0u; i < 16384u && node != kNoFragment; ++i) {
+    Fragment f = loadNode(node);
+    keepFragment(p, f, dual && f.x == backDepth);
+    node = linkWords[node];
+  }
+  pixelWords[p] = kNoFragment;
+}
 void clearSlot(uint p, uint slot) { storeSlot(p, slot, uvec4(0u)); }
 
 void main() {
@@ -22,13 +93,18 @@ void main() {
 #if defined(STEP_RESET)
   // Start of a frame: nothing peeled, every window open, every min/max empty.
   for (uint w = 0u; w < kStateWords; ++w) STATE(p, w) = 0u;
+  if (kComposite != 0u) {
+    lockWords[accumWord(p, 3u)] = floatBitsToUint(1.0);  // nothing in front: fully transmissive
+    lockWords[accumWord(p, 7u)] = floatBitsToUint(1.0);
+  }
   STATE(p, W_F) = kNone;
   STATE(p, W_FHI) = kNone;
   STATE(p, W_BHI) = kNone;
   STATE(p, W_NEXTF) = kNone;
   STATE(p, W_NFLO) = kNone;
   STATE(p, W_NBLO) = kNone;
-  for (uint b = 0u; 16u + 5u * b < kStateWords; ++b) lockWords[bucketWord(p, b, 0u)] = kNone;
+  uint bucketWords = kStateWords - 16u - (kComposite != 0u ? 8u : 0u);  // BUN only
+  for (uint b = 0u; 5u * (b + 1u) <= bucketWords; ++b) lockWords[bucketWord(p, b, 0u)] = kNone;
   return;
 #endif
   bool worked = false, more = false;
@@ -39,7 +115,7 @@ void main() {
 #elif defined(STEP_F2B)
   uvec4 f = imageLoad(peeled, ivec2(p % params.width, p / params.width));
   if (f.z != 0u) {  // a fragment behind the last layer
-    appendLayer(p, f, false);
+    keepFragment(p, f, false);
     STATE(p, W_LAST) = f.x;
     STATE(p, W_STARTED) = 1u;
     worked = more = true;
@@ -53,9 +129,11 @@ void main() {
 #if !defined(STEP_LL)
     for (uint i = 0u; i < kArrayLength; ++i) {
       Fragment f = loadSlot(p, i);
-      if (f.z != 0u) appendLayer(p, f, false);
+      if (f.z != 0u) keepFragment(p, f, false);
       clearSlot(p, i);
     }
+#else
+    if (kComposite != 0u) takeList(p, 0u, false);
 #endif
     STATE(p, W_LAST) = STATE(p, W_NEXTF);
     STATE(p, W_STARTED) = 1u;
@@ -119,6 +197,9 @@ void main() {
   uint F = STATE(p, W_F);
   if (F != kNone) {
     uint B = STATE(p, W_B);
+#if defined(STEP_DUAL_LL)
+    if (kComposite != 0u) takeList(p, B > F ? B : kNone, true);
+#endif
 #if defined(STEP_DUAL)
     if (STATE(p, W_CLAIMF) != 0u) keep(p, 0u, false);
     if (B > F && STATE(p, W_CLAIMB) != 0u) keep(p, 1u, true);
@@ -216,6 +297,7 @@ void main() {
 #else
 #error "no STEP_ selected"
 #endif
+  if (kComposite != 0u && pendingCount > 0u) compositePending(p);
   if (worked) atomicMax(stats.nodeCounter, params.iteration + 1u);  // iterations that peeled
   if (more) {
     atomicAdd(sharedCounters[kPredicateBase + params.iteration + 1u], 1u);

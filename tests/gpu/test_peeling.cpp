@@ -6,6 +6,7 @@
 #include <random>
 
 #include "bench.h"
+#include "core/error.h"
 #include "gpu_test.h"
 #include "reference/reference.h"
 #include "test_scenes.h"
@@ -331,4 +332,40 @@ TEST_F(Peeling, CullingSkipsCompletelyPeeledObjectsAndChangesNoFragment) {
   const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "dual", o, &ref);
   EXPECT_FALSE(r.supported);
   EXPECT_NE(r.skipReason.find("culling"), std::string::npos) << r.skipReason;
+}
+
+TEST_F(Peeling, CompositingPassByPassEqualsTheReferenceTransparency) {
+  // --peel-composite: no layers kept, transparency accumulated in the steps (front "under",
+  // back "over" for DUAL). Every fragment composited; the image equals the reference's where
+  // the composite order is the reference order: always without coplanarity, and for the
+  // variants that take a whole coplanar layer per iteration (they sort it by primitive id).
+  // The 2P variants composite a coplanar layer two ids at a time from the outside in.
+  const std::vector<std::pair<std::string, Scene>> scenes = {
+      {"default, shuffled", shuffledTriangles(builtinScene("default"), 3)},
+      {"cubes x3 exact", withCopies(builtinScene("cubes"), 3, false)}};
+  for (const auto& [label, scene] : scenes) {
+    passes::SceneGpu sg(ctx(), scene, kW, kH);
+    const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+    const bool coplanar = label != "default, shuffled";
+    for (const char* m :
+         {"f2b", "dual", "f2b_2p", "f2b_3p", "dual_2p", "f2b_ll", "dual_ll", "f2b_fp", "dual_fp", "f2b_kb"}) {
+      tools::BenchOptions o = familyOptions();
+      o.params.peelComposite = true;
+      o.params.coplanarSlots = 8;
+      const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, o, &ref);
+      const std::string name = m;
+      const bool robust = name != "f2b" && name != "dual";
+      const bool wholeLayer = name != "f2b_2p" && name != "f2b_3p" && name != "dual_2p";
+      EXPECT_FALSE(r.accuracy.listsCompared) << m;
+      if (robust) EXPECT_EQ(r.accuracy.captured, ref.total()) << m << " on " << label;
+      if (!coplanar || (robust && wholeLayer))
+        EXPECT_EQ(r.accuracy.transparencyError.maxChannelDifference, 0) << m << " on " << label;
+    }
+  }
+  tools::BenchOptions o = familyOptions();
+  o.params.peelComposite = true;
+  passes::SceneGpu sg(ctx(), builtinScene("default"), kW, kH);
+  EXPECT_THROW(tools::runMethodOn(ctx(), sg, "bun_ll", o, nullptr), strata::InputError);
+  o.params.effect = "heat";
+  EXPECT_THROW(tools::runMethodOn(ctx(), sg, "f2b", o, nullptr), strata::InputError);
 }

@@ -66,8 +66,10 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   auto* capture = dynamic_cast<passes::FragmentCapture*>(method.get());
   graph::BufferHandle digests;
   if (ref && capture) {
-    digests = capture->resolve(g, sceneGpu, passes::Effect::Digest).digests;
-    g.markOutput(digests);
+    if (capture->keepsFragments()) {
+      digests = capture->resolve(g, sceneGpu, passes::Effect::Digest).digests;
+      g.markOutput(digests);
+    }
     g.markOutput(capture->statsBuffer);
   }
   g.compile();
@@ -140,7 +142,15 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   }
   // The image error is the transparency's: only measured when the frame is transparency.
   if (opt.params.effect == "oit") a.transparencyError = compareImages(r.frame, expectedImage, {1, 0.0});
-  if (capture) {
+  if (capture && !capture->keepsFragments()) {
+    // Composited pass by pass, nothing kept: Rh from the fragments composited, and the
+    // transparency error above; no list to compare (exact pixels not measured).
+    const passes::CaptureStats st = capture->stats(ex);
+    a.bytesNeeded = capture->bytesNeeded(ref->total(), ref->width, ref->height);
+    a.geometryOverflow = st.geometryOverflow;
+    a.captured = st.composited;
+    a.listsCompared = false;
+  } else if (capture) {
     a.bytesNeeded = capture->bytesNeeded(ref->total(), ref->width, ref->height);
     a.geometryOverflow = capture->stats(ex).geometryOverflow;
     const auto bytes = ex.transientBuffer(digests).download();
@@ -213,7 +223,7 @@ nlohmann::json toJson(const MethodResult& r) {
         {"captured_fragments", a.captured},
         {"hit_ratio", a.hitRatio},
         {"expected_fragments", a.expected},
-        {"exact_pixels", a.exactPixels},
+        {"exact_pixels", a.listsCompared ? nlohmann::json(a.exactPixels) : nlohmann::json(nullptr)},
         {"pixels", a.pixels},
         {"exact_pixel_share", a.pixels ? double(a.exactPixels) / double(a.pixels) : 1.0},
         {"geometry_overflow", a.geometryOverflow},

@@ -33,6 +33,7 @@ struct Accuracy {
   uint64_t expected = 0;     // what an exact method of this kind delivers (k nearest for k-buffers)
   double hitRatio = 0.0;     // Rh = captured / generated (k-buffers: / expected)
   uint64_t exactPixels = 0;  // pixels whose sorted list equals the reference's
+  bool listsCompared = true; // false: the method keeps no lists (peeling, --peel-composite)
   uint64_t pixels = 0;
   uint64_t geometryOverflow = 0;         // fragments the capture could not store
   uint64_t resolveOverflow = 0;          // stored fragments the resolve could not sort

@@ -50,6 +50,7 @@ void usage() {
       "  --max-resolve N            longest per-pixel list a resolve sorts (default 256)\n"
       "  --max-passes N             depth peeling: the bound on geometry passes (default 64)\n"
       "  --culling                  depth peeling: skip completely peeled objects (thesis 6.4)\n"
+      "  --peel-composite           depth peeling: composite transparency pass by pass, keep no layers\n"
       "  --coplanar-slots N         f2b_fp, dual_fp, f2b_kb: coplanar fragments per layer (default 4)\n"
       "  --buckets N                bun, bun_ll: depth buckets per pixel (default 8 / 5)\n"
       "  --list                     list the methods, their capabilities and device support\n"
@@ -129,6 +130,8 @@ Args parseArgs(int argc, char** argv) {
       a.params.maxPasses = parseCount(o, value(i), 1, 1024);
     else if (o == "--culling")
       a.params.culling = true;
+    else if (o == "--peel-composite")
+      a.params.peelComposite = true;
     else if (o == "--coplanar-slots")
       a.params.coplanarSlots = parseCount(o, value(i), 1, 64);
     else if (o == "--buckets")
@@ -283,8 +286,13 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
       std::snprintf(psnr, sizeof psnr, "inf");
     else
       std::snprintf(psnr, sizeof psnr, "%.2f dB", acc.transparencyError.psnr);
-    std::printf("%-14s %8.4f %9.2f%% %10llu %11llu %8d %9.3f %10s %12s %12s\n", r.method.c_str(), acc.hitRatio,
-                100.0 * double(acc.exactPixels) / double(std::max<uint64_t>(acc.pixels, 1)),
+    char exact[32];
+    if (acc.listsCompared)
+      std::snprintf(exact, sizeof exact, "%.2f%%",
+                    100.0 * double(acc.exactPixels) / double(std::max<uint64_t>(acc.pixels, 1)));
+    else
+      std::snprintf(exact, sizeof exact, "-");  // composited pass by pass: no lists kept
+    std::printf("%-14s %8.4f %10s %10llu %11llu %8d %9.3f %10s %12s %12s\n", r.method.c_str(), acc.hitRatio, exact,
                 static_cast<unsigned long long>(acc.geometryOverflow),
                 static_cast<unsigned long long>(acc.resolveOverflow), acc.transparencyError.maxChannelDifference,
                 acc.transparencyError.rmse, psnr, humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
