@@ -121,4 +121,76 @@ Mesh makeTriangleSoup(uint32_t count, float size, uint64_t seed) {
   return m;
 }
 
+Mesh makeLatticeBox(const glm::vec3& lo, const glm::vec3& hi, float cell) {
+  Mesh m;
+  m.name = "lattice_box";
+  // Integer lattice coordinates, so every box on the lattice computes a shared corner with
+  // the same float operations.
+  int klo[3], khi[3];
+  for (int a = 0; a < 3; ++a) {
+    klo[a] = static_cast<int>(std::lround(lo[a] / cell));
+    khi[a] = static_cast<int>(std::lround(hi[a] / cell));
+  }
+  auto at = [cell](int x, int y, int z) {
+    return glm::vec3(static_cast<float>(x) * cell, static_cast<float>(y) * cell, static_cast<float>(z) * cell);
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign = -1; sign <= 1; sign += 2) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      glm::vec3 n(0.0f);
+      n[axis] = static_cast<float>(sign);
+      const int k = sign > 0 ? khi[axis] : klo[axis];
+      for (int i = klo[u]; i < khi[u]; ++i)
+        for (int j = klo[v]; j < khi[v]; ++j) {
+          int c[4][3];
+          const int cu[4] = {i, i + 1, i + 1, i}, cv[4] = {j, j, j + 1, j + 1};
+          const uint32_t base = static_cast<uint32_t>(m.positions.size());
+          for (int q = 0; q < 4; ++q) {
+            c[q][axis] = k;
+            c[q][u] = cu[q];
+            c[q][v] = cv[q];
+            m.positions.push_back(at(c[q][0], c[q][1], c[q][2]));
+            m.normals.push_back(n);
+          }
+          // Counter-clockwise seen from outside (u x v = axis), as makeCube.
+          if (sign > 0)
+            m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+          else
+            m.indices.insert(m.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+        }
+    }
+  return m;
+}
+
+Mesh withRotatedCorners(const Mesh& src, uint32_t r) {
+  Mesh m = src;
+  r %= 3;
+  for (size_t t = 0; t + 2 < m.indices.size(); t += 3)
+    for (uint32_t k = 0; k < 3; ++k) m.indices[t + k] = src.indices[t + (k + r) % 3];
+  return m;
+}
+
+Mesh withMidpointSplit(const Mesh& src) {
+  Mesh m;
+  m.name = src.name;
+  m.positions = src.positions;
+  m.normals = src.normals;
+  const bool normals = src.normals.size() == src.positions.size();
+  auto mid = [&](uint32_t a, uint32_t b) {
+    // (a + b) * 0.5 is symmetric in a and b: both triangles of an edge get the same vertex.
+    m.positions.push_back((src.positions[a] + src.positions[b]) * 0.5f);
+    if (normals) {
+      const glm::vec3 n = src.normals[a] + src.normals[b];
+      m.normals.push_back(glm::length(n) > 0.0f ? glm::normalize(n) : src.normals[a]);
+    }
+    return static_cast<uint32_t>(m.positions.size() - 1);
+  };
+  for (size_t t = 0; t + 2 < src.indices.size(); t += 3) {
+    const uint32_t a = src.indices[t], b = src.indices[t + 1], c = src.indices[t + 2];
+    const uint32_t ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+    m.indices.insert(m.indices.end(), {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca});
+  }
+  return m;
+}
+
 }  // namespace strata

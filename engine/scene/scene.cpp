@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include <glm/glm.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -286,12 +288,16 @@ const char* kCubesScene = R"json({
 
 }  // namespace
 
-std::vector<std::string> builtinSceneNames() { return {"default", "quads", "cubes", "synthetic"}; }
+std::vector<std::string> builtinSceneNames() {
+  return {"default", "quads", "cubes", "synthetic", "coplanar", "threecubes"};
+}
 
-Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival, uint32_t tessellation) {
+Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival, uint32_t tessellation,
+                         float coplanarShare, uint32_t coplanarCopies) {
   Scene s;
   s.name = "synthetic";
-  s.source = "<built-in:synthetic?n=" + std::to_string(n) + "&pd=" + std::to_string(pd) + ">";
+  s.source = "<built-in:synthetic?n=" + std::to_string(n) + "&pd=" + std::to_string(pd) +
+             (coplanarShare > 0.0f ? "&cp=" + std::to_string(coplanarShare) : "") + ">";
   s.camera.eye = {0, 0, 0};
   s.camera.target = {0, 0, -1};
   s.camera.fovyDegrees = 45.0f;
@@ -309,14 +315,36 @@ Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arri
   if (arrival == Arrival::FrontToBack) std::sort(depths.begin(), depths.end());
   if (arrival == Arrival::BackToFront) std::sort(depths.begin(), depths.end(), std::greater<>());
   const uint32_t L = std::max(tessellation, 1u);
+  // A piece of quad `depth`: the columns [u0, u1] of the rectangle (0..1 across it).
+  struct Piece {
+    float depth, u0, u1;
+  };
+  std::vector<Piece> pieces;
+  const float cp = std::clamp(coplanarShare, 0.0f, 1.0f);
   for (float d : depths) {
+    if (cp <= 0.0f) {
+      pieces.push_back({d, 0.0f, 1.0f});
+      continue;
+    }
+    // The left share cp of every quad is drawn coplanarCopies times from the same vertices
+    // (bit-identical depths); the rest once. The split column is computed once per quad,
+    // so both pieces share their edge exactly and every pixel is covered once per copy.
+    if (cp < 1.0f) pieces.push_back({d, cp, 1.0f});
+    for (uint32_t c = 0; c < std::max(coplanarCopies, 1u); ++c) pieces.push_back({d, 0.0f, cp});
+  }
+  // Duplicates arrive in random order too (sorted arrivals keep a quad's pieces together).
+  if (cp > 0.0f && arrival == Arrival::Random) std::shuffle(pieces.begin(), pieces.end(), rng);
+  for (const Piece& pc : pieces) {
+    const float d = pc.depth;
     const float hy = e * d * t, hx = hy * aspect;
+    const float x0 = -hx + 2.0f * hx * pc.u0, x1 = -hx + 2.0f * hx * pc.u1;
     const uint32_t base = static_cast<uint32_t>(m.positions.size());
     for (uint32_t j = 0; j <= L; ++j)
       for (uint32_t i = 0; i <= L; ++i) {
         const float u = static_cast<float>(i) / static_cast<float>(L),
                     v = static_cast<float>(j) / static_cast<float>(L);
-        m.positions.emplace_back(-hx + 2.0f * hx * u, -hy + 2.0f * hy * v, -d);
+        const float x = i == 0 ? x0 : i == L ? x1 : x0 + (x1 - x0) * u;
+        m.positions.emplace_back(x, -hy + 2.0f * hy * v, -d);
         m.normals.emplace_back(0, 0, 1);
       }
     for (uint32_t j = 0; j < L; ++j)
@@ -327,6 +355,71 @@ Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arri
   }
   s.meshes.push_back(std::move(m));
   s.objects.push_back(SceneObject{"synthetic", 0, glm::mat4(1.0f), {0.9f, 0.7f, 0.3f, 0.1f}});
+  return s;
+}
+
+Scene makeCoplanarScene(uint32_t copies, bool exact, const std::string& meshName) {
+  Mesh base;
+  if (meshName == "sphere")
+    base = makeSphere(32, 16);
+  else if (meshName == "cube")
+    base = makeCube();
+  else if (meshName == "torus")
+    base = makeTorus(1.0f, 0.35f, 48, 16);
+  else if (meshName == "quad")
+    base = makeQuad();
+  else
+    throw InputError("builtin:coplanar", "unknown mesh '" + meshName + "' (sphere, cube, torus, quad)");
+  Scene s;
+  s.name = "coplanar";
+  s.source = "<built-in:coplanar?copies=" + std::to_string(copies) + "&mode=" + (exact ? "exact" : "reordered") +
+             "&mesh=" + meshName + ">";
+  const glm::mat4 transform = glm::rotate(glm::mat4(1.0f), glm::radians(20.0f), glm::vec3(1, 0, 0));
+  for (uint32_t i = 0; i < copies; ++i) {
+    if (exact && i == 0) {
+      base.name = meshName;
+      s.meshes.push_back(base);
+    } else if (!exact) {
+      // Copy i: corners rotated by i mod 3, split i / 3 times at edge midpoints.
+      Mesh m = withRotatedCorners(base, i % 3);
+      for (uint32_t k = 0; k < i / 3; ++k) m = withMidpointSplit(m);
+      m.name = meshName + "#" + std::to_string(i);
+      s.meshes.push_back(std::move(m));
+    }
+    // Hues around the wheel, half transparent, so the OIT image shows the z-fighting.
+    const float h = static_cast<float>(i) / static_cast<float>(copies);
+    const glm::vec3 rgb = glm::clamp(glm::abs(glm::mod(h * 6.0f + glm::vec3(0, 4, 2), 6.0f) - 3.0f) - 1.0f, 0.0f, 1.0f);
+    s.objects.push_back(SceneObject{meshName + "#" + std::to_string(i), exact ? 0u : i, transform,
+                                    glm::vec4(0.2f + 0.7f * rgb, 0.5f)});
+  }
+  glm::vec3 lo, hi;
+  s.bounds(lo, hi);
+  s.camera = frameBounds(lo, hi, {0.3f, 0.4f, 1.0f}, 45.0f);
+  return s;
+}
+
+Scene makeThreeCubesScene() {
+  // Three 2 x 2 x 2 boxes on one lattice of 0.5 cells, all with the identity transform:
+  // a = [0,2]^3, b = a shifted by 1 in x, c = a shifted by (0.5, 1, 0). All three share the
+  // front (z = 2) and back (z = 0) planes; a and b also share the top (y = 2) and bottom
+  // (y = 0); where their faces overlap the triangles are identical, so the depths are too.
+  Scene s;
+  s.name = "threecubes";
+  s.source = "<built-in:threecubes>";
+  const glm::vec3 boxes[3] = {{0, 0, 0}, {1, 0, 0}, {0.5f, 1, 0}};
+  const glm::vec4 colors[3] = {{0.9f, 0.2f, 0.2f, 0.5f}, {0.2f, 0.9f, 0.2f, 0.5f}, {0.2f, 0.2f, 0.9f, 0.5f}};
+  const char* names[3] = {"a", "b", "c"};
+  for (int i = 0; i < 3; ++i) {
+    Mesh m = makeLatticeBox(boxes[i], boxes[i] + glm::vec3(2.0f), 0.5f);
+    m.name = names[i];
+    s.meshes.push_back(std::move(m));
+    s.objects.push_back(SceneObject{names[i], static_cast<uint32_t>(i), glm::mat4(1.0f), colors[i]});
+  }
+  s.camera.eye = {4.2f, 3.6f, 7.0f};
+  s.camera.target = {1.5f, 1.4f, 1.0f};
+  s.camera.fovyDegrees = 45.0f;
+  s.camera.nearPlane = 2.0f;
+  s.camera.farPlane = 20.0f;
   return s;
 }
 
@@ -352,9 +445,12 @@ BuiltinSpec parseSpec(const std::string& spec) {
 double specNumber(const std::string& spec, const std::string& key, const std::string& v, double lo, double hi) {
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end || !(x >= lo && x <= hi))
-    throw InputError("builtin:" + spec,
-                     key + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (v.empty() || *end || !(x >= lo && x <= hi)) {
+    std::ostringstream range;
+    range.precision(10);
+    range << key << " must be a number in [" << lo << ", " << hi << "], got '" << v << "'";
+    throw InputError("builtin:" + spec, range.str());
+  }
   return x;
 }
 }  // namespace
@@ -367,6 +463,8 @@ Scene builtinScene(const std::string& spec, float aspect) {
     uint64_t seed = 1;
     Arrival arrival = Arrival::Random;
     uint32_t tess = 1;
+    float cp = 0.0f;
+    uint32_t dup = 2;
     for (const auto& [k, v] : b.args) {
       if (k == "n")
         n = static_cast<uint32_t>(specNumber(spec, k, v, 1, 65536));
@@ -385,18 +483,48 @@ Scene builtinScene(const std::string& spec, float aspect) {
           throw InputError("builtin:" + spec, "order must be random, sorted or reverse");
       } else if (k == "tess") {
         tess = static_cast<uint32_t>(specNumber(spec, k, v, 1, 256));
+      } else if (k == "cp") {
+        cp = static_cast<float>(specNumber(spec, k, v, 0.0, 1.0));
+      } else if (k == "dup") {
+        const double x = specNumber(spec, k, v, 2, 64);
+        if (x != std::floor(x)) throw InputError("builtin:" + spec, "dup must be an integer in [2, 64]");
+        dup = static_cast<uint32_t>(x);
       } else
-        throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (n, pd, seed, order, tess)");
+        throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (n, pd, seed, order, tess, cp, dup)");
     }
-    return makeSyntheticScene(n, pd, aspect, seed, arrival, tess);
+    return makeSyntheticScene(n, pd, aspect, seed, arrival, tess, cp, dup);
+  }
+  if (b.name == "coplanar") {
+    uint32_t copies = 3;
+    std::string mode = "exact", mesh = "sphere";
+    for (const auto& [k, v] : b.args) {
+      if (k == "copies") {
+        const double c = specNumber(spec, k, v, 1, 64);
+        if (c != std::floor(c)) throw InputError("builtin:" + spec, "copies must be an integer in [1, 64]");
+        copies = static_cast<uint32_t>(c);
+      } else if (k == "mode") {
+        if (v != "exact" && v != "reordered") throw InputError("builtin:" + spec, "mode must be exact or reordered");
+        mode = v;
+      } else if (k == "mesh") {
+        if (v != "sphere" && v != "cube" && v != "torus" && v != "quad")
+          throw InputError("builtin:" + spec, "mesh must be sphere, cube, torus or quad");
+        mesh = v;
+      } else
+        throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (copies, mode, mesh)");
+    }
+    // Reordered copies are 3 corner rotations x up to 3 split levels: 9 distinct ones.
+    if (mode == "reordered" && copies > 9)
+      throw InputError("builtin:" + spec, "mode=reordered makes at most 9 distinct copies (copies in [1, 9])");
+    return makeCoplanarScene(copies, mode == "exact", mesh);
   }
   if (!b.args.empty()) throw InputError("builtin:" + spec, "this built-in scene takes no parameters");
+  if (b.name == "threecubes") return makeThreeCubesScene();
   const std::string& name = b.name;
   const char* text = name == "default" ? kDefaultScene
                      : name == "quads" ? kQuadsScene
                      : name == "cubes" ? kCubesScene
                                        : nullptr;
-  if (!text) throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes, synthetic)");
+  if (!text) throw InputError("builtin:" + name, "no built-in scene of that name (default, quads, cubes, synthetic, coplanar, threecubes)");
   return parseScene(text, "<built-in:" + name + ">", ".");
 }
 

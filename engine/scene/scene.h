@@ -53,8 +53,9 @@ Scene loadScene(const std::string& path);
 Scene parseScene(const std::string& json, const std::string& source, const std::string& baseDir);
 
 /// Names of the built-in scenes, and one of them by name ("default" first). "synthetic" takes
-/// parameters: "synthetic?n=64&pd=0.5&seed=1&order=random|sorted|reverse&tess=1". `aspect` is the
-/// viewport's width / height.
+/// parameters: "synthetic?n=64&pd=0.5&seed=1&order=random|sorted|reverse&tess=1&cp=0&dup=2",
+/// "coplanar" takes "coplanar?copies=3&mode=exact|reordered&mesh=sphere|cube|torus|quad".
+/// `aspect` is the viewport's width / height.
 std::vector<std::string> builtinSceneNames();
 Scene builtinScene(const std::string& name, float aspect = 4.0f / 3.0f);
 
@@ -65,8 +66,21 @@ Scene builtinScene(const std::string& name, float aspect = 4.0f / 3.0f);
 enum class Arrival { Random, FrontToBack, BackToFront };
 /// `tessellation` L splits every quad into L x L cells (2 L^2 triangles): the same fragments
 /// from more, smaller primitives (thesis Fig. 7.8).
+/// `coplanarShare` cp in [0, 1]: the left share cp of every quad is drawn `coplanarCopies`
+/// times from identical vertices, so that share of the covered pixels holds n layers of
+/// coplanarCopies bit-identical fragments each (Cp = cp, thesis 6.5); 0 leaves the scene as it was.
 Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival = Arrival::Random,
-                         uint32_t tessellation = 1);
+                         uint32_t tessellation = 1, float coplanarShare = 0.0f, uint32_t coplanarCopies = 2);
+
+/// `copies` overlapping copies of one mesh (sphere, cube, torus, quad). exact: objects that
+/// share one mesh and one transform (bit-identical depths); reordered: copy i has its
+/// triangles' corners rotated by i mod 3 and is split i / 3 times at edge midpoints, the
+/// same surface specified differently (depths a few ULP apart on lavapipe). Throws
+/// InputError for an unknown mesh.
+Scene makeCoplanarScene(uint32_t copies, bool exact, const std::string& mesh = "sphere");
+/// Three partially overlapping cubes with shared face planes, exactly coplanar where they
+/// overlap (thesis Fig. 6.8).
+Scene makeThreeCubesScene();
 
 /// A camera that frames the scene's bounds from the direction (eye - target) of `dir`.
 Camera frameBounds(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& dir, float fovyDegrees);

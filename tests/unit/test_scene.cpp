@@ -1,9 +1,12 @@
 // Scene files, mesh loaders and generators: good input loads, bad input gets one clear
 // message naming the file and the problem.
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 
+#include <glm/glm.hpp>
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -201,4 +204,96 @@ TEST(Image, PngRoundTripAndComparison) {
   EXPECT_FALSE(compareWithGolden(c, p.string(), prefix.string(), {2, 0.0}).passed);
   EXPECT_TRUE(fs::exists(prefix.string() + ".diff.png"));
   EXPECT_NE(errorOf([&] { readPng("/nonexistent.png"); }).find("/nonexistent.png"), std::string::npos);
+}
+
+TEST(BuiltinScenes, CoplanarCopiesShareOneMeshAndTransformWhenExact) {
+  const Scene s = builtinScene("coplanar?copies=4&mode=exact&mesh=cube");
+  ASSERT_EQ(s.objects.size(), 4u);
+  ASSERT_EQ(s.meshes.size(), 1u);
+  for (const auto& o : s.objects) {
+    EXPECT_EQ(o.mesh, 0u);
+    EXPECT_EQ(o.transform, s.objects[0].transform);
+  }
+  EXPECT_EQ(s.triangleCount(), 4u * 12u);
+  // The default: three exact copies of a sphere.
+  const Scene d = builtinScene("coplanar");
+  EXPECT_EQ(d.objects.size(), 3u);
+  EXPECT_EQ(d.meshes.size(), 1u);
+}
+
+TEST(BuiltinScenes, ReorderedCopiesAreTheSameSurfaceSpecifiedDifferently) {
+  const Scene s = builtinScene("coplanar?copies=6&mode=reordered&mesh=cube");
+  ASSERT_EQ(s.objects.size(), 6u);
+  ASSERT_EQ(s.meshes.size(), 6u);
+  for (uint32_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(s.objects[i].mesh, i);
+    EXPECT_EQ(s.objects[i].transform, s.objects[0].transform);
+    EXPECT_EQ(s.meshes[i].triangleCount(), (i < 3 ? 1u : 4u) * 12u) << i;
+  }
+  // Copy 1: the same triangles, corners rotated by one (winding kept).
+  const Mesh& a = s.meshes[0];
+  const Mesh& b = s.meshes[1];
+  for (size_t t = 0; t < a.indices.size(); t += 3) {
+    EXPECT_EQ(b.indices[t], a.indices[t + 1]);
+    EXPECT_EQ(b.indices[t + 1], a.indices[t + 2]);
+    EXPECT_EQ(b.indices[t + 2], a.indices[t]);
+  }
+  // Split copies: every new vertex on the cube's surface (a face plane at |coordinate| = 1).
+  for (const glm::vec3& p : s.meshes[3].positions)
+    EXPECT_FLOAT_EQ(std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}), 1.0f);
+}
+
+TEST(BuiltinScenes, ThreeCubesShareFacePlanesOnOneLattice) {
+  const Scene s = builtinScene("threecubes");
+  ASSERT_EQ(s.objects.size(), 3u);
+  for (const auto& o : s.objects) EXPECT_EQ(o.transform, glm::mat4(1.0f));
+  // 6 faces of 4 x 4 cells of 0.5, two triangles each.
+  for (const auto& m : s.meshes) EXPECT_EQ(m.triangleCount(), 6u * 16u * 2u);
+  // The front face cell [1, 1.5] x [1, 1.5] at z = 2 is the same two triangles in all three.
+  auto cellTriangles = [](const Mesh& m) {
+    std::vector<std::array<glm::vec3, 3>> out;
+    for (size_t t = 0; t < m.indices.size(); t += 3) {
+      const std::array<glm::vec3, 3> tri{m.positions[m.indices[t]], m.positions[m.indices[t + 1]],
+                                         m.positions[m.indices[t + 2]]};
+      bool in = true;
+      for (const auto& p : tri) in = in && p.z == 2.0f && p.x >= 1.0f && p.x <= 1.5f && p.y >= 1.0f && p.y <= 1.5f;
+      if (in) out.push_back(tri);
+    }
+    return out;
+  };
+  const auto a = cellTriangles(s.meshes[0]);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(cellTriangles(s.meshes[1]), a);
+  EXPECT_EQ(cellTriangles(s.meshes[2]), a);
+}
+
+TEST(BuiltinScenes, SyntheticCoplanarShareDuplicatesTheLeftShareOfEveryQuad) {
+  const float aspect = 4.0f / 3.0f;
+  // cp = 0 is the scene as it was, bit for bit.
+  const Scene plain = makeSyntheticScene(8, 0.5f, aspect, 3);
+  const Scene zero = builtinScene("synthetic?n=8&seed=3&cp=0", aspect);
+  EXPECT_EQ(zero.meshes[0].positions, plain.meshes[0].positions);
+  EXPECT_EQ(zero.meshes[0].indices, plain.meshes[0].indices);
+  // cp = 0.25, dup = 3: per quad a right piece and three copies of the left piece.
+  const Scene s = builtinScene("synthetic?n=8&seed=3&cp=0.25&dup=3", aspect);
+  EXPECT_EQ(s.triangleCount(), 8u * 4u * 2u);
+  const Scene all = builtinScene("synthetic?n=8&seed=3&cp=1", aspect);
+  EXPECT_EQ(all.triangleCount(), 8u * 2u * 2u);
+}
+
+TEST(BuiltinScenes, BadParametersGetOneClearMessage) {
+  auto err = [](const std::string& spec) { return errorOf([&] { builtinScene(spec); }); };
+  EXPECT_EQ(err("coplanar?copies=0"), "builtin:coplanar?copies=0: copies must be a number in [1, 64], got '0'");
+  EXPECT_EQ(err("coplanar?copies=2.5"), "builtin:coplanar?copies=2.5: copies must be an integer in [1, 64]");
+  EXPECT_EQ(err("coplanar?mode=fuzzy"), "builtin:coplanar?mode=fuzzy: mode must be exact or reordered");
+  EXPECT_EQ(err("coplanar?mesh=teapot"), "builtin:coplanar?mesh=teapot: mesh must be sphere, cube, torus or quad");
+  EXPECT_EQ(err("coplanar?size=3"), "builtin:coplanar?size=3: unknown parameter 'size' (copies, mode, mesh)");
+  EXPECT_EQ(err("coplanar?copies"), "builtin:coplanar?copies: parameter 'copies' is not key=value");
+  EXPECT_EQ(err("coplanar?copies=10&mode=reordered"),
+            "builtin:coplanar?copies=10&mode=reordered: mode=reordered makes at most 9 distinct copies (copies in [1, "
+            "9])");
+  EXPECT_EQ(err("threecubes?n=2"), "builtin:threecubes?n=2: this built-in scene takes no parameters");
+  EXPECT_EQ(err("synthetic?cp=1.5"), "builtin:synthetic?cp=1.5: cp must be a number in [0, 1], got '1.5'");
+  EXPECT_EQ(err("synthetic?cp=0.5&dup=1"), "builtin:synthetic?cp=0.5&dup=1: dup must be a number in [2, 64], got '1'");
+  EXPECT_EQ(err("synthetic?n=0"), "builtin:synthetic?n=0: n must be a number in [1, 65536], got '0'");
 }
