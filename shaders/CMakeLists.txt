@@ -44,7 +44,7 @@ strata_shader(kbuffer_store.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store
 # Resolve variants: every capture x every effect from one template (resolve.glsl).
 foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kb_mdt64 kplus_sb)
   string(TOUPPER ${capture} CAP)
-  foreach(effect oit layer heat digest)
+  foreach(effect oit layer heat coplanar digest)
     string(TOUPPER ${effect} EFF)
     strata_shader(resolve_${capture}_${effect}.comp ${CMAKE_CURRENT_SOURCE_DIR}/resolve.glsl CAPTURE_${CAP} EFFECT_${EFF})
   endforeach()

@@ -17,6 +17,8 @@ const char* effectName(Effect e) {
       return "layer";
     case Effect::Heatmap:
       return "heat";
+    case Effect::Coplanar:
+      return "coplanar";
     case Effect::Digest:
       return "digest";
   }
@@ -63,7 +65,8 @@ Effect effectFromName(const std::string& name) {
   if (name == "oit") return Effect::Transparency;
   if (name == "layer") return Effect::Layer;
   if (name == "heat") return Effect::Heatmap;
-  throw InputError("--effect", "unknown effect '" + name + "' (oit, layer:N, heat:N)");
+  if (name == "coplanar") return Effect::Coplanar;
+  throw InputError("--effect", "unknown effect '" + name + "' (oit, layer:N, heat:N, coplanar)");
 }
 
 graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::string& name, uint64_t count) {

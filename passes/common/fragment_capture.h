@@ -20,9 +20,9 @@ class GraphExecutor;
 
 namespace strata::passes {
 
-enum class Effect { Transparency, Layer, Heatmap, Digest };
+enum class Effect { Transparency, Layer, Heatmap, Coplanar, Digest };
 const char* effectName(Effect e);
-/// "oit", "layer", "heat" (the image effects); throws InputError for others.
+/// "oit", "layer", "heat", "coplanar" (the image effects); throws InputError for others.
 Effect effectFromName(const std::string& name);
 
 /// The counters of capture_stats.glsl after a run.

@@ -35,6 +35,60 @@ std::array<float, 3> compositeOf(const FragmentWords* f, uint32_t n, const glm::
   return {c[0] + t * bg.r, c[1] + t * bg.g, c[2] + t * bg.b};
 }
 
+uint32_t coplanarCount(const ReferenceFrame& ref, uint32_t pixel) {
+  const FragmentWords* f = ref.fragments.data() + ref.begin[pixel];
+  const uint32_t n = ref.count(pixel);
+  uint32_t c = 0;
+  for (uint32_t i = 0; i < n; ++i)
+    if ((i > 0 && f[i - 1][0] == f[i][0]) || (i + 1 < n && f[i + 1][0] == f[i][0])) ++c;
+  return c;
+}
+
+Coplanarity coplanarityOf(const ReferenceFrame& ref) {
+  Coplanarity c;
+  c.fragments = ref.total();
+  for (uint32_t p = 0; p < ref.width * ref.height; ++p) {
+    const uint32_t n = ref.count(p);
+    if (n == 0) continue;
+    ++c.coveredPixels;
+    const FragmentWords* f = ref.fragments.data() + ref.begin[p];
+    for (uint32_t i = 0; i < n; ++i) c.distinctDepths += (i == 0 || f[i - 1][0] != f[i][0]) ? 1 : 0;
+    const uint32_t k = coplanarCount(ref, p);
+    c.coplanarPixels += k > 0 ? 1 : 0;
+    c.coplanarFragments += k;
+    c.maxPerPixel = std::max(c.maxPerPixel, k);
+  }
+  return c;
+}
+
+std::array<uint8_t, 3> coplanarPalette(uint32_t count) {
+  static const std::array<uint8_t, 3> palette[10] = {{128, 128, 128}, {128, 128, 128}, {255, 0, 0},   {0, 0, 255},
+                                                     {0, 255, 0},     {0, 255, 255},   {127, 255, 212}, {255, 0, 255},
+                                                     {255, 255, 0},   {165, 42, 42}};
+  return palette[std::min(count, 9u)];
+}
+
+ImageRGBA8 coplanarityImage(const ReferenceFrame& ref, const glm::vec4& background) {
+  ImageRGBA8 img;
+  img.width = ref.width;
+  img.height = ref.height;
+  img.pixels.resize(size_t(ref.width) * ref.height * 4);
+  const uint8_t bg[3] = {static_cast<uint8_t>(std::lround(std::clamp(background.r, 0.0f, 1.0f) * 255.0f)),
+                         static_cast<uint8_t>(std::lround(std::clamp(background.g, 0.0f, 1.0f) * 255.0f)),
+                         static_cast<uint8_t>(std::lround(std::clamp(background.b, 0.0f, 1.0f) * 255.0f))};
+  for (uint32_t p = 0; p < ref.width * ref.height; ++p) {
+    uint8_t* px = &img.pixels[size_t(p) * 4];
+    if (ref.count(p) == 0) {
+      std::copy(bg, bg + 3, px);
+    } else {
+      const auto c = coplanarPalette(coplanarCount(ref, p));
+      std::copy(c.begin(), c.end(), px);
+    }
+    px[3] = 255;
+  }
+  return img;
+}
+
 namespace {
 std::vector<uint32_t> words(const std::vector<uint8_t>& bytes) {
   std::vector<uint32_t> w(bytes.size() / 4);

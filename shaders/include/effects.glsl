@@ -32,6 +32,29 @@ vec4 applyEffect(uint n, uint stored) {
   vec3 c = x < 0.5 ? mix(vec3(0.0, 0.2, 1.0), vec3(0.0, 1.0, 0.2), x * 2.0) : mix(vec3(0.0, 1.0, 0.2), vec3(1.0, 0.1, 0.0), x * 2.0 - 1.0);
   return vec4(c, 1.0);
 }
+#elif defined(EFFECT_COPLANAR)
+// Coplanarity detector (thesis 6.5, Fig. 6.9): the pixel's coplanar fragment count, the
+// fragments of the sorted list that share their exact depth bits with a neighbour (so with
+// another fragment of the pixel), as a palette colour: gray = none, red = 2, blue = 3,
+// green = 4, cyan = 5, aquamarine = 6, fuchsia = 7, yellow = 8, brown = 9 and more; the
+// background where the pixel is empty. passes/reference (coplanarCount, coplanarPalette)
+// computes the same on the CPU.
+uint coplanarCount(uint n) {
+  uint c = 0u;
+  for (uint i = 0u; i < n; ++i) {
+    bool tie = (i > 0u && list[i - 1u].x == list[i].x) || (i + 1u < n && list[i + 1u].x == list[i].x);
+    if (tie) ++c;
+  }
+  return c;
+}
+vec4 applyEffect(uint n, uint stored) {
+  if (n == 0u) return vec4(rp.background.rgb, 1.0);
+  const uvec3 palette[10] = uvec3[10](uvec3(128u, 128u, 128u), uvec3(128u, 128u, 128u), uvec3(255u, 0u, 0u),
+                                       uvec3(0u, 0u, 255u), uvec3(0u, 255u, 0u), uvec3(0u, 255u, 255u),
+                                       uvec3(127u, 255u, 212u), uvec3(255u, 0u, 255u), uvec3(255u, 255u, 0u),
+                                       uvec3(165u, 42u, 42u));
+  return vec4(vec3(palette[min(coplanarCount(n), 9u)]) / 255.0, 1.0);
+}
 #elif defined(EFFECT_DIGEST)
 // Not an image: the per-pixel digest of the sorted list, for the accuracy columns.
 vec4 applyEffect(uint n, uint stored) {
