@@ -52,12 +52,14 @@ void usage() {
       "  --list                     list the methods, their capabilities and device support\n"
       "  --sweep KIND[:v1,v2,..]    repeat over resolution (WxH values), counters (S), density (pd,\n"
       "                             synthetic scene only) or zoom (camera distance divided by the\n"
-      "                             value: sparse to dense), k, or the synthetic scene's n, tess, order;\n"
+      "                             value: sparse to dense), k, or the synthetic scene's n, tess, order,\n"
+      "                             coplanarity (its cp: share of pixels with exact coplanar copies);\n"
       "                             default values when none are given\n"
       "  --csv FILE                 write one row per (sweep point, method)\n"
       "  --charts DIR               write accuracy-vs-time and memory charts (SVG)\n"
       "  --effect E                 what the fragment methods resolve to: oit (default), layer:N (the\n"
-      "                             N-th nearest layer), heat:N (depth complexity, red at N)\n");
+      "                             N-th nearest layer), heat:N (depth complexity, red at N), coplanar\n"
+      "                             (per-pixel coplanar fragment count, thesis Fig. 6.9 palette)\n");
 }
 
 uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, uint32_t hi) {
@@ -187,20 +189,41 @@ struct Configuration {
   std::vector<MethodResult> results;
   nlohmann::json methods = nlohmann::json::array();
   nlohmann::json reference;
+  strata::passes::Coplanarity coplanarity;  // of the reference (zero without --no-accuracy)
 };
 
 Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& scene, const Args& a,
                                const strata::tools::BenchOptions& bo, bool quiet) {
   Configuration c;
   std::unique_ptr<strata::passes::ReferenceFrame> ref;
+  strata::ImageRGBA8 refImage;
   if (a.accuracy) {
     ref = std::make_unique<strata::passes::ReferenceFrame>(strata::tools::referenceFor(ctx, scene, bo));
-    c.reference = {{"fragments", ref->total()}, {"max_per_pixel", ref->maxPerPixel}};
+    c.coplanarity = strata::passes::coplanarityOf(*ref);
+    const strata::passes::Coplanarity& cop = c.coplanarity;
+    c.reference = {{"fragments", ref->total()},
+                   {"max_per_pixel", ref->maxPerPixel},
+                   {"coplanarity",
+                    {{"cp", cop.cp()},
+                     {"f2b_hit_ratio", cop.f2bHitRatio()},
+                     {"covered_pixels", cop.coveredPixels},
+                     {"coplanar_pixels", cop.coplanarPixels},
+                     {"coplanar_fragments", cop.coplanarFragments},
+                     {"max_coplanar_per_pixel", cop.maxPerPixel}}}};
     if (!quiet)
-      std::printf("reference: %llu fragments (occlusion query agrees), max %u per pixel\n\n",
-                  static_cast<unsigned long long>(ref->total()), ref->maxPerPixel);
+      std::printf(
+          "reference: %llu fragments (occlusion query agrees), max %u per pixel\n"
+          "coplanarity: Cp = %.4f (%llu of %llu covered pixels), %llu coplanar fragments (max %u per pixel), "
+          "Rh of f2b = %.4f\n\n",
+          static_cast<unsigned long long>(ref->total()), ref->maxPerPixel, cop.cp(),
+          static_cast<unsigned long long>(cop.coplanarPixels), static_cast<unsigned long long>(cop.coveredPixels),
+          static_cast<unsigned long long>(cop.coplanarFragments), cop.maxPerPixel, cop.f2bHitRatio());
+    // The reference image of the chosen effect where the CPU has it: the composite, or the
+    // coplanarity map.
+    if (a.params.effect == "coplanar") refImage = strata::passes::coplanarityImage(*ref, scene.background);
+    else refImage = ref->transparency;
     if (!a.pngDir.empty())
-      strata::writePng((std::filesystem::path(a.pngDir) / (scene.name + "_reference.png")).string(), ref->transparency);
+      strata::writePng((std::filesystem::path(a.pngDir) / (scene.name + "_reference.png")).string(), refImage);
   }
   if (!quiet) {
     std::printf("%-14s %-22s %12s %22s %12s\n", "method", "pass", "GPU ms", "(min..max)", "bytes held");
@@ -227,9 +250,9 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
       const std::string file = (std::filesystem::path(a.pngDir) / (scene.name + "_" + m + ".png")).string();
       strata::writePng(file, r.frame);
       c.methods.back()["png"] = file;
-      if (ref && r.frame.width == ref->transparency.width && r.frame.height == ref->transparency.height) {
+      if (ref && r.frame.width == refImage.width && r.frame.height == refImage.height) {
         const std::string diff = (std::filesystem::path(a.pngDir) / (scene.name + "_" + m + "_diff.png")).string();
-        strata::writePng(diff, strata::diffImage(r.frame, ref->transparency));
+        strata::writePng(diff, strata::diffImage(r.frame, refImage));
         c.methods.back()["diff_png"] = diff;
       }
     }
@@ -360,6 +383,21 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
       p.label = kind + "=" + v;
       pts.push_back(p);
     }
+  } else if (kind == "coplanarity") {
+    // Thesis Fig. 6.4: the synthetic scene's coplanar share cp (its Cp), from none to all.
+    if (!synthetic) throw InputError("--sweep coplanarity", "needs --scene builtin:synthetic (cp is its parameter)");
+    if (values.empty()) values = {"0", "0.25", "0.5", "0.75", "1"};
+    for (const auto& v : values) {
+      char* end = nullptr;
+      const double cp = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(cp >= 0 && cp <= 1))
+        throw InputError("--sweep coplanarity", "cp must be in [0, 1], got '" + v + "'");
+      SweepPoint p = base;
+      p.sceneKey = "cp";
+      p.sceneValue = v;
+      p.label = "cp=" + v;
+      pts.push_back(p);
+    }
   } else if (kind == "k") {
     // Thesis Fig. 7.5: the k-buffers as k grows (on the synthetic scene, n = 128).
     if (values.empty()) values = {"4", "8", "16", "32", "64"};
@@ -385,7 +423,7 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic) {
     }
   } else {
     throw InputError("--sweep",
-                     "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k, n, tess, order)");
+                     "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k, n, tess, order, coplanarity)");
   }
   return pts;
 }
@@ -464,7 +502,8 @@ int run(int argc, char** argv) {
     if (!csv) throw InputError(a.csv, "cannot write the CSV file");
     csv << "sweep,value,width,height,counters,k,method,supported,total_gpu_ms,min_gpu_ms,max_gpu_ms,bytes_held,bytes_"
            "needed,"
-           "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib\n";
+           "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib,scene_cp,scene_coplanar_"
+           "fragments,scene_f2b_hit_ratio\n";
   }
   auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
     if (!csv.is_open()) return;
@@ -475,7 +514,9 @@ int run(int argc, char** argv) {
           << "," << r.totalGpuMs.min << "," << r.totalGpuMs.max << "," << r.bytesHeld << "," << acc.bytesNeeded << ","
           << acc.hitRatio << "," << (acc.pixels ? double(acc.exactPixels) / double(acc.pixels) : 0.0) << ","
           << acc.geometryOverflow << "," << acc.resolveOverflow << "," << acc.transparencyError.rmse << ","
-          << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << "\n";
+          << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << ","
+          << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio()
+          << "\n";
     }
   };
 
@@ -509,6 +550,7 @@ int run(int argc, char** argv) {
           std::printf("  %s %.2f ms", r.method.c_str(), r.totalGpuMs.median);
         else
           std::printf("  %s skipped", r.method.c_str());
+      if (a.accuracy) std::printf("  (scene Cp %.3f, Rh of f2b %.3f)", c.coplanarity.cp(), c.coplanarity.f2bHitRatio());
       std::printf("\n");
       sweep.push_back({{"point", p.label},
                        {"width", p.width},
