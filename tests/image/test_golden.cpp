@@ -71,11 +71,11 @@ TEST_P(ZBufferGolden, MatchesTheGolden) {
   EXPECT_TRUE(cmp.passed) << cmp.summary() << "; images written to " << out << ".{actual,expected,diff}.png";
 }
 
-// Transparency, layer view and heat map of every A-buffer method against one golden per
+// Transparency, layer view, heat map and coplanarity detector of every A-buffer method against one golden per
 // (effect, scene): the methods must agree with each other, not only with themselves.
 struct EffectCase {
   const char* method;
-  const char* effect;  // oit, layer:N, heat:N
+  const char* effect;  // oit, layer:N, heat:N, coplanar
   const char* sceneName;
   const char* scene;
 };
@@ -118,6 +118,7 @@ std::vector<EffectCase> effectCases() {
     v.push_back({m, "oit", "bunny", "assets/scenes/bunny_cube.json"});
     v.push_back({m, "layer:1", "default", "builtin:default"});
     v.push_back({m, "heat:24", "engine", "assets/scenes/engine.json"});
+    v.push_back({m, "coplanar", "threecubes", "builtin:threecubes"});
   }
   return v;
 }
