@@ -92,6 +92,14 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   strata_cli_test(vkbench_sweep_csv 0 "k=2 +kplus_array [0-9.]+ ms +kplus_heap.*rows ->"
     ${VKB} --scene "builtin:synthetic?n=8&pd=0.3" --methods kplus_array,kplus_heap --size 64x48 --frames 1 --sweep k:2,4
     --csv ${CMAKE_BINARY_DIR}/cli/k.csv)
+  strata_cli_test(vkbench_coplanar_effect 0 "coplanarity: Cp = 1\\.0000 .*Rh of f2b = 0\\.3333.*results ->"
+    ${VKB} --scene "builtin:coplanar?copies=3&mode=exact" --methods ab_prefix --effect coplanar --size 64x48 --frames 1
+    --png ${CMAKE_BINARY_DIR}/cli/coplanar --json ${CMAKE_BINARY_DIR}/cli/coplanar.json)
+  strata_cli_test(vkbench_sweep_coplanarity 0 "cp=0\\.5 +ab_prefix [0-9.]+ ms +\\(scene Cp 0\\.500, Rh of f2b 0\\.667\\).*rows ->"
+    ${VKB} --scene "builtin:synthetic?n=4&pd=0.5" --methods ab_prefix --size 64x48 --frames 1 --sweep coplanarity:0,0.5
+    --csv ${CMAKE_BINARY_DIR}/cli/cp.csv)
+  strata_cli_test(vkbench_sweep_coplanarity_needs_synthetic 1 "error: --sweep coplanarity: needs --scene builtin:synthetic"
+    ${VKB} --scene builtin:threecubes --sweep coplanarity)
   strata_cli_test(vkbench_bad_effect 1 "error: --effect: unknown effect 'glow'" ${VKB} --effect glow)
   strata_cli_test(vkbench_bad_builtin 1 "error: builtin:synthetic\\?n=0: n must be a number in" ${VKB} --scene "builtin:synthetic?n=0")
 endif()

@@ -113,7 +113,7 @@ TEST_F(Coplanarity, ThreeCubesShowTwoToSixCoplanarFragments) {
 }
 
 TEST_F(Coplanarity, CpIsZeroWithoutCoplanarityAndAsBuiltWithIt) {
-  for (const char* spec : {"quads", "synthetic?n=16", "default"}) {
+  for (const char* spec : {"quads", "synthetic?n=16"}) {  // distinct depths by construction
     const passes::Coplanarity c = passes::coplanarityOf(referenceOf(ctx(), builtinScene(spec)));
     EXPECT_GT(c.coveredPixels, 0u) << spec;
     EXPECT_EQ(c.coplanarPixels, 0u) << spec;
@@ -177,5 +177,21 @@ TEST_F(Coplanarity, ReorderedCopiesLandAFewUlpApart) {
     for (const auto& [ulp, count] : spread) within += ulp <= 32 ? count : 0;
     EXPECT_GE(double(within), 0.99 * double(surfaces)) << spec << ": mathematically coplanar copies, a few ULP apart";
     EXPECT_LT(tiedPairs, pairs) << spec;
+  }
+}
+
+TEST_F(Coplanarity, F2bHitRatioEqualsTheOnePredictedFromTheReference) {
+  // Rh of f2b as Fig. 6.9 reports it next to Cp: f2b keeps one fragment per distinct depth.
+  for (const char* spec : {"threecubes", "synthetic?n=8&pd=0.5&cp=0.5"}) {
+    const Scene scene = builtinScene(spec, float(kW) / float(kH));
+    passes::SceneGpu sg(ctx(), scene, kW, kH);
+    const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+    const passes::Coplanarity c = passes::coplanarityOf(ref);
+    tools::BenchOptions o = detectorOptions(ref.maxPerPixel, ref.total());
+    o.params.effect = "oit";
+    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "f2b", o, &ref);
+    EXPECT_EQ(r.accuracy.captured, c.distinctDepths) << spec;
+    EXPECT_DOUBLE_EQ(r.accuracy.hitRatio, c.f2bHitRatio()) << spec;
+    EXPECT_LT(c.f2bHitRatio(), 1.0) << spec;
   }
 }
