@@ -195,3 +195,21 @@ TEST_F(Coplanarity, F2bHitRatioEqualsTheOnePredictedFromTheReference) {
     EXPECT_LT(c.f2bHitRatio(), 1.0) << spec;
   }
 }
+
+TEST_F(Coplanarity, RobustPeelingShowsTheReferenceDetectorImageAndF2bShowsNone) {
+  // The coplanarity-aware peeling methods keep every coplanar fragment (thesis 6.2: Rh = 1),
+  // so the detector drawn from their layers is the reference's; f2b keeps one per depth.
+  const Scene scene = builtinScene("threecubes");
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  for (const char* m : {"f2b_2p", "f2b_3p", "dual_2p", "f2b_ll", "dual_ll", "bun_ll"}) {
+    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, detectorOptions(ref.maxPerPixel, ref.total()));
+    if (!r.supported) continue;  // a device without what the method needs
+    std::string first;
+    EXPECT_EQ(mismatches(r.frame, ref, scene.background, first), 0u) << m << ": " << first;
+  }
+  const tools::MethodResult f2b = tools::runMethodOn(ctx(), sg, "f2b", detectorOptions(ref.maxPerPixel, ref.total()));
+  const auto gray = passes::coplanarPalette(0);
+  for (uint32_t p = 0; p < kW * kH; ++p)
+    if (ref.count(p)) ASSERT_TRUE(std::equal(gray.begin(), gray.end(), &f2b.frame.pixels[p * 4])) << "pixel " << p;
+}
