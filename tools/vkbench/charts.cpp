@@ -103,3 +103,58 @@ std::string memoryChart(const std::vector<MethodResult>& results, const std::str
 }
 
 }  // namespace strata::tools
+
+namespace strata::tools {
+
+std::string sweepChart(const std::vector<std::string>& labels, const std::vector<std::vector<MethodResult>>& points,
+                       SweepMetric metric, const std::string& title) {
+  std::ostringstream o;
+  o << header(title);
+  auto value = [&](const MethodResult& r) {
+    return metric == SweepMetric::TimeMs ? r.totalGpuMs.median : double(r.bytesHeld) / (1024.0 * 1024.0);
+  };
+  std::vector<std::string> methods;
+  double hi = 0;
+  for (const auto& pt : points)
+    for (const auto& r : pt) {
+      if (!r.supported) continue;
+      hi = std::max(hi, value(r));
+      if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+    }
+  if (hi <= 0 || points.empty()) return o.str() + "</svg>\n";
+  const double pw = kW - kLeft - kRight, ph = kH - kTop - kBottom;
+  const double n = static_cast<double>(std::max<size_t>(points.size() - 1, 1));
+  auto X = [&](size_t i) { return kLeft + pw * (points.size() == 1 ? 0.5 : double(i) / n); };
+  auto Y = [&](double v) { return kTop + ph - ph * v / hi; };
+  o << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << pw << "\" height=\"" << ph
+    << "\" fill=\"none\" stroke=\"#444\"/>\n";
+  for (int k = 0; k <= 4; ++k) {
+    const double v = hi * k / 4.0;
+    o << "<line x1=\"" << kLeft << "\" y1=\"" << Y(v) << "\" x2=\"" << kLeft + pw << "\" y2=\"" << Y(v)
+      << "\" stroke=\"#ddd\"/><text x=\"" << kLeft - 6 << "\" y=\"" << Y(v) + 4 << "\" text-anchor=\"end\">"
+      << std::round(v * 10) / 10 << "</text>\n";
+  }
+  for (size_t i = 0; i < labels.size() && i < points.size(); ++i)
+    o << "<text x=\"" << X(i) << "\" y=\"" << kTop + ph + 16 << "\" text-anchor=\"middle\" font-size=\"10\">"
+      << labels[i] << "</text>\n";
+  o << "<text transform=\"translate(20," << kTop + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+    << (metric == SweepMetric::TimeMs ? "median GPU ms per frame" : "MiB allocated") << "</text>\n";
+  for (size_t m = 0; m < methods.size(); ++m) {
+    const char* c = kPalette[m % 8];
+    std::ostringstream path;
+    bool first = true;
+    for (size_t i = 0; i < points.size(); ++i)
+      for (const auto& r : points[i])
+        if (r.supported && r.method == methods[m]) {
+          path << (first ? "M" : " L") << X(i) << " " << Y(value(r));
+          o << "<circle cx=\"" << X(i) << "\" cy=\"" << Y(value(r)) << "\" r=\"3\" fill=\"" << c << "\"/>\n";
+          first = false;
+        }
+    if (!first) o << "<path d=\"" << path.str() << "\" fill=\"none\" stroke=\"" << c << "\" stroke-width=\"2\"/>\n";
+    o << "<rect x=\"" << kW - kRight + 20 << "\" y=\"" << kTop + 18 * m << "\" width=\"10\" height=\"10\" fill=\"" << c
+      << "\"/><text x=\"" << kW - kRight + 36 << "\" y=\"" << kTop + 18 * m + 10 << "\">" << methods[m] << "</text>\n";
+  }
+  return o.str() + "</svg>\n";
+}
+
+}  // namespace strata::tools

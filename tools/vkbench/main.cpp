@@ -61,7 +61,8 @@ void usage() {
       "                             culling (builtin:peelstack: front=N objects, culling off and on);\n"
       "                             default values when none are given\n"
       "  --csv FILE                 write one row per (sweep point, method)\n"
-      "  --charts DIR               write accuracy-vs-time and memory charts (SVG)\n"
+      "  --charts DIR               write accuracy-vs-time and memory charts (SVG); with --sweep also\n"
+      "                             time and memory over the sweep points\n"
       "  --effect E                 what the fragment methods resolve to: oit (default), layer:N (the\n"
       "                             N-th nearest layer), heat:N (depth complexity, red at N), coplanar\n"
       "                             (per-pixel coplanar fragment count, thesis Fig. 6.9 palette)\n");
@@ -233,8 +234,10 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
           static_cast<unsigned long long>(cop.coplanarFragments), cop.maxPerPixel, cop.f2bHitRatio());
     // The reference image of the chosen effect where the CPU has it: the composite, or the
     // coplanarity map.
-    if (a.params.effect == "coplanar") refImage = strata::passes::coplanarityImage(*ref, scene.background);
-    else refImage = ref->transparency;
+    if (a.params.effect == "coplanar")
+      refImage = strata::passes::coplanarityImage(*ref, scene.background);
+    else
+      refImage = ref->transparency;
     if (!a.pngDir.empty())
       strata::writePng((std::filesystem::path(a.pngDir) / (scene.name + "_reference.png")).string(), refImage);
   }
@@ -461,8 +464,8 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic, bool peelstac
       pts.push_back(p);
     }
   } else {
-    throw InputError("--sweep",
-                     "unknown sweep '" + kind + "' (resolution, counters, density, zoom, k, n, tess, order, culling, coplanarity)");
+    throw InputError("--sweep", "unknown sweep '" + kind +
+                                    "' (resolution, counters, density, zoom, k, n, tess, order, culling, coplanarity)");
   }
   return pts;
 }
@@ -533,6 +536,8 @@ int run(int argc, char** argv) {
                        {"pool_per_pixel", a.params.poolPerPixel},
                        {"max_resolve", a.params.maxResolve}}}};
   std::vector<MethodResult> chartResults;
+  std::vector<std::string> sweepLabels;
+  std::vector<std::vector<MethodResult>> sweepResults;
   std::ofstream csv;
   if (!a.csv.empty()) {
     const auto parent = std::filesystem::path(a.csv).parent_path();
@@ -556,8 +561,7 @@ int run(int argc, char** argv) {
           << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << ","
           << acc.generated << "," << r.geometryPassesRun << ","
           << ((p.culling >= 0 ? p.culling == 1 : a.params.culling) ? 1 : 0) << "," << r.culledObjectIterations << ","
-          << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio()
-          << "\n";
+          << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio() << "\n";
     }
   };
 
@@ -604,6 +608,8 @@ int run(int argc, char** argv) {
                        {"methods", c.methods}});
       writeCsv(a.sweep.substr(0, a.sweep.find(':')), p, c);
       chartResults = c.results;
+      sweepLabels.push_back(p.label);
+      sweepResults.push_back(c.results);
     }
     out["sweep"] = sweep;
   }
@@ -614,6 +620,15 @@ int run(int argc, char** argv) {
         << strata::tools::accuracyTimeChart(chartResults, "accuracy against time: " + scene.name);
     std::ofstream(dir / (scene.name + "_memory.svg"))
         << strata::tools::memoryChart(chartResults, "memory allocated and needed: " + scene.name);
+    if (!sweepResults.empty()) {
+      const std::string kind = a.sweep.substr(0, a.sweep.find(':'));
+      std::ofstream(dir / (scene.name + "_sweep_" + kind + "_time.svg"))
+          << strata::tools::sweepChart(sweepLabels, sweepResults, strata::tools::SweepMetric::TimeMs,
+                                       "time over the " + kind + " sweep: " + scene.name);
+      std::ofstream(dir / (scene.name + "_sweep_" + kind + "_memory.svg"))
+          << strata::tools::sweepChart(sweepLabels, sweepResults, strata::tools::SweepMetric::MemoryMiB,
+                                       "memory over the " + kind + " sweep: " + scene.name);
+    }
     std::printf("charts -> %s\n", a.chartsDir.c_str());
   }
   if (csv.is_open()) std::printf("rows -> %s\n", a.csv.c_str());
