@@ -115,7 +115,7 @@ CorrectionReport correctWeights(SkinFit& fit, const std::vector<Eigen::Matrix3Xd
   for (int t = 0; t < fit.poseCount(); ++t) {
     const BonePose& bones = fit.transforms[static_cast<std::size_t>(t)];
     const Eigen::Matrix3Xd& src =
-        (fit.method == FitMethod::PoseToPose && t > 0) ? targets[static_cast<std::size_t>(t - 1)] : fit.rest;
+        fit.fromRest(t) ? fit.rest : targets[static_cast<std::size_t>(t - 1)];
     const Eigen::Matrix3Xd& dst = targets[static_cast<std::size_t>(t)];
     for (int j = 0; j < n; ++j) {
       Eigen::Matrix<double, 3, 4> a;
@@ -157,6 +157,8 @@ CorrectionReport correctWeights(SkinFit& fit, const std::vector<Eigen::Matrix3Xd
   double best = rep.ermsBefore;
   SkinWeights bestWeights = oldWeights;
   std::vector<BonePose> bestTransforms = oldTransforms;
+  std::vector<char> bestAnchors = fit.anchors;
+  std::vector<double> bestBlend = fit.driftBlend;
   for (double alpha : {1.0, 0.5, 0.25}) {
     fit.weights.weight = oldWeights.weight + alpha * (newWeights.weight - oldWeights.weight);
     refitTransforms(fit, targets);
@@ -165,12 +167,16 @@ CorrectionReport correctWeights(SkinFit& fit, const std::vector<Eigen::Matrix3Xd
       best = e;
       bestWeights = fit.weights;
       bestTransforms = fit.transforms;
+      bestAnchors = fit.anchors;
+      bestBlend = fit.driftBlend;
       rep.step = alpha;
       break;  // the largest step that helps
     }
   }
   fit.weights = bestWeights;
   fit.transforms = bestTransforms;
+  fit.anchors = bestAnchors;
+  fit.driftBlend = bestBlend;
   rep.accepted = best < rep.ermsBefore;
   rep.ermsAfter = best;
   return rep;

@@ -14,7 +14,10 @@ void editPose(SkinFit& fit, int e, const Eigen::Matrix3Xd& edited) {
   Eigen::Matrix3Xd source = fit.rest;
   if (fit.method == FitMethod::PoseToPose) {
     // Reproduced pose e-1 = T_j^(e-1,0) v_j (eq. 4.18's right factor).
-    for (int t = 0; t < e; ++t) source = applyBones(fit, source, fit.transforms[static_cast<std::size_t>(t)]);
+    // An anchor (SkinFit::anchors) restarts the chain from the rest pose.
+    for (int t = 0; t < e; ++t)
+      source = applyBones(fit, fit.fromRest(t) ? fit.rest : source, fit.transforms[static_cast<std::size_t>(t)]);
+    if (fit.fromRest(e)) source = fit.rest;
   }
   const BonePose prior = fit.transforms[static_cast<std::size_t>(e)];
   BonePose q = fit.model == SkinModel::Lbs ? fitAffineBones(source, edited, fit.weights, fit.regularization, prior)
@@ -33,8 +36,10 @@ void editRestPose(SkinFit& fit, const Eigen::Matrix3Xd& newRest) {
 
 Affine34 composedRange(const SkinFit& fit, int vertex, int t0, int t1) {
   Affine34 m = identityAffine();
-  for (int t = t0; t <= t1; ++t)
-    m = compose(blendMatrix(fit.weights, vertex, fit.transforms[static_cast<std::size_t>(t)]), m);
+  for (int t = t0; t <= t1; ++t) {
+    const Affine34 b = blendMatrix(fit.weights, vertex, fit.transforms[static_cast<std::size_t>(t)]);
+    m = fit.isAnchor(t) && t > t0 ? b : compose(b, m);  // an anchor inside the range restarts it
+  }
   return m;
 }
 

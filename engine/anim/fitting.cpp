@@ -295,7 +295,14 @@ void refineSweep(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
     std::vector<Eigen::Vector3d> g(static_cast<std::size_t>(n));
     for (int j = 0; j < n; ++j) g[static_cast<std::size_t>(j)] = targets[static_cast<std::size_t>(k - 1)].col(j);
     for (int t = k - 1; t >= 0; --t) {
-      if (t < k - 1) {
+      if (t < k - 1 && fit.isAnchor(t + 1)) {
+        // An anchor restarts the chain from the rest pose: poses t+1.. do not depend on
+        // x^t, so the cost-to-go is pose t's own term.
+        for (int j = 0; j < n; ++j) {
+          h[static_cast<std::size_t>(j)].setIdentity();
+          g[static_cast<std::size_t>(j)] = targets[static_cast<std::size_t>(t)].col(j);
+        }
+      } else if (t < k - 1) {
         const BonePose& next = fit.transforms[static_cast<std::size_t>(t + 1)];
         for (int j = 0; j < n; ++j) {
           const Affine34 step = blendMatrix(w, j, next);
@@ -317,6 +324,11 @@ void refineSweep(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
   Eigen::Matrix3Xd source = fit.rest;  // x^(t-1) with the already refined steps
   const int dim = 12 * nb;
   for (int t = 0; t < k; ++t) {
+    if (fit.isAnchor(t)) {  // anchors keep the rest-pose fit's M^t
+      source = skinLbs(fit.rest, w, fit.transforms[static_cast<std::size_t>(t)]);
+      if (progress) progress(t + 1, k);
+      continue;
+    }
     const auto& c = cost[static_cast<std::size_t>(t)];
     Eigen::MatrixXd lhs = Eigen::MatrixXd::Zero(dim, dim);
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(dim);
@@ -382,18 +394,152 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
   // Eq. 4.7-4.8: Q^t maps pose t-1 to pose t. The source is the reproduced pose t-1
   // (closed loop), so reproduce() gives back exactly what was fitted. Prior: identity,
   // the natural transform between two close poses (temporal coherence).
+  //
+  // Drift bound (FitOptions::driftBound = beta > 0; an extension): the direct (rest-pose)
+  // fit of the same model and weights gives, per pose, its reproduction y^t (eq. 4.2 /
+  // 4.4), its error e_rest(t) = |y^t - v^t| and its bones M^t. Step t fits Q^t(s) from the
+  // reproduced pose x^(t-1) to z(s) = (1 - s) y^t + s v^t with the smallest s in [0, 1]
+  // such that |Q^t(s)(x^(t-1)) - v^t| <= beta e_rest(t). s = 1 is the greedy closed-loop
+  // step (the least error at pose t: if any s is feasible, s = 1 is); smaller s keeps x^t
+  // nearer the direct fit's trajectory, which delays the next anchor. When s = 1 is over
+  // the bound the chain has drifted (the vertex-level residual carried from x^(t-1)
+  // cannot be cancelled by a blend of per-bone steps): pose t becomes an anchor, Q^t :=
+  // M^t applied to the rest pose, so x^t = y^t and the recursion of eq. 4.9-4.11 restarts.
+  std::vector<Eigen::Matrix3Xd> anchor;  // y^t, fitting-time only
+  std::vector<double> bound2;            // (beta e_rest(t))^2, squared Frobenius norms
+  std::vector<double> floor2;            // below this a step is exact (rounding level)
+  std::vector<BonePose> directBones;     // M^t of the rest-pose fit (the anchors' transforms)
+  fit.anchors.clear();
+  fit.driftBlend.clear();
+  if (fit.driftBound > 0 && fit.closedLoop) {
+    SkinFit direct = fit;
+    direct.method = FitMethod::RestPose;
+    direct.dqsIterations = fit.dqsIterations > 0 ? fit.dqsIterations : 1;  // as `--method rest` fits
+    fitInto(direct, targets, {});
+    anchor.reserve(static_cast<std::size_t>(k));
+    for (int t = 0; t < k; ++t) {
+      anchor.push_back(applyBones(direct, direct.rest, direct.transforms[static_cast<std::size_t>(t)]));
+      const double e = (anchor.back() - targets[static_cast<std::size_t>(t)]).norm();
+      // A floor relative to the pose's size (1e-7 of its norm) so that exact data does
+      // not ask for an error below rounding; a greedy step under it is taken as it is.
+      const double floor = 1e-7 * targets[static_cast<std::size_t>(t)].norm();
+      floor2.push_back(floor * floor);
+      bound2.push_back(std::pow(std::max(fit.driftBound * e, floor), 2));
+    }
+    directBones = std::move(direct.transforms);
+    fit.anchors.assign(static_cast<std::size_t>(k), 0);
+    fit.driftBlend.assign(static_cast<std::size_t>(k), 1.0);
+  }
   Eigen::Matrix3Xd source = fit.rest;
   for (int t = 0; t < k; ++t) {
     const Eigen::Matrix3Xd& target = targets[static_cast<std::size_t>(t)];
-    BonePose q = fit.model == SkinModel::Lbs ? fitAffineBones(source, target, fit.weights, reg)
-                                             : fitRigidBones(source, target, fit.weights, reg);
-    if (fit.model == SkinModel::Dqs) refineDqsBones(source, target, fit.weights, q, fit.dqsIterations, reg);
-    source = fit.closedLoop ? applyBones(fit, source, q) : target;
+    BonePose q;
+    Eigen::Matrix3Xd moved;
+    if (anchor.empty()) {
+      q = fit.model == SkinModel::Lbs ? fitAffineBones(source, target, fit.weights, reg)
+                                      : fitRigidBones(source, target, fit.weights, reg);
+      if (fit.model == SkinModel::Dqs) refineDqsBones(source, target, fit.weights, q, fit.dqsIterations, reg);
+      if (fit.closedLoop) moved = applyBones(fit, source, q);
+    } else if (t == 0) {
+      // Q^0 from the rest pose is the rest-pose fit's M^0 (the same problem).
+      q = directBones[0];
+      moved = anchor[0];
+      fit.driftBlend[0] = 0.0;
+    } else {
+      const Eigen::Matrix3Xd& y = anchor[static_cast<std::size_t>(t)];
+      const double b2 = bound2[static_cast<std::size_t>(t)];
+      double s = 1.0;
+      bool feasible = true;
+      if (fit.model == SkinModel::Lbs) {
+        // Linear least squares: Q^t(s) = (1 - s) Q_y + s Q_v exactly (one factorisation,
+        // two right-hand sides), and the pose-t error is a quadratic in s.
+        const AffineSolver solver(source, fit.weights, reg);
+        const BonePose qy = solver.solve(y, {}), qv = solver.solve(target, {});
+        const Eigen::Matrix3Xd x0 = skinLbs(source, fit.weights, qy), x1 = skinLbs(source, fit.weights, qv);
+        const Eigen::Matrix3Xd d0 = x0 - target, du = x1 - x0;
+        const double a = d0.squaredNorm(), b = (d0.array() * du.array()).sum(), c = du.squaredNorm();
+        if (a + 2 * b + c <= floor2[static_cast<std::size_t>(t)])
+          s = 1.0;  // exact to rounding
+        else if (a <= b2)
+          s = 0.0;
+        else if (a + 2 * b + c > b2 || !(c > 0))
+          feasible = false;
+        else  // smaller root of c s^2 + 2 b s + (a - b2) = 0, in (0, 1]
+          s = std::clamp((-b - std::sqrt(std::max(b * b - c * (a - b2), 0.0))) / c, 0.0, 1.0);
+        if (feasible) {
+          q.resize(qy.size());
+          for (std::size_t i = 0; i < q.size(); ++i) q[i] = (1.0 - s) * qy[i] + s * qv[i];
+          moved = (1.0 - s) * x0 + s * x1;
+        }
+      } else {
+        // Rigid: Kabsch (+ optional LM) of the blended target; nonlinear in s, so the
+        // smallest feasible s is found by bisection (the error at s = 1 is the least).
+        auto step = [&](double sv, BonePose& qs, Eigen::Matrix3Xd& xs) {
+          const Eigen::Matrix3Xd z = (1.0 - sv) * y + sv * target;
+          qs = fitRigidBones(source, z, fit.weights, reg);
+          refineDqsBones(source, z, fit.weights, qs, fit.dqsIterations, reg);
+          xs = applyBones(fit, source, qs);
+          return (xs - target).squaredNorm();
+        };
+        BonePose q1;
+        Eigen::Matrix3Xd x1;
+        const double e1 = step(1.0, q1, x1);
+        if (e1 <= floor2[static_cast<std::size_t>(t)]) {
+          s = 1.0;  // exact to rounding
+          q = std::move(q1);
+          moved = std::move(x1);
+        } else if (e1 > b2) {
+          feasible = false;
+        } else if (step(0.0, q, moved) <= b2) {
+          s = 0.0;
+        } else {
+          double lo = 0.0, hi = 1.0;
+          for (int it = 0; it < 6; ++it) {  // s to 1/64
+            const double mid = 0.5 * (lo + hi);
+            BonePose qm;
+            Eigen::Matrix3Xd xm;
+            if (step(mid, qm, xm) <= b2) {
+              hi = mid;
+              q1 = std::move(qm);
+              x1 = std::move(xm);
+            } else {
+              lo = mid;
+            }
+          }
+          s = hi;
+          q = std::move(q1);
+          moved = std::move(x1);
+        }
+      }
+      if (!feasible) {  // anchor: the recursion restarts from the rest pose with M^t
+        q = directBones[static_cast<std::size_t>(t)];
+        moved = y;
+        fit.anchors[static_cast<std::size_t>(t)] = 1;
+        s = -1.0;
+      }
+      fit.driftBlend[static_cast<std::size_t>(t)] = s;
+    }
+    source = fit.closedLoop ? std::move(moved) : target;
     fit.transforms[static_cast<std::size_t>(t)] = std::move(q);
     if (progress) progress(t + 1, k);
   }
   if (fit.model == SkinModel::Lbs)
     for (int sweep = 0; sweep < fit.refineSweeps; ++sweep) refineSweep(fit, targets, progress);
+  if (fit.refineSweeps > 0 && !anchor.empty()) {
+    // The sweeps lower the sequence's error but may lift single poses over the bound:
+    // such a pose becomes an anchor (M^t), which also restarts the chain after it.
+    Eigen::Matrix3Xd x = fit.rest;
+    for (int t = 0; t < k; ++t) {
+      const std::size_t ts = static_cast<std::size_t>(t);
+      x = applyBones(fit, fit.fromRest(t) ? fit.rest : x, fit.transforms[ts]);
+      if ((x - targets[ts]).squaredNorm() > bound2[ts]) {
+        fit.transforms[ts] = directBones[ts];
+        if (t > 0) fit.anchors[ts] = 1;  // pose 0 is from the rest pose anyway
+        fit.driftBlend[ts] = t > 0 ? -1.0 : 0.0;
+        x = anchor[ts];
+      }
+    }
+  }
 }
 }  // namespace
 
@@ -410,8 +556,12 @@ SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd
   fit.regularization = options.regularization;
   fit.closedLoop = options.closedLoop;
   fit.refineSweeps = std::max(0, options.refineSweeps);
-  fit.dqsIterations =
-      options.dqsIterations >= 0 ? options.dqsIterations : (options.method == FitMethod::RestPose ? 1 : 0);
+  if (!(options.driftBound >= 0) || !std::isfinite(options.driftBound))
+    throw InputError("skin fit", "driftBound must be a finite value >= 0");
+  fit.driftBound = options.method == FitMethod::PoseToPose && options.closedLoop ? options.driftBound : 0.0;
+  fit.dqsIterations = options.dqsIterations >= 0
+                          ? options.dqsIterations
+                          : (options.method == FitMethod::RestPose || fit.driftBound > 0 ? 1 : 0);
   fitInto(fit, targets, options.progress);
   return fit;
 }
@@ -441,8 +591,8 @@ void forEachVertexTransform(const SkinFit& fit, const std::function<void(int, co
       for (int j = 0; j < n; ++j) {
         const Affine34 b = blendMatrix(fit.weights, j, bones);
         // Eq. 4.9 (p2p): T_j^t = (sum_b w_bj Q_b^t) T_j^(t-1); eq. 4.2 (rest): T_j^t = sum_b w_bj M_b^t.
-        tj[static_cast<std::size_t>(j)] =
-            fit.method == FitMethod::PoseToPose ? compose(b, tj[static_cast<std::size_t>(j)]) : b;
+        // An anchor (SkinFit::anchors) restarts the recursion: T_j^t = sum_b w_bj Q_b^t.
+        tj[static_cast<std::size_t>(j)] = fit.fromRest(t) ? b : compose(b, tj[static_cast<std::size_t>(j)]);
       }
     } else {
       const DualQuatPose dq = dualQuatsOf(bones);
@@ -451,7 +601,7 @@ void forEachVertexTransform(const SkinFit& fit, const std::function<void(int, co
         auto& o = oj[static_cast<std::size_t>(j)];
         // Eq. 4.10: O_j^t = DLB(Q^t) O_j^(t-1); eq. 4.11's I_j^t is its conjugate inverse,
         // so the sandwich O v I is the rigid map of the unit dual quaternion O.
-        o = fit.method == FitMethod::PoseToPose ? (b * o).normalized() : b;
+        o = fit.fromRest(t) ? b : (b * o).normalized();
         tj[static_cast<std::size_t>(j)] = o.toMatrix();
       }
     }
@@ -476,8 +626,9 @@ std::vector<Eigen::Matrix3Xd> reproduce(const SkinFit& fit) {
 std::vector<Eigen::Matrix3Xd> reproduceSequential(const SkinFit& fit) {
   std::vector<Eigen::Matrix3Xd> out;
   Eigen::Matrix3Xd source = fit.rest;
-  for (const BonePose& bones : fit.transforms) {
-    Eigen::Matrix3Xd p = applyBones(fit, fit.method == FitMethod::PoseToPose ? source : fit.rest, bones);
+  for (int t = 0; t < fit.poseCount(); ++t) {
+    const BonePose& bones = fit.transforms[static_cast<std::size_t>(t)];
+    Eigen::Matrix3Xd p = applyBones(fit, fit.fromRest(t) ? fit.rest : source, bones);
     source = p;
     out.push_back(std::move(p));
   }

@@ -42,12 +42,26 @@ struct FitOptions {
   /// the block step is then one linear least squares (12B unknowns). Each step is exact
   /// (with the Tikhonov term toward the current Q^t), so the total error never rises.
   int refineSweeps = 0;
+  /// Pose-to-pose only (closed loop; an extension, not in the thesis): the drift bound
+  /// beta (0 = off, the plain greedy chain). The rest-pose fit of the same model and
+  /// weights is computed first; its reproduction y^t and per-pose error e_rest(t) are used
+  /// while fitting. Each step fits Q^t(s) from the reproduced pose t-1 to the blended
+  /// target (1 - s) y^t + s v^t with the smallest s in [0, 1] whose pose-t error is
+  /// <= beta * e_rest(t) (s = 1 is the greedy step, the least error at pose t). Where even
+  /// s = 1 exceeds the bound, pose t becomes an *anchor*: its transform is the rest-pose
+  /// fit's M^t and the recursion of eq. 4.9-4.11 restarts there from the rest pose
+  /// (SkinFit::anchors, part of the stored model: one flag per pose, the same 12B numbers
+  /// per pose as a step). So every pose's error is <= beta * e_rest(t) by construction
+  /// (beta >= 1), and the anchor count says how far p2p steps alone got.
+  double driftBound = 1.0;
   /// DQS only: Levenberg-Marquardt iterations on the actual DQS objective after the
   /// per-bone Kabsch start (which ignores the blend), 6 parameters per bone (rotation about
   /// the bone's weighted centroid, translation), Jacobian by forward differences; a step
   /// is kept only when it lowers the pose's error. 0 = Kabsch only; -1 = automatic: 1 for
-  /// rest-pose fits (on horse the 2nd and 3rd add < 0.1 %), 0 for p2p (measured on samba and pcow: the greedy per-step
-  /// gain of p2p raises the whole sequence's error there, on horse it lowers it).
+  /// rest-pose fits (on horse the 2nd and 3rd add < 0.1 %) and for drift-bounded p2p (more
+  /// steps stay under the bound: anchors horse 47 -> 29 of 48, pcow 191 -> 91 of 204), 0
+  /// for the plain greedy p2p chain (measured on samba and pcow: the greedy per-step gain
+  /// raises the whole sequence's error there, on horse it lowers it).
   int dqsIterations = -1;
   /// Called after each fitted pose with (poses done, pose count).
   std::function<void(int, int)> progress;
@@ -67,6 +81,26 @@ struct SkinFit {
   bool closedLoop = true;
   int refineSweeps = 0;
   int dqsIterations = 0;  // resolved (never -1)
+  double driftBound = 0;  // FitOptions::driftBound as used (0 for rest-pose fits, open loop)
+  /// PoseToPose only, part of the model: anchors[t] != 0 means transforms[t] maps the rest
+  /// pose (not pose t-1) to pose t, and the recursion restarts: T_j^t = sum_b w_bj Q_b^t.
+  /// Empty (the default, and always without a drift bound): no anchors. Pose 0 is always
+  /// from the rest pose and is not counted as an anchor.
+  std::vector<char> anchors;
+  /// Diagnostic of the drift bound (not needed to reproduce): per pose the blend s chosen
+  /// (1 = greedy step, 0 = the step tracks the rest-pose fit, -1 = anchor). Empty when off.
+  std::vector<double> driftBlend;
+
+  bool isAnchor(int t) const {
+    return t > 0 && static_cast<std::size_t>(t) < anchors.size() && anchors[static_cast<std::size_t>(t)] != 0;
+  }
+  /// For PoseToPose: transforms[t] is applied to the rest pose (pose 0 or an anchor).
+  bool fromRest(int t) const { return method == FitMethod::RestPose || t == 0 || isAnchor(t); }
+  int anchorCount() const {
+    int c = 0;
+    for (int t = 1; t < poseCount(); ++t) c += isAnchor(t) ? 1 : 0;
+    return c;
+  }
 
   int poseCount() const { return static_cast<int>(transforms.size()); }
   int boneCount() const { return weights.boneCount; }

@@ -212,6 +212,11 @@ GltfExportReport exportGltf(const std::string& path, const SkinFit& fit, const E
         for (int r = 0; r < 3; ++r)
           for (int c = 0; c < 4; ++c) q.push_back(static_cast<float>(m(r, c)));
     extras["p2pTransforms"] = accessor(buf.view(q.data(), q.size() * 4, views), 5126, q.size(), "SCALAR");
+    // Poses whose transforms map the rest pose (SkinFit::anchors; the chain restarts).
+    json anchors = json::array();
+    for (int t = 1; t < fit.poseCount(); ++t)
+      if (fit.isAnchor(t)) anchors.push_back(t);
+    extras["p2pAnchors"] = anchors;
   }
 
   doc["scene"] = 0;

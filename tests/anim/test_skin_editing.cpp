@@ -17,6 +17,7 @@ SkinFit chainFit(SkinModel model, SkinTestData& d) {
   FitOptions f;
   f.model = model;
   f.method = FitMethod::PoseToPose;
+  f.driftBound = 0;  // the pure chain (no anchors): eq. 4.18 propagates to every later pose
   return fitSkin(d.anim, d.weights, f);
 }
 // An edit of pose e that the skin can represent: bone 2's step transform rotated further.

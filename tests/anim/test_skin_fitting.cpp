@@ -235,6 +235,7 @@ TEST(SkinFitting, SequenceRefinementNeverRaisesTheError) {
   double previous = 1e300;
   for (int sweeps : {0, 1, 2, 4}) {
     FitOptions o = opts(SkinModel::Lbs, FitMethod::PoseToPose);
+    o.driftBound = 0;  // from the greedy chain (with a bound, anchors may be added after)
     o.refineSweeps = sweeps;
     const SkinFit f = fitSkin(a, w, o);
     const double e = erms(a, f);
@@ -263,4 +264,86 @@ TEST(SkinFitting, DqsRefinementImprovesOnKabsch) {
   const double e1 = erms(d.anim, fitSkin(d.anim, d.weights, lm));
   EXPECT_LT(e1, 0.5 * e0);
   EXPECT_LT(e1, 0.05);
+}
+
+namespace {
+std::vector<double> perPoseErms(const MeshAnimation& a, const SkinFit& f) {
+  const auto r = reproduce(f);
+  std::vector<double> e;
+  for (std::size_t t = 0; t < r.size(); ++t) e.push_back(skinError(a.rest, {a.poses[t]}, {r[t]}).erms);
+  return e;
+}
+}  // namespace
+
+TEST(SkinFitting, DriftBoundKeepsLongDeformableChainWithinRestPoseError) {
+  // Issue 7: a long (200 poses), highly deformable chain. The plain greedy p2p chain
+  // drifts above the direct (rest-pose) fit's per-pose error; with the drift bound
+  // (FitOptions::driftBound = 1, the default) every pose's error is <= the rest-pose
+  // fit's at that pose (tolerance: the 1e-7 relative floor), part of the poses are
+  // reached by p2p steps (not anchors), and eq. 4.9-4.11 still reproduce the fit.
+  const MeshAnimation a = makeDeformableTube(200, 16, 8);
+  ClusterOptions co;
+  co.bones = 5;
+  const SkinWeights w = weightsFromSegments(a, clusterByTrajectories(a, co));
+  for (SkinModel m : {SkinModel::Lbs, SkinModel::Dqs}) {
+    const SkinFit rest = fitSkin(a, w, opts(m, FitMethod::RestPose));
+    const std::vector<double> er = perPoseErms(a, rest);
+    FitOptions greedyOptions = opts(m, FitMethod::PoseToPose);
+    greedyOptions.driftBound = 0;
+    const std::vector<double> eg = perPoseErms(a, fitSkin(a, w, greedyOptions));
+    int greedyOver = 0;
+    for (std::size_t t = 0; t < er.size(); ++t) greedyOver += eg[t] > 1.01 * er[t] ? 1 : 0;
+    EXPECT_GT(greedyOver, 20) << toString(m) << ": the case must make the greedy chain drift";
+
+    const SkinFit f = fitSkin(a, w, opts(m, FitMethod::PoseToPose));
+    EXPECT_EQ(f.driftBound, 1.0);
+    const std::vector<double> ep = perPoseErms(a, f);
+    ASSERT_EQ(ep.size(), 200u);
+    const double floorErms = 1e-3;  // the 1e-7 relative floor of the bound, in E_RMS, generously
+    for (std::size_t t = 0; t < ep.size(); ++t)
+      ASSERT_LE(ep[t], er[t] * (1 + 1e-9) + floorErms) << toString(m) << " pose " << t << " rest " << er[t];
+    EXPECT_LE(erms(a, f), erms(a, rest) + 1e-9) << toString(m);
+    EXPECT_GT(f.anchorCount(), 0) << toString(m);
+    EXPECT_LT(f.anchorCount(), 150) << toString(m) << ": at least a quarter of the poses are p2p steps";
+    const auto r = reproduce(f), s = reproduceSequential(f);
+    for (std::size_t t = 0; t < r.size(); ++t) ASSERT_LT((r[t] - s[t]).cwiseAbs().maxCoeff(), 1e-9) << t;
+    // Refinement sweeps (LBS) keep the bound (poses lifted over it are re-anchored).
+    if (m == SkinModel::Lbs) {
+      FitOptions ro = opts(m, FitMethod::PoseToPose);
+      ro.refineSweeps = 1;
+      const SkinFit fr = fitSkin(a, w, ro);
+      const std::vector<double> eq = perPoseErms(a, fr);
+      for (std::size_t t = 0; t < eq.size(); ++t) ASSERT_LE(eq[t], er[t] * (1 + 1e-9) + floorErms) << "refined " << t;
+    }
+  }
+}
+
+TEST(SkinFitting, DriftBoundAnchorsRestartTheRecursion) {
+  // An anchor's transform maps the rest pose: reproduce(), reproduceSequential() and the
+  // per-vertex transforms (eq. 4.9 with the restart) agree, and a looser bound needs
+  // fewer anchors.
+  const MeshAnimation a = makeDeformableTube(60, 12, 8);
+  ClusterOptions co;
+  co.bones = 4;
+  const SkinWeights w = weightsFromSegments(a, clusterByTrajectories(a, co));
+  FitOptions o = opts(SkinModel::Lbs, FitMethod::PoseToPose);
+  const SkinFit tight = fitSkin(a, w, o);
+  o.driftBound = 1.5;
+  const SkinFit loose = fitSkin(a, w, o);
+  EXPECT_LE(loose.anchorCount(), tight.anchorCount());
+  ASSERT_GT(tight.anchorCount(), 0);
+  const auto r = reproduce(tight), s = reproduceSequential(tight);
+  for (int t = 0; t < tight.poseCount(); ++t) {
+    ASSERT_LT((r[static_cast<std::size_t>(t)] - s[static_cast<std::size_t>(t)]).cwiseAbs().maxCoeff(), 1e-9);
+    if (tight.isAnchor(t)) {  // from the rest pose alone
+      EXPECT_LT((r[static_cast<std::size_t>(t)] - skinLbs(tight.rest, w, tight.transforms[static_cast<std::size_t>(t)]))
+                    .cwiseAbs()
+                    .maxCoeff(),
+                1e-12);
+      EXPECT_EQ(tight.driftBlend[static_cast<std::size_t>(t)], -1.0);
+    }
+  }
+  FitOptions bad = o;
+  bad.driftBound = -1;
+  EXPECT_THROW(fitSkin(a, w, bad), strata::InputError);
 }

@@ -1,6 +1,7 @@
 #include "fit_setup.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -61,7 +62,19 @@ bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::
     s.fo.closedLoop = false;
   else if (a == "--refine")
     s.fo.refineSweeps = parseInt(cmd, a, value(), 0);
-  else if (a == "--dqs-iterations")
+  else if (a == "--drift-bound") {
+    const std::string& v = value();
+    std::size_t used = 0;
+    double x = -1;
+    try {
+      x = std::stod(v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v.size() || !(x >= 0) || !std::isfinite(x))
+      throw InputError(cmd, "--drift-bound expects a number >= 0 (0 = off), got '" + v + "'");
+    s.fo.driftBound = x;
+  } else if (a == "--dqs-iterations")
     s.fo.dqsIterations = parseInt(cmd, a, value(), 0);
   else if (a == "--weights") {
     s.weightsSource = value();
@@ -138,6 +151,18 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
   fo.progress = [](int d, int t) { progressLine("fit", d, t); };
   r.fit = fitSkin(anim, weights, fo);
   std::printf("  fit %-4s %-3s    %8.3f s\n", toString(fo.method), toString(fo.model), sw.lap());
+  if (!r.fit.driftBlend.empty()) {
+    double mean = 0;  // blend s over the p2p steps (anchors are -1)
+    int steps = 0;
+    for (double b : r.fit.driftBlend)
+      if (b >= 0) {
+        mean += b;
+        ++steps;
+      }
+    if (steps > 0) mean /= steps;
+    std::printf("  drift bound     %.3g x rest-pose error per pose: %d anchors in %d poses, mean blend s %.3f\n",
+                r.fit.driftBound, r.fit.anchorCount(), r.fit.poseCount(), mean);
+  }
   return r;
 }
 

@@ -38,7 +38,7 @@ struct FitSetup {
 };
 
 /// If args[i] is a fit option (--anim --bones --poses --segments --weights --method --model
-/// --open-loop --refine --dqs-iterations), consumes it and its value (advancing i) and
+/// --open-loop --refine --drift-bound --dqs-iterations), consumes it and its value (advancing i) and
 /// returns true.
 bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::size_t& i, FitSetup& s);
 /// Throws InputError(cmd, ...) when a required fit option is missing or inconsistent.

@@ -202,7 +202,7 @@ int runPlay(const std::vector<std::string>& args) {
   for (int t = start; t < frames.last; ++t) {
     sg.updateMeshVertices(0,
                           interleave(strata::anim::toMesh(anim.poses[static_cast<size_t>(t)], anim.faces, "original")));
-    skin.setFrame(static_cast<uint32_t>(t), t == 0);
+    skin.setFrame(static_cast<uint32_t>(t), fit.fromRest(t));  // pose 0 and p2p anchors
     for (const gpu::PassTiming& pt : ex.run())
       if (pt.pass == "skin") gpuTime += pt.gpuMs;
     if (t < frames.first) continue;

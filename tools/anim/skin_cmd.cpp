@@ -102,6 +102,6 @@ int runSkin(const std::vector<std::string>& args) {
 const strata::tools::RegisterAnimCommand reg(
     "skin", {"fit LBS/DQS skinning (rest-pose or pose-to-pose, corrections) and write glTF: --anim DIR --bones N "
              "--method {rest,p2p} --model {lbs,dqs} [--corrections vertex,weights] [--poses K] [--segments FILE] "
-             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] [--dqs-iterations N] --out FILE",
+             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] [--drift-bound BETA] [--dqs-iterations N] --out FILE",
              runSkin});
 }  // namespace
