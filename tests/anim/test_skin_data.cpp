@@ -1,11 +1,14 @@
 // Skinning on the real data of shared/data/anim (skipped when it is absent): the
-// ground-truth cylinder and cube recovered; a few poses of horse-gallop and pcow.
+// ground-truth cylinder and cube recovered; a few poses of horse-gallop and pcow; the
+// whole 204-pose pcow chain within the rest-pose fit's per-pose error (issue 7).
+#include <cstdio>
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
 #include "anim/bones.h"
 #include "anim/corrections.h"
+#include "anim/fitting.h"
 #include "anim/skin_error.h"
 
 namespace fs = std::filesystem;
@@ -69,5 +72,47 @@ TEST(DataSkinReal, HorseAndPcowFitAndCorrect) {
         EXPECT_LT(e0, 40.0) << what;
         EXPECT_LT(e1, e0) << what;
       }
+  }
+}
+
+TEST(DataSkinReal, PcowPoseToPoseChainStaysWithinRestPoseError) {
+  // Issue 7 on the highly deformable pcow, all 204 poses (10 bones to keep it short): the
+  // greedy p2p chain drifts far above the direct fit (per pose up to several times its
+  // error); with the drift bound (the default) every pose stays at or under the rest-pose
+  // fit's per-pose E_RMS, and part of the chain is p2p steps, not anchors.
+  const fs::path dir = animDir("pcow");
+  if (!fs::exists(dir)) GTEST_SKIP() << "shared data absent: " << dir;
+  const MeshAnimation a = loadObjSequence(dir.string());
+  ASSERT_GE(a.poseCount(), 175);
+  ClusterOptions co;
+  co.bones = 10;
+  const SkinWeights w = weightsFromSegments(a, clusterByTrajectories(a, co));
+  auto perPose = [&](const SkinFit& f) {
+    const auto r = reproduce(f);
+    std::vector<double> e;
+    for (std::size_t t = 0; t < r.size(); ++t) e.push_back(skinError(a.rest, {a.poses[t]}, {r[t]}).erms);
+    return e;
+  };
+  for (SkinModel model : {SkinModel::Lbs, SkinModel::Dqs}) {
+    FitOptions o;
+    o.model = model;
+    o.method = FitMethod::RestPose;
+    const std::vector<double> er = perPose(fitSkin(a, w, o));
+    o.method = FitMethod::PoseToPose;
+    o.driftBound = 0;
+    const std::vector<double> eg = perPose(fitSkin(a, w, o));
+    double worstGreedy = 0;
+    for (std::size_t t = 1; t < er.size(); ++t) worstGreedy = std::max(worstGreedy, eg[t] / er[t]);
+    EXPECT_GT(worstGreedy, 1.5) << toString(model) << ": the greedy chain is expected to drift here";
+    o.driftBound = 1.0;
+    const SkinFit f = fitSkin(a, w, o);
+    const std::vector<double> ep = perPose(f);
+    for (std::size_t t = 0; t < ep.size(); ++t)
+      ASSERT_LE(ep[t], er[t] * (1 + 1e-9) + 1e-3) << toString(model) << " pose " << t;
+    EXPECT_LT(f.anchorCount(), static_cast<int>(ep.size()) * 3 / 4) << toString(model);
+    const auto r = reproduce(f), s = reproduceSequential(f);
+    for (std::size_t t = 0; t < r.size(); ++t) ASSERT_LT((r[t] - s[t]).cwiseAbs().maxCoeff(), 1e-9) << t;
+    std::printf("  pcow %s: %d anchors in %d poses, worst greedy/rest %.2f\n", toString(model), f.anchorCount(),
+                f.poseCount(), worstGreedy);
   }
 }
