@@ -107,6 +107,8 @@ if(STRATA_BUILD_TOOLS)
     $<TARGET_FILE:strata-anim> segment --anim /nonexistent/seq --clusters 8 --out ${CMAKE_BINARY_DIR}/cli/seg.json)
   strata_cli_test(anim_skin_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
     $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
+  strata_cli_test(anim_skin_bad_drift_bound 1 "error: strata-anim skin: --drift-bound expects a number >= 0"
+    $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method p2p --model lbs --drift-bound -1 --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
 endif()
 if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU AND EXISTS ${STRATA_TEST_DATA_DIR}/anim/pcow)
   # Real data: segment pcow and render its segments through the engine.

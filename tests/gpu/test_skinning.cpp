@@ -307,7 +307,7 @@ TEST_F(Skinning, PoseToPoseInPlaceEqualsReproduce) {
     skin.bind(ex, h);
     ex.bind(target, out);
     for (uint32_t t = 0; t < skin.frameCount(); ++t) {
-      skin.setFrame(t, t == 0);
+      skin.setFrame(t, fit.fromRest(static_cast<int>(t)));  // pose 0 and drift-bound anchors
       ex.run();
       const std::vector<uint8_t> bytes = out.download();
       std::vector<float> f(bytes.size() / 4);

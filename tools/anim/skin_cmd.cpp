@@ -89,6 +89,8 @@ int runSkin(const std::vector<std::string>& args) {
     const CorrectionReport r = correctRestVertices(fit, anim.poses);
     std::printf("  vertex corr.    %8.3f s  E_RMS %.4f -> %.4f\n", sw.lap(), r.ermsBefore, r.ermsAfter);
   }
+  if ((weightCorr || vertexCorr) && !fit.driftBlend.empty())
+    std::printf("  drift bound     %d anchors in %d poses after the corrections\n", fit.anchorCount(), fit.poseCount());
   const SkinError e = skinError(anim.rest, anim.poses, reproduce(fit));
   std::printf("  error           %8.3f s\n", sw.lap());
   const GltfExportReport g = exportGltf(out, fit, anim.faces, anim.rest, anim.poses, go);
