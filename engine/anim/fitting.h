@@ -118,9 +118,11 @@ BonePose fitRigidBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& t
                        double regularization, const BonePose& prior = {});
 
 /// Fits every pose of `targets` (the original poses). Pose-to-pose fitting is closed loop:
-/// Q^t maps the *reproduced* pose t-1 to the original pose t, so a fitting error of one
-/// pose is corrected at the next instead of accumulating along the chain (the composed
-/// transforms never drift beyond a per-pose fit's error).
+/// Q^t maps the *reproduced* pose t-1 to the original pose t, so reproduce() gives back
+/// what was fitted. The plain chain (driftBound 0) still carries each pose's
+/// non-representable residual forward and drifts above the rest-pose fit on real data
+/// (SKINNING.md); with the drift bound (default) every pose's error is <= driftBound x the
+/// rest-pose fit's error at that pose, using anchors where p2p steps cannot keep it.
 SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd>& targets, const SkinWeights& w,
                 const FitOptions& options);
 SkinFit fitSkin(const MeshAnimation& anim, const SkinWeights& w, const FitOptions& options);
