@@ -89,6 +89,8 @@ int runSkin(const std::vector<std::string>& args) {
     const CorrectionReport r = correctRestVertices(fit, anim.poses);
     std::printf("  vertex corr.    %8.3f s  E_RMS %.4f -> %.4f\n", sw.lap(), r.ermsBefore, r.ermsAfter);
   }
+  if ((weightCorr || vertexCorr) && !fit.driftBlend.empty())
+    std::printf("  drift bound     %d anchors in %d poses after the corrections\n", fit.anchorCount(), fit.poseCount());
   const SkinError e = skinError(anim.rest, anim.poses, reproduce(fit));
   std::printf("  error           %8.3f s\n", sw.lap());
   const GltfExportReport g = exportGltf(out, fit, anim.faces, anim.rest, anim.poses, go);
@@ -102,6 +104,6 @@ int runSkin(const std::vector<std::string>& args) {
 const strata::tools::RegisterAnimCommand reg(
     "skin", {"fit LBS/DQS skinning (rest-pose or pose-to-pose, corrections) and write glTF: --anim DIR --bones N "
              "--method {rest,p2p} --model {lbs,dqs} [--corrections vertex,weights] [--poses K] [--segments FILE] "
-             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] [--dqs-iterations N] --out FILE",
+             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] [--drift-bound BETA] [--dqs-iterations N] --out FILE",
              runSkin});
 }  // namespace
