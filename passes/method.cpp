@@ -67,7 +67,7 @@ const std::vector<MethodInfo>& methodRegistry() {
       {"dual", "depth peeling", "2.4.2", "1 + one per 2 layers", "64 + 32 B",
        Capabilities{false, true, false, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Dual); }},
-      {"bun", "depth peeling", "2.4.2", "3 (bounds, keys, payload)", "64 + 20 B x buckets + 32 B x buckets",
+      {"bun", "depth peeling", "2.4.2", "3 (bounds, keys, payload)", "8 + 12 B x buckets + 32 B x buckets",
        Capabilities{false, true, false, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Bun); }},
       {"f2b_2p", "depth peeling", "6.2.1, Alg. 6.3", "1 + 2 per pair of coplanar fragments", "64 + 32 B",

@@ -54,7 +54,7 @@ foreach(step reset init f2b ll fp kb 3p 2p dual dual_ll dual_fp dual_2p bun)
   strata_shader(peel_step_${step}.comp ${CMAKE_CURRENT_SOURCE_DIR}/peel/peel_step.glsl STEP_${S})
 endforeach()
 # Resolve variants: every capture x every effect from one template (resolve.glsl).
-foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kb_mdt64 kplus_sb bun_ll)
+foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kb_mdt64 kplus_sb bun bun_ll)
   string(TOUPPER ${capture} CAP)
   foreach(effect oit layer heat coplanar digest)
     string(TOUPPER ${effect} EFF)

@@ -553,7 +553,7 @@ Scene builtinScene(const std::string& spec, float aspect) {
     return makeCoplanarScene(copies, mode == "exact", mesh);
   }
   if (b.name == "peelstack") {
-    uint32_t front = 2, layers = 10, slices = 96;
+    uint32_t front = 2, layers = 10, slices = 256;
     for (const auto& [k, v] : b.args) {
       if (k == "front")
         front = static_cast<uint32_t>(specNumber(spec, k, v, 0, 4));

@@ -57,7 +57,8 @@ Scene parseScene(const std::string& json, const std::string& source, const std::
 /// "coplanar" takes "coplanar?copies=3&mode=exact|reordered&mesh=sphere|cube|torus|quad".
 /// `aspect` is the viewport's width / height.
 std::vector<std::string> builtinSceneNames();
-/// "peelstack?front=2&layers=10&slices=96": spheres in front of a stack of view-filling quads,
+/// "peelstack?front=2&layers=10&slices=256": spheres (slices x (slices/2+1) x 2 triangles each)
+/// in front of a stack of view-filling quads,
 /// the geometry-culling scene of thesis 6.4 (Fig. 6.6).
 Scene makePeelStackScene(uint32_t front, uint32_t layers, uint32_t slices, float aspect = 4.0f / 3.0f);
 Scene builtinScene(const std::string& name, float aspect = 4.0f / 3.0f);

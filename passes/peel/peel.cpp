@@ -156,9 +156,6 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
     case PeelVariant::DualFp:
       slotFragments_ = 2 * arrayLength_;
       break;
-    case PeelVariant::Bun:
-      slotFragments_ = 2 * buckets_;
-      break;
     default:
       slotFragments_ = 0;
   }
@@ -168,7 +165,7 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
   if (composite_ && p.effect != "oit")
     throw InputError("--peel-composite", "composites transparency only; effect '" + p.effect +
                                              "' needs the kept layers (drop --peel-composite)");
-  stateWords_ = (v == PeelVariant::Bun ? 16 + 5 * buckets_ : 16) + (composite_ ? 8 : 0);
+  stateWords_ = (v == PeelVariant::Bun ? 2 + 3 * buckets_ : 16) + (composite_ ? 8 : 0);
   if (p.culling && !shape_.zbuffer)
     throw InputError("--culling", name_ +
                                       " does not cull: geometry culling (6.4) needs the Z-buffer variants' last peeled "
@@ -180,8 +177,9 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
       .set(11, stateWords_)
       .set(12, std::max(slotFragments_, 1u))
       .set(13, std::max(arrayLength_, 1u))
-      .set(14, composite_ ? 1u : 0u);
-  fetchName_ = v == PeelVariant::BunLl ? "bun_ll" : "ab_linked";
+      .set(14, composite_ ? 1u : 0u)
+      .set(15, v == PeelVariant::Bun ? 1u : 0u);
+  fetchName_ = v == PeelVariant::BunLl ? "bun_ll" : v == PeelVariant::Bun ? "bun" : "ab_linked";
   claimsAll_ = true;  // every method here claims all fragments; what it loses is counted
   const bool image = v == PeelVariant::F2b;
   imageLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
@@ -217,6 +215,7 @@ uint64_t PeelMethod::bytesNeeded(uint64_t, uint32_t w, uint32_t h) const {
   // and F2B's colour target), without the layers kept for the effects and the check.
   const uint64_t pixels = uint64_t(w) * h;
   uint64_t perPixel = uint64_t(stateWords_) * 4 + uint64_t(slotFragments_) * 16;
+  if (variant_ == PeelVariant::Bun) perPixel += uint64_t(buckets_) * 2 * 16;  // its slots
   if (shape_.zbuffer) perPixel += 4;
   if (variant_ == PeelVariant::F2b) perPixel += 16;
   return pixels * perPixel;
@@ -228,7 +227,10 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   // The kept layers' pool; in composite mode only the LL variants need one, for one
   // iteration's fragments at a time (emptied by the step, reset before the next iteration).
   const bool ll = variant_ == PeelVariant::F2bLl || variant_ == PeelVariant::DualLl;
-  const uint64_t capacity = composite_ && !ll ? 1 : std::max<uint64_t>(uint64_t(params_.poolPerPixel) * pixels, 1);
+  // BUN keeps its 2 x buckets slots per pixel in the pool (no list).
+  const uint64_t capacity = variant_ == PeelVariant::Bun ? pixels * 2 * buckets_
+                            : composite_ && !ll          ? 1
+                                                : std::max<uint64_t>(uint64_t(params_.poolPerPixel) * pixels, 1);
   if (capacity >= kNone)
     throw DeviceLimitError(name_ + ": node pool of " + std::to_string(capacity) +
                            " fragments needs 32-bit node indices");
@@ -253,6 +255,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   createStats(g);
   std::vector<std::pair<graph::BufferHandle, uint32_t>> fills = {
       {pixelWords, kNone}, {sharedCounters, 0u}, {fillWords, 0u}, {statsBuffer, 0u}};
+  if (variant_ == PeelVariant::Bun) fills.push_back({nodes, 0u});  // empty slots: primitive id 0
 
   // Culling: one box per draw, cullable unless it reaches outside the depth range (a box
   // clipped by the near or far plane has no complete back faces to test).
@@ -272,7 +275,10 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
             scene.viewProj() * glm::vec4(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z, 1);
         inside = inside && q.w > 0 && q.z >= 0 && q.z <= q.w;
       }
-      cullable.push_back(inside ? 1u : 0u);
+      // Testing a box costs about what drawing 12 triangles does: objects with no more
+      // triangles than their box are drawn, never tested.
+      const bool worthIt = scene.draws()[d].indexCount / 3 > 12;
+      cullable.push_back(inside && worthIt ? 1u : 0u);
     }
     boxes_ =
         std::make_unique<gpu::Buffer>(ctx_,
@@ -286,6 +292,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
                                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryKind::HostVisible},
                                       &own_);
     cullable_->upload(cullable.data(), cullable.size() * 4);
+    cullableHost_ = cullable;
     if (!boxPool_) {
       VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
       qi.queryType = VK_QUERY_TYPE_OCCLUSION;
@@ -390,9 +397,11 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
     gpu::GraphicsPipelineDesc d;
     d.vertexShader = "peel_box.vert";
     d.fragmentShader = "peel_box.frag";
-    d.fragmentSpec = storageSpec_;
     d.layout = geometryLayout_.handle();
-    d.depthTest = d.depthWrite = false;
+    d.depthFormat = VK_FORMAT_D32_SFLOAT;
+    d.depthTest = true;
+    d.depthWrite = false;
+    d.depthCompare = VK_COMPARE_OP_GREATER_OR_EQUAL;
     d.vertexStride = 12;
     d.attributes = {{0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
     pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, d));
@@ -461,7 +470,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
           if (colourTarget) {
             const VkClearColorValue empty{};  // primitive id 0: no fragment
             beginColorDepthRendering(cmd, pc.view(data.target), VK_IMAGE_LAYOUT_GENERAL, pc.view(data.depth), w, ht,
-                                     empty, false);
+                                     empty, culling_);  // culling tests boxes against this depth
           } else if (gp.z != ZMode::None) {
             beginDepthRendering(cmd, pc.view(data.depth), w, ht, first);
           } else {
@@ -509,7 +518,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
           if (culling_ && i + 1 < maxIterations_) {
             // 6.4: the boxes of the objects still drawn, tested against the peeled depth.
             vkCmdResetQueryPool(cmd, boxPool_, 0, objects_);
-            beginNoAttachments(cmd, w, ht);
+            beginDepthRendering(cmd, pc.view(data.depth), w, ht, false);  // the depth just peeled
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, boxPipeline);
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, geo, 0,
                                     nullptr);
@@ -517,10 +526,14 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
             const VkBuffer vb = boxes_->handle();
             vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
             for (uint32_t o = 0; o < objects_; ++o) {
+              // Every query is begun and ended (the copy waits on all of them); only the
+              // cullable objects' boxes are drawn, and only while the object is.
               vkCmdBeginQuery(cmd, boxPool_, o, 0);
-              if (conditional) beginPredicate(predicates, uint64_t(o) * 4);
-              vkCmdDraw(cmd, 36, 1, o * 36, 0);
-              if (conditional) ctx_.cmdEndConditionalRendering(cmd);
+              if (cullableHost_[o]) {
+                beginPredicate(predicates, uint64_t(o) * 4);
+                vkCmdDraw(cmd, 36, 1, o * 36, 0);
+                ctx_.cmdEndConditionalRendering(cmd);
+              }
               vkCmdEndQuery(cmd, boxPool_, o);
             }
             vkCmdEndRendering(cmd);

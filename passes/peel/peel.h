@@ -17,6 +17,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/fragment_capture.h"
 
@@ -37,7 +38,8 @@ class PeelMethod final : public FragmentCapture {
   uint32_t geometryPassesRun(const CaptureStats& s) const override;
   /// Iterations that peeled something (layers for F2B and DUAL's pairs of layers).
   uint32_t iterationsRun(const CaptureStats& s) const { return s.nodeCounter; }
-  /// Pixels with fragments left when the bound on passes stopped the loop.
+  /// Pixels still peeling when the bound on passes stopped the loop (storage variants: with
+  /// fragments left; Z-buffer variants: that peeled in the last iteration, so may have more).
   uint32_t pixelsLeftAtBound(const CaptureStats& s) const { return s.totalStored; }
   /// Object-iterations the culling skipped in the last run (0 without culling).
   static uint32_t culledObjectIterations(const CaptureStats& s) { return s.culledDraws; }
@@ -72,6 +74,7 @@ class PeelMethod final : public FragmentCapture {
   VkQueryPool boxPool_ = VK_NULL_HANDLE;
   graph::BufferHandle objectPredicates_, boxResults_;
   uint32_t objects_ = 0;
+  std::vector<uint32_t> cullableHost_;
   gpu::MemoryAccount own_;
 };
 

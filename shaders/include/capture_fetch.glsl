@@ -51,6 +51,21 @@ uint fetchFragments(uint p, out uint stored) {
   for (uint i = 0u; i < n; ++i) list[i] = loadNode(start + i);
   return n;
 }
+#elif defined(CAPTURE_BUN)
+// BUN (thesis 2.4.2): two slots per bucket (min, max), in the node pool at p * 2B; empty
+// slots have primitive id 0.
+#include "peel_state.glsl"
+uint fetchFragments(uint p, out uint stored) {
+  uint n = 0u;
+  stored = 0u;
+  for (uint i = 0u; i < 2u * kBuckets; ++i) {
+    Fragment f = loadNode(p * 2u * kBuckets + i);
+    if (f.z == 0u) continue;
+    ++stored;
+    if (n < kMaxFragments) list[n++] = f;
+  }
+  return n;
+}
 #elif defined(CAPTURE_BUN_LL)
 // BUN-LL (thesis 6.2.4): one list per depth bucket, heads at pixelWords[p * kBuckets + b];
 // the buckets in depth order (the resolve sorts, so each bucket ends up sorted).

@@ -28,9 +28,8 @@ const uint kNone = 0xffffffffu;
 // State words. Storage variants: F, B = the front / back depth being peeled (F = kNone:
 // pixel finished; the back end is active only while B > F).
 const uint W_F = 0u, W_B = 1u;
-// Z-buffer (hardware depth) variants: the last finished layer's depth and whether any is;
-// DONE once an iteration found nothing left at the pixel.
-const uint W_LAST = 0u, W_STARTED = 1u, W_DONE = 14u;
+// Z-buffer (hardware depth) variants: the last finished layer's depth and whether any is.
+const uint W_LAST = 0u, W_STARTED = 1u;
 // Identifier windows (F2B-2P / DUAL-2P): the fragments at F not peeled yet have ids in
 // (FLO, FHI); at B in (BLO, BHI).
 const uint W_FLO = 2u, W_FHI = 3u, W_BLO = 4u, W_BHI = 5u;
@@ -42,8 +41,22 @@ const uint W_CNTF = 8u, W_CNTB = 9u;
 const uint W_NFLO = 10u, W_NFHI = 11u, W_NBLO = 12u, W_NBHI = 13u;
 // DUAL: which fragment at F / B won the single slot (its primitive id, 0: none).
 const uint W_CLAIMF = 14u, W_CLAIMB = 15u;
-// BUN: per bucket b, five words from 16: min depth, max depth, count, min claim, max claim.
-uint bucketWord(uint p, uint b, uint w) { return p * kStateWords + 16u + 5u * b + w; }
+// BUN's own layout (kBunLayout): F, B (the pixel's depth range), then three words per bucket
+// b: min depth, max depth, count; its slots 2b, 2b+1 are claimed by compare-and-swap on
+// their primitive-id word. 2 + 3 x buckets words in all (+8 in composite mode).
+layout(constant_id = 15) const uint kBunLayout = 0u;
+uint bucketWord(uint p, uint b, uint w) { return p * kStateWords + 2u + 3u * b + w; }
+
+// BUN keeps its 2 x buckets fragments per pixel in the node pool itself, node p * 2B + slot
+// (the pool's binding ranges hold what one storage binding cannot); a slot is claimed by a
+// compare-and-swap on its primitive-id word.
+bool claimNode(uint i, uint id) {
+  uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;
+  if (r == 0u) return atomicCompSwap(nodes0[j].z, 0u, id) == 0u;
+  if (r == 1u) return atomicCompSwap(nodes1[j].z, 0u, id) == 0u;
+  if (r == 2u) return atomicCompSwap(nodes2[j].z, 0u, id) == 0u;
+  return atomicCompSwap(nodes3[j].z, 0u, id) == 0u;
+}
 
 uint stateIndex(uint p, uint w) { return p * kStateWords + w; }
 #define STATE(p, w) lockWords[stateIndex(p, w)]

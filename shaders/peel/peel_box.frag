@@ -1,16 +1,11 @@
 #version 460
-// Geometry culling (thesis 6.4): a sample of an object's bounding box survives where the box
-// reaches behind the pixel's last peeled depth (or nothing is peeled there yet): the object
-// may still have fragments to peel. No sample survives -> every fragment of the object lies
-// at or in front of the peeled depth -> it is culled for the remaining iterations. Front
-// faces survive only where the back faces behind them do, so all faces are drawn and the
-// query's zero / non-zero answer is the back faces'. A pixel with nothing left to peel
-// (DONE) cannot hold an unpeeled fragment of the object either.
-#extension GL_GOOGLE_include_directive : require
-#include "scene_draw.glsl"
-#include "peel_state.glsl"
-void main() {
-  uint p = uint(gl_FragCoord.y) * uint(frame.viewport.x) + uint(gl_FragCoord.x);
-  if (STATE(p, W_DONE) != 0u) discard;
-  if (STATE(p, W_STARTED) != 0u && floatBitsToUint(gl_FragCoord.z) <= STATE(p, W_LAST)) discard;
-}
+// Geometry culling (thesis 6.4): the bounding box of an object is drawn against the depth
+// buffer of the iteration just peeled, test GREATER_OR_EQUAL, no writes, inside an
+// occlusion query. A sample passes where the box reaches at or behind the peeled depth: the
+// object may still have a fragment to peel there. Pixels with nothing left keep the cleared
+// depth 1.0, which no box sample passes. No sample at all -> every fragment of the object
+// lies strictly in front of the peeled depth -> the object is culled for the remaining
+// iterations. Front faces pass only where the back faces behind them do, so all faces are
+// drawn and the query's zero / non-zero answer is the back faces'. The shader does nothing:
+// the depth test decides, early.
+void main() {}

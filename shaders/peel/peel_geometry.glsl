@@ -159,9 +159,8 @@ void main() {
   // rest of the bucket is lost and counted by the gather step).
   uint b = bucketOf(p, z);
   uint lo = lockWords[bucketWord(p, b, 0u)], hi = lockWords[bucketWord(p, b, 1u)];
-  if (z == lo && atomicCompSwap(lockWords[bucketWord(p, b, 3u)], 0u, id) == 0u) storeSlot(p, 2u * b, f);
-  else if (z == hi && hi != lo && atomicCompSwap(lockWords[bucketWord(p, b, 4u)], 0u, id) == 0u)
-    storeSlot(p, 2u * b + 1u, f);
+  uint slot = z == lo ? 2u * b : (z == hi ? 2u * b + 1u : kNone);
+  if (slot != kNone && claimNode(p * 2u * kBuckets + slot, id)) storeNode(p * 2u * kBuckets + slot, f);
 #elif defined(PASS_BUN_LL)
   // BUN-LL (6.2.4): the fragment joins its bucket's list; the pool is split evenly between
   // the buckets (the non-adaptive scheme), each with its own address counter.

@@ -93,18 +93,21 @@ void main() {
 #if defined(STEP_RESET)
   // Start of a frame: nothing peeled, every window open, every min/max empty.
   for (uint w = 0u; w < kStateWords; ++w) STATE(p, w) = 0u;
+  if (kBunLayout != 0u) {
+    STATE(p, W_F) = kNone;
+    for (uint b = 0u; b < kBuckets; ++b) lockWords[bucketWord(p, b, 0u)] = kNone;
+  } else {
+    STATE(p, W_F) = kNone;
+    STATE(p, W_FHI) = kNone;
+    STATE(p, W_BHI) = kNone;
+    STATE(p, W_NEXTF) = kNone;
+    STATE(p, W_NFLO) = kNone;
+    STATE(p, W_NBLO) = kNone;
+  }
   if (kComposite != 0u) {
     lockWords[accumWord(p, 3u)] = floatBitsToUint(1.0);  // nothing in front: fully transmissive
     lockWords[accumWord(p, 7u)] = floatBitsToUint(1.0);
   }
-  STATE(p, W_F) = kNone;
-  STATE(p, W_FHI) = kNone;
-  STATE(p, W_BHI) = kNone;
-  STATE(p, W_NEXTF) = kNone;
-  STATE(p, W_NFLO) = kNone;
-  STATE(p, W_NBLO) = kNone;
-  uint bucketWords = kStateWords - 16u - (kComposite != 0u ? 8u : 0u);  // BUN only
-  for (uint b = 0u; 5u * (b + 1u) <= bucketWords; ++b) lockWords[bucketWord(p, b, 0u)] = kNone;
   return;
 #endif
   bool worked = false, more = false;
@@ -119,8 +122,6 @@ void main() {
     STATE(p, W_LAST) = f.x;
     STATE(p, W_STARTED) = 1u;
     worked = more = true;
-  } else {
-    STATE(p, W_DONE) = 1u;
   }
 #elif defined(STEP_LL) || defined(STEP_FP) || defined(STEP_KB)
   // F2B-LL / -FP / -KB: the layer of this iteration is finished in one go.
@@ -139,8 +140,6 @@ void main() {
     STATE(p, W_STARTED) = 1u;
     STATE(p, W_CNTF) = 0u;
     worked = more = true;
-  } else {
-    STATE(p, W_DONE) = 1u;
   }
 #elif defined(STEP_3P)
   // F2B-3P: two fragments of the layer per iteration; the layer is finished when the counter
@@ -165,8 +164,6 @@ void main() {
     STATE(p, W_NFHI) = 0u;
     STATE(p, W_CNTF) = 0u;
     worked = more = true;
-  } else {
-    STATE(p, W_DONE) = 1u;
   }
 #elif defined(STEP_2P)
   // F2B-2P (Alg. 6.3): as F2B-3P, but the next layer comes from the extraction pass.
@@ -283,14 +280,14 @@ void main() {
   for (uint b = 0u; b < kBuckets; ++b) {
     uint n = lockWords[bucketWord(p, b, 2u)];
     if (n == 0u) continue;
+    // The kept fragments stay where they are (the resolve reads the slots); composite
+    // mode composites them here.
     uint kept = 0u;
-    if (lockWords[bucketWord(p, b, 3u)] != 0u) {
-      keep(p, 2u * b, false);
+    for (uint e = 0u; e < 2u; ++e) {
+      Fragment f = loadNode(p * 2u * kBuckets + 2u * b + e);
+      if (f.z == 0u) continue;
       ++kept;
-    }
-    if (lockWords[bucketWord(p, b, 4u)] != 0u) {
-      keep(p, 2u * b + 1u, false);
-      ++kept;
+      if (kComposite != 0u) keepFragment(p, f, false);
     }
     if (n > kept) atomicAdd(stats.geometryOverflow, n - kept);
   }

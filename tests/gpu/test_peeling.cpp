@@ -295,6 +295,20 @@ TEST_F(Peeling, BunKeepsTwoPerBucketAndCountsTheRest) {
   uint64_t most = 0;
   for (uint32_t p = 0; p < kW * kH; ++p) most += std::min(ref.count(p), 4u);
   EXPECT_LE(r.accuracy.captured, most) << "two buckets keep at most four per pixel";
+
+  // With its default 8 buckets: a pixel's nearest and farthest fragment open the first and
+  // the last bucket, so every pixel with at most two fragments (at distinct depths) is exact.
+  for (const char* name : {"default", "quads", "threecubes"}) {
+    passes::SceneGpu s2(ctx(), builtinScene(name), kW, kH);
+    const passes::ReferenceFrame ref2 = passes::captureReference(ctx(), s2);
+    uint64_t easy = 0;
+    const auto profile = layerProfile(ref2);
+    for (uint32_t p = 0; p < kW * kH; ++p) easy += ref2.count(p) <= 2 && profile[p].size() == ref2.count(p) ? 1 : 0;
+    const tools::MethodResult r2 = tools::runMethodOn(ctx(), s2, "bun", familyOptions(), &ref2);
+    EXPECT_GE(r2.accuracy.exactPixels, easy) << name;
+    EXPECT_EQ(r2.accuracy.captured + r2.accuracy.geometryOverflow, ref2.total()) << name;
+    EXPECT_GT(r2.accuracy.hitRatio, 0.7) << name << ": 16 slots per pixel on at most 16 layers";
+  }
 }
 
 TEST_F(Peeling, TheBoundIsReportedForEveryLoopingVariant) {

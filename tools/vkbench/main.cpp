@@ -46,7 +46,7 @@ void usage() {
       "  --device SUBSTRING         pick the Vulkan device by name (also $STRATA_DEVICE)\n"
       "  --validation               enable the Khronos validation layer\n"
       "  --no-accuracy              skip the exact reference and the accuracy columns\n"
-      "  --pool N                   ab_linked: node pool for N fragments per pixel (default 8)\n"
+      "  --pool N                   ab_linked, peeling: node pool for N fragments per pixel (default 8)\n"
       "  --max-resolve N            longest per-pixel list a resolve sorts (default 256)\n"
       "  --max-passes N             depth peeling: the bound on geometry passes (default 64)\n"
       "  --culling                  depth peeling: skip completely peeled objects (thesis 6.4)\n"
@@ -294,8 +294,8 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
                   r.layersPeeled);
       if (a.params.culling) std::printf(", culling skipped %u object draws", r.culledObjectIterations);
       if (r.pixelsLeftAtBound)
-        std::printf(" -- reached --max-passes %u: %u pixels had layers left unpeeled", a.params.maxPasses,
-                    r.pixelsLeftAtBound);
+        std::printf(" -- reached --max-passes %u: %u pixels were still peeling (deeper layers may be missing)",
+                    a.params.maxPasses, r.pixelsLeftAtBound);
       std::printf("\n");
     }
   }
