@@ -214,7 +214,10 @@ TEST_F(Peeling, RobustMethodsCaptureEveryCoplanarFragmentInReferenceOrder) {
   const std::vector<std::pair<std::string, Scene>> scenes = {
       {"cubes x3 exact", withCopies(builtinScene("cubes"), 3, false)},
       {"default x2 exact, shuffled", shuffledTriangles(withCopies(builtinScene("default"), 2, false), 5)},
-      {"cubes x2 rotated vertex order", withCopies(builtinScene("cubes"), 2, true)}};
+      {"cubes x2 rotated vertex order", withCopies(builtinScene("cubes"), 2, true)},
+      {"builtin coplanar (3 exact spheres)", builtinScene("coplanar")},
+      {"builtin coplanar?mode=reordered", builtinScene("coplanar?mode=reordered")},
+      {"builtin threecubes", builtinScene("threecubes")}};
   for (const auto& [label, scene] : scenes) {
     passes::SceneGpu sg(ctx(), scene, kW, kH);
     const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
