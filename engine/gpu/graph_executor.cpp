@@ -4,6 +4,17 @@
 
 namespace strata::gpu {
 
+void fullMemoryBarrier(VkCommandBuffer cmd) {
+  VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  mb.srcStageMask = mb.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  mb.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  di.memoryBarrierCount = 1;
+  di.pMemoryBarriers = &mb;
+  vkCmdPipelineBarrier2(cmd, &di);
+}
+
 using graph::ResourceType;
 
 VulkanPassContext& vulkan(graph::PassContext& ctx) {
@@ -99,17 +110,7 @@ void GraphExecutor::record() {
   // The same commands are submitted frame after frame: order this frame after everything
   // the previous submission did to any resource (its last accesses are not the ones the
   // graph's first barriers assume for transient and imported resources).
-  {
-    VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    mb.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    mb.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-    mb.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    mb.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    di.memoryBarrierCount = 1;
-    di.pMemoryBarriers = &mb;
-    vkCmdPipelineBarrier2(cmd_, &di);
-  }
+  fullMemoryBarrier(cmd_);
   VulkanPassContext pctx(*this, cmd_);
   for (uint32_t p : graph_.order()) {
     const graph::Pass& pass = graph_.passes()[p];

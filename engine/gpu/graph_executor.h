@@ -18,6 +18,10 @@
 
 namespace strata::gpu {
 
+/// A barrier from everything before to everything after (all stages, all memory): between
+/// the steps that one pass records itself, and at the start of a resubmitted frame.
+void fullMemoryBarrier(VkCommandBuffer cmd);
+
 struct PassTiming {
   std::string pass;
   double gpuMs = 0.0;

@@ -19,6 +19,17 @@ Mesh makeQuad() {
   return m;
 }
 
+namespace {
+// The two triangles of the quad of vertices base..base+3 (corners counter-clockwise in the
+// face's (u, v) frame, u x v = the axis): counter-clockwise seen from outside for either sign.
+void appendQuadIndices(Mesh& m, uint32_t base, int sign) {
+  if (sign > 0)
+    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  else
+    m.indices.insert(m.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+}
+}  // namespace
+
 Mesh makeCube() {
   Mesh m;
   m.name = "cube";
@@ -37,11 +48,7 @@ Mesh makeCube() {
         m.positions.push_back(p);
         m.normals.push_back(n);
       }
-      // Counter-clockwise seen from outside.
-      if (sign > 0)
-        m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-      else
-        m.indices.insert(m.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+      appendQuadIndices(m, base, sign);
     }
   }
   return m;
@@ -152,11 +159,7 @@ Mesh makeLatticeBox(const glm::vec3& lo, const glm::vec3& hi, float cell) {
             m.positions.push_back(at(c[q][0], c[q][1], c[q][2]));
             m.normals.push_back(n);
           }
-          // Counter-clockwise seen from outside (u x v = axis), as makeCube.
-          if (sign > 0)
-            m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-          else
-            m.indices.insert(m.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+          appendQuadIndices(m, base, sign);
         }
     }
   return m;

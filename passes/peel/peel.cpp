@@ -72,16 +72,7 @@ void beginNoAttachments(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
 
 // Everything before is done and visible to everything after (the graph orders whole passes;
 // inside the node, each pass reads what the one before wrote).
-void fullBarrier(VkCommandBuffer cmd) {
-  VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  mb.srcStageMask = mb.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-  mb.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-  mb.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  di.memoryBarrierCount = 1;
-  di.pMemoryBarriers = &mb;
-  vkCmdPipelineBarrier2(cmd, &di);
-}
+void fullBarrier(VkCommandBuffer cmd) { gpu::fullMemoryBarrier(cmd); }
 
 enum class ZMode { None, Less, Equal };
 
