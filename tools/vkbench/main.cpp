@@ -290,8 +290,8 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     std::printf("%-14s %-22s %12.3f %22s %12s\n", m.c_str(), "total", r.totalGpuMs.median, range,
                 humanBytes(r.bytesHeld).c_str());
     if (r.geometryPassesRun) {
-      std::printf("%-14s geometry passes run: %u (%u iterations peeled)", m.c_str(), r.geometryPassesRun,
-                  r.layersPeeled);
+      std::printf("%-14s geometry passes run: %u", m.c_str(), r.geometryPassesRun);
+      if (r.layersPeeled) std::printf(" (%u iterations peeled)", r.layersPeeled);
       if (a.params.culling) std::printf(", culling skipped %u object draws", r.culledObjectIterations);
       if (r.pixelsLeftAtBound)
         std::printf(" -- reached --max-passes %u: %u pixels were still peeling (deeper layers may be missing)",
