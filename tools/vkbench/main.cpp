@@ -183,6 +183,7 @@ int listMethods(strata::gpu::Context& ctx) {
     add(m.caps.exact, "exact");
     add(m.caps.bounded, "bounded");
     add(m.caps.coplanarityAware, "coplanarity-aware");
+    add(m.caps.culls, "culls");
     add(m.caps.needsInt64Atomics, "int64-atomics");
     add(m.caps.needsInterlock, "interlock");
     add(m.caps.needsConditionalRendering, "conditional-rendering");
