@@ -70,6 +70,17 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   strata_cli_test(vkbench_default 0 "zbuffer +total.*validation: 0 warnings/errors.*results ->"
     ${VKB} --validation --size 320x240 --frames 2 --json ${CMAKE_BINARY_DIR}/cli/default.json --png ${CMAKE_BINARY_DIR}/cli)
   strata_cli_test(vkbench_list 0 "zbuffer +z-buffer.*supported.*shaderBufferInt64Atomics" ${VKB} --list)
+  # Peeling: the passes each ran, the bound, culling refused by name where it cannot apply.
+  strata_cli_test(vkbench_peeling 0 "f2b +geometry passes run: [0-9]+ \\([0-9]+ iterations peeled\\).*dual_2p +geometry passes run.*validation: 0 warnings/errors"
+    ${VKB} --validation --scene builtin:threecubes --size 160x120 --frames 1 --warmup 0 --methods f2b,dual_2p,bun_ll)
+  strata_cli_test(vkbench_peeling_bound 0 "reached --max-passes 3: [0-9]+ pixels were still peeling"
+    ${VKB} --scene builtin:quads --size 160x120 --frames 1 --warmup 0 --methods f2b_2p --max-passes 3 --no-accuracy)
+  strata_cli_test(vkbench_peeling_too_few_passes 1 "error: --max-passes: f2b_3p needs at least 3 geometry passes \\(got 2\\)"
+    ${VKB} --size 160x120 --frames 1 --methods f2b_3p --max-passes 2 --no-accuracy)
+  strata_cli_test(vkbench_culling_refused 0 "dual +skipped: no geometry culling.*f2b +geometry passes run: [0-9]+ \\([0-9]+ iterations peeled\\), culling skipped [0-9]+ object draws"
+    ${VKB} --scene "builtin:peelstack?slices=24&layers=4" --size 160x120 --frames 1 --warmup 0 --methods dual,f2b --culling --pool 16 --no-accuracy)
+  strata_cli_test(vkbench_composite_effect 1 "error: --peel-composite: composites transparency only"
+    ${VKB} --size 160x120 --frames 1 --methods f2b --peel-composite --effect heat:4 --no-accuracy)
   strata_cli_test(vkbench_missing_scene 1 "error: /nonexistent/scene.json: cannot open scene file"
     ${VKB} --scene /nonexistent/scene.json)
   strata_cli_test(vkbench_bad_json 1 "error: ${BAD}/truncated.json: malformed JSON" ${VKB} --scene ${BAD}/truncated.json)
