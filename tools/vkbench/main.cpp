@@ -319,10 +319,15 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
                     100.0 * double(acc.exactPixels) / double(std::max<uint64_t>(acc.pixels, 1)));
     else
       std::snprintf(exact, sizeof exact, "-");  // composited pass by pass: no lists kept
-    std::printf("%-14s %8.4f %10s %10llu %11llu %8d %9.3f %10s %12s %12s\n", r.method.c_str(), acc.hitRatio, exact,
+    // The image columns measure transparency: "-" when the frame is another effect.
+    const bool oit = a.params.effect == "oit";
+    char maxDiff[16], rmse[16];
+    std::snprintf(maxDiff, sizeof maxDiff, "%d", acc.transparencyError.maxChannelDifference);
+    std::snprintf(rmse, sizeof rmse, "%.3f", acc.transparencyError.rmse);
+    std::printf("%-14s %8.4f %10s %10llu %11llu %8s %9s %10s %12s %12s\n", r.method.c_str(), acc.hitRatio, exact,
                 static_cast<unsigned long long>(acc.geometryOverflow),
-                static_cast<unsigned long long>(acc.resolveOverflow), acc.transparencyError.maxChannelDifference,
-                acc.transparencyError.rmse, psnr, humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
+                static_cast<unsigned long long>(acc.resolveOverflow), oit ? maxDiff : "-", oit ? rmse : "-",
+                oit ? psnr : "-", humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
   }
   // Time ratios within this run (lavapipe times are CPU times: only ratios compare).
   const MethodResult *base = nullptr, *zb = nullptr;
