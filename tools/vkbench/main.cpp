@@ -553,7 +553,8 @@ int run(int argc, char** argv) {
     csv << "sweep,value,width,height,counters,k,method,supported,total_gpu_ms,min_gpu_ms,max_gpu_ms,bytes_held,bytes_"
            "needed,"
            "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib,generated_fragments,"
-           "geometry_passes_run,culling,culled_object_draws,scene_cp,scene_coplanar_fragments,scene_f2b_hit_ratio\n";
+           "geometry_passes_run,pixels_left_at_bound,culling,culled_object_draws,scene_cp,scene_coplanar_fragments,"
+           "scene_f2b_hit_ratio\n";
   }
   auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
     if (!csv.is_open()) return;
@@ -565,7 +566,7 @@ int run(int argc, char** argv) {
           << acc.hitRatio << "," << (acc.pixels ? double(acc.exactPixels) / double(acc.pixels) : 0.0) << ","
           << acc.geometryOverflow << "," << acc.resolveOverflow << "," << acc.transparencyError.rmse << ","
           << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << ","
-          << acc.generated << "," << r.geometryPassesRun << ","
+          << acc.generated << "," << r.geometryPassesRun << "," << r.pixelsLeftAtBound << ","
           << ((p.culling >= 0 ? p.culling == 1 : a.params.culling) ? 1 : 0) << "," << r.culledObjectIterations << ","
           << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio() << "\n";
     }
@@ -600,7 +601,8 @@ int run(int argc, char** argv) {
       std::printf("%-12s", p.label.c_str());
       for (const auto& r : c.results)
         if (r.supported)
-          std::printf("  %s %.2f ms", r.method.c_str(), r.totalGpuMs.median);
+          std::printf("  %s %.2f ms%s", r.method.c_str(), r.totalGpuMs.median,
+                      r.pixelsLeftAtBound ? " (reached --max-passes)" : "");
         else
           std::printf("  %s skipped", r.method.c_str());
       if (a.accuracy) std::printf("  (scene Cp %.3f, Rh of f2b %.3f)", c.coplanarity.cp(), c.coplanarity.f2bHitRatio());
