@@ -15,8 +15,7 @@ AbLinkedMethod::AbLinkedMethod(gpu::Context& ctx, const MethodParams& p) : Fragm
 void AbLinkedMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   const uint64_t pixels = uint64_t(scene.width()) * scene.height();
   const uint64_t capacity = pixels * params_.poolPerPixel;
-  if (capacity >= 0xffffffffull) throw InputError("--pool", "node pool of more than 2^32 - 1 nodes");
-  storageSpec_.set(2, static_cast<uint32_t>(capacity));
+  setCapacity(capacity, "--pool", "node pool");
   pixelWords = g.createBuffer("ab_linked.heads", {pixels * 4});
   createNodes(g, "ab_linked.nodes", capacity);
   linkWords = g.createBuffer("ab_linked.next", {capacity * 4});

@@ -24,8 +24,7 @@ void AbPrefixMethod::prepare(const SceneGpu& scene) { capacity_ = countFragments
 
 void AbPrefixMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   if (capacity_ == 0) prepare(scene);
-  if (capacity_ >= 0xffffffffull) throw InputError("ab_prefix", "more than 2^32 - 1 fragments in one frame");
-  storageSpec_.set(2, static_cast<uint32_t>(std::max<uint64_t>(capacity_, 1)));
+  setCapacity(capacity_, name_, "exact storage of one frame's fragments");
   const uint32_t pixels = scene.width() * scene.height();
   const uint32_t blocks = (pixels + 1023) / 1024;
   pixelWords = g.createBuffer("ab_prefix.counts", {uint64_t(pixels) * 4});

@@ -1,5 +1,6 @@
 #include "common/fragment_capture.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "core/error.h"
@@ -81,6 +82,12 @@ graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::str
   storageSpec_.set(4, static_cast<uint32_t>(rangeBytes_ / 16));
   nodes = g.createBuffer(name, {nodeBytes_, true});
   return nodes;
+}
+
+void FragmentCapture::setCapacity(uint64_t count, const std::string& source, const std::string& what) {
+  if (count >= 0xffffffffull)
+    throw InputError(source, what + " of " + std::to_string(count) + " nodes: more than 32-bit node indices (2^32 - 1)");
+  storageSpec_.set(2, static_cast<uint32_t>(std::max<uint64_t>(count, 1)));
 }
 
 graph::BufferHandle FragmentCapture::createStats(graph::Graph& g) {

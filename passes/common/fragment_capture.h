@@ -101,6 +101,9 @@ class FragmentCapture : public Method {
   /// The node pool of `count` fragments, bound as up to four ranges of one binding's limit
   /// each; larger pools are refused with a DeviceLimitError naming the limit.
   graph::BufferHandle createNodes(graph::Graph& g, const std::string& name, uint64_t count);
+  /// Sets the node pool's capacity (spec 2, at least 1); node indices are 32-bit, so a pool
+  /// of 2^32 - 1 nodes or more is refused with InputError(source, what + ...).
+  void setCapacity(uint64_t nodes, const std::string& source, const std::string& what);
   static constexpr uint32_t kMaxNodeRanges = 4;
 
   gpu::Context& ctx_;

@@ -80,8 +80,7 @@ void KPlusSBufferMethod::prepare(const SceneGpu& scene) { capacity_ = countFragm
 
 void KPlusSBufferMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   if (capacity_ == 0) prepare(scene);
-  if (capacity_ >= 0xffffffffull) throw InputError("kplus_sb", "more than 2^32 - 1 fragments in one frame");
-  storageSpec_.set(2, static_cast<uint32_t>(std::max<uint64_t>(capacity_, 1)));
+  setCapacity(capacity_, name_, "exact storage of one frame's fragments");
   const uint32_t pixels = scene.width() * scene.height();
   pixelWords = g.createBuffer("kplus_sb.counts", {uint64_t(pixels) * 4});
   linkWords = g.createBuffer("kplus_sb.addresses", {uint64_t(pixels) * 4});

@@ -222,10 +222,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   const uint64_t capacity = variant_ == PeelVariant::Bun ? pixels * 2 * buckets_
                             : composite_ && !ll          ? 1
                                                 : std::max<uint64_t>(uint64_t(params_.poolPerPixel) * pixels, 1);
-  if (capacity >= kNone)
-    throw DeviceLimitError(name_ + ": node pool of " + std::to_string(capacity) +
-                           " fragments needs 32-bit node indices");
-  storageSpec_.set(2, static_cast<uint32_t>(capacity));
+  setCapacity(capacity, name_, "node pool");
   const uint64_t range = gpu::Buffer::rangeBytes(ctx_, 4);
   auto checked = [&](const std::string& what, uint64_t bytes) {
     if (bytes > range)
