@@ -6,6 +6,27 @@
 #define STRATA_CAPTURE_FETCH_GLSL
 #include "capture_storage.glsl"
 
+// Shared by the list captures: appends the linked list starting at `node` to list[] (from
+// n on; at most kMaxFragments kept, every node counted in `stored`). The walk is bounded
+// (LAVAPIPE.md: loops stop silently after 65,535 iterations): a list longer than kMaxWalk
+// counts kMaxWalk, and the resolve counts the excess it saw.
+const uint kMaxWalk = 16384u;
+void walkList(uint node, inout uint n, inout uint stored) {
+  for (uint i = 0u; i < kMaxWalk && node != kNoFragment; ++i) {
+    if (n < kMaxFragments) list[n++] = loadNode(node);
+    ++stored;
+    node = linkWords[node];
+  }
+}
+// Shared by the slot captures: keeps node i if a fragment was stored there (primitive id 0
+// marks an empty slot).
+void takeIfStored(uint i, inout uint n, inout uint stored) {
+  Fragment f = loadNode(i);
+  if (fragmentPrimitive(f) == 0u) return;
+  ++stored;
+  if (n < kMaxFragments) list[n++] = f;
+}
+
 #if defined(CAPTURE_AB_FIXED)
 uint fetchFragments(uint p, out uint stored) {
   stored = min(pixelWords[p], kSlots);
@@ -14,18 +35,10 @@ uint fetchFragments(uint p, out uint stored) {
   return n;
 }
 #elif defined(CAPTURE_AB_LINKED)
-// The walk is bounded (LAVAPIPE.md: loops stop silently after 65,535 iterations): a list
-// longer than kMaxWalk reports kMaxWalk stored and the resolve counts the excess it saw.
-const uint kMaxWalk = 16384u;
 uint fetchFragments(uint p, out uint stored) {
-  uint node = pixelWords[p];
   uint n = 0u;
   stored = 0u;
-  for (uint i = 0u; i < kMaxWalk && node != kNoFragment; ++i) {
-    if (n < kMaxFragments) list[n++] = loadNode(node);
-    ++stored;
-    node = linkWords[node];
-  }
+  walkList(pixelWords[p], n, stored);
   return n;
 }
 #elif defined(CAPTURE_AB_PREFIX)
@@ -58,30 +71,17 @@ uint fetchFragments(uint p, out uint stored) {
 uint fetchFragments(uint p, out uint stored) {
   uint n = 0u;
   stored = 0u;
-  for (uint i = 0u; i < 2u * kBuckets; ++i) {
-    Fragment f = loadNode(p * 2u * kBuckets + i);
-    if (f.z == 0u) continue;
-    ++stored;
-    if (n < kMaxFragments) list[n++] = f;
-  }
+  for (uint i = 0u; i < 2u * kBuckets; ++i) takeIfStored(p * 2u * kBuckets + i, n, stored);
   return n;
 }
 #elif defined(CAPTURE_BUN_LL)
 // BUN-LL (thesis 6.2.4): one list per depth bucket, heads at pixelWords[p * kBuckets + b];
 // the buckets in depth order (the resolve sorts, so each bucket ends up sorted).
 #include "peel_state.glsl"
-const uint kMaxWalk = 16384u;
 uint fetchFragments(uint p, out uint stored) {
   uint n = 0u;
   stored = 0u;
-  for (uint b = 0u; b < kBuckets; ++b) {
-    uint node = pixelWords[p * kBuckets + b];
-    for (uint i = 0u; i < kMaxWalk && node != kNoFragment; ++i) {
-      if (n < kMaxFragments) list[n++] = loadNode(node);
-      ++stored;
-      node = linkWords[node];
-    }
-  }
+  for (uint b = 0u; b < kBuckets; ++b) walkList(pixelWords[p * kBuckets + b], n, stored);
   return n;
 }
 #elif defined(CAPTURE_KBUFFER)
@@ -99,10 +99,7 @@ uint fetchFragments(uint p, out uint stored) {
   stored = 0u;
   for (uint i = 0u; i < kK; ++i) {
     if (linkWords[p * kK + i] == kNoFragment) break;
-    Fragment f = loadNode(p * kK + i);
-    if (fragmentPrimitive(f) == 0u) continue;
-    ++stored;
-    if (n < kMaxFragments) list[n++] = f;
+    takeIfStored(p * kK + i, n, stored);
   }
   return n;
 }
