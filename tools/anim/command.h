@@ -15,6 +15,9 @@ struct AnimCommand {
 
 std::map<std::string, AnimCommand>& animCommands();
 
+/// The value after option args[i] (advancing i past it); InputError(cmd, ...) if there is none.
+const std::string& optionValue(const char* cmd, const std::vector<std::string>& args, std::size_t& i);
+
 struct RegisterAnimCommand {
   RegisterAnimCommand(const std::string& name, AnimCommand cmd) { animCommands()[name] = std::move(cmd); }
 };

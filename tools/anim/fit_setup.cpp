@@ -1,5 +1,7 @@
 #include "fit_setup.h"
 
+#include "command.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -46,10 +48,7 @@ void progressLine(const char* what, int done, int total) {
 
 bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::size_t& i, FitSetup& s) {
   const std::string& a = args[i];
-  auto value = [&]() -> const std::string& {
-    if (i + 1 >= args.size()) throw InputError(cmd, "option " + a + " needs a value");
-    return args[++i];
-  };
+  auto value = [&]() -> const std::string& { return optionValue(cmd, args, i); };
   if (a == "--anim")
     s.dir = value();
   else if (a == "--bones")

@@ -101,10 +101,7 @@ int runPlay(const std::vector<std::string>& args) {
   bool validation = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw InputError(kCmd, "option " + a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&]() -> const std::string& { return optionValue(kCmd, args, i); };
     if (parseFitOption(kCmd, args, i, setup)) continue;
     if (a == "--out")
       outDir = value();

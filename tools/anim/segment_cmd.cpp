@@ -88,10 +88,7 @@ int runSegment(const std::vector<std::string>& args) {
   bool withPoses = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    const auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw strata::InputError(kCmd, "option " + a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&]() -> const std::string& { return strata::tools::optionValue(kCmd, args, i); };
     if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
       return 0;

@@ -31,10 +31,7 @@ int runSkin(const std::vector<std::string>& args) {
   GltfExportOptions go;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw InputError(kCmd, "option " + a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&]() -> const std::string& { return optionValue(kCmd, args, i); };
     if (parseFitOption(kCmd, args, i, setup)) continue;
     if (a == "--out")
       out = value();
@@ -104,6 +101,7 @@ int runSkin(const std::vector<std::string>& args) {
 const strata::tools::RegisterAnimCommand reg(
     "skin", {"fit LBS/DQS skinning (rest-pose or pose-to-pose, corrections) and write glTF: --anim DIR --bones N "
              "--method {rest,p2p} --model {lbs,dqs} [--corrections vertex,weights] [--poses K] [--segments FILE] "
-             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] [--drift-bound BETA] [--dqs-iterations N] --out FILE",
+             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] [--drift-bound BETA] [--dqs-iterations "
+             "N] --out FILE",
              runSkin});
 }  // namespace
