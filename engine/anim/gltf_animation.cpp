@@ -28,115 +28,20 @@
 #include <Eigen/Geometry>
 
 #include "core/error.h"
+#include "scene/gltf_accessor.h"
 
 namespace strata::anim {
 
 namespace {
 
-// Reads accessor `index` as doubles, `components` per element (normalised integers mapped
-// to [0, 1] / [-1, 1] as the spec says; sparse accessors applied).
+// Accessor `index` as doubles, `components` per element (scene/gltf_accessor.h: normalised
+// integers mapped, sparse accessors applied), every value finite.
 std::vector<double> readAccessor(const tinygltf::Model& m, int index, int& components, const std::string& src) {
-  if (index < 0 || index >= static_cast<int>(m.accessors.size())) throw InputError(src, "accessor index out of range");
-  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
-  components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
-  const int csize = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType));
-  if (components <= 0 || csize <= 0)
-    throw InputError(src, "accessor " + std::to_string(index) + " has an unknown type");
-  const std::size_t n = a.count;
-  if (n > (1u << 28)) throw InputError(src, "accessor " + std::to_string(index) + " is too large");
-  std::vector<double> out(n * static_cast<std::size_t>(components), 0.0);
-  const auto decode = [&](const unsigned char* p) -> double {
-    switch (a.componentType) {
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-        float f;
-        std::memcpy(&f, p, 4);
-        return f;
-      }
-      case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
-        double d;
-        std::memcpy(&d, p, 8);
-        return d;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-        return a.normalized ? *p / 255.0 : *p;
-      case TINYGLTF_COMPONENT_TYPE_BYTE: {
-        const auto v = static_cast<signed char>(*p);
-        return a.normalized ? std::max(v / 127.0, -1.0) : v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-        uint16_t v;
-        std::memcpy(&v, p, 2);
-        return a.normalized ? v / 65535.0 : v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_SHORT: {
-        int16_t v;
-        std::memcpy(&v, p, 2);
-        return a.normalized ? std::max(v / 32767.0, -1.0) : v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-        uint32_t v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_INT: {
-        int32_t v;
-        std::memcpy(&v, p, 4);
-        return v;
-      }
-      default:
-        throw InputError(src, "accessor " + std::to_string(index) + " has an unknown component type");
-    }
-  };
-  const auto readView = [&](int viewIndex, std::size_t byteOffset, std::size_t count, int comps, int compSize,
-                            const auto& store) {
-    if (viewIndex < 0 || viewIndex >= static_cast<int>(m.bufferViews.size()))
-      throw InputError(src, "buffer view index out of range");
-    const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(viewIndex)];
-    if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size()))
-      throw InputError(src, "buffer index out of range");
-    const std::vector<unsigned char>& data = m.buffers[static_cast<std::size_t>(v.buffer)].data;
-    const std::size_t elem = static_cast<std::size_t>(comps * compSize);
-    const std::size_t stride = v.byteStride ? v.byteStride : elem;
-    if (count == 0) return;
-    const std::size_t start = v.byteOffset + byteOffset, end = start + stride * (count - 1) + elem;
-    if (end > data.size() || byteOffset + stride * (count - 1) + elem > v.byteLength)
-      throw InputError(src, "accessor reads past the end of its buffer");
-    for (std::size_t i = 0; i < count; ++i) store(i, data.data() + start + i * stride);
-  };
-  if (a.bufferView >= 0)
-    readView(a.bufferView, a.byteOffset, n, components, csize, [&](std::size_t i, const unsigned char* p) {
-      for (int c = 0; c < components; ++c)
-        out[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] = decode(p + c * csize);
-    });
-  if (a.sparse.isSparse) {
-    const std::size_t sn = static_cast<std::size_t>(std::max(a.sparse.count, 0));
-    std::vector<std::size_t> idx(sn);
-    const int isize = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.sparse.indices.componentType));
-    if (isize <= 0) throw InputError(src, "sparse accessor has bad index type");
-    readView(a.sparse.indices.bufferView, static_cast<std::size_t>(a.sparse.indices.byteOffset), sn, 1, isize,
-             [&](std::size_t i, const unsigned char* p) {
-               uint32_t v = 0;
-               if (isize == 1)
-                 v = *p;
-               else if (isize == 2) {
-                 uint16_t s;
-                 std::memcpy(&s, p, 2);
-                 v = s;
-               } else
-                 std::memcpy(&v, p, 4);
-               idx[i] = v;
-             });
-    readView(a.sparse.values.bufferView, static_cast<std::size_t>(a.sparse.values.byteOffset), sn, components, csize,
-             [&](std::size_t i, const unsigned char* p) {
-               if (idx[i] >= n) throw InputError(src, "sparse accessor index out of range");
-               for (int c = 0; c < components; ++c)
-                 out[idx[i] * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] =
-                     decode(p + c * csize);
-             });
-  }
-  for (double x : out)
+  GltfAccessor a = readGltfAccessor(m, index, src, "animation data");
+  for (double x : a.values)
     if (!std::isfinite(x)) throw InputError(src, "accessor " + std::to_string(index) + " holds a non-finite value");
-  return out;
+  components = a.components;
+  return std::move(a.values);
 }
 
 struct NodeState {

@@ -1,5 +1,6 @@
 #include "scene/gltf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -20,84 +21,126 @@
 #include <tiny_gltf.h>
 
 #include "core/error.h"
+#include "scene/gltf_accessor.h"
 
 namespace strata {
+
+GltfAccessor readGltfAccessor(const tinygltf::Model& m, int index, const std::string& src, const std::string& what) {
+  const std::string acc = "accessor " + std::to_string(index);
+  if (index < 0 || index >= static_cast<int>(m.accessors.size()))
+    throw InputError(src, what + " refers to " + acc + ", which does not exist");
+  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
+  GltfAccessor out;
+  out.count = a.count;
+  out.componentType = a.componentType;
+  out.components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
+  const int csize = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType));
+  if (out.components <= 0 || csize <= 0) throw InputError(src, what + ": " + acc + " has a bad type");
+  if (out.count > (std::size_t(1) << 28)) throw InputError(src, what + ": " + acc + " is too large");
+  const std::size_t comps = static_cast<std::size_t>(out.components);
+  out.values.assign(out.count * comps, 0.0);
+  const auto decode = [&](const unsigned char* p) -> double {
+    switch (a.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float f;
+        std::memcpy(&f, p, 4);
+        return f;
+      }
+      case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
+        double d;
+        std::memcpy(&d, p, 8);
+        return d;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return a.normalized ? *p / 255.0 : *p;
+      case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const auto v = static_cast<signed char>(*p);
+        return a.normalized ? std::max(v / 127.0, -1.0) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t v;
+        std::memcpy(&v, p, 2);
+        return a.normalized ? v / 65535.0 : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t v;
+        std::memcpy(&v, p, 2);
+        return a.normalized ? std::max(v / 32767.0, -1.0) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        uint32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_INT: {
+        int32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      default:
+        throw InputError(src,
+                         what + ": " + acc + " has an unsupported component type " + std::to_string(a.componentType));
+    }
+  };
+  // Calls store(i, bytes of element i) for `count` elements of `elemBytes` at `byteOffset`
+  // into buffer view `viewIndex`, after checking they lie inside the view and its buffer.
+  const auto readView = [&](int viewIndex, std::size_t byteOffset, std::size_t count, std::size_t elemBytes,
+                            const auto& store) {
+    if (viewIndex < 0 || viewIndex >= static_cast<int>(m.bufferViews.size()))
+      throw InputError(src, what + ": " + acc + " has no valid bufferView");
+    const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(viewIndex)];
+    if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size()))
+      throw InputError(src, what + ": bufferView " + std::to_string(viewIndex) + " has no valid buffer");
+    const std::vector<unsigned char>& data = m.buffers[static_cast<std::size_t>(v.buffer)].data;
+    const std::size_t stride = v.byteStride ? v.byteStride : elemBytes;
+    if (count == 0) return;
+    const std::size_t need = byteOffset + stride * (count - 1) + elemBytes;
+    if (v.byteOffset + v.byteLength > data.size() || need > v.byteLength)
+      throw InputError(src, what + ": " + acc + " reads past the end of its buffer (" + std::to_string(data.size()) +
+                                " bytes; missing or short .bin?)");
+    const unsigned char* base = data.data() + v.byteOffset + byteOffset;
+    for (std::size_t i = 0; i < count; ++i) store(i, base + i * stride);
+  };
+  const std::size_t elemBytes = comps * static_cast<std::size_t>(csize);
+  // Without a bufferView the accessor is zeros (glTF 2.0, 3.6.2.1), sparse values aside.
+  if (a.bufferView >= 0)
+    readView(a.bufferView, a.byteOffset, out.count, elemBytes, [&](std::size_t i, const unsigned char* p) {
+      for (std::size_t c = 0; c < comps; ++c) out.values[i * comps + c] = decode(p + c * csize);
+    });
+  if (a.sparse.isSparse) {
+    const std::size_t sn = static_cast<std::size_t>(std::max(a.sparse.count, 0));
+    std::vector<std::size_t> idx(sn);
+    const int isize = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.sparse.indices.componentType));
+    if (isize != 1 && isize != 2 && isize != 4)
+      throw InputError(src, what + ": " + acc + " has a bad sparse index type");
+    readView(a.sparse.indices.bufferView, static_cast<std::size_t>(a.sparse.indices.byteOffset), sn,
+             static_cast<std::size_t>(isize), [&](std::size_t i, const unsigned char* p) {
+               uint32_t v = 0;
+               if (isize == 1) {
+                 v = *p;
+               } else if (isize == 2) {
+                 uint16_t s;
+                 std::memcpy(&s, p, 2);
+                 v = s;
+               } else {
+                 std::memcpy(&v, p, 4);
+               }
+               idx[i] = v;
+             });
+    readView(a.sparse.values.bufferView, static_cast<std::size_t>(a.sparse.values.byteOffset), sn, elemBytes,
+             [&](std::size_t i, const unsigned char* p) {
+               if (idx[i] >= out.count) throw InputError(src, what + ": " + acc + " has a sparse index out of range");
+               for (std::size_t c = 0; c < comps; ++c) out.values[idx[i] * comps + c] = decode(p + c * csize);
+             });
+  }
+  return out;
+}
+
 namespace {
 
 bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
   return true;
 }
-
-// Element i of an accessor as `comps` floats (or integers as floats), bounds-checked.
-class AccessorView {
- public:
-  AccessorView(const tinygltf::Model& m, int index, const std::string& src, const std::string& what) : src_(src) {
-    if (index < 0 || index >= static_cast<int>(m.accessors.size()))
-      throw InputError(src, what + " refers to accessor " + std::to_string(index) + ", which does not exist");
-    const tinygltf::Accessor& a = m.accessors[index];
-    if (a.sparse.isSparse) throw InputError(src, what + ": sparse accessors are not supported");
-    if (a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size()))
-      throw InputError(src, what + ": accessor " + std::to_string(index) + " has no valid bufferView");
-    const tinygltf::BufferView& bv = m.bufferViews[a.bufferView];
-    if (bv.buffer < 0 || bv.buffer >= static_cast<int>(m.buffers.size()))
-      throw InputError(src, what + ": bufferView " + std::to_string(a.bufferView) + " has no valid buffer");
-    const tinygltf::Buffer& buf = m.buffers[bv.buffer];
-    count_ = a.count;
-    type_ = a.componentType;
-    comps_ = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
-    const int csize = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType));
-    if (comps_ <= 0 || csize <= 0)
-      throw InputError(src, what + ": accessor " + std::to_string(index) + " has a bad type");
-    elemSize_ = static_cast<size_t>(comps_ * csize);
-    stride_ = bv.byteStride ? bv.byteStride : elemSize_;
-    const size_t start = bv.byteOffset + a.byteOffset;
-    const size_t need = count_ == 0 ? 0 : start + stride_ * (count_ - 1) + elemSize_;
-    if (bv.byteOffset + bv.byteLength > buf.data.size() || need > bv.byteOffset + bv.byteLength)
-      throw InputError(src, what + ": accessor " + std::to_string(index) + " reads past the end of its buffer (" +
-                                std::to_string(buf.data.size()) + " bytes; missing or short .bin?)");
-    data_ = buf.data.data() + start;
-  }
-  size_t count() const { return count_; }
-  int components() const { return comps_; }
-  int componentType() const { return type_; }
-  double get(size_t i, int c) const {
-    const unsigned char* p = data_ + i * stride_;
-    switch (type_) {
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-        float v;
-        std::memcpy(&v, p + 4 * c, 4);
-        return v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-        return p[c];
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-        uint16_t v;
-        std::memcpy(&v, p + 2 * c, 2);
-        return v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-        uint32_t v;
-        std::memcpy(&v, p + 4 * c, 4);
-        return v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_BYTE:
-        return static_cast<int8_t>(p[c]);
-      case TINYGLTF_COMPONENT_TYPE_SHORT: {
-        int16_t v;
-        std::memcpy(&v, p + 2 * c, 2);
-        return v;
-      }
-      default:
-        throw InputError(src_, "accessor with an unsupported component type " + std::to_string(type_));
-    }
-  }
-
- private:
-  std::string src_;
-  const unsigned char* data_ = nullptr;
-  size_t count_ = 0, stride_ = 0, elemSize_ = 0;
-  int comps_ = 0, type_ = 0;
-};
 
 glm::mat4 nodeMatrix(const tinygltf::Node& n) {
   if (n.matrix.size() == 16) {
@@ -122,13 +165,13 @@ void appendPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
                      const std::string& src, const std::string& what, Mesh& out) {
   auto pos = prim.attributes.find("POSITION");
   if (pos == prim.attributes.end()) throw InputError(src, what + " has no POSITION attribute");
-  AccessorView pv(model, pos->second, src, what + " POSITION");
-  if (pv.components() != 3 || pv.componentType() != TINYGLTF_COMPONENT_TYPE_FLOAT)
+  const GltfAccessor pv = readGltfAccessor(model, pos->second, src, what + " POSITION");
+  if (pv.components != 3 || pv.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
     throw InputError(src, what + " POSITION is not a float VEC3 accessor");
   const uint32_t base = static_cast<uint32_t>(out.positions.size());
   const glm::mat3 normalMat = glm::transpose(glm::inverse(glm::mat3(world)));
-  for (size_t i = 0; i < pv.count(); ++i) {
-    const glm::vec3 p(pv.get(i, 0), pv.get(i, 1), pv.get(i, 2));
+  for (size_t i = 0; i < pv.count; ++i) {
+    const glm::vec3 p(pv.at(i, 0), pv.at(i, 1), pv.at(i, 2));
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw InputError(src, what + " vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or Inf)");
     out.positions.push_back(glm::vec3(world * glm::vec4(p, 1.0f)));
@@ -136,15 +179,15 @@ void appendPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
   auto nrm = prim.attributes.find("NORMAL");
   bool haveNormals = false;
   if (nrm != prim.attributes.end()) {
-    AccessorView nv(model, nrm->second, src, what + " NORMAL");
-    if (nv.count() != pv.count() || nv.components() != 3)
+    const GltfAccessor nv = readGltfAccessor(model, nrm->second, src, what + " NORMAL");
+    if (nv.count != pv.count || nv.components != 3)
       throw InputError(src, what + " NORMAL count or type does not match POSITION");
     bool finite = true;
-    for (size_t i = 0; i < nv.count() && finite; ++i)
-      finite = std::isfinite(nv.get(i, 0)) && std::isfinite(nv.get(i, 1)) && std::isfinite(nv.get(i, 2));
+    for (size_t i = 0; i < nv.count && finite; ++i)
+      finite = std::isfinite(nv.at(i, 0)) && std::isfinite(nv.at(i, 1)) && std::isfinite(nv.at(i, 2));
     if (!finite) throw InputError(src, what + " NORMAL has a non-finite value");
-    for (size_t i = 0; i < nv.count(); ++i) {
-      glm::vec3 n = normalMat * glm::vec3(nv.get(i, 0), nv.get(i, 1), nv.get(i, 2));
+    for (size_t i = 0; i < nv.count; ++i) {
+      glm::vec3 n = normalMat * glm::vec3(nv.at(i, 0), nv.at(i, 1), nv.at(i, 2));
       const float len = glm::length(n);
       out.normals.push_back(len > 0.0f ? n / len : glm::vec3(0, 0, 1));
     }
@@ -154,20 +197,20 @@ void appendPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
 
   std::vector<uint32_t> idx;
   if (prim.indices >= 0) {
-    AccessorView iv(model, prim.indices, src, what + " indices");
-    if (iv.components() != 1 || (iv.componentType() != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-                                 iv.componentType() != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-                                 iv.componentType() != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+    const GltfAccessor iv = readGltfAccessor(model, prim.indices, src, what + " indices");
+    if (iv.components != 1 || (iv.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                               iv.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                               iv.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
       throw InputError(src, what + " indices are not an unsigned scalar accessor");
-    for (size_t i = 0; i < iv.count(); ++i) {
-      const double v = iv.get(i, 0);
-      if (v >= static_cast<double>(pv.count()))
+    for (size_t i = 0; i < iv.count; ++i) {
+      const double v = iv.at(i, 0);
+      if (v >= static_cast<double>(pv.count))
         throw InputError(src, what + " index " + std::to_string(i) + " = " + std::to_string(static_cast<long long>(v)) +
-                                  " is out of range (" + std::to_string(pv.count()) + " vertices)");
+                                  " is out of range (" + std::to_string(pv.count) + " vertices)");
       idx.push_back(static_cast<uint32_t>(v));
     }
   } else {
-    for (size_t i = 0; i < pv.count(); ++i) idx.push_back(static_cast<uint32_t>(i));
+    for (size_t i = 0; i < pv.count; ++i) idx.push_back(static_cast<uint32_t>(i));
   }
   const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
   auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
