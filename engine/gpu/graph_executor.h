@@ -18,8 +18,11 @@
 
 namespace strata::gpu {
 
-/// A barrier from everything before to everything after (all stages, all memory): between
-/// the steps that one pass records itself, and at the start of a resubmitted frame.
+/// A global memory barrier (synchronization2), for the steps that one pass records itself.
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStages, VkAccessFlags2 srcAccess,
+                   VkPipelineStageFlags2 dstStages, VkAccessFlags2 dstAccess);
+/// From everything before to everything after (all stages, all memory): between the steps
+/// of a peeling loop, and at the start of a resubmitted frame.
 void fullMemoryBarrier(VkCommandBuffer cmd);
 
 struct PassTiming {

@@ -65,16 +65,12 @@ void AbPrefixMethod::capture(graph::Graph& g, const SceneGpu& scene, const Scene
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scanPipelineLayout_->handle(), 0, 1, &set, 0,
                                 nullptr);
         vkCmdPushConstants(cmd, scanPipelineLayout_->handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, 8, push);
-        VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-        mb.srcStageMask = mb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-        mb.srcAccessMask = mb.dstAccessMask =
-            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-        VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        di.memoryBarrierCount = 1;
-        di.pMemoryBarriers = &mb;
         const uint32_t groups[3] = {blocks, 1, blocks};
         for (int ph = 0; ph < 3; ++ph) {
-          if (ph) vkCmdPipelineBarrier2(cmd, &di);
+          constexpr VkAccessFlags2 rw = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+          if (ph)
+            gpu::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, rw, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                               rw);
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, phases[ph]);
           vkCmdDispatch(cmd, groups[ph], 1, 1);
         }

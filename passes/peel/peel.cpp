@@ -70,10 +70,6 @@ void beginNoAttachments(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
   setViewport(cmd, w, h);
 }
 
-// Everything before is done and visible to everything after (the graph orders whole passes;
-// inside the node, each pass reads what the one before wrote).
-void fullBarrier(VkCommandBuffer cmd) { gpu::fullMemoryBarrier(cmd); }
-
 enum class ZMode { None, Less, Equal };
 
 // The 12 triangles of an axis-aligned box, as 36 vertices.
@@ -469,7 +465,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
                                   nullptr);
           recordScene(cmd, scene, perObject, predicates);
           vkCmdEndRendering(cmd);
-          fullBarrier(cmd);
+          gpu::fullMemoryBarrier(cmd);
         };
         auto beginPredicate = [&](VkBuffer buffer, uint64_t offset) {
           VkConditionalRenderingBeginInfoEXT ci{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
@@ -478,12 +474,14 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
           ctx_.cmdBeginConditionalRendering(cmd, &ci);
         };
 
+        // The graph orders whole passes; inside this node every step reads what the one before
+        // wrote, so each is followed by a full memory barrier.
         dispatchStep(reset, 0);
-        fullBarrier(cmd);
+        gpu::fullMemoryBarrier(cmd);
         for (size_t i = 0; i < init.size(); ++i) drawPass(init[i], i == 0, false);
         if (initStep) {
           dispatchStep(initStep, shape_.loop ? kNone : 0u);  // the loop's: iteration "-1" sets predicate 0
-          fullBarrier(cmd);
+          gpu::fullMemoryBarrier(cmd);
         }
         if (!shape_.loop) return;
         for (uint32_t i = 0; i < maxIterations_; ++i) {
@@ -493,7 +491,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
           const uint64_t word = uint64_t(kPredicateBase + i) * 4;
           if (composite_ && ll && i > 0) {  // the pool starts empty for this iteration's layer
             vkCmdFillBuffer(cmd, pc.buffer(sharedCounters), 0, 12, 0);
-            fullBarrier(cmd);
+            gpu::fullMemoryBarrier(cmd);
           }
           // With culling, each object's draws carry their own predicate (which includes the
           // iteration's): conditional rendering does not nest.
@@ -502,7 +500,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
           if (predicated && culling_) beginPredicate(pc.buffer(sharedCounters), word);
           dispatchStep(iterationStep, i);
           if (predicated) ctx_.cmdEndConditionalRendering(cmd);
-          fullBarrier(cmd);
+          gpu::fullMemoryBarrier(cmd);
           if (culling_ && i + 1 < maxIterations_) {
             // 6.4: the boxes of the objects still drawn, tested against the peeled depth.
             vkCmdResetQueryPool(cmd, boxPool_, 0, objects_);
@@ -527,14 +525,14 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
             vkCmdEndRendering(cmd);
             vkCmdCopyQueryPoolResults(cmd, boxPool_, 0, objects_, pc.buffer(boxResults_), 0, 4,
                                       VK_QUERY_RESULT_WAIT_BIT);
-            fullBarrier(cmd);
+            gpu::fullMemoryBarrier(cmd);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, combine);
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cullCombineLayout_->handle(), 0, 2, cullSets,
                                     0, nullptr);
             const uint32_t push[2] = {objects_, i};
             vkCmdPushConstants(cmd, cullCombineLayout_->handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, 8, push);
             vkCmdDispatch(cmd, (objects_ + 63) / 64, 1, 1);
-            fullBarrier(cmd);
+            gpu::fullMemoryBarrier(cmd);
           }
         }
       });

@@ -2,6 +2,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "gpu/graph_executor.h"
 #include "gpu/pipeline.h"
 #include "gpu/queries.h"
 #include "gpu/resources.h"
@@ -150,15 +151,8 @@ TEST_F(GpuCore, ComputePipelineWithSpecializationConstants) {
   gpu::DescriptorWriter().buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, b.handle()).update(ctx(), set);
   ctx().submitAndWait([&](VkCommandBuffer cmd) {
     vkCmdFillBuffer(cmd, b.handle(), 0, VK_WHOLE_SIZE, 1u);
-    VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    mb.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
-    mb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    mb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    mb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    di.memoryBarrierCount = 1;
-    di.pMemoryBarriers = &mb;
-    vkCmdPipelineBarrier2(cmd, &di);
+    gpu::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fill.handle());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.handle(), 0, 1, &set, 0, nullptr);
     const uint32_t params[3] = {n, 1u, 0u};
