@@ -87,6 +87,25 @@ void takeList(uint p, uint backDepth, bool dual) {
 }
 void clearSlot(uint p, uint slot) { storeSlot(p, slot, uvec4(0u)); }
 
+// F2B-2P / F2B-3P: keeps the pair (id_min, id_max) this iteration extracted at the front
+// (slots 0, 1), and either opens the id window again when the layer is done (at most two
+// were left: returns true) or narrows it to (id_min, id_max); resets the iteration's words.
+bool takeFrontPair(uint p) {
+  uint n = STATE(p, W_CNTF), lo = STATE(p, W_NFLO), hi = STATE(p, W_NFHI);
+  if (n > 0u) keep(p, 0u, false);
+  if (n > 0u && hi != lo) keep(p, 1u, false);
+  clearSlot(p, 0u);
+  clearSlot(p, 1u);
+  bool done = n <= 2u;
+  STATE(p, W_FLO) = done ? 0u : lo;
+  STATE(p, W_FHI) = done ? kNone : hi;
+  STATE(p, W_NFLO) = kNone;
+  STATE(p, W_NFHI) = 0u;
+  STATE(p, W_CNTF) = 0u;
+  return done;
+}
+
+
 void main() {
   uint p = gl_GlobalInvocationID.x;
   if (p >= params.width * params.height) return;
@@ -144,47 +163,18 @@ void main() {
 #elif defined(STEP_3P)
   // F2B-3P: two fragments of the layer per iteration; the layer is finished when the counter
   // had at most two left, else the identifier window narrows to (id_min, id_max).
-  uint n = STATE(p, W_CNTF);
-  if (n > 0u) {
-    uint lo = STATE(p, W_NFLO), hi = STATE(p, W_NFHI);
-    keep(p, 0u, false);
-    if (hi != lo) keep(p, 1u, false);
-    clearSlot(p, 0u);
-    clearSlot(p, 1u);
-    if (n <= 2u) {
+  if (STATE(p, W_CNTF) > 0u) {
+    if (takeFrontPair(p)) {
       STATE(p, W_LAST) = STATE(p, W_NEXTF);
       STATE(p, W_STARTED) = 1u;
-      STATE(p, W_FLO) = 0u;
-      STATE(p, W_FHI) = kNone;
-    } else {
-      STATE(p, W_FLO) = lo;
-      STATE(p, W_FHI) = hi;
     }
-    STATE(p, W_NFLO) = kNone;
-    STATE(p, W_NFHI) = 0u;
-    STATE(p, W_CNTF) = 0u;
     worked = more = true;
   }
 #elif defined(STEP_2P)
   // F2B-2P (Alg. 6.3): as F2B-3P, but the next layer comes from the extraction pass.
   if (STATE(p, W_F) != kNone) {
-    uint n = STATE(p, W_CNTF), lo = STATE(p, W_NFLO), hi = STATE(p, W_NFHI);
-    if (n > 0u) keep(p, 0u, false);
-    if (n > 0u && hi != lo) keep(p, 1u, false);
-    clearSlot(p, 0u);
-    clearSlot(p, 1u);
-    if (n <= 2u) {
-      STATE(p, W_F) = STATE(p, W_NEXTF);
-      STATE(p, W_FLO) = 0u;
-      STATE(p, W_FHI) = kNone;
-    } else {
-      STATE(p, W_FLO) = lo;
-      STATE(p, W_FHI) = hi;
-    }
+    if (takeFrontPair(p)) STATE(p, W_F) = STATE(p, W_NEXTF);
     STATE(p, W_NEXTF) = kNone;
-    STATE(p, W_NFLO) = kNone;
-    STATE(p, W_NFHI) = 0u;
-    STATE(p, W_CNTF) = 0u;
     worked = true;
     more = STATE(p, W_F) != kNone;
   }
