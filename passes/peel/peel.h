@@ -36,17 +36,13 @@ class PeelMethod final : public FragmentCapture {
   graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) override;
   bool keepsFragments() const override { return !composite_; }
   uint32_t geometryPassesRun(const CaptureStats& s) const override;
-  /// Iterations that peeled something (layers for F2B and DUAL's pairs of layers).
-  uint32_t iterationsRun(const CaptureStats& s) const { return s.nodeCounter; }
   /// Pixels still peeling when the bound on passes stopped the loop (storage variants: with
   /// fragments left; Z-buffer variants: that peeled in the last iteration, so may have more).
   uint32_t pixelsLeftAtBound(const CaptureStats& s) const { return s.totalStored; }
   /// Object-iterations the culling skipped in the last run (0 without culling).
   static uint32_t culledObjectIterations(const CaptureStats& s) { return s.culledDraws; }
-  bool culls() const { return culling_; }
-  uint32_t maxIterations() const { return maxIterations_; }
-  PeelVariant variant() const { return variant_; }
 
+ private:
   struct Shape {
     bool zbuffer;            // hardware depth test finds the next layer (F2B family)
     uint32_t initPasses;     // geometry passes before the loop
@@ -56,7 +52,6 @@ class PeelMethod final : public FragmentCapture {
   };
   static Shape shapeOf(PeelVariant v);
 
- private:
   void recordScene(VkCommandBuffer cmd, const SceneGpu& scene, bool culled, VkBuffer objectPredicates) const;
 
   PeelVariant variant_;
