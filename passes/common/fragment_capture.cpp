@@ -86,7 +86,8 @@ graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::str
 
 void FragmentCapture::setCapacity(uint64_t count, const std::string& source, const std::string& what) {
   if (count >= 0xffffffffull)
-    throw InputError(source, what + " of " + std::to_string(count) + " nodes: more than 32-bit node indices (2^32 - 1)");
+    throw InputError(source,
+                     what + " of " + std::to_string(count) + " nodes: more than 32-bit node indices (2^32 - 1)");
   storageSpec_.set(2, static_cast<uint32_t>(std::max<uint64_t>(count, 1)));
 }
 
@@ -181,11 +182,7 @@ void FragmentCapture::addGeometryPass(graph::Graph& g, const SceneGpu& scene, co
         writeStorage(ctx_, sets[1], pc);
         const VkCommandBuffer cmd = pc.cmd();
         if (query) query->reset(cmd);
-        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        ri.renderArea = {{0, 0}, {scene.width(), scene.height()}};
-        ri.layerCount = 1;
-        vkCmdBeginRendering(cmd, &ri);
-        setViewport(cmd, scene.width(), scene.height());
+        beginNoAttachments(cmd, scene.width(), scene.height());
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, sets, 0, nullptr);
         if (query) query->begin(cmd, "generated");

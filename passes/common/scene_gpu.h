@@ -101,5 +101,9 @@ void beginColorDepthRendering(VkCommandBuffer cmd, VkImageView color, VkImageVie
 /// GENERAL that a compute step reads between render passes).
 void beginColorDepthRendering(VkCommandBuffer cmd, VkImageView color, VkImageLayout colorLayout, VkImageView depth,
                               uint32_t width, uint32_t height, const VkClearColorValue& clear, bool keepDepth);
+/// Depth-only rendering (depth pass: cleared to 1; EQUAL pass: kept), full-extent viewport.
+void beginDepthRendering(VkCommandBuffer cmd, VkImageView depth, uint32_t width, uint32_t height, bool clear);
+/// Rendering without attachments (passes that only write storage), full-extent viewport.
+void beginNoAttachments(VkCommandBuffer cmd, uint32_t width, uint32_t height);
 
 }  // namespace strata::passes

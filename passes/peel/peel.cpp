@@ -46,30 +46,6 @@ const char* variantName(PeelVariant v) {
   return "?";
 }
 
-// Depth-only rendering on `depth`: cleared (a depth pass) or kept (an EQUAL pass).
-void beginDepthRendering(VkCommandBuffer cmd, VkImageView depth, uint32_t w, uint32_t h, bool clear) {
-  VkRenderingAttachmentInfo d{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  d.imageView = depth;
-  d.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  d.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
-  d.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  d.clearValue.depthStencil = {1.0f, 0};
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  ri.pDepthAttachment = &d;
-  vkCmdBeginRendering(cmd, &ri);
-  setViewport(cmd, w, h);
-}
-
-void beginNoAttachments(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  vkCmdBeginRendering(cmd, &ri);
-  setViewport(cmd, w, h);
-}
-
 enum class ZMode { None, Less, Equal };
 
 // The 12 triangles of an axis-aligned box, as 36 vertices.
