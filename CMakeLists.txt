@@ -34,6 +34,17 @@ if(STRATA_BUILD_GPU)
   find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 endif()
 
+# strata-view, the GLFW viewer: on when GLFW 3.3 is found (Debian libglfw3-dev); the library
+# and the other tools build without it (and without X).
+find_package(glfw3 3.3 QUIET)
+option(STRATA_BUILD_VIEWER "Build strata-view, the GLFW viewer (needs GLFW 3.3)" ${glfw3_FOUND})
+if(STRATA_BUILD_VIEWER AND NOT glfw3_FOUND)
+  message(FATAL_ERROR "STRATA_BUILD_VIEWER is ON but GLFW 3.3 was not found (Debian: libglfw3-dev)")
+endif()
+if(STRATA_BUILD_VIEWER AND NOT STRATA_BUILD_GPU)
+  set(STRATA_BUILD_VIEWER OFF)
+endif()
+
 # Warnings are errors in our own code only.
 set(STRATA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
 

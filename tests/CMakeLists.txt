@@ -146,3 +146,7 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_cli.cmake)
   set_tests_properties(cli.vkbench_device_env PROPERTIES LABELS cli ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
 endif()
+
+if(STRATA_BUILD_VIEWER AND TARGET strata-view)
+  add_subdirectory(viewer)
+endif()

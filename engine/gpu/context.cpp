@@ -113,6 +113,7 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
     layers.push_back("VK_LAYER_KHRONOS_validation");
     instanceExts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
+  for (const std::string& e : options.instanceExtensions) instanceExts.push_back(e.c_str());
   VkDebugUtilsMessengerCreateInfoEXT dbg{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
   dbg.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
   dbg.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
@@ -138,6 +139,11 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
     if (create) VK_CHECK(create(instance_, &dbg, nullptr, &messenger_));
     setObjectName_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
         vkGetInstanceProcAddr(instance_, "vkSetDebugUtilsObjectNameEXT"));
+  }
+
+  if (options.createSurface) {
+    surface_ = options.createSurface(instance_);
+    if (!surface_) throw Error("could not create a window surface");
   }
 
   // ---- physical device ----
@@ -175,14 +181,18 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
   vkGetPhysicalDeviceQueueFamilyProperties(physical_, &qn, qf.data());
   bool found = false;
   for (uint32_t i = 0; i < qn; ++i) {
-    if ((qf[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) && (qf[i].queueFlags & VK_QUEUE_COMPUTE_BIT)) {
+    VkBool32 presents = VK_TRUE;
+    if (surface_) VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(physical_, i, surface_, &presents));
+    if ((qf[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) && (qf[i].queueFlags & VK_QUEUE_COMPUTE_BIT) && presents) {
       queueFamily_ = i;
       timestampValidBits_ = qf[i].timestampValidBits;
       found = true;
       break;
     }
   }
-  if (!found) throw Error(std::string("device ") + props_.deviceName + " has no graphics+compute queue");
+  if (!found)
+    throw Error(std::string("device ") + props_.deviceName + " has no graphics+compute queue" +
+                (surface_ ? " that presents to the window" : ""));
 
   uint32_t en = 0;
   vkEnumerateDeviceExtensionProperties(physical_, nullptr, &en, nullptr);
@@ -202,6 +212,11 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
   VkPhysicalDeviceVulkan11Features f11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES, &f12};
   VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f11};
   std::vector<const char*> deviceExts;
+  if (surface_) {
+    if (!hasExtension(exts, VK_KHR_SWAPCHAIN_EXTENSION_NAME))
+      throw Error(std::string("device ") + props_.deviceName + " lacks VK_KHR_swapchain");
+    deviceExts.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+  }
   void** tail = &f13.pNext;
   auto chainOptional = [&](const char* ext, auto& s) {
     if (!hasExtension(exts, ext)) return false;
@@ -291,6 +306,7 @@ Context::~Context() {
     vkDestroyCommandPool(device_, pool_, nullptr);
     vkDestroyDevice(device_, nullptr);
   }
+  if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);
   if (messenger_) {
     auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));

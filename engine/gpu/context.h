@@ -19,6 +19,13 @@ struct ContextOptions {
   std::string deviceSubstring;  // pick the first device whose name contains it;
                                 // empty: $STRATA_DEVICE, else the first 1.3 device
   bool printMessages = true;    // echo validation messages to stderr
+  /// Presenting to a window (strata-view): the instance extensions the window system
+  /// needs (glfwGetRequiredInstanceExtensions), and a callback that creates the window's
+  /// surface once the instance exists. With a surface, the device must have a graphics and
+  /// compute queue that presents to it, and VK_KHR_swapchain is enabled. Headless use
+  /// (the default) leaves both empty and enables no window extension.
+  std::vector<std::string> instanceExtensions;
+  std::function<VkSurfaceKHR(VkInstance)> createSurface;
 };
 
 /// Optional capabilities, detected on the physical device and enabled when present.
@@ -55,6 +62,8 @@ class Context {
   VkPhysicalDevice physicalDevice() const { return physical_; }
   VkDevice device() const { return device_; }
   VkQueue queue() const { return queue_; }
+  /// The surface made by ContextOptions::createSurface (VK_NULL_HANDLE when headless).
+  VkSurfaceKHR surface() const { return surface_; }
   uint32_t queueFamily() const { return queueFamily_; }
   const VkPhysicalDeviceProperties& properties() const { return props_; }
   const VkPhysicalDeviceLimits& limits() const { return props_.limits; }
@@ -86,6 +95,7 @@ class Context {
                                                   VkDebugUtilsMessageTypeFlagsEXT types,
                                                   const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
   VkInstance instance_ = VK_NULL_HANDLE;
+  VkSurfaceKHR surface_ = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;
   VkDevice device_ = VK_NULL_HANDLE;

@@ -32,11 +32,102 @@ VulkanPassContext& vulkan(graph::PassContext& ctx) {
 
 GraphExecutor::GraphExecutor(Context& ctx, graph::Graph& graph) : ctx_(ctx), graph_(graph) {
   descriptors_ = std::make_unique<DescriptorPool>(ctx, 512);
+  currentPool_ = descriptors_.get();
 }
 
 GraphExecutor::~GraphExecutor() {
+  // Pending frames still use the command buffers and the resources: wait for them.
+  for (Slot& s : slots_)
+    if (s.pending) vkWaitForFences(ctx_.device(), 1, &s.fence, VK_TRUE, UINT64_MAX);
+  for (Slot& s : slots_) {
+    vkDestroyFence(ctx_.device(), s.fence, nullptr);
+    vkFreeCommandBuffers(ctx_.device(), ctx_.commandPool(), 1, &s.cmd);
+  }
   if (fence_) vkDestroyFence(ctx_.device(), fence_, nullptr);
   if (cmd_) vkFreeCommandBuffers(ctx_.device(), ctx_.commandPool(), 1, &cmd_);
+}
+
+void GraphExecutor::bindExternal(graph::ImageHandle h, VkImage image, VkImageView view, VkImageAspectFlags aspect) {
+  if (!graph_.resource(h).imported) throw Error("bind: '" + graph_.resource(h).name + "' is not imported");
+  bound_[h.index] = Bound{image, view, aspect, VK_NULL_HANDLE};
+}
+
+VkCommandBuffer GraphExecutor::allocateCommandBuffer() {
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = ctx_.commandPool();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VK_CHECK(vkAllocateCommandBuffers(ctx_.device(), &ai, &cmd));
+  return cmd;
+}
+
+void GraphExecutor::createFrameSlots(uint32_t count) {
+  if (!slots_.empty()) throw Error("createFrameSlots: the executor already has frame slots");
+  if (!graph_.compiled()) graph_.compile();
+  slots_.resize(count);
+  for (Slot& s : slots_) {
+    s.cmd = allocateCommandBuffer();
+    VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &s.fence));
+    s.pool = std::make_unique<DescriptorPool>(ctx_, 512);
+    s.timestamps = std::make_unique<TimestampQueries>(ctx_, static_cast<uint32_t>(graph_.order().size()) + 1);
+  }
+}
+
+std::vector<PassTiming> GraphExecutor::waitSlot(uint32_t slot) {
+  Slot& s = slots_.at(slot);
+  std::vector<PassTiming> out;
+  if (!s.pending) return out;
+  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &s.fence, VK_TRUE, UINT64_MAX));
+  s.pending = false;
+  for (const auto& [name, ms] : s.timestamps->resultsMs()) out.push_back({name, ms});
+  return out;
+}
+
+void GraphExecutor::waitAllSlots() {
+  for (uint32_t i = 0; i < slots_.size(); ++i) waitSlot(i);
+}
+
+void GraphExecutor::recordSlot(uint32_t slot) {
+  Slot& s = slots_.at(slot);
+  waitSlot(slot);
+  allocate();
+  s.pool->reset();
+  currentPool_ = s.pool.get();
+  VK_CHECK(vkResetCommandBuffer(s.cmd, 0));
+  try {
+    recordCommands(s.cmd, *s.timestamps);
+  } catch (...) {
+    currentPool_ = descriptors_.get();
+    throw;
+  }
+  currentPool_ = descriptors_.get();
+  s.recorded = true;
+}
+
+void GraphExecutor::submitSlot(uint32_t slot, const SlotSync& sync) {
+  Slot& s = slots_.at(slot);
+  if (!s.recorded) throw Error("submitSlot: slot " + std::to_string(slot) + " was not recorded");
+  if (s.pending) throw Error("submitSlot: slot " + std::to_string(slot) + " is still pending");
+  VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  cbi.commandBuffer = s.cmd;
+  VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+  wait.semaphore = sync.wait;
+  wait.stageMask = sync.waitStages;
+  VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+  signal.semaphore = sync.signal;
+  signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  si.commandBufferInfoCount = 1;
+  si.pCommandBufferInfos = &cbi;
+  si.waitSemaphoreInfoCount = sync.wait ? 1 : 0;
+  si.pWaitSemaphoreInfos = &wait;
+  si.signalSemaphoreInfoCount = sync.signal ? 1 : 0;
+  si.pSignalSemaphoreInfos = &signal;
+  VK_CHECK(vkResetFences(ctx_.device(), 1, &s.fence));
+  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &si, s.fence));
+  s.pending = true;
 }
 
 void GraphExecutor::bind(graph::ImageHandle h, const Image& image) {
@@ -79,18 +170,14 @@ VkBuffer VulkanPassContext::buffer(graph::BufferHandle h) {
   return ex_.transientBuffer(h).handle();
 }
 
-void GraphExecutor::record() {
+void GraphExecutor::allocate() {
   if (!graph_.compiled()) graph_.compile();
+  if (allocated_) return;
   const auto& resources = graph_.resources();
-
   // Transient resources, created with exactly the usages their live accesses need.
   for (uint32_t r = 0; r < resources.size(); ++r) {
     const graph::Resource& res = resources[r];
-    if (!res.used) continue;
-    if (res.imported) {
-      if (!bound_.count(r)) throw Error("imported resource '" + res.name + "' is not bound to the executor");
-      continue;
-    }
+    if (!res.used || res.imported) continue;
     if (res.type == ResourceType::Image) {
       images_.emplace(
           r, Image(ctx_, {res.name, res.image.width, res.image.height, res.image.format, res.imageUsage}, &memory_));
@@ -101,29 +188,30 @@ void GraphExecutor::record() {
                  &memory_));
     }
   }
+  allocated_ = true;
+}
 
+void GraphExecutor::record() {
+  allocate();
   timestamps_ = std::make_unique<TimestampQueries>(ctx_, static_cast<uint32_t>(graph_.order().size()) + 1);
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = ctx_.commandPool();
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(ctx_.device(), &ai, &cmd_));
+  cmd_ = allocateCommandBuffer();
   VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &fence_));
+  recordCommands(cmd_, *timestamps_);
+}
 
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
-  timestamps_->reset(cmd_);
-  // The same commands are submitted frame after frame: order this frame after everything
-  // the previous submission did to any resource (its last accesses are not the ones the
-  // graph's first barriers assume for transient and imported resources).
-  fullMemoryBarrier(cmd_);
-  VulkanPassContext pctx(*this, cmd_);
-  for (uint32_t p : graph_.order()) {
-    const graph::Pass& pass = graph_.passes()[p];
+void GraphExecutor::recordCommands(VkCommandBuffer cmd, TimestampQueries& timestamps) {
+  const auto& resources = graph_.resources();
+  for (uint32_t r = 0; r < resources.size(); ++r) {
+    const graph::Resource& res = resources[r];
+    if ((res.used || res.finalAccess != graph::Access::Count) && res.imported && !bound_.count(r))
+      throw Error("imported resource '" + res.name + "' is not bound to the executor");
+  }
+  VulkanPassContext pctx(*this, cmd);
+  auto recordBarriers = [&](const std::vector<graph::Barrier>& barriers) {
     std::vector<VkImageMemoryBarrier2> imageBarriers;
     std::vector<VkBufferMemoryBarrier2> bufferBarriers;
-    for (const graph::Barrier& b : pass.barriers) {
+    for (const graph::Barrier& b : barriers) {
       const graph::Resource& res = resources[b.resource];
       if (res.type == ResourceType::Image) {
         VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
@@ -160,14 +248,28 @@ void GraphExecutor::record() {
       di.pImageMemoryBarriers = imageBarriers.data();
       di.bufferMemoryBarrierCount = static_cast<uint32_t>(bufferBarriers.size());
       di.pBufferMemoryBarriers = bufferBarriers.data();
-      vkCmdPipelineBarrier2(cmd_, &di);
+      vkCmdPipelineBarrier2(cmd, &di);
     }
+  };
+
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+  timestamps.reset(cmd);
+  // The same commands are submitted frame after frame: order this frame after everything
+  // the previous submission did to any resource (its last accesses are not the ones the
+  // graph's first barriers assume for transient and imported resources).
+  fullMemoryBarrier(cmd);
+  for (uint32_t p : graph_.order()) {
+    const graph::Pass& pass = graph_.passes()[p];
+    recordBarriers(pass.barriers);
     pctx.name_ = pass.name;
-    timestamps_->begin(cmd_, pass.name);
+    timestamps.begin(cmd, pass.name);
     pass.execute(pctx);
-    timestamps_->end(cmd_, pass.name);
+    timestamps.end(cmd, pass.name);
   }
-  VK_CHECK(vkEndCommandBuffer(cmd_));
+  // Released external images (a swapchain image to PRESENT_SRC).
+  recordBarriers(graph_.finalBarriers());
+  VK_CHECK(vkEndCommandBuffer(cmd));
 }
 
 std::vector<PassTiming> GraphExecutor::run() {

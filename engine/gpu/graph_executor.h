@@ -40,6 +40,36 @@ class GraphExecutor {
   /// Binds an imported resource to its backend object (before record()).
   void bind(graph::ImageHandle h, const Image& image);
   void bind(graph::BufferHandle h, const Buffer& buffer);
+  /// Binds an imported image to an object the engine does not own (a swapchain image). It
+  /// may be rebound between recordings of a frame slot (the image acquired for that frame).
+  void bindExternal(graph::ImageHandle h, VkImage image, VkImageView view,
+                    VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
+
+  /// Creates the transient resources (record() and recordSlot() do it when needed).
+  void allocate();
+
+  // ---- frames in flight --------------------------------------------------------------
+  // `count` frame slots, each with its own command buffer, fence, descriptor pool and
+  // timestamp queries, recorded anew for every frame with the bindings current then (an
+  // external image rebound to the frame's swapchain image). The slots share the graph's
+  // transient resources: every recording starts with a full barrier after everything
+  // submitted before it, so frames run one after the other on the queue while the host
+  // records the next; the graph's final barriers (Graph::releaseAs) end every recording.
+  void createFrameSlots(uint32_t count);
+  uint32_t frameSlotCount() const { return static_cast<uint32_t>(slots_.size()); }
+  /// Waits for the slot's last submission and returns its pass times (empty if none).
+  std::vector<PassTiming> waitSlot(uint32_t slot);
+  /// Records the slot's commands (waits for its last submission first).
+  void recordSlot(uint32_t slot);
+  struct SlotSync {
+    VkSemaphore wait = VK_NULL_HANDLE;  // e.g. the swapchain image's acquire semaphore
+    VkPipelineStageFlags2 waitStages = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    VkSemaphore signal = VK_NULL_HANDLE;  // e.g. the semaphore the present waits for
+  };
+  /// Submits the slot's recorded commands without waiting.
+  void submitSlot(uint32_t slot, const SlotSync& sync);
+  /// Waits for every slot.
+  void waitAllSlots();
 
   /// Compiles the graph if needed, allocates transient resources and records the commands.
   void record();
@@ -50,7 +80,7 @@ class GraphExecutor {
   VkDeviceSize transientBytes() const { return memory_.current(); }
   const Image& transientImage(graph::ImageHandle h) const;
   const Buffer& transientBuffer(graph::BufferHandle h) const;
-  DescriptorPool& descriptors() { return *descriptors_; }
+  DescriptorPool& descriptors() { return *currentPool_; }
   Context& context() { return ctx_; }
 
  private:
@@ -68,9 +98,21 @@ class GraphExecutor {
   };
   std::map<uint32_t, Bound> bound_;
   std::unique_ptr<DescriptorPool> descriptors_;
+  DescriptorPool* currentPool_ = nullptr;  // where execute callbacks allocate their sets
   std::unique_ptr<TimestampQueries> timestamps_;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
+  bool allocated_ = false;
+  struct Slot {
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    std::unique_ptr<DescriptorPool> pool;
+    std::unique_ptr<TimestampQueries> timestamps;
+    bool recorded = false, pending = false;
+  };
+  std::vector<Slot> slots_;
+  void recordCommands(VkCommandBuffer cmd, TimestampQueries& timestamps);
+  VkCommandBuffer allocateCommandBuffer();
 };
 
 /// The PassContext the executor hands to execute callbacks; gpu-specific extras on top.
@@ -84,7 +126,7 @@ class VulkanPassContext final : public graph::PassContext {
   const std::string& passName() const override { return name_; }
   Context& context() { return ex_.ctx_; }
   /// A descriptor set from the executor's pool (lives as long as the executor).
-  VkDescriptorSet allocateSet(const DescriptorSetLayout& layout) { return ex_.descriptors_->allocate(layout); }
+  VkDescriptorSet allocateSet(const DescriptorSetLayout& layout) { return ex_.currentPool_->allocate(layout); }
 
  private:
   friend class GraphExecutor;

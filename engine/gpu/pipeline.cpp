@@ -193,6 +193,8 @@ DescriptorPool::DescriptorPool(Context& ctx, uint32_t maxSets) : ctx_(ctx) {
 
 DescriptorPool::~DescriptorPool() { vkDestroyDescriptorPool(ctx_.device(), pool_, nullptr); }
 
+void DescriptorPool::reset() { VK_CHECK(vkResetDescriptorPool(ctx_.device(), pool_, 0)); }
+
 VkDescriptorSet DescriptorPool::allocate(const DescriptorSetLayout& layout) {
   VkDescriptorSetLayout l = layout.handle();
   VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};

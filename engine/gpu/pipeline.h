@@ -125,6 +125,8 @@ class DescriptorPool {
   DescriptorPool(const DescriptorPool&) = delete;
   DescriptorPool& operator=(const DescriptorPool&) = delete;
   VkDescriptorSet allocate(const DescriptorSetLayout& layout);
+  /// Frees every set allocated from the pool (none may be in use by pending commands).
+  void reset();
 
  private:
   Context& ctx_;

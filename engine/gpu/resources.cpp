@@ -1,5 +1,6 @@
 #include "gpu/resources.h"
 
+#include <atomic>
 #include <cstring>
 #include <utility>
 
@@ -8,6 +9,10 @@
 
 namespace strata::gpu {
 namespace {
+
+// Every live Buffer and Image of the process (see liveResources()).
+std::atomic<int64_t> gLiveBuffers{0}, gLiveImages{0};
+std::atomic<uint64_t> gLiveBytes{0};
 
 std::string mib(VkDeviceSize b) { return std::to_string(b / (1024.0 * 1024.0)).substr(0, 7) + " MiB"; }
 
@@ -56,6 +61,8 @@ Buffer::Buffer(Context& ctx, const BufferInfo& info, MemoryAccount* account)
     VK_CHECK(vkMapMemory(ctx.device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
   ctx.setName(VK_OBJECT_TYPE_BUFFER, reinterpret_cast<uint64_t>(buffer_), info.name);
   if (account_) account_->add(allocated_);
+  ++gLiveBuffers;
+  gLiveBytes += allocated_;
 }
 
 Buffer::~Buffer() { release(); }
@@ -63,7 +70,11 @@ Buffer::~Buffer() { release(); }
 void Buffer::release() {
   if (!ctx_) return;
   if (buffer_) vkDestroyBuffer(ctx_->device(), buffer_, nullptr);
-  if (memory_) vkFreeMemory(ctx_->device(), memory_, nullptr);
+  if (memory_) {
+    vkFreeMemory(ctx_->device(), memory_, nullptr);
+    --gLiveBuffers;
+    gLiveBytes -= allocated_;
+  }
   if (account_) account_->remove(allocated_);
   buffer_ = VK_NULL_HANDLE;
   memory_ = VK_NULL_HANDLE;
@@ -195,6 +206,8 @@ Image::Image(Context& ctx, const ImageInfo& info, MemoryAccount* account)
   VK_CHECK(vkCreateImageView(ctx.device(), &vci, nullptr, &view_));
   ctx.setName(VK_OBJECT_TYPE_IMAGE, reinterpret_cast<uint64_t>(image_), info.name);
   if (account_) account_->add(allocated_);
+  ++gLiveImages;
+  gLiveBytes += allocated_;
 }
 
 Image::~Image() { release(); }
@@ -203,7 +216,11 @@ void Image::release() {
   if (!ctx_) return;
   if (view_) vkDestroyImageView(ctx_->device(), view_, nullptr);
   if (image_) vkDestroyImage(ctx_->device(), image_, nullptr);
-  if (memory_) vkFreeMemory(ctx_->device(), memory_, nullptr);
+  if (memory_) {
+    vkFreeMemory(ctx_->device(), memory_, nullptr);
+    --gLiveImages;
+    gLiveBytes -= allocated_;
+  }
   if (account_) account_->remove(allocated_);
   view_ = VK_NULL_HANDLE;
   image_ = VK_NULL_HANDLE;
@@ -229,5 +246,7 @@ Image& Image::operator=(Image&& o) noexcept {
   }
   return *this;
 }
+
+LiveResources liveResources() { return {gLiveBuffers.load(), gLiveImages.load(), gLiveBytes.load()}; }
 
 }  // namespace strata::gpu

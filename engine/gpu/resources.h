@@ -118,6 +118,17 @@ class Image {
   VkDeviceSize allocated_ = 0;
 };
 
+/// Buffers and images alive in the process and the device memory bound to them (every
+/// Buffer and Image counts, accounted or not): a leak check for code that frees a method's
+/// resources and builds another (strata-view's method switch).
+struct LiveResources {
+  int64_t buffers = 0;
+  int64_t images = 0;
+  uint64_t bytes = 0;
+  friend bool operator==(const LiveResources&, const LiveResources&) = default;
+};
+LiveResources liveResources();
+
 bool isDepthFormat(VkFormat f);
 /// Bytes per texel of the colour formats the engine uses (throws for others).
 uint32_t texelSize(VkFormat f);

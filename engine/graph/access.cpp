@@ -64,6 +64,8 @@ constexpr std::array<AccessInfo, static_cast<size_t>(Access::Count)> kTable{{
          VK_ACCESS_2_CONDITIONAL_RENDERING_READ_BIT_EXT,
      kGeneral, true, VK_IMAGE_USAGE_STORAGE_BIT,
      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT},
+    // The release of a swapchain image: its semaphore signal (all commands) follows the barrier.
+    {"present", VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, false, 0, 0},
 }};
 static_assert(!kTable.back().name.empty(), "every Access kind needs its row in kTable");
 

@@ -33,6 +33,7 @@ enum class Access : uint8_t {
   HostRead,                       // a host-visible buffer read on the CPU after the graph ran
   ColorAttachmentStorageGeneral,  // rendered to and read as a storage image in one pass (GENERAL)
   StoragePredicateCompute,        // storage read-write in compute and a conditional-rendering predicate
+  Present,                        // handed to the presentation engine (PRESENT_SRC_KHR); final access only
   Count
 };
 

@@ -46,6 +46,16 @@ BufferHandle Graph::importBuffer(const std::string& name, const BufferDesc& desc
   return h;
 }
 
+void Graph::releaseAs(ImageHandle h, Access a) {
+  Resource& r = resources_.at(h.index);
+  if (r.type != ResourceType::Image || !r.imported)
+    throw Error("render graph: releaseAs('" + r.name + "'): only an imported image can be released");
+  if (a >= Access::Count) throw Error("render graph: releaseAs('" + r.name + "'): no such access");
+  compiled_ = false;
+  r.finalAccess = a;
+  r.output = true;
+}
+
 uint32_t Graph::beginPass(const std::string& name) {
   compiled_ = false;
   for (const Pass& p : passes_)
@@ -221,7 +231,10 @@ void Graph::compile() {
     res.used = false;
     res.imageUsage = 0;
     res.bufferUsage = 0;
-    if (res.imported && !res.importState.undefined) {
+    if (res.imported && res.importState.undefined) {
+      // Contents discarded, but an external wait (acquire) may cover some stages: chain to it.
+      state[r].writeStages = res.importState.externalStages;
+    } else if (res.imported) {
       const AccessInfo& info = accessInfo(res.importState.lastAccess);
       if (info.writes) {
         state[r].writeStages = info.stages;
@@ -287,6 +300,24 @@ void Graph::compile() {
       }
       if (image) s.layout = newLayout;
     }
+  }
+
+  // 5. Releases: each released image goes from its last state to the layout and the access
+  // of its final access kind (after every pass; the previous accesses are the source scope).
+  finalBarriers_.clear();
+  for (uint32_t r = 0; r < resources_.size(); ++r) {
+    const Resource& res = resources_[r];
+    if (res.finalAccess == Access::Count) continue;
+    const AccessInfo& info = accessInfo(res.finalAccess);
+    const SyncState& s = state[r];
+    Barrier b{r, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, info.stages, info.access, s.layout, info.layout};
+    if (s.readStages != VK_PIPELINE_STAGE_2_NONE) {
+      b.srcStages = s.readStages;  // the reads were ordered after the last write
+    } else {
+      b.srcStages = s.writeStages;
+      b.srcAccess = s.writeAccess;
+    }
+    if (b.oldLayout != b.newLayout || b.srcStages != VK_PIPELINE_STAGE_2_NONE) finalBarriers_.push_back(b);
   }
   compiled_ = true;
 }

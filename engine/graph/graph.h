@@ -46,6 +46,9 @@ struct BufferDesc {
 struct ImportState {
   Access lastAccess = Access::TransferDst;
   bool undefined = true;  // contents may be discarded (layout UNDEFINED)
+  /// With `undefined`: the stages an external wait already covers (a swapchain image's
+  /// acquire semaphore, waited at these stages), so the first barrier chains to that wait.
+  VkPipelineStageFlags2 externalStages = VK_PIPELINE_STAGE_2_NONE;
 };
 
 struct Resource {
@@ -56,6 +59,9 @@ struct Resource {
   bool imported = false;
   bool output = false;
   ImportState importState;
+  /// Imported images only: the access the image is released to after the last pass
+  /// (Access::Count: none, the image stays as the last pass left it).
+  Access finalAccess = Access::Count;
   // Filled by compile(): usage flags from every live access, and whether any live pass uses it.
   VkImageUsageFlags imageUsage = 0;
   VkBufferUsageFlags bufferUsage = 0;
@@ -122,6 +128,12 @@ class Graph {
   /// A resource whose final contents are wanted (readback, present): a culling root.
   void markOutput(ImageHandle h) { resources_.at(h.index).output = true; }
   void markOutput(BufferHandle h) { resources_.at(h.index).output = true; }
+  /// An external image (imported, e.g. a swapchain image): after the last pass it is
+  /// transitioned to the layout of `a` and made available to `a` (Access::Present for a
+  /// swapchain image); also a culling root. Throws strata::Error for a transient image.
+  void releaseAs(ImageHandle h, Access a);
+  /// The barriers compile() derived to record after the last pass (one per released image).
+  const std::vector<Barrier>& finalBarriers() const { return finalBarriers_; }
 
   /// Adds a pass. `setup(builder, data)` declares accesses and fills the pass's data;
   /// `execute(data, ctx)` records commands, reading the handles kept in data.
@@ -160,6 +172,7 @@ class Graph {
   std::vector<Resource> resources_;
   std::vector<Pass> passes_;
   std::vector<uint32_t> order_;
+  std::vector<Barrier> finalBarriers_;
   bool compiled_ = false;
 };
 

@@ -27,6 +27,13 @@ struct FrameUniformsCpu {
   glm::vec4 viewport;
 };
 
+FrameUniformsCpu frameUniforms(const Camera& camera, uint32_t width, uint32_t height) {
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  return {camera.projection(aspect) * camera.view(), glm::vec4(camera.eye, 1.0f),
+          glm::vec4(static_cast<float>(width), static_cast<float>(height), 1.0f / static_cast<float>(width),
+                    1.0f / static_cast<float>(height))};
+}
+
 }  // namespace
 
 SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32_t height,
@@ -92,11 +99,8 @@ SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32
   }
   triangles_ = primitiveBase;
 
-  const float aspect = static_cast<float>(width) / static_cast<float>(height);
-  viewProj_ = scene.camera.projection(aspect) * scene.camera.view();
-  FrameUniformsCpu fu{viewProj_, glm::vec4(scene.camera.eye, 1.0f),
-                      glm::vec4(static_cast<float>(width), static_cast<float>(height), 1.0f / static_cast<float>(width),
-                                1.0f / static_cast<float>(height))};
+  const FrameUniformsCpu fu = frameUniforms(scene.camera, width, height);
+  viewProj_ = fu.viewProj;
 
   using gpu::BufferInfo;
   vertices_ = gpu::Buffer(ctx,
@@ -116,6 +120,17 @@ SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32
   frame_ = gpu::Buffer(ctx, BufferInfo{"scene.frame", sizeof(FrameUniformsCpu), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT},
                        &memory_);
   frame_.upload(&fu, sizeof(fu));
+}
+
+void SceneGpu::setCamera(const Camera& camera) {
+  const FrameUniformsCpu fu = frameUniforms(camera, width_, height_);
+  viewProj_ = fu.viewProj;
+  frame_.upload(&fu, sizeof(fu));
+}
+
+void SceneGpu::recordCameraUpdate(VkCommandBuffer cmd, const Camera& camera) const {
+  const FrameUniformsCpu fu = frameUniforms(camera, width_, height_);
+  vkCmdUpdateBuffer(cmd, frame_.handle(), 0, sizeof(fu), &fu);
 }
 
 void SceneGpu::updateMeshVertices(uint32_t mesh, const std::vector<float>& positionNormal) {

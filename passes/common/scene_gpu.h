@@ -76,6 +76,15 @@ class SceneGpu {
   /// between runs of a graph (a staging copy that has finished when this returns).
   void updateMeshVertices(uint32_t mesh, const std::vector<float>& positionNormal);
 
+  /// Replaces the camera (frame uniforms and viewProj()) from the host: a staging upload
+  /// finished when this returns; no graph that reads the uniforms may be in flight.
+  void setCamera(const Camera& camera);
+  /// Records a transfer that rewrites the frame uniforms for `camera` at this size, as the
+  /// constructor computes them for the scene's camera: for a pass that declares a
+  /// TransferDst write of Handles::frame (strata-view's camera, recorded every frame).
+  /// viewProj() keeps the camera of the constructor or the last setCamera().
+  void recordCameraUpdate(VkCommandBuffer cmd, const Camera& camera) const;
+
   static constexpr uint32_t kVertexStride = 24;  // vec3 position, vec3 normal
 
  private:

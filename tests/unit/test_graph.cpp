@@ -364,3 +364,86 @@ TEST(Graph, NoDeviceBackendRunsOnlyLivePassesInOrder) {
   EXPECT_EQ(ran, (std::vector<std::string>{"draw"}));
   EXPECT_EQ(calls, (std::vector<std::string>{"draw"}));
 }
+
+// An external image (a swapchain image): imported with discarded contents behind an acquire
+// wait, written by a copy, drawn over, then released to the presentation engine.
+TEST(Graph, ExternalImageChainsToItsAcquireWaitAndIsReleasedAfterTheLastPass) {
+  Graph g;
+  ImageHandle color = g.createImage("color", kColor);
+  ImageHandle swap =
+      g.importImage("swapchain", kColor, ImportState{Access::TransferDst, true, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT});
+  g.releaseAs(swap, Access::Present);
+  g.addPass<Empty>(
+      "draw", [&](PassBuilder& b, Empty&) { b.write(color, Access::ColorAttachmentWrite); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "blit",
+      [&](PassBuilder& b, Empty&) {
+        b.read(color, Access::TransferSrc);
+        b.write(swap, Access::TransferDst);
+      },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "ui", [&](PassBuilder& b, Empty&) { b.write(swap, Access::ColorAttachmentReadWrite); },
+      [](const Empty&, PassContext&) {});
+  g.compile();
+  EXPECT_EQ(orderNames(g), (std::vector<std::string>{"draw", "blit", "ui"}));
+
+  const Barrier* first = barrierFor(g, "blit", swap.index);
+  ASSERT_NE(first, nullptr);
+  EXPECT_EQ(first->oldLayout, VK_IMAGE_LAYOUT_UNDEFINED);
+  EXPECT_EQ(first->newLayout, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+  EXPECT_EQ(first->srcStages, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);  // chained to the acquire wait
+  EXPECT_EQ(first->srcAccess, VK_ACCESS_2_NONE);
+  const Barrier* second = barrierFor(g, "ui", swap.index);
+  ASSERT_NE(second, nullptr);
+  EXPECT_EQ(second->oldLayout, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+  EXPECT_EQ(second->newLayout, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+  EXPECT_EQ(second->srcAccess, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+
+  ASSERT_EQ(g.finalBarriers().size(), 1u);
+  const Barrier& release = g.finalBarriers()[0];
+  EXPECT_EQ(release.resource, swap.index);
+  EXPECT_EQ(release.oldLayout, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+  EXPECT_EQ(release.newLayout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
+  EXPECT_EQ(release.srcStages, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT);
+  EXPECT_EQ(release.srcAccess, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT);
+  EXPECT_EQ(g.resource(swap).imageUsage, VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
+}
+
+TEST(Graph, ReleaseAfterReadsWaitsForTheReadsAndOnlyImportedImagesRelease) {
+  Graph g;
+  ImageHandle color = g.createImage("color", kColor);
+  EXPECT_THROW(g.releaseAs(color, Access::Present), strata::Error);
+  ImageHandle ext = g.importImage("external", kColor, ImportState{Access::ColorAttachmentWrite, false});
+  BufferHandle host = g.importBuffer("readback", {64 * 64 * 4});
+  g.releaseAs(ext, Access::SampledFragment);  // e.g. handed to another renderer that samples it
+  g.addPass<Empty>(
+      "copy",
+      [&](PassBuilder& b, Empty&) {
+        b.read(ext, Access::TransferSrc);
+        b.write(host, Access::TransferDst);
+      },
+      [](const Empty&, PassContext&) {});
+  g.compile();
+  const Barrier* in = barrierFor(g, "copy", ext.index);
+  ASSERT_NE(in, nullptr);
+  EXPECT_EQ(in->oldLayout, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);  // kept from the import state
+  EXPECT_EQ(in->srcStages, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT);
+  ASSERT_EQ(g.finalBarriers().size(), 1u);
+  const Barrier& out = g.finalBarriers()[0];
+  EXPECT_EQ(out.oldLayout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+  EXPECT_EQ(out.newLayout, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  EXPECT_EQ(out.srcStages, VK_PIPELINE_STAGE_2_COPY_BIT);  // after the read: execution only
+  EXPECT_EQ(out.srcAccess, VK_ACCESS_2_NONE);
+  EXPECT_EQ(out.dstStages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
+
+  // A released image nothing touches still gets its release (and keeps the graph a root).
+  Graph idle;
+  ImageHandle swap = idle.importImage("swapchain", kColor, ImportState{Access::TransferDst, true});
+  idle.releaseAs(swap, Access::Present);
+  idle.compile();
+  ASSERT_EQ(idle.finalBarriers().size(), 1u);
+  EXPECT_EQ(idle.finalBarriers()[0].oldLayout, VK_IMAGE_LAYOUT_UNDEFINED);
+  EXPECT_EQ(idle.finalBarriers()[0].newLayout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
+}

@@ -16,6 +16,7 @@
 #include "charts.h"
 #include "common/fragment_capture.h"
 #include "core/error.h"
+#include "scene/camera_spec.h"
 
 namespace {
 
@@ -23,6 +24,7 @@ using strata::InputError;
 
 struct Args {
   std::string scene = "builtin:default";
+  std::string camera;  // --camera SPEC (scene/camera_spec.h): overrides the scene's camera
   std::vector<std::string> methods{"zbuffer"};
   uint32_t width = 1024, height = 768;
   uint32_t frames = 5, warmup = 1;
@@ -35,6 +37,8 @@ void usage() {
   std::printf(
       "usage: vkbench [options]\n"
       "  --scene FILE|builtin:NAME  scene file (JSON) or a built-in scene (default: builtin:default)\n"
+      "  --camera SPEC              eye=x,y,z;target=x,y,z;up=x,y,z;fovy=D;near=N;far=F replaces the\n"
+      "                             scene's camera (fields left out keep it; strata-view --camera-out)\n"
       "  --methods a,b,...          methods to compare (default: zbuffer; --list shows all)\n"
       "  --size WxH                 viewport (default 1024x768)\n"
       "  --frames N                 measured frames, median reported (default 5)\n"
@@ -90,6 +94,8 @@ Args parseArgs(int argc, char** argv) {
       std::exit(0);
     } else if (o == "--scene")
       a.scene = value(i);
+    else if (o == "--camera")
+      a.camera = value(i);
     else if (o == "--methods") {
       a.methods.clear();
       std::stringstream ss(value(i));
@@ -502,9 +508,12 @@ int run(int argc, char** argv) {
   const bool builtin = a.scene.rfind("builtin:", 0) == 0;
   auto loadSceneFor = [&](uint32_t w, uint32_t h, const std::string& key, const std::string& value) {
     const float aspect = static_cast<float>(w) / static_cast<float>(h);
-    if (!builtin) return strata::loadScene(a.scene);
-    const std::string spec = a.scene.substr(8);
-    return strata::builtinScene(key.empty() ? spec : withParam(spec, key, value), aspect);
+    strata::Scene s =
+        !builtin
+            ? strata::loadScene(a.scene)
+            : strata::builtinScene(key.empty() ? a.scene.substr(8) : withParam(a.scene.substr(8), key, value), aspect);
+    if (!a.camera.empty()) s.camera = strata::parseCameraSpec(a.camera, "--camera", s.camera);
+    return s;
   };
   const strata::Scene scene = loadSceneFor(a.width, a.height, "", "");
   const char* threads = std::getenv("LP_NUM_THREADS");

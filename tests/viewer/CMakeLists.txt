@@ -1,0 +1,18 @@
+# strata-view tests (label viewer). The GPU-free part (camera control, script, camera spec)
+# runs everywhere; the window tests run under xvfb-run -a with lavapipe and are skipped with
+# a message when xvfb-run is missing.
+add_executable(strata_viewer_unit_tests test_view_core.cpp)
+target_link_libraries(strata_viewer_unit_tests PRIVATE strata_view_core GTest::gtest_main)
+gtest_discover_tests(strata_viewer_unit_tests PROPERTIES LABELS "unit;viewer" DISCOVERY_TIMEOUT 60)
+
+find_program(XVFB_RUN xvfb-run)
+foreach(mode match switch lifecycle)
+  add_test(NAME viewer_${mode}
+    COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DVIEWER=$<TARGET_FILE:strata-view> -DVKBENCH=$<TARGET_FILE:vkbench>
+            -DXVFB_RUN=${XVFB_RUN} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${mode}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.cmake)
+  set_tests_properties(viewer_${mode} PROPERTIES LABELS "viewer;gpu" TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "SKIP: "
+    FAIL_REGULAR_EXPRESSION "\\[vulkan (warning|error)\\];strata-view: leak"
+    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
+endforeach()

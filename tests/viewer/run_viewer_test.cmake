@@ -1,0 +1,79 @@
+# Runs one strata-view test under a virtual X server (xvfb-run -a) with lavapipe:
+#   cmake -DMODE=match|switch|lifecycle -DVIEWER=... -DVKBENCH=... -DXVFB_RUN=... -DSRC=... -DOUT=... -P this
+# match: the screenshot after a scripted camera move and method switch equals, byte for byte,
+#        the PNG vkbench --png renders offscreen for the camera the viewer ends on.
+# switch: methods and effects switched at runtime, validation on, no leak (the viewer fails
+#         on either) and the previous methods' resources counted as freed.
+# lifecycle: resize to 1x1 and back, minimise and restore, close with a frame in flight.
+if(NOT XVFB_RUN)
+  message("SKIP: xvfb-run is not installed (Debian: xvfb, xauth; tools/setup/deps.sh installs them)")
+  return()
+endif()
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+
+function(run_checked what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message("${what}: exit ${rc}\n${out}${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (exit ${rc})")
+  endif()
+  set(LAST_OUTPUT "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+set(XVFB ${XVFB_RUN} -a -s "-screen 0 1024x768x24")
+set(SIZE 160x120)
+set(SCENE builtin:threecubes)
+
+if(MODE STREQUAL "match")
+  run_checked("strata-view" ${XVFB} ${VIEWER} ${SCENE} --size ${SIZE} --methods zbuffer --validation --no-accuracy
+              --script ${SRC}/orbit_script.txt --screenshot ${OUT}/view.png --camera-out ${OUT}/camera.txt)
+  file(READ ${OUT}/camera.txt camera)
+  string(STRIP "${camera}" camera)
+  message("camera: ${camera}")
+  run_checked("vkbench" ${VKBENCH} --scene ${SCENE} --size ${SIZE} --methods ab_linked --camera "${camera}"
+              --png ${OUT}/vkbench --frames 1 --warmup 0 --no-accuracy --validation)
+  run_checked("vkbench (scene camera)" ${VKBENCH} --scene ${SCENE} --size ${SIZE} --methods ab_linked
+              --png ${OUT}/unmoved --frames 1 --warmup 0 --no-accuracy --validation)
+  file(GLOB offscreen ${OUT}/vkbench/*_ab_linked.png)
+  file(GLOB unmoved ${OUT}/unmoved/*_ab_linked.png)
+  if(NOT offscreen OR NOT unmoved)
+    message(FATAL_ERROR "vkbench wrote no *_ab_linked.png")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/view.png ${offscreen} RESULT_VARIABLE differ)
+  if(differ)
+    message(FATAL_ERROR "the viewer's screenshot ${OUT}/view.png differs from vkbench's ${offscreen}")
+  endif()
+  # The camera move matters: the scene's own camera gives another image.
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/view.png ${unmoved} RESULT_VARIABLE moved)
+  if(NOT moved)
+    message(FATAL_ERROR "the scripted camera move left the frame unchanged")
+  endif()
+  message("screenshot equals vkbench's frame for the same camera and method")
+elseif(MODE STREQUAL "switch")
+  run_checked("strata-view" ${XVFB} ${VIEWER} ${SCENE} --size ${SIZE} --methods ab_linked --validation --stats
+              --script ${SRC}/switch_script.txt)
+  # Every switch released the previous method's buffers and images (counted, not assumed).
+  foreach(m ab_linked zbuffer ab_fixed ab_prefix kplus_array f2b sbuffer)
+    if(NOT LAST_OUTPUT MATCHES "released ${m}: [1-9][0-9]* buffers, [0-9]+ images, [1-9][0-9]* B freed")
+      message(FATAL_ERROR "no release of ${m}'s resources was counted")
+    endif()
+  endforeach()
+  if(LAST_OUTPUT MATCHES "leak")
+    message(FATAL_ERROR "a leak was reported")
+  endif()
+elseif(MODE STREQUAL "lifecycle")
+  run_checked("strata-view" ${XVFB} ${VIEWER} ${SCENE} --size ${SIZE} --methods ab_fixed --validation
+              --script ${SRC}/lifecycle_script.txt)
+  if(NOT LAST_OUTPUT MATCHES "swapchain 1x1")
+    message(FATAL_ERROR "the swapchain was never 1x1")
+  endif()
+  if(NOT LAST_OUTPUT MATCHES "swapchain 200x150")
+    message(FATAL_ERROR "the swapchain did not come back to 200x150")
+  endif()
+  if(NOT LAST_OUTPUT MATCHES "window closed")
+    message(FATAL_ERROR "the window did not close mid-run")
+  endif()
+else()
+  message(FATAL_ERROR "unknown MODE '${MODE}'")
+endif()

@@ -1,0 +1,1001 @@
+// strata-view: an interactive viewer over the library. A GLFW window, a Vulkan surface and a
+// FIFO swapchain; every frame the render graph of the chosen method draws the scene, a blit
+// pass copies its colour image into the swapchain image (imported into the graph as an
+// external image, released to PRESENT_SRC by the graph's final barrier), and two frames are
+// in flight (GraphExecutor frame slots, fences, acquire and present semaphores). Keys pick the
+// method (from the registry), its parameters and the effect (from the effect-name table);
+// the mouse turns the camera; an animation plays through the GPU skinning pass. The window
+// title is the overlay: per-pass GPU times, memory held, fragments and Rh.
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../anim/fit_setup.h"
+#include "anim/fitting.h"
+#include "anim/mesh_animation.h"
+#include "anim/skinning.h"
+#include "common/fragment_capture.h"
+#include "core/error.h"
+#include "gpu/graph_executor.h"
+#include "gpu/vk_check.h"
+#include "image/image.h"
+#include "method.h"
+#include "orbit.h"
+#include "reference/reference.h"
+#include "scene/camera_spec.h"
+#include "scene/scene.h"
+#include "script.h"
+#include "skinning/skinning_pass.h"
+#include "swapchain.h"
+
+namespace strata::view {
+namespace {
+
+constexpr uint32_t kFramesInFlight = 2;
+constexpr const char* kCmd = "strata-view";
+
+struct Options {
+  std::string scene = "builtin:default";
+  tools::FitSetup fit;
+  bool anim = false;
+  uint32_t width = 800, height = 600;
+  std::vector<std::string> methods;  // cycled with M; empty: every method the device runs
+  passes::MethodParams params;
+  std::string screenshot, script, cameraOut, camera, device;
+  std::vector<ScriptCommand> scriptCommands;
+  uint32_t frames = 0;
+  bool validation = false, stats = false, accuracy = true;
+};
+
+void usage() {
+  std::printf(
+      "usage: strata-view SCENE|builtin:NAME|--anim DIR [options]\n"
+      "  SCENE                   a scene file (JSON, assets/scenes/README.md) or builtin:NAME\n"
+      "  --anim DIR [fit options] a mesh animation, fitted as strata-anim skin does (--bones N,\n"
+      "                          --model lbs|dqs, --method rest; default --bones 10 --model lbs\n"
+      "                          --method rest) and played by the GPU skinning pass\n"
+      "  --methods a,b,...       the methods M cycles through, the first shown (default: all the\n"
+      "                          device runs, from the method registry; vkbench --list)\n"
+      "  --effect E              oit, layer:N, heat:N, coplanar (the effect-name table)\n"
+      "  --k K --slots N --counters S --pool N --max-passes N --coplanar-slots N --max-resolve N\n"
+      "  --size WxH              window size (default 800x600)\n"
+      "  --camera SPEC           eye=x,y,z;target=x,y,z;... replaces the scene's camera\n"
+      "  --camera-out FILE       write the final camera there (for vkbench --camera)\n"
+      "  --script FILE           replay camera and key events (tools/view/script.h)\n"
+      "  --screenshot FILE       save the last swapchain image as PNG and exit after --frames N\n"
+      "  --frames N              frames to render before exiting (after the script)\n"
+      "  --no-accuracy           no exact reference (the overlay then shows no Rh)\n"
+      "  --stats                 print the overlay line to stdout whenever it is refreshed\n"
+      "  --validation            Khronos validation layer (any message makes the exit code 1)\n"
+      "  --device SUBSTRING      pick the Vulkan device by name\n"
+      "keys: M / shift+M next / previous method, E / shift+E effect, [ ] layer or heat scale,\n"
+      "  K S C O P (shift: halve) k, slots, counters, pool, max passes (doubled), space play /\n"
+      "  pause, right / left step the animation, R reset camera, A accuracy on/off, Esc quit;\n"
+      "mouse: left drag orbit, right or middle drag pan, wheel zoom\n");
+}
+
+uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, uint32_t hi) {
+  char* end = nullptr;
+  const unsigned long long x = std::strtoull(v.c_str(), &end, 10);
+  if (v.empty() || *end || v[0] == '-' || x < lo || x > hi)
+    throw InputError(opt,
+                     "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + v + "'");
+  return static_cast<uint32_t>(x);
+}
+
+void setEffect(passes::MethodParams& p, const std::string& spec) {
+  const size_t colon = spec.find(':');
+  const std::string name = spec.substr(0, colon);
+  passes::effectFromName(name);  // unknown effects fail here, naming the known ones
+  p.effect = name;
+  if (colon != std::string::npos)
+    p.layer = parseCount("--effect " + name, spec.substr(colon + 1), 0, 1u << 20);
+  else if (name == "heat")
+    p.layer = 8;
+  else
+    p.layer = 0;
+}
+
+Options parseArgs(int argc, char** argv) {
+  Options o;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  bool sceneSet = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw InputError(a, "needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      usage();
+      std::exit(0);
+    } else if (a == "--anim") {
+      o.anim = true;
+      o.fit.dir = value();
+    } else if (o.anim && a != "--size" && tools::parseFitOption(kCmd, args, i, o.fit)) {
+      continue;
+    } else if (a == "--methods") {
+      std::stringstream ss(value());
+      for (std::string m; std::getline(ss, m, ',');)
+        if (!m.empty()) o.methods.push_back(passes::findMethod(m).name);
+      if (o.methods.empty()) throw InputError("--methods", "no method named");
+    } else if (a == "--effect")
+      setEffect(o.params, value());
+    else if (a == "--k")
+      o.params.k = parseCount(a, value(), 1, 1024);
+    else if (a == "--slots")
+      o.params.slots = parseCount(a, value(), 1, 4096);
+    else if (a == "--counters")
+      o.params.counters = parseCount(a, value(), 1, 4096);
+    else if (a == "--pool")
+      o.params.poolPerPixel = parseCount(a, value(), 1, 4096);
+    else if (a == "--max-passes")
+      o.params.maxPasses = parseCount(a, value(), 1, 4096);
+    else if (a == "--coplanar-slots")
+      o.params.coplanarSlots = parseCount(a, value(), 1, 64);
+    else if (a == "--max-resolve")
+      o.params.maxResolve = parseCount(a, value(), 1, 1u << 16);
+    else if (a == "--size") {
+      const std::string v = value();
+      const size_t x = v.find('x');
+      if (x == std::string::npos) throw InputError("--size", "expected WxH, got '" + v + "'");
+      o.width = parseCount("--size", v.substr(0, x), 1, 16384);
+      o.height = parseCount("--size", v.substr(x + 1), 1, 16384);
+    } else if (a == "--camera")
+      o.camera = value();
+    else if (a == "--camera-out")
+      o.cameraOut = value();
+    else if (a == "--script")
+      o.script = value();
+    else if (a == "--screenshot")
+      o.screenshot = value();
+    else if (a == "--frames")
+      o.frames = parseCount(a, value(), 1, 1000000);
+    else if (a == "--validation")
+      o.validation = true;
+    else if (a == "--stats")
+      o.stats = true;
+    else if (a == "--no-accuracy")
+      o.accuracy = false;
+    else if (a == "--device")
+      o.device = value();
+    else if (!a.empty() && a[0] == '-')
+      throw InputError(a, "unknown option (strata-view --help lists them)");
+    else if (sceneSet)
+      throw InputError(a, "a second scene (one SCENE, builtin:NAME or --anim DIR)");
+    else {
+      o.scene = a;
+      sceneSet = true;
+    }
+  }
+  if (o.anim && sceneSet) throw InputError("--anim", "give a scene or --anim DIR, not both");
+  if (o.anim) {
+    if (!o.fit.methodSet) o.fit.methodSet = true;  // rest-pose fit (FitOptions default)
+    if (!o.fit.modelSet) o.fit.modelSet = true;    // LBS (FitOptions default)
+    if (o.fit.bones == 0 && o.fit.segFile.empty() && o.fit.weightsSource == "segments") o.fit.bones = 10;
+    tools::checkFitSetup(kCmd, o.fit);
+    if (o.fit.fo.method == anim::FitMethod::PoseToPose)
+      throw InputError(kCmd,
+                       "--method p2p: pose-to-pose fits skin the previous frame in place, which a paused or "
+                       "stepped-back view would apply twice; strata-view plays rest-pose fits (--method rest)");
+  }
+  if (!o.screenshot.empty() && o.frames == 0) o.frames = 1;
+  if (!o.script.empty()) o.scriptCommands = loadScript(o.script);  // bad scripts fail before a window opens
+  return o;
+}
+
+/// The image effects of the effect-name table (passes/common/fragment_capture.h): every
+/// Effect whose name effectFromName accepts, so an effect added there appears here.
+std::vector<std::string> imageEffects() {
+  std::vector<std::string> out;
+  for (int e = 0; e < 64; ++e) {
+    const std::string name = passes::effectName(static_cast<passes::Effect>(e));
+    if (name == "?") continue;
+    try {
+      passes::effectFromName(name);
+      out.push_back(name);
+    } catch (const InputError&) {
+    }
+  }
+  return out;
+}
+
+std::vector<float> flatten(const Eigen::Matrix3Xd& v) {
+  std::vector<float> out;
+  out.reserve(3 * static_cast<size_t>(v.cols()));
+  for (Eigen::Index i = 0; i < v.cols(); ++i)
+    for (int k = 0; k < 3; ++k) out.push_back(static_cast<float>(v(k, i)));
+  return out;
+}
+
+std::string mib(uint64_t bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return buf;
+}
+
+std::string liveText(const gpu::LiveResources& l) {
+  return std::to_string(l.buffers) + " buffers, " + std::to_string(l.images) + " images, " + std::to_string(l.bytes) +
+         " B";
+}
+
+class Viewer {
+ public:
+  explicit Viewer(const Options& o);
+  ~Viewer();
+  int run();
+
+  // Input handlers: GLFW callbacks and the script both land here.
+  void onDrag(int button, double dx, double dy);
+  void onScroll(double steps);
+  void onKey(int key, bool shift);
+  void onFramebufferSize(int w, int h);
+  void onIconify(bool iconified);
+
+ private:
+  struct Renderer {
+    std::unique_ptr<passes::Method> method;
+    std::unique_ptr<graph::Graph> graph;
+    std::unique_ptr<gpu::GraphExecutor> ex;
+    graph::ImageHandle swap;
+    graph::BufferHandle readbackHandle;
+    std::unique_ptr<gpu::Buffer> readback;
+    passes::FragmentCapture* capture = nullptr;
+  };
+  void setupScene();
+  void createSwapchain();
+  void destroyRenderer();
+  bool buildRenderer();
+  void rebuild();
+  void recreateSwapchain();
+  bool renderFrame();
+  bool stepScript();
+  void applyScript(const ScriptCommand& c);
+  void refreshOverlay(bool force);
+  void setMethod(const std::string& name);
+  void setAnimFrame(uint32_t t);
+  void saveScreenshot();
+  bool supported(const std::string& method) const;
+
+  Options opt_;
+  GLFWwindow* window_ = nullptr;
+  std::unique_ptr<gpu::Context> ctx_;
+  Scene scene_;
+  std::unique_ptr<Orbit> orbit_;
+  // Animation (--anim): the fitted rest pose skinned on the GPU every frame.
+  std::unique_ptr<passes::SkinningInput> skinInput_;
+  std::unique_ptr<passes::SkinningPass> skin_;
+  uint32_t animFrame_ = 0, animFrames_ = 0;
+  bool playing_ = true;
+  std::unique_ptr<Swapchain> swapchain_;
+  std::unique_ptr<passes::SceneGpu> sceneGpu_;
+  std::unique_ptr<Renderer> renderer_;
+  VkSemaphore acquire_[kFramesInFlight] = {};
+  std::vector<std::string> methods_;  // the cycle
+  std::vector<std::string> effects_;
+  size_t methodIndex_ = 0;
+  passes::MethodParams params_;
+  std::string builtMethod_;
+  passes::MethodParams builtParams_;
+  uint64_t frameIndex_ = 0, rendered_ = 0;
+  bool needRebuild_ = false, needRecreate_ = false, minimised_ = false;
+  int fbWidth_ = 0, fbHeight_ = 0;
+  // Script.
+  std::vector<ScriptCommand> script_;
+  size_t scriptPos_ = 0;
+  uint64_t waitFrames_ = 0, waitTicks_ = 0;
+  // Overlay.
+  std::vector<gpu::PassTiming> timings_;
+  std::chrono::steady_clock::time_point lastOverlay_{};
+  bool viewChanged_ = true;
+  std::string overlay_;
+  uint64_t generated_ = 0;
+  bool haveReference_ = false;
+  // Leak check: live resources before each renderer was built, compared after it is freed.
+  gpu::LiveResources beforeBuild_;
+  int leaks_ = 0;
+  double lastX_ = 0, lastY_ = 0;
+};
+
+Viewer* viewerOf(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
+
+Viewer::Viewer(const Options& o) : opt_(o), params_(o.params) {
+  glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "glfw error %d: %s\n", code, text); });
+  if (!glfwInit()) throw Error("cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run -a)");
+  if (!glfwVulkanSupported()) throw Error("GLFW finds no Vulkan loader");
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  window_ = glfwCreateWindow(static_cast<int>(o.width), static_cast<int>(o.height), kCmd, nullptr, nullptr);
+  if (!window_) throw Error("cannot open a " + std::to_string(o.width) + "x" + std::to_string(o.height) + " window");
+  glfwSetWindowUserPointer(window_, this);
+
+  uint32_t n = 0;
+  const char** exts = glfwGetRequiredInstanceExtensions(&n);
+  gpu::ContextOptions co;
+  co.validation = o.validation;
+  co.deviceSubstring = o.device;
+  for (uint32_t i = 0; i < n; ++i) co.instanceExtensions.push_back(exts[i]);
+  co.createSurface = [this](VkInstance instance) {
+    VkSurfaceKHR s = VK_NULL_HANDLE;
+    const VkResult r = glfwCreateWindowSurface(instance, window_, nullptr, &s);
+    if (r != VK_SUCCESS) throw Error("glfwCreateWindowSurface failed (" + std::to_string(static_cast<int>(r)) + ")");
+    return s;
+  };
+  ctx_ = std::make_unique<gpu::Context>(co);
+
+  for (const passes::MethodInfo& m : passes::methodRegistry())
+    if (opt_.methods.empty() && supported(m.name)) methods_.push_back(m.name);
+  for (const std::string& m : opt_.methods) {
+    const std::string why = passes::unsupportedReason(passes::findMethod(m), ctx_->features(), params_);
+    if (!why.empty()) throw InputError("--methods", m + ": " + why + " on " + ctx_->deviceName());
+    methods_.push_back(m);
+  }
+  effects_ = imageEffects();
+  script_ = opt_.scriptCommands;
+
+  setupScene();
+  glfwGetFramebufferSize(window_, &fbWidth_, &fbHeight_);
+  VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  for (VkSemaphore& s : acquire_) VK_CHECK(vkCreateSemaphore(ctx_->device(), &sci, nullptr, &s));
+
+  glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int x, int y) { viewerOf(w)->onFramebufferSize(x, y); });
+  glfwSetWindowIconifyCallback(window_, [](GLFWwindow* w, int i) { viewerOf(w)->onIconify(i == GLFW_TRUE); });
+  glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double y) { viewerOf(w)->onScroll(y); });
+  glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int mods) {
+    if (action == GLFW_PRESS || action == GLFW_REPEAT) viewerOf(w)->onKey(key, (mods & GLFW_MOD_SHIFT) != 0);
+  });
+  glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) {
+    Viewer* v = viewerOf(w);
+    const double dx = x - v->lastX_, dy = y - v->lastY_;
+    v->lastX_ = x;
+    v->lastY_ = y;
+    for (int b : {GLFW_MOUSE_BUTTON_LEFT, GLFW_MOUSE_BUTTON_RIGHT, GLFW_MOUSE_BUTTON_MIDDLE})
+      if (glfwGetMouseButton(w, b) == GLFW_PRESS) {
+        v->onDrag(b, dx, dy);
+        break;
+      }
+  });
+}
+
+Viewer::~Viewer() {
+  if (ctx_) vkDeviceWaitIdle(ctx_->device());
+  destroyRenderer();
+  sceneGpu_.reset();
+  skin_.reset();
+  swapchain_.reset();
+  if (ctx_)
+    for (VkSemaphore s : acquire_)
+      if (s) vkDestroySemaphore(ctx_->device(), s, nullptr);
+  ctx_.reset();
+  if (window_) glfwDestroyWindow(window_);
+  glfwTerminate();
+}
+
+bool Viewer::supported(const std::string& method) const {
+  return passes::unsupportedReason(passes::findMethod(method), ctx_->features(), params_).empty();
+}
+
+void Viewer::setupScene() {
+  const float aspect = static_cast<float>(opt_.width) / static_cast<float>(opt_.height);
+  if (opt_.anim) {
+    tools::Stopwatch sw;
+    const tools::FittedAnimation fa = tools::loadAndFit(kCmd, opt_.fit, sw);
+    const anim::SkinFit& fit = fa.fit;
+    scene_.name = fa.anim.name;
+    scene_.source = opt_.fit.dir;
+    scene_.meshes.push_back(anim::toMesh(fit.rest, fa.anim.faces, "fitted"));
+    scene_.objects.push_back({"fitted", 0, glm::mat4(1.0f), {0.95f, 0.65f, 0.35f, 0.6f}});
+    // Frame the bounds of every pose, seen from the front and a little above.
+    Eigen::Vector3d lo = fa.anim.poses[0].rowwise().minCoeff(), hi = fa.anim.poses[0].rowwise().maxCoeff();
+    for (const auto& p : fa.anim.poses) {
+      lo = lo.cwiseMin(p.rowwise().minCoeff());
+      hi = hi.cwiseMax(p.rowwise().maxCoeff());
+    }
+    scene_.camera =
+        frameBounds(glm::vec3(lo.x(), lo.y(), lo.z()), glm::vec3(hi.x(), hi.y(), hi.z()), {0.6f, 0.4f, 1.0f}, 45.0f);
+    auto in = std::make_unique<passes::SkinningInput>();
+    in->model = fit.model == anim::SkinModel::Lbs ? passes::SkinningModel::Lbs : passes::SkinningModel::Dqs;
+    in->restPositions = flatten(fit.rest);
+    in->restNormals.clear();
+    for (const glm::vec3& nrm : scene_.meshes[0].normals)
+      in->restNormals.insert(in->restNormals.end(), {nrm.x, nrm.y, nrm.z});
+    const anim::GpuInfluences inf = anim::packInfluences(fit.weights);
+    in->bones = inf.bone;
+    in->weights = inf.weight;
+    in->boneCount = static_cast<uint32_t>(fit.boneCount());
+    for (const anim::BonePose& pose : fit.transforms) {
+      const std::vector<float> f = fit.model == anim::SkinModel::Lbs ? anim::packBoneMatrices(pose)
+                                                                     : anim::packDualQuats(anim::toDualQuats(pose));
+      in->frames.insert(in->frames.end(), f.begin(), f.end());
+    }
+    in->sequential = false;
+    skin_ = std::make_unique<passes::SkinningPass>(*ctx_, *in);
+    skinInput_ = std::move(in);
+    animFrames_ = skin_->frameCount();
+    skin_->setFrame(0, true);
+  } else if (opt_.scene.rfind("builtin:", 0) == 0) {
+    scene_ = builtinScene(opt_.scene.substr(8), aspect);
+  } else {
+    scene_ = loadScene(opt_.scene);
+  }
+  if (!opt_.camera.empty()) scene_.camera = parseCameraSpec(opt_.camera, "--camera", scene_.camera);
+  orbit_ = std::make_unique<Orbit>(scene_.camera);
+  std::printf("strata-view: scene '%s' (%zu objects, %zu triangles)%s on %s\n", scene_.name.c_str(),
+              scene_.objects.size(), scene_.triangleCount(),
+              opt_.anim ? (", " + std::to_string(animFrames_) + " poses").c_str() : "", ctx_->deviceName().c_str());
+}
+
+void Viewer::destroyRenderer() {
+  if (!renderer_) return;
+  const gpu::LiveResources before = gpu::liveResources();
+  renderer_->ex->waitAllSlots();  // nothing of it may be freed while a frame uses it
+  renderer_->ex.reset();
+  renderer_.reset();
+  const gpu::LiveResources after = gpu::liveResources();
+  std::printf("released %s: %lld buffers, %lld images, %llu B freed\n", builtMethod_.c_str(),
+              static_cast<long long>(before.buffers - after.buffers),
+              static_cast<long long>(before.images - after.images),
+              static_cast<unsigned long long>(before.bytes - after.bytes));
+  if (!(after == beforeBuild_)) {
+    ++leaks_;
+    std::fprintf(stderr, "strata-view: leak: %s left %s alive (before it was built: %s)\n", builtMethod_.c_str(),
+                 liveText(after).c_str(), liveText(beforeBuild_).c_str());
+  }
+}
+
+bool Viewer::buildRenderer() {
+  const std::string name = methods_.at(methodIndex_);
+  const passes::MethodInfo& info = passes::findMethod(name);
+  const VkExtent2D ext = swapchain_->extent();
+  beforeBuild_ = gpu::liveResources();
+  auto r = std::make_unique<Renderer>();
+  try {
+    // The frame uniforms hold the current camera before any pass that sizes from it (the
+    // exact A-buffers count the fragments of this view in prepare()).
+    sceneGpu_->setCamera(orbit_->camera());
+    r->method = info.create(*ctx_, params_);
+    r->capture = dynamic_cast<passes::FragmentCapture*>(r->method.get());
+    r->graph = std::make_unique<graph::Graph>();
+    graph::Graph& g = *r->graph;
+    const passes::SceneGpu& sg = *sceneGpu_;
+    const auto h = sg.importInto(g);
+    struct CameraData {};
+    g.addPass<CameraData>(
+        "camera", [&](graph::PassBuilder& b, CameraData&) { b.write(h.frame, graph::Access::TransferDst); },
+        [this, &sg](const CameraData&, graph::PassContext& pc) { sg.recordCameraUpdate(pc.cmd(), orbit_->camera()); });
+    passes::SkinningPass::Handles sh;
+    if (skin_) {
+      sh = skin_->importInto(g);
+      skin_->build(g, sh, h.vertices, sg.meshFirstVertex(0));
+    }
+    r->method->prepare(sg);
+    const graph::ImageHandle color = r->method->build(g, sg, h);
+    if (r->capture) g.markOutput(r->capture->statsBuffer);
+    // The swapchain image: contents discarded, behind the acquire semaphore (waited at all
+    // stages), released to the presentation engine after the last pass.
+    r->swap = g.importImage("swapchain", {ext.width, ext.height, swapchain_->format()},
+                            graph::ImportState{graph::Access::TransferDst, true, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT});
+    g.releaseAs(r->swap, graph::Access::Present);
+    struct Blit {
+      graph::ImageHandle src, dst;
+    };
+    const uint32_t w = ext.width, ht = ext.height;
+    g.addPass<Blit>(
+        "present.blit",
+        [&](graph::PassBuilder& b, Blit& d) {
+          d.src = b.read(color, graph::Access::TransferSrc);
+          d.dst = b.write(r->swap, graph::Access::TransferDst);
+        },
+        [w, ht](const Blit& d, graph::PassContext& pc) {
+          // Same size, NEAREST: an exact copy that also converts RGBA8 to the swapchain's BGRA8.
+          VkImageBlit2 region{VK_STRUCTURE_TYPE_IMAGE_BLIT_2};
+          region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+          region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+          region.srcOffsets[1] = {static_cast<int32_t>(w), static_cast<int32_t>(ht), 1};
+          region.dstOffsets[1] = region.srcOffsets[1];
+          VkBlitImageInfo2 bi{VK_STRUCTURE_TYPE_BLIT_IMAGE_INFO_2};
+          bi.srcImage = pc.image(d.src);
+          bi.srcImageLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+          bi.dstImage = pc.image(d.dst);
+          bi.dstImageLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+          bi.regionCount = 1;
+          bi.pRegions = &region;
+          bi.filter = VK_FILTER_NEAREST;
+          vkCmdBlitImage2(pc.cmd(), &bi);
+        });
+    if (!opt_.screenshot.empty()) {
+      // The swapchain image as presented, copied to the host every frame (the last one stays).
+      r->readback = std::make_unique<gpu::Buffer>(
+          *ctx_, gpu::BufferInfo{"screenshot", uint64_t(w) * ht * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                 gpu::MemoryKind::HostVisible});
+      r->readbackHandle = g.importBuffer("screenshot", {r->readback->size()});
+      struct Copy {
+        graph::ImageHandle src;
+        graph::BufferHandle dst;
+      };
+      g.addPass<Copy>(
+          "screenshot",
+          [&](graph::PassBuilder& b, Copy& d) {
+            d.src = b.read(r->swap, graph::Access::TransferSrc);
+            d.dst = b.write(r->readbackHandle, graph::Access::TransferDst);
+          },
+          [w, ht](const Copy& d, graph::PassContext& pc) {
+            VkBufferImageCopy region{};
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.imageExtent = {w, ht, 1};
+            vkCmdCopyImageToBuffer(pc.cmd(), pc.image(d.src), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, pc.buffer(d.dst), 1,
+                                   &region);
+          });
+    }
+    g.compile();
+    r->ex = std::make_unique<gpu::GraphExecutor>(*ctx_, g);
+    sg.bind(*r->ex, h);
+    if (skin_) skin_->bind(*r->ex, sh);
+    if (r->readback) r->ex->bind(r->readbackHandle, *r->readback);
+    r->ex->createFrameSlots(kFramesInFlight);
+    r->ex->allocate();
+  } catch (const Error& e) {
+    std::fprintf(stderr, "strata-view: %s: %s\n", name.c_str(), e.what());
+    r.reset();
+    if (!(gpu::liveResources() == beforeBuild_)) {
+      ++leaks_;
+      std::fprintf(stderr, "strata-view: leak: the failed build of %s left %s alive (before: %s)\n", name.c_str(),
+                   liveText(gpu::liveResources()).c_str(), liveText(beforeBuild_).c_str());
+    }
+    return false;
+  }
+  renderer_ = std::move(r);
+  builtMethod_ = name;
+  builtParams_ = params_;
+  timings_.clear();
+  viewChanged_ = true;
+  haveReference_ = false;
+  const gpu::LiveResources now = gpu::liveResources();
+  std::printf("built %s (%s, effect %s) at %ux%u: %lld buffers, %lld images, %llu B\n", name.c_str(),
+              info.family.c_str(), params_.effect.c_str(), ext.width, ext.height,
+              static_cast<long long>(now.buffers - beforeBuild_.buffers),
+              static_cast<long long>(now.images - beforeBuild_.images),
+              static_cast<unsigned long long>(now.bytes - beforeBuild_.bytes));
+  std::fflush(stdout);
+  return true;
+}
+
+void Viewer::rebuild() {
+  needRebuild_ = false;
+  const std::string previous = builtMethod_;
+  const passes::MethodParams previousParams = builtParams_;
+  destroyRenderer();
+  if (buildRenderer()) return;
+  // Fall back to what ran before (a method that does not fit this size, for example).
+  for (size_t i = 0; i < methods_.size(); ++i)
+    if (methods_[i] == previous) methodIndex_ = i;
+  params_ = previousParams;
+  if (previous.empty() || !buildRenderer()) throw Error("no method could be built");
+}
+
+void Viewer::createSwapchain() {
+  swapchain_ = std::make_unique<Swapchain>(*ctx_, static_cast<uint32_t>(fbWidth_), static_cast<uint32_t>(fbHeight_));
+  const VkExtent2D e = swapchain_->extent();
+  if (!sceneGpu_ || sceneGpu_->width() != e.width || sceneGpu_->height() != e.height)
+    sceneGpu_ = std::make_unique<passes::SceneGpu>(*ctx_, scene_, e.width, e.height);
+}
+
+void Viewer::recreateSwapchain() {
+  needRecreate_ = false;
+  glfwGetFramebufferSize(window_, &fbWidth_, &fbHeight_);
+  if (fbWidth_ == 0 || fbHeight_ == 0) return;  // minimised: wait for a size
+  vkDeviceWaitIdle(ctx_->device());
+  destroyRenderer();
+  swapchain_.reset();
+  createSwapchain();
+  // The acquire semaphores of frames that never ran (an out-of-date acquire) are replaced.
+  VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  for (VkSemaphore& s : acquire_) {
+    vkDestroySemaphore(ctx_->device(), s, nullptr);
+    VK_CHECK(vkCreateSemaphore(ctx_->device(), &sci, nullptr, &s));
+  }
+  std::printf("swapchain %ux%u\n", swapchain_->extent().width, swapchain_->extent().height);
+  needRebuild_ = true;
+}
+
+void Viewer::setMethod(const std::string& name) {
+  for (size_t i = 0; i < methods_.size(); ++i)
+    if (methods_[i] == name) {
+      methodIndex_ = i;
+      needRebuild_ = true;
+      return;
+    }
+  const std::string why = passes::unsupportedReason(passes::findMethod(name), ctx_->features(), params_);
+  if (!why.empty()) throw InputError(name, why);
+  methods_.push_back(name);
+  methodIndex_ = methods_.size() - 1;
+  needRebuild_ = true;
+}
+
+void Viewer::setAnimFrame(uint32_t t) {
+  if (!skin_ || animFrames_ == 0) return;
+  // The bone index is a host-visible word the pending frames may still read: wait for them.
+  if (renderer_) renderer_->ex->waitAllSlots();
+  animFrame_ = t % animFrames_;
+  skin_->setFrame(animFrame_, true);
+  viewChanged_ = true;
+}
+
+void Viewer::onDrag(int button, double dx, double dy) {
+  if (button == GLFW_MOUSE_BUTTON_LEFT)
+    orbit_->orbit(dx, dy);
+  else
+    orbit_->pan(dx, dy, fbHeight_ > 0 ? fbHeight_ : 1);
+  viewChanged_ = true;
+}
+
+void Viewer::onScroll(double steps) {
+  orbit_->zoom(steps);
+  viewChanged_ = true;
+}
+
+void Viewer::onFramebufferSize(int w, int h) {
+  fbWidth_ = w;
+  fbHeight_ = h;
+  needRecreate_ = true;
+}
+
+void Viewer::onIconify(bool iconified) {
+  minimised_ = iconified;
+  if (!iconified) needRecreate_ = true;
+}
+
+void Viewer::onKey(int key, bool shift) {
+  auto scale = [&](uint32_t& v, uint32_t lo, uint32_t hi) {
+    v = shift ? std::max(lo, v / 2) : std::min(hi, v * 2);
+    needRebuild_ = true;
+  };
+  switch (key) {
+    case GLFW_KEY_ESCAPE:
+      glfwSetWindowShouldClose(window_, GLFW_TRUE);
+      break;
+    case GLFW_KEY_M:
+      methodIndex_ = (methodIndex_ + (shift ? methods_.size() - 1 : 1)) % methods_.size();
+      needRebuild_ = true;
+      break;
+    case GLFW_KEY_E: {
+      size_t i = 0;
+      while (i < effects_.size() && effects_[i] != params_.effect) ++i;
+      i = (i + (shift ? effects_.size() - 1 : 1)) % effects_.size();
+      setEffect(params_, effects_[i]);
+      needRebuild_ = true;
+      break;
+    }
+    case GLFW_KEY_LEFT_BRACKET:
+      if (params_.layer > 0) --params_.layer;
+      needRebuild_ = true;
+      break;
+    case GLFW_KEY_RIGHT_BRACKET:
+      ++params_.layer;
+      needRebuild_ = true;
+      break;
+    case GLFW_KEY_K:
+      scale(params_.k, 1, 64);
+      break;
+    case GLFW_KEY_S:
+      scale(params_.slots, 1, 256);
+      break;
+    case GLFW_KEY_C:
+      scale(params_.counters, 1, 1024);
+      break;
+    case GLFW_KEY_O:
+      scale(params_.poolPerPixel, 1, 256);
+      break;
+    case GLFW_KEY_P:
+      scale(params_.maxPasses, 1, 256);
+      break;
+    case GLFW_KEY_SPACE:
+      playing_ = !playing_;
+      break;
+    case GLFW_KEY_RIGHT:
+      setAnimFrame(animFrame_ + 1);
+      break;
+    case GLFW_KEY_LEFT:
+      setAnimFrame(animFrame_ + animFrames_ - 1);
+      break;
+    case GLFW_KEY_R:
+      orbit_->reset(scene_.camera);
+      viewChanged_ = true;
+      break;
+    case GLFW_KEY_A:
+      opt_.accuracy = !opt_.accuracy;
+      haveReference_ = false;
+      break;
+    case GLFW_KEY_F1:
+    case GLFW_KEY_H:
+      usage();
+      break;
+    default:
+      break;
+  }
+}
+
+int keyByName(const std::string& where, std::string name, bool& shift) {
+  shift = name.rfind("shift+", 0) == 0;
+  if (shift) name = name.substr(6);
+  if (name.size() == 1 && std::isalpha(static_cast<unsigned char>(name[0])))
+    return GLFW_KEY_A + (std::toupper(static_cast<unsigned char>(name[0])) - 'A');
+  if (name.size() == 1 && std::isdigit(static_cast<unsigned char>(name[0]))) return GLFW_KEY_0 + (name[0] - '0');
+  if (name == "[") return GLFW_KEY_LEFT_BRACKET;
+  if (name == "]") return GLFW_KEY_RIGHT_BRACKET;
+  if (name == "space") return GLFW_KEY_SPACE;
+  if (name == "right") return GLFW_KEY_RIGHT;
+  if (name == "left") return GLFW_KEY_LEFT;
+  if (name == "escape") return GLFW_KEY_ESCAPE;
+  if (name == "f1") return GLFW_KEY_F1;
+  throw InputError(where, "unknown key '" + name + "'");
+}
+
+void Viewer::applyScript(const ScriptCommand& c) {
+  auto num = [&](size_t i) { return std::strtod(c.args.at(i).c_str(), nullptr); };
+  if (c.op == "frames")
+    waitFrames_ = static_cast<uint64_t>(num(0));
+  else if (c.op == "ticks")
+    waitTicks_ = static_cast<uint64_t>(num(0));
+  else if (c.op == "orbit")
+    onDrag(GLFW_MOUSE_BUTTON_LEFT, num(0), num(1));
+  else if (c.op == "pan")
+    onDrag(GLFW_MOUSE_BUTTON_RIGHT, num(0), num(1));
+  else if (c.op == "zoom")
+    onScroll(num(0));
+  else if (c.op == "key") {
+    bool shift = false;
+    const int key = keyByName(c.where, c.args[0], shift);
+    onKey(key, shift);
+  } else if (c.op == "method") {
+    try {
+      setMethod(passes::findMethod(c.args[0]).name);
+    } catch (const InputError& e) {
+      throw InputError(c.where, e.problem());
+    }
+  } else if (c.op == "effect") {
+    try {
+      setEffect(params_, c.args[0]);
+    } catch (const InputError& e) {
+      throw InputError(c.where, e.what());
+    }
+    needRebuild_ = true;
+  } else if (c.op == "param") {
+    const std::string& p = c.args[0];
+    const std::string opt = c.where + ": param " + p;
+    if (p == "k")
+      params_.k = parseCount(opt, c.args[1], 1, 1024);
+    else if (p == "slots")
+      params_.slots = parseCount(opt, c.args[1], 1, 4096);
+    else if (p == "counters")
+      params_.counters = parseCount(opt, c.args[1], 1, 4096);
+    else if (p == "pool")
+      params_.poolPerPixel = parseCount(opt, c.args[1], 1, 4096);
+    else if (p == "passes")
+      params_.maxPasses = parseCount(opt, c.args[1], 1, 4096);
+    else if (p == "coplanar-slots")
+      params_.coplanarSlots = parseCount(opt, c.args[1], 1, 64);
+    else if (p == "max-resolve")
+      params_.maxResolve = parseCount(opt, c.args[1], 1, 1u << 16);
+    else
+      throw InputError(c.where, "unknown parameter '" + p +
+                                    "' (k, slots, counters, pool, passes, coplanar-slots, "
+                                    "max-resolve)");
+    needRebuild_ = true;
+  } else if (c.op == "resize") {
+    glfwSetWindowSize(window_, static_cast<int>(num(0)), static_cast<int>(num(1)));
+  } else if (c.op == "minimise") {
+    // Without a window manager (Xvfb) iconifying changes nothing the server reports; the
+    // event a desktop sends (iconified, a 0x0 framebuffer) is delivered here as well.
+    glfwIconifyWindow(window_);
+    onIconify(true);
+    onFramebufferSize(0, 0);
+  } else if (c.op == "restore") {
+    glfwRestoreWindow(window_);
+    onIconify(false);
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    onFramebufferSize(w, h);
+  } else if (c.op == "close") {
+    glfwSetWindowShouldClose(window_, GLFW_TRUE);
+  }
+}
+
+// Applies script commands until one asks to wait; false once the script has ended.
+bool Viewer::stepScript() {
+  if (waitTicks_ > 0) --waitTicks_;
+  while (waitFrames_ == 0 && waitTicks_ == 0 && scriptPos_ < script_.size()) applyScript(script_[scriptPos_++]);
+  return scriptPos_ < script_.size() || waitFrames_ > 0 || waitTicks_ > 0;
+}
+
+bool Viewer::renderFrame() {
+  gpu::GraphExecutor& ex = *renderer_->ex;
+  const uint32_t slot = static_cast<uint32_t>(frameIndex_ % kFramesInFlight);
+  std::vector<gpu::PassTiming> t = ex.waitSlot(slot);  // also frees the slot's acquire semaphore
+  if (!t.empty()) timings_ = std::move(t);
+  uint32_t image = 0;
+  VkResult r =
+      vkAcquireNextImageKHR(ctx_->device(), swapchain_->handle(), UINT64_MAX, acquire_[slot], VK_NULL_HANDLE, &image);
+  if (r == VK_ERROR_OUT_OF_DATE_KHR) {
+    needRecreate_ = true;
+    return false;
+  }
+  if (r != VK_SUBOPTIMAL_KHR) VK_CHECK(r);
+  ex.bindExternal(renderer_->swap, swapchain_->image(image), swapchain_->view(image));
+  ex.recordSlot(slot);
+  ex.submitSlot(slot, {acquire_[slot], VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, swapchain_->renderFinished(image)});
+  VkSemaphore done = swapchain_->renderFinished(image);
+  VkSwapchainKHR sc = swapchain_->handle();
+  VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+  pi.waitSemaphoreCount = 1;
+  pi.pWaitSemaphores = &done;
+  pi.swapchainCount = 1;
+  pi.pSwapchains = &sc;
+  pi.pImageIndices = &image;
+  r = vkQueuePresentKHR(ctx_->queue(), &pi);
+  if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR)
+    needRecreate_ = true;
+  else
+    VK_CHECK(r);
+  ++frameIndex_;
+  ++rendered_;
+  return true;
+}
+
+void Viewer::refreshOverlay(bool force) {
+  const auto now = std::chrono::steady_clock::now();
+  if (!force && now - lastOverlay_ < std::chrono::milliseconds(500)) return;
+  lastOverlay_ = now;
+  if (!renderer_) return;
+  gpu::GraphExecutor& ex = *renderer_->ex;
+  ex.waitAllSlots();
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(2);
+  o << builtMethod_;
+  const passes::MethodInfo& info = passes::findMethod(builtMethod_);
+  if (info.family.find("k") == 0) o << " k=" << params_.k;
+  if (builtMethod_ == "ab_fixed") o << " slots=" << params_.slots;
+  if (builtMethod_ == "sbuffer" || builtMethod_ == "kplus_sb") o << " S=" << params_.counters;
+  if (info.family == "depth peeling") o << " max passes=" << params_.maxPasses;
+  o << " | " << params_.effect;
+  if (params_.effect == "layer" || params_.effect == "heat") o << ":" << params_.layer;
+  if (skin_) o << " | pose " << animFrame_ << "/" << animFrames_ << (playing_ ? " >" : " ||");
+  double total = 0;
+  std::ostringstream passes;
+  passes.setf(std::ios::fixed);
+  passes.precision(2);
+  for (const gpu::PassTiming& t : timings_) {
+    if (t.pass == "screenshot" || t.pass == "present.blit" || t.pass == "camera") continue;
+    total += t.gpuMs;
+    passes << " " << t.pass << " " << t.gpuMs;
+  }
+  o << " | " << total << " ms GPU |" << passes.str() << " |";
+  const uint64_t held = ex.transientBytes() + renderer_->method->ownBytes();
+  o << " " << mib(held) << " held (+" << mib(sceneGpu_->bytesHeld()) << " scene)";
+  if (renderer_->capture) {
+    const passes::CaptureStats st = renderer_->capture->stats(ex);
+    const uint64_t delivered = renderer_->capture->keepsFragments() ? st.totalStored : st.composited;
+    o << " | " << delivered << " fragments";
+    if (st.geometryOverflow || st.resolveOverflow)
+      o << " (lost " << st.geometryOverflow << " capture, " << st.resolveOverflow << " resolve)";
+    if (opt_.accuracy && (viewChanged_ || !haveReference_)) {
+      // The exact reference of this view (every fragment, counted by an occlusion query).
+      sceneGpu_->setCamera(orbit_->camera());
+      generated_ = passes::captureReference(*ctx_, *sceneGpu_).generated;
+      haveReference_ = true;
+      viewChanged_ = false;
+    }
+    if (opt_.accuracy && generated_) {
+      o.precision(4);
+      o << " | Rh " << static_cast<double>(std::min<uint64_t>(delivered, generated_)) / generated_ << " of "
+        << generated_;
+    }
+  }
+  overlay_ = o.str();
+  glfwSetWindowTitle(window_, ("strata-view | " + overlay_).c_str());
+  if (opt_.stats) {
+    std::printf("overlay: %s\n", overlay_.c_str());
+    std::fflush(stdout);
+  }
+}
+
+void Viewer::saveScreenshot() {
+  if (!renderer_ || !renderer_->readback) throw Error("--screenshot: no frame was rendered");
+  renderer_->ex->waitAllSlots();
+  const VkExtent2D e = swapchain_->extent();
+  ImageRGBA8 img;
+  img.width = e.width;
+  img.height = e.height;
+  img.pixels.resize(size_t(e.width) * e.height * 4);
+  std::memcpy(img.pixels.data(), renderer_->readback->mapped(), img.pixels.size());
+  if (swapchain_->format() == VK_FORMAT_B8G8R8A8_UNORM)
+    for (size_t p = 0; p < img.pixels.size(); p += 4) std::swap(img.pixels[p], img.pixels[p + 2]);
+  writePng(opt_.screenshot, img);
+  std::printf("screenshot %s (%ux%u, frame %llu)\n", opt_.screenshot.c_str(), e.width, e.height,
+              static_cast<unsigned long long>(rendered_));
+}
+
+int Viewer::run() {
+  if (methods_.empty()) throw Error("the device runs none of the methods");
+  if (fbWidth_ > 0 && fbHeight_ > 0) {
+    createSwapchain();
+    if (!buildRenderer()) return 1;
+  }
+  bool scripting = !script_.empty();
+  uint64_t ticks = 0;
+  while (!glfwWindowShouldClose(window_)) {
+    glfwPollEvents();
+    ++ticks;
+    if (scripting) scripting = stepScript();
+    if (glfwWindowShouldClose(window_)) break;
+    if (!scripting && opt_.frames && rendered_ >= opt_.frames) break;
+    if (minimised_ || fbWidth_ == 0 || fbHeight_ == 0) {
+      if (!scripting) glfwWaitEventsTimeout(0.1);
+      continue;
+    }
+    if (needRecreate_ || !swapchain_) {
+      recreateSwapchain();
+      if (!swapchain_) continue;
+    }
+    if (needRebuild_ || !renderer_) rebuild();
+    if (skin_ && playing_ && rendered_ > 0) setAnimFrame(animFrame_ + 1);
+    if (renderFrame() && waitFrames_ > 0) --waitFrames_;
+    refreshOverlay(false);
+  }
+  const bool closedEarly = opt_.frames && rendered_ < opt_.frames;
+  if (renderer_) {
+    refreshOverlay(true);
+    std::printf("overlay: %s\n", overlay_.c_str());
+  }
+  if (!opt_.screenshot.empty()) saveScreenshot();
+  if (!opt_.cameraOut.empty()) {
+    std::ofstream f(opt_.cameraOut);
+    f << cameraToSpec(orbit_->camera()) << "\n";
+    if (!f) throw InputError(opt_.cameraOut, "cannot write the camera");
+  }
+  std::printf("%llu frames rendered in %llu loop iterations%s\n", static_cast<unsigned long long>(rendered_),
+              static_cast<unsigned long long>(ticks), closedEarly ? " (window closed)" : "");
+  destroyRenderer();
+  sceneGpu_.reset();
+  skin_.reset();
+  swapchain_.reset();
+  const uint32_t problems = ctx_->problemCount();
+  if (problems) std::fprintf(stderr, "strata-view: %u validation messages\n", problems);
+  if (leaks_) std::fprintf(stderr, "strata-view: %d leak(s) of engine resources\n", leaks_);
+  return problems || leaks_ ? 1 : 0;
+}
+
+}  // namespace
+}  // namespace strata::view
+
+int main(int argc, char** argv) {
+  try {
+    const strata::view::Options o = strata::view::parseArgs(argc, argv);
+    int rc = 0;
+    {
+      strata::view::Viewer v(o);
+      rc = v.run();
+    }
+    // Every engine buffer and image is gone once the viewer is.
+    const strata::gpu::LiveResources left = strata::gpu::liveResources();
+    if (left.buffers || left.images) {
+      std::fprintf(stderr, "strata-view: %lld buffers and %lld images still alive at exit\n",
+                   static_cast<long long>(left.buffers), static_cast<long long>(left.images));
+      return 1;
+    }
+    return rc;
+  } catch (const strata::Error& e) {
+    std::fprintf(stderr, "strata-view: %s\n", e.what());
+    return 1;
+  }
+}
