@@ -251,6 +251,7 @@ class Viewer {
     graph::BufferHandle readbackHandle;
     std::unique_ptr<gpu::Buffer> readback;
     passes::FragmentCapture* capture = nullptr;
+    graph::BufferHandle digests;  // per pixel: sorted and stored counts (the overlay's fragments)
   };
   void setupScene();
   void createSwapchain();
@@ -266,6 +267,8 @@ class Viewer {
   void setAnimFrame(uint32_t t);
   void saveScreenshot();
   bool supported(const std::string& method) const;
+  /// Waits for the frames in flight, oldest first, keeping the pass times of the newest.
+  void drain();
 
   Options opt_;
   GLFWwindow* window_ = nullptr;
@@ -380,6 +383,14 @@ Viewer::~Viewer() {
   glfwTerminate();
 }
 
+void Viewer::drain() {
+  if (!renderer_) return;
+  for (uint64_t f = frameIndex_; f < frameIndex_ + kFramesInFlight; ++f) {
+    std::vector<gpu::PassTiming> t = renderer_->ex->waitSlot(static_cast<uint32_t>(f % kFramesInFlight));
+    if (!t.empty()) timings_ = std::move(t);
+  }
+}
+
 bool Viewer::supported(const std::string& method) const {
   return passes::unsupportedReason(passes::findMethod(method), ctx_->features(), params_).empty();
 }
@@ -437,7 +448,7 @@ void Viewer::setupScene() {
 void Viewer::destroyRenderer() {
   if (!renderer_) return;
   const gpu::LiveResources before = gpu::liveResources();
-  renderer_->ex->waitAllSlots();  // nothing of it may be freed while a frame uses it
+  drain();  // nothing of it may be freed while a frame uses it
   renderer_->ex.reset();
   renderer_.reset();
   const gpu::LiveResources after = gpu::liveResources();
@@ -480,6 +491,12 @@ bool Viewer::buildRenderer() {
     r->method->prepare(sg);
     const graph::ImageHandle color = r->method->build(g, sg, h);
     if (r->capture) g.markOutput(r->capture->statsBuffer);
+    if (r->capture && r->capture->keepsFragments() && opt_.accuracy) {
+      // The fragments each pixel delivers, as vkbench counts them (an analysis pass, kept
+      // out of the overlay's total).
+      r->digests = r->capture->resolve(g, sg, passes::Effect::Digest).digests;
+      g.markOutput(r->digests);
+    }
     // The swapchain image: contents discarded, behind the acquire semaphore (waited at all
     // stages), released to the presentation engine after the last pass.
     r->swap = g.importImage("swapchain", {ext.width, ext.height, swapchain_->format()},
@@ -624,7 +641,7 @@ void Viewer::setMethod(const std::string& name) {
 void Viewer::setAnimFrame(uint32_t t) {
   if (!skin_ || animFrames_ == 0) return;
   // The bone index is a host-visible word the pending frames may still read: wait for them.
-  if (renderer_) renderer_->ex->waitAllSlots();
+  drain();
   animFrame_ = t % animFrames_;
   skin_->setFrame(animFrame_, true);
   viewChanged_ = true;
@@ -714,6 +731,7 @@ void Viewer::onKey(int key, bool shift) {
     case GLFW_KEY_A:
       opt_.accuracy = !opt_.accuracy;
       haveReference_ = false;
+      needRebuild_ = true;  // the digest pass comes and goes with it
       break;
     case GLFW_KEY_F1:
     case GLFW_KEY_H:
@@ -857,7 +875,7 @@ void Viewer::refreshOverlay(bool force) {
   lastOverlay_ = now;
   if (!renderer_) return;
   gpu::GraphExecutor& ex = *renderer_->ex;
-  ex.waitAllSlots();
+  drain();
   std::ostringstream o;
   o.setf(std::ios::fixed);
   o.precision(2);
@@ -875,19 +893,31 @@ void Viewer::refreshOverlay(bool force) {
   passes.setf(std::ios::fixed);
   passes.precision(2);
   for (const gpu::PassTiming& t : timings_) {
-    if (t.pass == "screenshot" || t.pass == "present.blit" || t.pass == "camera") continue;
+    const bool analysis = t.pass.size() > 15 && t.pass.compare(t.pass.size() - 15, 15, ".resolve_digest") == 0;
+    if (t.pass == "screenshot" || t.pass == "present.blit" || t.pass == "camera" || analysis) continue;
     total += t.gpuMs;
     passes << " " << t.pass << " " << t.gpuMs;
   }
   o << " | " << total << " ms GPU |" << passes.str() << " |";
-  const uint64_t held = ex.transientBytes() + renderer_->method->ownBytes();
+  const uint64_t held = ex.transientBytes() + renderer_->method->ownBytes() -
+                        (renderer_->digests.valid() ? ex.transientBuffer(renderer_->digests).allocatedBytes() : 0);
   o << " " << mib(held) << " held (+" << mib(sceneGpu_->bytesHeld()) << " scene)";
   if (renderer_->capture) {
     const passes::CaptureStats st = renderer_->capture->stats(ex);
-    const uint64_t delivered = renderer_->capture->keepsFragments() ? st.totalStored : st.composited;
+    uint64_t delivered = st.composited, resolveLost = 0;
+    if (renderer_->digests.valid()) {
+      delivered = 0;
+      const std::vector<uint8_t> bytes = ex.transientBuffer(renderer_->digests).download();
+      std::vector<uint32_t> d(bytes.size() / 4);
+      std::memcpy(d.data(), bytes.data(), d.size() * 4);
+      for (size_t p = 0; p + 3 < d.size(); p += 4) {  // digest x, y, sorted n, stored
+        delivered += d[p + 2];
+        resolveLost += d[p + 3] - d[p + 2];
+      }
+    }
     o << " | " << delivered << " fragments";
-    if (st.geometryOverflow || st.resolveOverflow)
-      o << " (lost " << st.geometryOverflow << " capture, " << st.resolveOverflow << " resolve)";
+    if (st.geometryOverflow || resolveLost)
+      o << " (lost " << st.geometryOverflow << " at capture, " << resolveLost << " at resolve)";
     if (opt_.accuracy && (viewChanged_ || !haveReference_)) {
       // The exact reference of this view (every fragment, counted by an occlusion query).
       sceneGpu_->setCamera(orbit_->camera());
@@ -895,7 +925,7 @@ void Viewer::refreshOverlay(bool force) {
       haveReference_ = true;
       viewChanged_ = false;
     }
-    if (opt_.accuracy && generated_) {
+    if (opt_.accuracy && generated_ && (renderer_->digests.valid() || !renderer_->capture->keepsFragments())) {
       o.precision(4);
       o << " | Rh " << static_cast<double>(std::min<uint64_t>(delivered, generated_)) / generated_ << " of "
         << generated_;
@@ -911,7 +941,7 @@ void Viewer::refreshOverlay(bool force) {
 
 void Viewer::saveScreenshot() {
   if (!renderer_ || !renderer_->readback) throw Error("--screenshot: no frame was rendered");
-  renderer_->ex->waitAllSlots();
+  drain();
   const VkExtent2D e = swapchain_->extent();
   ImageRGBA8 img;
   img.width = e.width;
@@ -952,7 +982,7 @@ int Viewer::run() {
     if (renderFrame() && waitFrames_ > 0) --waitFrames_;
     refreshOverlay(false);
   }
-  const bool closedEarly = opt_.frames && rendered_ < opt_.frames;
+  const bool closedEarly = glfwWindowShouldClose(window_);
   if (renderer_) {
     refreshOverlay(true);
     std::printf("overlay: %s\n", overlay_.c_str());

@@ -38,7 +38,8 @@ void usage() {
       "usage: vkbench [options]\n"
       "  --scene FILE|builtin:NAME  scene file (JSON) or a built-in scene (default: builtin:default)\n"
       "  --camera SPEC              eye=x,y,z;target=x,y,z;up=x,y,z;fovy=D;near=N;far=F replaces the\n"
-      "                             scene's camera (fields left out keep it; strata-view --camera-out)\n"
+      "                             scene's camera (fields left out keep it); @FILE reads it from FILE\n"
+      "                             (strata-view --camera-out)\n"
       "  --methods a,b,...          methods to compare (default: zbuffer; --list shows all)\n"
       "  --size WxH                 viewport (default 1024x768)\n"
       "  --frames N                 measured frames, median reported (default 5)\n"
@@ -512,7 +513,14 @@ int run(int argc, char** argv) {
         !builtin
             ? strata::loadScene(a.scene)
             : strata::builtinScene(key.empty() ? a.scene.substr(8) : withParam(a.scene.substr(8), key, value), aspect);
-    if (!a.camera.empty()) s.camera = strata::parseCameraSpec(a.camera, "--camera", s.camera);
+    if (!a.camera.empty() && a.camera[0] == '@') {  // --camera @FILE: the spec is in FILE
+      std::ifstream f(a.camera.substr(1));
+      std::string spec;
+      if (!f || !std::getline(f, spec)) throw InputError(a.camera.substr(1), "cannot read a camera spec");
+      s.camera = strata::parseCameraSpec(spec, a.camera.substr(1), s.camera);
+    } else if (!a.camera.empty()) {
+      s.camera = strata::parseCameraSpec(a.camera, "--camera", s.camera);
+    }
     return s;
   };
   const strata::Scene scene = loadSceneFor(a.width, a.height, "", "");
