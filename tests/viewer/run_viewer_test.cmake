@@ -27,7 +27,7 @@ set(SCENE builtin:threecubes)
 
 if(MODE STREQUAL "match")
   run_checked("strata-view" ${XVFB} ${VIEWER} ${SCENE} --size ${SIZE} --methods zbuffer --validation --no-accuracy
-              --script ${SRC}/orbit_script.txt --screenshot ${OUT}/view.png --camera-out ${OUT}/camera.txt)
+              --no-ui --script ${SRC}/orbit_script.txt --screenshot ${OUT}/view.png --camera-out ${OUT}/camera.txt)
   file(READ ${OUT}/camera.txt camera)
   message("camera: ${camera}")
   run_checked("vkbench" ${VKBENCH} --scene ${SCENE} --size ${SIZE} --methods ab_linked --camera @${OUT}/camera.txt
@@ -49,6 +49,26 @@ if(MODE STREQUAL "match")
     message(FATAL_ERROR "the scripted camera move left the frame unchanged")
   endif()
   message("screenshot equals vkbench's frame for the same camera and method")
+elseif(MODE STREQUAL "panel")
+  # The Dear ImGui panel over the default scene (the README's screenshot), and the same run
+  # without it: the panel is drawn (the images differ) and the frame under it is vkbench's.
+  set(args builtin:default --size 480x360 --methods kplus_array --validation --script ${SRC}/orbit_script.txt)
+  run_checked("strata-view (panel)" ${XVFB} ${VIEWER} ${args} --screenshot ${OUT}/panel.png)
+  run_checked("strata-view (no panel)" ${XVFB} ${VIEWER} ${args} --no-ui --screenshot ${OUT}/frame.png
+              --camera-out ${OUT}/camera.txt)
+  run_checked("vkbench" ${VKBENCH} --scene builtin:default --size 480x360 --methods ab_linked
+              --camera @${OUT}/camera.txt --png ${OUT}/vkbench --frames 1 --warmup 0 --no-accuracy --validation)
+  file(GLOB offscreen ${OUT}/vkbench/*_ab_linked.png)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/frame.png ${offscreen} RESULT_VARIABLE differ)
+  if(differ)
+    message(FATAL_ERROR "the viewer's frame ${OUT}/frame.png differs from vkbench's ${offscreen}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/frame.png ${OUT}/panel.png RESULT_VARIABLE drawn)
+  if(IMGUI AND NOT drawn)
+    message(FATAL_ERROR "the panel left the frame unchanged")
+  elseif(NOT IMGUI AND drawn)
+    message(FATAL_ERROR "without Dear ImGui the two runs must give the same frame")
+  endif()
 elseif(MODE STREQUAL "switch")
   run_checked("strata-view" ${XVFB} ${VIEWER} ${SCENE} --size ${SIZE} --methods ab_linked --validation --stats
               --script ${SRC}/switch_script.txt)

@@ -37,6 +37,11 @@
 #include "script.h"
 #include "skinning/skinning_pass.h"
 #include "swapchain.h"
+#ifdef STRATA_VIEW_IMGUI
+#include <imgui.h>
+
+#include "ui.h"
+#endif
 
 namespace strata::view {
 namespace {
@@ -55,6 +60,11 @@ struct Options {
   std::vector<ScriptCommand> scriptCommands;
   uint32_t frames = 0;
   bool validation = false, stats = false, accuracy = true;
+#ifdef STRATA_VIEW_IMGUI
+  bool ui = true;  // the Dear ImGui panel (--no-ui: the frame alone, as vkbench renders it)
+#else
+  bool ui = false;
+#endif
 };
 
 void usage() {
@@ -75,6 +85,7 @@ void usage() {
       "  --screenshot FILE       save the last swapchain image as PNG and exit after --frames N\n"
       "  --frames N              frames to render before exiting (after the script)\n"
       "  --no-accuracy           no exact reference (the overlay then shows no Rh)\n"
+      "  --no-ui                 no Dear ImGui panel (the frame alone; the title is the overlay)\n"
       "  --stats                 print the overlay line to stdout whenever it is refreshed\n"
       "  --validation            Khronos validation layer (any message makes the exit code 1)\n"
       "  --device SUBSTRING      pick the Vulkan device by name\n"
@@ -167,6 +178,8 @@ Options parseArgs(int argc, char** argv) {
       o.stats = true;
     else if (a == "--no-accuracy")
       o.accuracy = false;
+    else if (a == "--no-ui")
+      o.ui = false;
     else if (a == "--device")
       o.device = value();
     else if (!a.empty() && a[0] == '-')
@@ -266,6 +279,7 @@ class Viewer {
   void setMethod(const std::string& name);
   void setAnimFrame(uint32_t t);
   void saveScreenshot();
+  void drawPanel();
   bool supported(const std::string& method) const;
   /// Waits for the frames in flight, oldest first, keeping the pass times of the newest.
   void drain();
@@ -283,6 +297,14 @@ class Viewer {
   std::unique_ptr<Swapchain> swapchain_;
   std::unique_ptr<passes::SceneGpu> sceneGpu_;
   std::unique_ptr<Renderer> renderer_;
+#ifdef STRATA_VIEW_IMGUI
+  std::unique_ptr<Ui> ui_;
+  bool wantsMouse() const { return ui_ && ui_->wantsMouse(); }
+  bool wantsKeyboard() const { return ui_ && ui_->wantsKeyboard(); }
+#else
+  bool wantsMouse() const { return false; }
+  bool wantsKeyboard() const { return false; }
+#endif
   VkSemaphore acquire_[kFramesInFlight] = {};
   std::vector<std::string> methods_;  // the cycle
   std::vector<std::string> effects_;
@@ -302,6 +324,13 @@ class Viewer {
   std::chrono::steady_clock::time_point lastOverlay_{};
   bool viewChanged_ = true;
   std::string overlay_;
+  struct Stats {
+    double totalMs = 0;
+    std::vector<gpu::PassTiming> passes;
+    uint64_t held = 0, delivered = 0, lostCapture = 0, lostResolve = 0, generated = 0;
+    bool fragments = false;
+    double rh = -1;  // < 0: not measured
+  } stats_;
   uint64_t generated_ = 0;
   bool haveReference_ = false;
   // Leak check: live resources before each renderer was built, compared after it is freed.
@@ -352,15 +381,19 @@ Viewer::Viewer(const Options& o) : opt_(o), params_(o.params) {
 
   glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int x, int y) { viewerOf(w)->onFramebufferSize(x, y); });
   glfwSetWindowIconifyCallback(window_, [](GLFWwindow* w, int i) { viewerOf(w)->onIconify(i == GLFW_TRUE); });
-  glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double y) { viewerOf(w)->onScroll(y); });
+  glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double y) {
+    if (!viewerOf(w)->wantsMouse()) viewerOf(w)->onScroll(y);
+  });
   glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int mods) {
-    if (action == GLFW_PRESS || action == GLFW_REPEAT) viewerOf(w)->onKey(key, (mods & GLFW_MOD_SHIFT) != 0);
+    if ((action == GLFW_PRESS || action == GLFW_REPEAT) && !viewerOf(w)->wantsKeyboard())
+      viewerOf(w)->onKey(key, (mods & GLFW_MOD_SHIFT) != 0);
   });
   glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) {
     Viewer* v = viewerOf(w);
     const double dx = x - v->lastX_, dy = y - v->lastY_;
     v->lastX_ = x;
     v->lastY_ = y;
+    if (v->wantsMouse()) return;
     for (int b : {GLFW_MOUSE_BUTTON_LEFT, GLFW_MOUSE_BUTTON_RIGHT, GLFW_MOUSE_BUTTON_MIDDLE})
       if (glfwGetMouseButton(w, b) == GLFW_PRESS) {
         v->onDrag(b, dx, dy);
@@ -372,6 +405,9 @@ Viewer::Viewer(const Options& o) : opt_(o), params_(o.params) {
 Viewer::~Viewer() {
   if (ctx_) vkDeviceWaitIdle(ctx_->device());
   destroyRenderer();
+#ifdef STRATA_VIEW_IMGUI
+  ui_.reset();
+#endif
   sceneGpu_.reset();
   skin_.reset();
   swapchain_.reset();
@@ -529,6 +565,19 @@ bool Viewer::buildRenderer() {
           bi.filter = VK_FILTER_NEAREST;
           vkCmdBlitImage2(pc.cmd(), &bi);
         });
+#ifdef STRATA_VIEW_IMGUI
+    if (ui_) {
+      struct UiPass {
+        graph::ImageHandle target;
+      };
+      g.addPass<UiPass>(
+          "ui",
+          [&](graph::PassBuilder& b, UiPass& d) {
+            d.target = b.write(r->swap, graph::Access::ColorAttachmentReadWrite);
+          },
+          [this, ext](const UiPass& d, graph::PassContext& pc) { ui_->record(pc.cmd(), pc.view(d.target), ext); });
+    }
+#endif
     if (!opt_.screenshot.empty()) {
       // The swapchain image as presented, copied to the host every frame (the last one stays).
       r->readback = std::make_unique<gpu::Buffer>(
@@ -601,6 +650,10 @@ void Viewer::rebuild() {
 
 void Viewer::createSwapchain() {
   swapchain_ = std::make_unique<Swapchain>(*ctx_, static_cast<uint32_t>(fbWidth_), static_cast<uint32_t>(fbHeight_));
+#ifdef STRATA_VIEW_IMGUI
+  if (opt_.ui && !ui_) ui_ = std::make_unique<Ui>(*ctx_, window_, swapchain_->format(), swapchain_->imageCount());
+  if (ui_) ui_->setSwapchain(*swapchain_);
+#endif
   const VkExtent2D e = swapchain_->extent();
   if (!sceneGpu_ || sceneGpu_->width() != e.width || sceneGpu_->height() != e.height)
     sceneGpu_ = std::make_unique<passes::SceneGpu>(*ctx_, scene_, e.width, e.height);
@@ -627,6 +680,7 @@ void Viewer::recreateSwapchain() {
 void Viewer::setMethod(const std::string& name) {
   for (size_t i = 0; i < methods_.size(); ++i)
     if (methods_[i] == name) {
+      if (i == methodIndex_ && renderer_ && builtMethod_ == name) return;  // already shown
       methodIndex_ = i;
       needRebuild_ = true;
       return;
@@ -888,20 +942,26 @@ void Viewer::refreshOverlay(bool force) {
   o << " | " << params_.effect;
   if (params_.effect == "layer" || params_.effect == "heat") o << ":" << params_.layer;
   if (skin_) o << " | pose " << animFrame_ << "/" << animFrames_ << (playing_ ? " >" : " ||");
+  stats_ = Stats{};
   double total = 0;
   std::ostringstream passes;
   passes.setf(std::ios::fixed);
   passes.precision(2);
   for (const gpu::PassTiming& t : timings_) {
     const bool analysis = t.pass.size() > 15 && t.pass.compare(t.pass.size() - 15, 15, ".resolve_digest") == 0;
-    if (t.pass == "screenshot" || t.pass == "present.blit" || t.pass == "camera" || analysis) continue;
+    // The viewer's own passes and the analysis pass are not the method's cost.
+    if (t.pass == "screenshot" || t.pass == "present.blit" || t.pass == "camera" || t.pass == "ui" || analysis)
+      continue;
     total += t.gpuMs;
     passes << " " << t.pass << " " << t.gpuMs;
+    stats_.passes.push_back(t);
   }
+  stats_.totalMs = total;
   o << " | " << total << " ms GPU |" << passes.str() << " |";
   const uint64_t held = ex.transientBytes() + renderer_->method->ownBytes() -
                         (renderer_->digests.valid() ? ex.transientBuffer(renderer_->digests).allocatedBytes() : 0);
   o << " " << mib(held) << " held (+" << mib(sceneGpu_->bytesHeld()) << " scene)";
+  stats_.held = held;
   if (renderer_->capture) {
     const passes::CaptureStats st = renderer_->capture->stats(ex);
     uint64_t delivered = st.composited, resolveLost = 0;
@@ -916,6 +976,10 @@ void Viewer::refreshOverlay(bool force) {
       }
     }
     o << " | " << delivered << " fragments";
+    stats_.fragments = true;
+    stats_.delivered = delivered;
+    stats_.lostCapture = st.geometryOverflow;
+    stats_.lostResolve = resolveLost;
     if (st.geometryOverflow || resolveLost)
       o << " (lost " << st.geometryOverflow << " at capture, " << resolveLost << " at resolve)";
     if (opt_.accuracy && (viewChanged_ || !haveReference_)) {
@@ -927,6 +991,8 @@ void Viewer::refreshOverlay(bool force) {
     }
     if (opt_.accuracy && generated_ && (renderer_->digests.valid() || !renderer_->capture->keepsFragments())) {
       o.precision(4);
+      stats_.generated = generated_;
+      stats_.rh = static_cast<double>(std::min<uint64_t>(delivered, generated_)) / generated_;
       o << " | Rh " << static_cast<double>(std::min<uint64_t>(delivered, generated_)) / generated_ << " of "
         << generated_;
     }
@@ -955,6 +1021,93 @@ void Viewer::saveScreenshot() {
               static_cast<unsigned long long>(rendered_));
 }
 
+void Viewer::drawPanel() {
+#ifdef STRATA_VIEW_IMGUI
+  if (!ui_) return;
+  ui_->beginFrame();
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  ImGui::Begin("strata-view", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::PushItemWidth(150);
+  // Method: every entry of the registry; those the device cannot run are shown disabled.
+  if (ImGui::BeginCombo("method", methods_[methodIndex_].c_str())) {
+    for (const passes::MethodInfo& m : passes::methodRegistry()) {
+      const std::string why = passes::unsupportedReason(m, ctx_->features(), params_);
+      if (!why.empty()) {
+        ImGui::TextDisabled("%s (%s)", m.name.c_str(), why.c_str());
+        continue;
+      }
+      if (ImGui::Selectable((m.name + "  [" + m.family + ", " + m.thesis + "]").c_str(),
+                            m.name == methods_[methodIndex_]))
+        setMethod(m.name);
+    }
+    ImGui::EndCombo();
+  }
+  const passes::MethodInfo& info = passes::findMethod(methods_[methodIndex_]);
+  ImGui::TextWrapped("%s, thesis %s; passes: %s; memory: %s", info.family.c_str(), info.thesis.c_str(),
+                     info.passes.c_str(), info.memory.c_str());
+  auto param = [&](const char* label, uint32_t& v, int lo, int hi) {
+    int x = static_cast<int>(v);
+    if (ImGui::InputInt(label, &x)) {
+      v = static_cast<uint32_t>(std::clamp(x, lo, hi));
+      needRebuild_ = true;
+    }
+  };
+  // The parameters this method reads (passes/method.h, MethodParams).
+  const std::string& n = info.name;
+  const bool peel = info.family == "depth peeling";
+  if (info.family == "k-buffer" || info.family == "k+-buffer") param("k", params_.k, 1, 64);
+  if (n == "ab_fixed" || n == "kb_ab_fixed") param("slots", params_.slots, 1, 256);
+  if (n == "sbuffer" || n == "kplus_sb" || n == "kb_ab_sbuffer") param("counters S", params_.counters, 1, 1024);
+  if (n == "ab_linked" || n == "kb_ab_linked" || peel) param("pool / pixel", params_.poolPerPixel, 1, 256);
+  if (peel) param("max passes", params_.maxPasses, 1, 256);
+  if (n == "f2b_fp" || n == "dual_fp" || n == "f2b_kb") param("coplanar slots", params_.coplanarSlots, 1, 64);
+  // Effect: the effect-name table (imageEffects()).
+  if (ImGui::BeginCombo("effect", params_.effect.c_str())) {
+    for (const std::string& e : effects_)
+      if (ImGui::Selectable(e.c_str(), e == params_.effect)) {
+        setEffect(params_, e);
+        needRebuild_ = true;
+      }
+    ImGui::EndCombo();
+  }
+  if (params_.effect == "layer") param("layer", params_.layer, 0, 1 << 20);
+  if (params_.effect == "heat") param("heat full scale", params_.layer, 1, 1 << 20);
+  if (skin_) {
+    ImGui::Separator();
+    if (ImGui::Button(playing_ ? "pause" : "play")) playing_ = !playing_;
+    ImGui::SameLine();
+    if (ImGui::Button("<")) setAnimFrame(animFrame_ + animFrames_ - 1);
+    ImGui::SameLine();
+    if (ImGui::Button(">")) setAnimFrame(animFrame_ + 1);
+    ImGui::SameLine();
+    int f = static_cast<int>(animFrame_);
+    if (ImGui::SliderInt("pose", &f, 0, static_cast<int>(animFrames_) - 1)) setAnimFrame(static_cast<uint32_t>(f));
+  }
+  ImGui::Separator();
+  bool accuracy = opt_.accuracy;
+  if (ImGui::Checkbox("fragments and Rh (digest pass, exact reference)", &accuracy)) onKey(GLFW_KEY_A, false);
+  ImGui::Text("GPU %.2f ms (%s)", stats_.totalMs, builtMethod_.c_str());
+  if (ImGui::TreeNode("passes")) {
+    for (const gpu::PassTiming& t : stats_.passes) ImGui::Text("%-28s %7.3f ms", t.pass.c_str(), t.gpuMs);
+    ImGui::TreePop();
+  }
+  ImGui::Text("memory held %s (+ scene %s)", mib(stats_.held).c_str(),
+              sceneGpu_ ? mib(sceneGpu_->bytesHeld()).c_str() : "-");
+  if (stats_.fragments) {
+    ImGui::Text("fragments %llu (lost %llu at capture, %llu at resolve)",
+                static_cast<unsigned long long>(stats_.delivered), static_cast<unsigned long long>(stats_.lostCapture),
+                static_cast<unsigned long long>(stats_.lostResolve));
+    if (stats_.rh >= 0)
+      ImGui::Text("Rh %.4f of %llu generated", stats_.rh, static_cast<unsigned long long>(stats_.generated));
+  }
+  ImGui::TextDisabled("drag: orbit (left), pan (right); wheel: zoom; R: reset");
+  ImGui::PopItemWidth();
+  ImGui::End();
+  ui_->endFrame();
+#endif
+}
+
 int Viewer::run() {
   if (methods_.empty()) throw Error("the device runs none of the methods");
   if (fbWidth_ > 0 && fbHeight_ > 0) {
@@ -979,6 +1132,8 @@ int Viewer::run() {
     }
     if (needRebuild_ || !renderer_) rebuild();
     if (skin_ && playing_ && rendered_ > 0) setAnimFrame(animFrame_ + 1);
+    drawPanel();
+    if (needRebuild_) rebuild();  // a choice made in the panel
     if (renderFrame() && waitFrames_ > 0) --waitFrames_;
     refreshOverlay(false);
   }
@@ -996,6 +1151,9 @@ int Viewer::run() {
   std::printf("%llu frames rendered in %llu loop iterations%s\n", static_cast<unsigned long long>(rendered_),
               static_cast<unsigned long long>(ticks), closedEarly ? " (window closed)" : "");
   destroyRenderer();
+#ifdef STRATA_VIEW_IMGUI
+  ui_.reset();
+#endif
   sceneGpu_.reset();
   skin_.reset();
   swapchain_.reset();
