@@ -6,10 +6,11 @@ target_link_libraries(strata_viewer_unit_tests PRIVATE strata_view_core GTest::g
 gtest_discover_tests(strata_viewer_unit_tests PROPERTIES LABELS "unit;viewer" DISCOVERY_TIMEOUT 60)
 
 find_program(XVFB_RUN xvfb-run)
-foreach(mode match panel switch lifecycle)
+foreach(mode match panel switch lifecycle anim)
   add_test(NAME viewer_${mode}
     COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DVIEWER=$<TARGET_FILE:strata-view> -DVKBENCH=$<TARGET_FILE:vkbench>
-            -DXVFB_RUN=${XVFB_RUN} -DIMGUI=${STRATA_VIEWER_IMGUI} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${mode}
+            -DXVFB_RUN=${XVFB_RUN} -DIMGUI=${STRATA_VIEWER_IMGUI}
+            -DDATA=${STRATA_TEST_DATA_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${mode}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.cmake)
   set_tests_properties(viewer_${mode} PROPERTIES LABELS "viewer;gpu" TIMEOUT 300
     SKIP_REGULAR_EXPRESSION "SKIP: "

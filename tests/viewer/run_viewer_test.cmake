@@ -69,6 +69,17 @@ elseif(MODE STREQUAL "panel")
   elseif(NOT IMGUI AND drawn)
     message(FATAL_ERROR "without Dear ImGui the two runs must give the same frame")
   endif()
+elseif(MODE STREQUAL "anim")
+  if(NOT EXISTS ${DATA}/anim/cylinder)
+    message("SKIP: ${DATA}/anim/cylinder is missing (the shared data)")
+    return()
+  endif()
+  run_checked("strata-view" ${XVFB} ${VIEWER} --anim ${DATA}/anim/cylinder --bones 4 --size ${SIZE} --methods ab_linked
+              --validation --stats --script ${SRC}/anim_script.txt)
+  # 4 poses: played to 2, paused, stepped to 3 and back to 2, played on to 0.
+  if(NOT LAST_OUTPUT MATCHES "overlay: ab_linked \\| oit \\| pose 0/4 > \\| [0-9.]+ ms GPU \\| skin ")
+    message(FATAL_ERROR "the animation did not end on pose 0 of 4 with the skinning pass in the frame")
+  endif()
 elseif(MODE STREQUAL "switch")
   run_checked("strata-view" ${XVFB} ${VIEWER} ${SCENE} --size ${SIZE} --methods ab_linked --validation --stats
               --script ${SRC}/switch_script.txt)

@@ -14,11 +14,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "../anim/fit_setup.h"
 #include "anim/fitting.h"
@@ -69,8 +72,9 @@ struct Options {
 
 void usage() {
   std::printf(
-      "usage: strata-view SCENE|builtin:NAME|--anim DIR [options]\n"
+      "usage: strata-view SCENE|MODEL|builtin:NAME|--anim DIR [options]\n"
       "  SCENE                   a scene file (JSON, assets/scenes/README.md) or builtin:NAME\n"
+      "  MODEL                   a .gltf, .glb, .obj or .ply file, shown alone (alpha 0.5)\n"
       "  --anim DIR [fit options] a mesh animation, fitted as strata-anim skin does (--bones N,\n"
       "                          --model lbs|dqs, --method rest; default --bones 10 --model lbs\n"
       "                          --method rest) and played by the GPU skinning pass\n"
@@ -193,8 +197,14 @@ Options parseArgs(int argc, char** argv) {
   }
   if (o.anim && sceneSet) throw InputError("--anim", "give a scene or --anim DIR, not both");
   if (o.anim) {
-    if (!o.fit.methodSet) o.fit.methodSet = true;  // rest-pose fit (FitOptions default)
-    if (!o.fit.modelSet) o.fit.modelSet = true;    // LBS (FitOptions default)
+    if (!o.fit.methodSet) {
+      o.fit.fo.method = anim::FitMethod::RestPose;
+      o.fit.methodSet = true;
+    }
+    if (!o.fit.modelSet) {
+      o.fit.fo.model = anim::SkinModel::Lbs;
+      o.fit.modelSet = true;
+    }
     if (o.fit.bones == 0 && o.fit.segFile.empty() && o.fit.weightsSource == "segments") o.fit.bones = 10;
     tools::checkFitSetup(kCmd, o.fit);
     if (o.fit.fo.method == anim::FitMethod::PoseToPose)
@@ -221,6 +231,16 @@ std::vector<std::string> imageEffects() {
     }
   }
   return out;
+}
+
+/// The scene format's mesh kind of a model file (gltf, obj, ply), empty for a scene file.
+std::string meshKind(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".gltf" || ext == ".glb") return "gltf";
+  if (ext == ".obj") return "obj";
+  if (ext == ".ply") return "ply";
+  return "";
 }
 
 std::vector<float> flatten(const Eigen::Matrix3Xd& v) {
@@ -266,7 +286,8 @@ class Viewer {
     passes::FragmentCapture* capture = nullptr;
     graph::BufferHandle digests;  // per pixel: sorted and stored counts (the overlay's fragments)
   };
-  void setupScene();
+  void setupScene();  // CPU only: before the window, so bad input fails without a display
+  void createSkinning();
   void createSwapchain();
   void destroyRenderer();
   bool buildRenderer();
@@ -342,6 +363,7 @@ class Viewer {
 Viewer* viewerOf(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
 
 Viewer::Viewer(const Options& o) : opt_(o), params_(o.params) {
+  setupScene();
   glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "glfw error %d: %s\n", code, text); });
   if (!glfwInit()) throw Error("cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run -a)");
   if (!glfwVulkanSupported()) throw Error("GLFW finds no Vulkan loader");
@@ -374,7 +396,10 @@ Viewer::Viewer(const Options& o) : opt_(o), params_(o.params) {
   effects_ = imageEffects();
   script_ = opt_.scriptCommands;
 
-  setupScene();
+  createSkinning();
+  std::printf("strata-view: scene '%s' (%zu objects, %zu triangles)%s on %s\n", scene_.name.c_str(),
+              scene_.objects.size(), scene_.triangleCount(),
+              opt_.anim ? (", " + std::to_string(animFrames_) + " poses").c_str() : "", ctx_->deviceName().c_str());
   glfwGetFramebufferSize(window_, &fbWidth_, &fbHeight_);
   VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
   for (VkSemaphore& s : acquire_) VK_CHECK(vkCreateSemaphore(ctx_->device(), &sci, nullptr, &s));
@@ -431,6 +456,13 @@ bool Viewer::supported(const std::string& method) const {
   return passes::unsupportedReason(passes::findMethod(method), ctx_->features(), params_).empty();
 }
 
+void Viewer::createSkinning() {
+  if (!skinInput_) return;
+  skin_ = std::make_unique<passes::SkinningPass>(*ctx_, *skinInput_);
+  animFrames_ = skin_->frameCount();
+  skin_->setFrame(0, true);
+}
+
 void Viewer::setupScene() {
   const float aspect = static_cast<float>(opt_.width) / static_cast<float>(opt_.height);
   if (opt_.anim) {
@@ -465,20 +497,23 @@ void Viewer::setupScene() {
       in->frames.insert(in->frames.end(), f.begin(), f.end());
     }
     in->sequential = false;
-    skin_ = std::make_unique<passes::SkinningPass>(*ctx_, *in);
-    skinInput_ = std::move(in);
-    animFrames_ = skin_->frameCount();
-    skin_->setFrame(0, true);
+    skinInput_ = std::move(in);  // uploaded by createSkinning() once the device exists
   } else if (opt_.scene.rfind("builtin:", 0) == 0) {
     scene_ = builtinScene(opt_.scene.substr(8), aspect);
+  } else if (const std::string kind = meshKind(opt_.scene); !kind.empty()) {
+    // A model file alone: one half-transparent object, the camera framing it (the scene
+    // format's "auto" camera).
+    nlohmann::json j;
+    const std::filesystem::path path = std::filesystem::absolute(opt_.scene);
+    j["name"] = path.stem().string();
+    j["meshes"]["model"][kind] = path.string();
+    j["objects"] = nlohmann::json::array({{{"name", path.stem().string()}, {"mesh", "model"}, {"alpha", 0.5}}});
+    scene_ = parseScene(j.dump(), opt_.scene, path.parent_path().string());
   } else {
     scene_ = loadScene(opt_.scene);
   }
   if (!opt_.camera.empty()) scene_.camera = parseCameraSpec(opt_.camera, "--camera", scene_.camera);
   orbit_ = std::make_unique<Orbit>(scene_.camera);
-  std::printf("strata-view: scene '%s' (%zu objects, %zu triangles)%s on %s\n", scene_.name.c_str(),
-              scene_.objects.size(), scene_.triangleCount(),
-              opt_.anim ? (", " + std::to_string(animFrames_) + " poses").c_str() : "", ctx_->deviceName().c_str());
 }
 
 void Viewer::destroyRenderer() {
@@ -989,6 +1024,15 @@ void Viewer::refreshOverlay(bool force) {
       haveReference_ = true;
       viewChanged_ = false;
     }
+    // The exact A-buffers size their storage from one view's fragment count (prepare()):
+    // a view with more fragments overflows it, so they are sized again for this view.
+    static const char* kSizedPerView[] = {"ab_prefix", "sbuffer", "kplus_sb", "kb_ab_sbuffer"};
+    for (const char* m : kSizedPerView)
+      if (builtMethod_ == m && st.geometryOverflow > 0) {
+        std::printf("%s: %u fragments over the storage sized for an earlier view; sizing it for this one\n", m,
+                    st.geometryOverflow);
+        needRebuild_ = true;
+      }
     if (opt_.accuracy && generated_ && (renderer_->digests.valid() || !renderer_->capture->keepsFragments())) {
       o.precision(4);
       stats_.generated = generated_;
