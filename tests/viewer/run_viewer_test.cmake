@@ -52,11 +52,12 @@ if(MODE STREQUAL "match")
 elseif(MODE STREQUAL "panel")
   # The Dear ImGui panel over the default scene (the README's screenshot), and the same run
   # without it: the panel is drawn (the images differ) and the frame under it is vkbench's.
-  set(args builtin:default --size 480x360 --methods kplus_array --validation --script ${SRC}/orbit_script.txt)
+  set(args builtin:default --size 640x480 --methods kplus_array --validation --script ${SRC}/orbit_script.txt
+      --frames 12)
   run_checked("strata-view (panel)" ${XVFB} ${VIEWER} ${args} --screenshot ${OUT}/panel.png)
   run_checked("strata-view (no panel)" ${XVFB} ${VIEWER} ${args} --no-ui --screenshot ${OUT}/frame.png
               --camera-out ${OUT}/camera.txt)
-  run_checked("vkbench" ${VKBENCH} --scene builtin:default --size 480x360 --methods ab_linked
+  run_checked("vkbench" ${VKBENCH} --scene builtin:default --size 640x480 --methods ab_linked
               --camera @${OUT}/camera.txt --png ${OUT}/vkbench --frames 1 --warmup 0 --no-accuracy --validation)
   file(GLOB offscreen ${OUT}/vkbench/*_ab_linked.png)
   execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/frame.png ${offscreen} RESULT_VARIABLE differ)

@@ -658,6 +658,8 @@ bool Viewer::buildRenderer() {
   builtMethod_ = name;
   builtParams_ = params_;
   timings_.clear();
+  stats_ = Stats{};   // nothing of the previous method is shown for this one
+  lastOverlay_ = {};  // refreshed after this method's first frame
   viewChanged_ = true;
   haveReference_ = false;
   const gpu::LiveResources now = gpu::liveResources();
