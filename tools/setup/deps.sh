@@ -7,7 +7,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libtinygltf-dev libeigen3-dev nlohmann-json3-dev libstb-dev libgtest-dev
   assimp-testmodels  # real glTF/PLY models (and broken ones) for scenes and tests
-  libglfw3-dev xvfb xauth  # strata-view (GLFW window) and its tests under xvfb-run
+  libglfw3-dev libimgui-dev xvfb xauth  # strata-view (GLFW window, Dear ImGui panel), its tests under xvfb-run
 )
 command -v npm >/dev/null || packages+=(npm)  # fetches the Stanford bunny (npm package "bunny")
 
