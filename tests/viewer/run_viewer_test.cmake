@@ -1,7 +1,9 @@
 # Runs one strata-view test under a virtual X server (xvfb-run -a) with lavapipe:
 #   cmake -DMODE=match|switch|lifecycle -DVIEWER=... -DVKBENCH=... -DXVFB_RUN=... -DSRC=... -DOUT=... -P this
-# match: the screenshot after a scripted camera move and method switch equals, byte for byte,
-#        the PNG vkbench --png renders offscreen for the camera the viewer ends on.
+# match: the screenshot after a scripted camera move and a method switch (the M key) equals,
+#        byte for byte, the PNG vkbench --png renders offscreen for the camera the viewer ends
+#        on, for three method / effect pairs.
+# panel: the Dear ImGui panel is drawn, over a frame equal to vkbench's (the README's image).
 # switch: methods and effects switched at runtime, validation on, no leak (the viewer fails
 #         on either) and the previous methods' resources counted as freed.
 # lifecycle: resize to 1x1 and back, minimise and restore, close with a frame in flight.
@@ -26,29 +28,38 @@ set(SIZE 160x120)
 set(SCENE builtin:threecubes)
 
 if(MODE STREQUAL "match")
-  run_checked("strata-view" ${XVFB} ${VIEWER} ${SCENE} --size ${SIZE} --methods zbuffer --validation --no-accuracy
-              --no-ui --script ${SRC}/orbit_script.txt --screenshot ${OUT}/view.png --camera-out ${OUT}/camera.txt)
-  file(READ ${OUT}/camera.txt camera)
-  message("camera: ${camera}")
-  run_checked("vkbench" ${VKBENCH} --scene ${SCENE} --size ${SIZE} --methods ab_linked --camera @${OUT}/camera.txt
-              --png ${OUT}/vkbench --frames 1 --warmup 0 --no-accuracy --validation)
-  run_checked("vkbench (scene camera)" ${VKBENCH} --scene ${SCENE} --size ${SIZE} --methods ab_linked
-              --png ${OUT}/unmoved --frames 1 --warmup 0 --no-accuracy --validation)
-  file(GLOB offscreen ${OUT}/vkbench/*_ab_linked.png)
-  file(GLOB unmoved ${OUT}/unmoved/*_ab_linked.png)
-  if(NOT offscreen OR NOT unmoved)
-    message(FATAL_ERROR "vkbench wrote no *_ab_linked.png")
-  endif()
-  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/view.png ${offscreen} RESULT_VARIABLE differ)
-  if(differ)
-    message(FATAL_ERROR "the viewer's screenshot ${OUT}/view.png differs from vkbench's ${offscreen}")
-  endif()
-  # The camera move matters: the scene's own camera gives another image.
-  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/view.png ${unmoved} RESULT_VARIABLE moved)
-  if(NOT moved)
-    message(FATAL_ERROR "the scripted camera move left the frame unchanged")
-  endif()
-  message("screenshot equals vkbench's frame for the same camera and method")
+  # Method and effect pairs: an A-buffer, a coplanarity-aware peeling method with the heat
+  # map, a k+-buffer with the coplanarity detector.
+  foreach(pair "ab_linked|oit" "f2b_2p|heat:4" "kplus_heap|coplanar")
+    string(REPLACE "|" ";" pair "${pair}")
+    list(GET pair 0 method)
+    list(GET pair 1 effect)
+    set(dir ${OUT}/${method})
+    run_checked("strata-view ${method} ${effect}" ${XVFB} ${VIEWER} ${SCENE} --size ${SIZE} --methods zbuffer,${method}
+                --effect ${effect} --validation --no-accuracy --no-ui --script ${SRC}/match_script.txt
+                --screenshot ${dir}/view.png --camera-out ${dir}/camera.txt)
+    file(READ ${dir}/camera.txt camera)
+    message("camera: ${camera}")
+    run_checked("vkbench" ${VKBENCH} --scene ${SCENE} --size ${SIZE} --methods ${method} --effect ${effect}
+                --camera @${dir}/camera.txt --png ${dir}/vkbench --frames 1 --warmup 0 --no-accuracy --validation)
+    run_checked("vkbench (scene camera)" ${VKBENCH} --scene ${SCENE} --size ${SIZE} --methods ${method}
+                --effect ${effect} --png ${dir}/unmoved --frames 1 --warmup 0 --no-accuracy --validation)
+    file(GLOB offscreen ${dir}/vkbench/*_${method}.png)
+    file(GLOB unmoved ${dir}/unmoved/*_${method}.png)
+    if(NOT offscreen OR NOT unmoved)
+      message(FATAL_ERROR "vkbench wrote no *_${method}.png")
+    endif()
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${dir}/view.png ${offscreen} RESULT_VARIABLE differ)
+    if(differ)
+      message(FATAL_ERROR "the viewer's screenshot ${dir}/view.png differs from vkbench's ${offscreen}")
+    endif()
+    # The camera move matters: the scene's own camera gives another image.
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${dir}/view.png ${unmoved} RESULT_VARIABLE moved)
+    if(NOT moved)
+      message(FATAL_ERROR "the scripted camera move left the ${method} frame unchanged")
+    endif()
+    message("${method} ${effect}: the screenshot equals vkbench's frame for the same camera")
+  endforeach()
 elseif(MODE STREQUAL "panel")
   # The Dear ImGui panel over the default scene (the README's screenshot), and the same run
   # without it: the panel is drawn (the images differ) and the frame under it is vkbench's.
