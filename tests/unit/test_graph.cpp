@@ -434,7 +434,7 @@ TEST(Graph, ReleaseAfterReadsWaitsForTheReadsAndOnlyImportedImagesRelease) {
   const Barrier& out = g.finalBarriers()[0];
   EXPECT_EQ(out.oldLayout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
   EXPECT_EQ(out.newLayout, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-  EXPECT_EQ(out.srcStages, VK_PIPELINE_STAGE_2_COPY_BIT);  // after the read: execution only
+  EXPECT_EQ(out.srcStages, VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT);  // after the read
   EXPECT_EQ(out.srcAccess, VK_ACCESS_2_NONE);
   EXPECT_EQ(out.dstStages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
 
