@@ -15,7 +15,8 @@ foreach(mode match panel switch lifecycle anim)
   set_tests_properties(viewer_${mode} PROPERTIES LABELS "viewer;gpu" TIMEOUT 300
     SKIP_REGULAR_EXPRESSION "SKIP: "
     FAIL_REGULAR_EXPRESSION "\\[vulkan (warning|error)\\];strata-view: leak"
-    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg"
+    # Synchronization validation too: frames in flight, the acquire / present chain, the blit.
+    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT"
     RESOURCE_LOCK xvfb)  # xvfb-run -a started twice at once can pick the same display
 endforeach()
 set_tests_properties(viewer_anim PROPERTIES LABELS "viewer;gpu;data")  # ../shared/data/anim/cylinder
