@@ -3,7 +3,9 @@
 # a message when xvfb-run is missing.
 add_executable(strata_viewer_unit_tests test_view_core.cpp)
 target_link_libraries(strata_viewer_unit_tests PRIVATE strata_view_core GTest::gtest_main)
-gtest_discover_tests(strata_viewer_unit_tests PROPERTIES LABELS "unit;viewer" DISCOVERY_TIMEOUT 60)
+# One ctest entry (gtest_discover_tests takes a single label).
+add_test(NAME viewer_unit COMMAND strata_viewer_unit_tests)
+set_tests_properties(viewer_unit PROPERTIES LABELS "unit;viewer")
 
 find_program(XVFB_RUN xvfb-run)
 foreach(mode match panel switch lifecycle anim)
