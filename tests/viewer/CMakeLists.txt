@@ -22,3 +22,25 @@ foreach(mode match panel switch lifecycle anim)
     RESOURCE_LOCK xvfb)  # xvfb-run -a started twice at once can pick the same display
 endforeach()
 set_tests_properties(viewer_anim PROPERTIES LABELS "viewer;gpu;data")  # ../shared/data/anim/cylinder
+
+# Bad input: one message naming the file (or option) and the problem, exit 1, before any
+# window opens (these need no display).
+function(viewer_cli_test name regex)
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} "-DCMD=${ARGN}" -DEXPECT_RC=1 "-DEXPECT_OUTPUT=${regex}"
+            -P ${CMAKE_SOURCE_DIR}/tests/tools/check_cli.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli;viewer" ENVIRONMENT "DISPLAY=")
+endfunction()
+set(VIEW $<TARGET_FILE:strata-view>)
+viewer_cli_test(view_bad_script "strata-view: .*bad_script.txt:2: unknown command 'spin'"
+  ${VIEW} builtin:default --script ${CMAKE_CURRENT_SOURCE_DIR}/bad_script.txt)
+viewer_cli_test(view_missing_model "strata-view: /nonexistent/model.glb: cannot open file" ${VIEW} /nonexistent/model.glb)
+viewer_cli_test(view_unknown_method "strata-view: --methods: unknown method 'zbuf'" ${VIEW} builtin:default --methods zbuf)
+viewer_cli_test(view_bad_effect "strata-view: --effect: unknown effect 'glow'" ${VIEW} builtin:default --effect glow)
+viewer_cli_test(view_bad_camera "strata-view: --camera: camera eye: expected three numbers" ${VIEW} builtin:default
+  --camera eye=1,2)
+viewer_cli_test(view_p2p_refused "strata-view: --method p2p: pose-to-pose fits" ${VIEW} --anim /nonexistent
+  --method p2p)
+viewer_cli_test(view_no_display "strata-view: cannot initialise GLFW \\(.*no display\\? set DISPLAY" ${VIEW} builtin:default)
+viewer_cli_test(vkbench_bad_camera_file "vkbench: error: /nonexistent/camera.txt: cannot read a camera spec"
+  $<TARGET_FILE:vkbench> --camera @/nonexistent/camera.txt --no-accuracy)

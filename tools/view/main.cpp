@@ -208,8 +208,8 @@ Options parseArgs(int argc, char** argv) {
     if (o.fit.bones == 0 && o.fit.segFile.empty() && o.fit.weightsSource == "segments") o.fit.bones = 10;
     tools::checkFitSetup(kCmd, o.fit);
     if (o.fit.fo.method == anim::FitMethod::PoseToPose)
-      throw InputError(kCmd,
-                       "--method p2p: pose-to-pose fits skin the previous frame in place, which a paused or "
+      throw InputError("--method p2p",
+                       "pose-to-pose fits skin the previous frame in place, which a paused or "
                        "stepped-back view would apply twice; strata-view plays rest-pose fits (--method rest)");
   }
   if (!o.screenshot.empty() && o.frames == 0) o.frames = 1;
@@ -364,12 +364,21 @@ Viewer* viewerOf(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserP
 
 Viewer::Viewer(const Options& o) : opt_(o), params_(o.params) {
   setupScene();
-  glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "glfw error %d: %s\n", code, text); });
-  if (!glfwInit()) throw Error("cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run -a)");
+  // Until the window is open GLFW's errors become part of the one message we print.
+  static std::string glfwFailure;
+  glfwSetErrorCallback([](int, const char* text) {
+    glfwFailure = text ? text : "?";
+    while (!glfwFailure.empty() && glfwFailure.back() == ' ') glfwFailure.pop_back();
+  });
+  if (!glfwInit())
+    throw Error("cannot initialise GLFW (" + glfwFailure + "; no display? set DISPLAY or run under xvfb-run -a)");
   if (!glfwVulkanSupported()) throw Error("GLFW finds no Vulkan loader");
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
   window_ = glfwCreateWindow(static_cast<int>(o.width), static_cast<int>(o.height), kCmd, nullptr, nullptr);
-  if (!window_) throw Error("cannot open a " + std::to_string(o.width) + "x" + std::to_string(o.height) + " window");
+  if (!window_)
+    throw Error("cannot open a " + std::to_string(o.width) + "x" + std::to_string(o.height) + " window (" +
+                glfwFailure + ")");
+  glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "glfw error %d: %s\n", code, text); });
   glfwSetWindowUserPointer(window_, this);
 
   uint32_t n = 0;
