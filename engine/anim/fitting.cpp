@@ -1,18 +1,22 @@
 #include "anim/fitting.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include "anim/parallel.h"
 #include "core/error.h"
 
 namespace strata::anim {
 
 const char* toString(SkinModel m) { return m == SkinModel::Lbs ? "lbs" : "dqs"; }
+const char* toString(TransformKind k) { return k == TransformKind::Affine ? "affine" : "rigid"; }
 const char* toString(FitMethod m) { return m == FitMethod::RestPose ? "rest" : "p2p"; }
 
 Affine34 identityAffine() {
@@ -273,6 +277,59 @@ double refineDqsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& ta
   return err;
 }
 
+double refineRigidLbsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                           BonePose& bones, int sweeps) {
+  const int n = static_cast<int>(source.cols());
+  const int nb = w.boneCount;
+  Eigen::Matrix3Xd y = skinLbs(source, w, bones);  // current blend Y_j = sum_b w_bj M_b s_j
+  if (sweeps <= 0 || n == 0) return (y - target).squaredNorm();
+  // (vertex, weight) lists per bone.
+  std::vector<std::vector<std::pair<int, double>>> members(static_cast<std::size_t>(nb));
+  for (int j = 0; j < n; ++j)
+    for (int a = 0; a < kMaxInfluences; ++a)
+      if (w.weight(a, j) > 0) members[static_cast<std::size_t>(w.bone(a, j))].push_back({j, w.weight(a, j)});
+  for (int sweep = 0; sweep < sweeps; ++sweep)
+    for (int b = 0; b < nb; ++b) {
+      const auto& mem = members[static_cast<std::size_t>(b)];
+      if (mem.empty()) continue;
+      Affine34& m = bones[static_cast<std::size_t>(b)];
+      // Block b: min over rigid X of sum_j |w_j X s_j - d_j|^2 with d_j = v_j - (Y_j - w_j M_b s_j),
+      // = sum_j w_j^2 |X s_j - d_j / w_j|^2: weighted Procrustes (omega_j = w_j^2, p_j = d_j / w_j).
+      double sw = 0, sss = 0;
+      Eigen::Vector3d ss = Eigen::Vector3d::Zero(), sp = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d sps = Eigen::Matrix3d::Zero();
+      for (const auto& [j, wj] : mem) {
+        const Eigen::Vector3d s = source.col(j);
+        const Eigen::Vector3d d = target.col(j) - y.col(j) + wj * (m.leftCols<3>() * s + m.col(3));
+        const double om = wj * wj;
+        sw += om;
+        ss += om * s;
+        sss += om * s.squaredNorm();
+        sp += wj * d;  // omega p = w d
+        sps.noalias() += (wj * s) * d.transpose();
+      }
+      if (!(sw > 0)) continue;
+      const Eigen::Vector3d cs = ss / sw, cp = sp / sw;
+      Eigen::Matrix3d h = sps - sw * cs * cp.transpose();
+      const double spread = std::max(sss - sw * cs.squaredNorm(), 0.0);
+      h += (1e-12 * spread + 1e-300) * m.leftCols<3>().transpose();  // undetermined directions keep the old rotation
+      Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3d v = svd.matrixV();
+      if ((v * svd.matrixU().transpose()).determinant() < 0) v.col(2) *= -1.0;
+      const Eigen::Matrix3d r = v * svd.matrixU().transpose();
+      if (!r.allFinite()) continue;
+      Affine34 next;
+      next.leftCols<3>() = r;
+      next.col(3) = cp - r * cs;
+      for (const auto& [j, wj] : mem) {
+        const Eigen::Vector3d s = source.col(j);
+        y.col(j) += wj * ((next.leftCols<3>() - m.leftCols<3>()) * s + next.col(3) - m.col(3));
+      }
+      m = next;
+    }
+  return (y - target).squaredNorm();
+}
+
 Eigen::Matrix3Xd applyBones(const SkinFit& fit, const Eigen::Matrix3Xd& source, const BonePose& bones) {
   return fit.model == SkinModel::Lbs ? skinLbs(source, fit.weights, bones)
                                      : skinDqs(source, fit.weights, dualQuatsOf(bones));
@@ -377,6 +434,25 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
   const int k = static_cast<int>(targets.size());
   fit.transforms.assign(static_cast<std::size_t>(k), {});
   const double reg = fit.regularization;
+  if (fit.method == FitMethod::RestPose && fit.model == SkinModel::Lbs && fit.rigidBones()) {
+    // Rigid LBS: per pose weighted Kabsch (a start: it fits each bone to its weighted
+    // vertices, not the blend), then block coordinate descent on the LBS objective itself.
+    // Poses are independent (prior: identity), so they run in parallel.
+    std::atomic<int> done{0};
+    std::mutex progressMutex;
+    parallelFor(k, fit.threads, [&](int t) {
+      const Eigen::Matrix3Xd& target = targets[static_cast<std::size_t>(t)];
+      BonePose bones = fitRigidBones(fit.rest, target, fit.weights, reg);
+      refineRigidLbsBones(fit.rest, target, fit.weights, bones, fit.rigidSweeps);
+      fit.transforms[static_cast<std::size_t>(t)] = std::move(bones);
+      const int d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progressMutex);
+        progress(d, k);
+      }
+    });
+    return;
+  }
   if (fit.method == FitMethod::RestPose) {
     // Baseline: M^t from the rest pose, independently per pose (prior: pose t-1's fit).
     std::unique_ptr<AffineSolver> solver;
@@ -436,9 +512,11 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
     BonePose q;
     Eigen::Matrix3Xd moved;
     if (anchor.empty()) {
-      q = fit.model == SkinModel::Lbs ? fitAffineBones(source, target, fit.weights, reg)
-                                      : fitRigidBones(source, target, fit.weights, reg);
+      q = !fit.rigidBones() ? fitAffineBones(source, target, fit.weights, reg)
+                            : fitRigidBones(source, target, fit.weights, reg);
       if (fit.model == SkinModel::Dqs) refineDqsBones(source, target, fit.weights, q, fit.dqsIterations, reg);
+      if (fit.model == SkinModel::Lbs && fit.rigidBones())
+        refineRigidLbsBones(source, target, fit.weights, q, fit.rigidSweeps);
       if (fit.closedLoop) moved = applyBones(fit, source, q);
     } else if (t == 0) {
       // Q^0 from the rest pose is the rest-pose fit's M^0 (the same problem).
@@ -450,7 +528,7 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
       const double b2 = bound2[static_cast<std::size_t>(t)];
       double s = 1.0;
       bool feasible = true;
-      if (fit.model == SkinModel::Lbs) {
+      if (!fit.rigidBones()) {
         // Linear least squares: Q^t(s) = (1 - s) Q_y + s Q_v exactly (one factorisation,
         // two right-hand sides), and the pose-t error is a quadratic in s.
         const AffineSolver solver(source, fit.weights, reg);
@@ -477,7 +555,10 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
         auto step = [&](double sv, BonePose& qs, Eigen::Matrix3Xd& xs) {
           const Eigen::Matrix3Xd z = (1.0 - sv) * y + sv * target;
           qs = fitRigidBones(source, z, fit.weights, reg);
-          refineDqsBones(source, z, fit.weights, qs, fit.dqsIterations, reg);
+          if (fit.model == SkinModel::Dqs)
+            refineDqsBones(source, z, fit.weights, qs, fit.dqsIterations, reg);
+          else
+            refineRigidLbsBones(source, z, fit.weights, qs, fit.rigidSweeps);
           xs = applyBones(fit, source, qs);
           return (xs - target).squaredNorm();
         };
@@ -523,7 +604,7 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
     fit.transforms[static_cast<std::size_t>(t)] = std::move(q);
     if (progress) progress(t + 1, k);
   }
-  if (fit.model == SkinModel::Lbs)
+  if (fit.model == SkinModel::Lbs && !fit.rigidBones())
     for (int sweep = 0; sweep < fit.refineSweeps; ++sweep) refineSweep(fit, targets, progress);
   if (fit.refineSweeps > 0 && !anchor.empty()) {
     // The sweeps lower the sequence's error but may lift single poses over the bound:
@@ -551,6 +632,9 @@ SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd
   SkinFit fit;
   fit.model = options.model;
   fit.method = options.method;
+  fit.transformKind = options.model == SkinModel::Lbs ? options.transformKind : TransformKind::Rigid;
+  fit.rigidSweeps = std::max(0, options.rigidSweeps);
+  fit.threads = options.threads;
   fit.rest = rest;
   fit.weights = w;
   fit.regularization = options.regularization;

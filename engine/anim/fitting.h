@@ -17,13 +17,28 @@ namespace strata::anim {
 
 enum class SkinModel { Lbs, Dqs };
 enum class FitMethod { RestPose, PoseToPose };
+/// LBS bone transforms: a free affine 3x4 per bone and pose (not a skeleton: scale, shear
+/// and reflections are allowed), or rigid (rotation + translation, a skeleton any rig tool
+/// imports). DQS bones are always rigid.
+enum class TransformKind { Affine, Rigid };
 
 const char* toString(SkinModel m);
 const char* toString(FitMethod m);
+const char* toString(TransformKind k);
 
 struct FitOptions {
   SkinModel model = SkinModel::Lbs;
   FitMethod method = FitMethod::PoseToPose;
+  /// LBS only. The library default stays affine (the thesis' 4.1.1 LBS fit); strata-anim
+  /// defaults to rigid. Rigid LBS bones start from per-bone weighted Kabsch and are then
+  /// refined on the LBS objective itself (rigidSweeps).
+  TransformKind transformKind = TransformKind::Affine;
+  /// Rigid LBS: sweeps of block coordinate descent over the bones after the Kabsch start
+  /// (each bone's exact rigid minimiser of the LBS error with the others fixed, the
+  /// transform step of SSDR, Le & Deng 2012); never raises the pose's error.
+  int rigidSweeps = 4;
+  /// Worker threads for per-pose work of rest-pose fits (0 = hardware concurrency).
+  int threads = 0;
   /// Relative Tikhonov weight: every bone's unknowns are pulled toward a prior transform
   /// with weight `regularization` x (the bone's own mean normal-matrix diagonal). Keeps
   /// bones with few or coplanar/collinear vertices (rank-deficient normal equations)
@@ -74,6 +89,11 @@ struct FitOptions {
 struct SkinFit {
   SkinModel model = SkinModel::Lbs;
   FitMethod method = FitMethod::PoseToPose;
+  TransformKind transformKind = TransformKind::Affine;  // LBS only (DQS is rigid)
+  int rigidSweeps = 4;
+  int threads = 0;
+  /// Every bone transform is rigid (rigid LBS or DQS): exported as a skeleton.
+  bool rigidBones() const { return model == SkinModel::Dqs || transformKind == TransformKind::Rigid; }
   Eigen::Matrix3Xd rest;  // reference pose (corrected in place by vertex corrections)
   SkinWeights weights;
   std::vector<BonePose> transforms;
@@ -153,6 +173,13 @@ std::vector<Eigen::Matrix3Xd> reproduceSequential(const SkinFit& fit);
 /// (see FitOptions::dqsIterations). Returns the final squared error.
 double refineDqsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
                       BonePose& bones, int iterations, double regularization);
+
+/// Rigid LBS transform step: `sweeps` rounds of block coordinate descent over the bones on
+/// sum_j |sum_b w_bj M_b s_j - d_j|^2 with every M_b rigid. Bone b's block is a weighted
+/// Procrustes problem (weights w_bj^2, targets (d_j - sum_{c != b} w_cj M_c s_j) / w_bj),
+/// solved exactly by Kabsch, so no step raises the error. Returns the final squared error.
+double refineRigidLbsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                           BonePose& bones, int sweeps);
 
 /// Applies one pose's bones to `source` by the fit's model (LBS or DQS).
 Eigen::Matrix3Xd applyBones(const SkinFit& fit, const Eigen::Matrix3Xd& source, const BonePose& bones);

@@ -17,6 +17,7 @@ struct GltfExportReport {
   int poses = 0;
   bool projected = false;  // p2p: bone transforms are the rest-pose projection (see below)
   double exportErms = 0;   // E_RMS of what a glTF viewer shows (LBS of the exported bones)
+  bool skeletal = true;    // rigid joints (rigid LBS, DQS); false: affine bones, rigid approximation exported
 };
 
 /// glTF skinning is standard LBS of per-joint rest -> pose matrices. Each bone b becomes

@@ -11,6 +11,8 @@ namespace strata::tools {
 struct AnimCommand {
   std::string summary;
   std::function<int(const std::vector<std::string>& args)> run;  // args after the subcommand
+  /// Full usage printed by `strata-anim CMD --help` (empty: the command handles --help itself).
+  std::function<std::string()> usage;
 };
 
 std::map<std::string, AnimCommand>& animCommands();

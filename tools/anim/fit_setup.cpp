@@ -6,8 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 
 #include "anim/bones.h"
+#include "anim/mesh_graph.h"
+#include "anim/segmentation.h"
 #include "core/error.h"
 
 namespace strata::tools {
@@ -26,7 +29,40 @@ int parseInt(const char* cmd, const std::string& opt, const std::string& v, int 
   return x;
 }
 
+const char* kFitOptionsUsage =
+    "  --anim DIR              OBJ sequence folder (rest pose DIR.obj beside it)\n"
+    "  --bones N               bone count (trajectory clustering)\n"
+    "  --method rest|p2p       rest-pose or pose-to-pose fitting (required)\n"
+    "  --model lbs|dqs         linear blend or dual quaternion skinning (required)\n"
+    "  --transforms rigid|affine  LBS bones: rigid (default, a skeleton) or free affine 3x4 (not a skeleton)\n"
+    "  --max-iterations N      alternating weights/transforms iterations (default 30 LBS, 8 DQS; 0 = one pass)\n"
+    "  --tolerance X           stop when the relative error decrease of an iteration is below X (default 1e-3)\n"
+    "  --threads N             worker threads (default 0 = all cores)\n"
+    "  --bones-from clustering|segments  bones from trajectory clustering (default) or one per segment of\n"
+    "                          the segmentation module (thesis ch. 3) at --seg-h H (default 0.2) with\n"
+    "                          --seg-clusters N clusters per pose (default 10)\n"
+    "  --segments FILE         bones from a segment id file (one id per vertex)\n"
+    "  --weights segments|ground-truth  ground truth: the CraGL cylinder/cube skins\n"
+    "  --poses K               use the first K poses only\n"
+    "  --drift-bound BETA      p2p: per-pose error <= BETA x the rest-pose fit's (default 1; 0 = greedy chain)\n"
+    "  --open-loop             p2p: fit from the original previous pose (eq. 4.7 literally)\n"
+    "  --refine SWEEPS         p2p affine LBS: sequence refinement sweeps\n"
+    "  --dqs-iterations N      DQS: LM iterations per pose after Kabsch\n";
+
 namespace {
+double parseDouble(const char* cmd, const std::string& opt, const std::string& v, double lo) {
+  std::size_t used = 0;
+  double x = lo - 1;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || !(x >= lo) || !std::isfinite(x))
+    throw InputError(cmd, opt + " expects a number >= " + std::to_string(lo) + ", got '" + v + "'");
+  return x;
+}
+
 std::vector<int> readSegments(const char* cmd, const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open the segment id file");
@@ -75,7 +111,32 @@ bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::
     s.fo.driftBound = x;
   } else if (a == "--dqs-iterations")
     s.fo.dqsIterations = parseInt(cmd, a, value(), 0);
-  else if (a == "--weights") {
+  else if (a == "--max-iterations")
+    s.maxIterations = parseInt(cmd, a, value(), 0);
+  else if (a == "--tolerance")
+    s.ao.tolerance = parseDouble(cmd, a, value(), 0.0);
+  else if (a == "--threads") {
+    s.ao.threads = parseInt(cmd, a, value(), 0);
+    s.fo.threads = s.ao.threads;
+  } else if (a == "--seg-h") {
+    s.segH = parseDouble(cmd, a, value(), 0.0);
+    if (s.segH > 1) throw InputError(cmd, "--seg-h expects a number in [0, 1]");
+  } else if (a == "--seg-clusters")
+    s.segClusters = parseInt(cmd, a, value(), 1);
+  else if (a == "--bones-from") {
+    s.bonesFrom = value();
+    if (s.bonesFrom != "clustering" && s.bonesFrom != "segments")
+      throw InputError(cmd, "--bones-from expects clustering or segments, got '" + s.bonesFrom + "'");
+  } else if (a == "--transforms") {
+    const std::string& v = value();
+    if (v == "rigid")
+      s.fo.transformKind = TransformKind::Rigid;
+    else if (v == "affine")
+      s.fo.transformKind = TransformKind::Affine;
+    else
+      throw InputError(cmd, "--transforms expects rigid or affine, got '" + v + "'");
+    s.transformsSet = true;
+  } else if (a == "--weights") {
     s.weightsSource = value();
     if (s.weightsSource != "segments" && s.weightsSource != "ground-truth")
       throw InputError(cmd, "--weights expects segments or ground-truth, got '" + s.weightsSource + "'");
@@ -106,15 +167,48 @@ bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::
 void checkFitSetup(const char* cmd, const FitSetup& s) {
   if (s.dir.empty()) throw InputError(cmd, "--anim DIR is required");
   if (!s.methodSet || !s.modelSet) throw InputError(cmd, "--method {rest,p2p} and --model {lbs,dqs} are required");
-  if (s.weightsSource == "segments" && s.bones == 0 && s.segFile.empty())
-    throw InputError(cmd, "--bones N (or --segments FILE) is required");
-  if (s.fo.refineSweeps > 0 && (s.fo.method != FitMethod::PoseToPose || s.fo.model != SkinModel::Lbs))
-    throw InputError(cmd, "--refine applies to --method p2p --model lbs only");
+  if (s.weightsSource == "segments" && s.bones == 0 && s.segFile.empty() && s.bonesFrom != "segments")
+    throw InputError(cmd, "--bones N (or --segments FILE, or --bones-from segments) is required");
+  if (s.bonesFrom == "segments" && (!s.segFile.empty() || s.weightsSource != "segments"))
+    throw InputError(cmd, "--bones-from segments cannot be combined with --segments FILE or --weights ground-truth");
+  if (s.transformsSet && s.fo.model == SkinModel::Dqs && s.fo.transformKind == TransformKind::Affine)
+    throw InputError(cmd, "--transforms affine applies to --model lbs only (DQS bones are rigid)");
+  if (s.fo.refineSweeps > 0 && (s.fo.method != FitMethod::PoseToPose || s.fo.model != SkinModel::Lbs ||
+                                s.fo.transformKind != TransformKind::Affine))
+    throw InputError(cmd, "--refine applies to --method p2p --model lbs --transforms affine only");
+}
+
+namespace {
+// Segment ids relabelled 0..S-1 in order of first appearance.
+std::vector<int> compactLabels(const std::vector<int>& p) {
+  std::map<int, int> id;
+  std::vector<int> out(p.size());
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    auto it = id.find(p[j]);
+    if (it == id.end()) it = id.emplace(p[j], static_cast<int>(id.size())).first;
+    out[j] = it->second;
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<int> segmentBones(const MeshAnimation& anim, double h, int clusters, int threads) {
+  const MeshGraph g = buildMeshGraph(anim);
+  SegmentationOptions o;
+  o.h = {h};
+  o.partition.clusters = clusters;
+  o.partition.threads = threads;
+  o.feature.threads = threads;
+  o.variable = false;
+  o.baseline = false;
+  const SegmentationResult r = segmentAnimation(anim, g, o);
+  return compactLabels(r.resolutions.front().segments);
 }
 
 FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
   FittedAnimation r;
   GroundTruthSkin gt;
+  std::fprintf(stderr, "  loading %s ...\n", s.dir.c_str());
   if (s.weightsSource == "ground-truth") {
     gt = loadGroundTruthSkin(s.dir);
     r.anim = gt.anim;
@@ -126,9 +220,12 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
   std::printf("%s: %d vertices, %d faces, %d poses\n", anim.name.c_str(), anim.vertexCount(), anim.faceCount(),
               anim.poseCount());
   std::printf("  load            %8.3f s\n", sw.lap());
+  std::fflush(stdout);
+  Stopwatch total;
 
   SkinWeights weights;
-  if (s.weightsSource == "ground-truth") {
+  const bool groundTruth = s.weightsSource == "ground-truth";
+  if (groundTruth) {
     weights = gt.weights;
     std::printf("  weights         ground truth (%d bones, DMAT residual %.2e)\n", weights.boneCount, gt.dmatResidual);
   } else {
@@ -136,7 +233,13 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
     if (!s.segFile.empty()) {
       segment = readSegments(cmd, s.segFile);
       std::printf("  segments        %8.3f s  (from %s)\n", sw.lap(), s.segFile.c_str());
+    } else if (s.bonesFrom == "segments") {
+      std::fprintf(stderr, "  segmenting (h = %g, %d clusters per pose) ...\n", s.segH, s.segClusters);
+      segment = segmentBones(anim, s.segH, s.segClusters, s.ao.threads);
+      std::printf("  bones           %8.3f s  (segmentation at h = %g: %d segments = bones)\n", sw.lap(), s.segH,
+                  *std::max_element(segment.begin(), segment.end()) + 1);
     } else {
+      std::fprintf(stderr, "  clustering trajectories into %d bones ...\n", s.bones);
       ClusterOptions co;
       co.bones = s.bones;
       segment = clusterByTrajectories(anim, co);
@@ -145,11 +248,41 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
     weights = weightsFromSegments(anim, segment);
     std::printf("  weights         %8.3f s\n", sw.lap());
   }
+  std::fflush(stdout);
 
   FitOptions fo = s.fo;
-  fo.progress = [](int d, int t) { progressLine("fit", d, t); };
-  r.fit = fitSkin(anim, weights, fo);
-  std::printf("  fit %-4s %-3s    %8.3f s\n", toString(fo.method), toString(fo.model), sw.lap());
+  if (fo.model == SkinModel::Dqs) fo.transformKind = TransformKind::Rigid;
+  const int iterations = s.maxIterations >= 0 ? s.maxIterations : (fo.model == SkinModel::Dqs ? 8 : 30);
+  // The ground-truth weights are the answer: not re-optimised.
+  if (iterations > 0 && !groundTruth) {
+    AlternatingOptions ao = s.ao;
+    ao.model = fo.model;
+    ao.transformKind = fo.transformKind;
+    ao.maxIterations = iterations;
+    ao.progress = [](int it, double erms, double sec, const std::string& note) {
+      std::fprintf(stderr, "  iteration %3d   E_RMS %9.4f  %7.2f s%s%s\n", it, erms, sec, note.empty() ? "" : "  ",
+                   note.c_str());
+    };
+    SkinFit alt = fitAlternating(anim.rest, anim.poses, weights, ao, &r.alternating);
+    const AlternatingReport& ar = r.alternating;
+    std::printf("  alternation     %8.3f s  (%d iterations, %s, E_RMS %.4f -> %.4f, %d bones re-initialised%s%s)\n",
+                sw.lap(), ar.iterations, ar.converged ? "converged" : "iteration cap reached", ar.erms.front(),
+                ar.erms.back(), ar.reinitialised, ar.rolledBack ? ", some undone" : "",
+                ar.degenerateLeft ? (", " + std::to_string(ar.degenerateLeft) + " unsound bones left").c_str() : "");
+    weights = alt.weights;
+    if (fo.method == FitMethod::RestPose) {
+      r.fit = std::move(alt);
+      r.fit.regularization = fo.regularization;
+    }
+  }
+  if (r.fit.transforms.empty()) {
+    fo.progress = [](int d, int t) { progressLine("fit", d, t); };
+    r.fit = fitSkin(anim, weights, fo);
+  }
+  std::printf("  fit %-4s %-3s %-6s %8.3f s%s\n", toString(fo.method), toString(fo.model),
+              fo.model == SkinModel::Lbs ? toString(fo.transformKind) : "", sw.lap(),
+              r.fit.rigidBones() ? "" : "  (affine bones: not a skeleton; exported with rigid approximations)");
+  r.fitSeconds = total.lap();
   if (!r.fit.driftBlend.empty()) {
     double mean = 0;  // blend s over the p2p steps (anchors are -1)
     int steps = 0;

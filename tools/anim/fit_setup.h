@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "anim/alternating.h"
 #include "anim/fitting.h"
 #include "anim/mesh_animation.h"
 
@@ -33,12 +34,29 @@ void progressLine(const char* what, int done, int total);
 struct FitSetup {
   std::string dir, segFile, weightsSource = "segments";
   int bones = 0, poses = 0;
-  anim::FitOptions fo;
-  bool methodSet = false, modelSet = false;
+  anim::FitOptions fo = [] {
+    anim::FitOptions o;
+    o.transformKind = anim::TransformKind::Rigid;  // strata-anim's default: a skeleton
+    return o;
+  }();
+  /// Alternating optimisation (weights <-> transforms, sound bones); maxIterations -1 =
+  /// the default per model (30 LBS, 8 DQS), 0 = off (the one-pass fit of before).
+  anim::AlternatingOptions ao;
+  int maxIterations = -1;
+  /// Where the bones come from: "clustering" (trajectory clustering, --bones N) or
+  /// "segments" (the segmentation module of thesis ch. 3 at --seg-h, one bone a segment).
+  std::string bonesFrom = "clustering";
+  double segH = 0.2;
+  int segClusters = 10;
+  bool methodSet = false, modelSet = false, transformsSet = false;
 };
 
+/// The usage lines of the fit options (shared by skin and play --help).
+extern const char* kFitOptionsUsage;
+
 /// If args[i] is a fit option (--anim --bones --poses --segments --weights --method --model
-/// --open-loop --refine --drift-bound --dqs-iterations), consumes it and its value (advancing i) and
+/// --transforms --open-loop --refine --drift-bound --dqs-iterations --max-iterations --tolerance
+/// --threads --bones-from --seg-h --seg-clusters), consumes it and its value (advancing i) and
 /// returns true.
 bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::size_t& i, FitSetup& s);
 /// Throws InputError(cmd, ...) when a required fit option is missing or inconsistent.
@@ -47,7 +65,12 @@ void checkFitSetup(const char* cmd, const FitSetup& s);
 struct FittedAnimation {
   anim::MeshAnimation anim;
   anim::SkinFit fit;
+  anim::AlternatingReport alternating;  // empty when the alternation is off
+  double fitSeconds = 0;                // bones + weights + alternation + fit (load excluded)
 };
+/// One bone per segment of the segmentation module (thesis ch. 3) at one h: ids 0..S-1.
+std::vector<int> segmentBones(const anim::MeshAnimation& anim, double h, int clusters, int threads);
+
 /// Loads the animation, finds bones and weights, fits; prints one timed line per step.
 FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw);
 

@@ -1,5 +1,6 @@
 // strata-anim info --anim DIR: loads an OBJ sequence and prints its sizes.
 #include <cstdio>
+#include <string>
 
 #include "anim/mesh_animation.h"
 #include "command.h"
@@ -19,5 +20,10 @@ int runInfo(const std::vector<std::string>& args) {
   std::printf("%s: %d vertices, %d faces, %d poses\n", a.name.c_str(), a.vertexCount(), a.faceCount(), a.poseCount());
   return 0;
 }
-const strata::tools::RegisterAnimCommand reg("info", {"print the sizes of an OBJ sequence", runInfo});
+const strata::tools::RegisterAnimCommand reg("info", {"print the sizes of an OBJ sequence", runInfo, [] {
+                                                        return std::string(
+                                                            "usage: strata-anim info --anim DIR\n"
+                                                            "  --anim DIR   OBJ sequence folder (rest pose DIR.obj "
+                                                            "beside it): prints vertices, faces, poses\n");
+                                                      }});
 }  // namespace

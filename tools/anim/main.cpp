@@ -1,6 +1,7 @@
 // strata-anim: segment, fit and skin mesh animations. Subcommands live in *_cmd.cpp.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "command.h"
 #include "core/error.h"
@@ -17,6 +18,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "strata-anim: unknown command '%s' (try --help)\n", argv[1]);
     return 2;
   }
+  if (it->second.usage)
+    for (int i = 2; i < argc; ++i)
+      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+        std::printf("%s", it->second.usage().c_str());
+        return 0;
+      }
   try {
     return it->second.run(std::vector<std::string>(argv + 2, argv + argc));
   } catch (const strata::Error& e) {

@@ -233,5 +233,16 @@ const strata::tools::RegisterAnimCommand reg(
              "skinning pass + zbuffer) to PNG frames: --anim DIR --bones N --method {rest,p2p} --model {lbs,dqs} "
              "[--frames A:B (poses A..B-1)] --out DIR [--size WxH] [--validation] [--poses K] [--segments FILE] "
              "[--weights segments|ground-truth]",
-             runPlay});
+             runPlay, [] {
+               return std::string(
+                          "usage: strata-anim play --anim DIR --bones N --method rest|p2p --model lbs|dqs "
+                          "--out DIR [options]\n"
+                          "Fits as `skin` does, then renders the original (left) and the GPU-skinned fit "
+                          "(right) to PNG frames.\n"
+                          "  --out DIR               folder for frame_NNNN.png (required)\n"
+                          "  --frames A:B            poses A..B-1 (default: all)\n"
+                          "  --size WxH              image size\n"
+                          "  --validation            Vulkan validation layers on; any message fails\n") +
+                      strata::tools::kFitOptionsUsage;
+             }});
 }  // namespace

@@ -91,17 +91,29 @@ int runSkin(const std::vector<std::string>& args) {
   const SkinError e = skinError(anim.rest, anim.poses, reproduce(fit));
   std::printf("  error           %8.3f s\n", sw.lap());
   const GltfExportReport g = exportGltf(out, fit, anim.faces, anim.rest, anim.poses, go);
-  std::printf("  export          %8.3f s  %s (%d bones, %d keys%s, glTF-viewer E_RMS %.4f)\n", sw.lap(), out.c_str(),
-              g.bones, g.poses, g.projected ? ", p2p projected to rest-pose bones" : "", g.exportErms);
+  std::printf("  export          %8.3f s  %s (%d bones, %d keys%s%s, glTF-viewer E_RMS %.4f)\n", sw.lap(), out.c_str(),
+              g.bones, g.poses, g.projected ? ", p2p projected to rest-pose bones" : "",
+              g.skeletal ? ", rigid skeleton" : ", affine bones: NOT a skeleton, rigid approximation in the file",
+              g.exportErms);
   std::printf("E_RMS %.4f  distortion %.4f %%  max vertex error %.5f (unit sphere)\n", e.erms, e.distortion,
               e.maxVertex);
   return 0;
 }
 
+std::string skinUsage() {
+  return std::string(
+             "usage: strata-anim skin --anim DIR --bones N --method rest|p2p --model lbs|dqs --out FILE [options]\n"
+             "Fits a skinning representation (thesis ch. 4) and writes it as glTF 2.0 (skin + animation).\n"
+             "  --out FILE              .gltf (embedded buffer) or .glb (required)\n"
+             "  --corrections LIST      vertex,weights (thesis 4.1.2) after the fit (default none)\n"
+             "  --fps X                 animation keys per second (default 30)\n") +
+         kFitOptionsUsage;
+}
+
 const strata::tools::RegisterAnimCommand reg(
     "skin", {"fit LBS/DQS skinning (rest-pose or pose-to-pose, corrections) and write glTF: --anim DIR --bones N "
-             "--method {rest,p2p} --model {lbs,dqs} [--corrections vertex,weights] [--poses K] [--segments FILE] "
-             "[--weights segments|ground-truth] [--open-loop] [--refine SWEEPS] [--drift-bound BETA] [--dqs-iterations "
-             "N] --out FILE",
-             runSkin});
+             "--method {rest,p2p} --model {lbs,dqs} [--transforms rigid|affine] [--corrections vertex,weights] "
+             "[--max-iterations N] [--tolerance X] [--threads N] [--bones-from clustering|segments] ... --out FILE "
+             "(see skin --help)",
+             runSkin, skinUsage});
 }  // namespace
