@@ -130,6 +130,25 @@ if(STRATA_BUILD_TOOLS)
   strata_cli_test(anim_skin_bad_drift_bound 1 "error: strata-anim skin: --drift-bound expects a number >= 0"
     $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method p2p --model lbs --drift-bound -1 --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
 endif()
+if(STRATA_BUILD_TOOLS)
+  # Every strata-anim command has --help (exit 0, usage on stdout).
+  foreach(cmd info skin play segment)
+    strata_cli_test(anim_${cmd}_help 0 "usage: strata-anim ${cmd}" $<TARGET_FILE:strata-anim> ${cmd} --help)
+  endforeach()
+  strata_cli_test(anim_skin_bad_transforms 1 "error: strata-anim skin: --transforms expects rigid or affine, got 'shear'"
+    $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --transforms shear --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
+  strata_cli_test(anim_skin_dqs_affine 1 "error: strata-anim skin: --transforms affine applies to --model lbs only"
+    $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model dqs --transforms affine --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
+  strata_cli_test(anim_skin_bad_tolerance 1 "error: strata-anim skin: --tolerance expects a number >= 0"
+    $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --tolerance -1 --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
+endif()
+if(STRATA_BUILD_TOOLS AND EXISTS ${STRATA_TEST_DATA_DIR}/anim/horse-gallop)
+  # The Khronos glTF validator on the skin export (skipped when node/gltf-validator are absent).
+  add_test(NAME cli.anim_skin_gltf_validator
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/validate_skin_gltf.sh $<TARGET_FILE:strata-anim>
+            ${STRATA_TEST_DATA_DIR}/anim/horse-gallop ${CMAKE_BINARY_DIR}/cli/gltf_validator ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli.anim_skin_gltf_validator PROPERTIES LABELS "cli;data" SKIP_RETURN_CODE 77)
+endif()
 if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU AND EXISTS ${STRATA_TEST_DATA_DIR}/anim/pcow)
   # Real data: segment pcow and render its segments through the engine.
   strata_cli_test(anim_segment_png_pcow 0 "rendered 2 PNG frames"

@@ -20,17 +20,23 @@ struct GltfExportReport {
   bool skeletal = true;    // rigid joints (rigid LBS, DQS); false: affine bones, rigid approximation exported
 };
 
-/// glTF skinning is standard LBS of per-joint rest -> pose matrices. Each bone b becomes
-/// two nodes: a parent with translation t, rotation U and scale Sigma, and a child joint
-/// with rotation V^T, where [N | t] = [U Sigma V^T | t] (SVD; det(U) = det(V) = +1, a
-/// reflection goes into the last scale): so affine LBS bones are exact at the keys
-/// (STEP interpolation; a rigid DQS fit has Sigma = 1 and uses LINEAR interpolation). The
-/// inverse bind matrices are identities (the fit's transforms start at the rest pose).
-/// A PoseToPose fit has per-vertex composed transforms (eq. 4.9) no glTF skin can hold: its
-/// reproduced poses are projected onto rest-pose bone transforms (a rest-pose fit of the
-/// same model), and the exact Q^t matrices ride along as an accessor named in the
-/// file's extras ("strata.p2pTransforms": poses x bones x 12 floats, rows of [N | t]).
-/// DQS fits are exported with their rigid bones; glTF viewers blend them linearly.
+/// glTF skinning is standard LBS of per-joint skin matrices (global joint transform x
+/// inverse bind matrix). The export is a skeleton: joint b is bound at the centroid c_b of
+/// the rest-pose vertices it dominates (inverse bind matrix translate(-c_b)); the joints
+/// form a tree derived from bone adjacency (a maximum spanning tree of the mesh edges
+/// between the bones' vertices, rooted at the largest bone), and every key stores each
+/// joint's *local* rigid transform (translation + rotation, scale 1, LINEAR), so the skin
+/// matrix at key t is exactly the fitted rest -> pose bone M_b^t.
+/// Rigid LBS and DQS fits are exported as they are (DQS bones blended linearly by
+/// viewers). Affine LBS bones are not a skeleton: the joints animate a rigid
+/// approximation (a rigid LBS fit with the same weights to the affine fit's own poses),
+/// and the exact matrices ride along as an accessor named by the file's extras
+/// ("strata.affineTransforms"; "strata.skeletal" = false). A PoseToPose fit has
+/// per-vertex composed transforms (eq. 4.9) no glTF skin can hold: its reproduced poses are
+/// projected onto rest-pose rigid bones, and the exact Q^t matrices are stored as an
+/// accessor named "strata.p2pTransforms" (poses x bones x 12 floats, rows of [N | t]),
+/// the anchors as "strata.p2pAnchors". JOINTS_0/WEIGHTS_0 follow the validator's rules
+/// (zero-weight slots name joint 0, no duplicate joints, weights sum to 1 in float).
 /// FILE.glb writes a binary container, any other name a .gltf with an embedded base64
 /// buffer. Throws InputError when the file cannot be written or the fit is empty.
 GltfExportReport exportGltf(const std::string& path, const SkinFit& fit, const Eigen::Matrix3Xi& faces,

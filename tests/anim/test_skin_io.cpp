@@ -33,32 +33,42 @@ const T* accessorData(const tinygltf::Model& m, int index) {
                                     a.byteOffset);
 }
 
-// Joint world matrix at key k from the exported nodes: parent (T, R, S) * child (R).
-Eigen::Matrix4d jointAt(const tinygltf::Model& m, int joint, int key) {
-  Eigen::Matrix4d parent = Eigen::Matrix4d::Identity(), child = Eigen::Matrix4d::Identity();
-  Eigen::Vector3d t(0, 0, 0), s(1, 1, 1);
-  Eigen::Quaterniond rp(1, 0, 0, 0), rc(1, 0, 0, 0);
-  const int parentNode = joint - 1;
-  for (const auto& ch : m.animations[0].channels) {
-    const auto& sm = m.animations[0].samplers[static_cast<std::size_t>(ch.sampler)];
-    const float* out = accessorData<float>(m, sm.output);
-    if (ch.target_node == parentNode && ch.target_path == "translation")
-      t = Eigen::Vector3d(out[3 * key], out[3 * key + 1], out[3 * key + 2]);
-    if (ch.target_node == parentNode && ch.target_path == "scale")
-      s = Eigen::Vector3d(out[3 * key], out[3 * key + 1], out[3 * key + 2]);
-    if (ch.target_node == parentNode && ch.target_path == "rotation")
-      rp = Eigen::Quaterniond(out[4 * key + 3], out[4 * key], out[4 * key + 1], out[4 * key + 2]);
-    if (ch.target_node == joint && ch.target_path == "rotation")
-      rc = Eigen::Quaterniond(out[4 * key + 3], out[4 * key], out[4 * key + 1], out[4 * key + 2]);
-  }
-  if (m.nodes[static_cast<std::size_t>(joint)].rotation.size() == 4 && rc.w() == 1 && rc.vec().isZero()) {
-    const auto& r = m.nodes[static_cast<std::size_t>(joint)].rotation;
-    rc = Eigen::Quaterniond(r[3], r[0], r[1], r[2]);
-  }
-  parent.topLeftCorner<3, 3>() = rp.normalized().toRotationMatrix() * s.asDiagonal();
-  parent.topRightCorner<3, 1>() = t;
-  child.topLeftCorner<3, 3>() = rc.normalized().toRotationMatrix();
-  return parent * child;
+// Skin matrix of joint node `joint` at key k from the exported file: the global transform
+// (the parent chain's TRS, animated channels overriding the node defaults) times the
+// inverse bind matrix. Also checks that every animated scale is 1 (rigid joints).
+Eigen::Matrix4d jointAt(const tinygltf::Model& m, int joint, int key, int skinJoint) {
+  std::vector<int> parentOf(m.nodes.size(), -1);
+  for (std::size_t p = 0; p < m.nodes.size(); ++p)
+    for (int c : m.nodes[p].children) parentOf[static_cast<std::size_t>(c)] = static_cast<int>(p);
+  auto localAt = [&](int node) {
+    const auto& nd = m.nodes[static_cast<std::size_t>(node)];
+    Eigen::Vector3d t(0, 0, 0), s(1, 1, 1);
+    Eigen::Quaterniond r(1, 0, 0, 0);
+    if (nd.translation.size() == 3) t = Eigen::Vector3d(nd.translation[0], nd.translation[1], nd.translation[2]);
+    if (nd.rotation.size() == 4) r = Eigen::Quaterniond(nd.rotation[3], nd.rotation[0], nd.rotation[1], nd.rotation[2]);
+    if (nd.scale.size() == 3) s = Eigen::Vector3d(nd.scale[0], nd.scale[1], nd.scale[2]);
+    for (const auto& ch : m.animations[0].channels) {
+      if (ch.target_node != node) continue;
+      const auto& sm = m.animations[0].samplers[static_cast<std::size_t>(ch.sampler)];
+      const float* out = accessorData<float>(m, sm.output);
+      if (ch.target_path == "translation") t = Eigen::Vector3d(out[3 * key], out[3 * key + 1], out[3 * key + 2]);
+      if (ch.target_path == "scale") s = Eigen::Vector3d(out[3 * key], out[3 * key + 1], out[3 * key + 2]);
+      if (ch.target_path == "rotation")
+        r = Eigen::Quaterniond(out[4 * key + 3], out[4 * key], out[4 * key + 1], out[4 * key + 2]);
+    }
+    EXPECT_LT((s - Eigen::Vector3d::Ones()).norm(), 1e-6) << "joint scale must be 1";
+    Eigen::Matrix4d l = Eigen::Matrix4d::Identity();
+    l.topLeftCorner<3, 3>() = r.normalized().toRotationMatrix() * s.asDiagonal();
+    l.topRightCorner<3, 1>() = t;
+    return l;
+  };
+  Eigen::Matrix4d g = Eigen::Matrix4d::Identity();
+  for (int nd = joint; nd >= 0; nd = parentOf[static_cast<std::size_t>(nd)]) g = localAt(nd) * g;
+  const float* ibm = accessorData<float>(m, m.skins[0].inverseBindMatrices) + 16 * skinJoint;
+  Eigen::Matrix4d inv;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) inv(r, c) = ibm[4 * c + r];  // column-major
+  return g * inv;
 }
 
 void checkExport(const fs::path& path, SkinModel model, FitMethod method, bool binary) {
@@ -91,7 +101,8 @@ void checkExport(const fs::path& path, SkinModel model, FitMethod method, bool b
   const float* wt = accessorData<float>(m, prim.attributes.at("WEIGHTS_0"));
   const int key = 3;
   std::vector<Eigen::Matrix4d> joints;
-  for (int j : m.skins[0].joints) joints.push_back(jointAt(m, j, key));
+  for (std::size_t j = 0; j < m.skins[0].joints.size(); ++j)
+    joints.push_back(jointAt(m, m.skins[0].joints[j], key, static_cast<int>(j)));
   // glTF skinning is LBS: for a rest-pose fit the exported bones blended linearly (also
   // for DQS, whose rigid bones are exported as they are); for p2p the fit's own poses.
   const Eigen::Matrix3Xd expect =

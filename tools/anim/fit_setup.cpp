@@ -208,7 +208,8 @@ std::vector<int> segmentBones(const MeshAnimation& anim, double h, int clusters,
 FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
   FittedAnimation r;
   GroundTruthSkin gt;
-  std::fprintf(stderr, "  loading %s ...\n", s.dir.c_str());
+  std::printf("  loading %s ...\n", s.dir.c_str());
+  std::fflush(stdout);
   if (s.weightsSource == "ground-truth") {
     gt = loadGroundTruthSkin(s.dir);
     r.anim = gt.anim;
@@ -234,12 +235,14 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
       segment = readSegments(cmd, s.segFile);
       std::printf("  segments        %8.3f s  (from %s)\n", sw.lap(), s.segFile.c_str());
     } else if (s.bonesFrom == "segments") {
-      std::fprintf(stderr, "  segmenting (h = %g, %d clusters per pose) ...\n", s.segH, s.segClusters);
+      std::printf("  segmenting (h = %g, %d clusters per pose) ...\n", s.segH, s.segClusters);
+      std::fflush(stdout);
       segment = segmentBones(anim, s.segH, s.segClusters, s.ao.threads);
       std::printf("  bones           %8.3f s  (segmentation at h = %g: %d segments = bones)\n", sw.lap(), s.segH,
                   *std::max_element(segment.begin(), segment.end()) + 1);
     } else {
-      std::fprintf(stderr, "  clustering trajectories into %d bones ...\n", s.bones);
+      std::printf("  clustering trajectories into %d bones ...\n", s.bones);
+      std::fflush(stdout);
       ClusterOptions co;
       co.bones = s.bones;
       segment = clusterByTrajectories(anim, co);
@@ -260,8 +263,9 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
     ao.transformKind = fo.transformKind;
     ao.maxIterations = iterations;
     ao.progress = [](int it, double erms, double sec, const std::string& note) {
-      std::fprintf(stderr, "  iteration %3d   E_RMS %9.4f  %7.2f s%s%s\n", it, erms, sec, note.empty() ? "" : "  ",
-                   note.c_str());
+      std::printf("  iteration %3d   E_RMS %9.4f  %7.2f s%s%s\n", it, erms, sec, note.empty() ? "" : "  ",
+                  note.c_str());
+      std::fflush(stdout);
     };
     SkinFit alt = fitAlternating(anim.rest, anim.poses, weights, ao, &r.alternating);
     const AlternatingReport& ar = r.alternating;

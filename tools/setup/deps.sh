@@ -8,7 +8,7 @@ packages=(
   libglm-dev libtinygltf-dev libeigen3-dev nlohmann-json3-dev libstb-dev libgtest-dev
   assimp-testmodels  # real glTF/PLY models (and broken ones) for scenes and tests
 )
-command -v npm >/dev/null || packages+=(npm)  # fetches the Stanford bunny (npm package "bunny")
+command -v npm >/dev/null || packages+=(npm)  # fetches the Stanford bunny (npm "bunny") and gltf-validator
 
 missing=()
 for p in "${packages[@]}"; do
@@ -20,6 +20,12 @@ fetch_npm() {
     echo "deps: fetching the npm package bunny"
     npm install --prefix "$root/third_party/npm" --no-audit --no-fund --silent bunny@1.0.1 >/dev/null ||
       echo "deps: could not fetch the npm package bunny; the bunny scene and its tests will be skipped" >&2
+  fi
+  # The Khronos glTF validator (npm package gltf-validator) for the skin export test.
+  if [ ! -f "$root/third_party/npm/node_modules/gltf-validator/package.json" ]; then
+    echo "deps: fetching the npm package gltf-validator"
+    npm install --prefix "$root/third_party/npm" --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10 >/dev/null ||
+      echo "deps: could not fetch the npm package gltf-validator; the glTF validator test will be skipped" >&2
   fi
 }
 if [ ${#missing[@]} -eq 0 ]; then
