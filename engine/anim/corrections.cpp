@@ -114,8 +114,7 @@ CorrectionReport correctWeights(SkinFit& fit, const std::vector<Eigen::Matrix3Xd
   std::vector<Eigen::Vector4d> h(static_cast<std::size_t>(n), Eigen::Vector4d::Zero());
   for (int t = 0; t < fit.poseCount(); ++t) {
     const BonePose& bones = fit.transforms[static_cast<std::size_t>(t)];
-    const Eigen::Matrix3Xd& src =
-        fit.fromRest(t) ? fit.rest : targets[static_cast<std::size_t>(t - 1)];
+    const Eigen::Matrix3Xd& src = fit.fromRest(t) ? fit.rest : targets[static_cast<std::size_t>(t - 1)];
     const Eigen::Matrix3Xd& dst = targets[static_cast<std::size_t>(t)];
     for (int j = 0; j < n; ++j) {
       Eigen::Matrix<double, 3, 4> a;

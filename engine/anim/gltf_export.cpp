@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cstring>
-#include <limits>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -68,7 +68,8 @@ std::vector<int> jointParents(const SkinFit& fit, const Eigen::Matrix3Xi& faces)
   Eigen::MatrixXd adj = Eigen::MatrixXd::Zero(nb, nb);
   for (Eigen::Index f = 0; f < faces.cols(); ++f)
     for (int e = 0; e < 3; ++e) {
-      const int a = dom[static_cast<std::size_t>(faces(e, f))], b = dom[static_cast<std::size_t>(faces((e + 1) % 3, f))];
+      const int a = dom[static_cast<std::size_t>(faces(e, f))],
+                b = dom[static_cast<std::size_t>(faces((e + 1) % 3, f))];
       if (a != b) {
         adj(a, b) += 1;
         adj(b, a) += 1;
@@ -90,7 +91,8 @@ std::vector<int> jointParents(const SkinFit& fit, const Eigen::Matrix3Xi& faces)
   for (int step = 1; step < nb; ++step) {
     int next = -1;
     for (int b = 0; b < nb; ++b)
-      if (!in[static_cast<std::size_t>(b)] && (next < 0 || best[static_cast<std::size_t>(b)] > best[static_cast<std::size_t>(next)]))
+      if (!in[static_cast<std::size_t>(b)] &&
+          (next < 0 || best[static_cast<std::size_t>(b)] > best[static_cast<std::size_t>(next)]))
         next = b;
     in[static_cast<std::size_t>(next)] = 1;
     for (int b = 0; b < nb; ++b)
@@ -281,7 +283,8 @@ GltfExportReport exportGltf(const std::string& path, const SkinFit& fit, const E
       prev = Eigen::Quaterniond(rot[rot.size() - 1], rot[rot.size() - 4], rot[rot.size() - 3], rot[rot.size() - 2]);
     }
     // Bind pose (what a viewer shows without the animation): the rest mesh.
-    const Eigen::Vector3d bindT = parent[b] < 0 ? centre[b] : Eigen::Vector3d(centre[b] - centre[static_cast<std::size_t>(parent[b])]);
+    const Eigen::Vector3d bindT =
+        parent[b] < 0 ? centre[b] : Eigen::Vector3d(centre[b] - centre[static_cast<std::size_t>(parent[b])]);
     json node = {{"name", "bone" + std::to_string(b)}, {"translation", {bindT.x(), bindT.y(), bindT.z()}}};
     if (!children[b].empty()) node["children"] = children[b];
     nodes.push_back(node);
