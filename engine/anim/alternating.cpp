@@ -176,13 +176,14 @@ std::vector<double> vertexErrors(const SkinFit& fit, const std::vector<Eigen::Ma
 // Transform step: every pose's bones improved for the current weights (exact block
 // minimisations or accepted-only-if-better steps: the error never rises).
 void transformStep(SkinFit& fit, const Context& c) {
+  const BoneMembers members = fit.model == SkinModel::Lbs ? boneMembers(fit.weights) : BoneMembers{};
   parallelFor(c.k, c.opt.threads, [&](int t) {
     BonePose& bones = fit.transforms[static_cast<std::size_t>(t)];
     const Eigen::Matrix3Xd& target = c.targets[static_cast<std::size_t>(t)];
     if (fit.model == SkinModel::Dqs) {
       refineDqsBones(fit.rest, target, fit.weights, bones, c.opt.dqsIterations, fit.regularization);
     } else if (fit.transformKind == TransformKind::Rigid) {
-      refineRigidLbsBones(fit.rest, target, fit.weights, bones, c.opt.rigidSweeps);
+      refineRigidLbsBones(fit.rest, target, fit.weights, bones, c.opt.rigidSweeps, members);
     } else {
       // The all-bones linear least squares (its exact minimiser; Tikhonov toward the
       // current bones, 1e-9 relative).

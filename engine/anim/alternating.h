@@ -24,7 +24,7 @@ struct AlternatingOptions {
   int maxIterations = 30;
   /// Stop when the relative decrease of the squared error over one iteration,
   /// (E_{i-1} - E_i) / E_{i-1}, falls below this.
-  double tolerance = 1e-3;
+  double tolerance = 1e-2;
   int threads = 0;  // 0 = hardware concurrency
   /// Candidate bones per vertex in the weight step: the vertex's current bones plus the
   /// bones whose own rigid motion predicts its trajectory best, up to this many (<= 8).
@@ -42,7 +42,7 @@ struct AlternatingOptions {
   /// Re-initialisations allowed in one fit (each splits the worst-fitting bone).
   int maxReinitialisations = 64;
   /// Poses sampled to rank a vertex's candidate bones (all when fewer).
-  int samplePoses = 16;
+  int samplePoses = 8;
   /// Called after the initial fit (iteration 0) and after every iteration.
   std::function<void(int iteration, double erms, double seconds, const std::string& note)> progress;
 };

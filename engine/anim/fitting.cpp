@@ -277,17 +277,26 @@ double refineDqsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& ta
   return err;
 }
 
+BoneMembers boneMembers(const SkinWeights& w) {
+  BoneMembers members(static_cast<std::size_t>(w.boneCount));
+  for (int j = 0; j < w.vertexCount(); ++j)
+    for (int a = 0; a < kMaxInfluences; ++a)
+      if (w.weight(a, j) > 0) members[static_cast<std::size_t>(w.bone(a, j))].push_back({j, w.weight(a, j)});
+  return members;
+}
+
 double refineRigidLbsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
                            BonePose& bones, int sweeps) {
+  if (sweeps <= 0) return (skinLbs(source, w, bones) - target).squaredNorm();
+  return refineRigidLbsBones(source, target, w, bones, sweeps, boneMembers(w));
+}
+
+double refineRigidLbsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                           BonePose& bones, int sweeps, const BoneMembers& members) {
   const int n = static_cast<int>(source.cols());
   const int nb = w.boneCount;
   Eigen::Matrix3Xd y = skinLbs(source, w, bones);  // current blend Y_j = sum_b w_bj M_b s_j
   if (sweeps <= 0 || n == 0) return (y - target).squaredNorm();
-  // (vertex, weight) lists per bone.
-  std::vector<std::vector<std::pair<int, double>>> members(static_cast<std::size_t>(nb));
-  for (int j = 0; j < n; ++j)
-    for (int a = 0; a < kMaxInfluences; ++a)
-      if (w.weight(a, j) > 0) members[static_cast<std::size_t>(w.bone(a, j))].push_back({j, w.weight(a, j)});
   for (int sweep = 0; sweep < sweeps; ++sweep)
     for (int b = 0; b < nb; ++b) {
       const auto& mem = members[static_cast<std::size_t>(b)];
@@ -429,8 +438,8 @@ void refineSweep(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
   }
 }
 
-void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
-             const std::function<void(int, int)>& progress) {
+void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets, const std::function<void(int, int)>& progress,
+             const std::vector<BonePose>& givenDirect = {}) {
   const int k = static_cast<int>(targets.size());
   fit.transforms.assign(static_cast<std::size_t>(k), {});
   const double reg = fit.regularization;
@@ -491,7 +500,11 @@ void fitInto(SkinFit& fit, const std::vector<Eigen::Matrix3Xd>& targets,
     SkinFit direct = fit;
     direct.method = FitMethod::RestPose;
     direct.dqsIterations = fit.dqsIterations > 0 ? fit.dqsIterations : 1;  // as `--method rest` fits
-    fitInto(direct, targets, {});
+    if (givenDirect.size() == static_cast<std::size_t>(k) &&
+        givenDirect.front().size() == static_cast<std::size_t>(fit.boneCount()))
+      direct.transforms = givenDirect;  // e.g. the alternating fit's (better than a one-pass refit)
+    else
+      fitInto(direct, targets, {});
     anchor.reserve(static_cast<std::size_t>(k));
     for (int t = 0; t < k; ++t) {
       anchor.push_back(applyBones(direct, direct.rest, direct.transforms[static_cast<std::size_t>(t)]));
@@ -646,7 +659,7 @@ SkinFit fitSkin(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd
   fit.dqsIterations = options.dqsIterations >= 0
                           ? options.dqsIterations
                           : (options.method == FitMethod::RestPose || fit.driftBound > 0 ? 1 : 0);
-  fitInto(fit, targets, options.progress);
+  fitInto(fit, targets, options.progress, options.directTransforms);
   return fit;
 }
 

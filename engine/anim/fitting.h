@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -78,6 +79,10 @@ struct FitOptions {
   /// for the plain greedy p2p chain (measured on samba and pcow: the greedy per-step gain
   /// raises the whole sequence's error there, on horse it lowers it).
   int dqsIterations = -1;
+  /// Pose-to-pose with a drift bound: the rest-pose fit to bound against and anchor to
+  /// (M^t per pose, e.g. the transforms of an alternating fit with the same weights and
+  /// model). Empty: the rest-pose fit is computed (fitSkin with method RestPose).
+  std::vector<BonePose> directTransforms;
   /// Called after each fitted pose with (poses done, pose count).
   std::function<void(int, int)> progress;
 };
@@ -180,6 +185,12 @@ double refineDqsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& ta
 /// solved exactly by Kabsch, so no step raises the error. Returns the final squared error.
 double refineRigidLbsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
                            BonePose& bones, int sweeps);
+/// Per bone the (vertex, weight) pairs with a non-zero weight.
+using BoneMembers = std::vector<std::vector<std::pair<int, double>>>;
+BoneMembers boneMembers(const SkinWeights& w);
+/// The same with the members precomputed (shared by all poses of one weight set).
+double refineRigidLbsBones(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const SkinWeights& w,
+                           BonePose& bones, int sweeps, const BoneMembers& members);
 
 /// Applies one pose's bones to `source` by the fit's model (LBS or DQS).
 Eigen::Matrix3Xd applyBones(const SkinFit& fit, const Eigen::Matrix3Xd& source, const BonePose& bones);

@@ -36,7 +36,8 @@ const char* kFitOptionsUsage =
     "  --model lbs|dqs         linear blend or dual quaternion skinning (required)\n"
     "  --transforms rigid|affine  LBS bones: rigid (default, a skeleton) or free affine 3x4 (not a skeleton)\n"
     "  --max-iterations N      alternating weights/transforms iterations (default 30 LBS, 8 DQS; 0 = one pass)\n"
-    "  --tolerance X           stop when the relative error decrease of an iteration is below X (default 1e-3)\n"
+    "  --tolerance X           stop when an iteration lowers the squared error by less than X (relative; default "
+    "1e-2)\n"
     "  --threads N             worker threads (default 0 = all cores)\n"
     "  --bones-from clustering|segments  bones from trajectory clustering (default) or one per segment of\n"
     "                          the segmentation module (thesis ch. 3) at --seg-h H (default 0.2) with\n"
@@ -178,9 +179,8 @@ void checkFitSetup(const char* cmd, const FitSetup& s) {
     throw InputError(cmd, "--refine applies to --method p2p --model lbs --transforms affine only");
 }
 
-namespace {
 // Segment ids relabelled 0..S-1 in order of first appearance.
-std::vector<int> compactLabels(const std::vector<int>& p) {
+std::vector<int> compactSegments(const std::vector<int>& p) {
   std::map<int, int> id;
   std::vector<int> out(p.size());
   for (std::size_t j = 0; j < p.size(); ++j) {
@@ -190,7 +190,6 @@ std::vector<int> compactLabels(const std::vector<int>& p) {
   }
   return out;
 }
-}  // namespace
 
 std::vector<int> segmentBones(const MeshAnimation& anim, double h, int clusters, int threads) {
   const MeshGraph g = buildMeshGraph(anim);
@@ -202,7 +201,7 @@ std::vector<int> segmentBones(const MeshAnimation& anim, double h, int clusters,
   o.variable = false;
   o.baseline = false;
   const SegmentationResult r = segmentAnimation(anim, g, o);
-  return compactLabels(r.resolutions.front().segments);
+  return compactSegments(r.resolutions.front().segments);
 }
 
 FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
@@ -274,6 +273,7 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
                 ar.erms.back(), ar.reinitialised, ar.rolledBack ? ", some undone" : "",
                 ar.degenerateLeft ? (", " + std::to_string(ar.degenerateLeft) + " unsound bones left").c_str() : "");
     weights = alt.weights;
+    fo.directTransforms = alt.transforms;  // p2p: bound by and anchored to the alternated rest-pose fit
     if (fo.method == FitMethod::RestPose) {
       r.fit = std::move(alt);
       r.fit.regularization = fo.regularization;

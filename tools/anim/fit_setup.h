@@ -68,6 +68,8 @@ struct FittedAnimation {
   anim::AlternatingReport alternating;  // empty when the alternation is off
   double fitSeconds = 0;                // bones + weights + alternation + fit (load excluded)
 };
+/// Segment ids relabelled 0..S-1 in order of first appearance.
+std::vector<int> compactSegments(const std::vector<int>& ids);
 /// One bone per segment of the segmentation module (thesis ch. 3) at one h: ids 0..S-1.
 std::vector<int> segmentBones(const anim::MeshAnimation& anim, double h, int clusters, int threads);
 

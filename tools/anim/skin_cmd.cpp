@@ -1,5 +1,6 @@
 // strata-anim skin: fits a skinning representation to an OBJ mesh animation (thesis
 // chapter 4) and writes it as glTF 2.0 with a skin and an animation.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,8 @@
 #include "anim/fitting.h"
 #include "anim/gltf_export.h"
 #include "anim/mesh_animation.h"
+#include "anim/mesh_graph.h"
+#include "anim/segmentation.h"
 #include "anim/skin_error.h"
 #include "command.h"
 #include "core/error.h"
@@ -24,10 +27,70 @@ using strata::InputError;
 using namespace strata::tools;
 const char* kCmd = "strata-anim skin";
 
+// Thesis Fig. 3.11 (f) / 3.12 (h): a segmentation judged by the skin it yields. One rigid
+// LBS bone per segment (no re-initialisation: the bones stay the segments), weights from
+// the segments, then the alternating fit; for each segmentation method and for trajectory
+// clustering with the same bone count.
+int compareBones(const FitSetup& setup) {
+  Stopwatch sw;
+  std::printf("  loading %s ...\n", setup.dir.c_str());
+  std::fflush(stdout);
+  MeshAnimation anim = loadObjSequence(setup.dir);
+  if (setup.poses > 0 && setup.poses < anim.poseCount()) anim.poses.resize(static_cast<std::size_t>(setup.poses));
+  std::printf("%s: %d vertices, %d poses, load %.3f s\n", anim.name.c_str(), anim.vertexCount(), anim.poseCount(),
+              sw.lap());
+  std::printf("  segmenting (h = %g, %d clusters per pose) ...\n", setup.segH, setup.segClusters);
+  std::fflush(stdout);
+  const MeshGraph g = buildMeshGraph(anim);
+  SegmentationOptions so;
+  so.h = {setup.segH};
+  so.partition.clusters = setup.segClusters;
+  so.partition.threads = setup.ao.threads;
+  so.feature.threads = setup.ao.threads;
+  so.variable = false;
+  so.baseline = true;
+  const SegmentationResult seg = segmentAnimation(anim, g, so);
+  std::printf("  segmentation    %8.3f s\n", sw.lap());
+  struct Row {
+    std::string name;
+    std::vector<int> ids;
+  };
+  std::vector<Row> rows;
+  char name[96];
+  std::snprintf(name, sizeof name, "segmentation (p2p-cleaned, h = %g)", setup.segH);
+  rows.push_back({name, compactSegments(seg.resolutions.front().segments)});
+  rows.push_back({"baseline k-means (mean feature)", compactSegments(seg.baselineKMeans)});
+  rows.push_back({"baseline region growing", compactSegments(seg.baselineGrowing)});
+  {
+    ClusterOptions co;
+    co.bones = *std::max_element(rows.front().ids.begin(), rows.front().ids.end()) + 1;
+    rows.push_back({"trajectory clustering (same count)", clusterByTrajectories(anim, co)});
+  }
+  std::printf(
+      "\n| bones from | bones | E_RMS one pass | E_RMS alternated | iterations | time (s) "
+      "|\n|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    sw.lap();
+    const int bones = *std::max_element(r.ids.begin(), r.ids.end()) + 1;
+    const SkinWeights w = weightsFromSegments(anim, r.ids);
+    AlternatingOptions ao = setup.ao;
+    ao.model = SkinModel::Lbs;
+    ao.transformKind = TransformKind::Rigid;
+    ao.maxIterations = setup.maxIterations >= 0 ? setup.maxIterations : 30;
+    ao.maxReinitialisations = 0;
+    AlternatingReport rep;
+    fitAlternating(anim.rest, anim.poses, w, ao, &rep);
+    std::printf("| %s | %d | %.4f | %.4f | %d | %.2f |\n", r.name.c_str(), bones, rep.erms.front(), rep.erms.back(),
+                rep.iterations, sw.lap());
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 int runSkin(const std::vector<std::string>& args) {
   std::string out;
   FitSetup setup;
-  bool vertexCorr = false, weightCorr = false;
+  bool vertexCorr = false, weightCorr = false, compare = false;
   GltfExportOptions go;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -35,6 +98,8 @@ int runSkin(const std::vector<std::string>& args) {
     if (parseFitOption(kCmd, args, i, setup)) continue;
     if (a == "--out")
       out = value();
+    else if (a == "--compare-bones")
+      compare = true;
     else if (a == "--corrections") {
       std::stringstream ss(value());
       std::string item;
@@ -58,6 +123,7 @@ int runSkin(const std::vector<std::string>& args) {
     }
   }
   if (setup.dir.empty()) throw InputError(kCmd, "--anim DIR is required");
+  if (compare) return compareBones(setup);
   if (out.empty()) throw InputError(kCmd, "--out FILE is required (.gltf or .glb)");
   checkFitSetup(kCmd, setup);
 
@@ -106,7 +172,11 @@ std::string skinUsage() {
              "Fits a skinning representation (thesis ch. 4) and writes it as glTF 2.0 (skin + animation).\n"
              "  --out FILE              .gltf (embedded buffer) or .glb (required)\n"
              "  --corrections LIST      vertex,weights (thesis 4.1.2) after the fit (default none)\n"
-             "  --fps X                 animation keys per second (default 30)\n") +
+             "  --fps X                 animation keys per second (default 30)\n"
+             "  --compare-bones         no fit/export: thesis Fig. 3.11's comparison, E_RMS of rigid LBS with one "
+             "bone\n"
+             "                          per segment for the segmentation at --seg-h, its k-means and region-growing\n"
+             "                          baselines and trajectory clustering with the same bone count\n") +
          kFitOptionsUsage;
 }
 
