@@ -156,6 +156,13 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU AND EXISTS ${STRATA_TEST_DATA_DIR}/an
     $<TARGET_FILE:strata-anim> segment --anim ${STRATA_TEST_DATA_DIR}/anim/pcow --clusters 8 --h 0.2 --frames 0,100
     --poses 120 --out ${CMAKE_BINARY_DIR}/cli/pcow_seg/seg.json --png ${CMAKE_BINARY_DIR}/cli/pcow_seg)
   set_tests_properties(cli.anim_segment_png_pcow PROPERTIES LABELS "data")
+  # Issue 16: a 40K-vertex animation with many segments rendered (each segment mesh holds only
+  # its own vertices; before, every segment copied all of them and the storage went over the limit).
+  strata_cli_test(anim_segment_png_subdivided 0 "rendered 2 PNG frames"
+    $<TARGET_FILE:strata-anim> segment --anim ${STRATA_TEST_DATA_DIR}/anim/pcow --subdivide-to 40000 --clusters 30
+    --h 0.002 --frames 0,20 --poses 40 --out ${CMAKE_BINARY_DIR}/cli/pcow_seg_sub/seg.json
+    --png ${CMAKE_BINARY_DIR}/cli/pcow_seg_sub)
+  set_tests_properties(cli.anim_segment_png_subdivided PROPERTIES LABELS "data")
 endif()
 if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   # Device choice by name substring, by option and by $STRATA_DEVICE.

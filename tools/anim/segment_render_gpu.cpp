@@ -27,7 +27,9 @@ void renderSegmentFrames(const Eigen::Matrix3Xi& faces, const std::vector<Segmen
   const Camera camera = frameBounds(lo, hi, {0.9f, 0.35f, 1.0f}, 40.0f);
   for (size_t f = 0; f < frames.size(); ++f) {
     const SegmentFrame& fr = frames[f];
-    // One mesh (and object) per segment label, faces by their first vertex's label.
+    // One mesh (and object) per segment label, faces by their first vertex's label. Each mesh
+    // holds only the vertices its faces use (remapped), so the vertex storage grows with the
+    // mesh, not with mesh x segments (a 42K-vertex animation with ~100 segments needed 416 MiB).
     int labels = 0;
     for (int l : *fr.labels) labels = std::max(labels, l + 1);
     Scene scene;
@@ -35,17 +37,15 @@ void renderSegmentFrames(const Eigen::Matrix3Xi& faces, const std::vector<Segmen
     scene.source = fr.file;
     scene.background = {1.0f, 1.0f, 1.0f, 1.0f};
     std::vector<int> meshOf(static_cast<size_t>(labels), -1);
+    std::vector<std::vector<uint32_t>> localIndex;  // per mesh: global vertex -> local index + 1 (0 = absent)
+    const size_t vertexCount = static_cast<size_t>(fr.positions->cols());
     for (Eigen::Index t = 0; t < faces.cols(); ++t) {
       const int l = (*fr.labels)[static_cast<size_t>(faces(0, t))];
       if (meshOf[static_cast<size_t>(l)] < 0) {
         meshOf[static_cast<size_t>(l)] = static_cast<int>(scene.meshes.size());
         scene.meshes.emplace_back();
         scene.meshes.back().name = "segment" + std::to_string(l);
-        scene.meshes.back().positions.reserve(static_cast<size_t>(fr.positions->cols()));
-        for (Eigen::Index v = 0; v < fr.positions->cols(); ++v)
-          scene.meshes.back().positions.emplace_back(static_cast<float>((*fr.positions)(0, v)),
-                                                     static_cast<float>((*fr.positions)(1, v)),
-                                                     static_cast<float>((*fr.positions)(2, v)));
+        localIndex.emplace_back(vertexCount, 0u);
         const anim::Rgb c = static_cast<size_t>(l) < fr.colours->colour.size()
                                 ? fr.colours->colour[static_cast<size_t>(l)]
                                 : anim::Rgb{0.5f, 0.5f, 0.5f};
@@ -54,8 +54,19 @@ void renderSegmentFrames(const Eigen::Matrix3Xi& faces, const std::vector<Segmen
                                             glm::mat4(1.0f),
                                             {c.r, c.g, c.b, 1.0f}});
       }
-      Mesh& m = scene.meshes[static_cast<size_t>(meshOf[static_cast<size_t>(l)])];
-      for (int k = 0; k < 3; ++k) m.indices.push_back(static_cast<uint32_t>(faces(k, t)));
+      const size_t mi = static_cast<size_t>(meshOf[static_cast<size_t>(l)]);
+      Mesh& m = scene.meshes[mi];
+      std::vector<uint32_t>& local = localIndex[mi];
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Index v = faces(k, t);
+        uint32_t& slot = local[static_cast<size_t>(v)];
+        if (slot == 0u) {
+          m.positions.emplace_back(static_cast<float>((*fr.positions)(0, v)), static_cast<float>((*fr.positions)(1, v)),
+                                   static_cast<float>((*fr.positions)(2, v)));
+          slot = static_cast<uint32_t>(m.positions.size());
+        }
+        m.indices.push_back(slot - 1u);
+      }
     }
     for (Mesh& m : scene.meshes) computeNormals(m);
     scene.camera = camera;
