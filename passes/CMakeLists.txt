@@ -13,6 +13,7 @@ add_library(strata_passes STATIC
   sbuffer/sbuffer.cpp
   kbuffer/kplus.cpp
   peel/peel.cpp
+  peel/trim_peel.cpp
   reference/reference.cpp
   skinning/skinning_pass.cpp
 )

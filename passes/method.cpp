@@ -97,6 +97,21 @@ const std::vector<MethodInfo>& methodRegistry() {
       {"f2b_kb", "depth peeling", "6.3.1, Alg. 6.5", "2 per layer (+2)", "64 + 4 + 16 B x slots",
        Capabilities{false, true, true, false, false, false, true},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bKb); }},
+      // Trim variants that are their own pass nodes (passes/peel/trim_peel.h): the answer per
+      // pixel (the boundary fragment or the cap) and the pick buffer; --effect trim:RULE.
+      {"trim_f2b", "trim", "8.1.2 (F2B)", "1 + one per layer up to the boundary + 1 (shade)", "96 B",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::TrimF2b); }},
+      {"trim_dual", "trim", "8.1.2 (DUAL)", "1 + one per 2 layers up to the boundary + 1 (shade)", "96 B",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) {
+         return std::make_unique<PeelMethod>(ctx, p, PeelVariant::TrimDual);
+       }},
+      {"trim_2pass", "trim", "8.1.2, Alg. 8.9-8.10", "2 + 1 (shade)", "96 B",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) {
+         return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Trim2pass);
+       }},
       {"kb_ab_fixed", "k-buffer", "7.2", "1", "as ab_fixed", Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, MethodParams p) {
          p.keepNearest = true;

@@ -27,6 +27,7 @@ if(STRATA_BUILD_GPU)
     gpu/test_kbuffer.cpp
     gpu/test_skinning.cpp
     gpu/test_peeling.cpp
+    gpu/test_trim_peel.cpp
     gpu/test_coplanarity.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )

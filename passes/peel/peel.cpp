@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 
 #include "core/error.h"
 #include "gpu/graph_executor.h"
 #include "gpu/vk_check.h"
+#include "peel/trim_peel.h"
 
 namespace strata::passes {
 
@@ -42,6 +44,12 @@ const char* variantName(PeelVariant v) {
       return "dual_fp";
     case PeelVariant::F2bKb:
       return "f2b_kb";
+    case PeelVariant::TrimF2b:
+      return "trim_f2b";
+    case PeelVariant::TrimDual:
+      return "trim_dual";
+    case PeelVariant::Trim2pass:
+      return "trim_2pass";
   }
   return "?";
 }
@@ -80,6 +88,10 @@ PeelMethod::Shape PeelMethod::shapeOf(PeelVariant v) {
       return {false, 1, 2, false, false};
     case PeelVariant::BunLl:
       return {false, 1, 1, false, false};
+    case PeelVariant::TrimF2b:
+    case PeelVariant::TrimDual:
+    case PeelVariant::Trim2pass:  // one "iteration": Alg. 8.10 after the classification
+      return {false, 1, 1, false, true, 1};
   }
   return {};
 }
@@ -88,12 +100,14 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
     : FragmentCapture(ctx, variantName(v), p), variant_(v), shape_(shapeOf(v)) {
   if (p.maxPasses == 0 || p.maxPasses > 1024) throw InputError("--max-passes", "must be in 1..1024");
   if (shape_.loop) {
-    const uint32_t least = shape_.initPasses + shape_.perIteration;
+    const uint32_t least = shape_.initPasses + shape_.perIteration + shape_.finalPasses;
     if (p.maxPasses < least)
       throw InputError("--max-passes", name_ + " needs at least " + std::to_string(least) + " geometry passes (got " +
                                            std::to_string(p.maxPasses) + ")");
-    maxIterations_ = (p.maxPasses - shape_.initPasses) / shape_.perIteration;
+    maxIterations_ = (p.maxPasses - shape_.initPasses - shape_.finalPasses) / shape_.perIteration;
+    if (v == PeelVariant::Trim2pass) maxIterations_ = 1;
   }
+  trim_ = v == PeelVariant::TrimF2b || v == PeelVariant::TrimDual || v == PeelVariant::Trim2pass;
   if (v == PeelVariant::Bun || v == PeelVariant::BunLl) {
     buckets_ = p.buckets ? p.buckets : (v == PeelVariant::Bun ? 8u : 5u);
     if (buckets_ > 64) throw InputError("--buckets", "must be in 1..64");
@@ -128,7 +142,10 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
   if (composite_ && p.effect != "oit")
     throw InputError("--peel-composite", "composites transparency only; effect '" + p.effect +
                                              "' needs the kept layers (drop --peel-composite)");
-  stateWords_ = (v == PeelVariant::Bun ? 2 + 3 * buckets_ : 16) + (composite_ ? 8 : 0);
+  if (trim_ && p.effect.rfind("trim", 0) != 0)
+    throw InputError("--effect", name_ + " renders the trim of the scene: use --effect trim:parity|positive|border");
+  if (composite_ && trim_) throw InputError("--peel-composite", name_ + " trims: it has no layers to composite");
+  stateWords_ = trim_ ? 24 : (v == PeelVariant::Bun ? 2 + 3 * buckets_ : 16) + (composite_ ? 8 : 0);
   if (p.culling && !shape_.zbuffer)
     throw InputError("--culling", name_ +
                                       " does not cull: geometry culling (6.4) needs the Z-buffer variants' last peeled "
@@ -170,7 +187,7 @@ uint32_t PeelMethod::geometryPassesRun(const CaptureStats& s) const {
   if (!shape_.loop) return shape_.initPasses + shape_.perIteration;
   uint32_t iterations = std::min(s.nodeCounter + (shape_.terminalIteration ? 1u : 0u), maxIterations_);
   if (!ctx_.features().conditionalRendering) iterations = maxIterations_;  // no GPU-side termination
-  return shape_.initPasses + shape_.perIteration * iterations;
+  return shape_.initPasses + shape_.perIteration * iterations + shape_.finalPasses;
 }
 
 uint64_t PeelMethod::bytesNeeded(uint64_t, uint32_t w, uint32_t h) const {
@@ -192,8 +209,9 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   const bool ll = variant_ == PeelVariant::F2bLl || variant_ == PeelVariant::DualLl;
   // BUN keeps its 2 x buckets slots per pixel in the pool (no list).
   const uint64_t capacity = variant_ == PeelVariant::Bun ? pixels * 2 * buckets_
-                            : composite_ && !ll          ? 1
-                                                : std::max<uint64_t>(uint64_t(params_.poolPerPixel) * pixels, 1);
+                            : (composite_ && !ll) || trim_
+                                ? 1
+                                : std::max<uint64_t>(uint64_t(params_.poolPerPixel) * pixels, 1);
   setCapacity(capacity, name_, "node pool");
   const uint64_t range = gpu::Buffer::rangeBytes(ctx_, 4);
   auto checked = [&](const std::string& what, uint64_t bytes) {
@@ -266,11 +284,32 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   }
   addClearPass(g, name_ + ".clear", fills);
 
+  if (trim_) {
+    // Spec constants of trim_peel_state.glsl: the rule, the clip / cap plane in normalized
+    // device coordinates, classification only.
+    const bool classify = params_.trimClassifyOnly || variant_ == PeelVariant::Trim2pass;
+    const glm::vec4 q = params_.trimClip ? clipPlaneNdc(params_.trimPlane, scene.viewProj(), "clip plane")
+                                         : glm::vec4(0.0f, 0.0f, -1.0f, 0.0f);
+    auto bits = [](float f) {
+      uint32_t u;
+      std::memcpy(&u, &f, 4);
+      return u;
+    };
+    storageSpec_.set(20, static_cast<uint32_t>(params_.trimRule))
+        .set(21, params_.trimClip ? 1u : 0u)
+        .set(22, params_.trimClip && params_.trimPlane.cap ? 1u : 0u)
+        .set(23, classify ? 1u : 0u)
+        .set(24, bits(q.x))
+        .set(25, bits(q.y))
+        .set(26, bits(q.z))
+        .set(27, bits(q.w));
+  }
+
   // Pipelines.
   auto geometry = [&](const std::string& frag, ZMode z, bool colour) {
     gpu::GraphicsPipelineDesc d;
     d.vertexShader = "zbuffer.vert";
-    d.fragmentShader = "peel_" + frag + ".frag";
+    d.fragmentShader = (frag.rfind("trim_", 0) == 0 ? "" : "peel_") + frag + ".frag";
     d.fragmentSpec = storageSpec_;
     d.layout = geometryLayout_.handle();
     if (colour) d.colorFormats = {VK_FORMAT_R32G32B32A32_UINT};
@@ -284,18 +323,38 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
     return pipelines_.back()->handle();
   };
   auto step = [&](const std::string& s) {
-    pipelines_.push_back(
-        std::make_unique<gpu::Pipeline>(ctx_, "peel_step_" + s + ".comp", stepLayout_->handle(), storageSpec_));
+    const std::string shader = trim_ ? "trim_step_" + s + ".comp" : "peel_step_" + s + ".comp";
+    pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, shader, stepLayout_->handle(), storageSpec_));
     return pipelines_.back()->handle();
   };
   struct GeometryPass {
     VkPipeline pipeline;
     ZMode z;
   };
-  std::vector<GeometryPass> init, iteration;  // geometry passes before the loop, and of one iteration
+  // Geometry passes before the loop, of one iteration, and after the loop.
+  std::vector<GeometryPass> init, iteration, final;
   VkPipeline initStep = VK_NULL_HANDLE, iterationStep = VK_NULL_HANDLE;
   const VkPipeline reset = step("reset");
   switch (variant_) {
+    case PeelVariant::TrimF2b:
+    case PeelVariant::TrimDual: {
+      // 8.1.2: the nearest layer (DUAL: and the farthest) and the pixel's whole count, then
+      // one (DUAL: two) layer(s) counted per iteration until every pixel has its answer.
+      const bool dual = variant_ == PeelVariant::TrimDual;
+      init = {{geometry(dual ? "trim_init_dual" : "trim_init", ZMode::None, false), ZMode::None}};
+      initStep = step("init");
+      iteration = {{geometry(dual ? "trim_layer_dual" : "trim_layer", ZMode::None, false), ZMode::None}};
+      iterationStep = step(dual ? "dual" : "f2b");
+      break;
+    }
+    case PeelVariant::Trim2pass:
+      // Alg. 8.9 (index at the clip depth, classification), then Alg. 8.10 (the closest
+      // fragment behind it), as the loop's single iteration.
+      init = {{geometry("trim_index", ZMode::None, false), ZMode::None}};
+      initStep = step("classify");
+      iteration = {{geometry("trim_closest", ZMode::None, false), ZMode::None}};
+      iterationStep = step("closest");
+      break;
     case PeelVariant::F2b:
       iteration = {{geometry("f2b", ZMode::Less, true), ZMode::Less}};
       iterationStep = step("f2b");
@@ -352,6 +411,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
               {geometry("bun_ll", ZMode::None, false), ZMode::None}};
       break;
   }
+  if (trim_) final = {{geometry("trim_shade", ZMode::None, false), ZMode::None}};
   VkPipeline boxPipeline = VK_NULL_HANDLE, combine = VK_NULL_HANDLE;
   if (culling_) {
     gpu::GraphicsPipelineDesc d;
@@ -397,8 +457,8 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
         }
         declareUses(b, uses, Access::StorageReadWriteCompute);
       },
-      [this, &scene, init, iteration, initStep, iterationStep, reset, boxPipeline, combine, conditional, colourTarget,
-       w, ht, pixels, ll](const Data& data, graph::PassContext& pc) {
+      [this, &scene, init, iteration, final, initStep, iterationStep, reset, boxPipeline, combine, conditional,
+       colourTarget, w, ht, pixels, ll](const Data& data, graph::PassContext& pc) {
         auto& vk = gpu::vulkan(pc);
         const VkCommandBuffer cmd = pc.cmd();
         const VkDescriptorSet geo[2] = {vk.allocateSet(sceneLayout_), vk.allocateSet(storageLayout_)};
@@ -459,8 +519,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
           dispatchStep(initStep, shape_.loop ? kNone : 0u);  // the loop's: iteration "-1" sets predicate 0
           gpu::fullMemoryBarrier(cmd);
         }
-        if (!shape_.loop) return;
-        for (uint32_t i = 0; i < maxIterations_; ++i) {
+        for (uint32_t i = 0; shape_.loop && i < maxIterations_; ++i) {
           // Iteration i runs only if pixels are left to peel (predicate word i); the Z-buffer
           // variants always run their first iteration.
           const bool predicated = conditional && (i > 0 || !shape_.zbuffer);
@@ -511,24 +570,28 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
             gpu::fullMemoryBarrier(cmd);
           }
         }
+        for (const GeometryPass& gp : final) drawPass(gp, false, false);
       });
 }
 
 graph::ImageHandle PeelMethod::build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
-  if (!composite_) return FragmentCapture::build(g, scene, h);
+  if (!composite_ && !trim_) return FragmentCapture::build(g, scene, h);
   capture(g, scene, h);
-  pipelines_.push_back(
-      std::make_unique<gpu::Pipeline>(ctx_, "peel_composite.comp", resolveLayoutPipe_.handle(), storageSpec_));
+  // Composite mode: the frame from the pass-by-pass composite; trim: the image and the pick
+  // buffer from the per-pixel answers (trim_output.comp).
+  if (trim_) trimPicks = g.createBuffer(name_ + ".picks", {uint64_t(scene.width()) * scene.height() * 8});
+  pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, trim_ ? "trim_output.comp" : "peel_composite.comp",
+                                                       resolveLayoutPipe_.handle(), storageSpec_));
   const VkPipeline pipeline = pipelines_.back()->handle();
   const uint32_t w = scene.width(), ht = scene.height();
   struct Data {
     graph::ImageHandle image;
   };
   const Data& out = g.addPass<Data>(
-      name_ + ".composite",
+      name_ + (trim_ ? ".output" : ".composite"),
       [&](graph::PassBuilder& b, Data& d) {
         b.read(lockWords, Access::StorageReadCompute);
-        b.write(statsBuffer, Access::StorageReadWriteCompute);
+        b.write(trim_ ? trimPicks : statsBuffer, Access::StorageReadWriteCompute);
         d.image =
             b.write(b.createImage(name_ + ".frame", {w, ht, VK_FORMAT_R8G8B8A8_UNORM}), Access::StorageWriteCompute);
       },
@@ -537,7 +600,7 @@ graph::ImageHandle PeelMethod::build(graph::Graph& g, const SceneGpu& scene, con
         const VkDescriptorSet sets[2] = {vk.allocateSet(resolveLayout_), vk.allocateSet(storageLayout_)};
         gpu::DescriptorWriter()
             .storageImage(0, pc.view(d.image))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(statsBuffer))
+            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(trim_ ? trimPicks : statsBuffer))
             .update(ctx_, sets[0]);
         writeStorage(ctx_, sets[1], pc);
         const VkCommandBuffer cmd = pc.cmd();

@@ -23,7 +23,25 @@
 
 namespace strata::passes {
 
-enum class PeelVariant { F2b, Dual, Bun, F2b2p, F2b3p, Dual2p, F2bLl, DualLl, BunLl, F2bFp, DualFp, F2bKb };
+// Trim variants (thesis 8.1.2; passes/peel/trim_peel.h says what they compute): TrimF2b,
+// TrimDual peel until every pixel has its answer; Trim2pass is Alg. 8.9 + 8.10.
+enum class PeelVariant {
+  F2b,
+  Dual,
+  Bun,
+  F2b2p,
+  F2b3p,
+  Dual2p,
+  F2bLl,
+  DualLl,
+  BunLl,
+  F2bFp,
+  DualFp,
+  F2bKb,
+  TrimF2b,
+  TrimDual,
+  Trim2pass
+};
 
 class PeelMethod final : public FragmentCapture {
  public:
@@ -34,21 +52,26 @@ class PeelMethod final : public FragmentCapture {
   VkDeviceSize ownBytes() const override { return own_.current(); }
   /// Composite mode: capture, then the frame from the pass-by-pass composite.
   graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) override;
-  bool keepsFragments() const override { return !composite_; }
+  bool keepsFragments() const override { return !composite_ && !trim_; }
   uint32_t geometryPassesRun(const CaptureStats& s) const override;
   /// Pixels still peeling when the bound on passes stopped the loop (storage variants: with
   /// fragments left; Z-buffer variants: that peeled in the last iteration, so may have more).
   uint32_t pixelsLeftAtBound(const CaptureStats& s) const { return s.totalStored; }
   /// Object-iterations the culling skipped in the last run (0 without culling).
   static uint32_t culledObjectIterations(const CaptureStats& s) { return s.culledDraws; }
+  /// Trim variants: the per-pixel pick buffer (uvec2 per pixel, engine/scene/trim.h) that
+  /// build() writes beside the image; invalid for the other variants.
+  bool isTrim() const { return trim_; }
+  graph::BufferHandle trimPicks;
 
  private:
   struct Shape {
-    bool zbuffer;            // hardware depth test finds the next layer (F2B family)
-    uint32_t initPasses;     // geometry passes before the loop
-    uint32_t perIteration;   // geometry passes per iteration
-    bool terminalIteration;  // Z-buffer variants: one more iteration finds nothing left
-    bool loop;               // multi-pass (BUN and BUN-LL are not)
+    bool zbuffer;              // hardware depth test finds the next layer (F2B family)
+    uint32_t initPasses;       // geometry passes before the loop
+    uint32_t perIteration;     // geometry passes per iteration
+    bool terminalIteration;    // Z-buffer variants: one more iteration finds nothing left
+    bool loop;                 // multi-pass (BUN and BUN-LL are not)
+    uint32_t finalPasses = 0;  // geometry passes after the loop (trim: the shade pass)
   };
   static Shape shapeOf(PeelVariant v);
 
@@ -63,6 +86,7 @@ class PeelMethod final : public FragmentCapture {
   uint32_t arrayLength_ = 0;
   bool culling_ = false;
   bool composite_ = false;
+  bool trim_ = false;
   std::unique_ptr<gpu::DescriptorSetLayout> imageLayout_, cullLayout_;
   std::unique_ptr<gpu::PipelineLayout> stepLayout_, cullCombineLayout_;
   std::unique_ptr<gpu::Buffer> boxes_, cullable_;

@@ -88,4 +88,17 @@ void appendLayer(uint p, Fragment f, bool back) {
   storeNode(node, f);
   linkWords[node] = atomicExchange(pixelWords[p], node);
 }
+
+// The end of every per-pixel step: `worked` = the pixel took part in this iteration, `more` =
+// it has layers left to peel. Counts the iterations that peeled (stats.nodeCounter), the
+// pixels left for the next iteration (its predicate word: conditional rendering skips the
+// iterations after the last one on the GPU, without a CPU round trip) and, at the bound on
+// iterations, the pixels still peeling (stats.totalStored): reported, never silent.
+void countPeelProgress(bool worked, bool more, uint iteration, uint maxIterations) {
+  if (worked) atomicMax(stats.nodeCounter, iteration + 1u);
+  if (more) {
+    atomicAdd(sharedCounters[kPredicateBase + iteration + 1u], 1u);
+    if (iteration + 1u == maxIterations) atomicAdd(stats.totalStored, 1u);
+  }
+}
 #endif

@@ -285,10 +285,5 @@ void main() {
 #error "no STEP_ selected"
 #endif
   if (kComposite != 0u && pendingCount > 0u) compositePending(p);
-  if (worked) atomicMax(stats.nodeCounter, params.iteration + 1u);  // iterations that peeled
-  if (more) {
-    atomicAdd(sharedCounters[kPredicateBase + params.iteration + 1u], 1u);
-    // Pixels left when the bound on iterations is reached: reported, never silent.
-    if (params.iteration + 1u == params.maxIterations) atomicAdd(stats.totalStored, 1u);
-  }
+  countPeelProgress(worked, more, params.iteration, params.maxIterations);
 }

@@ -9,6 +9,7 @@
 #include "common/readback.h"
 #include "gpu/graph_executor.h"
 #include "peel/peel.h"
+#include "peel/trim_peel.h"
 
 namespace strata::tools {
 
@@ -46,6 +47,41 @@ MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string&
   return runMethodOn(ctx, sceneGpu, name, opt, ref);
 }
 
+passes::TrimSetup trimSetupFor(const passes::SceneGpu& scene, const passes::MethodParams& p,
+                               const std::string& method) {
+  passes::TrimSetup s;
+  s.rule = p.trimRule;
+  s.mode = p.trimClassifyOnly || method == "trim_2pass" ? passes::TrimMode::Classify : passes::TrimMode::Trim;
+  s.clip = p.trimClip;
+  s.cap = p.trimClip && p.trimPlane.cap;
+  if (s.clip) s.ndcPlane = passes::clipPlaneNdc(p.trimPlane, scene.viewProj(), "clip plane");
+  return s;
+}
+
+TrimAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
+                          const passes::MethodParams& p, const std::string& method,
+                          const std::vector<uint32_t>& picks) {
+  TrimAccuracy a;
+  a.computed = true;
+  const passes::TrimSetup setup = trimSetupFor(scene, p, method);
+  const auto want = passes::trimPeelReference(ref, setup);
+  std::vector<passes::TrimPick> trimmed;
+  if (setup.mode == passes::TrimMode::Classify) {
+    passes::TrimSetup t = setup;
+    t.mode = passes::TrimMode::Trim;
+    trimmed = passes::trimPeelReference(ref, t);
+  }
+  a.pixels = want.size();
+  for (size_t i = 0; i < want.size() && 2 * i + 1 < picks.size(); ++i) {
+    const uint32_t pick = picks[2 * i], flags = picks[2 * i + 1];
+    if (pick == want[i].pick && flags == want[i].flags) ++a.exactPixels;
+    if (flags & kTrimFlagOpen) ++a.openPixels;
+    if (flags & kTrimFlagUnresolved) ++a.unresolvedPixels;
+    if (!trimmed.empty() && trimmed[i].pick != want[i].pick) ++a.differsFromTrim;
+  }
+  return a;
+}
+
 MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, const std::string& name,
                          const BenchOptions& opt, const passes::ReferenceFrame* ref) {
   MethodResult r;
@@ -72,6 +108,9 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
     }
     g.markOutput(capture->statsBuffer);
   }
+  const auto* trimPeel = dynamic_cast<const passes::PeelMethod*>(capture);
+  if (trimPeel && !trimPeel->isTrim()) trimPeel = nullptr;
+  if (trimPeel) g.markOutput(trimPeel->trimPicks);
   g.compile();
   r.dot = g.toDot();
 
@@ -118,7 +157,13 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
       r.culledObjectIterations = passes::PeelMethod::culledObjectIterations(st);
     }
   }
+  if (trimPeel) {
+    const auto bytes = ex.transientBuffer(trimPeel->trimPicks).download();
+    r.trimPicks.resize(bytes.size() / 4);
+    std::memcpy(r.trimPicks.data(), bytes.data(), r.trimPicks.size() * 4);
+  }
   if (!ref) return r;
+  if (trimPeel) r.trim = trimAccuracy(*ref, sceneGpu, opt.params, name, r.trimPicks);
 
   // Accuracy against the reference.
   Accuracy& a = r.accuracy;

@@ -10,6 +10,7 @@
 #include "gpu/context.h"
 #include "image/image.h"
 #include "method.h"
+#include "peel/trim_peel.h"
 #include "reference/reference.h"
 #include "scene/scene.h"
 
@@ -28,17 +29,28 @@ struct PassResult {
 /// Accuracy against the exact reference (METHODS.md "Accuracy").
 struct Accuracy {
   bool computed = false;
-  uint64_t generated = 0;    // fragments rasterized (occlusion query of the reference)
-  uint64_t captured = 0;     // fragments the method delivered to its resolve
-  uint64_t expected = 0;     // what an exact method of this kind delivers (k nearest for k-buffers)
-  double hitRatio = 0.0;     // Rh = captured / generated (k-buffers: / expected)
-  uint64_t exactPixels = 0;  // pixels whose sorted list equals the reference's
-  bool listsCompared = true; // false: the method keeps no lists (peeling, --peel-composite)
+  uint64_t generated = 0;     // fragments rasterized (occlusion query of the reference)
+  uint64_t captured = 0;      // fragments the method delivered to its resolve
+  uint64_t expected = 0;      // what an exact method of this kind delivers (k nearest for k-buffers)
+  double hitRatio = 0.0;      // Rh = captured / generated (k-buffers: / expected)
+  uint64_t exactPixels = 0;   // pixels whose sorted list equals the reference's
+  bool listsCompared = true;  // false: the method keeps no lists (peeling, --peel-composite)
   uint64_t pixels = 0;
   uint64_t geometryOverflow = 0;         // fragments the capture could not store
   uint64_t resolveOverflow = 0;          // stored fragments the resolve could not sort
   ImageCompareResult transparencyError;  // against the reference composite
   uint64_t bytesNeeded = 0;              // exact storage of the generated fragments in the method's layout
+};
+
+/// Trim variants (passes/peel/trim_peel.h): the picked primitive per pixel against the CPU
+/// reference of what the variant computes.
+struct TrimAccuracy {
+  bool computed = false;
+  uint64_t pixels = 0;
+  uint64_t exactPixels = 0;       // pick and flags equal the reference's
+  uint64_t openPixels = 0;        // flagged open (the whole count is not 0)
+  uint64_t unresolvedPixels = 0;  // flagged unresolved (the bound on passes stopped them)
+  uint64_t differsFromTrim = 0;   // classification only: pixels whose answer is not the trim's
 };
 
 struct MethodResult {
@@ -53,10 +65,12 @@ struct MethodResult {
   std::string dot;          // the compiled graph
   ImageRGBA8 frame;
   Accuracy accuracy;
-  uint32_t geometryPassesRun = 0;  // peeling: passes the last frame ran (0: fixed by the method)
-  uint32_t layersPeeled = 0;       // peeling: iterations that peeled something (F2B: layers)
-  uint32_t pixelsLeftAtBound = 0;  // peeling: pixels with layers left when --max-passes stopped it
+  uint32_t geometryPassesRun = 0;       // peeling: passes the last frame ran (0: fixed by the method)
+  uint32_t layersPeeled = 0;            // peeling: iterations that peeled something (F2B: layers)
+  uint32_t pixelsLeftAtBound = 0;       // peeling: pixels with layers left when --max-passes stopped it
   uint32_t culledObjectIterations = 0;  // peeling with --culling: object draws skipped, per iteration
+  std::vector<uint32_t> trimPicks;      // trim variants: the pick buffer, uvec2 per pixel
+  TrimAccuracy trim;
 };
 
 struct BenchOptions {
@@ -73,6 +87,12 @@ MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string&
 /// As runMethod, on a scene already uploaded (with its draw order).
 MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& scene, const std::string& method,
                          const BenchOptions& opt, const passes::ReferenceFrame* reference = nullptr);
+
+/// What a trim variant computes with these parameters (rule, clip / cap, mode).
+passes::TrimSetup trimSetupFor(const passes::SceneGpu& scene, const passes::MethodParams& p, const std::string& method);
+/// A trim variant's pick buffer against the CPU reference (passes/peel/trim_peel.h).
+TrimAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
+                          const passes::MethodParams& p, const std::string& method, const std::vector<uint32_t>& picks);
 
 /// The reference of `scene` at the options' size.
 passes::ReferenceFrame referenceFor(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt);

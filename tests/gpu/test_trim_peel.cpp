@@ -1,0 +1,249 @@
+// The trim variants that are their own pass nodes (trim_f2b, trim_dual, trim_2pass; thesis
+// 8.1.2, Alg. 8.9, 8.10) against the CPU reference of passes/peel/trim_peel.h on lavapipe,
+// validation on: the picked primitive id and the flags of every pixel exactly, in shuffled
+// draw order; the passes run as the reference's layer profile predicts; the bound on passes
+// reported and the pixels it stopped flagged.
+#include <algorithm>
+#include <numeric>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "bench.h"
+#include "core/error.h"
+#include "gpu_test.h"
+#include "peel/trim_peel.h"
+#include "reference/reference.h"
+#include "scene/generators.h"
+#include "test_scenes.h"
+
+using namespace strata;
+using strata::testing::GpuTest;
+using strata::testing::shuffledTriangles;
+
+namespace {
+
+constexpr uint32_t kW = 96, kH = 72;
+
+Mesh reversed(Mesh m) {
+  for (size_t t = 0; t + 2 < m.indices.size(); t += 3) std::swap(m.indices[t + 1], m.indices[t + 2]);
+  for (auto& n : m.normals) n = -n;
+  return m;
+}
+
+Scene withObjects(std::vector<std::pair<Mesh, glm::mat4>> parts, const std::string& name) {
+  Scene s;
+  s.name = name;
+  s.source = "<test:" + name + ">";
+  for (size_t i = 0; i < parts.size(); ++i) {
+    s.meshes.push_back(parts[i].first);
+    SceneObject o;
+    o.name = name + std::to_string(i);
+    o.mesh = static_cast<uint32_t>(i);
+    o.transform = parts[i].second;
+    o.color = glm::vec4(0.3f + 0.2f * float(i), 0.7f, 0.5f, 1.0f);
+    s.objects.push_back(o);
+  }
+  return s;
+}
+
+// A unit sphere whose front cap is pushed through the back of the surface: a self-crossing
+// closed surface (Fig. 8.3 / 8.5 in 3D; the pushed cap crosses the back along one loop).
+Mesh dentedSphere() {
+  Mesh m = makeSphere(32, 24);
+  for (auto& p : m.positions)
+    if (p.z > 0.2f) p.z -= 2.6f * (p.z - 0.2f);
+  computeNormals(m);
+  return m;
+}
+
+// The test scenes: a self-crossing sphere, a self-crossing (spindle) torus, a thin plate
+// (a box whose faces share depth bits at many pixels) in front of a cube, two overlapping
+// cubes (w = 2 where they overlap).
+std::vector<Scene> trimScenes() {
+  const glm::mat4 tilt = glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(1, 0.4f, 0));
+  std::vector<Scene> out;
+  out.push_back(withObjects({{dentedSphere(), glm::rotate(glm::mat4(1.0f), 0.35f, glm::vec3(0, 1, 0))}}, "dented"));
+  out.push_back(withObjects({{makeTorus(0.45f, 0.7f, 40, 20), tilt}}, "spindle"));
+  out.push_back(withObjects({{makeCube(), glm::scale(tilt, glm::vec3(1.2f, 0.9f, 2e-6f))},
+                             {makeCube(), glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, 0, -1.5f)) * tilt}},
+                            "plate"));
+  out.push_back(withObjects(
+      {{makeCube(), tilt}, {makeCube(), glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0.5f, 0.2f)) * tilt}},
+      "overlap"));
+  return out;
+}
+
+tools::BenchOptions options(TrimRule rule, bool clip, bool cap, bool classify, uint32_t maxPasses = 64) {
+  tools::BenchOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.frames = 1;
+  o.warmup = 0;
+  o.params.effect = "trim";
+  o.params.maxPasses = maxPasses;
+  o.params.trimRule = rule;
+  o.params.trimClip = clip;
+  o.params.trimPlane.point = glm::vec3(0.05f, 0.0f, 0.1f);
+  o.params.trimPlane.normal = glm::vec3(0.25f, 0.1f, 1.0f);  // faces the camera: the front is cut away
+  o.params.trimPlane.cap = cap;
+  o.params.trimClassifyOnly = classify;
+  return o;
+}
+
+struct TrimRun {
+  tools::MethodResult result;
+  std::vector<passes::TrimPick> want;
+};
+
+TrimRun runTrim(gpu::Context& ctx, const passes::SceneGpu& sg, const passes::ReferenceFrame& ref,
+                const std::string& method, const tools::BenchOptions& o) {
+  TrimRun r;
+  r.result = tools::runMethodOn(ctx, sg, method, o, &ref);
+  r.want = passes::trimPeelReference(ref, tools::trimSetupFor(sg, o.params, method));
+  return r;
+}
+
+uint64_t mismatches(const TrimRun& r, std::string* first) {
+  uint64_t bad = 0;
+  for (size_t i = 0; i < r.want.size(); ++i) {
+    const uint32_t pick = r.result.trimPicks[2 * i], flags = r.result.trimPicks[2 * i + 1];
+    if (pick != r.want[i].pick || flags != r.want[i].flags) {
+      if (!bad && first)
+        *first = "pixel " + std::to_string(i) + ": got (" + std::to_string(pick) + ", " + std::to_string(flags) +
+                 "), want (" + std::to_string(r.want[i].pick) + ", " + std::to_string(r.want[i].flags) + ")";
+      ++bad;
+    }
+  }
+  return bad;
+}
+
+}  // namespace
+
+using TrimPeel = GpuTest;
+
+TEST_F(TrimPeel, EveryVariantPicksExactlyWhatTheReferenceDoesInShuffledOrder) {
+  uint64_t shown = 0, capped = 0, differing = 0;
+  for (const Scene& base : trimScenes()) {
+    const Scene scene = shuffledTriangles(base, 7);
+    std::vector<uint32_t> order(scene.objects.size());
+    std::iota(order.rbegin(), order.rend(), 0u);
+    passes::SceneGpu sg(ctx(), scene, kW, kH, order);
+    const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+    for (TrimRule rule : {TrimRule::Parity, TrimRule::Positive, TrimRule::Border})
+      for (int clip = 0; clip < 3; ++clip)  // none, clipping, capping
+        for (int classify = 0; classify < 2; ++classify)
+          for (const char* method : {"trim_f2b", "trim_dual", "trim_2pass"}) {
+            if (std::string(method) == "trim_2pass" && !classify) continue;  // it classifies only
+            const auto o = options(rule, clip > 0, clip == 2, classify != 0);
+            const TrimRun r = runTrim(ctx(), sg, ref, method, o);
+            const std::string what = base.name + " " + trimRuleName(rule) + " clip=" + std::to_string(clip) +
+                                     " classify=" + std::to_string(classify) + " " + method;
+            ASSERT_EQ(r.result.trimPicks.size(), 2u * kW * kH) << what;
+            std::string first;
+            EXPECT_EQ(mismatches(r, &first), 0u) << what << ": " << first;
+            EXPECT_EQ(r.result.trim.exactPixels, uint64_t(kW) * kH) << what;
+            EXPECT_EQ(r.result.pixelsLeftAtBound, 0u) << what;
+            for (const auto& p : r.want) {
+              shown += p.pick != kTrimPickNone && p.pick != kTrimPickCap;
+              capped += p.pick == kTrimPickCap;
+            }
+            if (classify) differing += r.result.trim.differsFromTrim;
+          }
+  }
+  // The checks above can fail: the scenes show surfaces, caps, and places where the
+  // classification alone is not the trim.
+  EXPECT_GT(shown, 0u);
+  EXPECT_GT(capped, 0u);
+  EXPECT_GT(differing, 0u);
+}
+
+TEST_F(TrimPeel, PassesRunFollowTheLayerProfile) {
+  for (const Scene& base : trimScenes()) {
+    const Scene scene = shuffledTriangles(base, 11);
+    passes::SceneGpu sg(ctx(), scene, kW, kH);
+    const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+    for (int clip = 0; clip < 3; ++clip) {
+      const auto o = options(TrimRule::Border, clip > 0, clip == 2, false);
+      const TrimRun f2b = runTrim(ctx(), sg, ref, "trim_f2b", o);
+      const TrimRun dual = runTrim(ctx(), sg, ref, "trim_dual", o);
+      uint32_t front = 0, two = 0, layers = 0;
+      for (const auto& p : f2b.want) {
+        front = std::max(front, p.frontLayers);
+        two = std::max(two, p.dualIterations);
+        layers = std::max(layers, p.layers);
+      }
+      const std::string what = base.name + " clip=" + std::to_string(clip);
+      // F2B: one iteration per layer up to the deepest pixel's answer; DUAL: a front and a
+      // back layer per iteration (about half, never more than ceil(L / 2)).
+      EXPECT_EQ(f2b.result.layersPeeled, front) << what;
+      EXPECT_EQ(dual.result.layersPeeled, two) << what;
+      EXPECT_LE(two, (layers + 1) / 2) << what;
+      if (ctx().features().conditionalRendering) {
+        EXPECT_EQ(f2b.result.geometryPassesRun, 1 + front + 1) << what << ": the loop must end on the GPU";
+        EXPECT_EQ(dual.result.geometryPassesRun, 1 + two + 1) << what;
+      }
+    }
+    const TrimRun twoPass = runTrim(ctx(), sg, ref, "trim_2pass", options(TrimRule::Parity, true, false, true));
+    EXPECT_EQ(twoPass.result.geometryPassesRun, 3u) << base.name << ": Alg. 8.9, 8.10 and the shade pass";
+  }
+}
+
+TEST_F(TrimPeel, TheBoundOnPassesIsReportedAndTheStoppedPixelsFlagged) {
+  const Scene scene = shuffledTriangles(trimScenes()[1], 3);  // the spindle torus
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  const uint32_t bound = 4;                                             // init + 2 iterations + shade
+  const auto o = options(TrimRule::Border, true, false, false, bound);  // clipped: the walks start behind layers
+  for (const char* method : {"trim_f2b", "trim_dual"}) {
+    const TrimRun r = runTrim(ctx(), sg, ref, method, o);
+    const bool dual = std::string(method) == "trim_dual";
+    uint64_t stopped = 0, flagged = 0, rightElsewhere = 0;
+    for (size_t i = 0; i < r.want.size(); ++i) {
+      const uint32_t need = dual ? r.want[i].dualIterations : r.want[i].frontLayers;
+      const uint32_t pick = r.result.trimPicks[2 * i], flags = r.result.trimPicks[2 * i + 1];
+      if (need > bound - 2) {
+        ++stopped;
+        flagged += (flags & kTrimFlagUnresolved) && pick == kTrimPickNone;
+      } else {
+        rightElsewhere += pick == r.want[i].pick && flags == r.want[i].flags;
+      }
+    }
+    EXPECT_GT(stopped, 0u) << method << ": the scene must need more passes than the bound";
+    EXPECT_EQ(flagged, stopped) << method;
+    EXPECT_EQ(r.result.pixelsLeftAtBound, stopped) << method;
+    EXPECT_EQ(r.result.trim.unresolvedPixels, stopped) << method;
+    EXPECT_EQ(rightElsewhere, r.want.size() - stopped) << method;
+    EXPECT_EQ(r.result.geometryPassesRun, bound) << method;
+  }
+}
+
+TEST_F(TrimPeel, APlainSolidIsItsOwnTrimUnderEveryRule) {
+  // Without self-crossings all three rules give the plain solid: the nearest fragment.
+  const Scene scene = withObjects({{makeSphere(24, 16), glm::mat4(1.0f)}}, "sphere");
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  uint64_t covered = 0;
+  for (TrimRule rule : {TrimRule::Parity, TrimRule::Positive, TrimRule::Border}) {
+    const TrimRun r = runTrim(ctx(), sg, ref, "trim_dual", options(rule, false, false, false));
+    for (uint32_t p = 0; p < kW * kH; ++p) {
+      const uint32_t nearest = ref.count(p) ? ref.fragments[ref.begin[p]][2] : kTrimPickNone;
+      ASSERT_EQ(r.result.trimPicks[2 * p], nearest) << trimRuleName(rule) << " pixel " << p;
+      ASSERT_EQ(r.result.trimPicks[2 * p + 1], 0u) << trimRuleName(rule) << " pixel " << p;
+      covered += nearest != kTrimPickNone;
+    }
+  }
+  EXPECT_GT(covered, 0u);
+}
+
+TEST_F(TrimPeel, BadParametersAreRefusedByName) {
+  const Scene scene = trimScenes()[0];
+  passes::SceneGpu sg(ctx(), scene, kW, kH);
+  auto o = options(TrimRule::Parity, true, false, false);
+  o.params.trimPlane.normal = glm::vec3(0.0f);
+  EXPECT_THROW(tools::runMethodOn(ctx(), sg, "trim_f2b", o), InputError);
+  auto e = options(TrimRule::Parity, false, false, false);
+  e.params.effect = "oit";
+  EXPECT_THROW(tools::runMethodOn(ctx(), sg, "trim_dual", e), InputError);
+  auto b = options(TrimRule::Parity, false, false, false, 2);
+  EXPECT_THROW(tools::runMethodOn(ctx(), sg, "trim_f2b", b), InputError);
+}
