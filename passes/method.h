@@ -39,13 +39,13 @@ struct MethodParams {
   bool culling = false;        // peeling: skip objects peeled completely (thesis 6.4)
   bool peelComposite = false;  // peeling: composite transparency pass by pass, keep no layers
   bool keepNearest = false;    // A-buffers: report only the k nearest (kb_ab_*)
+  std::string effect = "oit";  // what build() resolves to: oit, layer, heat
+  uint32_t layer = 0;          // layer view: which layer; heat map: the count shown as full scale
   // Trim variants that are their own pass nodes (trim_f2b, trim_dual, trim_2pass; 8.1.2).
   TrimRule trimRule = TrimRule::Parity;  // the static rule (8.1.1)
   bool trimClip = false;                 // a clipping plane is set: trimPlane (its cap flag: capping)
   ClipPlane trimPlane;
   bool trimClassifyOnly = false;  // classification only (Table 8.2): no walk to the boundary fragment
-  std::string effect = "oit";     // what build() resolves to: oit, layer, heat
-  uint32_t layer = 0;             // layer view: which layer; heat map: the count shown as full scale
 };
 
 /// A method instance: adds its passes to a graph and returns the colour image it produces.

@@ -145,7 +145,7 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
   if (trim_ && p.effect.rfind("trim", 0) != 0)
     throw InputError("--effect", name_ + " renders the trim of the scene: use --effect trim:parity|positive|border");
   if (composite_ && trim_) throw InputError("--peel-composite", name_ + " trims: it has no layers to composite");
-  stateWords_ = trim_ ? 24 : (v == PeelVariant::Bun ? 2 + 3 * buckets_ : 16) + (composite_ ? 8 : 0);
+  stateWords_ = trim_ ? 28 : (v == PeelVariant::Bun ? 2 + 3 * buckets_ : 16) + (composite_ ? 8 : 0);
   if (p.culling && !shape_.zbuffer)
     throw InputError("--culling", name_ +
                                       " does not cull: geometry culling (6.4) needs the Z-buffer variants' last peeled "
@@ -285,24 +285,23 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   addClearPass(g, name_ + ".clear", fills);
 
   if (trim_) {
-    // Spec constants of trim_peel_state.glsl: the rule, the clip / cap plane in normalized
-    // device coordinates, classification only.
+    // Spec constants of trim_peel_state.glsl: the rule, the clip / cap plane in window space,
+    // classification only.
     const bool classify = params_.trimClassifyOnly || variant_ == PeelVariant::Trim2pass;
-    const glm::vec4 q = params_.trimClip ? clipPlaneNdc(params_.trimPlane, scene.viewProj(), "clip plane")
-                                         : glm::vec4(0.0f, 0.0f, -1.0f, 0.0f);
+    const PeelClip c = params_.trimClip ? peelClipOf(params_.trimPlane, scene.viewProj(), w, ht, "clip plane")
+                                        : PeelClip{};
     auto bits = [](float f) {
       uint32_t u;
       std::memcpy(&u, &f, 4);
       return u;
     };
     storageSpec_.set(20, static_cast<uint32_t>(params_.trimRule))
-        .set(21, params_.trimClip ? 1u : 0u)
-        .set(22, params_.trimClip && params_.trimPlane.cap ? 1u : 0u)
+        .set(21, static_cast<uint32_t>(c.mode))
+        .set(22, c.cap ? 1u : 0u)
         .set(23, classify ? 1u : 0u)
-        .set(24, bits(q.x))
-        .set(25, bits(q.y))
-        .set(26, bits(q.z))
-        .set(27, bits(q.w));
+        .set(24, bits(c.a))
+        .set(25, bits(c.b))
+        .set(26, bits(c.c));
   }
 
   // Pipelines.
@@ -342,9 +341,9 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
       // one (DUAL: two) layer(s) counted per iteration until every pixel has its answer.
       const bool dual = variant_ == PeelVariant::TrimDual;
       init = {{geometry(dual ? "trim_init_dual" : "trim_init", ZMode::None, false), ZMode::None}};
-      initStep = step("init");
+      initStep = step(dual ? "init_dual" : "init");
       iteration = {{geometry(dual ? "trim_layer_dual" : "trim_layer", ZMode::None, false), ZMode::None}};
-      iterationStep = step(dual ? "dual" : "f2b");
+      iterationStep = step("walk");
       break;
     }
     case PeelVariant::Trim2pass:

@@ -23,21 +23,23 @@ void main() {
   atomicAdd(TSTATE(p, front ? T_TF : T_TB), 1u);
 #elif defined(PASS_TRIM_LAYER)
   // One iteration: every fragment of layer F is counted (+1 front facing, -1 back facing, in
-  // two counters) and gives the layer's smallest primitive id; the depths behind it give the
+  // two counters) and gives the layer's smallest primitive id with its facing; the depths behind it give the
   // next layer (DUAL, 2.4.2: the same at the back end B, and the next min-max pair strictly
   // between F and B). Pixels that have their answer have F = kNone and stop here (the lock).
   uint F = TSTATE(p, T_F);
   if (F == kNone) return;
   if (z == F) {
-    atomicAdd(TSTATE(p, front ? T_FF : T_FB), 1u);
-    atomicMin(TSTATE(p, T_FID), id);
+    if (id > TSTATE(p, T_SUBID)) {  // the fragments of F not walked yet (all of them, but in a sub-walk)
+      atomicAdd(TSTATE(p, front ? T_FF : T_FB), 1u);
+      atomicMin(TSTATE(p, T_FKEY), keyOf(id, front));
+    }
     return;
   }
 #if defined(DUAL)
-  uint B = TSTATE(p, T_B);
+  uint B = TSTATE(p, T_B);  // kNone: the back end has handed over to the front walk
   if (B > F && z == B) {
     atomicAdd(TSTATE(p, front ? T_BF : T_BB), 1u);
-    atomicMin(TSTATE(p, T_BID), id);
+    atomicMin(TSTATE(p, T_BKEY), keyOf(id, front));
   } else if (z > F && z < B) {
     atomicMin(TSTATE(p, T_NEXTF), z);
     atomicMax(TSTATE(p, T_NEXTB), z);
@@ -50,14 +52,15 @@ void main() {
   // the clip depth, by additive counting of the fragments at or in front of it (ADD blending
   // in the thesis, storage atomics here; no depth test, no sorting); the nearest depth behind
   // it for pass 2; and the whole signed count (open surfaces).
-  if (behindClip(p, z)) atomicMin(TSTATE(p, T_F), z);
-  else atomicAdd(TSTATE(p, front ? T_FF : T_FB), 1u);
+  // Far plane: the fragments in front of it give w there (for the cap) and the closest one.
+  if (beforeWalk(p, z) || (kTrimClip == kClipFar && !pastWalkEnd(p, z))) atomicAdd(TSTATE(p, front ? T_FF : T_FB), 1u);
+  if (!beforeWalk(p, z) && !pastWalkEnd(p, z)) atomicMin(TSTATE(p, T_F), z);
   atomicAdd(TSTATE(p, front ? T_TF : T_TB), 1u);
 #elif defined(PASS_TRIM_CLOSEST)
   // Alg. 8.10 ClosestRender, pass 2 of trim_2pass: the closest fragment after p.depth. The
   // Z-test of the thesis keeps an arbitrary one of coplanar closest fragments; here the
   // depth comes from pass 1 and the smallest primitive id at it is kept.
-  if (TSTATE(p, T_DONE) == 0u && z == TSTATE(p, T_F)) atomicMin(TSTATE(p, T_FID), id);
+  if (TSTATE(p, T_DONE) == 0u && z == TSTATE(p, T_F)) atomicMin(TSTATE(p, T_FKEY), keyOf(id, front));
 #elif defined(PASS_TRIM_SHADE)
   // After the walk: the shown fragment (unique: its primitive id at its depth) leaves its
   // colour for the output pass.

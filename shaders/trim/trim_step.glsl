@@ -3,59 +3,120 @@
 // thesis 8.1.2), one STEP_* define each, dispatched by the peeling node after each pass.
 //
 // What a pixel computes (the CPU reference: passes/peel/trim_peel.h):
-//   trim (Table 8.3): the first layer behind the clip depth d0 whose two sides classify
-//     differently under the static rule (w in front of it vs. w behind it); with capping,
-//     the plane itself where w(d0) is interior;
-//   classification only (Table 8.2, and trim_2pass always): the plane where w(d0) is
-//     interior and capping is on, else the nearest layer behind d0 (clipping + capping of
-//     the classified solid, no walk to a boundary).
-// The shown fragment of a layer is its smallest primitive id.
+//   trim (Table 8.3): walking the fragments in the reference order (depth, primitive id),
+//     those at or in front of a near plane only counted (Alg. 8.9 with p.depth = zc), up to
+//     a far plane: the first fragment whose two sides classify differently under the static
+//     rule; with capping, the plane where its point is interior (near: w at the plane; far:
+//     the walk reaches it inside);
+//   classification only (Table 8.2, and trim_2pass always): the same cap, else the nearest
+//     fragment of the walk (clipping + capping of the classified solid, no walk to a
+//     boundary).
 #extension GL_GOOGLE_include_directive : require
 layout(local_size_x = 64) in;
 #include "trim_peel_state.glsl"
 layout(push_constant) uniform Params { uint width, height, iteration, maxIterations; } params;
 
-// The front end's layer F with w in front of it: decides the cap when F is the first layer
-// behind d0, and whether F is the answer. Returns true when the pixel is done; else writes
-// w behind F.
-bool frontLayer(uint p, uint F) {
-  int w = tInt(p, T_WF), d = int(TSTATE(p, T_FF)) - int(TSTATE(p, T_FB));
-  if (behindClip(p, F)) {
-    if (TSTATE(p, T_CROSSED) == 0u) {
-      TSTATE(p, T_CROSSED) = 1u;
-      // w in front of the first layer behind d0 is w(d0): capping shows the plane there.
-      if (kTrimCap != 0u && inside(w)) {
-        trimFinish(p, kTrimPickCap, 0u);
-        return true;
-      }
-    }
-    if (kTrimClassify != 0u || inside(w) != inside(w + d)) {
-      trimFinish(p, TSTATE(p, T_FID), F);
-      return true;
+// The front walk at layer F (w = T_WF in front of F's fragments not walked yet).
+const uint kAdvance = 0u, kStay = 1u, kDone = 2u;
+uint frontLayer(uint p, uint F) {
+  int w = tInt(p, T_WF);
+  int nf = int(TSTATE(p, T_FF)), nb = int(TSTATE(p, T_FB));
+  if (pastWalkEnd(p, F)) {  // far plane: the walk ends here
+    trimFinish(p, capAtEnd(p, w) ? kTrimPickCap : kTrimPickNone, 0u);
+    return kDone;
+  }
+  if (beforeWalk(p, F)) {  // in front of the near plane: counted only (Alg. 8.9, p.depth = zc)
+    TSTATE(p, T_WF) = uint(w + nf - nb);
+    return kAdvance;
+  }
+  if (TSTATE(p, T_CROSSED) == 0u) {
+    TSTATE(p, T_CROSSED) = 1u;
+    if (capAtStart(p, w)) {  // w here is w(zc): the plane's point is interior
+      trimFinish(p, kTrimPickCap, 0u);
+      return kDone;
     }
   }
-  TSTATE(p, T_WF) = uint(w + d);
+  uint key = TSTATE(p, T_FKEY), id = key >> 1;
+  int s = (key & 1u) != 0u ? 1 : -1;
+  // The layer's next fragment in the reference order: the boundary if it flips the class.
+  if (kTrimClassify != 0u || inside(w + s) != inside(w)) {
+    trimFinish(p, id, F);
+    return kDone;
+  }
+  int w1 = w + s, rf = nf - (s > 0 ? 1 : 0), rb = nb - (s < 0 ? 1 : 0);
+  if (rf + rb == 0 || constantOn(w1 - rb, w1 + rf, inside(w))) {  // no order of the rest flips it
+    TSTATE(p, T_WF) = uint(w1 + rf - rb);
+    return kAdvance;
+  }
+  TSTATE(p, T_WF) = uint(w1);  // walk the layer on, one fragment per iteration
+  TSTATE(p, T_SUBID) = id;
+  return kStay;
+}
+
+// The walk ran out of layers: the cap where the plane's point is interior (near plane, never
+// reached: every layer lies in front of it) or where the walk ends inside (far plane).
+void finishWalk(uint p, int w) {
+  bool cap = (TSTATE(p, T_CROSSED) == 0u && capAtStart(p, w)) || capAtEnd(p, w);
+  trimFinish(p, cap ? kTrimPickCap : kTrimPickNone, 0u);
+}
+
+// DUAL: every layer of the walk has been counted (the ends met, or the back end passed the
+// near plane) and the front walk found no boundary: the nearest layer the back end marked.
+// Returns true when the front walk must take over at that layer (its order decides).
+bool finishFromBack(uint p, int wStart, int wEnd) {
+  if (TSTATE(p, T_CROSSED) == 0u && capAtStart(p, wStart)) {
+    trimFinish(p, kTrimPickCap, 0u);
+    return false;
+  }
+  uint cand = TSTATE(p, T_CAND);
+  if (cand == kNone) {  // undecided coplanar layer: the front walk goes on from it, to the end
+    TSTATE(p, T_F) = TSTATE(p, T_CANDZ);
+    TSTATE(p, T_WF) = TSTATE(p, T_CANDW);
+    TSTATE(p, T_B) = kNone;
+    TSTATE(p, T_SUBID) = 0u;
+    TSTATE(p, T_CROSSED) = 1u;
+    return true;
+  }
+  if (cand != 0u) trimFinish(p, cand, TSTATE(p, T_CANDZ));
+  else trimFinish(p, capAtEnd(p, wEnd) ? kTrimPickCap : kTrimPickNone, 0u);
   return false;
 }
 
-// Every layer has been counted (or the back end passed d0) and the front found no answer:
-// the nearest change the back end found, or the plane where w(d0) is interior.
-void finishFromBack(uint p, int wAtClip) {
-  uint pick = TSTATE(p, T_CAND), z = TSTATE(p, T_CANDZ);
-  if (kTrimCap != 0u && TSTATE(p, T_CROSSED) == 0u && inside(wAtClip)) {
-    pick = kTrimPickCap;
-    z = 0u;
+// DUAL's back end at layer B (w behind it = T_WB, exact: the pixel's whole count minus the
+// layers behind): marks B when its fragments, in the reference order, may flip the class.
+// Returns true when the back end has passed the near plane.
+bool backLayer(uint p, uint B) {
+  int wb = tInt(p, T_WB), before = wb - (int(TSTATE(p, T_BF)) - int(TSTATE(p, T_BB)));
+  if (beforeWalk(p, B)) return true;
+  if (!pastWalkEnd(p, B)) {
+    uint key = TSTATE(p, T_BKEY), id = key >> 1;
+    int s = (key & 1u) != 0u ? 1 : -1;
+    int rf = int(TSTATE(p, T_BF)) - (s > 0 ? 1 : 0), rb = int(TSTATE(p, T_BB)) - (s < 0 ? 1 : 0);
+    uint mark = 0u;
+    if (kTrimClassify != 0u || inside(before + s) != inside(before)) mark = id;  // certain: its first fragment
+    else if (!(rf + rb == 0 || constantOn(before + s - rb, before + s + rf, inside(before))))
+      mark = kNone;  // may flip, depending on the order
+    if (mark != 0u) {
+      TSTATE(p, T_CAND) = mark;
+      TSTATE(p, T_CANDZ) = B;
+      TSTATE(p, T_CANDW) = uint(before);
+    }
+    if (kTrimClip == kClipFar && TSTATE(p, T_WFARSET) == 0u) {  // w in front of the far plane
+      TSTATE(p, T_WFARSET) = 1u;
+      TSTATE(p, T_WFAR) = uint(wb);
+    }
   }
-  trimFinish(p, pick, z);
+  TSTATE(p, T_WB) = uint(before);
+  return false;
 }
 
 void clearLayerWords(uint p) {
   TSTATE(p, T_FF) = 0u;
   TSTATE(p, T_FB) = 0u;
-  TSTATE(p, T_FID) = kNone;
+  TSTATE(p, T_FKEY) = kNone;
   TSTATE(p, T_BF) = 0u;
   TSTATE(p, T_BB) = 0u;
-  TSTATE(p, T_BID) = kNone;
+  TSTATE(p, T_BKEY) = kNone;
   TSTATE(p, T_NEXTF) = kNone;
   TSTATE(p, T_NEXTB) = 0u;
 }
@@ -68,55 +129,44 @@ void main() {
   for (uint w = 0u; w < kStateWords; ++w) TSTATE(p, w) = 0u;
   TSTATE(p, T_F) = kNone;
   clearLayerWords(p);
-  TSTATE(p, T_CLIP) = floatBitsToUint(clipDepthAt(p % params.width, p / params.width, params.width, params.height));
+  TSTATE(p, T_CLIP) = floatBitsToUint(clipDepthAt(p % params.width, p / params.width));
   return;
 #elif defined(STEP_TRIM_INIT)
-  // After the initial pass: pixels with a fragment start; DUAL's back end starts behind the
-  // last layer with the pixel's whole signed count.
+  // After the initial pass: pixels with a fragment start. DUAL's back end starts behind the
+  // last layer with the pixel's whole signed count; F2B has none (B = kNone).
   TSTATE(p, T_WB) = uint(int(TSTATE(p, T_TF)) - int(TSTATE(p, T_TB)));
+#if !defined(DUAL)
+  TSTATE(p, T_B) = kNone;
+#endif
   more = TSTATE(p, T_F) != kNone;
-#elif defined(STEP_TRIM_F2B)
-  // Multi-pass F2B trim (8.1.2): one layer per iteration, front to back.
-  uint F = TSTATE(p, T_F);
-  if (F != kNone) {
-    worked = true;
-    if (!frontLayer(p, F)) {
-      uint next = TSTATE(p, T_NEXTF);
-      if (next == kNone) finishFromBack(p, tInt(p, T_WF));  // ran out of layers (nothing from the back)
-      else {
-        TSTATE(p, T_F) = next;
-        more = true;
-      }
-    }
-    clearLayerWords(p);
-  }
-#elif defined(STEP_TRIM_DUAL)
-  // Dual-peeling trim (8.1.2): a front layer and a back layer per iteration. The back end
-  // walks from the far end with the exact w behind it (the pixel's whole count), keeps the
-  // nearest classification change it saw, and ends the pixel when it passes d0 (every layer
-  // behind d0 counted: the change nearest to d0 is the answer, w behind it is w(d0)).
+#elif defined(STEP_TRIM_WALK)
+  // trim_f2b (B = kNone: one layer per iteration, front to back) and trim_dual (8.1.2: a
+  // front and a back layer per iteration) after each layer pass.
   uint F = TSTATE(p, T_F);
   if (F != kNone) {
     worked = true;
     uint B = TSTATE(p, T_B);
-    bool done = frontLayer(p, F);
-    if (!done && B > F) {
-      int wb = tInt(p, T_WB), wbBefore = wb - (int(TSTATE(p, T_BF)) - int(TSTATE(p, T_BB)));
-      if (behindClip(p, B)) {
-        if (kTrimClassify != 0u || inside(wbBefore) != inside(wb)) {
-          TSTATE(p, T_CAND) = TSTATE(p, T_BID);
-          TSTATE(p, T_CANDZ) = B;
-        }
-        TSTATE(p, T_WB) = uint(wbBefore);
-      } else {
-        finishFromBack(p, wb);
-        done = true;
-      }
-    }
-    if (!done) {
+    bool back = B != kNone && B > F;
+    uint r = frontLayer(p, F);
+    if (r != kDone && back && backLayer(p, B)) {
+      // The back end passed the near plane: every layer of the walk is counted, and w
+      // behind B is w(zc).
+      more = finishFromBack(p, tInt(p, T_WB), 0);
+    } else if (r == kStay) {
+      more = true;  // F is walked on; the back end moves inwards or rests at F
+      if (back) TSTATE(p, T_B) = TSTATE(p, T_NEXTF) == kNone ? F : TSTATE(p, T_NEXTB);
+    } else if (r == kAdvance) {
+      TSTATE(p, T_SUBID) = 0u;
       uint nextF = TSTATE(p, T_NEXTF);
-      if (nextF == kNone) {
-        finishFromBack(p, tInt(p, T_WF));  // the two ends met
+      if (B == kNone) {
+        if (nextF == kNone) finishWalk(p, tInt(p, T_WF));
+        else {
+          TSTATE(p, T_F) = nextF;
+          more = true;
+        }
+      } else if (nextF == kNone) {  // the two ends met
+        int wf = tInt(p, T_WF);
+        more = finishFromBack(p, wf, TSTATE(p, T_WFARSET) != 0u ? tInt(p, T_WFAR) : wf);
       } else {
         TSTATE(p, T_F) = nextF;
         TSTATE(p, T_B) = TSTATE(p, T_NEXTB);  // = nextF: one layer left, the back end rests
@@ -126,20 +176,21 @@ void main() {
     clearLayerWords(p);
   }
 #elif defined(STEP_TRIM_CLASSIFY)
-  // trim_2pass, after Alg. 8.9: p.class = static_rule(p.index). Interior with capping: the
-  // plane; no fragment behind d0: nothing; else pass 2 finds the closest one.
-  TSTATE(p, T_WB) = uint(int(TSTATE(p, T_TF)) - int(TSTATE(p, T_TB)));
+  // trim_2pass, after Alg. 8.9: p.class = static_rule(p.index). Near plane, interior, capping:
+  // the plane; no fragment in the walk: nothing (far plane: the cap if the walk ends inside);
+  // else pass 2 finds the closest one.
   int w = int(TSTATE(p, T_FF)) - int(TSTATE(p, T_FB));
   TSTATE(p, T_WF) = uint(w);
-  if (kTrimCap != 0u && inside(w)) trimFinish(p, kTrimPickCap, 0u);
-  else if (TSTATE(p, T_F) == kNone) trimFinish(p, kTrimPickNone, 0u);
+  if (capAtStart(p, w)) trimFinish(p, kTrimPickCap, 0u);
+  else if (TSTATE(p, T_F) == kNone) trimFinish(p, capAtEnd(p, w) ? kTrimPickCap : kTrimPickNone, 0u);
   else more = true;
+  clearLayerWords(p);
 #elif defined(STEP_TRIM_CLOSEST)
-  // trim_2pass, after Alg. 8.10: the closest fragment behind d0 is shown.
+  // trim_2pass, after Alg. 8.10: the closest fragment behind the plane is shown.
   uint F = TSTATE(p, T_F);
   if (TSTATE(p, T_DONE) == 0u && F != kNone) {
     worked = true;
-    trimFinish(p, TSTATE(p, T_FID), F);
+    trimFinish(p, TSTATE(p, T_FKEY) >> 1, F);
   }
 #else
 #error "no STEP_ selected"

@@ -70,10 +70,33 @@ std::vector<Scene> trimScenes() {
   out.push_back(withObjects(
       {{makeCube(), tilt}, {makeCube(), glm::translate(glm::mat4(1.0f), glm::vec3(0.6f, 0.5f, 0.2f)) * tilt}},
       "overlap"));
+  // Exact coplanarity: three copies of one sphere, one of them reversed (LAVAPIPE.md: equal
+  // vertices give equal depth bits), so layers hold coplanar front and back fragments.
+  const glm::mat4 m = glm::scale(tilt, glm::vec3(0.9f));
+  out.push_back(
+      withObjects({{reversed(makeSphere(20, 14)), m}, {makeSphere(20, 14), m}, {makeSphere(20, 14), m}}, "coplanar"));
   return out;
 }
 
-tools::BenchOptions options(TrimRule rule, bool clip, bool cap, bool classify, uint32_t maxPasses = 64) {
+// Pixels with a layer of coplanar fragments of both facings (the walk's order inside a
+// layer matters there).
+uint64_t mixedCoplanarPixels(const passes::ReferenceFrame& ref) {
+  uint64_t n = 0;
+  for (uint32_t p = 0; p < ref.width * ref.height; ++p) {
+    bool mixed = false;
+    for (uint32_t i = 1; i < ref.count(p) && !mixed; ++i) {
+      const auto& a = ref.fragments[ref.begin[p] + i - 1];
+      const auto& b = ref.fragments[ref.begin[p] + i];
+      mixed = a[0] == b[0] && (a[3] & 1u) != (b[3] & 1u);
+    }
+    n += mixed;
+  }
+  return n;
+}
+
+// clip: 0 none, 1 near plane (the part in front of it cut), 2 near with capping, 3 far
+// plane (the part behind it cut), 4 far with capping.
+tools::BenchOptions options(TrimRule rule, int clip, bool classify, uint32_t maxPasses = 64) {
   tools::BenchOptions o;
   o.width = kW;
   o.height = kH;
@@ -82,17 +105,18 @@ tools::BenchOptions options(TrimRule rule, bool clip, bool cap, bool classify, u
   o.params.effect = "trim";
   o.params.maxPasses = maxPasses;
   o.params.trimRule = rule;
-  o.params.trimClip = clip;
-  o.params.trimPlane.point = glm::vec3(0.05f, 0.0f, 0.1f);
-  o.params.trimPlane.normal = glm::vec3(0.25f, 0.1f, 1.0f);  // faces the camera: the front is cut away
-  o.params.trimPlane.cap = cap;
+  o.params.trimClip = clip > 0;
+  o.params.trimPlane.point = glm::vec3(0.05f, 0.0f, clip >= 3 ? -0.2f : 0.1f);
+  // Facing the camera, the part in front is cut away; facing away, the part behind.
+  o.params.trimPlane.normal = glm::vec3(0.25f, 0.1f, 1.0f) * (clip >= 3 ? -1.0f : 1.0f);
+  o.params.trimPlane.cap = clip == 2 || clip == 4;
   o.params.trimClassifyOnly = classify;
   return o;
 }
 
 struct TrimRun {
   tools::MethodResult result;
-  std::vector<passes::TrimPick> want;
+  std::vector<passes::TrimPeelPixel> want;
 };
 
 TrimRun runTrim(gpu::Context& ctx, const passes::SceneGpu& sg, const passes::ReferenceFrame& ref,
@@ -122,19 +146,20 @@ uint64_t mismatches(const TrimRun& r, std::string* first) {
 using TrimPeel = GpuTest;
 
 TEST_F(TrimPeel, EveryVariantPicksExactlyWhatTheReferenceDoesInShuffledOrder) {
-  uint64_t shown = 0, capped = 0, differing = 0;
+  uint64_t shown = 0, capped = 0, differing = 0, mixed = 0;
   for (const Scene& base : trimScenes()) {
     const Scene scene = shuffledTriangles(base, 7);
     std::vector<uint32_t> order(scene.objects.size());
     std::iota(order.rbegin(), order.rend(), 0u);
     passes::SceneGpu sg(ctx(), scene, kW, kH, order);
     const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+    mixed += mixedCoplanarPixels(ref);
     for (TrimRule rule : {TrimRule::Parity, TrimRule::Positive, TrimRule::Border})
-      for (int clip = 0; clip < 3; ++clip)  // none, clipping, capping
+      for (int clip = 0; clip < 5; ++clip)
         for (int classify = 0; classify < 2; ++classify)
           for (const char* method : {"trim_f2b", "trim_dual", "trim_2pass"}) {
             if (std::string(method) == "trim_2pass" && !classify) continue;  // it classifies only
-            const auto o = options(rule, clip > 0, clip == 2, classify != 0);
+            const auto o = options(rule, clip, classify != 0);
             const TrimRun r = runTrim(ctx(), sg, ref, method, o);
             const std::string what = base.name + " " + trimRuleName(rule) + " clip=" + std::to_string(clip) +
                                      " classify=" + std::to_string(classify) + " " + method;
@@ -155,51 +180,60 @@ TEST_F(TrimPeel, EveryVariantPicksExactlyWhatTheReferenceDoesInShuffledOrder) {
   EXPECT_GT(shown, 0u);
   EXPECT_GT(capped, 0u);
   EXPECT_GT(differing, 0u);
+  EXPECT_GT(mixed, 0u);
 }
 
 TEST_F(TrimPeel, PassesRunFollowTheLayerProfile) {
+  uint64_t fragmentSteps = 0, handOvers = 0;
   for (const Scene& base : trimScenes()) {
     const Scene scene = shuffledTriangles(base, 11);
     passes::SceneGpu sg(ctx(), scene, kW, kH);
     const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
-    for (int clip = 0; clip < 3; ++clip) {
-      const auto o = options(TrimRule::Border, clip > 0, clip == 2, false);
+    for (int clip = 0; clip < 5; ++clip) {
+      const auto o = options(TrimRule::Border, clip, false);
       const TrimRun f2b = runTrim(ctx(), sg, ref, "trim_f2b", o);
       const TrimRun dual = runTrim(ctx(), sg, ref, "trim_dual", o);
       uint32_t front = 0, two = 0, layers = 0;
       for (const auto& p : f2b.want) {
-        front = std::max(front, p.frontLayers);
+        fragmentSteps += p.f2bFragmentSteps;
+        handOvers += p.dualHandOver;
+        // DUAL: a front and a back layer per iteration, so never more than ceil(L / 2)
+        // iterations, plus those walking a coplanar layer fragment by fragment.
+        if (!p.dualHandOver) EXPECT_LE(p.dualIterations, (p.layers + 1) / 2 + p.dualFragmentSteps);
+        front = std::max(front, p.f2bIterations);
         two = std::max(two, p.dualIterations);
         layers = std::max(layers, p.layers);
       }
       const std::string what = base.name + " clip=" + std::to_string(clip);
-      // F2B: one iteration per layer up to the deepest pixel's answer; DUAL: a front and a
-      // back layer per iteration (about half, never more than ceil(L / 2)).
+      // One iteration per layer (and per further fragment of a coplanar layer walked one by
+      // one) up to the deepest pixel's answer.
       EXPECT_EQ(f2b.result.layersPeeled, front) << what;
       EXPECT_EQ(dual.result.layersPeeled, two) << what;
-      EXPECT_LE(two, (layers + 1) / 2) << what;
       if (ctx().features().conditionalRendering) {
         EXPECT_EQ(f2b.result.geometryPassesRun, 1 + front + 1) << what << ": the loop must end on the GPU";
         EXPECT_EQ(dual.result.geometryPassesRun, 1 + two + 1) << what;
       }
     }
-    const TrimRun twoPass = runTrim(ctx(), sg, ref, "trim_2pass", options(TrimRule::Parity, true, false, true));
+    const TrimRun twoPass = runTrim(ctx(), sg, ref, "trim_2pass", options(TrimRule::Parity, 1, true));
     EXPECT_EQ(twoPass.result.geometryPassesRun, 3u) << base.name << ": Alg. 8.9, 8.10 and the shade pass";
   }
+  // The coplanar layers were walked fragment by fragment somewhere, and DUAL handed over.
+  EXPECT_GT(fragmentSteps, 0u);
+  EXPECT_GT(handOvers, 0u);
 }
 
 TEST_F(TrimPeel, TheBoundOnPassesIsReportedAndTheStoppedPixelsFlagged) {
   const Scene scene = shuffledTriangles(trimScenes()[1], 3);  // the spindle torus
   passes::SceneGpu sg(ctx(), scene, kW, kH);
   const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
-  const uint32_t bound = 4;                                             // init + 2 iterations + shade
-  const auto o = options(TrimRule::Border, true, false, false, bound);  // clipped: the walks start behind layers
+  const uint32_t bound = 4;                                   // init + 2 iterations + shade
+  const auto o = options(TrimRule::Border, 1, false, bound);  // clipped: the walks start behind layers
   for (const char* method : {"trim_f2b", "trim_dual"}) {
     const TrimRun r = runTrim(ctx(), sg, ref, method, o);
     const bool dual = std::string(method) == "trim_dual";
     uint64_t stopped = 0, flagged = 0, rightElsewhere = 0;
     for (size_t i = 0; i < r.want.size(); ++i) {
-      const uint32_t need = dual ? r.want[i].dualIterations : r.want[i].frontLayers;
+      const uint32_t need = dual ? r.want[i].dualIterations : r.want[i].f2bIterations;
       const uint32_t pick = r.result.trimPicks[2 * i], flags = r.result.trimPicks[2 * i + 1];
       if (need > bound - 2) {
         ++stopped;
@@ -224,7 +258,7 @@ TEST_F(TrimPeel, APlainSolidIsItsOwnTrimUnderEveryRule) {
   const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
   uint64_t covered = 0;
   for (TrimRule rule : {TrimRule::Parity, TrimRule::Positive, TrimRule::Border}) {
-    const TrimRun r = runTrim(ctx(), sg, ref, "trim_dual", options(rule, false, false, false));
+    const TrimRun r = runTrim(ctx(), sg, ref, "trim_dual", options(rule, 0, false));
     for (uint32_t p = 0; p < kW * kH; ++p) {
       const uint32_t nearest = ref.count(p) ? ref.fragments[ref.begin[p]][2] : kTrimPickNone;
       ASSERT_EQ(r.result.trimPicks[2 * p], nearest) << trimRuleName(rule) << " pixel " << p;
@@ -238,12 +272,12 @@ TEST_F(TrimPeel, APlainSolidIsItsOwnTrimUnderEveryRule) {
 TEST_F(TrimPeel, BadParametersAreRefusedByName) {
   const Scene scene = trimScenes()[0];
   passes::SceneGpu sg(ctx(), scene, kW, kH);
-  auto o = options(TrimRule::Parity, true, false, false);
+  auto o = options(TrimRule::Parity, 1, false);
   o.params.trimPlane.normal = glm::vec3(0.0f);
   EXPECT_THROW(tools::runMethodOn(ctx(), sg, "trim_f2b", o), InputError);
-  auto e = options(TrimRule::Parity, false, false, false);
+  auto e = options(TrimRule::Parity, 0, false);
   e.params.effect = "oit";
   EXPECT_THROW(tools::runMethodOn(ctx(), sg, "trim_dual", e), InputError);
-  auto b = options(TrimRule::Parity, false, false, false, 2);
+  auto b = options(TrimRule::Parity, 0, false, 2);
   EXPECT_THROW(tools::runMethodOn(ctx(), sg, "trim_f2b", b), InputError);
 }

@@ -47,14 +47,12 @@ MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string&
   return runMethodOn(ctx, sceneGpu, name, opt, ref);
 }
 
-passes::TrimSetup trimSetupFor(const passes::SceneGpu& scene, const passes::MethodParams& p,
-                               const std::string& method) {
-  passes::TrimSetup s;
+passes::TrimPeelSetup trimSetupFor(const passes::SceneGpu& scene, const passes::MethodParams& p,
+                                   const std::string& method) {
+  passes::TrimPeelSetup s;
   s.rule = p.trimRule;
-  s.mode = p.trimClassifyOnly || method == "trim_2pass" ? passes::TrimMode::Classify : passes::TrimMode::Trim;
-  s.clip = p.trimClip;
-  s.cap = p.trimClip && p.trimPlane.cap;
-  if (s.clip) s.ndcPlane = passes::clipPlaneNdc(p.trimPlane, scene.viewProj(), "clip plane");
+  s.walk = p.trimClassifyOnly || method == "trim_2pass" ? passes::TrimWalk::Classify : passes::TrimWalk::Trim;
+  if (p.trimClip) s.clip = passes::peelClipOf(p.trimPlane, scene.viewProj(), scene.width(), scene.height(), "clip plane");
   return s;
 }
 
@@ -63,12 +61,12 @@ TrimAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::Scene
                           const std::vector<uint32_t>& picks) {
   TrimAccuracy a;
   a.computed = true;
-  const passes::TrimSetup setup = trimSetupFor(scene, p, method);
+  const passes::TrimPeelSetup setup = trimSetupFor(scene, p, method);
   const auto want = passes::trimPeelReference(ref, setup);
-  std::vector<passes::TrimPick> trimmed;
-  if (setup.mode == passes::TrimMode::Classify) {
-    passes::TrimSetup t = setup;
-    t.mode = passes::TrimMode::Trim;
+  std::vector<passes::TrimPeelPixel> trimmed;
+  if (setup.walk == passes::TrimWalk::Classify) {
+    passes::TrimPeelSetup t = setup;
+    t.walk = passes::TrimWalk::Trim;
     trimmed = passes::trimPeelReference(ref, t);
   }
   a.pixels = want.size();

@@ -29,12 +29,12 @@ struct PassResult {
 /// Accuracy against the exact reference (METHODS.md "Accuracy").
 struct Accuracy {
   bool computed = false;
-  uint64_t generated = 0;     // fragments rasterized (occlusion query of the reference)
-  uint64_t captured = 0;      // fragments the method delivered to its resolve
-  uint64_t expected = 0;      // what an exact method of this kind delivers (k nearest for k-buffers)
-  double hitRatio = 0.0;      // Rh = captured / generated (k-buffers: / expected)
-  uint64_t exactPixels = 0;   // pixels whose sorted list equals the reference's
-  bool listsCompared = true;  // false: the method keeps no lists (peeling, --peel-composite)
+  uint64_t generated = 0;    // fragments rasterized (occlusion query of the reference)
+  uint64_t captured = 0;     // fragments the method delivered to its resolve
+  uint64_t expected = 0;     // what an exact method of this kind delivers (k nearest for k-buffers)
+  double hitRatio = 0.0;     // Rh = captured / generated (k-buffers: / expected)
+  uint64_t exactPixels = 0;  // pixels whose sorted list equals the reference's
+  bool listsCompared = true; // false: the method keeps no lists (peeling, --peel-composite)
   uint64_t pixels = 0;
   uint64_t geometryOverflow = 0;         // fragments the capture could not store
   uint64_t resolveOverflow = 0;          // stored fragments the resolve could not sort
@@ -65,12 +65,12 @@ struct MethodResult {
   std::string dot;          // the compiled graph
   ImageRGBA8 frame;
   Accuracy accuracy;
-  uint32_t geometryPassesRun = 0;       // peeling: passes the last frame ran (0: fixed by the method)
-  uint32_t layersPeeled = 0;            // peeling: iterations that peeled something (F2B: layers)
-  uint32_t pixelsLeftAtBound = 0;       // peeling: pixels with layers left when --max-passes stopped it
+  uint32_t geometryPassesRun = 0;  // peeling: passes the last frame ran (0: fixed by the method)
+  uint32_t layersPeeled = 0;       // peeling: iterations that peeled something (F2B: layers)
+  uint32_t pixelsLeftAtBound = 0;  // peeling: pixels with layers left when --max-passes stopped it
   uint32_t culledObjectIterations = 0;  // peeling with --culling: object draws skipped, per iteration
-  std::vector<uint32_t> trimPicks;      // trim variants: the pick buffer, uvec2 per pixel
-  TrimAccuracy trim;
+  std::vector<uint32_t> trimPicks;  // trim variants: the pick buffer, uvec2 per pixel
+  TrimAccuracy trim;                // trim variants: against the CPU reference
 };
 
 struct BenchOptions {
@@ -89,7 +89,8 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& scene, const
                          const BenchOptions& opt, const passes::ReferenceFrame* reference = nullptr);
 
 /// What a trim variant computes with these parameters (rule, clip / cap, mode).
-passes::TrimSetup trimSetupFor(const passes::SceneGpu& scene, const passes::MethodParams& p, const std::string& method);
+passes::TrimPeelSetup trimSetupFor(const passes::SceneGpu& scene, const passes::MethodParams& p,
+                                   const std::string& method);
 /// A trim variant's pick buffer against the CPU reference (passes/peel/trim_peel.h).
 TrimAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
                           const passes::MethodParams& p, const std::string& method, const std::vector<uint32_t>& picks);
