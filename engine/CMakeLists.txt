@@ -10,6 +10,7 @@ add_library(strata_core STATIC
   scene/js_mesh.cpp
   scene/generators.cpp
   scene/scene.cpp
+  scene/trim.cpp
   image/image.cpp
   graph/access.cpp
   graph/graph.cpp

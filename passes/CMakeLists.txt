@@ -14,6 +14,8 @@ add_library(strata_passes STATIC
   kbuffer/kplus.cpp
   peel/peel.cpp
   reference/reference.cpp
+  trim/trim_setup.cpp
+  trim/trim_reference.cpp
   skinning/skinning_pass.cpp
 )
 add_library(strata::passes ALIAS strata_passes)

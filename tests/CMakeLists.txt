@@ -20,6 +20,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anim/CMakeLists.txt)
 endif()
 
 if(STRATA_BUILD_GPU)
+  # The CPU trim reference (links strata_passes, runs without a device).
+  add_executable(strata_trim_unit_tests unit/test_trim_reference.cpp)
+  target_link_libraries(strata_trim_unit_tests PRIVATE strata_passes GTest::gtest_main)
+  gtest_discover_tests(strata_trim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
   add_executable(strata_gpu_tests
     gpu/test_gpu_core.cpp
     gpu/test_zbuffer.cpp

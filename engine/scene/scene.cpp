@@ -166,6 +166,94 @@ glm::mat4 transformFrom(const Ctx& c, const json& o, const std::string& where) {
   return m;
 }
 
+TrimRule ruleFrom(const Ctx& c, const json& j, const std::string& where) {
+  const std::string name = c.string(j, where);
+  try {
+    return trimRuleFromName(name, c.source);
+  } catch (const InputError& e) {
+    c.fail(where, e.problem());
+  }
+}
+
+// "csg": a nested array [op, operand, operand, ...] with op "|" (union), "&" (intersection)
+// or "-" (difference: the first minus the others); an operand is an object name, a name of
+// "csg_define" (a named sub-expression) or a nested array. Definitions that refer to
+// themselves, directly or not, are refused as a cycle.
+CsgExpr csgFrom(const Ctx& c, const json& e, const std::string& where, const Scene& s, const json* defs,
+                std::vector<std::string>& expanding) {
+  CsgExpr x;
+  if (e.is_string()) {
+    const std::string name = e.get<std::string>();
+    for (size_t i = 0; i < s.objects.size(); ++i)
+      if (s.objects[i].name == name) {
+        x.op = CsgExpr::Op::Object;
+        x.object = static_cast<uint32_t>(i);
+        return x;
+      }
+    if (defs && defs->contains(name)) {
+      if (std::find(expanding.begin(), expanding.end(), name) != expanding.end()) {
+        std::string chain;
+        for (const auto& n : expanding) chain += n + " -> ";
+        c.fail(where, "cycle in csg_define: " + chain + name);
+      }
+      expanding.push_back(name);
+      x = csgFrom(c, (*defs)[name], "csg_define." + name, s, defs, expanding);
+      expanding.pop_back();
+      return x;
+    }
+    c.fail(where, "unknown object '" + name + "' in the CSG expression (no object or csg_define of that name)");
+  }
+  if (!e.is_array() || e.size() < 3 || !e[0].is_string())
+    c.fail(where, "expected [\"|\" or \"&\" or \"-\", operand, operand, ...] or an object name");
+  const std::string op = e[0].get<std::string>();
+  if (op == "|")
+    x.op = CsgExpr::Op::Union;
+  else if (op == "&")
+    x.op = CsgExpr::Op::Intersection;
+  else if (op == "-")
+    x.op = CsgExpr::Op::Difference;
+  else
+    c.fail(where + "[0]", "unknown CSG operator '" + op + "' (| union, & intersection, - difference)");
+  if (expanding.size() > kTrimMaxStack) c.fail(where, "the CSG expression is nested too deeply");
+  for (size_t i = 1; i < e.size(); ++i)
+    x.children.push_back(csgFrom(c, e[i], where + "[" + std::to_string(i) + "]", s, defs, expanding));
+  return x;
+}
+
+void parseTrimFields(const Ctx& c, const json& j, Scene& s) {
+  if (j.contains("rule")) s.rule = ruleFrom(c, j["rule"], "rule");
+  if (j.contains("clip")) {
+    const json& cj = j["clip"];
+    checkKeys(c, cj, "clip", {"point", "normal", "cap"});
+    if (!cj.contains("point") || !cj.contains("normal")) c.fail("clip", "needs 'point' and 'normal'");
+    ClipPlane p;
+    p.point = c.vec<3>(cj["point"], "clip.point");
+    p.normal = c.vec<3>(cj["normal"], "clip.normal");
+    if (p.normal == glm::vec3(0.0f)) c.fail("clip.normal", "the clip plane's normal is zero");
+    if (cj.contains("cap")) {
+      if (!cj["cap"].is_boolean()) c.fail("clip.cap", "expected true or false");
+      p.cap = cj["cap"].get<bool>();
+    }
+    s.clip = p;
+  }
+  const json* defs = nullptr;
+  if (j.contains("csg_define")) {
+    if (!j["csg_define"].is_object()) c.fail("csg_define", "expected an object (name -> CSG expression)");
+    defs = &j["csg_define"];
+    for (auto it = defs->begin(); it != defs->end(); ++it)
+      for (const auto& o : s.objects)
+        if (o.name == it.key()) c.fail("csg_define." + it.key(), "the name is also an object's");
+  }
+  if (j.contains("csg")) {
+    std::vector<std::string> expanding;
+    s.csg = csgFrom(c, j["csg"], "csg", s, defs, expanding);
+    // Every limit of the compiled program (operands, instructions, depth) checked now.
+    trimProgramOf(s, TrimMode::Csg);
+  } else if (defs) {
+    c.fail("csg_define", "named CSG expressions without a 'csg' expression that uses them");
+  }
+}
+
 }  // namespace
 
 Scene parseScene(const std::string& text, const std::string& source, const std::string& baseDir) {
@@ -176,7 +264,8 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
   } catch (const json::parse_error& e) {
     throw InputError(source, std::string("malformed JSON: ") + e.what());
   }
-  checkKeys(c, j, "scene", {"name", "camera", "background", "meshes", "objects", "description"});
+  checkKeys(c, j, "scene",
+            {"name", "camera", "background", "meshes", "objects", "description", "rule", "clip", "csg", "csg_define"});
   Scene s;
   s.source = source;
   s.name = j.contains("name") ? c.string(j["name"], "name") : fs::path(source).stem().string();
@@ -198,7 +287,7 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
   for (size_t i = 0; i < j["objects"].size(); ++i) {
     const json& o = j["objects"][i];
     const std::string where = "objects[" + std::to_string(i) + "]";
-    checkKeys(c, o, where, {"name", "mesh", "translate", "rotate_deg", "scale", "color", "alpha"});
+    checkKeys(c, o, where, {"name", "mesh", "translate", "rotate_deg", "scale", "color", "alpha", "flip", "rule"});
     SceneObject obj;
     const std::string mesh = c.string(o.value("mesh", json()), where + ".mesh");
     auto it = std::find(names.begin(), names.end(), mesh);
@@ -211,8 +300,14 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
       obj.color.a = c.number(o["alpha"], where + ".alpha");
       if (obj.color.a < 0.0f || obj.color.a > 1.0f) c.fail(where + ".alpha", "must be in [0, 1]");
     }
+    if (o.contains("rule")) obj.rule = ruleFrom(c, o["rule"], where + ".rule");
     s.objects.push_back(obj);
+    if (o.contains("flip")) {
+      if (!o["flip"].is_boolean()) c.fail(where + ".flip", "expected true or false");
+      if (o["flip"].get<bool>()) flipObject(s, static_cast<uint32_t>(s.objects.size() - 1));
+    }
   }
+  parseTrimFields(c, j, s);
 
   glm::vec3 lo, hi;
   s.bounds(lo, hi);
@@ -389,8 +484,8 @@ Scene makeCoplanarScene(uint32_t copies, bool exact, const std::string& meshName
     // Hues around the wheel, half transparent, so the OIT image shows the z-fighting.
     const float h = static_cast<float>(i) / static_cast<float>(copies);
     const glm::vec3 rgb = glm::clamp(glm::abs(glm::mod(h * 6.0f + glm::vec3(0, 4, 2), 6.0f) - 3.0f) - 1.0f, 0.0f, 1.0f);
-    s.objects.push_back(SceneObject{meshName + "#" + std::to_string(i), exact ? 0u : i, transform,
-                                    glm::vec4(0.2f + 0.7f * rgb, 0.5f)});
+    s.objects.push_back(
+        SceneObject{meshName + "#" + std::to_string(i), exact ? 0u : i, transform, glm::vec4(0.2f + 0.7f * rgb, 0.5f)});
   }
   glm::vec3 lo, hi;
   s.bounds(lo, hi);
@@ -574,8 +669,9 @@ Scene builtinScene(const std::string& spec, float aspect) {
                      : name == "cubes" ? kCubesScene
                                        : nullptr;
   if (!text)
-    throw InputError("builtin:" + name,
-                     "no built-in scene of that name (default, quads, cubes, synthetic, peelstack, coplanar, threecubes)");
+    throw InputError(
+        "builtin:" + name,
+        "no built-in scene of that name (default, quads, cubes, synthetic, peelstack, coplanar, threecubes)");
   return parseScene(text, "<built-in:" + name + ">", ".");
 }
 

@@ -2,6 +2,7 @@
 // background. Read from a JSON scene file (format in assets/scenes/README.md) or built in.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include <glm/vec4.hpp>
 
 #include "scene/mesh.h"
+#include "scene/trim.h"
 
 namespace strata {
 
@@ -31,6 +33,8 @@ struct SceneObject {
   uint32_t mesh = 0;  // index into Scene::meshes
   glm::mat4 transform{1.0f};
   glm::vec4 color{0.8f, 0.8f, 0.8f, 1.0f};  // rgb, alpha (1 = opaque)
+  bool flip = false;                        // "flip": orientation reversed (its mesh is a reversed copy)
+  std::optional<TrimRule> rule;             // "rule": its static rule as a CSG / collide operand
 };
 
 struct Scene {
@@ -40,6 +44,10 @@ struct Scene {
   std::vector<SceneObject> objects;
   Camera camera;
   glm::vec4 background{0.08f, 0.08f, 0.1f, 1.0f};
+  // Self-trimming, CSG, clipping (thesis ch. 8; assets/scenes/README.md "Trimming").
+  TrimRule rule = TrimRule::Parity;  // "rule": the scene's static rule (objects may override)
+  std::optional<ClipPlane> clip;     // "clip": {"point", "normal", "cap"}
+  std::optional<CsgExpr> csg;        // "csg": ["-", "a", ["|", "b", "c"]]
 
   size_t triangleCount() const;  // over all objects
   /// World-space bounds of all objects.
@@ -51,6 +59,17 @@ struct Scene {
 Scene loadScene(const std::string& path);
 /// Parses scene JSON; `source` names it in messages, `baseDir` resolves relative paths.
 Scene parseScene(const std::string& json, const std::string& source, const std::string& baseDir);
+
+/// The per-pixel program of a trim (whole scene, `rule` or the scene's), CSG (the scene's
+/// expression; each operand's own rule, else `rule`, else the scene's) or collide evaluation
+/// (every object an operand). Throws InputError(scene.source, ...) when the scene cannot
+/// have it: Csg without an expression, more operands than kTrimMaxOperands, Collide with
+/// more than kCollideMaxObjects objects.
+TrimProgram trimProgramOf(const Scene& scene, TrimMode mode, std::optional<TrimRule> rule = std::nullopt);
+/// The mesh with every triangle's winding reversed and its normals negated ("flip").
+Mesh flippedMesh(const Mesh& m);
+/// Reverses object `object`'s orientation in place (a reversed copy of its mesh).
+void flipObject(Scene& scene, uint32_t object);
 
 /// Names of the built-in scenes, and one of them by name ("default" first). "synthetic" takes
 /// parameters: "synthetic?n=64&pd=0.5&seed=1&order=random|sorted|reverse&tess=1&cp=0&dup=2",
