@@ -288,8 +288,8 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
     // Spec constants of trim_peel_state.glsl: the rule, the clip / cap plane in window space,
     // classification only.
     const bool classify = params_.trimClassifyOnly || variant_ == PeelVariant::Trim2pass;
-    const PeelClip c =
-        params_.trimClip ? peelClipOf(params_.trimPlane, scene.viewProj(), w, ht, "clip plane") : PeelClip{};
+    const ClipDepth c =
+        params_.trimClip ? clipDepthOf(params_.trimPlane, scene.viewProj(), w, ht, "clip plane") : ClipDepth{};
     auto bits = [](float f) {
       uint32_t u;
       std::memcpy(&u, &f, 4);

@@ -4,38 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/error.h"
-
 namespace strata::passes {
-
-PeelClip peelClipOf(const ClipPlane& plane, const glm::mat4& viewProj, uint32_t width, uint32_t height,
-                    const std::string& source) {
-  const glm::dvec3 n(plane.normal), q(plane.point);
-  const double len = std::sqrt(glm::dot(n, n));
-  if (!(len > 0.0) || !std::isfinite(len) || !std::isfinite(glm::dot(q, q)))
-    throw InputError(source, "clip plane needs a finite point and a non-zero finite normal");
-  // World plane L = (n, -n.q): L . X > 0 is cut. In clip space L M^-1, kept in sign by the
-  // divide (w > 0 in front of the eye): k . (xn, yn, zn, 1) > 0 is cut.
-  const glm::dvec4 k = glm::dvec4(n / len, -glm::dot(n, q) / len) * glm::inverse(glm::dmat4(viewProj));
-  const double scale = std::abs(k.x) + std::abs(k.y) + std::abs(k.z) + std::abs(k.w);
-  if (!(std::abs(k.z) > 1e-9 * scale))
-    throw InputError(source, "clip plane passes through the eye: it has no depth along the rays");
-  // xn = 2 x' / W - 1, yn = 2 y' / H - 1 (Vulkan viewport, depth = zn): zc = a x' + b y' + c.
-  PeelClip c;
-  c.a = static_cast<float>(-2.0 * k.x / (double(width) * k.z));
-  c.b = static_cast<float>(-2.0 * k.y / (double(height) * k.z));
-  c.c = static_cast<float>((k.x + k.y - k.w) / k.z);
-  c.mode = k.z < 0.0 ? PeelClip::Mode::Near : PeelClip::Mode::Far;  // cut where k.z (z - zc) > 0
-  c.cap = plane.cap;
-  return c;
-}
-
-float peelClipDepthAt(const PeelClip& c, uint32_t x, uint32_t y) {
-  volatile float ax = c.a * (static_cast<float>(x) + 0.5f);  // no contraction into a fused multiply-add
-  volatile float by = c.b * (static_cast<float>(y) + 0.5f);
-  volatile float s = ax + by;
-  return s + c.c;
-}
 
 namespace {
 
@@ -63,11 +32,11 @@ struct PixelCtx {
   const TrimPeelSetup& s;
   float zc;
   bool inside(int w) const { return staticRuleInside(w, s.rule); }
-  bool beforeWalk(uint32_t z) const { return s.clip.mode == PeelClip::Mode::Near && !(depthOf(z) > zc); }
-  bool pastEnd(uint32_t z) const { return s.clip.mode == PeelClip::Mode::Far && !(depthOf(z) < zc); }
+  bool beforeWalk(uint32_t z) const { return s.clip.mode == ClipDepth::Mode::Near && !(depthOf(z) > zc); }
+  bool pastEnd(uint32_t z) const { return s.clip.mode == ClipDepth::Mode::Far && !(depthOf(z) < zc); }
   bool onRay() const { return zc >= 0.0f && zc <= 1.0f; }
-  bool capStart(int w) const { return s.clip.cap && s.clip.mode == PeelClip::Mode::Near && onRay() && inside(w); }
-  bool capEnd(int w) const { return s.clip.cap && s.clip.mode == PeelClip::Mode::Far && onRay() && inside(w); }
+  bool capStart(int w) const { return s.clip.cap && s.clip.mode == ClipDepth::Mode::Near && onRay() && inside(w); }
+  bool capEnd(int w) const { return s.clip.cap && s.clip.mode == ClipDepth::Mode::Far && onRay() && inside(w); }
   // May the layer flip the class when walked from w in its id order? Decided by its first
   // fragment, else undecidable unless the class is constant over every reachable w.
   enum class Flip { No, AtFirst, Maybe };
@@ -198,7 +167,7 @@ std::vector<TrimPeelPixel> trimPeelReference(const ReferenceFrame& ref, const Tr
       TrimPeelPixel& r = out[p];
       const FragmentWords* f = ref.fragments.data() + ref.begin[p];
       const uint32_t n = ref.count(p);
-      const PixelCtx c{s, s.clip.mode == PeelClip::Mode::None ? 0.0f : peelClipDepthAt(s.clip, x, y)};
+      const PixelCtx c{s, s.clip.mode == ClipDepth::Mode::None ? 0.0f : clipDepthAt(s.clip, x, y)};
       int total = 0;
       for (uint32_t i = 0; i < n; ++i) total += (f[i][3] & 1u) ? 1 : -1;
       if (total != 0) r.flags |= kTrimFlagOpen;

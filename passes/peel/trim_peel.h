@@ -1,7 +1,8 @@
 // The trim variants that are their own pass nodes (thesis 8.1.2, Alg. 8.9, 8.10; variants
-// trim_f2b, trim_dual, trim_2pass of PeelMethod): the clip plane in window space, exactly as
-// the GPU evaluates it, and the CPU reference of what each variant computes, from the exact
-// reference's sorted fragment lists (no GPU code shared).
+// trim_f2b, trim_dual, trim_2pass of PeelMethod): what each computes, from the exact
+// reference's sorted fragment lists (no GPU code shared), and a model of the passes the
+// peeling variants need. The trim answer is the one of passes/trim/trim_reference.h (the
+// tests check both agree); the classification-only answer (trim_2pass) is only here.
 //
 // Per pixel, walking the sorted list (depth, primitive id) with the point index w (front
 // facing +1, back facing -1, sect. 2.1):
@@ -17,35 +18,19 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
 #include <vector>
-
-#include <glm/mat4x4.hpp>
 
 #include "reference/reference.h"
 #include "scene/trim.h"
 
 namespace strata::passes {
 
-/// The plane's window depth at pixel centre (x + 0.5, y + 0.5): a x' + b y' + c.
-struct PeelClip {
-  enum class Mode : uint32_t { None = 0, Near = 1, Far = 2 };  // near: the part in front is cut; far: behind
-  Mode mode = Mode::None;
-  float a = 0.0f, b = 0.0f, c = 0.0f;
-  bool cap = false;
-};
-/// Throws InputError(source, ...) for a zero or non-finite normal, or a plane through the eye.
-PeelClip peelClipOf(const ClipPlane& plane, const glm::mat4& viewProj, uint32_t width, uint32_t height,
-                    const std::string& source);
-/// zc at pixel (x, y): the same float operations as trim_peel_state.glsl's clipDepthAt.
-float peelClipDepthAt(const PeelClip& c, uint32_t x, uint32_t y);
-
 enum class TrimWalk { Trim, Classify };
 
 struct TrimPeelSetup {
   TrimRule rule = TrimRule::Parity;
   TrimWalk walk = TrimWalk::Trim;
-  PeelClip clip;
+  ClipDepth clip;  // engine/scene/trim.h: the plane in window space (clipDepthOf)
 };
 
 struct TrimPeelPixel {

@@ -15,7 +15,7 @@ layout(push_constant) uniform ResolveParams {
   uint layer;
   uint pad;
 } rp;
-const vec4 kCapColor = vec4(0.85, 0.25, 0.2, 1.0);
+const vec4 kCapColor = vec4(0.95, 0.75, 0.25, 1.0);  // passes/trim/trim_setup.h capColor
 void main() {
   uvec2 xy = gl_GlobalInvocationID.xy;
   if (xy.x >= rp.width || xy.y >= rp.height) return;

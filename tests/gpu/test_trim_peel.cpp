@@ -1,5 +1,6 @@
 // The trim variants that are their own pass nodes (trim_f2b, trim_dual, trim_2pass; thesis
-// 8.1.2, Alg. 8.9, 8.10) against the CPU reference of passes/peel/trim_peel.h on lavapipe,
+// 8.1.2, Alg. 8.9, 8.10) against the CPU trim reference (passes/trim/trim_reference.h; for
+// classification only, passes/peel/trim_peel.h) on lavapipe,
 // validation on: the picked primitive id and the flags of every pixel exactly, in shuffled
 // draw order; the passes run as the reference's layer profile predicts; the bound on passes
 // reported and the pixels it stopped flagged.
@@ -123,7 +124,7 @@ TrimRun runTrim(gpu::Context& ctx, const passes::SceneGpu& sg, const passes::Ref
                 const std::string& method, const tools::BenchOptions& o) {
   TrimRun r;
   r.result = tools::runMethodOn(ctx, sg, method, o, &ref);
-  r.want = passes::trimPeelReference(ref, tools::trimSetupFor(sg, o.params, method));
+  r.want = tools::trimExpected(ref, sg, o.params, method);
   return r;
 }
 
@@ -168,6 +169,13 @@ TEST_F(TrimPeel, EveryVariantPicksExactlyWhatTheReferenceDoesInShuffledOrder) {
             EXPECT_EQ(mismatches(r, &first), 0u) << what << ": " << first;
             EXPECT_EQ(r.result.trim.exactPixels, uint64_t(kW) * kH) << what;
             EXPECT_EQ(r.result.pixelsLeftAtBound, 0u) << what;
+            if (!classify) {  // this file's walk (and passes model) answers as passes/trim's reference
+              const auto own = passes::trimPeelReference(ref, tools::trimSetupFor(sg, o.params, method));
+              uint64_t same = 0;
+              for (size_t i = 0; i < own.size(); ++i)
+                same += own[i].pick == r.want[i].pick && own[i].flags == r.want[i].flags;
+              EXPECT_EQ(same, own.size()) << what;
+            }
             for (const auto& p : r.want) {
               shown += p.pick != kTrimPickNone && p.pick != kTrimPickCap;
               capped += p.pick == kTrimPickCap;

@@ -10,6 +10,7 @@
 #include "gpu/graph_executor.h"
 #include "peel/peel.h"
 #include "peel/trim_peel.h"
+#include "trim/trim_reference.h"
 
 namespace strata::tools {
 
@@ -52,8 +53,33 @@ passes::TrimPeelSetup trimSetupFor(const passes::SceneGpu& scene, const passes::
   passes::TrimPeelSetup s;
   s.rule = p.trimRule;
   s.walk = p.trimClassifyOnly || method == "trim_2pass" ? passes::TrimWalk::Classify : passes::TrimWalk::Trim;
-  if (p.trimClip) s.clip = passes::peelClipOf(p.trimPlane, scene.viewProj(), scene.width(), scene.height(), "clip plane");
+  if (p.trimClip) s.clip = clipDepthOf(p.trimPlane, scene.viewProj(), scene.width(), scene.height(), "clip plane");
   return s;
+}
+
+std::vector<passes::TrimPeelPixel> trimExpected(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
+                                                const passes::MethodParams& p, const std::string& method) {
+  const passes::TrimPeelSetup setup = trimSetupFor(scene, p, method);
+  std::vector<passes::TrimPeelPixel> want = passes::trimPeelReference(ref, setup);
+  if (setup.walk == passes::TrimWalk::Classify) return want;
+  // Trimming: the answer of the trim reference (passes/trim), the whole scene one operand.
+  passes::TrimSetup t;
+  uint32_t objects = 1;
+  for (const auto& f : ref.fragments) objects = std::max(objects, (f[3] >> 8) + 1);
+  t.program.mode = TrimMode::Trim;
+  t.program.operandOfObject.assign(objects, 0u);
+  t.program.operandRule = {p.trimRule};
+  t.program.operandObject = {0u};
+  t.program.code = {trimInstruction(CsgExpr::Op::Object, 0, 0)};
+  t.clip = setup.clip;
+  for (uint32_t y = 0; y < ref.height; ++y)
+    for (uint32_t x = 0; x < ref.width; ++x) {
+      const uint32_t i = y * ref.width + x;
+      const passes::TrimPixel r = passes::trimPixel(ref.fragments.data() + ref.begin[i], ref.count(i), t, x, y);
+      want[i].pick = r.pick;
+      want[i].flags = r.flags;
+    }
+  return want;
 }
 
 TrimAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
@@ -61,13 +87,12 @@ TrimAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::Scene
                           const std::vector<uint32_t>& picks) {
   TrimAccuracy a;
   a.computed = true;
-  const passes::TrimPeelSetup setup = trimSetupFor(scene, p, method);
-  const auto want = passes::trimPeelReference(ref, setup);
+  const auto want = trimExpected(ref, scene, p, method);
   std::vector<passes::TrimPeelPixel> trimmed;
-  if (setup.walk == passes::TrimWalk::Classify) {
-    passes::TrimPeelSetup t = setup;
-    t.walk = passes::TrimWalk::Trim;
-    trimmed = passes::trimPeelReference(ref, t);
+  if (p.trimClassifyOnly || method == "trim_2pass") {
+    passes::MethodParams t = p;
+    t.trimClassifyOnly = false;
+    trimmed = trimExpected(ref, scene, t, "trim_f2b");
   }
   a.pixels = want.size();
   for (size_t i = 0; i < want.size() && 2 * i + 1 < picks.size(); ++i) {

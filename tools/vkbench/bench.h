@@ -91,7 +91,11 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& scene, const
 /// What a trim variant computes with these parameters (rule, clip / cap, mode).
 passes::TrimPeelSetup trimSetupFor(const passes::SceneGpu& scene, const passes::MethodParams& p,
                                    const std::string& method);
-/// A trim variant's pick buffer against the CPU reference (passes/peel/trim_peel.h).
+/// What a trim variant must write per pixel: the trim reference's answer (passes/trim) when it
+/// trims, passes/peel/trim_peel.h's when it classifies only; with the passes model.
+std::vector<passes::TrimPeelPixel> trimExpected(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
+                                                const passes::MethodParams& p, const std::string& method);
+/// A trim variant's pick buffer against trimExpected.
 TrimAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
                           const passes::MethodParams& p, const std::string& method, const std::vector<uint32_t>& picks);
 
