@@ -186,7 +186,10 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
     std::memcpy(r.trimPicks.data(), bytes.data(), r.trimPicks.size() * 4);
   }
   if (!ref) return r;
-  if (trimPeel) r.trim = trimAccuracy(*ref, sceneGpu, opt.params, name, r.trimPicks);
+  if (trimPeel) {  // no lists, no transparency: the picks are the accuracy
+    r.trim = trimAccuracy(*ref, sceneGpu, opt.params, name, r.trimPicks);
+    return r;
+  }
 
   // Accuracy against the reference.
   Accuracy& a = r.accuracy;
@@ -284,6 +287,13 @@ nlohmann::json toJson(const MethodResult& r) {
     j["pixels_left_at_bound"] = r.pixelsLeftAtBound;
     j["culled_object_iterations"] = r.culledObjectIterations;
   }
+  if (r.trim.computed)
+    j["trim"] = {{"pixels", r.trim.pixels},
+                 {"exact_pixels", r.trim.exactPixels},
+                 {"exact_pixel_share", r.trim.pixels ? double(r.trim.exactPixels) / double(r.trim.pixels) : 1.0},
+                 {"open_pixels", r.trim.openPixels},
+                 {"unresolved_pixels", r.trim.unresolvedPixels},
+                 {"not_the_trim_pixels", r.trim.differsFromTrim}};
   if (r.accuracy.computed) {
     const Accuracy& a = r.accuracy;
     j["accuracy"] = {

@@ -29,6 +29,7 @@ struct Args {
   std::string json, pngDir, dotDir, device, csv, chartsDir, sweep;
   bool validation = false, list = false, accuracy = true;
   strata::passes::MethodParams params;
+  bool trimRuleGiven = false, clipGiven = false, capGiven = false;  // --effect trim:RULE, --clip, --cap
 };
 
 void usage() {
@@ -65,7 +66,16 @@ void usage() {
       "                             time and memory over the sweep points\n"
       "  --effect E                 what the fragment methods resolve to: oit (default), layer:N (the\n"
       "                             N-th nearest layer), heat:N (depth complexity, red at N), coplanar\n"
-      "                             (per-pixel coplanar fragment count, thesis Fig. 6.9 palette)\n");
+      "                             (per-pixel coplanar fragment count, thesis Fig. 6.9 palette),\n"
+      "                             trim[:parity|positive|border] (trim_f2b, trim_dual, trim_2pass: the\n"
+      "                             self-trimmed surface; default rule: the scene's)\n"
+      "  --clip px,py,pz,nx,ny,nz   trim: clipping plane (point, normal; the side the normal points into\n"
+      "                             is cut away); default: the scene's \"clip\"\n"
+      "  --cap                      trim: capping (the plane drawn where its point is interior)\n"
+      "  --trim-classify            trim_f2b, trim_dual: classification only (Table 8.2): the cap or the\n"
+      "                             nearest fragment behind the plane, no walk to the boundary\n"
+      "  --sweep clip[:t1,t2,..]    trim: the clipping plane moved along its normal across the scene's\n"
+      "                             bounds, t in [0, 1] (default 0.1,0.3,0.5,0.7,0.9)\n");
 }
 
 uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, uint32_t hi) {
@@ -143,7 +153,34 @@ Args parseArgs(int argc, char** argv) {
       a.list = true;
     else if (o == "--sweep")
       a.sweep = value(i);
-    else if (o == "--effect") {
+    else if (o == "--clip") {
+      const std::string v = value(i);
+      std::stringstream ss(v);
+      std::vector<float> f;
+      for (std::string t; std::getline(ss, t, ',');) {
+        char* end = nullptr;
+        const double d = std::strtod(t.c_str(), &end);
+        if (t.empty() || *end || !std::isfinite(d)) throw InputError("--clip", "expected six numbers, got '" + v + "'");
+        f.push_back(static_cast<float>(d));
+      }
+      if (f.size() != 6) throw InputError("--clip", "expected px,py,pz,nx,ny,nz, got '" + v + "'");
+      a.params.trimPlane.point = glm::vec3(f[0], f[1], f[2]);
+      a.params.trimPlane.normal = glm::vec3(f[3], f[4], f[5]);
+      if (a.params.trimPlane.normal == glm::vec3(0.0f)) throw InputError("--clip", "the plane's normal is zero");
+      a.params.trimClip = a.clipGiven = true;
+    } else if (o == "--cap")
+      a.capGiven = true;
+    else if (o == "--trim-classify")
+      a.params.trimClassifyOnly = true;
+    else if (o == "--effect" && i + 1 < argc && std::string(argv[i + 1]).rfind("trim", 0) == 0 &&
+             (std::string(argv[i + 1]).size() == 4 || argv[i + 1][4] == ':')) {
+      const std::string v = value(i);
+      a.params.effect = "trim";
+      if (v.size() > 5) {
+        a.params.trimRule = strata::trimRuleFromName(v.substr(5), "--effect");
+        a.trimRuleGiven = true;
+      }
+    } else if (o == "--effect") {
       const std::string v = value(i);
       const size_t colon = v.find(':');
       a.params.effect = v.substr(0, colon);
@@ -301,12 +338,16 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     }
   }
   if (!ref || quiet) return c;
-  std::printf("\naccuracy against the exact reference (%llu fragments):\n",
-              static_cast<unsigned long long>(ref->total()));
-  std::printf("%-14s %8s %10s %10s %11s %8s %9s %10s %12s %12s\n", "method", "Rh", "exact px", "geom ovf",
-              "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
+  bool anyLists = false;
+  for (const auto& r : c.results) anyLists = anyLists || (r.supported && !r.trim.computed);
+  if (anyLists) {
+    std::printf("\naccuracy against the exact reference (%llu fragments):\n",
+                static_cast<unsigned long long>(ref->total()));
+    std::printf("%-14s %8s %10s %10s %11s %8s %9s %10s %12s %12s\n", "method", "Rh", "exact px", "geom ovf",
+                "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
+  }
   for (const auto& r : c.results) {
-    if (!r.supported) continue;
+    if (!r.supported || r.trim.computed) continue;  // trim variants: their own table below
     const auto& acc = r.accuracy;
     char psnr[32];
     if (std::isinf(acc.transparencyError.psnr))
@@ -328,6 +369,24 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
                 static_cast<unsigned long long>(acc.geometryOverflow),
                 static_cast<unsigned long long>(acc.resolveOverflow), oit ? maxDiff : "-", oit ? rmse : "-",
                 oit ? psnr : "-", humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
+  }
+  // Trim variants: the picked primitive per pixel against the CPU trim reference.
+  bool anyTrim = false;
+  for (const auto& r : c.results) anyTrim = anyTrim || (r.supported && r.trim.computed);
+  if (anyTrim) {
+    std::printf("\ntrim (%s%s%s) against the CPU reference:\n", strata::trimRuleName(bo.params.trimRule),
+                bo.params.trimClip ? (bo.params.trimPlane.cap ? ", clip + cap" : ", clip") : "",
+                bo.params.trimClassifyOnly ? ", classification only" : "");
+    std::printf("%-14s %8s %10s %12s %10s %12s %16s\n", "method", "passes", "iterations", "exact picks", "open px",
+                "unresolved", "not the trim px");
+    for (const auto& r : c.results) {
+      if (!r.supported || !r.trim.computed) continue;
+      std::printf("%-14s %8u %10u %11.2f%% %10llu %12llu %16llu\n", r.method.c_str(), r.geometryPassesRun,
+                  r.layersPeeled, 100.0 * double(r.trim.exactPixels) / double(std::max<uint64_t>(r.trim.pixels, 1)),
+                  static_cast<unsigned long long>(r.trim.openPixels),
+                  static_cast<unsigned long long>(r.trim.unresolvedPixels),
+                  static_cast<unsigned long long>(r.trim.differsFromTrim));
+    }
   }
   // Time ratios within this run (lavapipe times are CPU times: only ratios compare).
   const MethodResult *base = nullptr, *zb = nullptr;
@@ -356,6 +415,7 @@ struct SweepPoint {
   uint32_t k = 0;                    // 0: as given
   std::string sceneKey, sceneValue;  // a built-in scene parameter to set (n, tess, order, front)
   int culling = -1;                  // peeling: -1 as given, 0 off, 1 on
+  float clipT = -1.0f;               // trim: the clip plane's position across the scene (< 0: as given)
 };
 
 std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic, bool peelstack) {
@@ -446,6 +506,19 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic, bool peelstac
         pts.push_back(p);
       }
     }
+  } else if (kind == "clip") {
+    // Table 8.2: the passes F2B and DUAL need depend on where the clipping plane lies.
+    if (a.params.effect != "trim") throw InputError("--sweep clip", "needs --effect trim");
+    if (values.empty()) values = {"0.1", "0.3", "0.5", "0.7", "0.9"};
+    for (const auto& v : values) {
+      char* end = nullptr;
+      const double t = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(t >= 0 && t <= 1)) throw InputError("--sweep clip", "t must be in [0, 1], got '" + v + "'");
+      SweepPoint p = base;
+      p.clipT = static_cast<float>(t);
+      p.label = "clip=" + v;
+      pts.push_back(p);
+    }
   } else if (kind == "k") {
     // Thesis Fig. 7.5: the k-buffers as k grows (on the synthetic scene, n = 128).
     if (values.empty()) values = {"4", "8", "16", "32", "64"};
@@ -471,7 +544,7 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic, bool peelstac
     }
   } else {
     throw InputError("--sweep", "unknown sweep '" + kind +
-                                    "' (resolution, counters, density, zoom, k, n, tess, order, culling, coplanarity)");
+                                    "' (resolution, counters, density, zoom, k, n, tess, order, culling, coplanarity, clip)");
   }
   return pts;
 }
@@ -520,6 +593,18 @@ int run(int argc, char** argv) {
   bo.frames = a.frames;
   bo.warmup = a.warmup;
   bo.params = a.params;
+  if (bo.params.effect == "trim") {
+    // Trim: the rule and the clip plane from the scene unless given on the command line.
+    if (!a.trimRuleGiven) bo.params.trimRule = scene.rule;
+    if (!a.clipGiven && scene.clip) {
+      bo.params.trimClip = true;
+      bo.params.trimPlane = *scene.clip;
+    }
+    if (a.capGiven) bo.params.trimPlane.cap = true;
+    if (a.capGiven && !bo.params.trimClip) throw InputError("--cap", "needs a clipping plane (--clip or the scene's)");
+  } else if (a.clipGiven || a.capGiven || a.params.trimClassifyOnly) {
+    throw InputError(a.clipGiven ? "--clip" : a.capGiven ? "--cap" : "--trim-classify", "needs --effect trim");
+  }
 
   nlohmann::json out{{"tool", "vkbench"},
                      {"device", ctx.deviceName()},
@@ -554,7 +639,7 @@ int run(int argc, char** argv) {
            "needed,"
            "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib,generated_fragments,"
            "geometry_passes_run,pixels_left_at_bound,culling,culled_object_draws,scene_cp,scene_coplanar_fragments,"
-           "scene_f2b_hit_ratio\n";
+           "scene_f2b_hit_ratio,trim_exact_share,trim_unresolved_pixels,trim_differs_from_trim\n";
   }
   auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
     if (!csv.is_open()) return;
@@ -568,7 +653,9 @@ int run(int argc, char** argv) {
           << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << ","
           << acc.generated << "," << r.geometryPassesRun << "," << r.pixelsLeftAtBound << ","
           << ((p.culling >= 0 ? p.culling == 1 : a.params.culling) ? 1 : 0) << "," << r.culledObjectIterations << ","
-          << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio() << "\n";
+          << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio() << ","
+          << (r.trim.pixels ? double(r.trim.exactPixels) / double(r.trim.pixels) : 0.0) << ","
+          << r.trim.unresolvedPixels << "," << r.trim.differsFromTrim << "\n";
     }
   };
 
@@ -591,6 +678,20 @@ int run(int argc, char** argv) {
       pbo.params.counters = p.counters;
       if (p.k) pbo.params.k = p.k;
       if (p.culling >= 0) pbo.params.culling = p.culling == 1;
+      if (p.clipT >= 0.0f) {
+        // The plane (given, the scene's, or facing the camera) moved along its normal from
+        // the scene's far side (t = 0) to its near side (t = 1).
+        if (!pbo.params.trimClip) {
+          pbo.params.trimClip = true;
+          pbo.params.trimPlane.normal = scene.camera.eye - scene.camera.target;
+        }
+        const glm::vec3 n = glm::normalize(pbo.params.trimPlane.normal);
+        glm::vec3 lo, hi;
+        scene.bounds(lo, hi);
+        const glm::vec3 c = 0.5f * (lo + hi), e = 0.5f * (hi - lo);
+        const float reach = std::abs(n.x) * e.x + std::abs(n.y) * e.y + std::abs(n.z) * e.z;
+        pbo.params.trimPlane.point = c + n * ((2.0f * p.clipT - 1.0f) * reach);
+      }
       strata::Scene ps = p.density > 0 ? loadSceneFor(p.width, p.height, "pd", std::to_string(p.density))
                                        : loadSceneFor(p.width, p.height, p.sceneKey, p.sceneValue);
       if (p.zoom != 1.0f) {
