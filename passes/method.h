@@ -42,6 +42,17 @@ struct MethodParams {
   uint32_t layer = 0;          // layer view: which layer; heat map: the count shown as full scale
 };
 
+struct TrimSetup;  // trim/trim_setup.h
+/// What a trim / CSG / collide variant produces (thesis ch. 8): the effect's image, the
+/// per-pixel pick buffer (uvec2 per pixel: primitive id shown / kTrimPickNone /
+/// kTrimPickCap, flags; engine/scene/trim.h) and, for collide, the pair bits (uvec2 per
+/// pixel, bit collidePairIndex(a, b) of passes/trim/trim_reference.h; may be invalid).
+struct TrimOutputs {
+  graph::ImageHandle image;
+  graph::BufferHandle picks;
+  graph::BufferHandle pairs;
+};
+
 /// A method instance: adds its passes to a graph and returns the colour image it produces.
 class Method {
  public:
@@ -49,6 +60,14 @@ class Method {
   /// Work that must precede building the graph (e.g. a count pass that sizes exact storage).
   virtual void prepare(const SceneGpu& /*scene*/) {}
   virtual graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) = 0;
+  /// Trim / CSG / collide with `setup` (its mode): adds the passes that produce `out`, or
+  /// returns false when the method has no such variant. vkbench compares `out.picks` with
+  /// the CPU trim reference pixel by pixel, so any method that yields a pick buffer (the
+  /// captures' resolve here, peeling or two-pass trim nodes) plugs in by overriding this.
+  virtual bool buildTrim(graph::Graph& /*g*/, const SceneGpu& /*scene*/, const SceneGpu::Handles& /*h*/,
+                         const TrimSetup& /*setup*/, TrimOutputs& /*out*/) {
+    return false;
+  }
   /// Bytes the method holds outside the graph's transient resources.
   virtual VkDeviceSize ownBytes() const { return 0; }
 };

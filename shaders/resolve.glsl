@@ -16,7 +16,16 @@ layout(constant_id = 9) const uint kKeepNearest = 0xffffffffu;  // kb_ab_*: the 
 Fragment list[kMaxFragments];
 
 layout(set = 0, binding = 0, rgba8) uniform writeonly image2D outImage;
+#if defined(EFFECT_TRIM) || defined(EFFECT_CSG) || defined(EFFECT_COLLIDE)
+#define EFFECT_TRIM_FAMILY
+// Trim, CSG, collide (shaders/include/trim_effect.glsl): the per-pixel pick of
+// engine/scene/trim.h, the collide pair bits, and the effect's parameter words.
+layout(set = 0, binding = 1, std430) writeonly buffer Picks { uvec2 picks[]; };
+layout(set = 0, binding = 2, std430) readonly buffer TrimParams { uint tp[]; };
+layout(set = 0, binding = 3, std430) writeonly buffer Pairs { uvec2 pairs[]; };
+#else
 layout(set = 0, binding = 1, std430) writeonly buffer Digests { uvec4 digests[]; };
+#endif
 layout(push_constant) uniform ResolveParams {
   vec4 background;
   uint width;
@@ -25,6 +34,10 @@ layout(push_constant) uniform ResolveParams {
   uint pad;
 } rp;
 uint pixel;
+// Whether list[0..n) is every fragment of the pixel, and whether it is at least the nearest
+// ones (a k-buffer's k, kb_ab_*'s k of a whole list): set before applyEffect.
+bool gListComplete = true;
+bool gListNearest = true;
 
 #include "capture_fetch.glsl"
 #include "sort.glsl"
@@ -37,11 +50,14 @@ void main() {
   uint stored;
   uint n = fetchFragments(pixel, stored);
   if (stored > n) atomicAdd(stats.resolveOverflow, stored - n);
+  gListComplete = n == stored && stored >= fragmentsReceived(pixel, stored);
+  gListNearest = gListComplete || kCaptureKeepsNearest;
   sortFragments(n);
   // A k-buffer reports the k nearest: the rest of a full A-buffer list is dropped by design.
   if (n > kKeepNearest) {
     n = kKeepNearest;
     stored = min(stored, kKeepNearest);
+    gListComplete = false;  // still the nearest k when the list was whole
   }
   vec4 c = applyEffect(n, stored);
 #if !defined(EFFECT_DIGEST)

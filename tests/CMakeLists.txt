@@ -33,6 +33,7 @@ if(STRATA_BUILD_GPU)
     gpu/test_skinning.cpp
     gpu/test_peeling.cpp
     gpu/test_coplanarity.cpp
+    gpu/test_trim.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )
   target_include_directories(strata_gpu_tests PRIVATE gpu ${CMAKE_SOURCE_DIR}/tools/vkbench)

@@ -197,3 +197,96 @@ Mesh withMidpointSplit(const Mesh& src) {
 }
 
 }  // namespace strata
+
+namespace strata {
+
+Mesh makeDeformedSphere(uint32_t segments, uint32_t rings, const std::function<glm::vec3(const glm::vec3&)>& deform) {
+  Mesh m;
+  m.name = "deformed_sphere";
+  const double pi = 3.14159265358979323846;
+  m.positions.push_back(deform({0.0f, 1.0f, 0.0f}));  // top pole
+  for (uint32_t i = 1; i < rings; ++i) {
+    const double phi = pi * double(i) / double(rings);
+    for (uint32_t j = 0; j < segments; ++j) {
+      const double theta = 2.0 * pi * double(j) / double(segments);
+      m.positions.push_back(deform(
+          glm::vec3(glm::dvec3(std::sin(phi) * std::cos(theta), std::cos(phi), std::sin(phi) * std::sin(theta)))));
+    }
+  }
+  m.positions.push_back(deform({0.0f, -1.0f, 0.0f}));  // bottom pole
+  const uint32_t bottom = static_cast<uint32_t>(m.positions.size() - 1);
+  auto at = [&](uint32_t i, uint32_t j) { return 1 + (i - 1) * segments + j % segments; };
+  // The winding of makeSphere: (a, a+1, b) and (a+1, b+1, b) with b one ring further down.
+  for (uint32_t j = 0; j < segments; ++j) m.indices.insert(m.indices.end(), {0u, at(1, j + 1), at(1, j)});
+  for (uint32_t i = 1; i + 1 < rings; ++i)
+    for (uint32_t j = 0; j < segments; ++j) {
+      const uint32_t a = at(i, j), a1 = at(i, j + 1), b = at(i + 1, j), b1 = at(i + 1, j + 1);
+      m.indices.insert(m.indices.end(), {a, a1, b, a1, b1, b});
+    }
+  for (uint32_t j = 0; j < segments; ++j)
+    m.indices.insert(m.indices.end(), {at(rings - 1, j), at(rings - 1, j + 1), bottom});
+  computeNormals(m);
+  return m;
+}
+
+Mesh makePushedSphere(uint32_t segments, uint32_t rings, float depth, float radius) {
+  Mesh m = makeDeformedSphere(segments, rings, [depth, radius](const glm::vec3& p) {
+    const float r = std::sqrt(p.x * p.x + p.z * p.z);
+    const float s = r < radius ? (1.0f - (r / radius) * (r / radius)) : 0.0f;
+    const float h = p.y > 0.0f ? p.y * p.y : 0.0f;
+    return glm::vec3(p.x, p.y - depth * s * s * h, p.z);
+  });
+  m.name = "pushed_sphere";
+  return m;
+}
+
+Mesh makeBSplineTorus(uint32_t level) {
+  const uint32_t cu = 8, cv = 6;  // control points around the ring and around the tube
+  const double pi = 3.14159265358979323846;
+  std::vector<glm::dvec3> ctrl(cu * cv);
+  for (uint32_t i = 0; i < cu; ++i) {
+    const double u = 2.0 * pi * i / cu;
+    // Section 0 of the tube is pulled across the hole, through the opposite section.
+    const double R = i == 0 ? -0.55 : 1.0 + 0.15 * std::cos(2.0 * u);
+    const double r = 0.45 + 0.12 * std::sin(3.0 * u);
+    for (uint32_t j = 0; j < cv; ++j) {
+      const double v = 2.0 * pi * j / cv;
+      const double rr = r * (1.0 + 0.25 * std::cos(2.0 * v + u));
+      ctrl[i * cv + j] = {(R + rr * std::cos(v)) * std::cos(u), rr * std::sin(v) + 0.2 * std::sin(2.0 * u),
+                          (R + rr * std::cos(v)) * std::sin(u)};
+    }
+  }
+  auto basis = [](double t, double b[4]) {  // uniform cubic B-spline
+    const double t2 = t * t, t3 = t2 * t;
+    b[0] = (1 - 3 * t + 3 * t2 - t3) / 6;
+    b[1] = (4 - 6 * t2 + 3 * t3) / 6;
+    b[2] = (1 + 3 * t + 3 * t2 - 3 * t3) / 6;
+    b[3] = t3 / 6;
+  };
+  const uint32_t nu = cu << level, nv = cv << level;
+  Mesh m;
+  m.name = "bspline_torus";
+  for (uint32_t a = 0; a < nu; ++a)
+    for (uint32_t c = 0; c < nv; ++c) {
+      const double su = double(a) * cu / nu, sv = double(c) * cv / nv;
+      const uint32_t iu = static_cast<uint32_t>(su), iv = static_cast<uint32_t>(sv);
+      double bu[4], bv[4];
+      basis(su - iu, bu);
+      basis(sv - iv, bv);
+      glm::dvec3 p(0.0);
+      for (int x = 0; x < 4; ++x)
+        for (int y = 0; y < 4; ++y) p += bu[x] * bv[y] * ctrl[((iu + x) % cu) * cv + (iv + y) % cv];
+      m.positions.push_back(glm::vec3(p));
+    }
+  for (uint32_t a = 0; a < nu; ++a)
+    for (uint32_t c = 0; c < nv; ++c) {
+      const uint32_t p00 = a * nv + c, p01 = a * nv + (c + 1) % nv, p10 = ((a + 1) % nu) * nv + c,
+                     p11 = ((a + 1) % nu) * nv + (c + 1) % nv;
+      // Outward: u runs around +y counter-clockwise seen from below, v around the tube.
+      m.indices.insert(m.indices.end(), {p00, p01, p10, p01, p11, p10});
+    }
+  computeNormals(m);
+  return m;
+}
+
+}  // namespace strata

@@ -384,7 +384,8 @@ const char* kCubesScene = R"json({
 }  // namespace
 
 std::vector<std::string> builtinSceneNames() {
-  return {"default", "quads", "cubes", "synthetic", "peelstack", "coplanar", "threecubes"};
+  return {"default",    "quads",     "cubes",   "synthetic", "peelstack", "coplanar",
+          "threecubes", "selfcross", "csgpair", "cubeminus", "thinplate", "nurbs"};
 }
 
 Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival, uint32_t tessellation,
@@ -515,6 +516,101 @@ Scene makeThreeCubesScene() {
   s.camera.fovyDegrees = 45.0f;
   s.camera.nearPlane = 2.0f;
   s.camera.farPlane = 20.0f;
+  return s;
+}
+
+// Trimming, CSG and clipping scenes (thesis ch. 8; assets/scenes/README.md "Trimming").
+namespace {
+Scene trimSceneBase(const std::string& name) {
+  Scene s;
+  s.name = name;
+  s.source = "<built-in:" + name + ">";
+  return s;
+}
+uint32_t addMeshObject(Scene& s, Mesh m, const std::string& name, const glm::mat4& t, const glm::vec4& color) {
+  m.name = name;
+  s.meshes.push_back(std::move(m));
+  s.objects.push_back(SceneObject{name, static_cast<uint32_t>(s.meshes.size() - 1), t, color});
+  return static_cast<uint32_t>(s.objects.size() - 1);
+}
+CsgExpr csgLeaf(uint32_t o) { return CsgExpr{CsgExpr::Op::Object, o, {}}; }
+}  // namespace
+
+Scene makeSelfCrossingScene() {
+  Scene s = trimSceneBase("selfcross");
+  addMeshObject(s, makePushedSphere(96, 96), "pushed", glm::mat4(1.0f), {0.85f, 0.55f, 0.3f, 0.5f});
+  s.rule = TrimRule::Border;
+  s.camera.eye = {2.2f, 1.2f, 3.2f};
+  s.camera.target = {0.0f, -0.35f, 0.0f};
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 10.0f;
+  return s;
+}
+
+Scene makeCsgPairScene() {
+  // Fig. 8.15: two deformed spheres, the first self-crossing (classified by the alternating
+  // border), minus the second (a wobbly ball, parity).
+  Scene s = trimSceneBase("csgpair");
+  const uint32_t a = addMeshObject(s, makePushedSphere(96, 96), "a", glm::translate(glm::mat4(1.0f), {-0.35f, 0, 0}),
+                                   {0.9f, 0.45f, 0.25f, 0.5f});
+  Mesh wob = makeDeformedSphere(96, 64, [](const glm::vec3& p) {
+    const float k = 1.0f + 0.18f * std::sin(4.0f * std::atan2(p.z, p.x)) * std::sin(3.0f * std::acos(p.y));
+    return p * k;
+  });
+  const uint32_t b = addMeshObject(s, std::move(wob), "b",
+                                   glm::scale(glm::translate(glm::mat4(1.0f), {0.55f, 0.25f, 0.45f}), glm::vec3(0.75f)),
+                                   {0.3f, 0.55f, 0.9f, 0.5f});
+  s.objects[a].rule = TrimRule::Border;
+  s.objects[b].rule = TrimRule::Parity;
+  s.csg = CsgExpr{CsgExpr::Op::Difference, 0, {csgLeaf(a), csgLeaf(b)}};
+  s.camera.eye = {1.6f, 1.4f, 3.6f};
+  s.camera.target = {0.0f, -0.2f, 0.0f};
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 10.0f;
+  return s;
+}
+
+Scene makeCubeMinusSphereScene() {
+  Scene s = trimSceneBase("cubeminus");
+  const uint32_t c = addMeshObject(s, makeCube(), "cube", glm::mat4(1.0f), {0.3f, 0.6f, 0.9f, 0.5f});
+  const uint32_t b = addMeshObject(s, makeDeformedSphere(96, 64, [](const glm::vec3& p) { return p; }), "ball",
+                                   glm::scale(glm::translate(glm::mat4(1.0f), {0.6f, 0.6f, 0.6f}), glm::vec3(0.9f)),
+                                   {0.9f, 0.4f, 0.3f, 0.5f});
+  s.csg = CsgExpr{CsgExpr::Op::Difference, 0, {csgLeaf(c), csgLeaf(b)}};
+  s.clip = ClipPlane{{0.0f, 0.0f, 0.35f}, {0.3f, 0.0f, 1.0f}, true};
+  s.camera.eye = {2.6f, 2.2f, 4.2f};
+  s.camera.target = {0.0f, 0.0f, 0.0f};
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 12.0f;
+  return s;
+}
+
+Scene makeThinPlateScene() {
+  // A box 0.004 thick: its two large faces are coplanar-close (a few depth ULP apart at
+  // grazing angles), in front of a ball.
+  Scene s = trimSceneBase("thinplate");
+  addMeshObject(s, makeCube(), "plate",
+                glm::rotate(glm::scale(glm::mat4(1.0f), {1.2f, 1.0f, 0.002f}), 0.0f, glm::vec3(0, 1, 0)),
+                {0.8f, 0.8f, 0.3f, 0.5f});
+  addMeshObject(s, makeDeformedSphere(64, 48, [](const glm::vec3& p) { return p; }), "ball",
+                glm::scale(glm::translate(glm::mat4(1.0f), {0.3f, 0.1f, -0.6f}), glm::vec3(0.55f)),
+                {0.3f, 0.8f, 0.5f, 0.5f});
+  s.camera.eye = {2.8f, 0.9f, 2.2f};
+  s.camera.target = {0.0f, 0.0f, -0.2f};
+  s.camera.nearPlane = 0.8f;
+  s.camera.farPlane = 10.0f;
+  return s;
+}
+
+Scene makeNurbsScene(uint32_t level) {
+  Scene s = trimSceneBase("nurbs");
+  s.source = "<built-in:nurbs?level=" + std::to_string(level) + ">";
+  addMeshObject(s, makeBSplineTorus(level), "bspline", glm::mat4(1.0f), {0.6f, 0.75f, 0.35f, 0.5f});
+  s.rule = TrimRule::Border;
+  s.camera.eye = {1.2f, 3.2f, 3.0f};
+  s.camera.target = {0.0f, 0.0f, 0.0f};
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 12.0f;
   return s;
 }
 
@@ -661,8 +757,25 @@ Scene builtinScene(const std::string& spec, float aspect) {
     }
     return makePeelStackScene(front, layers, slices, aspect);
   }
+  if (b.name == "nurbs") {
+    uint32_t level = 2;
+    for (const auto& [k, v] : b.args) {
+      if (k == "level") {
+        const double x = specNumber(spec, k, v, 0, 6);
+        if (x != std::floor(x)) throw InputError("builtin:" + spec, "level must be an integer in [0, 6]");
+        level = static_cast<uint32_t>(x);
+      } else {
+        throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (level)");
+      }
+    }
+    return makeNurbsScene(level);
+  }
   if (!b.args.empty()) throw InputError("builtin:" + spec, "this built-in scene takes no parameters");
   if (b.name == "threecubes") return makeThreeCubesScene();
+  if (b.name == "selfcross") return makeSelfCrossingScene();
+  if (b.name == "csgpair") return makeCsgPairScene();
+  if (b.name == "cubeminus") return makeCubeMinusSphereScene();
+  if (b.name == "thinplate") return makeThinPlateScene();
   const std::string& name = b.name;
   const char* text = name == "default" ? kDefaultScene
                      : name == "quads" ? kQuadsScene

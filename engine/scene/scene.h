@@ -105,6 +105,17 @@ Scene makeCoplanarScene(uint32_t copies, bool exact, const std::string& mesh = "
 /// overlap (thesis Fig. 6.8).
 Scene makeThreeCubesScene();
 
+/// Trimming scenes (thesis ch. 8): `selfcross`, a sphere pushed through itself (alternating
+/// border); `csgpair`, Fig. 8.15's two deformed spheres, the self-crossing one minus a wobbly
+/// ball; `cubeminus`, a cube minus a ball, cut by a capping plane; `thinplate`, a 0.004 thick
+/// box (two coplanar-close faces) before a ball; `nurbs?level=L`, a self-crossing B-spline
+/// torus at (8 x 2^L) x (6 x 2^L) samples.
+Scene makeSelfCrossingScene();
+Scene makeCsgPairScene();
+Scene makeCubeMinusSphereScene();
+Scene makeThinPlateScene();
+Scene makeNurbsScene(uint32_t level);
+
 /// A camera that frames the scene's bounds from the direction (eye - target) of `dir`.
 Camera frameBounds(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& dir, float fovyDegrees);
 

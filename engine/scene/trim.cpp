@@ -90,6 +90,9 @@ TrimProgram trimProgramOf(const Scene& scene, TrimMode mode, std::optional<TrimR
       p.operandOfObject.assign(objects, kTrimNoOperand);
       uint32_t stack = 0, maxStack = 0;
       compileCsg(scene, *scene.csg, p, 0, stack, maxStack);
+      if (maxStack > kTrimMaxStack)
+        throw InputError(scene.source, "csg: the expression needs a stack of " + std::to_string(maxStack) +
+                                           " operands, more than " + std::to_string(kTrimMaxStack));
       for (size_t o = 0; o < p.operandRule.size(); ++o)
         p.operandRule[o] = scene.objects[p.operandObject[o]].rule.value_or(base);
       break;

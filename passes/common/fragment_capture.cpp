@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "gpu/graph_executor.h"
+#include "trim/trim_setup.h"
 
 namespace strata::passes {
 
@@ -22,6 +23,12 @@ const char* effectName(Effect e) {
       return "coplanar";
     case Effect::Digest:
       return "digest";
+    case Effect::Trim:
+      return "trim";
+    case Effect::Csg:
+      return "csg";
+    case Effect::Collide:
+      return "collide";
   }
   return "?";
 }
@@ -45,7 +52,9 @@ FragmentCapture::FragmentCapture(gpu::Context& ctx, std::string captureName, con
       storageLayout_(ctx, storageBindings()),
       emptyLayout_(ctx, {}),
       resolveLayout_(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-                           {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
+                           {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                           {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                           {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
       geometryLayout_(ctx, {sceneLayout_.handle(), storageLayout_.handle()}, sizeof(uint32_t)),
       computeLayout_(ctx, {emptyLayout_.handle(), storageLayout_.handle()}, 16, VK_SHADER_STAGE_COMPUTE_BIT),
       resolveLayoutPipe_(ctx, {resolveLayout_.handle(), storageLayout_.handle()}, kResolvePushBytes,
@@ -67,7 +76,11 @@ Effect effectFromName(const std::string& name) {
   if (name == "layer") return Effect::Layer;
   if (name == "heat") return Effect::Heatmap;
   if (name == "coplanar") return Effect::Coplanar;
-  throw InputError("--effect", "unknown effect '" + name + "' (oit, layer:N, heat:N, coplanar)");
+  if (name == "trim") return Effect::Trim;
+  if (name == "csg") return Effect::Csg;
+  if (name == "collide") return Effect::Collide;
+  throw InputError("--effect", "unknown effect '" + name +
+                                   "' (oit, layer:N, heat:N, coplanar, trim:parity|positive|border, csg, collide)");
 }
 
 graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::string& name, uint64_t count) {
@@ -214,6 +227,35 @@ void FragmentCapture::addComputePass(graph::Graph& g, const std::string& pass, c
 }
 
 ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, Effect effect, uint32_t layer) {
+  if (effect == Effect::Trim || effect == Effect::Csg || effect == Effect::Collide)
+    throw Error("FragmentCapture::resolve: the trim effects need a TrimSetup (resolveTrim)");
+  return addResolve(g, scene, effect, layer, nullptr);
+}
+
+ResolveOutputs FragmentCapture::resolveTrim(graph::Graph& g, const SceneGpu& scene, const TrimSetup& setup) {
+  const Effect effect = setup.program.mode == TrimMode::Trim  ? Effect::Trim
+                        : setup.program.mode == TrimMode::Csg ? Effect::Csg
+                                                              : Effect::Collide;
+  const std::vector<uint32_t> words = packTrimParams(setup);
+  trimParams_.push_back(std::make_unique<gpu::Buffer>(
+      ctx_, gpu::BufferInfo{name_ + ".trim_params", words.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                            gpu::MemoryKind::HostVisible}));
+  trimParams_.back()->upload(words.data(), words.size() * 4);
+  return addResolve(g, scene, effect, 0, trimParams_.back().get());
+}
+
+bool FragmentCapture::buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h,
+                                const TrimSetup& setup, TrimOutputs& out) {
+  if (!keepsFragments()) return false;
+  capture(g, scene, h);
+  const ResolveOutputs r = resolveTrim(g, scene, setup);
+  out = {r.image, r.picks, r.pairs};
+  return true;
+}
+
+ResolveOutputs FragmentCapture::addResolve(graph::Graph& g, const SceneGpu& scene, Effect effect, uint32_t layer,
+                                           const gpu::Buffer* trimParams) {
+  const bool trim = trimParams != nullptr;
   gpu::SpecConstants spec = storageSpec_;
   spec.set(0, params_.maxResolve);
   if (keepInResolve_) spec.set(9, keep_);
@@ -223,7 +265,7 @@ ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, 
   const uint32_t w = scene.width(), hgt = scene.height();
   struct Data {
     graph::ImageHandle image;
-    graph::BufferHandle digests;
+    graph::BufferHandle digests, picks, pairs;
   };
   const std::string pass = (keepInResolve_ ? "kb_" : "") + name_ + ".resolve_" + effectName(effect) +
                            (effect == Effect::Layer ? std::to_string(layer) : "");
@@ -236,18 +278,29 @@ ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, 
         if (effect == Effect::Digest) {
           d.digests = b.write(b.createBuffer(pass + ".digests", {uint64_t(w) * hgt * 16}), Access::StorageWriteCompute);
         } else {
+          if (trim)
+            d.picks = b.write(b.createBuffer(pass + ".picks", {uint64_t(w) * hgt * 8}), Access::StorageWriteCompute);
+          if (effect == Effect::Collide)
+            d.pairs = b.write(b.createBuffer(pass + ".pairs", {uint64_t(w) * hgt * 8}), Access::StorageWriteCompute);
           d.image =
               b.write(b.createImage(pass + ".image", {w, hgt, VK_FORMAT_R8G8B8A8_UNORM}), Access::StorageWriteCompute);
         }
       },
-      [this, &scene, pipeline, w, hgt, layer](const Data& d, graph::PassContext& pc) {
+      [this, &scene, pipeline, w, hgt, layer, trimParams](const Data& d, graph::PassContext& pc) {
         auto& vk = gpu::vulkan(pc);
         const VkDescriptorSet sets[2] = {vk.allocateSet(resolveLayout_), vk.allocateSet(storageLayout_)};
         writeStorage(ctx_, sets[1], pc);
         // The digest variant writes no image and the others no digests: bind what exists,
         // and the stats buffer / a transient image stand-in never used by that variant.
         gpu::DescriptorWriter wr;
-        wr.buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.digests.valid() ? d.digests : statsBuffer));
+        wr.buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                  pc.buffer(d.digests.valid() ? d.digests
+                            : d.picks.valid() ? d.picks
+                                              : statsBuffer));
+        // The trim parameters are host-written before the run (visible at submission), so
+        // the graph does not track them; the other variants get the stats buffer.
+        wr.buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, trimParams ? trimParams->handle() : pc.buffer(statsBuffer));
+        wr.buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.pairs.valid() ? d.pairs : statsBuffer));
         if (d.image.valid()) wr.storageImage(0, pc.view(d.image));
         wr.update(ctx_, sets[0]);
         const VkCommandBuffer cmd = pc.cmd();
@@ -261,7 +314,7 @@ ResolveOutputs FragmentCapture::resolve(graph::Graph& g, const SceneGpu& scene, 
         vkCmdPushConstants(cmd, resolveLayoutPipe_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
         vkCmdDispatch(cmd, (w + 7) / 8, (hgt + 7) / 8, 1);
       });
-  return {out.image, out.digests};
+  return {out.image, out.digests, out.picks, out.pairs};
 }
 
 CaptureStats FragmentCapture::stats(const gpu::GraphExecutor& ex) const {

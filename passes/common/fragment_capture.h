@@ -20,9 +20,10 @@ class GraphExecutor;
 
 namespace strata::passes {
 
-enum class Effect { Transparency, Layer, Heatmap, Coplanar, Digest };
+enum class Effect { Transparency, Layer, Heatmap, Coplanar, Digest, Trim, Csg, Collide };
 const char* effectName(Effect e);
-/// "oit", "layer", "heat", "coplanar" (the image effects); throws InputError for others.
+/// "oit", "layer", "heat", "coplanar", "trim", "csg", "collide" (the image effects); throws
+/// InputError for others.
 Effect effectFromName(const std::string& name);
 
 /// The counters of capture_stats.glsl after a run.
@@ -38,6 +39,8 @@ struct CaptureStats {
 struct ResolveOutputs {
   graph::ImageHandle image;     // RGBA8 (not for Effect::Digest)
   graph::BufferHandle digests;  // uvec4 per pixel (Effect::Digest only)
+  graph::BufferHandle picks;    // uvec2 per pixel (Trim, Csg, Collide): engine/scene/trim.h
+  graph::BufferHandle pairs;    // uvec2 per pixel (Collide): the overlapping object pairs' bits
 };
 
 class FragmentCapture : public Method {
@@ -52,6 +55,12 @@ class FragmentCapture : public Method {
   /// Adds a resolve pass with `effect` reading the capture; `layer` is the layer view's
   /// layer or the heat map's full-scale count.
   ResolveOutputs resolve(graph::Graph& g, const SceneGpu& scene, Effect effect, uint32_t layer = 0);
+  /// Adds a trim / CSG / collide resolve (thesis ch. 8) reading the capture, with `setup`
+  /// (its mode picks the effect): the image, the pick buffer, for collide the pair bits.
+  ResolveOutputs resolveTrim(graph::Graph& g, const SceneGpu& scene, const TrimSetup& setup);
+  /// Capture, then resolveTrim (Method::buildTrim); false for methods that keep no lists.
+  bool buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const TrimSetup& setup,
+                 TrimOutputs& out) override;
 
   /// Counts the samples of the first geometry pass in this occlusion scope ("generated").
   void countSamplesWith(gpu::OcclusionQueries* q) { occlusion_ = q; }
@@ -127,6 +136,11 @@ class FragmentCapture : public Method {
   bool claimsAll_ = false;
   uint64_t nodeBytes_ = 0;
   uint64_t rangeBytes_ = 0;
+  std::vector<std::unique_ptr<gpu::Buffer>> trimParams_;  // one per trim resolve, host-written
+
+ private:
+  ResolveOutputs addResolve(graph::Graph& g, const SceneGpu& scene, Effect effect, uint32_t layer,
+                            const gpu::Buffer* trimParams);
 };
 
 }  // namespace strata::passes

@@ -133,4 +133,22 @@ uint fetchFragments(uint p, out uint stored) {
 #error "no capture selected"
 #endif
 
+// For the effects that must know whether a pixel's list is whole (trim, CSG, collide):
+// how many fragments pixel p received as far as the capture knows (at least `stored`; a
+// k-buffer that is full may have culled more, so it reports one more than it holds), and
+// whether what a capture keeps is always the nearest of them (the k-buffers).
+#if defined(CAPTURE_AB_FIXED) || defined(CAPTURE_AB_PREFIX) || defined(CAPTURE_SBUFFER) || defined(CAPTURE_KPLUS_SB)
+uint fragmentsReceived(uint p, uint stored) { return max(pixelWords[p], stored); }
+#elif defined(CAPTURE_KBUFFER) || defined(CAPTURE_KB_MDT) || defined(CAPTURE_KB_MDT64)
+uint fragmentsReceived(uint p, uint stored) { return stored < kK ? stored : stored + 1u; }
+#else
+// ab_linked (a full pool is counted globally as geometry overflow), bun, bun_ll.
+uint fragmentsReceived(uint p, uint stored) { return stored; }
+#endif
+#if defined(CAPTURE_KBUFFER) || defined(CAPTURE_KB_MDT) || defined(CAPTURE_KB_MDT64) || defined(CAPTURE_KPLUS_SB)
+const bool kCaptureKeepsNearest = true;
+#else
+const bool kCaptureKeepsNearest = false;
+#endif
+
 #endif

@@ -55,6 +55,8 @@ vec4 applyEffect(uint n, uint stored) {
                                        uvec3(165u, 42u, 42u));
   return vec4(vec3(palette[min(coplanarCount(n), 9u)]) / 255.0, 1.0);
 }
+#elif defined(EFFECT_TRIM_FAMILY)
+// Trim, CSG, collide: applyEffect is in trim_effect.glsl, included below.
 #elif defined(EFFECT_DIGEST)
 // Not an image: the per-pixel digest of the sorted list, for the accuracy columns.
 vec4 applyEffect(uint n, uint stored) {
@@ -65,5 +67,8 @@ vec4 applyEffect(uint n, uint stored) {
 }
 #else
 #error "no effect selected"
+#endif
+#if defined(EFFECT_TRIM_FAMILY)
+#include "trim_effect.glsl"
 #endif
 #endif

@@ -20,5 +20,6 @@ const uint kTrimPickCap = 0xfffffffeu;
 const uint kTrimFlagOpen = 1u;
 const uint kTrimFlagOverflow = 2u;
 const uint kTrimFlagUnresolved = 4u;
+const uint kTrimFlagCollide = 8u;  // collide: two objects' interiors overlap on the ray
 
 #endif

@@ -190,6 +190,94 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   return r;
 }
 
+TrimRun runTrimOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, const std::string& name, const BenchOptions& opt,
+                  const passes::TrimSetup& setup, const passes::TrimReference* ref) {
+  TrimRun r;
+  const passes::MethodInfo& info = passes::findMethod(name);
+  std::unique_ptr<passes::Method> method = info.create(ctx, opt.params);
+  method->prepare(sceneGpu);
+  graph::Graph g;
+  const auto handles = sceneGpu.importInto(g);
+  passes::TrimOutputs out;
+  if (!method->buildTrim(g, sceneGpu, handles, setup, out)) return r;
+  r.supported = true;
+  passes::Readback readback(ctx, g, out.image);
+  g.markOutput(out.picks);
+  if (out.pairs.valid()) g.markOutput(out.pairs);
+  auto* capture = dynamic_cast<passes::FragmentCapture*>(method.get());
+  if (capture) g.markOutput(capture->statsBuffer);
+  g.compile();
+  gpu::GraphExecutor ex(ctx, g);
+  sceneGpu.bind(ex, handles);
+  readback.bind(ex);
+  ex.record();
+  std::vector<std::vector<double>> perPass;
+  std::vector<double> totals;
+  std::vector<std::string> names;
+  for (uint32_t f = 0; f < opt.warmup + std::max(opt.frames, 1u); ++f) {
+    const auto timings = ex.run();
+    if (f < opt.warmup) continue;
+    if (names.empty()) {
+      for (const auto& t : timings) names.push_back(t.pass);
+      perPass.resize(names.size());
+    }
+    double total = 0;
+    for (size_t i = 0; i < timings.size(); ++i) {
+      perPass[i].push_back(timings[i].gpuMs);
+      if (!isAnalysisPass(timings[i].pass)) total += timings[i].gpuMs;
+    }
+    totals.push_back(total);
+  }
+  for (size_t i = 0; i < names.size(); ++i) r.passes.push_back({names[i], statsOf(perPass[i])});
+  r.totalGpuMs = statsOf(totals);
+  r.bytesHeld = ex.transientBytes() + method->ownBytes();
+  r.frame = readback.image();
+  auto words = [&](graph::BufferHandle b) {
+    const auto bytes = ex.transientBuffer(b).download();
+    std::vector<std::array<uint32_t, 2>> v(bytes.size() / 8);
+    std::memcpy(v.data(), bytes.data(), v.size() * 8);
+    return v;
+  };
+  r.picks = words(out.picks);
+  if (out.pairs.valid()) r.pairs = words(out.pairs);
+  if (capture) {
+    const passes::CaptureStats st = capture->stats(ex);
+    r.accuracy.geometryOverflow = st.geometryOverflow;
+    r.geometryPassesRun = capture->geometryPassesRun(st);
+  }
+  if (ref) {
+    const uint64_t lost = r.accuracy.geometryOverflow;
+    r.accuracy = compareTrim(r, *ref);
+    r.accuracy.geometryOverflow = lost;
+  }
+  return r;
+}
+
+TrimAccuracy compareTrim(const TrimRun& run, const passes::TrimReference& ref) {
+  TrimAccuracy a;
+  a.pixels = run.picks.size();
+  for (size_t p = 0; p < run.picks.size() && p < ref.pixels.size(); ++p) {
+    const auto [pick, flags] = run.picks[p];
+    const passes::TrimPixel& want = ref.pixels[p];
+    a.openPixels += (flags & kTrimFlagOpen) ? 1 : 0;
+    a.collidingPixels += (flags & kTrimFlagCollide) ? 1 : 0;
+    const bool flagged = (flags & (kTrimFlagOverflow | kTrimFlagUnresolved)) != 0;
+    a.flaggedPixels += flagged ? 1 : 0;
+    bool same = pick == want.pick;
+    if (!flagged) {
+      // What the method claims must be the reference's: the Open flag (where it could
+      // tell: a list it held whole reports it), the collision and its pairs.
+      const uint32_t claimed = kTrimFlagCollide | (flags & kTrimFlagOpen);
+      same = same && (flags & claimed) == (want.flags & claimed) &&
+             (flags & kTrimFlagCollide) == (want.flags & kTrimFlagCollide);
+      if (!run.pairs.empty()) same = same && (uint64_t(run.pairs[p][1]) << 32 | run.pairs[p][0]) == want.pairs;
+      a.wrongPixels += same ? 0 : 1;
+    }
+    a.exactPixels += same ? 1 : 0;
+  }
+  return a;
+}
+
 nlohmann::json toJson(const MethodResult& r) {
   using nlohmann::json;
   auto stats = [](const Stats& s) { return json{{"median", s.median}, {"min", s.min}, {"max", s.max}}; };

@@ -12,6 +12,7 @@
 #include "method.h"
 #include "reference/reference.h"
 #include "scene/scene.h"
+#include "trim/trim_reference.h"
 
 namespace strata::tools {
 
@@ -28,12 +29,12 @@ struct PassResult {
 /// Accuracy against the exact reference (METHODS.md "Accuracy").
 struct Accuracy {
   bool computed = false;
-  uint64_t generated = 0;    // fragments rasterized (occlusion query of the reference)
-  uint64_t captured = 0;     // fragments the method delivered to its resolve
-  uint64_t expected = 0;     // what an exact method of this kind delivers (k nearest for k-buffers)
-  double hitRatio = 0.0;     // Rh = captured / generated (k-buffers: / expected)
-  uint64_t exactPixels = 0;  // pixels whose sorted list equals the reference's
-  bool listsCompared = true; // false: the method keeps no lists (peeling, --peel-composite)
+  uint64_t generated = 0;     // fragments rasterized (occlusion query of the reference)
+  uint64_t captured = 0;      // fragments the method delivered to its resolve
+  uint64_t expected = 0;      // what an exact method of this kind delivers (k nearest for k-buffers)
+  double hitRatio = 0.0;      // Rh = captured / generated (k-buffers: / expected)
+  uint64_t exactPixels = 0;   // pixels whose sorted list equals the reference's
+  bool listsCompared = true;  // false: the method keeps no lists (peeling, --peel-composite)
   uint64_t pixels = 0;
   uint64_t geometryOverflow = 0;         // fragments the capture could not store
   uint64_t resolveOverflow = 0;          // stored fragments the resolve could not sort
@@ -53,9 +54,9 @@ struct MethodResult {
   std::string dot;          // the compiled graph
   ImageRGBA8 frame;
   Accuracy accuracy;
-  uint32_t geometryPassesRun = 0;  // peeling: passes the last frame ran (0: fixed by the method)
-  uint32_t layersPeeled = 0;       // peeling: iterations that peeled something (F2B: layers)
-  uint32_t pixelsLeftAtBound = 0;  // peeling: pixels with layers left when --max-passes stopped it
+  uint32_t geometryPassesRun = 0;       // peeling: passes the last frame ran (0: fixed by the method)
+  uint32_t layersPeeled = 0;            // peeling: iterations that peeled something (F2B: layers)
+  uint32_t pixelsLeftAtBound = 0;       // peeling: pixels with layers left when --max-passes stopped it
   uint32_t culledObjectIterations = 0;  // peeling with --culling: object draws skipped, per iteration
 };
 
@@ -76,6 +77,36 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& scene, const
 
 /// The reference of `scene` at the options' size.
 passes::ReferenceFrame referenceFor(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt);
+
+/// Trim / CSG / collide (thesis ch. 8) on one method: any method whose Method::buildTrim
+/// yields a pick buffer (the captures' resolve, peeling or two-pass trim nodes).
+struct TrimAccuracy {
+  uint64_t pixels = 0;
+  uint64_t exactPixels = 0;    // pick (and, where the list was whole, flags and pairs) as the CPU reference's
+  uint64_t flaggedPixels = 0;  // kTrimFlagOverflow / kTrimFlagUnresolved: the method said it could not tell
+  uint64_t wrongPixels = 0;    // unflagged pixels that differ from the reference: must be 0
+  uint64_t openPixels = 0;     // kTrimFlagOpen as the method reported it
+  uint64_t collidingPixels = 0;
+  uint64_t geometryOverflow = 0;  // the capture's own count (lost fragments)
+};
+struct TrimRun {
+  bool supported = false;  // the method has a trim variant (Method::buildTrim)
+  std::vector<PassResult> passes;
+  Stats totalGpuMs;
+  uint64_t bytesHeld = 0;
+  ImageRGBA8 frame;
+  std::vector<std::array<uint32_t, 2>> picks;  // per pixel: pick, flags
+  std::vector<std::array<uint32_t, 2>> pairs;  // collide: pair bits, low and high words
+  TrimAccuracy accuracy;                       // against `reference` when given
+  uint32_t geometryPassesRun = 0;
+};
+/// Runs `method` with the trim effect `setup` on the uploaded scene (the same upload the
+/// CPU reference `reference` was computed from, when given) for opt.warmup + opt.frames.
+TrimRun runTrimOn(gpu::Context& ctx, const passes::SceneGpu& scene, const std::string& method, const BenchOptions& opt,
+                  const passes::TrimSetup& setup, const passes::TrimReference* reference = nullptr);
+/// Pixel by pixel against the CPU reference: exact = same pick; on pixels the method did
+/// not flag, also the same Open and Collide flags and pair bits.
+TrimAccuracy compareTrim(const TrimRun& run, const passes::TrimReference& reference);
 
 /// Passes that serve the benchmark, not the method (excluded from the method's total).
 bool isAnalysisPass(const std::string& pass);
