@@ -8,6 +8,7 @@
 #include "gpu/graph_executor.h"
 #include "gpu/vk_check.h"
 #include "peel/trim_peel.h"
+#include "trim/trim_setup.h"
 
 namespace strata::passes {
 
@@ -288,14 +289,18 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
     // Spec constants of trim_peel_state.glsl: the rule, the clip / cap plane in window space,
     // classification only.
     const bool classify = params_.trimClassifyOnly || variant_ == PeelVariant::Trim2pass;
-    const ClipDepth c =
-        params_.trimClip ? clipDepthOf(params_.trimPlane, scene.viewProj(), w, ht, "clip plane") : ClipDepth{};
+    if (!trimSet_) {
+      trimRule_ = params_.trimRule;
+      trimClip_ =
+          params_.trimClip ? clipDepthOf(params_.trimPlane, scene.viewProj(), w, ht, "clip plane") : ClipDepth{};
+    }
+    const ClipDepth& c = trimClip_;
     auto bits = [](float f) {
       uint32_t u;
       std::memcpy(&u, &f, 4);
       return u;
     };
-    storageSpec_.set(20, static_cast<uint32_t>(params_.trimRule))
+    storageSpec_.set(20, static_cast<uint32_t>(trimRule_))
         .set(21, static_cast<uint32_t>(c.mode))
         .set(22, c.cap ? 1u : 0u)
         .set(23, classify ? 1u : 0u)
@@ -571,6 +576,17 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
         }
         for (const GeometryPass& gp : final) drawPass(gp, false, false);
       });
+}
+
+bool PeelMethod::buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const TrimSetup& setup,
+                           TrimOutputs& out) {
+  if (!trim_ || setup.program.mode != TrimMode::Trim || setup.program.operandRule.size() != 1) return false;
+  trimRule_ = setup.program.operandRule[0];
+  trimClip_ = setup.clip;
+  trimSet_ = true;
+  out.image = build(g, scene, h);
+  out.picks = trimPicks;
+  return true;
 }
 
 graph::ImageHandle PeelMethod::build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {

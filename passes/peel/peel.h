@@ -52,6 +52,10 @@ class PeelMethod final : public FragmentCapture {
   VkDeviceSize ownBytes() const override { return own_.current(); }
   /// Composite mode: capture, then the frame from the pass-by-pass composite.
   graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) override;
+  /// Trim variants: the trim of `setup` (mode Trim: its rule and clip plane; the image
+  /// without setup.ghost); false for the other variants and for CSG / collide.
+  bool buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const TrimSetup& setup,
+                 TrimOutputs& out) override;
   bool keepsFragments() const override { return !composite_ && !trim_; }
   uint32_t geometryPassesRun(const CaptureStats& s) const override;
   /// Pixels still peeling when the bound on passes stopped the loop (storage variants: with
@@ -87,6 +91,9 @@ class PeelMethod final : public FragmentCapture {
   bool culling_ = false;
   bool composite_ = false;
   bool trim_ = false;
+  bool trimSet_ = false;  // rule and plane given by buildTrim (else from the parameters)
+  TrimRule trimRule_ = TrimRule::Parity;
+  ClipDepth trimClip_;
   std::unique_ptr<gpu::DescriptorSetLayout> imageLayout_, cullLayout_;
   std::unique_ptr<gpu::PipelineLayout> stepLayout_, cullCombineLayout_;
   std::unique_ptr<gpu::Buffer> boxes_, cullable_;

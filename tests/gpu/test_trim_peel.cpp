@@ -16,6 +16,8 @@
 #include "reference/reference.h"
 #include "scene/generators.h"
 #include "test_scenes.h"
+#include "trim/trim_reference.h"
+#include "trim/trim_setup.h"
 
 using namespace strata;
 using strata::testing::GpuTest;
@@ -76,6 +78,8 @@ std::vector<Scene> trimScenes() {
   const glm::mat4 m = glm::scale(tilt, glm::vec3(0.9f));
   out.push_back(
       withObjects({{reversed(makeSphere(20, 14)), m}, {makeSphere(20, 14), m}, {makeSphere(20, 14), m}}, "coplanar"));
+  // The built-in trim scenes (passes/trim), their own clip planes aside (options() sets one).
+  for (const char* name : {"selfcross", "cubeminus", "thinplate"}) out.push_back(builtinScene(name));
   return out;
 }
 
@@ -288,4 +292,36 @@ TEST_F(TrimPeel, BadParametersAreRefusedByName) {
   EXPECT_THROW(tools::runMethodOn(ctx(), sg, "trim_dual", e), InputError);
   auto b = options(TrimRule::Parity, 0, false, 2);
   EXPECT_THROW(tools::runMethodOn(ctx(), sg, "trim_f2b", b), InputError);
+}
+
+TEST_F(TrimPeel, TheVariantsPlugIntoTheTrimEffectPath) {
+  // Method::buildTrim with the trim setup of passes/trim (the scene's rule and clip plane),
+  // compared by tools::compareTrim with the CPU trim reference, as vkbench --effect trim does.
+  for (const char* name : {"selfcross", "cubeminus", "thinplate"}) {
+    const Scene scene = shuffledTriangles(builtinScene(name), 5);
+    passes::SceneGpu sg(ctx(), scene, kW, kH);
+    const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+    for (int cap = 0; cap < 2; ++cap) {
+      std::optional<ClipPlane> clip = scene.clip;
+      if (clip) clip->cap = cap == 1;
+      const passes::TrimSetup setup = passes::trimSetupFor(scene, sg, TrimMode::Trim, std::nullopt, clip);
+      const passes::TrimReference cpu = passes::trimReferenceOf(ref, setup, sg.background());
+      tools::BenchOptions o = options(scene.rule, 0, false);
+      for (const char* method : {"trim_f2b", "trim_dual"}) {
+        const tools::TrimRun r = tools::runTrimOn(ctx(), sg, method, o, setup, &cpu);
+        ASSERT_TRUE(r.supported) << method;
+        EXPECT_EQ(r.accuracy.exactPixels, uint64_t(kW) * kH) << name << " cap=" << cap << " " << method;
+        EXPECT_EQ(r.accuracy.wrongPixels, 0u) << name << " " << method;
+        EXPECT_EQ(r.accuracy.flaggedPixels, 0u) << name << " " << method;
+        EXPECT_GT(r.geometryPassesRun, 2u) << name << " " << method;
+      }
+      const passes::TrimSetup csg = [&] {
+        passes::TrimSetup t = setup;
+        t.program.mode = TrimMode::Collide;
+        return t;
+      }();
+      EXPECT_FALSE(tools::runTrimOn(ctx(), sg, "trim_f2b", o, csg, nullptr).supported)
+          << "collide is not a peel variant";
+    }
+  }
 }

@@ -82,10 +82,10 @@ std::vector<passes::TrimPeelPixel> trimExpected(const passes::ReferenceFrame& re
   return want;
 }
 
-TrimAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
-                          const passes::MethodParams& p, const std::string& method,
-                          const std::vector<uint32_t>& picks) {
-  TrimAccuracy a;
+TrimPeelAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
+                              const passes::MethodParams& p, const std::string& method,
+                              const std::vector<uint32_t>& picks) {
+  TrimPeelAccuracy a;
   a.computed = true;
   const auto want = trimExpected(ref, scene, p, method);
   std::vector<passes::TrimPeelPixel> trimmed;
@@ -315,6 +315,9 @@ TrimRun runTrimOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, const std
     const passes::CaptureStats st = capture->stats(ex);
     r.accuracy.geometryOverflow = st.geometryOverflow;
     r.geometryPassesRun = capture->geometryPassesRun(st);
+    if (r.geometryPassesRun) r.iterations = st.nodeCounter;
+    if (const auto* peel = dynamic_cast<const passes::PeelMethod*>(capture))
+      r.pixelsLeftAtBound = peel->pixelsLeftAtBound(st);
   }
   if (ref) {
     const uint64_t lost = r.accuracy.geometryOverflow;

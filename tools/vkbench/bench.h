@@ -43,9 +43,9 @@ struct Accuracy {
   uint64_t bytesNeeded = 0;              // exact storage of the generated fragments in the method's layout
 };
 
-/// Trim variants (passes/peel/trim_peel.h): the picked primitive per pixel against the CPU
-/// reference of what the variant computes.
-struct TrimAccuracy {
+/// Trim variants run as methods (passes/peel/trim_peel.h): the picked primitive per pixel
+/// against the CPU reference of what the variant computes.
+struct TrimPeelAccuracy {
   bool computed = false;
   uint64_t pixels = 0;
   uint64_t exactPixels = 0;       // pick and flags equal the reference's
@@ -71,7 +71,7 @@ struct MethodResult {
   uint32_t pixelsLeftAtBound = 0;       // peeling: pixels with layers left when --max-passes stopped it
   uint32_t culledObjectIterations = 0;  // peeling with --culling: object draws skipped, per iteration
   std::vector<uint32_t> trimPicks;  // trim variants: the pick buffer, uvec2 per pixel
-  TrimAccuracy trim;                // trim variants: against the CPU reference
+  TrimPeelAccuracy trim;            // trim variants: against the CPU reference
 };
 
 struct BenchOptions {
@@ -97,7 +97,7 @@ passes::TrimPeelSetup trimSetupFor(const passes::SceneGpu& scene, const passes::
 std::vector<passes::TrimPeelPixel> trimExpected(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
                                                 const passes::MethodParams& p, const std::string& method);
 /// A trim variant's pick buffer against trimExpected.
-TrimAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
+TrimPeelAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
                           const passes::MethodParams& p, const std::string& method, const std::vector<uint32_t>& picks);
 
 /// The reference of `scene` at the options' size.
@@ -124,6 +124,8 @@ struct TrimRun {
   std::vector<std::array<uint32_t, 2>> pairs;  // collide: pair bits, low and high words
   TrimAccuracy accuracy;                       // against `reference` when given
   uint32_t geometryPassesRun = 0;
+  uint32_t iterations = 0;         // peeling trim variants: iterations run
+  uint32_t pixelsLeftAtBound = 0;  // peeling trim variants: pixels still walking at --max-passes
 };
 /// Runs `method` with the trim effect `setup` on the uploaded scene (the same upload the
 /// CPU reference `reference` was computed from, when given) for opt.warmup + opt.frames.
