@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "charts.h"
 #include "common/fragment_capture.h"
 #include "core/error.h"
+#include "trim/trim_setup.h"
 
 namespace {
 
@@ -283,9 +285,42 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     std::printf("%-14s %-22s %12s %22s %12s\n", "method", "pass", "GPU ms", "(min..max)", "bytes held");
     std::printf("%s\n", std::string(86, '-').c_str());
   }
+  // Trim: the methods without a trim node of their own (the captures) run the trim effect
+  // of passes/trim through Method::buildTrim, against its CPU reference.
+  std::unique_ptr<strata::passes::SceneGpu> trimScene;
+  std::unique_ptr<strata::passes::TrimReference> trimCpu;
+  strata::passes::TrimSetup trimSetup;
+  if (bo.params.effect == "trim") {
+    trimScene = std::make_unique<strata::passes::SceneGpu>(ctx, scene, bo.width, bo.height);
+    std::optional<strata::ClipPlane> plane;
+    if (bo.params.trimClip) plane = bo.params.trimPlane;
+    else plane = strata::ClipPlane{glm::vec3(0.0f), glm::vec3(0.0f), false};  // normal 0: no clipping
+    trimSetup = strata::passes::trimSetupFor(scene, *trimScene, strata::TrimMode::Trim, bo.params.trimRule, plane);
+    if (ref) trimCpu = std::make_unique<strata::passes::TrimReference>(
+                 strata::passes::trimReferenceOf(*ref, trimSetup, trimScene->background()));
+  }
   for (const std::string& m : a.methods) {
     try {
-      c.results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
+      if (trimScene && m.rfind("trim_", 0) != 0) {
+        const strata::tools::TrimRun t = strata::tools::runTrimOn(ctx, *trimScene, m, bo, trimSetup, trimCpu.get());
+        MethodResult r;
+        r.method = m;
+        r.supported = t.supported;
+        if (!t.supported) r.skipReason = "no trim variant";
+        r.passes = t.passes;
+        r.totalGpuMs = t.totalGpuMs;
+        r.bytesHeld = t.bytesHeld;
+        r.frame = t.frame;
+        r.geometryPassesRun = t.geometryPassesRun;
+        r.trim.computed = trimCpu != nullptr;
+        r.trim.pixels = t.accuracy.pixels;
+        r.trim.exactPixels = t.accuracy.exactPixels;
+        r.trim.openPixels = t.accuracy.openPixels;
+        r.trim.unresolvedPixels = t.accuracy.flaggedPixels;  // overflow / unresolved: the method said so
+        c.results.push_back(r);
+      } else {
+        c.results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
+      }
     } catch (const strata::DeviceLimitError& e) {
       // A method that cannot fit on this device says so; the others still run.
       MethodResult skipped;
@@ -378,7 +413,7 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
                 bo.params.trimClip ? (bo.params.trimPlane.cap ? ", clip + cap" : ", clip") : "",
                 bo.params.trimClassifyOnly ? ", classification only" : "");
     std::printf("%-14s %8s %10s %12s %10s %12s %16s\n", "method", "passes", "iterations", "exact picks", "open px",
-                "unresolved", "not the trim px");
+                "flagged", "not the trim px");
     for (const auto& r : c.results) {
       if (!r.supported || !r.trim.computed) continue;
       std::printf("%-14s %8u %10u %11.2f%% %10llu %12llu %16llu\n", r.method.c_str(), r.geometryPassesRun,
