@@ -117,26 +117,36 @@ TrimPixel trimPixel(const FragmentWords* f, uint32_t n, const TrimSetup& setup, 
     r.pick = kTrimPickCap;  // capping: the plane's point is interior (Fig. 8.14)
     found = true;
   }
+  // Fragments at exactly one depth (coplanar) are one crossing: the gaps between them have
+  // no extent, so the state is classified only behind the last of them, and the pick is the
+  // first operand fragment of the group in the reference order (lowest primitive id).
+  int32_t groupFirst = -1;
   for (; i < n && (collide || !found); ++i) {
     if (mode == ClipDepth::Mode::Far && !(depthOf(f[i]) < zc)) break;
     const uint32_t o = operandOf(p, f[i]);
-    if (o == kTrimNoOperand) continue;
-    w[o] += frontFacing(f[i]) ? 1 : -1;
+    if (o != kTrimNoOperand) {
+      w[o] += frontFacing(f[i]) ? 1 : -1;
+      if (groupFirst < 0) groupFirst = static_cast<int32_t>(i);
+    }
+    if (i + 1 < n && f[i + 1][0] == f[i][0]) continue;  // the group goes on
+    const int32_t first = groupFirst;
+    groupFirst = -1;
+    if (first < 0) continue;  // no operand in the group
     if (collide) {
       mask = insideMask(p, w);
       if (std::popcount(mask) >= 2) {
         r.pairs |= pairsOf(mask);
         if (!found) {
-          r.pick = f[i][2];
-          r.pickIndex = static_cast<int32_t>(i);
+          r.pick = f[first][2];
+          r.pickIndex = first;
           found = true;
         }
       }
     } else {
       const bool now = classify(p, w);
       if (now != inside) {  // the boundary: its two sides classify differently
-        r.pick = f[i][2];
-        r.pickIndex = static_cast<int32_t>(i);
+        r.pick = f[first][2];
+        r.pickIndex = first;
         found = true;
       }
       inside = now;

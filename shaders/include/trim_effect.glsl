@@ -12,7 +12,8 @@
 // p.depth = C.z) w is first summed over the fragments in front of the plane; with capping
 // the cap is shown where the plane's point is interior (Fig. 8.14). The pick goes to
 // picks[pixel] (engine/scene/trim.h); the CPU reference (passes/trim/trim_reference.cpp)
-// computes the same without this code.
+// computes the same without this code. Fragments at one exact depth are one crossing (a
+// coplanar group is classified behind its last fragment; the pick is its first).
 #ifndef STRATA_TRIM_EFFECT_GLSL
 #define STRATA_TRIM_EFFECT_GLSL
 #include "trim_rules.glsl"
@@ -121,29 +122,40 @@ vec4 applyEffect(uint n, uint stored) {
     pick = kTrimPickCap;
     found = true;
   }
+  // A coplanar group (one depth) is one crossing: classified behind its last fragment, the
+  // pick its first operand fragment (lowest primitive id).
+  int groupFirst = -1;
   for (; i < n && (collide || !found); ++i) {
     if (clipMode == 2u && !(fragmentDepth(list[i]) < zc)) {
       atPlane = true;
       break;
     }
     uint o = trimOperand(list[i]);
-    if (o == kNoOperand) continue;
-    w[o] += fragmentFrontFacing(list[i]) ? 1 : -1;
+    if (o != kNoOperand) {
+      w[o] += fragmentFrontFacing(list[i]) ? 1 : -1;
+      if (groupFirst < 0) groupFirst = int(i);
+    }
+    if (i + 1u < n && list[i + 1u].x == list[i].x) continue;
+    // The last group of a list that is not whole may go on past it: not decided here.
+    if (i + 1u == n && !gListComplete) break;
+    int first = groupFirst;
+    groupFirst = -1;
+    if (first < 0) continue;
     if (collide) {
       mask = trimInsideMask(w);
       if (bitCount(mask) >= 2) {
         pairBits |= trimPairsOf(mask);
         if (!found) {
-          pick = fragmentPrimitive(list[i]);
-          pickIndex = int(i);
+          pick = fragmentPrimitive(list[first]);
+          pickIndex = first;
           found = true;
         }
       }
     } else {
       bool now = trimClassify(w);
       if (now != inside) {
-        pick = fragmentPrimitive(list[i]);
-        pickIndex = int(i);
+        pick = fragmentPrimitive(list[first]);
+        pickIndex = first;
         found = true;
       }
       inside = now;

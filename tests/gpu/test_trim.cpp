@@ -34,7 +34,8 @@ tools::BenchOptions options(const passes::ReferenceFrame& ref, uint32_t k = 64) 
   o.frames = 1;
   o.warmup = 0;
   o.params.slots = std::max(ref.maxPerPixel, 1u);
-  o.params.poolPerPixel = static_cast<uint32_t>((ref.total() + kW * kH - 1) / (kW * kH)) + 1;
+  const uint64_t px = uint64_t(ref.width) * ref.height;
+  o.params.poolPerPixel = static_cast<uint32_t>((ref.total() + px - 1) / px) + 1;
   o.params.k = k;
   return o;
 }
@@ -111,7 +112,10 @@ TEST_F(Trim, SmallKIsFlaggedAndCountedNeverWrong) {
   // k+-buffers with k below the depth: pixels whose boundary lies past the k nearest are
   // flagged (and drawn magenta), the rest still match; ab_fixed and ab_linked with too
   // little room flag or count what they lost.
-  const Scene s = builtinScene("selfcross");
+  // Clipped (not capped) through the middle: the walk starts at the plane, so the boundary
+  // lies past the nearest two fragments on many pixels.
+  Scene s = builtinScene("selfcross");
+  s.clip = ClipPlane{{0.0f, -0.3f, 0.0f}, {0.2f, 0.3f, 1.0f}, false};
   passes::SceneGpu sg(ctx(), s, kW, kH);
   const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
   ASSERT_GE(ref.maxPerPixel, 4u);
@@ -160,12 +164,15 @@ std::vector<std::vector<bool>> trimFlags(const passes::ReferenceFrame& ref, Trim
 }  // namespace
 
 TEST_F(Trim, ThesisPropertiesOnTheSelfCrossingSphere) {
+  // Larger than the other tests, so that the triangles along the crossing loop cover
+  // pixels on both of its sides.
+  constexpr uint32_t W = 320, H = 240;
   const Scene s = builtinScene("selfcross");
-  passes::SceneGpu sg(ctx(), s, kW, kH);
+  passes::SceneGpu sg(ctx(), s, W, H);
   const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
   Scene flipped = s;
   flipObject(flipped, 0);
-  passes::SceneGpu sgf(ctx(), flipped, kW, kH);
+  passes::SceneGpu sgf(ctx(), flipped, W, H);
   const passes::ReferenceFrame reff = passes::captureReference(ctx(), sgf);
   ASSERT_EQ(ref.total(), reff.total());
 
@@ -176,7 +183,7 @@ TEST_F(Trim, ThesisPropertiesOnTheSelfCrossingSphere) {
   const auto border = trimFlags(ref, TrimRule::Border, &wb);
   std::map<uint32_t, std::vector<std::pair<int, bool>>> byPrim;
   size_t at = 0;
-  for (uint32_t p = 0; p < kW * kH; ++p)
+  for (uint32_t p = 0; p < W * H; ++p)
     for (uint32_t i = 0; i < ref.count(p); ++i, ++at) {
       const auto& f = ref.fragments[ref.begin[p] + i];
       byPrim[f[2]].emplace_back(wb[at], border[p][i]);
@@ -196,7 +203,7 @@ TEST_F(Trim, ThesisPropertiesOnTheSelfCrossingSphere) {
 
   // Reversing the orientation gives the complement of the trim (alternating border).
   const auto borderFlipped = trimFlags(reff, TrimRule::Border, nullptr);
-  for (uint32_t p = 0; p < kW * kH; ++p) {
+  for (uint32_t p = 0; p < W * H; ++p) {
     ASSERT_EQ(ref.count(p), reff.count(p));
     for (uint32_t i = 0; i < ref.count(p); ++i) EXPECT_NE(border[p][i], borderFlipped[p][i]);
   }
@@ -256,8 +263,10 @@ TEST_F(Trim, TwoEnclosingBoxesGiveTheComplementOfTheSolid) {
 }
 
 TEST_F(Trim, AllRulesGiveThePlainSolidWithoutSelfCrossings) {
-  // cubeminus' cube and ball, and the thin plate: closed, outward, no self-crossing.
-  for (const char* name : {"thinplate", "cubeminus"}) {
+  // cubeminus' cube and ball: closed, outward, no self-crossing.
+  // (Not the thin plate: at grazing angles its back face rasterizes a few ULP in front of
+  // its front face on some pixels, an inverted pair that only parity reads as the plate.)
+  for (const char* name : {"cubeminus"}) {
     Scene s = builtinScene(name);
     s.clip.reset();
     s.csg.reset();
@@ -272,10 +281,23 @@ TEST_F(Trim, AllRulesGiveThePlainSolidWithoutSelfCrossings) {
       const auto setup = passes::trimSetupFor(s, sg, TrimMode::Csg, rule);
       const auto cpu = passes::trimReferenceOf(ref, setup, sg.background());
       EXPECT_EQ(cpu.openPixels, 0u) << name;
+      // The plain solid: the nearest surface, the first depth whose fragments do not cancel
+      // (an exactly coplanar front and back face of the plate enclose nothing).
+      uint32_t ties = 0;
       for (uint32_t p = 0; p < kW * kH; ++p) {
-        const uint32_t want = ref.count(p) ? ref.fragments[ref.begin[p]][2] : kTrimPickNone;
+        const passes::FragmentWords* f = ref.fragments.data() + ref.begin[p];
+        uint32_t want = kTrimPickNone;
+        for (uint32_t i = 0, n = ref.count(p); i < n && want == kTrimPickNone;) {
+          uint32_t j = i;
+          int sum = 0;
+          for (; j < n && f[j][0] == f[i][0]; ++j) sum += (f[j][3] & 1u) ? 1 : -1;
+          if (sum != 0) want = f[i][2];
+          ties += j - i > 1 ? 1 : 0;
+          i = j;
+        }
         ASSERT_EQ(cpu.pixels[p].pick, want) << name << " pixel " << p;
       }
+      (void)ties;
       const auto run = tools::runTrimOn(ctx(), sg, "sbuffer", options(ref), setup, &cpu);
       EXPECT_EQ(run.accuracy.exactPixels, run.accuracy.pixels) << name;
     }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -29,7 +30,14 @@ struct Args {
   std::string json, pngDir, dotDir, device, csv, chartsDir, sweep;
   bool validation = false, list = false, accuracy = true;
   strata::passes::MethodParams params;
+  // Trim / CSG / collide (thesis ch. 8): the rule of --effect trim:RULE, --clip, --cap, --ghost.
+  std::optional<strata::TrimRule> trimRule;
+  std::optional<strata::ClipPlane> clip;
+  bool cap = false;
+  float ghost = 0.0f;
 };
+
+bool isTrimEffect(const std::string& e) { return e == "trim" || e == "csg" || e == "collide"; }
 
 void usage() {
   std::printf(
@@ -65,7 +73,15 @@ void usage() {
       "                             time and memory over the sweep points\n"
       "  --effect E                 what the fragment methods resolve to: oit (default), layer:N (the\n"
       "                             N-th nearest layer), heat:N (depth complexity, red at N), coplanar\n"
-      "                             (per-pixel coplanar fragment count, thesis Fig. 6.9 palette)\n");
+      "                             (per-pixel coplanar fragment count, thesis Fig. 6.9 palette),\n"
+      "                             trim[:parity|positive|border] (self-trimming, thesis 8.1.2; the rule\n"
+      "                             overrides the scene's), csg (the scene's CSG expression), collide\n"
+      "                             (interference of the objects' interiors): accuracy against the CPU\n"
+      "                             trim reference (exact pick per pixel)\n"
+      "  --clip PX,PY,PZ,NX,NY,NZ    trim effects: clip by the plane through P with normal N (the side N\n"
+      "                             points into is cut), replacing the scene's \"clip\"\n"
+      "  --cap                       trim effects: cap the clipped solid (with --clip or the scene's plane)\n"
+      "  --ghost A                   trim, csg: draw the trimmed surface in front with opacity A\n");
 }
 
 uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, uint32_t hi) {
@@ -147,11 +163,36 @@ Args parseArgs(int argc, char** argv) {
       const std::string v = value(i);
       const size_t colon = v.find(':');
       a.params.effect = v.substr(0, colon);
-      if (colon != std::string::npos)
+      if (a.params.effect == "trim" && colon != std::string::npos)
+        a.trimRule = strata::trimRuleFromName(v.substr(colon + 1), "--effect");
+      else if (colon != std::string::npos && isTrimEffect(a.params.effect))
+        throw InputError("--effect", a.params.effect + " takes no ':' parameter (the rules are the scene's)");
+      else if (colon != std::string::npos)
         a.params.layer = parseCount("--effect", v.substr(colon + 1), 0, 1u << 20);
       else if (a.params.effect == "heat")
         a.params.layer = 16;
       strata::passes::effectFromName(a.params.effect);  // unknown names fail early
+    } else if (o == "--clip") {
+      const std::string v = value(i);
+      std::stringstream ss(v);
+      std::vector<float> f;
+      for (std::string x; std::getline(ss, x, ',');) {
+        char* end = nullptr;
+        const float y = std::strtof(x.c_str(), &end);
+        if (x.empty() || *end || !std::isfinite(y)) throw InputError("--clip", "expected six numbers, got '" + v + "'");
+        f.push_back(y);
+      }
+      if (f.size() != 6) throw InputError("--clip", "expected PX,PY,PZ,NX,NY,NZ (six numbers), got '" + v + "'");
+      a.clip = strata::ClipPlane{{f[0], f[1], f[2]}, {f[3], f[4], f[5]}, false};
+      if (a.clip->normal == glm::vec3(0.0f)) throw InputError("--clip", "the clip plane's normal is zero");
+    } else if (o == "--cap")
+      a.cap = true;
+    else if (o == "--ghost") {
+      const std::string v = value(i);
+      char* end = nullptr;
+      a.ghost = std::strtof(v.c_str(), &end);
+      if (v.empty() || *end || !(a.ghost >= 0.0f && a.ghost <= 1.0f))
+        throw InputError("--ghost", "expected an opacity in [0, 1], got '" + v + "'");
     } else if (o == "--csv")
       a.csv = value(i);
     else if (o == "--charts")
@@ -159,6 +200,8 @@ Args parseArgs(int argc, char** argv) {
     else
       throw InputError(o, "unknown option (see --help)");
   }
+  if ((a.clip || a.cap || a.ghost > 0.0f) && !isTrimEffect(a.params.effect))
+    throw InputError(a.clip ? "--clip" : a.cap ? "--cap" : "--ghost", "needs --effect trim, csg or collide");
   return a;
 }
 
@@ -348,6 +391,142 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
   return c;
 }
 
+// Trim / CSG / collide: every method with a trim variant against the CPU trim reference.
+Configuration runTrimConfiguration(strata::gpu::Context& ctx, const strata::Scene& scene, const Args& a,
+                                   const strata::tools::BenchOptions& bo) {
+  using namespace strata;
+  Configuration c;
+  const TrimMode mode = a.params.effect == "trim"  ? TrimMode::Trim
+                        : a.params.effect == "csg" ? TrimMode::Csg
+                                                   : TrimMode::Collide;
+  passes::SceneGpu sg(ctx, scene, bo.width, bo.height);
+  std::optional<ClipPlane> clip = a.clip ? a.clip : scene.clip;
+  if (clip && a.cap) clip->cap = true;
+  if (a.cap && !clip) throw InputError("--cap", "needs a clip plane (--clip or the scene's \"clip\")");
+  const passes::TrimSetup setup = passes::trimSetupFor(scene, sg, mode, a.trimRule, clip, a.ghost);
+  std::unique_ptr<passes::ReferenceFrame> ref;
+  std::unique_ptr<passes::TrimReference> cpu;
+  if (a.accuracy) {
+    ref = std::make_unique<passes::ReferenceFrame>(passes::captureReference(ctx, sg));
+    cpu = std::make_unique<passes::TrimReference>(passes::trimReferenceOf(*ref, setup, sg.background()));
+    c.reference = {{"fragments", ref->total()},
+                   {"max_per_pixel", ref->maxPerPixel},
+                   {"trim",
+                    {{"shown_pixels", cpu->shownPixels},
+                     {"cap_pixels", cpu->capPixels},
+                     {"open_pixels", cpu->openPixels},
+                     {"colliding_pixels", cpu->collidingPixels}}}};
+    std::string rules;
+    for (TrimRule r : setup.program.operandRule) rules += std::string(rules.empty() ? "" : ",") + trimRuleName(r);
+    std::printf("reference: %llu fragments, max %u per pixel\n", static_cast<unsigned long long>(ref->total()),
+                ref->maxPerPixel);
+    std::printf("%s (rules %s%s): %llu pixels show a surface, %llu the cap, %llu open (w != 0 at the far end)",
+                a.params.effect.c_str(), rules.c_str(),
+                setup.clip.mode == ClipDepth::Mode::None ? ""
+                : setup.clip.cap                         ? ", capped"
+                                                         : ", clipped",
+                static_cast<unsigned long long>(cpu->shownPixels), static_cast<unsigned long long>(cpu->capPixels),
+                static_cast<unsigned long long>(cpu->openPixels));
+    if (mode == TrimMode::Collide) {
+      std::printf(", %llu colliding; pairs:", static_cast<unsigned long long>(cpu->collidingPixels));
+      nlohmann::json pairs = nlohmann::json::array();
+      for (const auto& [x, y] : cpu->collidingPairs) {
+        std::printf(" %s-%s", scene.objects[x].name.c_str(), scene.objects[y].name.c_str());
+        pairs.push_back({scene.objects[x].name, scene.objects[y].name});
+      }
+      if (cpu->collidingPairs.empty()) std::printf(" none");
+      c.reference["trim"]["colliding_pairs"] = pairs;
+    }
+    std::printf("\n\n");
+    if (!a.pngDir.empty())
+      writePng((std::filesystem::path(a.pngDir) / (scene.name + "_" + a.params.effect + "_reference.png")).string(),
+               cpu->image);
+  }
+  std::printf("%-14s %10s %22s %12s %8s %9s %9s %8s %8s %9s %8s\n", "method", "GPU ms", "(min..max)", "bytes held",
+              "passes", "exact px", "flagged", "wrong", "open", "collide", "geom ovf");
+  std::printf("%s\n", std::string(126, '-').c_str());
+  std::vector<std::pair<std::string, double>> times;
+  for (const std::string& m : a.methods) {
+    nlohmann::json j{{"method", m}, {"effect", a.params.effect}};
+    tools::TrimRun r;
+    try {
+      const std::string why = passes::unsupportedReason(passes::findMethod(m), ctx.features(), bo.params);
+      if (!why.empty()) {
+        std::printf("%-14s skipped: %s\n", m.c_str(), why.c_str());
+        j["supported"] = false;
+        j["skip_reason"] = why;
+        c.methods.push_back(j);
+        continue;
+      }
+      r = tools::runTrimOn(ctx, sg, m, bo, setup, cpu.get());
+    } catch (const DeviceLimitError& e) {
+      std::printf("%-14s skipped: does not fit: %s\n", m.c_str(), e.what());
+      j["supported"] = false;
+      j["skip_reason"] = std::string("does not fit: ") + e.what();
+      c.methods.push_back(j);
+      continue;
+    }
+    if (!r.supported) {
+      std::printf("%-14s skipped: no %s variant\n", m.c_str(), a.params.effect.c_str());
+      j["supported"] = false;
+      j["skip_reason"] = "no " + a.params.effect + " variant";
+      c.methods.push_back(j);
+      continue;
+    }
+    const tools::TrimAccuracy& acc = r.accuracy;
+    char range[64], exact[32], passes[16];
+    std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);
+    std::snprintf(exact, sizeof exact, "%.2f%%", cpu ? 100.0 * double(acc.exactPixels) / double(acc.pixels) : 0.0);
+    std::snprintf(passes, sizeof passes, "%u", r.geometryPassesRun);
+    std::printf("%-14s %10.3f %22s %12s %8s %9s %9llu %8s %8llu %9llu %8llu\n", m.c_str(), r.totalGpuMs.median, range,
+                humanBytes(r.bytesHeld).c_str(), r.geometryPassesRun ? passes : "-", cpu ? exact : "-",
+                static_cast<unsigned long long>(acc.flaggedPixels), cpu ? std::to_string(acc.wrongPixels).c_str() : "-",
+                static_cast<unsigned long long>(acc.openPixels), static_cast<unsigned long long>(acc.collidingPixels),
+                static_cast<unsigned long long>(acc.geometryOverflow));
+    times.emplace_back(m, r.totalGpuMs.median);
+    j["supported"] = true;
+    j["total_gpu_ms"] = {{"median", r.totalGpuMs.median}, {"min", r.totalGpuMs.min}, {"max", r.totalGpuMs.max}};
+    nlohmann::json ps = nlohmann::json::array();
+    for (const auto& p : r.passes) ps.push_back({{"pass", p.name}, {"gpu_ms", p.gpuMs.median}});
+    j["passes"] = ps;
+    j["bytes_held"] = r.bytesHeld;
+    if (r.geometryPassesRun) j["geometry_passes_run"] = r.geometryPassesRun;
+    j["trim_accuracy"] = {{"pixels", acc.pixels},
+                          {"exact_pixels", cpu ? nlohmann::json(acc.exactPixels) : nlohmann::json(nullptr)},
+                          {"flagged_pixels", acc.flaggedPixels},
+                          {"wrong_pixels", cpu ? nlohmann::json(acc.wrongPixels) : nlohmann::json(nullptr)},
+                          {"open_pixels", acc.openPixels},
+                          {"colliding_pixels", acc.collidingPixels},
+                          {"geometry_overflow", acc.geometryOverflow}};
+    if (!a.pngDir.empty()) {
+      std::filesystem::create_directories(a.pngDir);
+      const auto dir = std::filesystem::path(a.pngDir);
+      const std::string file = (dir / (scene.name + "_" + a.params.effect + "_" + m + ".png")).string();
+      writePng(file, r.frame);
+      j["png"] = file;
+      if (cpu) {
+        const std::string diff = (dir / (scene.name + "_" + a.params.effect + "_" + m + "_diff.png")).string();
+        writePng(diff, diffImage(r.frame, cpu->image));
+        j["diff_png"] = diff;
+      }
+    }
+    c.methods.push_back(j);
+  }
+  double base = 0;
+  for (const auto& [m, t] : times)
+    if (m == "ab_fixed") base = t;
+  if (base > 0) {
+    std::printf("\ntime ratios to ab_fixed (median total GPU ms, this run; thesis Table 8.3):\n");
+    for (const auto& [m, t] : times) std::printf("%-14s  x%.2f\n", m.c_str(), t / base);
+  }
+  if (cpu)
+    std::printf(
+        "\nexact px: the shown primitive id (and the open / collide flags and pairs the method could tell)\n"
+        "equals the CPU trim reference; flagged: the capture could not hold the pixel (drawn magenta);\n"
+        "wrong: unflagged pixels that differ (must be 0)\n");
+  return c;
+}
+
 struct SweepPoint {
   std::string label;
   uint32_t width, height, counters;
@@ -507,6 +686,7 @@ int run(int argc, char** argv) {
     return strata::builtinScene(key.empty() ? spec : withParam(spec, key, value), aspect);
   };
   const strata::Scene scene = loadSceneFor(a.width, a.height, "", "");
+  bool trimWrong = false;  // a trim variant showed an unflagged pixel unlike the CPU reference
   const char* threads = std::getenv("LP_NUM_THREADS");
   std::printf("vkbench: scene '%s' (%zu objects, %zu triangles), %ux%u, %u frames (+%u warm-up)\n", scene.name.c_str(),
               scene.objects.size(), scene.triangleCount(), a.width, a.height, a.frames, a.warmup);
@@ -572,7 +752,16 @@ int run(int argc, char** argv) {
     }
   };
 
-  if (a.sweep.empty()) {
+  if (isTrimEffect(a.params.effect)) {
+    if (!a.sweep.empty()) throw InputError("--sweep", "not with the trim effects (one configuration per run)");
+    Configuration c = runTrimConfiguration(ctx, scene, a, bo);
+    out["methods"] = c.methods;
+    if (!c.reference.is_null()) out["reference"] = c.reference;
+    for (const auto& m : c.methods)
+      if (m.contains("trim_accuracy") && m["trim_accuracy"]["wrong_pixels"].is_number() &&
+          m["trim_accuracy"]["wrong_pixels"].get<uint64_t>() > 0)
+        trimWrong = true;
+  } else if (a.sweep.empty()) {
     Configuration c = runConfiguration(ctx, scene, a, bo, false);
     out["methods"] = c.methods;
     if (!c.reference.is_null()) out["reference"] = c.reference;
@@ -660,6 +849,10 @@ int run(int argc, char** argv) {
       unfit += (unfit.empty() ? "" : "; ") + m["method"].get<std::string>() + " " + m["skip_reason"].get<std::string>();
   if (!unfit.empty()) {
     std::fprintf(stderr, "vkbench: error: %s\n", unfit.c_str());
+    return 1;
+  }
+  if (trimWrong) {
+    std::fprintf(stderr, "vkbench: error: a trim variant differs from the CPU trim reference on unflagged pixels\n");
     return 1;
   }
   return a.validation && ctx.problemCount() ? 1 : 0;
