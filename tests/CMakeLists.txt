@@ -92,6 +92,29 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   strata_cli_test(vkbench_bad_json 1 "error: ${BAD}/truncated.json: malformed JSON" ${VKB} --scene ${BAD}/truncated.json)
   strata_cli_test(vkbench_wrong_type 1 "error: ${BAD}/wrong_type.json: objects\\[0\\].color\\[1\\]: expected a number"
     ${VKB} --scene ${BAD}/wrong_type.json)
+  # Trim, CSG, clipping (thesis ch. 8): one run with the exact rows, and bad input by name.
+  strata_cli_test(vkbench_trim_csg 0 "ab_linked +[0-9.]+ +\\([0-9.]+\\.\\.[0-9.]+\\) +[0-9.]+ [KM]iB +- +100\\.00% +0 +0 .*time ratios to ab_fixed.*validation: 0 warnings/errors"
+    ${VKB} --validation --scene builtin:cubeminus --size 160x120 --frames 1 --warmup 0 --effect csg
+    --methods ab_fixed,ab_linked,kplus_array,zbuffer)
+  strata_cli_test(vkbench_trim_collide 0 "colliding; pairs: a-b.*kplus_sb +.*100\\.00%"
+    ${VKB} --scene builtin:csgpair --size 160x120 --frames 1 --warmup 0 --effect collide --methods ab_prefix,kplus_sb --k 16)
+  strata_cli_test(vkbench_trim_small_k_flagged 0 "kplus_array +[0-9.]+ .* +[0-9.]+% +[1-9][0-9]* +0 "
+    ${VKB} --scene builtin:selfcross --size 160x120 --frames 1 --warmup 0 --effect trim:border
+    --clip 0,-0.3,0,0.2,0.3,1 --methods kplus_array --k 2)
+  strata_cli_test(vkbench_csg_unknown_object 1 "error: ${BAD}/csg_unknown.json: csg\\[2\\]: unknown object 'ghost'"
+    ${VKB} --scene ${BAD}/csg_unknown.json --effect csg)
+  strata_cli_test(vkbench_csg_cycle 1 "error: ${BAD}/csg_cycle.json: csg_define.y\\[2\\]: cycle in csg_define: x -> y -> x"
+    ${VKB} --scene ${BAD}/csg_cycle.json --effect csg)
+  strata_cli_test(vkbench_clip_zero_normal 1 "error: ${BAD}/clip_zero.json: clip.normal: the clip plane's normal is zero"
+    ${VKB} --scene ${BAD}/clip_zero.json --effect trim)
+  strata_cli_test(vkbench_trim_rule_unknown 1 "error: ${BAD}/rule_unknown.json: rule: unknown trim rule 'nonzero'"
+    ${VKB} --scene ${BAD}/rule_unknown.json --effect trim)
+  strata_cli_test(vkbench_trim_effect_rule_unknown 1 "error: --effect: unknown trim rule 'even'"
+    ${VKB} --effect trim:even)
+  strata_cli_test(vkbench_csg_without_expression 1 "error: <built-in:default>: csg: the scene has no 'csg' expression"
+    ${VKB} --effect csg --size 64x48)
+  strata_cli_test(vkbench_clip_option_zero 1 "error: --clip: the clip plane's normal is zero"
+    ${VKB} --effect trim --clip 0,0,0,0,0,0)
   strata_cli_test(vkbench_nan_obj 1 "error: ${BAD}/nan.obj:2: non-finite coordinate" ${VKB} --scene ${BAD}/nan_scene.json)
   strata_cli_test(vkbench_truncated_obj 1 "error: ${BAD}/truncated.obj:3: vertex record with fewer than 3" ${VKB} --scene ${BAD}/truncated_scene.json)
   strata_cli_test(vkbench_unknown_method 1 "error: --methods: unknown method 'abuffer' \\(known: zbuffer" ${VKB} --methods abuffer)

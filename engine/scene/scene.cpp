@@ -540,7 +540,7 @@ Scene makeSelfCrossingScene() {
   Scene s = trimSceneBase("selfcross");
   addMeshObject(s, makePushedSphere(96, 96), "pushed", glm::mat4(1.0f), {0.85f, 0.55f, 0.3f, 0.5f});
   s.rule = TrimRule::Border;
-  s.camera.eye = {2.2f, 1.2f, 3.2f};
+  s.camera.eye = {1.3f, -2.4f, 2.6f};  // from below: the hole the crossing loop opens shows
   s.camera.target = {0.0f, -0.35f, 0.0f};
   s.camera.nearPlane = 1.0f;
   s.camera.farPlane = 10.0f;

@@ -3,6 +3,7 @@
 // On a failure the actual, expected and diff PNGs are written next to the test log.
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 
 #include "bench.h"
 #include "core/error.h"
@@ -137,3 +138,50 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ZBufferGolden,
                          [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
+
+// Trim rendering, CSG and capping (thesis ch. 8) on ab_prefix and ab_linked against one
+// golden per case: the self-crossing sphere trimmed by the alternating border, the CSG pair
+// of Fig. 8.15, the capped cube minus a ball (Fig. 8.14), the self-crossing B-spline torus.
+struct TrimGoldenCase {
+  const char* name;
+  const char* scene;
+  TrimMode mode;
+  std::optional<TrimRule> rule;
+  float ghost;
+};
+
+class TrimGolden : public strata::testing::GpuTest, public ::testing::WithParamInterface<TrimGoldenCase> {};
+
+TEST_P(TrimGolden, MatchesTheGolden) {
+  const TrimGoldenCase& c = GetParam();
+  const Scene scene = builtinScene(c.scene);
+  const tools::BenchOptions opt = goldenOptions();
+  passes::SceneGpu sg(ctx(), scene, opt.width, opt.height);
+  const passes::TrimSetup setup = passes::trimSetupFor(scene, sg, c.mode, c.rule, std::nullopt, c.ghost);
+  const fs::path golden = fs::path(STRATA_SOURCE_DIR) / "tests/golden" / (std::string("trim_") + c.name + ".png");
+  for (const char* method : {"ab_prefix", "ab_linked"}) {
+    tools::BenchOptions o = opt;
+    o.params.poolPerPixel = 16;
+    const tools::TrimRun r = tools::runTrimOn(ctx(), sg, method, o, setup);
+    ASSERT_TRUE(r.supported);
+    if (std::getenv("STRATA_UPDATE_GOLDENS")) {
+      writePng(golden.string(), r.frame);
+      GTEST_SKIP() << "golden rewritten: " << golden;
+    }
+    ASSERT_TRUE(fs::exists(golden)) << "missing golden " << golden << " (STRATA_UPDATE_GOLDENS=1 writes it)";
+    const fs::path out = fs::current_path() / "image_failures" / (std::string("trim_") + c.name + "_" + method);
+    fs::create_directories(out.parent_path());
+    const ImageCompareResult cmp = compareWithGolden(r.frame, golden.string(), out.string(), {2, 0.002});
+    EXPECT_TRUE(cmp.passed) << method << ": " << cmp.summary() << "; images written to " << out;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Trim, TrimGolden,
+    ::testing::Values(TrimGoldenCase{"selfcross_border", "selfcross", TrimMode::Trim, TrimRule::Border, 0.0f},
+                      TrimGoldenCase{"selfcross_parity", "selfcross", TrimMode::Trim, TrimRule::Parity, 0.0f},
+                      TrimGoldenCase{"csgpair_ghost", "csgpair", TrimMode::Csg, std::nullopt, 0.35f},
+                      TrimGoldenCase{"csgpair", "csgpair", TrimMode::Csg, std::nullopt, 0.0f},
+                      TrimGoldenCase{"cubeminus_capped", "cubeminus", TrimMode::Csg, std::nullopt, 0.0f},
+                      TrimGoldenCase{"nurbs_border", "nurbs?level=2", TrimMode::Trim, TrimRule::Border, 0.0f}),
+    [](const ::testing::TestParamInfo<TrimGoldenCase>& i) { return std::string(i.param.name); });
