@@ -4,6 +4,7 @@
 // draw and primitive order shuffled; what a capture cannot hold is flagged and counted,
 // never shown wrong; the thesis' properties of the static rules on real fragment lists.
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <numeric>
 
@@ -316,4 +317,24 @@ TEST_F(Trim, CollideFindsTheOverlappingPair) {
   const auto run = tools::runTrimOn(ctx(), sg, "ab_linked", options(ref), setup, &cpu);
   EXPECT_EQ(run.accuracy.collidingPixels, cpu.collidingPixels);
   EXPECT_EQ(run.accuracy.exactPixels, run.accuracy.pixels);
+}
+
+TEST_F(Trim, RealMeshMinusABoxCountsItsOpenPixels) {
+  // Wuson (assimp-testmodels) is not closed: the rays through its holes end with w != 0,
+  // counted as open by the reference and by every capture alike, never silently drawn.
+  const std::string file = std::string(STRATA_SOURCE_DIR) + "/assets/scenes/trim_wuson_box.json";
+  if (!std::filesystem::exists("/usr/share/assimp/models/PLY/Wuson.ply"))
+    GTEST_SKIP() << "assimp-testmodels not installed (tools/setup/deps.sh installs it)";
+  const Scene s = loadScene(file);
+  passes::SceneGpu sg(ctx(), s, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  const auto setup = passes::trimSetupFor(s, sg, TrimMode::Csg);
+  const auto cpu = passes::trimReferenceOf(ref, setup, sg.background());
+  EXPECT_GT(cpu.openPixels, 0u);
+  EXPECT_GT(cpu.shownPixels, 500u);
+  for (const char* m : {"ab_prefix", "ab_linked", "kplus_heap"}) {
+    const auto run = tools::runTrimOn(ctx(), sg, m, options(ref), setup, &cpu);
+    EXPECT_EQ(run.accuracy.exactPixels, run.accuracy.pixels) << m;
+    EXPECT_EQ(run.accuracy.openPixels, cpu.openPixels) << m;
+  }
 }
