@@ -246,7 +246,8 @@ ResolveOutputs FragmentCapture::resolveTrim(graph::Graph& g, const SceneGpu& sce
 
 bool FragmentCapture::buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h,
                                 const TrimSetup& setup, TrimOutputs& out) {
-  if (!keepsFragments()) return false;
+  // No lists (peeling with --peel-composite) or no primitive ids (kb_mdt64): nothing to pick.
+  if (!keepsFragments() || !keepsPrimitiveIds()) return false;
   capture(g, scene, h);
   const ResolveOutputs r = resolveTrim(g, scene, setup);
   out = {r.image, r.picks, r.pairs};

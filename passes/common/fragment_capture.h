@@ -58,7 +58,8 @@ class FragmentCapture : public Method {
   /// Adds a trim / CSG / collide resolve (thesis ch. 8) reading the capture, with `setup`
   /// (its mode picks the effect): the image, the pick buffer, for collide the pair bits.
   ResolveOutputs resolveTrim(graph::Graph& g, const SceneGpu& scene, const TrimSetup& setup);
-  /// Capture, then resolveTrim (Method::buildTrim); false for methods that keep no lists.
+  /// Capture, then resolveTrim (Method::buildTrim); false for methods that keep no lists or
+  /// no primitive ids.
   bool buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const TrimSetup& setup,
                  TrimOutputs& out) override;
 
