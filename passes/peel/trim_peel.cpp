@@ -14,18 +14,10 @@ float depthOf(uint32_t bits) {
   return f;
 }
 
-struct Frag {
-  uint32_t id;
-  int sign;
-};
 struct Layer {
   uint32_t depth;
-  std::vector<Frag> frags;  // in id order
-  int change() const {
-    int c = 0;
-    for (const Frag& f : frags) c += f.sign;
-    return c;
-  }
+  int front = 0, back = 0;
+  int change() const { return front - back; }
 };
 
 struct PixelCtx {
@@ -37,9 +29,7 @@ struct PixelCtx {
   bool onRay() const { return zc >= 0.0f && zc <= 1.0f; }
   bool capStart(int w) const { return s.clip.cap && s.clip.mode == ClipDepth::Mode::Near && onRay() && inside(w); }
   bool capEnd(int w) const { return s.clip.cap && s.clip.mode == ClipDepth::Mode::Far && onRay() && inside(w); }
-  // May the layer flip the class when walked from w in its id order? Decided by its first
-  // fragment, else undecidable unless the class is constant over every reachable w.
-  enum class Flip { No, AtFirst, Maybe };
+};
   Flip flipOf(const Layer& l, int w) const {
     const int s1 = l.frags[0].sign;
     if (s.walk == TrimWalk::Classify || inside(w + s1) != inside(w)) return Flip::AtFirst;
@@ -54,106 +44,34 @@ struct PixelCtx {
 };
 
 // The iterations trim_f2b (dual = false) or trim_dual needs at one pixel: a model of their
-// state machine (shaders/trim/trim_step.glsl) on the pixel's layers. Per iteration the front
-// end counts layer f (or, walking a coplanar layer fragment by fragment, its next fragment)
-// and DUAL's back end layer b; the back end marks the nearest layer that may hold the
-// boundary, and an undecided mark hands the pixel over to the front walk from that layer.
-uint32_t walkIterations(const PixelCtx& c, const std::vector<Layer>& L, int total, bool dual, uint32_t& steps,
-                        bool& handedOver) {
+// walk (shaders/trim/trim_step.glsl) on the pixel's layers. Per iteration the front end
+// counts layer f and DUAL's back end layer b (keeping the nearest boundary it saw); the walk
+// ends at the front's answer, when the back end passes the near plane, or when the ends meet.
+uint32_t walkIterations(const PixelCtx& c, const std::vector<Layer>& L, int total, bool dual) {
   const int n = static_cast<int>(L.size());
-  constexpr int kNoBack = -1;
-  int f = 0, b = dual ? n - 1 : kNoBack;
-  size_t k = 0;  // fragments of layer f already walked
-  int wf = 0, wb = total;
+  int f = 0, b = dual ? n - 1 : -1;
+  int wf = 0;
   bool crossed = false;
-  int mark = -1, markW = 0;
-  bool markMaybe = false;
-  auto remaining = [&](size_t from, int& rf, int& rb) {
-    rf = rb = 0;
-    for (size_t j = from; j < L[f].frags.size(); ++j) (L[f].frags[j].sign > 0 ? rf : rb)++;
-  };
   for (uint32_t it = 1;; ++it) {
-    // Front end.
     const Layer& lf = L[f];
-    enum { Advance, Stay, Done } r = Advance;
-    if (c.pastEnd(lf.depth)) {
-      r = Done;
-    } else if (c.beforeWalk(lf.depth)) {
-      wf += lf.change();
-    } else if (!crossed && (crossed = true, c.capStart(wf))) {
-      r = Done;
-    } else {
-      const int s1 = lf.frags[k].sign;
-      if (c.s.walk == TrimWalk::Classify || c.inside(wf + s1) != c.inside(wf)) {
-        r = Done;
-      } else {
-        int rf, rb;
-        remaining(k + 1, rf, rb);
-        const int w1 = wf + s1;
-        bool constant = rf + rb <= 4096;
-        for (int u = w1 - rb; u <= w1 + rf && constant; ++u) constant = c.inside(u) == c.inside(wf);
-        if (rf + rb == 0 || constant) {
-          wf = w1 + rf - rb;
-        } else {
-          wf = w1;
-          ++k;
-          ++steps;
-          r = Stay;
-        }
-      }
+    if (c.pastEnd(lf.depth)) return it;
+    if (!c.beforeWalk(lf.depth)) {
+      if (!crossed && (crossed = true, c.capStart(wf))) return it;
+      if (c.s.walk == TrimWalk::Classify || c.inside(wf) != c.inside(wf + lf.change())) return it;
     }
-    if (r == Done) return it;
-    // Back end.
-    const bool back = b != kNoBack && b > f;
-    bool handOver = false;
-    if (back) {
-      const Layer& lb = L[b];
-      const int before = wb - lb.change();
-      if (c.beforeWalk(lb.depth)) {  // passed the near plane: every layer of the walk counted
-        if (!crossed && c.capStart(wb)) return it;
-        if (!(mark >= 0 && markMaybe)) return it;
-        handOver = true;
-      } else {
-        if (!c.pastEnd(lb.depth)) {
-          const auto flip = c.flipOf(lb, before);
-          if (flip != PixelCtx::Flip::No) {
-            mark = b;
-            markMaybe = flip == PixelCtx::Flip::Maybe;
-            markW = before;
-          }
-        }
-        wb = before;
-      }
-    }
-    if (!handOver && r == Stay) {
-      if (back) b = b - f <= 1 ? f : b - 1;
+    wf += lf.change();
+    const bool back = b > f;
+    if (back && c.beforeWalk(L[b].depth)) return it;  // every layer of the walk counted
+    if (b < 0) {
+      if (f + 1 == n) return it;
+      ++f;
       continue;
     }
-    if (!handOver) {
-      k = 0;
-      if (b == kNoBack) {
-        if (f + 1 == n) return it;  // ran out of layers
-        ++f;
-        continue;
-      }
-      if (!back || b - f <= 1) {  // the ends met
-        if (!crossed && c.capStart(wf)) return it;
-        if (!(mark >= 0 && markMaybe)) return it;
-        handOver = true;
-      } else {
-        ++f;
-        --b;
-        continue;
-      }
-    }
-    // The front walk takes over at the undecided layer, to the end.
-    handedOver = true;
-    f = mark;
-    wf = markW;
-    b = kNoBack;
-    k = 0;
-    crossed = true;
+    if (!back || b - f <= 1) return it;  // the ends met
+    ++f;
+    --b;
   }
+  (void)total;
 }
 
 }  // namespace
@@ -180,27 +98,30 @@ std::vector<TrimPeelPixel> trimPeelReference(const ReferenceFrame& ref, const Tr
         r.pick = kTrimPickCap;
         found = true;
       }
-      for (; i < n && !found; ++i) {
+      // Layer by layer: the fragments at one depth are one crossing, shown by the first.
+      for (; i < n && !found;) {
         if (c.pastEnd(f[i][0])) break;
-        const int after = w + ((f[i][3] & 1u) ? 1 : -1);
+        uint32_t j = i;
+        int after = w;
+        for (; j < n && f[j][0] == f[i][0]; ++j) after += (f[j][3] & 1u) ? 1 : -1;
         if (s.walk == TrimWalk::Classify || c.inside(after) != c.inside(w)) {
           r.pick = f[i][2];
           found = true;
         }
         w = after;
+        i = j;
       }
       if (!found && c.capEnd(w)) r.pick = kTrimPickCap;
       // The layer profile and the two peeling variants' iterations.
       layers.clear();
       for (uint32_t k = 0; k < n; ++k) {
-        if (layers.empty() || layers.back().depth != f[k][0]) layers.push_back({f[k][0], {}});
-        layers.back().frags.push_back({f[k][2], (f[k][3] & 1u) ? 1 : -1});
+        if (layers.empty() || layers.back().depth != f[k][0]) layers.push_back({f[k][0]});
+        ((f[k][3] & 1u) ? layers.back().front : layers.back().back)++;
       }
       r.layers = static_cast<uint32_t>(layers.size());
       if (layers.empty()) continue;
-      bool unused = false;
-      r.f2bIterations = walkIterations(c, layers, total, false, r.f2bFragmentSteps, unused);
-      r.dualIterations = walkIterations(c, layers, total, true, r.dualFragmentSteps, r.dualHandOver);
+      r.f2bIterations = walkIterations(c, layers, total, false);
+      r.dualIterations = walkIterations(c, layers, total, true);
     }
   return out;
 }

@@ -4,16 +4,17 @@
 // peeling variants need. The trim answer is the one of passes/trim/trim_reference.h (the
 // tests check both agree); the classification-only answer (trim_2pass) is only here.
 //
-// Per pixel, walking the sorted list (depth, primitive id) with the point index w (front
-// facing +1, back facing -1, sect. 2.1):
+// Per pixel, walking the sorted list layer by layer (a layer: the fragments at one depth,
+// one crossing: classified behind all of them, shown by the first, the smallest primitive
+// id) with the point index w (front facing +1, back facing -1, sect. 2.1):
 //   near plane at zc: the fragments at depths <= zc are only counted (Alg. 8.9 with
 //     p.depth = zc); capping shows the cap where w there is interior (and zc in [0, 1]);
-//   far plane: the walk ends at the first fragment at or behind zc; capping shows the cap
+//   far plane: the walk ends at the first layer at or behind zc; capping shows the cap
 //     where it ends inside;
-//   Trim (Table 8.3): the first fragment of the walk whose two sides classify differently;
-//   Classify (Table 8.2, trim_2pass): the first fragment of the walk (clipping + capping of
-//     the classified solid: no walk to a boundary, so it equals Trim only where that
-//     fragment is a boundary).
+//   Trim (Table 8.3): the first layer of the walk whose two sides classify differently;
+//   Classify (Table 8.2, trim_2pass): the first layer of the walk (clipping + capping of
+//     the classified solid: no walk to a boundary, so it equals Trim only where that layer
+//     is a boundary).
 // Flags: kTrimFlagOpen where the pixel's whole count is not 0 (open surface, lost fragments).
 #pragma once
 

@@ -5,12 +5,9 @@
 //
 // A "layer" is one distinct depth of the pixel. Every fragment of a layer is counted (front
 // facing +1, back facing -1: the point index, sect. 2.1), coplanar ones included, so the
-// point index behind a layer is exact whatever arrives first. Where the walk looks for the
-// boundary it takes a layer's fragments in the reference order (primitive id): the smallest
-// id and its facing come with the count (atomicMin on id << 1 | facing); when they cannot
-// decide the layer (a coplanar front + back pair that may or may not flip the class), the
-// pixel stays on the layer and takes its next fragment per iteration, as F2B-2P takes a
-// coplanar layer's identifiers (Alg. 6.3).
+// point index behind a layer is exact whatever arrives first; the layer is one crossing
+// (the gaps between coplanar fragments have no extent) and is shown by its smallest
+// primitive id (atomicMin on id << 1 | facing).
 #ifndef STRATA_TRIM_PEEL_STATE_GLSL
 #define STRATA_TRIM_PEEL_STATE_GLSL
 #include "peel_state.glsl"
@@ -30,8 +27,8 @@ const uint kClipNear = 1u, kClipFar = 2u;
 const uint T_F = 0u, T_B = 1u;           // front / back layer being counted (B = kNone: no back end)
 const uint T_WF = 2u, T_WB = 3u;         // w in front of F's fragments still to walk; w behind B (int bits)
 const uint T_NEXTF = 6u, T_NEXTB = 7u;   // next layer strictly between F and B (atomicMin / Max)
-const uint T_FF = 8u, T_FB = 9u;         // front- / back-facing fragments at F (with id > T_SUBID)
-const uint T_FKEY = 10u;                 // smallest id << 1 | front-facing at F (with id > T_SUBID)
+const uint T_FF = 8u, T_FB = 9u;         // front- / back-facing fragments at F
+const uint T_FKEY = 10u;                 // smallest id << 1 | front-facing at F
 const uint T_BF = 11u, T_BB = 12u;       // the same at B
 const uint T_BKEY = 13u;
 const uint T_TF = 14u, T_TB = 15u;       // front / back-facing fragments of the whole pixel
@@ -39,10 +36,8 @@ const uint T_CLIP = 16u;                 // the plane's depth zc at the pixel (f
 const uint T_DONE = 17u;                 // 1: the pixel has its answer
 const uint T_PICK = 18u, T_PICKZ = 19u;  // the answer: primitive id (or kTrimPickCap / None), depth
 const uint T_CROSSED = 20u;              // the front walk has started (the near cap decision is made)
-const uint T_CAND = 21u, T_CANDZ = 22u;  // DUAL: the nearest layer the back end found that may hold
-const uint T_CANDW = 23u;                //   the boundary: its id (0: none; kNone: undecided), depth, w in front
+const uint T_CAND = 21u, T_CANDZ = 22u;  // DUAL: the nearest boundary the back end found (id, 0: none), depth
 const uint T_COLOR = 24u;                // RGBA8 of the shown fragment (shade pass)
-const uint T_SUBID = 25u;                // walking F fragment by fragment: the ids up to this one are done
 const uint T_WFAR = 26u, T_WFARSET = 27u;  // DUAL, far plane: w in front of the plane, from the back end
 const uint kTrimStateWords = 28u;
 
@@ -69,14 +64,6 @@ bool inside(int w) { return staticRuleInside(w, kTrimRule); }
 // where the walk reaches the plane still inside.
 bool capAtStart(uint p, int w) { return kTrimCap != 0u && kTrimClip == kClipNear && planeOnRay(p) && inside(w); }
 bool capAtEnd(uint p, int w) { return kTrimCap != 0u && kTrimClip == kClipFar && planeOnRay(p) && inside(w); }
-// True when inside(w) is `v` for every w in [lo, hi] (then no order of a layer's fragments
-// can change the classification; long ranges are answered false, which is only slower).
-bool constantOn(int lo, int hi, bool v) {
-  if (hi - lo > 4096) return false;
-  for (int w = lo; w <= hi; ++w)
-    if (inside(w) != v) return false;
-  return true;
-}
 uint keyOf(uint id, bool front) { return (id << 1) | (front ? 1u : 0u); }
 
 void trimFinish(uint p, uint pick, uint z) {

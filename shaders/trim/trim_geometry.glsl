@@ -29,10 +29,8 @@ void main() {
   uint F = TSTATE(p, T_F);
   if (F == kNone) return;
   if (z == F) {
-    if (id > TSTATE(p, T_SUBID)) {  // the fragments of F not walked yet (all of them, but in a sub-walk)
-      atomicAdd(TSTATE(p, front ? T_FF : T_FB), 1u);
-      atomicMin(TSTATE(p, T_FKEY), keyOf(id, front));
-    }
+    atomicAdd(TSTATE(p, front ? T_FF : T_FB), 1u);
+    atomicMin(TSTATE(p, T_FKEY), keyOf(id, front));
     return;
   }
 #if defined(DUAL)

@@ -2,12 +2,13 @@
 // The per-pixel steps of the trim variants (passes/peel: trim_f2b, trim_dual, trim_2pass;
 // thesis 8.1.2), one STEP_* define each, dispatched by the peeling node after each pass.
 //
-// What a pixel computes (the CPU reference: passes/peel/trim_peel.h):
-//   trim (Table 8.3): walking the fragments in the reference order (depth, primitive id),
-//     those at or in front of a near plane only counted (Alg. 8.9 with p.depth = zc), up to
-//     a far plane: the first fragment whose two sides classify differently under the static
-//     rule; with capping, the plane where its point is interior (near: w at the plane; far:
-//     the walk reaches it inside);
+// What a pixel computes (the CPU reference: passes/trim/trim_reference.h; classification
+// only: passes/peel/trim_peel.h):
+//   trim (Table 8.3): walking the layers front to back (a layer: the fragments at one depth,
+//     one crossing), those at or in front of a near plane only counted (Alg. 8.9 with
+//     p.depth = zc), up to a far plane: the first layer whose two sides classify differently
+//     under the static rule, shown by its smallest primitive id; with capping, the plane
+//     where its point is interior (near: w at the plane; far: the walk reaches it inside);
 //   classification only (Table 8.2, and trim_2pass always): the same cap, else the nearest
 //     fragment of the walk (clipping + capping of the classified solid, no walk to a
 //     boundary).
@@ -17,7 +18,7 @@ layout(local_size_x = 64) in;
 layout(push_constant) uniform Params { uint width, height, iteration, maxIterations; } params;
 
 // The front walk at layer F (w = T_WF in front of F's fragments not walked yet).
-const uint kAdvance = 0u, kStay = 1u, kDone = 2u;
+const uint kAdvance = 0u, kDone = 2u;
 uint frontLayer(uint p, uint F) {
   int w = tInt(p, T_WF);
   int nf = int(TSTATE(p, T_FF)), nb = int(TSTATE(p, T_FB));
@@ -36,21 +37,15 @@ uint frontLayer(uint p, uint F) {
       return kDone;
     }
   }
-  uint key = TSTATE(p, T_FKEY), id = key >> 1;
-  int s = (key & 1u) != 0u ? 1 : -1;
-  // The layer's next fragment in the reference order: the boundary if it flips the class.
-  if (kTrimClassify != 0u || inside(w + s) != inside(w)) {
-    trimFinish(p, id, F);
+  // A layer is one crossing (its fragments share the depth: the gaps between them have no
+  // extent): classified behind all of them, shown by its first fragment in the reference
+  // order, the smallest primitive id.
+  if (kTrimClassify != 0u || inside(w) != inside(w + nf - nb)) {
+    trimFinish(p, TSTATE(p, T_FKEY) >> 1, F);
     return kDone;
   }
-  int w1 = w + s, rf = nf - (s > 0 ? 1 : 0), rb = nb - (s < 0 ? 1 : 0);
-  if (rf + rb == 0 || constantOn(w1 - rb, w1 + rf, inside(w))) {  // no order of the rest flips it
-    TSTATE(p, T_WF) = uint(w1 + rf - rb);
-    return kAdvance;
-  }
-  TSTATE(p, T_WF) = uint(w1);  // walk the layer on, one fragment per iteration
-  TSTATE(p, T_SUBID) = id;
-  return kStay;
+  TSTATE(p, T_WF) = uint(w + nf - nb);
+  return kAdvance;
 }
 
 // The walk ran out of layers: the cap where the plane's point is interior (near plane, never
@@ -61,45 +56,27 @@ void finishWalk(uint p, int w) {
 }
 
 // DUAL: every layer of the walk has been counted (the ends met, or the back end passed the
-// near plane) and the front walk found no boundary: the nearest layer the back end marked.
-// Returns true when the front walk must take over at that layer (its order decides).
-bool finishFromBack(uint p, int wStart, int wEnd) {
+// near plane) and the front walk found no boundary: the nearest boundary the back end found.
+void finishFromBack(uint p, int wStart, int wEnd) {
   if (TSTATE(p, T_CROSSED) == 0u && capAtStart(p, wStart)) {
     trimFinish(p, kTrimPickCap, 0u);
-    return false;
+    return;
   }
   uint cand = TSTATE(p, T_CAND);
-  if (cand == kNone) {  // undecided coplanar layer: the front walk goes on from it, to the end
-    TSTATE(p, T_F) = TSTATE(p, T_CANDZ);
-    TSTATE(p, T_WF) = TSTATE(p, T_CANDW);
-    TSTATE(p, T_B) = kNone;
-    TSTATE(p, T_SUBID) = 0u;
-    TSTATE(p, T_CROSSED) = 1u;
-    return true;
-  }
   if (cand != 0u) trimFinish(p, cand, TSTATE(p, T_CANDZ));
   else trimFinish(p, capAtEnd(p, wEnd) ? kTrimPickCap : kTrimPickNone, 0u);
-  return false;
 }
 
 // DUAL's back end at layer B (w behind it = T_WB, exact: the pixel's whole count minus the
-// layers behind): marks B when its fragments, in the reference order, may flip the class.
-// Returns true when the back end has passed the near plane.
+// layers behind): keeps B when its two sides classify differently (the nearest such layer
+// so far). Returns true when the back end has passed the near plane.
 bool backLayer(uint p, uint B) {
   int wb = tInt(p, T_WB), before = wb - (int(TSTATE(p, T_BF)) - int(TSTATE(p, T_BB)));
   if (beforeWalk(p, B)) return true;
   if (!pastWalkEnd(p, B)) {
-    uint key = TSTATE(p, T_BKEY), id = key >> 1;
-    int s = (key & 1u) != 0u ? 1 : -1;
-    int rf = int(TSTATE(p, T_BF)) - (s > 0 ? 1 : 0), rb = int(TSTATE(p, T_BB)) - (s < 0 ? 1 : 0);
-    uint mark = 0u;
-    if (kTrimClassify != 0u || inside(before + s) != inside(before)) mark = id;  // certain: its first fragment
-    else if (!(rf + rb == 0 || constantOn(before + s - rb, before + s + rf, inside(before))))
-      mark = kNone;  // may flip, depending on the order
-    if (mark != 0u) {
-      TSTATE(p, T_CAND) = mark;
+    if (kTrimClassify != 0u || inside(before) != inside(wb)) {
+      TSTATE(p, T_CAND) = TSTATE(p, T_BKEY) >> 1;
       TSTATE(p, T_CANDZ) = B;
-      TSTATE(p, T_CANDW) = uint(before);
     }
     if (kTrimClip == kClipFar && TSTATE(p, T_WFARSET) == 0u) {  // w in front of the far plane
       TSTATE(p, T_WFARSET) = 1u;
@@ -151,12 +128,8 @@ void main() {
     if (r != kDone && back && backLayer(p, B)) {
       // The back end passed the near plane: every layer of the walk is counted, and w
       // behind B is w(zc).
-      more = finishFromBack(p, tInt(p, T_WB), 0);
-    } else if (r == kStay) {
-      more = true;  // F is walked on; the back end moves inwards or rests at F
-      if (back) TSTATE(p, T_B) = TSTATE(p, T_NEXTF) == kNone ? F : TSTATE(p, T_NEXTB);
+      finishFromBack(p, tInt(p, T_WB), 0);
     } else if (r == kAdvance) {
-      TSTATE(p, T_SUBID) = 0u;
       uint nextF = TSTATE(p, T_NEXTF);
       if (B == kNone) {
         if (nextF == kNone) finishWalk(p, tInt(p, T_WF));
@@ -166,7 +139,7 @@ void main() {
         }
       } else if (nextF == kNone) {  // the two ends met
         int wf = tInt(p, T_WF);
-        more = finishFromBack(p, wf, TSTATE(p, T_WFARSET) != 0u ? tInt(p, T_WFAR) : wf);
+        finishFromBack(p, wf, TSTATE(p, T_WFARSET) != 0u ? tInt(p, T_WFAR) : wf);
       } else {
         TSTATE(p, T_F) = nextF;
         TSTATE(p, T_B) = TSTATE(p, T_NEXTB);  // = nextF: one layer left, the back end rests

@@ -196,7 +196,6 @@ TEST_F(TrimPeel, EveryVariantPicksExactlyWhatTheReferenceDoesInShuffledOrder) {
 }
 
 TEST_F(TrimPeel, PassesRunFollowTheLayerProfile) {
-  uint64_t fragmentSteps = 0, handOvers = 0;
   for (const Scene& base : trimScenes()) {
     const Scene scene = shuffledTriangles(base, 11);
     passes::SceneGpu sg(ctx(), scene, kW, kH);
@@ -207,18 +206,14 @@ TEST_F(TrimPeel, PassesRunFollowTheLayerProfile) {
       const TrimRun dual = runTrim(ctx(), sg, ref, "trim_dual", o);
       uint32_t front = 0, two = 0, layers = 0;
       for (const auto& p : f2b.want) {
-        fragmentSteps += p.f2bFragmentSteps;
-        handOvers += p.dualHandOver;
-        // DUAL: a front and a back layer per iteration, so never more than ceil(L / 2)
-        // iterations, plus those walking a coplanar layer fragment by fragment.
-        if (!p.dualHandOver) EXPECT_LE(p.dualIterations, (p.layers + 1) / 2 + p.dualFragmentSteps);
+        // DUAL: a front and a back layer per iteration, so never more than ceil(L / 2).
+        EXPECT_LE(p.dualIterations, (p.layers + 1) / 2);
         front = std::max(front, p.f2bIterations);
         two = std::max(two, p.dualIterations);
         layers = std::max(layers, p.layers);
       }
       const std::string what = base.name + " clip=" + std::to_string(clip);
-      // One iteration per layer (and per further fragment of a coplanar layer walked one by
-      // one) up to the deepest pixel's answer.
+      // One iteration per layer (DUAL: per two) up to the deepest pixel's answer.
       EXPECT_EQ(f2b.result.layersPeeled, front) << what;
       EXPECT_EQ(dual.result.layersPeeled, two) << what;
       if (ctx().features().conditionalRendering) {
@@ -229,9 +224,6 @@ TEST_F(TrimPeel, PassesRunFollowTheLayerProfile) {
     const TrimRun twoPass = runTrim(ctx(), sg, ref, "trim_2pass", options(TrimRule::Parity, 1, true));
     EXPECT_EQ(twoPass.result.geometryPassesRun, 3u) << base.name << ": Alg. 8.9, 8.10 and the shade pass";
   }
-  // The coplanar layers were walked fragment by fragment somewhere, and DUAL handed over.
-  EXPECT_GT(fragmentSteps, 0u);
-  EXPECT_GT(handOvers, 0u);
 }
 
 TEST_F(TrimPeel, TheBoundOnPassesIsReportedAndTheStoppedPixelsFlagged) {

@@ -17,7 +17,6 @@
 #include "charts.h"
 #include "common/fragment_capture.h"
 #include "core/error.h"
-#include "trim/trim_setup.h"
 
 namespace {
 
@@ -31,8 +30,14 @@ struct Args {
   std::string json, pngDir, dotDir, device, csv, chartsDir, sweep;
   bool validation = false, list = false, accuracy = true;
   strata::passes::MethodParams params;
-  bool trimRuleGiven = false, clipGiven = false, capGiven = false;  // --effect trim:RULE, --clip, --cap
+  // Trim / CSG / collide (thesis ch. 8): the rule of --effect trim:RULE, --clip, --cap, --ghost.
+  std::optional<strata::TrimRule> trimRule;
+  std::optional<strata::ClipPlane> clip;
+  bool cap = false;
+  float ghost = 0.0f;
 };
+
+bool isTrimEffect(const std::string& e) { return e == "trim" || e == "csg" || e == "collide"; }
 
 void usage() {
   std::printf(
@@ -69,15 +74,14 @@ void usage() {
       "  --effect E                 what the fragment methods resolve to: oit (default), layer:N (the\n"
       "                             N-th nearest layer), heat:N (depth complexity, red at N), coplanar\n"
       "                             (per-pixel coplanar fragment count, thesis Fig. 6.9 palette),\n"
-      "                             trim[:parity|positive|border] (trim_f2b, trim_dual, trim_2pass: the\n"
-      "                             self-trimmed surface; default rule: the scene's)\n"
-      "  --clip px,py,pz,nx,ny,nz   trim: clipping plane (point, normal; the side the normal points into\n"
-      "                             is cut away); default: the scene's \"clip\"\n"
-      "  --cap                      trim: capping (the plane drawn where its point is interior)\n"
-      "  --trim-classify            trim_f2b, trim_dual: classification only (Table 8.2): the cap or the\n"
-      "                             nearest fragment behind the plane, no walk to the boundary\n"
-      "  --sweep clip[:t1,t2,..]    trim: the clipping plane moved along its normal across the scene's\n"
-      "                             bounds, t in [0, 1] (default 0.1,0.3,0.5,0.7,0.9)\n");
+      "                             trim[:parity|positive|border] (self-trimming, thesis 8.1.2; the rule\n"
+      "                             overrides the scene's), csg (the scene's CSG expression), collide\n"
+      "                             (interference of the objects' interiors): accuracy against the CPU\n"
+      "                             trim reference (exact pick per pixel)\n"
+      "  --clip PX,PY,PZ,NX,NY,NZ    trim effects: clip by the plane through P with normal N (the side N\n"
+      "                             points into is cut), replacing the scene's \"clip\"\n"
+      "  --cap                       trim effects: cap the clipped solid (with --clip or the scene's plane)\n"
+      "  --ghost A                   trim, csg: draw the trimmed surface in front with opacity A\n");
 }
 
 uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, uint32_t hi) {
@@ -155,42 +159,40 @@ Args parseArgs(int argc, char** argv) {
       a.list = true;
     else if (o == "--sweep")
       a.sweep = value(i);
-    else if (o == "--clip") {
-      const std::string v = value(i);
-      std::stringstream ss(v);
-      std::vector<float> f;
-      for (std::string t; std::getline(ss, t, ',');) {
-        char* end = nullptr;
-        const double d = std::strtod(t.c_str(), &end);
-        if (t.empty() || *end || !std::isfinite(d)) throw InputError("--clip", "expected six numbers, got '" + v + "'");
-        f.push_back(static_cast<float>(d));
-      }
-      if (f.size() != 6) throw InputError("--clip", "expected px,py,pz,nx,ny,nz, got '" + v + "'");
-      a.params.trimPlane.point = glm::vec3(f[0], f[1], f[2]);
-      a.params.trimPlane.normal = glm::vec3(f[3], f[4], f[5]);
-      if (a.params.trimPlane.normal == glm::vec3(0.0f)) throw InputError("--clip", "the plane's normal is zero");
-      a.params.trimClip = a.clipGiven = true;
-    } else if (o == "--cap")
-      a.capGiven = true;
-    else if (o == "--trim-classify")
-      a.params.trimClassifyOnly = true;
-    else if (o == "--effect" && i + 1 < argc && std::string(argv[i + 1]).rfind("trim", 0) == 0 &&
-             (std::string(argv[i + 1]).size() == 4 || argv[i + 1][4] == ':')) {
-      const std::string v = value(i);
-      a.params.effect = "trim";
-      if (v.size() > 5) {
-        a.params.trimRule = strata::trimRuleFromName(v.substr(5), "--effect");
-        a.trimRuleGiven = true;
-      }
-    } else if (o == "--effect") {
+    else if (o == "--effect") {
       const std::string v = value(i);
       const size_t colon = v.find(':');
       a.params.effect = v.substr(0, colon);
-      if (colon != std::string::npos)
+      if (a.params.effect == "trim" && colon != std::string::npos)
+        a.trimRule = strata::trimRuleFromName(v.substr(colon + 1), "--effect");
+      else if (colon != std::string::npos && isTrimEffect(a.params.effect))
+        throw InputError("--effect", a.params.effect + " takes no ':' parameter (the rules are the scene's)");
+      else if (colon != std::string::npos)
         a.params.layer = parseCount("--effect", v.substr(colon + 1), 0, 1u << 20);
       else if (a.params.effect == "heat")
         a.params.layer = 16;
       strata::passes::effectFromName(a.params.effect);  // unknown names fail early
+    } else if (o == "--clip") {
+      const std::string v = value(i);
+      std::stringstream ss(v);
+      std::vector<float> f;
+      for (std::string x; std::getline(ss, x, ',');) {
+        char* end = nullptr;
+        const float y = std::strtof(x.c_str(), &end);
+        if (x.empty() || *end || !std::isfinite(y)) throw InputError("--clip", "expected six numbers, got '" + v + "'");
+        f.push_back(y);
+      }
+      if (f.size() != 6) throw InputError("--clip", "expected PX,PY,PZ,NX,NY,NZ (six numbers), got '" + v + "'");
+      a.clip = strata::ClipPlane{{f[0], f[1], f[2]}, {f[3], f[4], f[5]}, false};
+      if (a.clip->normal == glm::vec3(0.0f)) throw InputError("--clip", "the clip plane's normal is zero");
+    } else if (o == "--cap")
+      a.cap = true;
+    else if (o == "--ghost") {
+      const std::string v = value(i);
+      char* end = nullptr;
+      a.ghost = std::strtof(v.c_str(), &end);
+      if (v.empty() || *end || !(a.ghost >= 0.0f && a.ghost <= 1.0f))
+        throw InputError("--ghost", "expected an opacity in [0, 1], got '" + v + "'");
     } else if (o == "--csv")
       a.csv = value(i);
     else if (o == "--charts")
@@ -198,6 +200,8 @@ Args parseArgs(int argc, char** argv) {
     else
       throw InputError(o, "unknown option (see --help)");
   }
+  if ((a.clip || a.cap || a.ghost > 0.0f) && !isTrimEffect(a.params.effect))
+    throw InputError(a.clip ? "--clip" : a.cap ? "--cap" : "--ghost", "needs --effect trim, csg or collide");
   return a;
 }
 
@@ -285,42 +289,9 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     std::printf("%-14s %-22s %12s %22s %12s\n", "method", "pass", "GPU ms", "(min..max)", "bytes held");
     std::printf("%s\n", std::string(86, '-').c_str());
   }
-  // Trim: the methods without a trim node of their own (the captures) run the trim effect
-  // of passes/trim through Method::buildTrim, against its CPU reference.
-  std::unique_ptr<strata::passes::SceneGpu> trimScene;
-  std::unique_ptr<strata::passes::TrimReference> trimCpu;
-  strata::passes::TrimSetup trimSetup;
-  if (bo.params.effect == "trim") {
-    trimScene = std::make_unique<strata::passes::SceneGpu>(ctx, scene, bo.width, bo.height);
-    std::optional<strata::ClipPlane> plane;
-    if (bo.params.trimClip) plane = bo.params.trimPlane;
-    else plane = strata::ClipPlane{glm::vec3(0.0f), glm::vec3(0.0f), false};  // normal 0: no clipping
-    trimSetup = strata::passes::trimSetupFor(scene, *trimScene, strata::TrimMode::Trim, bo.params.trimRule, plane);
-    if (ref) trimCpu = std::make_unique<strata::passes::TrimReference>(
-                 strata::passes::trimReferenceOf(*ref, trimSetup, trimScene->background()));
-  }
   for (const std::string& m : a.methods) {
     try {
-      if (trimScene && m.rfind("trim_", 0) != 0) {
-        const strata::tools::TrimRun t = strata::tools::runTrimOn(ctx, *trimScene, m, bo, trimSetup, trimCpu.get());
-        MethodResult r;
-        r.method = m;
-        r.supported = t.supported;
-        if (!t.supported) r.skipReason = "no trim variant";
-        r.passes = t.passes;
-        r.totalGpuMs = t.totalGpuMs;
-        r.bytesHeld = t.bytesHeld;
-        r.frame = t.frame;
-        r.geometryPassesRun = t.geometryPassesRun;
-        r.trim.computed = trimCpu != nullptr;
-        r.trim.pixels = t.accuracy.pixels;
-        r.trim.exactPixels = t.accuracy.exactPixels;
-        r.trim.openPixels = t.accuracy.openPixels;
-        r.trim.unresolvedPixels = t.accuracy.flaggedPixels;  // overflow / unresolved: the method said so
-        c.results.push_back(r);
-      } else {
-        c.results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
-      }
+      c.results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
     } catch (const strata::DeviceLimitError& e) {
       // A method that cannot fit on this device says so; the others still run.
       MethodResult skipped;
@@ -373,16 +344,12 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     }
   }
   if (!ref || quiet) return c;
-  bool anyLists = false;
-  for (const auto& r : c.results) anyLists = anyLists || (r.supported && !r.trim.computed);
-  if (anyLists) {
-    std::printf("\naccuracy against the exact reference (%llu fragments):\n",
-                static_cast<unsigned long long>(ref->total()));
-    std::printf("%-14s %8s %10s %10s %11s %8s %9s %10s %12s %12s\n", "method", "Rh", "exact px", "geom ovf",
-                "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
-  }
+  std::printf("\naccuracy against the exact reference (%llu fragments):\n",
+              static_cast<unsigned long long>(ref->total()));
+  std::printf("%-14s %8s %10s %10s %11s %8s %9s %10s %12s %12s\n", "method", "Rh", "exact px", "geom ovf",
+              "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
   for (const auto& r : c.results) {
-    if (!r.supported || r.trim.computed) continue;  // trim variants: their own table below
+    if (!r.supported) continue;
     const auto& acc = r.accuracy;
     char psnr[32];
     if (std::isinf(acc.transparencyError.psnr))
@@ -405,24 +372,6 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
                 static_cast<unsigned long long>(acc.resolveOverflow), oit ? maxDiff : "-", oit ? rmse : "-",
                 oit ? psnr : "-", humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
   }
-  // Trim variants: the picked primitive per pixel against the CPU trim reference.
-  bool anyTrim = false;
-  for (const auto& r : c.results) anyTrim = anyTrim || (r.supported && r.trim.computed);
-  if (anyTrim) {
-    std::printf("\ntrim (%s%s%s) against the CPU reference:\n", strata::trimRuleName(bo.params.trimRule),
-                bo.params.trimClip ? (bo.params.trimPlane.cap ? ", clip + cap" : ", clip") : "",
-                bo.params.trimClassifyOnly ? ", classification only" : "");
-    std::printf("%-14s %8s %10s %12s %10s %12s %16s\n", "method", "passes", "iterations", "exact picks", "open px",
-                "flagged", "not the trim px");
-    for (const auto& r : c.results) {
-      if (!r.supported || !r.trim.computed) continue;
-      std::printf("%-14s %8u %10u %11.2f%% %10llu %12llu %16llu\n", r.method.c_str(), r.geometryPassesRun,
-                  r.layersPeeled, 100.0 * double(r.trim.exactPixels) / double(std::max<uint64_t>(r.trim.pixels, 1)),
-                  static_cast<unsigned long long>(r.trim.openPixels),
-                  static_cast<unsigned long long>(r.trim.unresolvedPixels),
-                  static_cast<unsigned long long>(r.trim.differsFromTrim));
-    }
-  }
   // Time ratios within this run (lavapipe times are CPU times: only ratios compare).
   const MethodResult *base = nullptr, *zb = nullptr;
   for (const auto& r : c.results) {
@@ -442,6 +391,142 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
   return c;
 }
 
+// Trim / CSG / collide: every method with a trim variant against the CPU trim reference.
+Configuration runTrimConfiguration(strata::gpu::Context& ctx, const strata::Scene& scene, const Args& a,
+                                   const strata::tools::BenchOptions& bo) {
+  using namespace strata;
+  Configuration c;
+  const TrimMode mode = a.params.effect == "trim"  ? TrimMode::Trim
+                        : a.params.effect == "csg" ? TrimMode::Csg
+                                                   : TrimMode::Collide;
+  passes::SceneGpu sg(ctx, scene, bo.width, bo.height);
+  std::optional<ClipPlane> clip = a.clip ? a.clip : scene.clip;
+  if (clip && a.cap) clip->cap = true;
+  if (a.cap && !clip) throw InputError("--cap", "needs a clip plane (--clip or the scene's \"clip\")");
+  const passes::TrimSetup setup = passes::trimSetupFor(scene, sg, mode, a.trimRule, clip, a.ghost);
+  std::unique_ptr<passes::ReferenceFrame> ref;
+  std::unique_ptr<passes::TrimReference> cpu;
+  if (a.accuracy) {
+    ref = std::make_unique<passes::ReferenceFrame>(passes::captureReference(ctx, sg));
+    cpu = std::make_unique<passes::TrimReference>(passes::trimReferenceOf(*ref, setup, sg.background()));
+    c.reference = {{"fragments", ref->total()},
+                   {"max_per_pixel", ref->maxPerPixel},
+                   {"trim",
+                    {{"shown_pixels", cpu->shownPixels},
+                     {"cap_pixels", cpu->capPixels},
+                     {"open_pixels", cpu->openPixels},
+                     {"colliding_pixels", cpu->collidingPixels}}}};
+    std::string rules;
+    for (TrimRule r : setup.program.operandRule) rules += std::string(rules.empty() ? "" : ",") + trimRuleName(r);
+    std::printf("reference: %llu fragments, max %u per pixel\n", static_cast<unsigned long long>(ref->total()),
+                ref->maxPerPixel);
+    std::printf("%s (rules %s%s): %llu pixels show a surface, %llu the cap, %llu open (w != 0 at the far end)",
+                a.params.effect.c_str(), rules.c_str(),
+                setup.clip.mode == ClipDepth::Mode::None ? ""
+                : setup.clip.cap                         ? ", capped"
+                                                         : ", clipped",
+                static_cast<unsigned long long>(cpu->shownPixels), static_cast<unsigned long long>(cpu->capPixels),
+                static_cast<unsigned long long>(cpu->openPixels));
+    if (mode == TrimMode::Collide) {
+      std::printf(", %llu colliding; pairs:", static_cast<unsigned long long>(cpu->collidingPixels));
+      nlohmann::json pairs = nlohmann::json::array();
+      for (const auto& [x, y] : cpu->collidingPairs) {
+        std::printf(" %s-%s", scene.objects[x].name.c_str(), scene.objects[y].name.c_str());
+        pairs.push_back({scene.objects[x].name, scene.objects[y].name});
+      }
+      if (cpu->collidingPairs.empty()) std::printf(" none");
+      c.reference["trim"]["colliding_pairs"] = pairs;
+    }
+    std::printf("\n\n");
+    if (!a.pngDir.empty())
+      writePng((std::filesystem::path(a.pngDir) / (scene.name + "_" + a.params.effect + "_reference.png")).string(),
+               cpu->image);
+  }
+  std::printf("%-14s %10s %22s %12s %8s %9s %9s %8s %8s %9s %8s\n", "method", "GPU ms", "(min..max)", "bytes held",
+              "passes", "exact px", "flagged", "wrong", "open", "collide", "geom ovf");
+  std::printf("%s\n", std::string(126, '-').c_str());
+  std::vector<std::pair<std::string, double>> times;
+  for (const std::string& m : a.methods) {
+    nlohmann::json j{{"method", m}, {"effect", a.params.effect}};
+    tools::TrimRun r;
+    try {
+      const std::string why = passes::unsupportedReason(passes::findMethod(m), ctx.features(), bo.params);
+      if (!why.empty()) {
+        std::printf("%-14s skipped: %s\n", m.c_str(), why.c_str());
+        j["supported"] = false;
+        j["skip_reason"] = why;
+        c.methods.push_back(j);
+        continue;
+      }
+      r = tools::runTrimOn(ctx, sg, m, bo, setup, cpu.get());
+    } catch (const DeviceLimitError& e) {
+      std::printf("%-14s skipped: does not fit: %s\n", m.c_str(), e.what());
+      j["supported"] = false;
+      j["skip_reason"] = std::string("does not fit: ") + e.what();
+      c.methods.push_back(j);
+      continue;
+    }
+    if (!r.supported) {
+      std::printf("%-14s skipped: no %s variant\n", m.c_str(), a.params.effect.c_str());
+      j["supported"] = false;
+      j["skip_reason"] = "no " + a.params.effect + " variant";
+      c.methods.push_back(j);
+      continue;
+    }
+    const tools::TrimAccuracy& acc = r.accuracy;
+    char range[64], exact[32], passes[16];
+    std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);
+    std::snprintf(exact, sizeof exact, "%.2f%%", cpu ? 100.0 * double(acc.exactPixels) / double(acc.pixels) : 0.0);
+    std::snprintf(passes, sizeof passes, "%u", r.geometryPassesRun);
+    std::printf("%-14s %10.3f %22s %12s %8s %9s %9llu %8s %8llu %9llu %8llu\n", m.c_str(), r.totalGpuMs.median, range,
+                humanBytes(r.bytesHeld).c_str(), r.geometryPassesRun ? passes : "-", cpu ? exact : "-",
+                static_cast<unsigned long long>(acc.flaggedPixels), cpu ? std::to_string(acc.wrongPixels).c_str() : "-",
+                static_cast<unsigned long long>(acc.openPixels), static_cast<unsigned long long>(acc.collidingPixels),
+                static_cast<unsigned long long>(acc.geometryOverflow));
+    times.emplace_back(m, r.totalGpuMs.median);
+    j["supported"] = true;
+    j["total_gpu_ms"] = {{"median", r.totalGpuMs.median}, {"min", r.totalGpuMs.min}, {"max", r.totalGpuMs.max}};
+    nlohmann::json ps = nlohmann::json::array();
+    for (const auto& p : r.passes) ps.push_back({{"pass", p.name}, {"gpu_ms", p.gpuMs.median}});
+    j["passes"] = ps;
+    j["bytes_held"] = r.bytesHeld;
+    if (r.geometryPassesRun) j["geometry_passes_run"] = r.geometryPassesRun;
+    j["trim_accuracy"] = {{"pixels", acc.pixels},
+                          {"exact_pixels", cpu ? nlohmann::json(acc.exactPixels) : nlohmann::json(nullptr)},
+                          {"flagged_pixels", acc.flaggedPixels},
+                          {"wrong_pixels", cpu ? nlohmann::json(acc.wrongPixels) : nlohmann::json(nullptr)},
+                          {"open_pixels", acc.openPixels},
+                          {"colliding_pixels", acc.collidingPixels},
+                          {"geometry_overflow", acc.geometryOverflow}};
+    if (!a.pngDir.empty()) {
+      std::filesystem::create_directories(a.pngDir);
+      const auto dir = std::filesystem::path(a.pngDir);
+      const std::string file = (dir / (scene.name + "_" + a.params.effect + "_" + m + ".png")).string();
+      writePng(file, r.frame);
+      j["png"] = file;
+      if (cpu) {
+        const std::string diff = (dir / (scene.name + "_" + a.params.effect + "_" + m + "_diff.png")).string();
+        writePng(diff, diffImage(r.frame, cpu->image));
+        j["diff_png"] = diff;
+      }
+    }
+    c.methods.push_back(j);
+  }
+  double base = 0;
+  for (const auto& [m, t] : times)
+    if (m == "ab_fixed") base = t;
+  if (base > 0) {
+    std::printf("\ntime ratios to ab_fixed (median total GPU ms, this run; thesis Table 8.3):\n");
+    for (const auto& [m, t] : times) std::printf("%-14s  x%.2f\n", m.c_str(), t / base);
+  }
+  if (cpu)
+    std::printf(
+        "\nexact px: the shown primitive id (and the open / collide flags and pairs the method could tell)\n"
+        "equals the CPU trim reference; flagged: the capture could not hold the pixel (drawn magenta);\n"
+        "wrong: unflagged pixels that differ (must be 0)\n");
+  return c;
+}
+
 struct SweepPoint {
   std::string label;
   uint32_t width, height, counters;
@@ -450,7 +535,6 @@ struct SweepPoint {
   uint32_t k = 0;                    // 0: as given
   std::string sceneKey, sceneValue;  // a built-in scene parameter to set (n, tess, order, front)
   int culling = -1;                  // peeling: -1 as given, 0 off, 1 on
-  float clipT = -1.0f;               // trim: the clip plane's position across the scene (< 0: as given)
 };
 
 std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic, bool peelstack) {
@@ -541,19 +625,6 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic, bool peelstac
         pts.push_back(p);
       }
     }
-  } else if (kind == "clip") {
-    // Table 8.2: the passes F2B and DUAL need depend on where the clipping plane lies.
-    if (a.params.effect != "trim") throw InputError("--sweep clip", "needs --effect trim");
-    if (values.empty()) values = {"0.1", "0.3", "0.5", "0.7", "0.9"};
-    for (const auto& v : values) {
-      char* end = nullptr;
-      const double t = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end || !(t >= 0 && t <= 1)) throw InputError("--sweep clip", "t must be in [0, 1], got '" + v + "'");
-      SweepPoint p = base;
-      p.clipT = static_cast<float>(t);
-      p.label = "clip=" + v;
-      pts.push_back(p);
-    }
   } else if (kind == "k") {
     // Thesis Fig. 7.5: the k-buffers as k grows (on the synthetic scene, n = 128).
     if (values.empty()) values = {"4", "8", "16", "32", "64"};
@@ -579,7 +650,7 @@ std::vector<SweepPoint> sweepPoints(const Args& a, bool synthetic, bool peelstac
     }
   } else {
     throw InputError("--sweep", "unknown sweep '" + kind +
-                                    "' (resolution, counters, density, zoom, k, n, tess, order, culling, coplanarity, clip)");
+                                    "' (resolution, counters, density, zoom, k, n, tess, order, culling, coplanarity)");
   }
   return pts;
 }
@@ -615,6 +686,7 @@ int run(int argc, char** argv) {
     return strata::builtinScene(key.empty() ? spec : withParam(spec, key, value), aspect);
   };
   const strata::Scene scene = loadSceneFor(a.width, a.height, "", "");
+  bool trimWrong = false;  // a trim variant showed an unflagged pixel unlike the CPU reference
   const char* threads = std::getenv("LP_NUM_THREADS");
   std::printf("vkbench: scene '%s' (%zu objects, %zu triangles), %ux%u, %u frames (+%u warm-up)\n", scene.name.c_str(),
               scene.objects.size(), scene.triangleCount(), a.width, a.height, a.frames, a.warmup);
@@ -628,18 +700,6 @@ int run(int argc, char** argv) {
   bo.frames = a.frames;
   bo.warmup = a.warmup;
   bo.params = a.params;
-  if (bo.params.effect == "trim") {
-    // Trim: the rule and the clip plane from the scene unless given on the command line.
-    if (!a.trimRuleGiven) bo.params.trimRule = scene.rule;
-    if (!a.clipGiven && scene.clip) {
-      bo.params.trimClip = true;
-      bo.params.trimPlane = *scene.clip;
-    }
-    if (a.capGiven) bo.params.trimPlane.cap = true;
-    if (a.capGiven && !bo.params.trimClip) throw InputError("--cap", "needs a clipping plane (--clip or the scene's)");
-  } else if (a.clipGiven || a.capGiven || a.params.trimClassifyOnly) {
-    throw InputError(a.clipGiven ? "--clip" : a.capGiven ? "--cap" : "--trim-classify", "needs --effect trim");
-  }
 
   nlohmann::json out{{"tool", "vkbench"},
                      {"device", ctx.deviceName()},
@@ -674,7 +734,7 @@ int run(int argc, char** argv) {
            "needed,"
            "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib,generated_fragments,"
            "geometry_passes_run,pixels_left_at_bound,culling,culled_object_draws,scene_cp,scene_coplanar_fragments,"
-           "scene_f2b_hit_ratio,trim_exact_share,trim_unresolved_pixels,trim_differs_from_trim\n";
+           "scene_f2b_hit_ratio\n";
   }
   auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
     if (!csv.is_open()) return;
@@ -688,13 +748,20 @@ int run(int argc, char** argv) {
           << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << ","
           << acc.generated << "," << r.geometryPassesRun << "," << r.pixelsLeftAtBound << ","
           << ((p.culling >= 0 ? p.culling == 1 : a.params.culling) ? 1 : 0) << "," << r.culledObjectIterations << ","
-          << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio() << ","
-          << (r.trim.pixels ? double(r.trim.exactPixels) / double(r.trim.pixels) : 0.0) << ","
-          << r.trim.unresolvedPixels << "," << r.trim.differsFromTrim << "\n";
+          << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio() << "\n";
     }
   };
 
-  if (a.sweep.empty()) {
+  if (isTrimEffect(a.params.effect)) {
+    if (!a.sweep.empty()) throw InputError("--sweep", "not with the trim effects (one configuration per run)");
+    Configuration c = runTrimConfiguration(ctx, scene, a, bo);
+    out["methods"] = c.methods;
+    if (!c.reference.is_null()) out["reference"] = c.reference;
+    for (const auto& m : c.methods)
+      if (m.contains("trim_accuracy") && m["trim_accuracy"]["wrong_pixels"].is_number() &&
+          m["trim_accuracy"]["wrong_pixels"].get<uint64_t>() > 0)
+        trimWrong = true;
+  } else if (a.sweep.empty()) {
     Configuration c = runConfiguration(ctx, scene, a, bo, false);
     out["methods"] = c.methods;
     if (!c.reference.is_null()) out["reference"] = c.reference;
@@ -713,20 +780,6 @@ int run(int argc, char** argv) {
       pbo.params.counters = p.counters;
       if (p.k) pbo.params.k = p.k;
       if (p.culling >= 0) pbo.params.culling = p.culling == 1;
-      if (p.clipT >= 0.0f) {
-        // The plane (given, the scene's, or facing the camera) moved along its normal from
-        // the scene's far side (t = 0) to its near side (t = 1).
-        if (!pbo.params.trimClip) {
-          pbo.params.trimClip = true;
-          pbo.params.trimPlane.normal = scene.camera.eye - scene.camera.target;
-        }
-        const glm::vec3 n = glm::normalize(pbo.params.trimPlane.normal);
-        glm::vec3 lo, hi;
-        scene.bounds(lo, hi);
-        const glm::vec3 c = 0.5f * (lo + hi), e = 0.5f * (hi - lo);
-        const float reach = std::abs(n.x) * e.x + std::abs(n.y) * e.y + std::abs(n.z) * e.z;
-        pbo.params.trimPlane.point = c + n * ((2.0f * p.clipT - 1.0f) * reach);
-      }
       strata::Scene ps = p.density > 0 ? loadSceneFor(p.width, p.height, "pd", std::to_string(p.density))
                                        : loadSceneFor(p.width, p.height, p.sceneKey, p.sceneValue);
       if (p.zoom != 1.0f) {
@@ -796,6 +849,10 @@ int run(int argc, char** argv) {
       unfit += (unfit.empty() ? "" : "; ") + m["method"].get<std::string>() + " " + m["skip_reason"].get<std::string>();
   if (!unfit.empty()) {
     std::fprintf(stderr, "vkbench: error: %s\n", unfit.c_str());
+    return 1;
+  }
+  if (trimWrong) {
+    std::fprintf(stderr, "vkbench: error: a trim variant differs from the CPU trim reference on unflagged pixels\n");
     return 1;
   }
   return a.validation && ctx.problemCount() ? 1 : 0;
