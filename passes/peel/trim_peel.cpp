@@ -30,24 +30,13 @@ struct PixelCtx {
   bool capStart(int w) const { return s.clip.cap && s.clip.mode == ClipDepth::Mode::Near && onRay() && inside(w); }
   bool capEnd(int w) const { return s.clip.cap && s.clip.mode == ClipDepth::Mode::Far && onRay() && inside(w); }
 };
-  Flip flipOf(const Layer& l, int w) const {
-    const int s1 = l.frags[0].sign;
-    if (s.walk == TrimWalk::Classify || inside(w + s1) != inside(w)) return Flip::AtFirst;
-    int rf = 0, rb = 0;
-    for (size_t i = 1; i < l.frags.size(); ++i) (l.frags[i].sign > 0 ? rf : rb)++;
-    if (rf + rb == 0) return Flip::No;
-    if (rf + rb <= 4096)
-      for (int v = w + s1 - rb; v <= w + s1 + rf; ++v)
-        if (inside(v) != inside(w)) return Flip::Maybe;
-    return rf + rb <= 4096 ? Flip::No : Flip::Maybe;
-  }
-};
+
 
 // The iterations trim_f2b (dual = false) or trim_dual needs at one pixel: a model of their
 // walk (shaders/trim/trim_step.glsl) on the pixel's layers. Per iteration the front end
 // counts layer f and DUAL's back end layer b (keeping the nearest boundary it saw); the walk
 // ends at the front's answer, when the back end passes the near plane, or when the ends meet.
-uint32_t walkIterations(const PixelCtx& c, const std::vector<Layer>& L, int total, bool dual) {
+uint32_t walkIterations(const PixelCtx& c, const std::vector<Layer>& L, bool dual) {
   const int n = static_cast<int>(L.size());
   int f = 0, b = dual ? n - 1 : -1;
   int wf = 0;
@@ -71,7 +60,6 @@ uint32_t walkIterations(const PixelCtx& c, const std::vector<Layer>& L, int tota
     ++f;
     --b;
   }
-  (void)total;
 }
 
 }  // namespace
@@ -120,8 +108,8 @@ std::vector<TrimPeelPixel> trimPeelReference(const ReferenceFrame& ref, const Tr
       }
       r.layers = static_cast<uint32_t>(layers.size());
       if (layers.empty()) continue;
-      r.f2bIterations = walkIterations(c, layers, total, false);
-      r.dualIterations = walkIterations(c, layers, total, true);
+      r.f2bIterations = walkIterations(c, layers, false);
+      r.dualIterations = walkIterations(c, layers, true);
     }
   return out;
 }
