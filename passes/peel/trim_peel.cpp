@@ -31,7 +31,6 @@ struct PixelCtx {
   bool capEnd(int w) const { return s.clip.cap && s.clip.mode == ClipDepth::Mode::Far && onRay() && inside(w); }
 };
 
-
 // The iterations trim_f2b (dual = false) or trim_dual needs at one pixel: a model of their
 // walk (shaders/trim/trim_step.glsl) on the pixel's layers. Per iteration the front end
 // counts layer f and DUAL's back end layer b (keeping the nearest boundary it saw); the walk

@@ -327,6 +327,27 @@ TrimRun runTrimOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, const std
   return r;
 }
 
+TrimAccuracy classifyAccuracy(const TrimRun& run, const passes::ReferenceFrame& ref, const passes::TrimSetup& setup) {
+  passes::TrimPeelSetup s;
+  s.rule = setup.program.operandRule.empty() ? TrimRule::Parity : setup.program.operandRule[0];
+  s.walk = passes::TrimWalk::Classify;
+  s.clip = setup.clip;
+  const auto want = passes::trimPeelReference(ref, s);
+  TrimAccuracy a;
+  a.pixels = run.picks.size();
+  a.geometryOverflow = run.accuracy.geometryOverflow;
+  for (size_t p = 0; p < run.picks.size() && p < want.size(); ++p) {
+    const auto [pick, flags] = run.picks[p];
+    a.openPixels += (flags & kTrimFlagOpen) ? 1 : 0;
+    const bool flagged = (flags & (kTrimFlagOverflow | kTrimFlagUnresolved)) != 0;
+    a.flaggedPixels += flagged ? 1 : 0;
+    const bool same = pick == want[p].pick && (flags & kTrimFlagOpen) == (want[p].flags & kTrimFlagOpen);
+    if (!flagged && !same) ++a.wrongPixels;
+    a.exactPixels += same ? 1 : 0;
+  }
+  return a;
+}
+
 TrimAccuracy compareTrim(const TrimRun& run, const passes::TrimReference& ref) {
   TrimAccuracy a;
   a.pixels = run.picks.size();

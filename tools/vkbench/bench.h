@@ -135,6 +135,10 @@ TrimRun runTrimOn(gpu::Context& ctx, const passes::SceneGpu& scene, const std::s
 /// not flag, also the same Open and Collide flags and pair bits.
 TrimAccuracy compareTrim(const TrimRun& run, const passes::TrimReference& reference);
 
+/// A classification-only run (trim_2pass, --trim-classify) against what it computes
+/// (passes/peel/trim_peel.h: the cap or the nearest layer behind the plane), not the trim.
+TrimAccuracy classifyAccuracy(const TrimRun& run, const passes::ReferenceFrame& ref, const passes::TrimSetup& setup);
+
 /// Passes that serve the benchmark, not the method (excluded from the method's total).
 bool isAnalysisPass(const std::string& pass);
 

@@ -81,7 +81,9 @@ void usage() {
       "  --clip PX,PY,PZ,NX,NY,NZ    trim effects: clip by the plane through P with normal N (the side N\n"
       "                             points into is cut), replacing the scene's \"clip\"\n"
       "  --cap                       trim effects: cap the clipped solid (with --clip or the scene's plane)\n"
-      "  --ghost A                   trim, csg: draw the trimmed surface in front with opacity A\n");
+      "  --ghost A                   trim, csg: draw the trimmed surface in front with opacity A\n"
+      "  --trim-classify             trim_f2b, trim_dual: classification only (thesis Table 8.2: the cap or\n"
+      "                             the nearest fragment behind the plane, no walk to the boundary)\n");
 }
 
 uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, uint32_t hi) {
@@ -187,6 +189,8 @@ Args parseArgs(int argc, char** argv) {
       if (a.clip->normal == glm::vec3(0.0f)) throw InputError("--clip", "the clip plane's normal is zero");
     } else if (o == "--cap")
       a.cap = true;
+    else if (o == "--trim-classify")
+      a.params.trimClassifyOnly = true;
     else if (o == "--ghost") {
       const std::string v = value(i);
       char* end = nullptr;
@@ -459,6 +463,10 @@ Configuration runTrimConfiguration(strata::gpu::Context& ctx, const strata::Scen
         continue;
       }
       r = tools::runTrimOn(ctx, sg, m, bo, setup, cpu.get());
+      // trim_2pass, and the peel variants with --trim-classify, classify only (Table 8.2):
+      // their answer is checked against that quantity (passes/peel/trim_peel.h).
+      if (ref && (m == "trim_2pass" || (bo.params.trimClassifyOnly && m.rfind("trim_", 0) == 0)))
+        r.accuracy = tools::classifyAccuracy(r, *ref, setup);
     } catch (const DeviceLimitError& e) {
       std::printf("%-14s skipped: does not fit: %s\n", m.c_str(), e.what());
       j["supported"] = false;
@@ -491,6 +499,8 @@ Configuration runTrimConfiguration(strata::gpu::Context& ctx, const strata::Scen
     j["passes"] = ps;
     j["bytes_held"] = r.bytesHeld;
     if (r.geometryPassesRun) j["geometry_passes_run"] = r.geometryPassesRun;
+    if (r.iterations) j["iterations_run"] = r.iterations;
+    if (r.pixelsLeftAtBound) j["pixels_left_at_bound"] = r.pixelsLeftAtBound;
     j["trim_accuracy"] = {{"pixels", acc.pixels},
                           {"exact_pixels", cpu ? nlohmann::json(acc.exactPixels) : nlohmann::json(nullptr)},
                           {"flagged_pixels", acc.flaggedPixels},
