@@ -70,8 +70,8 @@ struct MethodResult {
   uint32_t layersPeeled = 0;            // peeling: iterations that peeled something (F2B: layers)
   uint32_t pixelsLeftAtBound = 0;       // peeling: pixels with layers left when --max-passes stopped it
   uint32_t culledObjectIterations = 0;  // peeling with --culling: object draws skipped, per iteration
-  std::vector<uint32_t> trimPicks;  // trim variants: the pick buffer, uvec2 per pixel
-  TrimPeelAccuracy trim;            // trim variants: against the CPU reference
+  std::vector<uint32_t> trimPicks;      // trim variants: the pick buffer, uvec2 per pixel
+  TrimPeelAccuracy trim;                // trim variants: against the CPU reference
 };
 
 struct BenchOptions {
@@ -98,7 +98,8 @@ std::vector<passes::TrimPeelPixel> trimExpected(const passes::ReferenceFrame& re
                                                 const passes::MethodParams& p, const std::string& method);
 /// A trim variant's pick buffer against trimExpected.
 TrimPeelAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
-                          const passes::MethodParams& p, const std::string& method, const std::vector<uint32_t>& picks);
+                              const passes::MethodParams& p, const std::string& method,
+                              const std::vector<uint32_t>& picks);
 
 /// The reference of `scene` at the options' size.
 passes::ReferenceFrame referenceFor(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt);
