@@ -97,6 +97,12 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   strata_cli_test(vkbench_trim_csg 0 "ab_linked +[0-9.]+ +\\([0-9.]+\\.\\.[0-9.]+\\) +[0-9.]+ [KM]iB +- +100\\.00% +0 +0 .*time ratios to ab_fixed.*validation: 0 warnings/errors"
     ${VKB} --validation --scene builtin:cubeminus --size 160x120 --frames 1 --warmup 0 --effect csg
     --methods ab_fixed,ab_linked,kplus_array,zbuffer)
+  strata_cli_test(vkbench_trim_peel 0 "trim_f2b +[0-9.]+ .* +[0-9]+ +100\\.00% +0 +0 .*trim_dual +[0-9.]+ .* +[0-9]+ +100\\.00% +0 +0 .*trim_2pass +[0-9.]+ .* +3 +100\\.00% +0 +0 .*validation: 0 warnings/errors"
+    ${VKB} --validation --scene builtin:selfcross --size 160x120 --frames 1 --warmup 0 --effect trim:border
+    --clip 0,-0.35,0,0.37,-0.58,0.73 --cap --methods trim_f2b,trim_dual,trim_2pass)
+  strata_cli_test(vkbench_trim_peel_bound 0 "trim_f2b +[0-9.]+ .* +3 +[0-9.]+% +[1-9][0-9]* +0 "
+    ${VKB} --scene builtin:selfcross --size 160x120 --frames 1 --warmup 0 --effect trim:border
+    --clip 0,-0.35,0,0.37,-0.58,0.73 --max-passes 3 --methods trim_f2b)
   strata_cli_test(vkbench_trim_collide 0 "colliding; pairs: a-b.*kplus_sb +.*100\\.00%"
     ${VKB} --scene builtin:csgpair --size 160x120 --frames 1 --warmup 0 --effect collide --methods ab_prefix,kplus_sb --k 16)
   strata_cli_test(vkbench_trim_small_k_flagged 0 "kplus_array +[0-9.]+ .* +[0-9.]+% +[1-9][0-9]* +0 "
