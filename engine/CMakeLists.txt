@@ -11,6 +11,7 @@ add_library(strata_core STATIC
   scene/generators.cpp
   scene/scene.cpp
   scene/camera_spec.cpp
+  scene/trim.cpp
   image/image.cpp
   graph/access.cpp
   graph/graph.cpp

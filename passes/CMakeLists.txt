@@ -13,7 +13,10 @@ add_library(strata_passes STATIC
   sbuffer/sbuffer.cpp
   kbuffer/kplus.cpp
   peel/peel.cpp
+  peel/trim_peel.cpp
   reference/reference.cpp
+  trim/trim_setup.cpp
+  trim/trim_reference.cpp
   skinning/skinning_pass.cpp
 )
 add_library(strata::passes ALIAS strata_passes)

@@ -11,6 +11,7 @@
 #include "common/scene_gpu.h"
 #include "gpu/context.h"
 #include "graph/graph.h"
+#include "scene/trim.h"
 
 namespace strata::passes {
 
@@ -40,6 +41,22 @@ struct MethodParams {
   bool keepNearest = false;    // A-buffers: report only the k nearest (kb_ab_*)
   std::string effect = "oit";  // what build() resolves to: oit, layer, heat
   uint32_t layer = 0;          // layer view: which layer; heat map: the count shown as full scale
+  // Trim variants that are their own pass nodes (trim_f2b, trim_dual, trim_2pass; 8.1.2).
+  TrimRule trimRule = TrimRule::Parity;  // the static rule (8.1.1)
+  bool trimClip = false;                 // a clipping plane is set: trimPlane (its cap flag: capping)
+  ClipPlane trimPlane;
+  bool trimClassifyOnly = false;  // classification only (Table 8.2): no walk to the boundary fragment
+};
+
+struct TrimSetup;  // trim/trim_setup.h
+/// What a trim / CSG / collide variant produces (thesis ch. 8): the effect's image, the
+/// per-pixel pick buffer (uvec2 per pixel: primitive id shown / kTrimPickNone /
+/// kTrimPickCap, flags; engine/scene/trim.h) and, for collide, the pair bits (uvec2 per
+/// pixel, bit collidePairIndex(a, b) of passes/trim/trim_reference.h; may be invalid).
+struct TrimOutputs {
+  graph::ImageHandle image;
+  graph::BufferHandle picks;
+  graph::BufferHandle pairs;
 };
 
 /// A method instance: adds its passes to a graph and returns the colour image it produces.
@@ -49,6 +66,14 @@ class Method {
   /// Work that must precede building the graph (e.g. a count pass that sizes exact storage).
   virtual void prepare(const SceneGpu& /*scene*/) {}
   virtual graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) = 0;
+  /// Trim / CSG / collide with `setup` (its mode): adds the passes that produce `out`, or
+  /// returns false when the method has no such variant. vkbench compares `out.picks` with
+  /// the CPU trim reference pixel by pixel, so any method that yields a pick buffer (the
+  /// captures' resolve here, peeling or two-pass trim nodes) plugs in by overriding this.
+  virtual bool buildTrim(graph::Graph& /*g*/, const SceneGpu& /*scene*/, const SceneGpu::Handles& /*h*/,
+                         const TrimSetup& /*setup*/, TrimOutputs& /*out*/) {
+    return false;
+  }
   /// Bytes the method holds outside the graph's transient resources.
   virtual VkDeviceSize ownBytes() const { return 0; }
 };

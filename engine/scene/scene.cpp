@@ -166,6 +166,94 @@ glm::mat4 transformFrom(const Ctx& c, const json& o, const std::string& where) {
   return m;
 }
 
+TrimRule ruleFrom(const Ctx& c, const json& j, const std::string& where) {
+  const std::string name = c.string(j, where);
+  try {
+    return trimRuleFromName(name, c.source);
+  } catch (const InputError& e) {
+    c.fail(where, e.problem());
+  }
+}
+
+// "csg": a nested array [op, operand, operand, ...] with op "|" (union), "&" (intersection)
+// or "-" (difference: the first minus the others); an operand is an object name, a name of
+// "csg_define" (a named sub-expression) or a nested array. Definitions that refer to
+// themselves, directly or not, are refused as a cycle.
+CsgExpr csgFrom(const Ctx& c, const json& e, const std::string& where, const Scene& s, const json* defs,
+                std::vector<std::string>& expanding) {
+  CsgExpr x;
+  if (e.is_string()) {
+    const std::string name = e.get<std::string>();
+    for (size_t i = 0; i < s.objects.size(); ++i)
+      if (s.objects[i].name == name) {
+        x.op = CsgExpr::Op::Object;
+        x.object = static_cast<uint32_t>(i);
+        return x;
+      }
+    if (defs && defs->contains(name)) {
+      if (std::find(expanding.begin(), expanding.end(), name) != expanding.end()) {
+        std::string chain;
+        for (const auto& n : expanding) chain += n + " -> ";
+        c.fail(where, "cycle in csg_define: " + chain + name);
+      }
+      expanding.push_back(name);
+      x = csgFrom(c, (*defs)[name], "csg_define." + name, s, defs, expanding);
+      expanding.pop_back();
+      return x;
+    }
+    c.fail(where, "unknown object '" + name + "' in the CSG expression (no object or csg_define of that name)");
+  }
+  if (!e.is_array() || e.size() < 3 || !e[0].is_string())
+    c.fail(where, "expected [\"|\" or \"&\" or \"-\", operand, operand, ...] or an object name");
+  const std::string op = e[0].get<std::string>();
+  if (op == "|")
+    x.op = CsgExpr::Op::Union;
+  else if (op == "&")
+    x.op = CsgExpr::Op::Intersection;
+  else if (op == "-")
+    x.op = CsgExpr::Op::Difference;
+  else
+    c.fail(where + "[0]", "unknown CSG operator '" + op + "' (| union, & intersection, - difference)");
+  if (expanding.size() > kTrimMaxStack) c.fail(where, "the CSG expression is nested too deeply");
+  for (size_t i = 1; i < e.size(); ++i)
+    x.children.push_back(csgFrom(c, e[i], where + "[" + std::to_string(i) + "]", s, defs, expanding));
+  return x;
+}
+
+void parseTrimFields(const Ctx& c, const json& j, Scene& s) {
+  if (j.contains("rule")) s.rule = ruleFrom(c, j["rule"], "rule");
+  if (j.contains("clip")) {
+    const json& cj = j["clip"];
+    checkKeys(c, cj, "clip", {"point", "normal", "cap"});
+    if (!cj.contains("point") || !cj.contains("normal")) c.fail("clip", "needs 'point' and 'normal'");
+    ClipPlane p;
+    p.point = c.vec<3>(cj["point"], "clip.point");
+    p.normal = c.vec<3>(cj["normal"], "clip.normal");
+    if (p.normal == glm::vec3(0.0f)) c.fail("clip.normal", "the clip plane's normal is zero");
+    if (cj.contains("cap")) {
+      if (!cj["cap"].is_boolean()) c.fail("clip.cap", "expected true or false");
+      p.cap = cj["cap"].get<bool>();
+    }
+    s.clip = p;
+  }
+  const json* defs = nullptr;
+  if (j.contains("csg_define")) {
+    if (!j["csg_define"].is_object()) c.fail("csg_define", "expected an object (name -> CSG expression)");
+    defs = &j["csg_define"];
+    for (auto it = defs->begin(); it != defs->end(); ++it)
+      for (const auto& o : s.objects)
+        if (o.name == it.key()) c.fail("csg_define." + it.key(), "the name is also an object's");
+  }
+  if (j.contains("csg")) {
+    std::vector<std::string> expanding;
+    s.csg = csgFrom(c, j["csg"], "csg", s, defs, expanding);
+    // Every limit of the compiled program (operands, instructions, depth) checked now.
+    trimProgramOf(s, TrimMode::Csg);
+  } else if (defs) {
+    c.fail("csg_define", "named CSG expressions without a 'csg' expression that uses them");
+  }
+}
+
 }  // namespace
 
 Scene parseScene(const std::string& text, const std::string& source, const std::string& baseDir) {
@@ -176,7 +264,8 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
   } catch (const json::parse_error& e) {
     throw InputError(source, std::string("malformed JSON: ") + e.what());
   }
-  checkKeys(c, j, "scene", {"name", "camera", "background", "meshes", "objects", "description"});
+  checkKeys(c, j, "scene",
+            {"name", "camera", "background", "meshes", "objects", "description", "rule", "clip", "csg", "csg_define"});
   Scene s;
   s.source = source;
   s.name = j.contains("name") ? c.string(j["name"], "name") : fs::path(source).stem().string();
@@ -198,7 +287,7 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
   for (size_t i = 0; i < j["objects"].size(); ++i) {
     const json& o = j["objects"][i];
     const std::string where = "objects[" + std::to_string(i) + "]";
-    checkKeys(c, o, where, {"name", "mesh", "translate", "rotate_deg", "scale", "color", "alpha"});
+    checkKeys(c, o, where, {"name", "mesh", "translate", "rotate_deg", "scale", "color", "alpha", "flip", "rule"});
     SceneObject obj;
     const std::string mesh = c.string(o.value("mesh", json()), where + ".mesh");
     auto it = std::find(names.begin(), names.end(), mesh);
@@ -211,8 +300,14 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
       obj.color.a = c.number(o["alpha"], where + ".alpha");
       if (obj.color.a < 0.0f || obj.color.a > 1.0f) c.fail(where + ".alpha", "must be in [0, 1]");
     }
+    if (o.contains("rule")) obj.rule = ruleFrom(c, o["rule"], where + ".rule");
     s.objects.push_back(obj);
+    if (o.contains("flip")) {
+      if (!o["flip"].is_boolean()) c.fail(where + ".flip", "expected true or false");
+      if (o["flip"].get<bool>()) flipObject(s, static_cast<uint32_t>(s.objects.size() - 1));
+    }
   }
+  parseTrimFields(c, j, s);
 
   glm::vec3 lo, hi;
   s.bounds(lo, hi);
@@ -289,7 +384,8 @@ const char* kCubesScene = R"json({
 }  // namespace
 
 std::vector<std::string> builtinSceneNames() {
-  return {"default", "quads", "cubes", "synthetic", "peelstack", "coplanar", "threecubes"};
+  return {"default",    "quads",     "cubes",   "synthetic", "peelstack", "coplanar",
+          "threecubes", "selfcross", "csgpair", "cubeminus", "thinplate", "nurbs"};
 }
 
 Scene makeSyntheticScene(uint32_t n, float pd, float aspect, uint64_t seed, Arrival arrival, uint32_t tessellation,
@@ -389,8 +485,8 @@ Scene makeCoplanarScene(uint32_t copies, bool exact, const std::string& meshName
     // Hues around the wheel, half transparent, so the OIT image shows the z-fighting.
     const float h = static_cast<float>(i) / static_cast<float>(copies);
     const glm::vec3 rgb = glm::clamp(glm::abs(glm::mod(h * 6.0f + glm::vec3(0, 4, 2), 6.0f) - 3.0f) - 1.0f, 0.0f, 1.0f);
-    s.objects.push_back(SceneObject{meshName + "#" + std::to_string(i), exact ? 0u : i, transform,
-                                    glm::vec4(0.2f + 0.7f * rgb, 0.5f)});
+    s.objects.push_back(
+        SceneObject{meshName + "#" + std::to_string(i), exact ? 0u : i, transform, glm::vec4(0.2f + 0.7f * rgb, 0.5f)});
   }
   glm::vec3 lo, hi;
   s.bounds(lo, hi);
@@ -420,6 +516,101 @@ Scene makeThreeCubesScene() {
   s.camera.fovyDegrees = 45.0f;
   s.camera.nearPlane = 2.0f;
   s.camera.farPlane = 20.0f;
+  return s;
+}
+
+// Trimming, CSG and clipping scenes (thesis ch. 8; assets/scenes/README.md "Trimming").
+namespace {
+Scene trimSceneBase(const std::string& name) {
+  Scene s;
+  s.name = name;
+  s.source = "<built-in:" + name + ">";
+  return s;
+}
+uint32_t addMeshObject(Scene& s, Mesh m, const std::string& name, const glm::mat4& t, const glm::vec4& color) {
+  m.name = name;
+  s.meshes.push_back(std::move(m));
+  s.objects.push_back(SceneObject{name, static_cast<uint32_t>(s.meshes.size() - 1), t, color});
+  return static_cast<uint32_t>(s.objects.size() - 1);
+}
+CsgExpr csgLeaf(uint32_t o) { return CsgExpr{CsgExpr::Op::Object, o, {}}; }
+}  // namespace
+
+Scene makeSelfCrossingScene() {
+  Scene s = trimSceneBase("selfcross");
+  addMeshObject(s, makePushedSphere(96, 96), "pushed", glm::mat4(1.0f), {0.85f, 0.55f, 0.3f, 0.5f});
+  s.rule = TrimRule::Border;
+  s.camera.eye = {1.3f, -2.4f, 2.6f};  // from below: the hole the crossing loop opens shows
+  s.camera.target = {0.0f, -0.35f, 0.0f};
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 10.0f;
+  return s;
+}
+
+Scene makeCsgPairScene() {
+  // Fig. 8.15: two deformed spheres, the first self-crossing (classified by the alternating
+  // border), minus the second (a wobbly ball, parity).
+  Scene s = trimSceneBase("csgpair");
+  const uint32_t a = addMeshObject(s, makePushedSphere(96, 96), "a", glm::translate(glm::mat4(1.0f), {-0.35f, 0, 0}),
+                                   {0.9f, 0.45f, 0.25f, 0.5f});
+  Mesh wob = makeDeformedSphere(96, 64, [](const glm::vec3& p) {
+    const float k = 1.0f + 0.18f * std::sin(4.0f * std::atan2(p.z, p.x)) * std::sin(3.0f * std::acos(p.y));
+    return p * k;
+  });
+  const uint32_t b = addMeshObject(s, std::move(wob), "b",
+                                   glm::scale(glm::translate(glm::mat4(1.0f), {0.55f, 0.25f, 0.45f}), glm::vec3(0.75f)),
+                                   {0.3f, 0.55f, 0.9f, 0.5f});
+  s.objects[a].rule = TrimRule::Border;
+  s.objects[b].rule = TrimRule::Parity;
+  s.csg = CsgExpr{CsgExpr::Op::Difference, 0, {csgLeaf(a), csgLeaf(b)}};
+  s.camera.eye = {1.6f, 1.4f, 3.6f};
+  s.camera.target = {0.0f, -0.2f, 0.0f};
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 10.0f;
+  return s;
+}
+
+Scene makeCubeMinusSphereScene() {
+  Scene s = trimSceneBase("cubeminus");
+  const uint32_t c = addMeshObject(s, makeCube(), "cube", glm::mat4(1.0f), {0.3f, 0.6f, 0.9f, 0.5f});
+  const uint32_t b = addMeshObject(s, makeDeformedSphere(96, 64, [](const glm::vec3& p) { return p; }), "ball",
+                                   glm::scale(glm::translate(glm::mat4(1.0f), {0.6f, 0.6f, 0.6f}), glm::vec3(0.9f)),
+                                   {0.9f, 0.4f, 0.3f, 0.5f});
+  s.csg = CsgExpr{CsgExpr::Op::Difference, 0, {csgLeaf(c), csgLeaf(b)}};
+  s.clip = ClipPlane{{0.0f, 0.0f, 0.35f}, {0.3f, 0.0f, 1.0f}, true};
+  s.camera.eye = {2.6f, 2.2f, 4.2f};
+  s.camera.target = {0.0f, 0.0f, 0.0f};
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 12.0f;
+  return s;
+}
+
+Scene makeThinPlateScene() {
+  // A box 0.004 thick: its two large faces are coplanar-close (a few depth ULP apart at
+  // grazing angles), in front of a ball.
+  Scene s = trimSceneBase("thinplate");
+  addMeshObject(s, makeCube(), "plate",
+                glm::rotate(glm::scale(glm::mat4(1.0f), {1.2f, 1.0f, 0.002f}), 0.0f, glm::vec3(0, 1, 0)),
+                {0.8f, 0.8f, 0.3f, 0.5f});
+  addMeshObject(s, makeDeformedSphere(64, 48, [](const glm::vec3& p) { return p; }), "ball",
+                glm::scale(glm::translate(glm::mat4(1.0f), {0.3f, 0.1f, -0.6f}), glm::vec3(0.55f)),
+                {0.3f, 0.8f, 0.5f, 0.5f});
+  s.camera.eye = {2.8f, 0.9f, 2.2f};
+  s.camera.target = {0.0f, 0.0f, -0.2f};
+  s.camera.nearPlane = 0.8f;
+  s.camera.farPlane = 10.0f;
+  return s;
+}
+
+Scene makeNurbsScene(uint32_t level) {
+  Scene s = trimSceneBase("nurbs");
+  s.source = "<built-in:nurbs?level=" + std::to_string(level) + ">";
+  addMeshObject(s, makeBSplineTorus(level), "bspline", glm::mat4(1.0f), {0.6f, 0.75f, 0.35f, 0.5f});
+  s.rule = TrimRule::Border;
+  s.camera.eye = {1.2f, 3.2f, 3.0f};
+  s.camera.target = {0.0f, 0.0f, 0.0f};
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 12.0f;
   return s;
 }
 
@@ -566,16 +757,34 @@ Scene builtinScene(const std::string& spec, float aspect) {
     }
     return makePeelStackScene(front, layers, slices, aspect);
   }
+  if (b.name == "nurbs") {
+    uint32_t level = 2;
+    for (const auto& [k, v] : b.args) {
+      if (k == "level") {
+        const double x = specNumber(spec, k, v, 0, 6);
+        if (x != std::floor(x)) throw InputError("builtin:" + spec, "level must be an integer in [0, 6]");
+        level = static_cast<uint32_t>(x);
+      } else {
+        throw InputError("builtin:" + spec, "unknown parameter '" + k + "' (level)");
+      }
+    }
+    return makeNurbsScene(level);
+  }
   if (!b.args.empty()) throw InputError("builtin:" + spec, "this built-in scene takes no parameters");
   if (b.name == "threecubes") return makeThreeCubesScene();
+  if (b.name == "selfcross") return makeSelfCrossingScene();
+  if (b.name == "csgpair") return makeCsgPairScene();
+  if (b.name == "cubeminus") return makeCubeMinusSphereScene();
+  if (b.name == "thinplate") return makeThinPlateScene();
   const std::string& name = b.name;
   const char* text = name == "default" ? kDefaultScene
                      : name == "quads" ? kQuadsScene
                      : name == "cubes" ? kCubesScene
                                        : nullptr;
   if (!text)
-    throw InputError("builtin:" + name,
-                     "no built-in scene of that name (default, quads, cubes, synthetic, peelstack, coplanar, threecubes)");
+    throw InputError(
+        "builtin:" + name,
+        "no built-in scene of that name (default, quads, cubes, synthetic, peelstack, coplanar, threecubes)");
   return parseScene(text, "<built-in:" + name + ">", ".");
 }
 

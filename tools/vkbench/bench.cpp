@@ -9,6 +9,8 @@
 #include "common/readback.h"
 #include "gpu/graph_executor.h"
 #include "peel/peel.h"
+#include "peel/trim_peel.h"
+#include "trim/trim_reference.h"
 
 namespace strata::tools {
 
@@ -46,6 +48,63 @@ MethodResult runMethod(gpu::Context& ctx, const Scene& scene, const std::string&
   return runMethodOn(ctx, sceneGpu, name, opt, ref);
 }
 
+passes::TrimPeelSetup trimSetupFor(const passes::SceneGpu& scene, const passes::MethodParams& p,
+                                   const std::string& method) {
+  passes::TrimPeelSetup s;
+  s.rule = p.trimRule;
+  s.walk = p.trimClassifyOnly || method == "trim_2pass" ? passes::TrimWalk::Classify : passes::TrimWalk::Trim;
+  if (p.trimClip) s.clip = clipDepthOf(p.trimPlane, scene.viewProj(), scene.width(), scene.height(), "clip plane");
+  return s;
+}
+
+std::vector<passes::TrimPeelPixel> trimExpected(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
+                                                const passes::MethodParams& p, const std::string& method) {
+  const passes::TrimPeelSetup setup = trimSetupFor(scene, p, method);
+  std::vector<passes::TrimPeelPixel> want = passes::trimPeelReference(ref, setup);
+  if (setup.walk == passes::TrimWalk::Classify) return want;
+  // Trimming: the answer of the trim reference (passes/trim), the whole scene one operand.
+  passes::TrimSetup t;
+  uint32_t objects = 1;
+  for (const auto& f : ref.fragments) objects = std::max(objects, (f[3] >> 8) + 1);
+  t.program.mode = TrimMode::Trim;
+  t.program.operandOfObject.assign(objects, 0u);
+  t.program.operandRule = {p.trimRule};
+  t.program.operandObject = {0u};
+  t.program.code = {trimInstruction(CsgExpr::Op::Object, 0, 0)};
+  t.clip = setup.clip;
+  for (uint32_t y = 0; y < ref.height; ++y)
+    for (uint32_t x = 0; x < ref.width; ++x) {
+      const uint32_t i = y * ref.width + x;
+      const passes::TrimPixel r = passes::trimPixel(ref.fragments.data() + ref.begin[i], ref.count(i), t, x, y);
+      want[i].pick = r.pick;
+      want[i].flags = r.flags;
+    }
+  return want;
+}
+
+TrimPeelAccuracy trimAccuracy(const passes::ReferenceFrame& ref, const passes::SceneGpu& scene,
+                              const passes::MethodParams& p, const std::string& method,
+                              const std::vector<uint32_t>& picks) {
+  TrimPeelAccuracy a;
+  a.computed = true;
+  const auto want = trimExpected(ref, scene, p, method);
+  std::vector<passes::TrimPeelPixel> trimmed;
+  if (p.trimClassifyOnly || method == "trim_2pass") {
+    passes::MethodParams t = p;
+    t.trimClassifyOnly = false;
+    trimmed = trimExpected(ref, scene, t, "trim_f2b");
+  }
+  a.pixels = want.size();
+  for (size_t i = 0; i < want.size() && 2 * i + 1 < picks.size(); ++i) {
+    const uint32_t pick = picks[2 * i], flags = picks[2 * i + 1];
+    if (pick == want[i].pick && flags == want[i].flags) ++a.exactPixels;
+    if (flags & kTrimFlagOpen) ++a.openPixels;
+    if (flags & kTrimFlagUnresolved) ++a.unresolvedPixels;
+    if (!trimmed.empty() && trimmed[i].pick != want[i].pick) ++a.differsFromTrim;
+  }
+  return a;
+}
+
 MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, const std::string& name,
                          const BenchOptions& opt, const passes::ReferenceFrame* ref) {
   MethodResult r;
@@ -72,6 +131,9 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
     }
     g.markOutput(capture->statsBuffer);
   }
+  const auto* trimPeel = dynamic_cast<const passes::PeelMethod*>(capture);
+  if (trimPeel && !trimPeel->isTrim()) trimPeel = nullptr;
+  if (trimPeel) g.markOutput(trimPeel->trimPicks);
   g.compile();
   r.dot = g.toDot();
 
@@ -118,7 +180,16 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
       r.culledObjectIterations = passes::PeelMethod::culledObjectIterations(st);
     }
   }
+  if (trimPeel) {
+    const auto bytes = ex.transientBuffer(trimPeel->trimPicks).download();
+    r.trimPicks.resize(bytes.size() / 4);
+    std::memcpy(r.trimPicks.data(), bytes.data(), r.trimPicks.size() * 4);
+  }
   if (!ref) return r;
+  if (trimPeel) {  // no lists, no transparency: the picks are the accuracy
+    r.trim = trimAccuracy(*ref, sceneGpu, opt.params, name, r.trimPicks);
+    return r;
+  }
 
   // Accuracy against the reference.
   Accuracy& a = r.accuracy;
@@ -190,6 +261,118 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   return r;
 }
 
+TrimRun runTrimOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, const std::string& name, const BenchOptions& opt,
+                  const passes::TrimSetup& setup, const passes::TrimReference* ref) {
+  TrimRun r;
+  const passes::MethodInfo& info = passes::findMethod(name);
+  std::unique_ptr<passes::Method> method = info.create(ctx, opt.params);
+  method->prepare(sceneGpu);
+  graph::Graph g;
+  const auto handles = sceneGpu.importInto(g);
+  passes::TrimOutputs out;
+  if (!method->buildTrim(g, sceneGpu, handles, setup, out)) return r;
+  r.supported = true;
+  passes::Readback readback(ctx, g, out.image);
+  g.markOutput(out.picks);
+  if (out.pairs.valid()) g.markOutput(out.pairs);
+  auto* capture = dynamic_cast<passes::FragmentCapture*>(method.get());
+  if (capture) g.markOutput(capture->statsBuffer);
+  g.compile();
+  gpu::GraphExecutor ex(ctx, g);
+  sceneGpu.bind(ex, handles);
+  readback.bind(ex);
+  ex.record();
+  std::vector<std::vector<double>> perPass;
+  std::vector<double> totals;
+  std::vector<std::string> names;
+  for (uint32_t f = 0; f < opt.warmup + std::max(opt.frames, 1u); ++f) {
+    const auto timings = ex.run();
+    if (f < opt.warmup) continue;
+    if (names.empty()) {
+      for (const auto& t : timings) names.push_back(t.pass);
+      perPass.resize(names.size());
+    }
+    double total = 0;
+    for (size_t i = 0; i < timings.size(); ++i) {
+      perPass[i].push_back(timings[i].gpuMs);
+      if (!isAnalysisPass(timings[i].pass)) total += timings[i].gpuMs;
+    }
+    totals.push_back(total);
+  }
+  for (size_t i = 0; i < names.size(); ++i) r.passes.push_back({names[i], statsOf(perPass[i])});
+  r.totalGpuMs = statsOf(totals);
+  r.bytesHeld = ex.transientBytes() + method->ownBytes();
+  r.frame = readback.image();
+  auto words = [&](graph::BufferHandle b) {
+    const auto bytes = ex.transientBuffer(b).download();
+    std::vector<std::array<uint32_t, 2>> v(bytes.size() / 8);
+    std::memcpy(v.data(), bytes.data(), v.size() * 8);
+    return v;
+  };
+  r.picks = words(out.picks);
+  if (out.pairs.valid()) r.pairs = words(out.pairs);
+  if (capture) {
+    const passes::CaptureStats st = capture->stats(ex);
+    r.accuracy.geometryOverflow = st.geometryOverflow;
+    r.geometryPassesRun = capture->geometryPassesRun(st);
+    if (r.geometryPassesRun) r.iterations = st.nodeCounter;
+    if (const auto* peel = dynamic_cast<const passes::PeelMethod*>(capture))
+      r.pixelsLeftAtBound = peel->pixelsLeftAtBound(st);
+  }
+  if (ref) {
+    const uint64_t lost = r.accuracy.geometryOverflow;
+    r.accuracy = compareTrim(r, *ref);
+    r.accuracy.geometryOverflow = lost;
+  }
+  return r;
+}
+
+TrimAccuracy classifyAccuracy(const TrimRun& run, const passes::ReferenceFrame& ref, const passes::TrimSetup& setup) {
+  passes::TrimPeelSetup s;
+  s.rule = setup.program.operandRule.empty() ? TrimRule::Parity : setup.program.operandRule[0];
+  s.walk = passes::TrimWalk::Classify;
+  s.clip = setup.clip;
+  const auto want = passes::trimPeelReference(ref, s);
+  TrimAccuracy a;
+  a.pixels = run.picks.size();
+  a.geometryOverflow = run.accuracy.geometryOverflow;
+  for (size_t p = 0; p < run.picks.size() && p < want.size(); ++p) {
+    const auto [pick, flags] = run.picks[p];
+    a.openPixels += (flags & kTrimFlagOpen) ? 1 : 0;
+    const bool flagged = (flags & (kTrimFlagOverflow | kTrimFlagUnresolved)) != 0;
+    a.flaggedPixels += flagged ? 1 : 0;
+    const bool same = pick == want[p].pick && (flags & kTrimFlagOpen) == (want[p].flags & kTrimFlagOpen);
+    if (!flagged && !same) ++a.wrongPixels;
+    a.exactPixels += same ? 1 : 0;
+  }
+  return a;
+}
+
+TrimAccuracy compareTrim(const TrimRun& run, const passes::TrimReference& ref) {
+  TrimAccuracy a;
+  a.pixels = run.picks.size();
+  for (size_t p = 0; p < run.picks.size() && p < ref.pixels.size(); ++p) {
+    const auto [pick, flags] = run.picks[p];
+    const passes::TrimPixel& want = ref.pixels[p];
+    a.openPixels += (flags & kTrimFlagOpen) ? 1 : 0;
+    a.collidingPixels += (flags & kTrimFlagCollide) ? 1 : 0;
+    const bool flagged = (flags & (kTrimFlagOverflow | kTrimFlagUnresolved)) != 0;
+    a.flaggedPixels += flagged ? 1 : 0;
+    bool same = pick == want.pick;
+    if (!flagged) {
+      // What the method claims must be the reference's: the Open flag (where it could
+      // tell: a list it held whole reports it), the collision and its pairs.
+      const uint32_t claimed = kTrimFlagCollide | (flags & kTrimFlagOpen);
+      same = same && (flags & claimed) == (want.flags & claimed) &&
+             (flags & kTrimFlagCollide) == (want.flags & kTrimFlagCollide);
+      if (!run.pairs.empty()) same = same && (uint64_t(run.pairs[p][1]) << 32 | run.pairs[p][0]) == want.pairs;
+      a.wrongPixels += same ? 0 : 1;
+    }
+    a.exactPixels += same ? 1 : 0;
+  }
+  return a;
+}
+
 nlohmann::json toJson(const MethodResult& r) {
   using nlohmann::json;
   auto stats = [](const Stats& s) { return json{{"median", s.median}, {"min", s.min}, {"max", s.max}}; };
@@ -216,6 +399,13 @@ nlohmann::json toJson(const MethodResult& r) {
     j["pixels_left_at_bound"] = r.pixelsLeftAtBound;
     j["culled_object_iterations"] = r.culledObjectIterations;
   }
+  if (r.trim.computed)
+    j["trim"] = {{"pixels", r.trim.pixels},
+                 {"exact_pixels", r.trim.exactPixels},
+                 {"exact_pixel_share", r.trim.pixels ? double(r.trim.exactPixels) / double(r.trim.pixels) : 1.0},
+                 {"open_pixels", r.trim.openPixels},
+                 {"unresolved_pixels", r.trim.unresolvedPixels},
+                 {"not_the_trim_pixels", r.trim.differsFromTrim}};
   if (r.accuracy.computed) {
     const Accuracy& a = r.accuracy;
     j["accuracy"] = {
