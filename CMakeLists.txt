@@ -7,6 +7,7 @@ option(STRATA_BUILD_GPU "Build the Vulkan layer, passes and GPU tools (needs Vul
 option(STRATA_BUILD_TOOLS "Build vkbench and the other command-line tools" ON)
 option(STRATA_BUILD_TESTS "Build the test suite (GoogleTest, CTest)" ON)
 option(STRATA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STRATA_FUZZ "Build the libFuzzer targets of the loaders (clang; CPU libraries only)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,9 +19,25 @@ endif()
 
 include(GNUInstallDirs)
 
-if(STRATA_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+# Sanitizers. -fsanitize=undefined leaves out float-cast-overflow in GCC: name it, since a
+# double too large for a float or an int is exactly what bad input brings. The flags are
+# kept in STRATA_SANITIZE_FLAGS and exported with the installed targets (strata_core's
+# INTERFACE link options), so a program that links strata from an install links the runtimes.
+set(STRATA_SANITIZE_FLAGS "")
+if(STRATA_SANITIZE OR STRATA_FUZZ)
+  set(STRATA_SANITIZE_FLAGS -fsanitize=address,undefined,float-cast-overflow)
+  add_compile_options(${STRATA_SANITIZE_FLAGS} -fno-omit-frame-pointer)
+  add_link_options(${STRATA_SANITIZE_FLAGS})
+endif()
+if(STRATA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "STRATA_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage instrumentation for every library; a finding aborts (no recovery from UB).
+  add_compile_options(-fsanitize=fuzzer-no-link -fno-sanitize-recover=all)
+  set(STRATA_BUILD_GPU OFF CACHE BOOL "" FORCE)
+  set(STRATA_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
+  set(STRATA_BUILD_TESTS OFF CACHE BOOL "" FORCE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -48,6 +65,9 @@ endif()
 if(STRATA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(STRATA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- package config: find_package(strata) from an installed tree -------------------

@@ -25,6 +25,11 @@ target_include_directories(strata_core SYSTEM PRIVATE ${STB_INCLUDE_DIR} ${TINYG
 target_link_libraries(strata_core PUBLIC nlohmann_json::nlohmann_json Vulkan::Headers)
 target_compile_options(strata_core PRIVATE ${STRATA_WARNINGS})
 set_target_properties(strata_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
+# A sanitizer build's libraries need the sanitizer runtimes at link time: export the flags
+# so that find_package(strata) users (tests/embed) link them too.
+if(STRATA_SANITIZE_FLAGS)
+  target_link_options(strata_core INTERFACE ${STRATA_SANITIZE_FLAGS})
+endif()
 
 add_subdirectory(anim)
 
@@ -45,5 +50,9 @@ if(STRATA_BUILD_GPU)
   target_link_libraries(strata_gpu PUBLIC strata_core Vulkan::Vulkan PRIVATE strata_shaders)
   target_compile_options(strata_gpu PRIVATE ${STRATA_WARNINGS})
   set_target_properties(strata_gpu PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME gpu)
+  if(STRATA_SANITIZE)
+    target_compile_definitions(strata_gpu PRIVATE STRATA_KEEP_VULKAN_DRIVERS)  # gpu/context.cpp
+    target_link_libraries(strata_gpu PRIVATE ${CMAKE_DL_LIBS})
+  endif()
   install(TARGETS strata_gpu EXPORT strataTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()

@@ -38,10 +38,12 @@ void main() {
   uint n = fetchFragments(pixel, stored);
   if (stored > n) atomicAdd(stats.resolveOverflow, stored - n);
   sortFragments(n);
-  // A k-buffer reports the k nearest: the rest of a full A-buffer list is dropped by design.
+  // A k-buffer reports the k nearest: the rest of a complete A-buffer list is dropped by
+  // design. A list cut at kMaxFragments (stored > n) may lack some of the k nearest: the cut
+  // stays counted (stored - n) so that the digest reports it as resolve overflow (issue 18).
   if (n > kKeepNearest) {
+    stored = kKeepNearest + (stored - n);
     n = kKeepNearest;
-    stored = min(stored, kKeepNearest);
   }
   vec4 c = applyEffect(n, stored);
 #if !defined(EFFECT_DIGEST)

@@ -9,6 +9,7 @@ add_executable(strata_unit_tests
   unit/test_obj.cpp
   unit/test_graph.cpp
   unit/test_scene.cpp
+  unit/test_bad_input.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_core GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE
@@ -19,6 +20,16 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anim/CMakeLists.txt)
   add_subdirectory(anim)
 endif()
 
+# The fuzz targets' inputs replayed through the normal build (tests/fuzz/README.md): every
+# finding tools/setup/fuzz.sh kept under fuzz/regressions/<target>/, and the seeds.
+foreach(t obj ply gltf scene anim)
+  add_executable(fuzz_replay_${t} fuzz/fuzz_${t}.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${t} PRIVATE $<IF:$<STREQUAL:${t},anim>,strata_anim,strata_core>)
+  add_test(NAME fuzz_replay.${t} COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${t}
+           ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/${t})
+  set_tests_properties(fuzz_replay.${t} PROPERTIES LABELS unit ENVIRONMENT "STRATA_FUZZ_TMP=${CMAKE_BINARY_DIR}")
+endforeach()
+
 if(STRATA_BUILD_GPU)
   add_executable(strata_gpu_tests
     gpu/test_gpu_core.cpp
@@ -28,6 +39,7 @@ if(STRATA_BUILD_GPU)
     gpu/test_skinning.cpp
     gpu/test_peeling.cpp
     gpu/test_coplanarity.cpp
+    gpu/test_loss.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )
   target_include_directories(strata_gpu_tests PRIVATE gpu ${CMAKE_SOURCE_DIR}/tools/vkbench)
@@ -64,6 +76,14 @@ function(strata_cli_test name rc regex)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_cli.cmake)
   set_tests_properties(cli.${name} PROPERTIES LABELS cli ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
 endfunction()
+# As strata_cli_test, and the output must NOT match `reject` (e.g. no method ran); progress
+# lines on stderr are allowed.
+function(strata_cli_test_reject name rc regex reject)
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} "-DCMD=${ARGN}" -DEXPECT_RC=${rc} "-DEXPECT_OUTPUT=${regex}" "-DREJECT_OUTPUT=${reject}"
+            -DMULTILINE_OK=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_cli.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
+endfunction()
 if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   set(VKB $<TARGET_FILE:vkbench>)
   set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad)
@@ -88,12 +108,27 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
     ${VKB} --scene ${BAD}/wrong_type.json)
   strata_cli_test(vkbench_nan_obj 1 "error: ${BAD}/nan.obj:2: non-finite coordinate" ${VKB} --scene ${BAD}/nan_scene.json)
   strata_cli_test(vkbench_truncated_obj 1 "error: ${BAD}/truncated.obj:3: vertex record with fewer than 3" ${VKB} --scene ${BAD}/truncated_scene.json)
-  strata_cli_test(vkbench_unknown_method 1 "error: --methods: unknown method 'abuffer' \\(known: zbuffer" ${VKB} --methods abuffer)
-  strata_cli_test(vkbench_bad_size 1 "error: --size: expected an integer in 1..65536" ${VKB} --size 0x10)
+  strata_cli_test(vkbench_unknown_method 2 "error: --methods: unknown method 'abuffer' \\(known: zbuffer" ${VKB} --methods abuffer)
+  strata_cli_test(vkbench_bad_size 2 "error: --size: expected an integer in 1..65536" ${VKB} --size 0x10)
   strata_cli_test(vkbench_size_over_limit 1 "error: viewport 20000x100 is outside 1..[0-9]+ x 1..[0-9]+ \\(maxFramebufferWidth" ${VKB} --size 20000x100 --frames 1)
   strata_cli_test(vkbench_pool_over_limit 1 "error: ab_fixed does not fit: node pool 'ab_fixed.slots' needs [0-9]+ MiB, more than 4 storage bindings"
     ${VKB} --methods ab_fixed,zbuffer --slots 1024 --size 1024x768 --frames 1 --no-accuracy)
-  strata_cli_test(vkbench_unknown_option 1 "error: --frame: unknown option" ${VKB} --frame 3)
+  strata_cli_test(vkbench_unknown_option 2 "error: --frame: unknown option" ${VKB} --frame 3)
+  # Issue 18, defect 4: outputs are checked before any work (a path under a regular file
+  # can be created by nobody, root included), exit 1, one message naming the path.
+  foreach(opt json csv)
+    strata_cli_test_reject(vkbench_unwritable_${opt} 1 "error: /proc/version/out.${opt}: cannot create its folder"
+      "zbuffer +total|accuracy against" ${VKB} --size 64x48 --frames 1 --${opt} /proc/version/out.${opt})
+  endforeach()
+  foreach(opt png dot charts)
+    strata_cli_test_reject(vkbench_unwritable_${opt} 1 "error: /proc/version/${opt}: cannot create the"
+      "zbuffer +total|accuracy against" ${VKB} --size 64x48 --frames 1 --${opt} /proc/version/${opt})
+  endforeach()
+  strata_cli_test(vkbench_creates_output_folders 0 "results ->" ${VKB} --size 32x24 --frames 1 --warmup 0
+    --json ${CMAKE_BINARY_DIR}/cli/new/a/b.json --csv ${CMAKE_BINARY_DIR}/cli/new/c/d.csv --png ${CMAKE_BINARY_DIR}/cli/new/png)
+  # Issue 18, defect 8: a method that does not fit fails the run under --sweep too.
+  strata_cli_test_reject(vkbench_sweep_unfit_exit 1 "ab_fixed skipped.*error: ab_fixed \\(sweep point 1024x768\\) does not fit"
+    "NO-SUCH-TEXT" ${VKB} --methods ab_fixed --slots 1024 --frames 1 --warmup 0 --no-accuracy --sweep resolution:32x24,1024x768)
 endif()
 if(STRATA_BUILD_TOOLS)
   strata_cli_test(anim_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
@@ -111,7 +146,7 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
     --csv ${CMAKE_BINARY_DIR}/cli/cp.csv)
   strata_cli_test(vkbench_sweep_coplanarity_needs_synthetic 1 "error: --sweep coplanarity: needs --scene builtin:synthetic"
     ${VKB} --scene builtin:threecubes --sweep coplanarity)
-  strata_cli_test(vkbench_bad_effect 1 "error: --effect: unknown effect 'glow'" ${VKB} --effect glow)
+  strata_cli_test(vkbench_bad_effect 2 "error: --effect: unknown effect 'glow'" ${VKB} --effect glow)
   strata_cli_test(vkbench_bad_builtin 1 "error: builtin:synthetic\\?n=0: n must be a number in" ${VKB} --scene "builtin:synthetic?n=0")
 endif()
 if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
@@ -123,6 +158,20 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs)
 endif()
 if(STRATA_BUILD_TOOLS)
+  # Issue 18, defects 4, 9, 11: one output rule and one input rule for every command.
+  set(ANIM $<TARGET_FILE:strata-anim>)
+  strata_cli_test(anim_skin_out_not_gltf 1 "error: ${CMAKE_BINARY_DIR}/cli/o.txt: the glTF output \\(--out\\) must end in .gltf or .glb"
+    ${ANIM} skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/o.txt)
+  strata_cli_test(anim_skin_creates_out_folder 1 "error: /nonexistent/seq: not a folder of OBJ frames or a .gltf/.glb file"
+    ${ANIM} skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/skin_new/x/o.glb)
+  strata_cli_test(anim_segment_unwritable_out 1 "error: /proc/version/seg.json: cannot create its folder"
+    ${ANIM} segment --anim /nonexistent/seq --clusters 8 --out /proc/version/seg.json)
+  strata_cli_test(anim_skin_unwritable_out 1 "error: /proc/version/o.glb: cannot create its folder"
+    ${ANIM} skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --out /proc/version/o.glb)
+  if(EXISTS /usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf)
+    strata_cli_test(anim_info_gltf 0 "simple_skin: [0-9]+ vertices, [0-9]+ faces, [0-9]+ poses"
+      ${ANIM} info --anim /usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf)
+  endif()
   strata_cli_test(anim_segment_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
     $<TARGET_FILE:strata-anim> segment --anim /nonexistent/seq --clusters 8 --out ${CMAKE_BINARY_DIR}/cli/seg.json)
   strata_cli_test(anim_skin_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"

@@ -190,8 +190,19 @@ std::vector<int> clusterByTrajectories(const MeshAnimation& a, const ClusterOpti
     enforceConnectivity(next, nb, opt.bones);
     const bool same = next == label;
     label = std::move(next);
+    if (opt.progress) opt.progress(same ? opt.iterations : it + 1, opt.iterations);
     if (same) break;
   }
+  // Issue 18: connectivity enforcement can empty a cluster (a motionless or one-pose
+  // animation has nothing to tell clusters apart): renumber the labels used to 0..S'-1, so
+  // the segment ids have no gaps and weightsFromSegments accepts them (S' <= bones).
+  // Ids keep their order; without a gap nothing changes.
+  std::vector<int> renumber(static_cast<std::size_t>(opt.bones), -1);
+  for (int l : label) renumber[static_cast<std::size_t>(l)] = 0;
+  int used = 0;
+  for (int& r : renumber)
+    if (r == 0) r = used++;
+  for (int& l : label) l = renumber[static_cast<std::size_t>(l)];
   return label;
 }
 

@@ -3,6 +3,7 @@
 // given (the ground-truth skins of shared/data/anim/cylinder and cube).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct ClusterOptions {
   int bones = 10;
   int iterations = 8;    // rigid re-assignment rounds
   int samplePoses = 24;  // poses used for the trajectories (evenly spaced; all when fewer)
+  std::function<void(int done, int total)> progress;  // after each round (issue 18: --bones near V is slow)
 };
 
 /// A stand-in for the segmentation module (which the skinning only consumes as a

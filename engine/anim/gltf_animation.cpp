@@ -19,6 +19,7 @@
 #include "anim/gltf_animation.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -28,6 +29,7 @@
 #include <Eigen/Geometry>
 
 #include "core/error.h"
+#include "core/finite.h"
 #include "scene/gltf_accessor.h"
 
 namespace strata::anim {
@@ -128,10 +130,17 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
   std::string err, warn;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "no such glTF file");
-  const std::string ext = std::filesystem::path(path).extension().string();
-  const bool ok = (ext == ".glb" || ext == ".GLB") ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                                                   : loader.LoadASCIIFromFile(&model, &err, &warn, path);
-  if (!ok) throw InputError(path, "cannot load glTF: " + (err.empty() ? std::string("unknown error") : err));
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  // The scene loader's schema check (types of the common properties, negative offsets,
+  // required extensions), so that both loaders refuse the same files with the same words.
+  checkGltfSchemaOfFile(path, ext == ".glb");
+  const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                                : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!ok || !err.empty()) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    throw InputError(path, "cannot load glTF: " + (err.empty() ? std::string("unknown error") : err));
+  }
 
   // Node hierarchy: parents, with cycle protection.
   const std::size_t N = model.nodes.size();
@@ -163,6 +172,13 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
   for (std::size_t i = 0; i < N; ++i) {
     const tinygltf::Node& n = model.nodes[i];
     NodeState& s = rest[i];
+    for (const std::vector<double>* v : {&n.matrix, &n.translation, &n.rotation, &n.scale, &n.weights})
+      for (double x : *v)
+        if (!fitsFloat(x))
+          throw InputError(path, "node " + std::to_string(i) + " has a transform value that is not a finite 32-bit float");
+    if (n.skin >= 0 && static_cast<std::size_t>(n.skin) >= model.skins.size())
+      throw InputError(path, "node " + std::to_string(i) + " refers to skin " + std::to_string(n.skin) +
+                                 ", which does not exist (the file has " + std::to_string(model.skins.size()) + ")");
     if (n.matrix.size() == 16) {
       s.useMatrix = true;
       for (int k = 0; k < 16; ++k) s.matrix(k % 4, k / 4) = n.matrix[static_cast<std::size_t>(k)];  // column-major
@@ -212,6 +228,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
       int comps = 0;
       const std::vector<double> x = readAccessor(model, pos->second, comps, path);
       if (comps != 3) throw InputError(path, "POSITION is not VEC3");
+      for (double c : x)
+        if (!fitsFloat(c)) throw InputError(path, "a POSITION coordinate is not a finite 32-bit float");
       for (std::size_t v = 0; v < x.size() / 3; ++v) q.positions.emplace_back(x[3 * v], x[3 * v + 1], x[3 * v + 2]);
       const std::size_t V = q.positions.size();
       for (const auto& t : p.targets) {
@@ -231,6 +249,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
         if (comps != 4 || j.size() != 4 * V) throw InputError(path, "JOINTS_0 is not one VEC4 per vertex");
         const std::vector<double> w = readAccessor(model, wt->second, comps, path);
         if (comps != 4 || w.size() != 4 * V) throw InputError(path, "WEIGHTS_0 is not one VEC4 per vertex");
+        for (double x : j)
+          if (!(x >= 0 && x < 65536)) throw InputError(path, "a JOINTS_0 value is out of range");
         for (std::size_t v = 0; v < V; ++v) {
           q.joints.push_back({static_cast<int>(j[4 * v]), static_cast<int>(j[4 * v + 1]),
                               static_cast<int>(j[4 * v + 2]), static_cast<int>(j[4 * v + 3])});
@@ -279,17 +299,38 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
                                  std::to_string(model.animations.size()) + ")");
     const tinygltf::Animation& an = model.animations[static_cast<std::size_t>(o.animation)];
     bool first = true;
-    for (const tinygltf::AnimationChannel& ch : an.channels) {
+    for (std::size_t ci = 0; ci < an.channels.size(); ++ci) {
+      const tinygltf::AnimationChannel& ch = an.channels[ci];
+      const std::string what = "animation " + std::to_string(o.animation) + " channel " + std::to_string(ci);
       if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= an.samplers.size())
-        throw InputError(path, "channel sampler out of range");
-      if (ch.target_node < 0 || static_cast<std::size_t>(ch.target_node) >= N) continue;
+        throw InputError(path, what + " refers to sampler " + std::to_string(ch.sampler) + ", which does not exist");
+      // A channel without a node is allowed by the spec (an extension may target something
+      // else); one aimed at a node that is not there is broken.
+      if (ch.target_node < 0) continue;
+      if (static_cast<std::size_t>(ch.target_node) >= N)
+        throw InputError(path, what + " targets node " + std::to_string(ch.target_node) +
+                                   ", which does not exist (the file has " + std::to_string(N) + " nodes)");
+      if (ch.target_path != "translation" && ch.target_path != "rotation" && ch.target_path != "scale" &&
+          ch.target_path != "weights")
+        throw InputError(path, what + " has an unknown target path '" + ch.target_path +
+                                   "' (translation, rotation, scale, weights)");
       const tinygltf::AnimationSampler& sm = an.samplers[static_cast<std::size_t>(ch.sampler)];
       Channel c;
       c.node = ch.target_node;
       c.path = ch.target_path;
       c.interpolation = sm.interpolation.empty() ? "LINEAR" : sm.interpolation;
+      if (c.interpolation != "LINEAR" && c.interpolation != "STEP" && c.interpolation != "CUBICSPLINE")
+        throw InputError(path, what + ": sampler " + std::to_string(ch.sampler) + " has an unknown interpolation '" +
+                                   c.interpolation + "' (LINEAR, STEP, CUBICSPLINE)");
       int comps = 0;
       c.times = readAccessor(model, sm.input, comps, path);
+      if (comps != 1)
+        throw InputError(path, what + ": sampler " + std::to_string(ch.sampler) + " input (accessor " +
+                                   std::to_string(sm.input) + ") must be SCALAR key times, it has " +
+                                   std::to_string(comps) + " components");
+      for (double t : c.times)
+        if (!fitsFloat(t) || std::abs(t) > 1e7)
+          throw InputError(path, what + ": a key time (" + std::to_string(t) + " s) is out of range (|t| <= 1e7 s)");
       c.values = readAccessor(model, sm.output, comps, path);
       if (c.times.empty()) continue;
       for (std::size_t i = 1; i < c.times.size(); ++i)
@@ -306,8 +347,17 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
     }
   }
   int P = o.poses;
-  if (P <= 0) P = channels.empty() ? 1 : static_cast<int>(std::floor((t1 - t0) * o.fps)) + 1;
-  if (!(o.fps > 0) || P > o.maxPoses) throw InputError(path, "too many poses to bake (" + std::to_string(P) + ")");
+  if (!(o.fps > 0) || !std::isfinite(o.fps)) throw InputError(path, "the baking rate (fps) must be a positive number");
+  if (P <= 0) {
+    // In double before the cast: a key time of 1e7 s at 24 fps is no int (and undefined as one).
+    const double want = channels.empty() ? 1.0 : std::floor((t1 - t0) * o.fps) + 1.0;
+    if (!(want <= static_cast<double>(o.maxPoses)))
+      throw InputError(path, "too many poses to bake (the animation lasts " + std::to_string(t1 - t0) + " s: " +
+                                 std::to_string(want) + " poses at " + std::to_string(o.fps) + " fps, at most " +
+                                 std::to_string(o.maxPoses) + ")");
+    P = static_cast<int>(want);
+  }
+  if (P > o.maxPoses) throw InputError(path, "too many poses to bake (" + std::to_string(P) + ")");
 
   // Evaluates all primitives at time t (or the rest state when t is NaN).
   const auto evaluate = [&](double t) {
@@ -436,6 +486,18 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
   for (std::size_t i = 0; i < faces.size(); ++i) a.faces.col(static_cast<Eigen::Index>(i)) = faces[i];
   validateAnimation(a, path);
   return a;
+}
+
+MeshAnimation loadAnimation(const std::string& path, const GltfBakeOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return loadObjSequence(path);
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (std::filesystem::is_regular_file(path, ec) && (ext == ".gltf" || ext == ".glb"))
+    return loadGltfAnimation(path, options);
+  if (std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, "not a folder of OBJ frames or a .gltf/.glb file (a single file must be glTF)");
+  throw InputError(path, "not a folder of OBJ frames or a .gltf/.glb file (no such path)");
 }
 
 }  // namespace strata::anim

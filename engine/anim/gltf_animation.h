@@ -25,4 +25,9 @@ struct GltfBakeOptions {
 /// data, a file without triangles, or an animation index out of range.
 MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& options = {});
 
+/// The one input rule of every strata-anim command: a folder of OBJ frames
+/// (loadObjSequence) or a .gltf / .glb file (loadGltfAnimation, any case of the extension).
+/// Anything else throws InputError naming the path and what is accepted.
+MeshAnimation loadAnimation(const std::string& path, const GltfBakeOptions& options = {});
+
 }  // namespace strata::anim

@@ -28,6 +28,14 @@ class InputError : public Error {
   std::string problem_;
 };
 
+/// A malformed command line: an unknown option, an option without its value, a value that
+/// does not parse or is out of the option's range. Tools exit with code 2 for it (1 for
+/// every other InputError and DeviceLimitError: see README "Exit codes").
+class UsageError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// A request the device cannot honour (a size over a limit, a missing feature).
 class DeviceLimitError : public Error {
  public:

@@ -3,6 +3,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#if defined(STRATA_KEEP_VULKAN_DRIVERS)
+#include <dlfcn.h>
+#endif
 
 #include "gpu/vk_check.h"
 
@@ -97,6 +100,17 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::onMessage(VkDebugUtilsMessageSeverityFla
 }
 
 Context::Context(const ContextOptions& options) : printMessages_(options.printMessages) {
+#if defined(STRATA_KEEP_VULKAN_DRIVERS)
+  // Sanitizer builds (STRATA_SANITIZE): keep the driver and the validation layer mapped
+  // until exit. The loader unloads them at vkDestroyInstance, and LeakSanitizer then cannot
+  // name the frames of the driver's own never-freed globals, so tools/setup/lsan.supp could
+  // not suppress them by library name. RTLD_NODELETE: the loader's dlclose leaves them.
+  static const bool kept = [] {
+    for (const char* lib : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"}) dlopen(lib, RTLD_NOW | RTLD_NODELETE);
+    return true;
+  }();
+  (void)kept;
+#endif
   validation_ = options.validation;
   if (validation_ && !hasLayer("VK_LAYER_KHRONOS_validation"))
     throw Error(

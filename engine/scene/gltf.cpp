@@ -21,6 +21,7 @@
 #include <tiny_gltf.h>
 
 #include "core/error.h"
+#include "core/finite.h"
 #include "scene/gltf_accessor.h"
 
 namespace strata {
@@ -142,7 +143,19 @@ bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, i
   return true;
 }
 
-glm::mat4 nodeMatrix(const tinygltf::Node& n) {
+// A node's local matrix. Every TRS or matrix number must be a float (checked before the
+// cast: 1e39 is a double but no float) and so must the composed matrix.
+glm::mat4 nodeMatrix(const tinygltf::Node& n, int index, const std::string& src) {
+  const auto check = [&](const std::vector<double>& v, const char* what) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!fitsFloat(v[i]))
+        throw InputError(src, "node " + std::to_string(index) + " " + what + "[" + std::to_string(i) +
+                                  "] is not a finite 32-bit float");
+  };
+  check(n.matrix, "matrix");
+  check(n.translation, "translation");
+  check(n.rotation, "rotation");
+  check(n.scale, "scale");
   if (n.matrix.size() == 16) {
     glm::mat4 m;
     for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = static_cast<float>(n.matrix[i]);
@@ -169,12 +182,17 @@ void appendPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
   if (pv.components != 3 || pv.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
     throw InputError(src, what + " POSITION is not a float VEC3 accessor");
   const uint32_t base = static_cast<uint32_t>(out.positions.size());
-  const glm::mat3 normalMat = glm::transpose(glm::inverse(glm::mat3(world)));
+  // In double: a large scale (1e20) overflows a float inverse but not the normals' direction.
+  const glm::dmat3 normalMat = glm::transpose(glm::inverse(glm::dmat3(world)));
   for (size_t i = 0; i < pv.count; ++i) {
-    const glm::vec3 p(pv.at(i, 0), pv.at(i, 1), pv.at(i, 2));
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    if (!fitsFloat(pv.at(i, 0)) || !fitsFloat(pv.at(i, 1)) || !fitsFloat(pv.at(i, 2)))
       throw InputError(src, what + " vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or Inf)");
-    out.positions.push_back(glm::vec3(world * glm::vec4(p, 1.0f)));
+    const glm::vec3 p(pv.at(i, 0), pv.at(i, 1), pv.at(i, 2));
+    const glm::vec3 w(world * glm::vec4(p, 1.0f));
+    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z))
+      throw InputError(src, what + " vertex " + std::to_string(i) +
+                                " is out of the 32-bit float range after its node transform");
+    out.positions.push_back(w);
   }
   auto nrm = prim.attributes.find("NORMAL");
   bool haveNormals = false;
@@ -184,12 +202,12 @@ void appendPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
       throw InputError(src, what + " NORMAL count or type does not match POSITION");
     bool finite = true;
     for (size_t i = 0; i < nv.count && finite; ++i)
-      finite = std::isfinite(nv.at(i, 0)) && std::isfinite(nv.at(i, 1)) && std::isfinite(nv.at(i, 2));
+      finite = fitsFloat(nv.at(i, 0)) && fitsFloat(nv.at(i, 1)) && fitsFloat(nv.at(i, 2));
     if (!finite) throw InputError(src, what + " NORMAL has a non-finite value");
     for (size_t i = 0; i < nv.count; ++i) {
-      glm::vec3 n = normalMat * glm::vec3(nv.at(i, 0), nv.at(i, 1), nv.at(i, 2));
-      const float len = glm::length(n);
-      out.normals.push_back(len > 0.0f ? n / len : glm::vec3(0, 0, 1));
+      const glm::dvec3 n = normalMat * glm::dvec3(nv.at(i, 0), nv.at(i, 1), nv.at(i, 2));
+      const double len = glm::length(n);
+      out.normals.push_back(len > 0.0 && std::isfinite(len) ? glm::vec3(n / len) : glm::vec3(0.0f));
     }
     haveNormals = true;
   }
@@ -265,7 +283,9 @@ void checkSchema(const nlohmann::json& j, const std::string& where, const std::s
   }
 }
 
-void checkSchemaOfFile(const std::string& path, bool binary) {
+}  // namespace
+
+void checkGltfSchemaOfFile(const std::string& path, bool binary) {
   std::ifstream f(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(f)), {});
   std::string text = bytes;
@@ -281,19 +301,29 @@ void checkSchemaOfFile(const std::string& path, bool binary) {
   if (j.is_discarded()) throw InputError(path, "invalid glTF: the JSON does not parse");
   if (!j.is_object()) throw InputError(path, "invalid glTF: the top level is not a JSON object");
   checkSchema(j, "$", "", path);
+  // Required extensions first: tinygltf fails on a Draco mesh with an unrelated accessor
+  // error ("invalid bufferView") before the extension could be named.
+  if (j.contains("extensionsRequired") && j["extensionsRequired"].is_array())
+    for (const auto& e : j["extensionsRequired"])
+      if (e.is_string())
+        throw InputError(path, "extension " + e.get<std::string>() + " is not supported");
+  if (j.contains("extensionsUsed") && j["extensionsUsed"].is_array())
+    for (const auto& e : j["extensionsUsed"])
+      if (e.is_string() && (e.get<std::string>() == "KHR_draco_mesh_compression" ||
+                            e.get<std::string>() == "EXT_meshopt_compression"))
+        throw InputError(path, "extension " + e.get<std::string>() + " is not supported");
 }
-
-}  // namespace
 
 Mesh loadGltf(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "cannot open file");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a glTF file");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&ignoreImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   const bool binary = std::filesystem::path(path).extension() == ".glb";
-  checkSchemaOfFile(path, binary);
+  checkGltfSchemaOfFile(path, binary);
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                          : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok || !err.empty()) {
@@ -301,7 +331,7 @@ Mesh loadGltf(const std::string& path) {
     throw InputError(path, "invalid glTF: " + (err.empty() ? std::string("parse failed") : err));
   }
   for (const std::string& ext : model.extensionsRequired)
-    throw InputError(path, "requires the glTF extension " + ext + ", which is not supported");
+    throw InputError(path, "extension " + ext + " is not supported");
 
   Mesh out;
   out.name = std::filesystem::path(path).filename().string();
@@ -314,7 +344,12 @@ Mesh loadGltf(const std::string& path) {
     if (state[n] == 2) throw InputError(path, "node " + std::to_string(n) + " has more than one parent");
     state[n] = 1;
     const tinygltf::Node& node = model.nodes[n];
-    const glm::mat4 world = parent * nodeMatrix(node);
+    const glm::mat4 world = parent * nodeMatrix(node, n, path);
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r)
+        if (!std::isfinite(world[c][r]))
+          throw InputError(path, "node " + std::to_string(n) +
+                                     ": its world transform (with its parents') is not finite in 32-bit floats");
     if (node.mesh >= 0) {
       if (node.mesh >= static_cast<int>(model.meshes.size()))
         throw InputError(path, "node " + std::to_string(n) + " refers to mesh " + std::to_string(node.mesh) +

@@ -27,4 +27,10 @@ struct GltfAccessor {
 /// for being finite (the callers name what is wrong in their terms).
 GltfAccessor readGltfAccessor(const tinygltf::Model& m, int index, const std::string& src, const std::string& what);
 
+/// The checks both glTF loaders make before tinygltf reads the file: the JSON (or the GLB's
+/// JSON chunk) parses, the common properties have their schema types (no negative offset or
+/// index, no string for a number), and no required or compression extension is used that
+/// the loaders cannot read (KHR_draco_mesh_compression is named, not misreported).
+void checkGltfSchemaOfFile(const std::string& path, bool binary);
+
 }  // namespace strata

@@ -1,6 +1,7 @@
 #include "scene/mesh.h"
 
 #include <cmath>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -35,18 +36,23 @@ void validateMesh(const Mesh& mesh, const std::string& source) {
 }
 
 void computeNormals(Mesh& mesh) {
-  mesh.normals.assign(mesh.positions.size(), glm::vec3(0.0f));
+  // In double: the cross product of two edges of 1e20 overflows a float (a valid mesh far
+  // from the origin or scaled up would otherwise get non-finite normals).
+  std::vector<glm::dvec3> acc(mesh.positions.size(), glm::dvec3(0.0));
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+    if (a >= acc.size() || b >= acc.size() || c >= acc.size()) continue;  // validateMesh reports it
+    const glm::dvec3 pa(mesh.positions[a]), pb(mesh.positions[b]), pc(mesh.positions[c]);
     // The cross product's length is twice the area: area weighting for free.
-    const glm::vec3 n = glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
-    mesh.normals[a] += n;
-    mesh.normals[b] += n;
-    mesh.normals[c] += n;
+    const glm::dvec3 n = glm::cross(pb - pa, pc - pa);
+    acc[a] += n;
+    acc[b] += n;
+    acc[c] += n;
   }
-  for (glm::vec3& n : mesh.normals) {
-    const float len = glm::length(n);
-    n = len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
+  mesh.normals.resize(acc.size());
+  for (std::size_t i = 0; i < acc.size(); ++i) {
+    const double len = glm::length(acc[i]);
+    mesh.normals[i] = len > 0.0 && std::isfinite(len) ? glm::vec3(acc[i] / len) : glm::vec3(0.0f, 0.0f, 1.0f);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string_view>
@@ -27,6 +28,14 @@ std::string_view nextToken(std::string_view& line) {
 float parseFloat(std::string_view tok, const std::string& where) {
   float v = 0.0f;
   auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+  if (ec == std::errc::result_out_of_range && ptr == tok.data() + tok.size()) {
+    // A well-formed number that a float cannot hold: too large (1e39) or too small (1e-50).
+    double d = 0.0;
+    std::from_chars(tok.data(), tok.data() + tok.size(), d);
+    if (std::abs(d) >= 1.0)
+      throw InputError(where, "coordinate '" + std::string(tok) + "' is out of the 32-bit float range (|x| > 3.4e38)");
+    return 0.0f;  // underflow: the nearest float is zero
+  }
   if (ec != std::errc() || ptr != tok.data() + tok.size())
     throw InputError(where, "malformed number '" + std::string(tok) + "'");
   if (!std::isfinite(v)) throw InputError(where, "non-finite coordinate '" + std::string(tok) + "'");
@@ -86,6 +95,8 @@ Mesh parseObj(const std::string& text, const std::string& source) {
 }
 
 Mesh loadObj(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not an OBJ file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "cannot open file");
   std::ostringstream ss;

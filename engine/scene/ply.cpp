@@ -3,10 +3,12 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/finite.h"
 
 namespace strata {
 namespace {
@@ -129,6 +131,13 @@ class Reader {
   std::istringstream ascii_;
 };
 
+// A list's length, read as a double: a non-negative integer the body can hold.
+int listCount(double n, const std::string& src, const std::string& element, std::size_t entry) {
+  if (!(n >= 0 && n <= 1e6) || n != std::floor(n))
+    throw InputError(src, "PLY " + element + " " + std::to_string(entry) + " has a bad list length");
+  return static_cast<int>(n);
+}
+
 }  // namespace
 
 Mesh parsePly(const std::string& bytes, const std::string& src) {
@@ -187,6 +196,22 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
     }
   }
   if (!haveFormat) throw InputError(src, "PLY header has no format line");
+  // Every declared element needs at least one byte per property (binary: its size; ascii: a
+  // digit) in the body: a count that the bytes present cannot hold is refused before any
+  // allocation (element vertex 4000000000 in a 1 KiB file).
+  {
+    const std::size_t body = bytes.size() - bodyStart;
+    std::size_t need = 0;
+    for (const Element& e : elements) {
+      std::size_t per = 0;
+      for (const Property& p : e.props)
+        per += format == Format::Ascii ? 2 : (p.isList ? scalarSize(p.countType) : scalarSize(p.type));
+      if (per > 0 && e.count > (body - std::min(need, body)) / per)
+        throw InputError(src, "PLY element '" + e.name + "' declares " + std::to_string(e.count) +
+                                  " entries, more than the " + std::to_string(body) + " bytes of the body can hold");
+      need += per * e.count;
+    }
+  }
 
   Mesh mesh;
   mesh.name = src;
@@ -207,15 +232,18 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
       for (size_t v = 0; v < e.count; ++v) {
         for (size_t i = 0; i < e.props.size(); ++i) {
           if (e.props[i].isList) {
-            const double n = rd.read(e.props[i].countType);
-            for (int k = 0; k < static_cast<int>(n); ++k) rd.read(e.props[i].type);
+            const int n = listCount(rd.read(e.props[i].countType), src, e.name, v);
+            for (int k = 0; k < n; ++k) rd.read(e.props[i].type);
           } else {
             vals[i] = rd.read(e.props[i].type);
           }
         }
-        glm::vec3 p(static_cast<float>(vals[ix]), static_cast<float>(vals[iy]), static_cast<float>(vals[iz]));
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        if (!std::isfinite(vals[ix]) || !std::isfinite(vals[iy]) || !std::isfinite(vals[iz]))
           throw InputError(src, "PLY vertex " + std::to_string(v) + " has a non-finite coordinate");
+        if (!fitsFloat(vals[ix]) || !fitsFloat(vals[iy]) || !fitsFloat(vals[iz]))
+          throw InputError(src, "PLY vertex " + std::to_string(v) +
+                                    " has a coordinate out of the 32-bit float range (|x| > 3.4e38)");
+        glm::vec3 p(static_cast<float>(vals[ix]), static_cast<float>(vals[iy]), static_cast<float>(vals[iz]));
         mesh.positions.push_back(p);
       }
     } else if (e.name == "face") {
@@ -227,7 +255,8 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
             continue;
           }
           const double nd = rd.read(p.countType);
-          if (nd < 0 || nd > 1000) throw InputError(src, "PLY face " + std::to_string(f) + " has a bad vertex count");
+          if (!(nd >= 0 && nd <= 1000) || nd != std::floor(nd))
+            throw InputError(src, "PLY face " + std::to_string(f) + " has a bad vertex count");
           const int n = static_cast<int>(nd);
           std::vector<uint32_t> poly(n);
           for (int k = 0; k < n; ++k) {
@@ -247,8 +276,8 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
       for (size_t i = 0; i < e.count; ++i)
         for (const Property& p : e.props) {
           if (p.isList) {
-            const double n = rd.read(p.countType);
-            for (int k = 0; k < static_cast<int>(n); ++k) rd.read(p.type);
+            const int n = listCount(rd.read(p.countType), src, e.name, i);
+            for (int k = 0; k < n; ++k) rd.read(p.type);
           } else {
             rd.read(p.type);
           }
@@ -262,6 +291,8 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
 }
 
 Mesh loadPly(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a PLY file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "cannot open file");
   std::ostringstream ss;

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/finite.h"
 #include "scene/generators.h"
 #include "scene/gltf.h"
 #include "scene/js_mesh.h"
@@ -78,6 +79,8 @@ struct Ctx {
     if (!j.is_number()) fail(where, "expected a number, got " + std::string(j.type_name()));
     const double v = j.get<double>();
     if (!std::isfinite(v)) fail(where, "not a finite number");
+    // 1e39 is finite as a double but infinite as a float (and the cast undefined).
+    if (!fitsFloat(v)) fail(where, "out of the 32-bit float range (|x| > 3.4e38)");
     return static_cast<float>(v);
   }
   uint32_t count(const json& j, const std::string& where, uint32_t lo, uint32_t hi) const {
@@ -206,6 +209,21 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
     obj.mesh = static_cast<uint32_t>(it - names.begin());
     obj.name = o.contains("name") ? c.string(o["name"], where + ".name") : mesh + "#" + std::to_string(i);
     obj.transform = transformFrom(c, o, where);
+    {
+      // Each number may be a float while the product is not: check the matrix, then where it
+      // takes the mesh (an infinite vertex renders nothing and says nothing).
+      bool finite = true;
+      for (int col = 0; col < 4; ++col)
+        for (int row = 0; row < 4; ++row) finite = finite && std::isfinite(obj.transform[col][row]);
+      if (!finite) c.fail(where, "the transform (translate, rotate_deg, scale) is not finite as 32-bit floats");
+      const Mesh& m = s.meshes[obj.mesh];
+      for (std::size_t v = 0; v < m.positions.size(); ++v) {
+        const glm::vec4 w = obj.transform * glm::vec4(m.positions[v], 1.0f);
+        if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z))
+          c.fail(where, "the transform takes vertex " + std::to_string(v) + " of mesh '" + mesh +
+                            "' out of the 32-bit float range");
+      }
+    }
     if (o.contains("color")) obj.color = glm::vec4(c.vec<3>(o["color"], where + ".color"), 1.0f);
     if (o.contains("alpha")) {
       obj.color.a = c.number(o["alpha"], where + ".alpha");
@@ -218,6 +236,10 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
   s.bounds(lo, hi);
   if (!j.contains("camera") || (j["camera"].is_string() && j["camera"] == "auto")) {
     s.camera = frameBounds(lo, hi, {0.6f, 0.5f, 1.0f}, 45.0f);
+    const Camera& a = s.camera;
+    if (!std::isfinite(a.nearPlane) || !std::isfinite(a.farPlane) || !std::isfinite(a.eye.x) ||
+        !std::isfinite(a.eye.y) || !std::isfinite(a.eye.z) || !(a.farPlane > a.nearPlane))
+      c.fail("camera", "the scene is too large to frame automatically in 32-bit floats; give a camera");
   } else {
     const json& cj = j["camera"];
     checkKeys(c, cj, "camera", {"eye", "target", "up", "fovy_deg", "near", "far"});
@@ -232,6 +254,11 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
     if (!(s.camera.nearPlane > 0.0f && s.camera.farPlane > s.camera.nearPlane))
       c.fail("camera", "needs 0 < near < far");
     if (glm::length(s.camera.eye - s.camera.target) == 0.0f) c.fail("camera", "eye and target coincide");
+    const glm::mat4 vp = s.camera.projection(1.0f) * s.camera.view();
+    bool finite = true;
+    for (int col = 0; col < 4; ++col)
+      for (int row = 0; row < 4; ++row) finite = finite && std::isfinite(vp[col][row]);
+    if (!finite) c.fail("camera", "the view or projection matrix is not finite in 32-bit floats (values too large)");
   }
   return s;
 }

@@ -68,12 +68,20 @@ SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32
     if (o >= scene.objects.size()) throw Error("SceneGpu: draw order names object " + std::to_string(o));
     const SceneObject& obj = scene.objects[o];
     const Mesh& m = scene.meshes.at(obj.mesh);
-    const float det = glm::determinant(glm::mat3(obj.transform));
-    if (!std::isfinite(det) || std::abs(det) < 1e-20f)
-      throw InputError(scene.source, "object '" + obj.name + "' has a singular transform");
+    // Computed in double: a scale of 1e20 has a float determinant of inf but is not singular.
+    const glm::dmat3 m3(obj.transform);
+    const double det = glm::determinant(m3);
+    if (!std::isfinite(det))
+      throw InputError(scene.source, "object '" + obj.name + "' has a non-finite transform");
+    if (std::abs(det) < 1e-20) throw InputError(scene.source, "object '" + obj.name + "' has a singular transform");
+    const glm::mat3 nm(glm::inverseTranspose(m3));
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(nm[c].x) || !std::isfinite(nm[c].y) || !std::isfinite(nm[c].z))
+        throw InputError(scene.source, "object '" + obj.name +
+                                           "' has a transform whose normal matrix is not finite in 32-bit floats");
     DrawRecordCpu r{};
     r.model = obj.transform;
-    r.normalMatrix = glm::mat4(glm::inverseTranspose(glm::mat3(obj.transform)));
+    r.normalMatrix = glm::mat4(nm);
     r.color = obj.color;
     r.ids[0] = primitiveBase;
     r.ids[1] = o;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <glm/glm.hpp>
+
 #include "ab_prefix/ab_prefix.h"
 #include "core/error.h"
 #include "gpu/graph_executor.h"
@@ -84,6 +86,41 @@ ImageRGBA8 coplanarityImage(const ReferenceFrame& ref, const glm::vec4& backgrou
       const auto c = coplanarPalette(coplanarCount(ref, p));
       std::copy(c.begin(), c.end(), px);
     }
+    px[3] = 255;
+  }
+  return img;
+}
+
+ImageRGBA8 referenceEffectImage(const ReferenceFrame& ref, const std::string& effect, uint32_t layer,
+                                const glm::vec4& background) {
+  if (effect == "coplanar") return coplanarityImage(ref, background);
+  if (effect != "layer" && effect != "heat") return ref.transparency;
+  ImageRGBA8 img;
+  img.width = ref.width;
+  img.height = ref.height;
+  img.pixels.resize(size_t(ref.width) * ref.height * 4);
+  const auto unorm = [](float x) { return static_cast<uint8_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f)); };
+  for (uint32_t p = 0; p < ref.width * ref.height; ++p) {
+    uint8_t* px = &img.pixels[size_t(p) * 4];
+    const uint32_t n = ref.count(p);
+    float c[3];
+    if (effect == "layer") {
+      // EFFECT_LAYER: layer `layer` (0 = nearest) opaque, the background below the last.
+      if (layer < n) {
+        const uint32_t rgba = ref.fragments[ref.begin[p] + layer][1];
+        for (int k = 0; k < 3; ++k) c[k] = static_cast<float>((rgba >> (8 * k)) & 0xffu) / 255.0f;
+      } else {
+        c[0] = background.r, c[1] = background.g, c[2] = background.b;
+      }
+    } else if (n == 0) {  // EFFECT_HEAT: black where empty, blue -> green -> red up to `layer`
+      c[0] = c[1] = c[2] = 0.0f;
+    } else {
+      const float x = std::clamp(static_cast<float>(n) / static_cast<float>(std::max(layer, 1u)), 0.0f, 1.0f);
+      const glm::vec3 blue(0.0f, 0.2f, 1.0f), green(0.0f, 1.0f, 0.2f), red(1.0f, 0.1f, 0.0f);
+      const glm::vec3 h = x < 0.5f ? glm::mix(blue, green, x * 2.0f) : glm::mix(green, red, x * 2.0f - 1.0f);
+      c[0] = h.r, c[1] = h.g, c[2] = h.b;
+    }
+    for (int k = 0; k < 3; ++k) px[k] = unorm(c[k]);
     px[3] = 255;
   }
   return img;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "common/scene_gpu.h"
@@ -59,6 +60,14 @@ Coplanarity coplanarityOf(const ReferenceFrame& ref);
 std::array<uint8_t, 3> coplanarPalette(uint32_t count);
 /// The detector's image as effect "coplanar" draws it: the palette, the background where empty.
 ImageRGBA8 coplanarityImage(const ReferenceFrame& ref, const glm::vec4& background);
+
+/// The image effect `effect` ("oit", "layer", "heat", "coplanar"; `layer` is layer:N's N or
+/// heat:N's full-scale count) draws from the exact lists, computed on the CPU as
+/// shaders/include/effects.glsl computes it: the reference image that vkbench --png writes
+/// and diffs each method against (issue 18: the diff of a layer view used to be taken
+/// against the transparency composite).
+ImageRGBA8 referenceEffectImage(const ReferenceFrame& ref, const std::string& effect, uint32_t layer,
+                                const glm::vec4& background);
 
 /// Orders by (depth bits, primitive id): the reference order.
 inline bool fragmentLess(const FragmentWords& a, const FragmentWords& b) {

@@ -1,5 +1,5 @@
 # Runs a command line and checks its exit code and that its output matches a regex.
-#   -DCMD="prog;arg;..." -DEXPECT_RC=N -DEXPECT_OUTPUT=regex
+#   -DCMD="prog;arg;..." -DEXPECT_RC=N -DEXPECT_OUTPUT=regex [-DREJECT_OUTPUT=regex] [-DMULTILINE_OK=1]
 execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
 if(NOT "${rc}" STREQUAL "${EXPECT_RC}")
@@ -7,6 +7,12 @@ if(NOT "${rc}" STREQUAL "${EXPECT_RC}")
 endif()
 if(DEFINED EXPECT_OUTPUT AND NOT all MATCHES "${EXPECT_OUTPUT}")
   message(FATAL_ERROR "output does not match '${EXPECT_OUTPUT}':\n${all}")
+endif()
+if(DEFINED REJECT_OUTPUT AND all MATCHES "${REJECT_OUTPUT}")
+  message(FATAL_ERROR "output matches '${REJECT_OUTPUT}', which it must not:\n${all}")
+endif()
+if(MULTILINE_OK)
+  return()
 endif()
 string(REGEX MATCHALL "\n" lines "${err}")
 list(LENGTH lines nerr)

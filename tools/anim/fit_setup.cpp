@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "anim/bones.h"
+#include "anim/gltf_animation.h"
 #include "core/error.h"
 
 namespace strata::tools {
@@ -119,7 +120,7 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
     gt = loadGroundTruthSkin(s.dir);
     r.anim = gt.anim;
   } else {
-    r.anim = loadObjSequence(s.dir);
+    r.anim = loadAnimation(s.dir);  // issue 18: an OBJ folder or a glTF file, as in segment
   }
   MeshAnimation& anim = r.anim;
   if (s.poses > 0 && s.poses < anim.poseCount()) anim.poses.resize(static_cast<std::size_t>(s.poses));
@@ -139,6 +140,18 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
     } else {
       ClusterOptions co;
       co.bones = s.bones;
+      // Issue 18: every round costs bones x vertices x poses; near the vertex count that is
+      // minutes of silence. Say so, and show the rounds.
+      if (s.bones > 200 && s.bones * 10 > anim.vertexCount())
+        std::fprintf(stderr,
+                     "  warning: --bones %d for %d vertices: each clustering round costs %d x %d x %d trajectory "
+                     "tests; this can take minutes\n",
+                     s.bones, anim.vertexCount(), s.bones, anim.vertexCount(), std::min(anim.poseCount(), 24));
+      co.progress = [](int done, int total) {
+        std::fprintf(stderr, "\r  bone clustering: round %d/%d", done, total);
+        if (done == total) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+      };
       segment = clusterByTrajectories(anim, co);
       std::printf("  bones           %8.3f s  (trajectory clustering, %d bones)\n", sw.lap(), s.bones);
     }

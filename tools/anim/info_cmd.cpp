@@ -1,7 +1,7 @@
-// strata-anim info --anim DIR: loads an OBJ sequence and prints its sizes.
+// strata-anim info --anim DIR|FILE: loads an OBJ sequence or a glTF animation and prints its sizes.
 #include <cstdio>
 
-#include "anim/mesh_animation.h"
+#include "anim/gltf_animation.h"
 #include "command.h"
 #include "core/error.h"
 
@@ -15,7 +15,7 @@ int runInfo(const std::vector<std::string>& args) {
       throw strata::InputError("strata-anim info", "unknown or incomplete option '" + args[i] + "'");
   }
   if (dir.empty()) throw strata::InputError("strata-anim info", "--anim DIR is required");
-  const auto a = strata::anim::loadObjSequence(dir);
+  const auto a = strata::anim::loadAnimation(dir);  // an OBJ folder or a glTF file
   std::printf("%s: %d vertices, %d faces, %d poses\n", a.name.c_str(), a.vertexCount(), a.faceCount(), a.poseCount());
   return 0;
 }

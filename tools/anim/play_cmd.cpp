@@ -20,6 +20,7 @@
 #include "common/readback.h"
 #include "common/scene_gpu.h"
 #include "core/error.h"
+#include "core/output_path.h"
 #include "fit_setup.h"
 #include "gpu/context.h"
 #include "gpu/graph_executor.h"
@@ -116,11 +117,7 @@ int runPlay(const std::vector<std::string>& args) {
   }
   checkFitSetup(kCmd, setup);
   if (outDir.empty()) throw InputError(kCmd, "--out DIR is required (the PNG frames go there)");
-  {
-    std::error_code ec;
-    std::filesystem::create_directories(outDir, ec);
-    if (!std::filesystem::is_directory(outDir, ec)) throw InputError(outDir, "cannot create the output folder");
-  }
+  strata::prepareOutputDir(outDir, "output folder (--out)");
 
   Stopwatch sw;
   const FittedAnimation fa = loadAndFit(kCmd, setup, sw);

@@ -16,6 +16,7 @@
 #include "anim/subdivision.h"
 #include "command.h"
 #include "core/error.h"
+#include "core/output_path.h"
 #include "segment_render.h"
 
 namespace {
@@ -140,8 +141,13 @@ int runSegment(const std::vector<std::string>& args) {
   }
   if (dir.empty() == gltf.empty()) throw strata::InputError(kCmd, "give one of --anim DIR or --gltf FILE (see --help)");
 
+  // Outputs first (the one rule, core/output_path.h), then the input (the one input rule:
+  // --anim takes an OBJ folder or a glTF file, as in every command; --gltf a glTF file).
+  if (!out.empty()) strata::prepareOutputFile(out, {}, "JSON output (--out)");
+  if (!exportDir.empty()) strata::prepareOutputDir(exportDir, "PLY folder (--export)");
+  if (!pngDir.empty()) strata::prepareOutputDir(pngDir, "PNG folder (--png)");
   const auto t0 = std::chrono::steady_clock::now();
-  MeshAnimation anim = dir.empty() ? loadGltfAnimation(gltf, bake) : loadObjSequence(dir);
+  MeshAnimation anim = dir.empty() ? loadGltfAnimation(gltf, bake) : loadAnimation(dir, bake);
   if (poseLimit > 0 && poseLimit < anim.poseCount()) anim.poses.resize(static_cast<std::size_t>(poseLimit));
   if (subdivideTo > anim.vertexCount()) anim = subdivideToVertexCount(anim, subdivideTo);
   const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -16,6 +16,7 @@
 #include "anim/skin_error.h"
 #include "command.h"
 #include "core/error.h"
+#include "core/output_path.h"
 #include "fit_setup.h"
 
 namespace {
@@ -61,11 +62,9 @@ int runSkin(const std::vector<std::string>& args) {
   if (out.empty()) throw InputError(kCmd, "--out FILE is required (.gltf or .glb)");
   checkFitSetup(kCmd, setup);
 
-  {  // fail before a long fit, not after it
-    const std::filesystem::path parent = std::filesystem::absolute(out).parent_path();
-    std::error_code ec;
-    if (!std::filesystem::is_directory(parent, ec)) throw InputError(out, "output folder does not exist");
-  }
+  // Issue 18 (reliab): the output rule of every command, before a long fit: a .gltf or
+  // .glb name, its folder created if missing, the file writable.
+  strata::prepareOutputFile(out, {".gltf", ".glb"}, "glTF output (--out)");
   Stopwatch sw;
   FittedAnimation fa = loadAndFit(kCmd, setup, sw);
   const MeshAnimation& anim = fa.anim;

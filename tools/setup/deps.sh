@@ -6,7 +6,8 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libtinygltf-dev libeigen3-dev nlohmann-json3-dev libstb-dev libgtest-dev
-  assimp-testmodels  # real glTF/PLY models (and broken ones) for scenes and tests
+  assimp-testmodels  # real glTF/PLY models (and broken ones) for scenes, tests and fuzz seeds
+  clang-14 libfuzzer-14-dev  # the loaders' libFuzzer targets (tools/setup/fuzz.sh)
 )
 command -v npm >/dev/null || packages+=(npm)  # fetches the Stanford bunny (npm package "bunny")
 

@@ -141,7 +141,19 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
     }
   }
   // The image error is the transparency's: only measured when the frame is transparency.
-  if (opt.params.effect == "oit") a.transparencyError = compareImages(r.frame, expectedImage, {1, 0.0});
+  const bool oit = opt.params.effect == "oit";
+  if (oit) a.transparencyError = compareImages(r.frame, expectedImage, {1, 0.0});
+  // Issue 18 (defect 7): an exact pixel has the right list and, where the frame is the
+  // transparency, the right colour (within 1 of 255, the tolerance of the image error):
+  // kb_mdt64's lists match by depth while its colours differ at depth ties.
+  const bool sameSize = r.frame.width == expectedImage.width && r.frame.height == expectedImage.height;
+  const auto colourRight = [&](uint64_t p) {
+    if (!oit) return true;
+    if (!sameSize) return false;
+    for (int k = 0; k < 4; ++k)
+      if (std::abs(int(r.frame.pixels[p * 4 + k]) - int(expectedImage.pixels[p * 4 + k])) > 1) return false;
+    return true;
+  };
   if (capture && !capture->keepsFragments()) {
     // Composited pass by pass, nothing kept: Rh from the fragments composited, and the
     // transparency error above; no list to compare (exact pixels not measured).
@@ -171,7 +183,10 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
         for (auto& w : f) w[2] = 0;
         want = passes::digestOf(f.data(), refCount);
       }
-      if (q[2] == refCount && q[3] == refCount && q[0] == want[0] && q[1] == want[1]) ++a.exactPixels;
+      if (q[2] == refCount && q[3] == refCount && q[0] == want[0] && q[1] == want[1] && colourRight(p)) {
+        ++a.exactPixels;
+        a.rightFragments += refCount;
+      }
     }
   } else {
     // A single-layer method: it keeps the nearest fragment of every covered pixel, so it
@@ -180,13 +195,18 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
     for (uint64_t p = 0; p < a.pixels; ++p) {
       const uint32_t n = ref->count(static_cast<uint32_t>(p));
       a.captured += n > 0 ? 1 : 0;
-      a.exactPixels += n <= 1 ? 1 : 0;
+      if (n <= 1) {  // (its frame is shaded, not composited: no colour to compare)
+        ++a.exactPixels;
+        a.rightFragments += n;
+      }
     }
   }
   a.expected = expected;
   // Rh: for unbounded methods captured / generated; for a k-buffer within the first k.
   const uint64_t denom = bounded ? expected : a.generated;
   a.hitRatio = denom ? static_cast<double>(a.captured) / static_cast<double>(denom) : 1.0;
+  // Rr: the share of the expected fragments delivered right (not measured without lists).
+  a.rightRatio = expected ? static_cast<double>(a.rightFragments) / static_cast<double>(expected) : 1.0;
   return r;
 }
 
@@ -226,6 +246,8 @@ nlohmann::json toJson(const MethodResult& r) {
         {"exact_pixels", a.listsCompared ? nlohmann::json(a.exactPixels) : nlohmann::json(nullptr)},
         {"pixels", a.pixels},
         {"exact_pixel_share", a.pixels ? double(a.exactPixels) / double(a.pixels) : 1.0},
+        {"right_fragments", a.listsCompared ? nlohmann::json(a.rightFragments) : nlohmann::json(nullptr)},
+        {"right_ratio", a.listsCompared ? nlohmann::json(a.rightRatio) : nlohmann::json(nullptr)},
         {"geometry_overflow", a.geometryOverflow},
         {"resolve_overflow", a.resolveOverflow},
         {"transparency_max_abs", a.transparencyError.maxChannelDifference},

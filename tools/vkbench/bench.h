@@ -32,7 +32,12 @@ struct Accuracy {
   uint64_t captured = 0;     // fragments the method delivered to its resolve
   uint64_t expected = 0;     // what an exact method of this kind delivers (k nearest for k-buffers)
   double hitRatio = 0.0;     // Rh = captured / generated (k-buffers: / expected)
-  uint64_t exactPixels = 0;  // pixels whose sorted list equals the reference's
+  uint64_t exactPixels = 0;  // pixels whose sorted list equals the reference's (and, when the
+                             // frame is transparency, whose colour matches within 1)
+  uint64_t rightFragments = 0;  // expected fragments delivered in exact pixels (a lower bound on
+                                // the right fragments delivered: a digest cannot tell which
+                                // fragments of a wrong list are right)
+  double rightRatio = 0.0;      // Rr = rightFragments / expected: 1 only when every pixel is right
   bool listsCompared = true; // false: the method keeps no lists (peeling, --peel-composite)
   uint64_t pixels = 0;
   uint64_t geometryOverflow = 0;         // fragments the capture could not store

@@ -16,6 +16,7 @@
 #include "charts.h"
 #include "common/fragment_capture.h"
 #include "core/error.h"
+#include "core/output_path.h"
 
 namespace {
 
@@ -233,12 +234,10 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
           static_cast<unsigned long long>(ref->total()), ref->maxPerPixel, cop.cp(),
           static_cast<unsigned long long>(cop.coplanarPixels), static_cast<unsigned long long>(cop.coveredPixels),
           static_cast<unsigned long long>(cop.coplanarFragments), cop.maxPerPixel, cop.f2bHitRatio());
-    // The reference image of the chosen effect where the CPU has it: the composite, or the
-    // coplanarity map.
-    if (a.params.effect == "coplanar")
-      refImage = strata::passes::coplanarityImage(*ref, scene.background);
-    else
-      refImage = ref->transparency;
+    // The reference image of the chosen effect, drawn on the CPU from the exact lists: the
+    // composite, the layer view, the heat map or the coplanarity map (issue 18: layer and
+    // heat used to be diffed against the composite, so every right pixel showed as wrong).
+    refImage = strata::passes::referenceEffectImage(*ref, a.params.effect, a.params.layer, scene.background);
     if (!a.pngDir.empty())
       strata::writePng((std::filesystem::path(a.pngDir) / (scene.name + "_reference.png")).string(), refImage);
   }
@@ -303,7 +302,7 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
   if (!ref || quiet) return c;
   std::printf("\naccuracy against the exact reference (%llu fragments):\n",
               static_cast<unsigned long long>(ref->total()));
-  std::printf("%-14s %8s %10s %10s %11s %8s %9s %10s %12s %12s\n", "method", "Rh", "exact px", "geom ovf",
+  std::printf("%-14s %8s %8s %10s %10s %11s %8s %9s %10s %12s %12s\n", "method", "Rh", "Rr", "exact px", "geom ovf",
               "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
   for (const auto& r : c.results) {
     if (!r.supported) continue;
@@ -324,7 +323,13 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     char maxDiff[16], rmse[16];
     std::snprintf(maxDiff, sizeof maxDiff, "%d", acc.transparencyError.maxChannelDifference);
     std::snprintf(rmse, sizeof rmse, "%.3f", acc.transparencyError.rmse);
-    std::printf("%-14s %8.4f %10s %10llu %11llu %8s %9s %10s %12s %12s\n", r.method.c_str(), acc.hitRatio, exact,
+    char right[16];
+    if (acc.listsCompared)
+      std::snprintf(right, sizeof right, "%.4f", acc.rightRatio);
+    else
+      std::snprintf(right, sizeof right, "-");
+    std::printf("%-14s %8.4f %8s %10s %10llu %11llu %8s %9s %10s %12s %12s\n", r.method.c_str(), acc.hitRatio, right,
+                exact,
                 static_cast<unsigned long long>(acc.geometryOverflow),
                 static_cast<unsigned long long>(acc.resolveOverflow), oit ? maxDiff : "-", oit ? rmse : "-",
                 oit ? psnr : "-", humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
@@ -489,7 +494,21 @@ std::string withParam(const std::string& spec, const std::string& key, const std
 }
 
 int run(int argc, char** argv) {
-  Args a = parseArgs(argc, argv);
+  Args a;
+  try {
+    a = parseArgs(argc, argv);
+  } catch (const strata::UsageError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw strata::UsageError(e.source(), e.problem());  // the command line itself: exit 2
+  }
+  // Outputs are checked (and their folders created) before any work: an unwritable --json
+  // must not cost the results of every method (issue 18).
+  if (!a.json.empty()) strata::prepareOutputFile(a.json, {}, "JSON file (--json)");
+  if (!a.csv.empty()) strata::prepareOutputFile(a.csv, {}, "CSV file (--csv)");
+  if (!a.pngDir.empty()) strata::prepareOutputDir(a.pngDir, "PNG folder (--png)");
+  if (!a.dotDir.empty()) strata::prepareOutputDir(a.dotDir, "graph folder (--dot)");
+  if (!a.chartsDir.empty()) strata::prepareOutputDir(a.chartsDir, "chart folder (--charts)");
 #ifndef NDEBUG
   a.validation = true;  // debug builds run with the validation layer
 #endif
@@ -554,7 +573,7 @@ int run(int argc, char** argv) {
            "needed,"
            "hit_ratio,exact_pixel_share,geometry_overflow,resolve_overflow,oit_rmse,ms_per_mib,generated_fragments,"
            "geometry_passes_run,pixels_left_at_bound,culling,culled_object_draws,scene_cp,scene_coplanar_fragments,"
-           "scene_f2b_hit_ratio\n";
+           "scene_f2b_hit_ratio,right_ratio\n";
   }
   auto writeCsv = [&](const std::string& sweep, const SweepPoint& p, const Configuration& c) {
     if (!csv.is_open()) return;
@@ -568,7 +587,8 @@ int run(int argc, char** argv) {
           << (r.bytesHeld ? r.totalGpuMs.median / (double(r.bytesHeld) / (1024.0 * 1024.0)) : 0.0) << ","
           << acc.generated << "," << r.geometryPassesRun << "," << r.pixelsLeftAtBound << ","
           << ((p.culling >= 0 ? p.culling == 1 : a.params.culling) ? 1 : 0) << "," << r.culledObjectIterations << ","
-          << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio() << "\n";
+          << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments << "," << c.coplanarity.f2bHitRatio() << ","
+          << (acc.listsCompared ? acc.rightRatio : -1.0) << "\n";
     }
   };
 
@@ -654,10 +674,18 @@ int run(int argc, char** argv) {
   }
   // A method that did not fit is a failed request: the others ran and were reported, but the
   // run as a whole says so and exits non-zero.
+  // Under --sweep the methods are per sweep point: a method that did not fit at any point
+  // fails the run too (issue 18: it used to exit 0).
   std::string unfit;
-  for (const auto& m : out.contains("methods") ? out["methods"] : nlohmann::json::array())
-    if (m.contains("skip_reason") && m["skip_reason"].get<std::string>().rfind("does not fit", 0) == 0)
-      unfit += (unfit.empty() ? "" : "; ") + m["method"].get<std::string>() + " " + m["skip_reason"].get<std::string>();
+  const auto collectUnfit = [&](const nlohmann::json& methods, const std::string& at) {
+    for (const auto& m : methods)
+      if (m.contains("skip_reason") && m["skip_reason"].get<std::string>().rfind("does not fit", 0) == 0)
+        unfit += (unfit.empty() ? "" : "; ") + m["method"].get<std::string>() + at + " " +
+                 m["skip_reason"].get<std::string>();
+  };
+  if (out.contains("methods")) collectUnfit(out["methods"], "");
+  if (out.contains("sweep"))
+    for (const auto& p : out["sweep"]) collectUnfit(p["methods"], " (sweep point " + p["point"].get<std::string>() + ")");
   if (!unfit.empty()) {
     std::fprintf(stderr, "vkbench: error: %s\n", unfit.c_str());
     return 1;
@@ -668,8 +696,12 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Exit codes (README "Exit codes"): 0 ok, 1 input or capacity problem, 2 usage, 3 a bug.
   try {
     return run(argc, argv);
+  } catch (const strata::UsageError& e) {
+    std::fprintf(stderr, "vkbench: error: %s\n", e.what());
+    return 2;
   } catch (const strata::Error& e) {
     std::fprintf(stderr, "vkbench: error: %s\n", e.what());
     return 1;
