@@ -207,7 +207,7 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
       for (const Property& p : e.props)
         per += format == Format::Ascii ? 2 : (p.isList ? scalarSize(p.countType) : scalarSize(p.type));
       if (per > 0 && e.count > (body - std::min(need, body)) / per)
-        throw InputError(src, "PLY element '" + e.name + "' declares " + std::to_string(e.count) +
+        throw InputError(src, "truncated PLY body: element '" + e.name + "' declares " + std::to_string(e.count) +
                                   " entries, more than the " + std::to_string(body) + " bytes of the body can hold");
       need += per * e.count;
     }

@@ -62,7 +62,7 @@ std::string channel(const std::string& target, const std::string& sampler) {
 const std::string kTarget = R"({"node": 0, "path": "translation"})";
 const std::string kSampler = R"({"input": 1, "output": 2, "interpolation": "LINEAR"})";
 std::string writeGltf(const std::string& name, const std::string& text) {
-  const fs::path p = seqDir("gltf") / name;
+  const fs::path p = seqDir("gltf_" + name) / name;  // one folder per file: ctest runs tests in parallel
   std::ofstream(p) << text;
   return p.string();
 }

@@ -1,8 +1,8 @@
 // Issue 18, defect 1: no silent loss. A pixel holding 1000 fragments (more than any list a
 // resolve sorts, --max-resolve 256, and more than any bounded method keeps) goes through
 // every method of the registry, in both arrival orders (lavapipe's arrival order is the
-// submission order: LAVAPIPE.md), with the default parameters and with storage roomy
-// enough that only the resolve limits. Wherever a method's pixels are not exactly the
+// submission order: LAVAPIPE.md), with storage roomy enough that only the resolve limits
+// (slots 1024, pool 64 per pixel; capture overflow is tested in test_abuffer.cpp). Wherever a method's pixels are not exactly the
 // reference's, the loss must show in what it reports: geometry or resolve overflow,
 // pixels left at the --max-passes bound, or fewer fragments delivered than expected.
 // kb_ab_linked and kb_ab_sbuffer used to report Rh 1, every count 0 and wrong pixels.
@@ -20,16 +20,14 @@ using strata::testing::GpuTest;
 namespace {
 constexpr uint32_t kW = 24, kH = 16;
 
-tools::BenchOptions options(bool roomy) {
+tools::BenchOptions options() {
   tools::BenchOptions o;
   o.width = kW;
   o.height = kH;
   o.frames = 1;
   o.warmup = 0;
-  if (roomy) {  // every capture holds the 1000 layers: the resolve's 256 is the limit
-    o.params.slots = 1024;
-    o.params.poolPerPixel = 64;
-  }
+  o.params.slots = 1024;  // every capture holds the 1000 layers: the resolve's 256 is the limit
+  o.params.poolPerPixel = 64;
   return o;
 }
 }  // namespace
@@ -44,12 +42,12 @@ TEST_F(NoSilentLoss, AThousandLayerPixelInEveryMethodAndBothArrivalOrders) {
     passes::SceneGpu sg(ctx(), scene, kW, kH);
     const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
     ASSERT_EQ(ref.maxPerPixel, 1000u) << order;
-    for (const bool roomy : {false, true}) {
+    {
       for (const passes::MethodInfo& m : passes::methodRegistry()) {
-        const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m.name, options(roomy), &ref);
+        const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m.name, options(), &ref);
         if (!r.supported) continue;  // a missing device feature, named by the method
         const tools::Accuracy& a = r.accuracy;
-        const std::string what = m.name + " (" + order + (roomy ? ", roomy storage)" : ", defaults)");
+        const std::string what = m.name + " (" + order + ")";
         const bool exact = a.listsCompared && a.exactPixels == a.pixels && a.captured == a.expected;
         const uint64_t reported = a.geometryOverflow + a.resolveOverflow + r.pixelsLeftAtBound +
                                   (a.expected > a.captured ? a.expected - a.captured : 0);

@@ -89,11 +89,11 @@ TEST(BadInput, PlyCountsBoundedByTheBytesPresent) {
   const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
                            "property float y\nproperty float z\nend_header\n";
   EXPECT_HAS(refusal([&] { strata::parsePly(head + std::string(36, '\0'), "huge.ply"); }),
-             "huge.ply: PLY element 'vertex' declares 4000000000 entries, more than the 36 bytes");
+             "huge.ply: truncated PLY body: element 'vertex' declares 4000000000 entries, more than the 36 bytes");
   const std::string ascii = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                             "property float z\nelement face 900000000\nproperty list uchar int vertex_indices\n"
                             "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
-  EXPECT_HAS(refusal([&] { strata::parsePly(ascii, "faces.ply"); }), "faces.ply: PLY element 'face' declares 900000000");
+  EXPECT_HAS(refusal([&] { strata::parsePly(ascii, "faces.ply"); }), "faces.ply: truncated PLY body: element 'face' declares 900000000");
   // A list length that is no integer (or no int) is refused, not cast.
   const std::string list = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                            "property float z\nproperty list float float extra\nelement face 1\n"

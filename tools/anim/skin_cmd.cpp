@@ -1,6 +1,7 @@
 // strata-anim skin: fits a skinning representation to an OBJ mesh animation (thesis
 // chapter 4) and writes it as glTF 2.0 with a skin and an animation.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -89,6 +90,10 @@ int runSkin(const std::vector<std::string>& args) {
     std::printf("  drift bound     %d anchors in %d poses after the corrections\n", fit.anchorCount(), fit.poseCount());
   const SkinError e = skinError(anim.rest, anim.poses, reproduce(fit));
   std::printf("  error           %8.3f s\n", sw.lap());
+  // Issue 18 (reliab): never report a non-finite figure as a result.
+  if (!std::isfinite(e.erms) || !std::isfinite(e.distortion) || !std::isfinite(e.maxVertex))
+    throw strata::Error("strata-anim skin: the fit's error is not finite (E_RMS " + std::to_string(e.erms) +
+                        "): the input is degenerate or too large to fit");
   const GltfExportReport g = exportGltf(out, fit, anim.faces, anim.rest, anim.poses, go);
   std::printf("  export          %8.3f s  %s (%d bones, %d keys%s, glTF-viewer E_RMS %.4f)\n", sw.lap(), out.c_str(),
               g.bones, g.poses, g.projected ? ", p2p projected to rest-pose bones" : "", g.exportErms);
