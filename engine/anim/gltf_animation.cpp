@@ -175,7 +175,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
     for (const std::vector<double>* v : {&n.matrix, &n.translation, &n.rotation, &n.scale, &n.weights})
       for (double x : *v)
         if (!fitsFloat(x))
-          throw InputError(path, "node " + std::to_string(i) + " has a transform value that is not a finite 32-bit float");
+          throw InputError(path,
+                           "node " + std::to_string(i) + " has a transform value that is not a finite 32-bit float");
     if (n.skin >= 0 && static_cast<std::size_t>(n.skin) >= model.skins.size())
       throw InputError(path, "node " + std::to_string(i) + " refers to skin " + std::to_string(n.skin) +
                                  ", which does not exist (the file has " + std::to_string(model.skins.size()) + ")");
@@ -352,9 +353,9 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
     // In double before the cast: a key time of 1e7 s at 24 fps is no int (and undefined as one).
     const double want = channels.empty() ? 1.0 : std::floor((t1 - t0) * o.fps) + 1.0;
     if (!(want <= static_cast<double>(o.maxPoses)))
-      throw InputError(path, "too many poses to bake (the animation lasts " + std::to_string(t1 - t0) + " s: " +
-                                 std::to_string(want) + " poses at " + std::to_string(o.fps) + " fps, at most " +
-                                 std::to_string(o.maxPoses) + ")");
+      throw InputError(path, "too many poses to bake (the animation lasts " + std::to_string(t1 - t0) +
+                                 " s: " + std::to_string(want) + " poses at " + std::to_string(o.fps) +
+                                 " fps, at most " + std::to_string(o.maxPoses) + ")");
     P = static_cast<int>(want);
   }
   if (P > o.maxPoses) throw InputError(path, "too many poses to bake (" + std::to_string(P) + ")");

@@ -22,8 +22,7 @@ namespace strata {
 inline void prepareOutputDir(const std::string& dir, const std::string& what = "output folder") {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw InputError(dir, what + " exists and is not a folder");
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw InputError(dir, what + " exists and is not a folder");
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir, "cannot create the " + what + " (" + ec.message() + ")");
   const fs::path probe = fs::path(dir) / (".strata-write-test-" + std::to_string(getpid()));
@@ -43,7 +42,8 @@ inline void prepareOutputFile(const std::string& path, std::initializer_list<con
   if (path.empty()) throw InputError("(empty path)", "the " + what + " needs a path");
   if (extensions.size() != 0) {
     std::string ext = fs::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     bool ok = false;
     std::string list;
     for (const char* e : extensions) {

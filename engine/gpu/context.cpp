@@ -106,7 +106,8 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
   // name the frames of the driver's own never-freed globals, so tools/setup/lsan.supp could
   // not suppress them by library name. RTLD_NODELETE: the loader's dlclose leaves them.
   static const bool kept = [] {
-    for (const char* lib : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"}) dlopen(lib, RTLD_NOW | RTLD_NODELETE);
+    for (const char* lib : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"})
+      dlopen(lib, RTLD_NOW | RTLD_NODELETE);
     return true;
   }();
   (void)kept;

@@ -190,8 +190,8 @@ void appendPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
     const glm::vec3 p(pv.at(i, 0), pv.at(i, 1), pv.at(i, 2));
     const glm::vec3 w(world * glm::vec4(p, 1.0f));
     if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z))
-      throw InputError(src, what + " vertex " + std::to_string(i) +
-                                " is out of the 32-bit float range after its node transform");
+      throw InputError(
+          src, what + " vertex " + std::to_string(i) + " is out of the 32-bit float range after its node transform");
     out.positions.push_back(w);
   }
   auto nrm = prim.attributes.find("NORMAL");
@@ -305,12 +305,11 @@ void checkGltfSchemaOfFile(const std::string& path, bool binary) {
   // error ("invalid bufferView") before the extension could be named.
   if (j.contains("extensionsRequired") && j["extensionsRequired"].is_array())
     for (const auto& e : j["extensionsRequired"])
-      if (e.is_string())
-        throw InputError(path, "extension " + e.get<std::string>() + " is not supported");
+      if (e.is_string()) throw InputError(path, "extension " + e.get<std::string>() + " is not supported");
   if (j.contains("extensionsUsed") && j["extensionsUsed"].is_array())
     for (const auto& e : j["extensionsUsed"])
-      if (e.is_string() && (e.get<std::string>() == "KHR_draco_mesh_compression" ||
-                            e.get<std::string>() == "EXT_meshopt_compression"))
+      if (e.is_string() &&
+          (e.get<std::string>() == "KHR_draco_mesh_compression" || e.get<std::string>() == "EXT_meshopt_compression"))
         throw InputError(path, "extension " + e.get<std::string>() + " is not supported");
 }
 

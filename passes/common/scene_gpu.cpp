@@ -71,8 +71,7 @@ SceneGpu::SceneGpu(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32
     // Computed in double: a scale of 1e20 has a float determinant of inf but is not singular.
     const glm::dmat3 m3(obj.transform);
     const double det = glm::determinant(m3);
-    if (!std::isfinite(det))
-      throw InputError(scene.source, "object '" + obj.name + "' has a non-finite transform");
+    if (!std::isfinite(det)) throw InputError(scene.source, "object '" + obj.name + "' has a non-finite transform");
     if (std::abs(det) < 1e-20) throw InputError(scene.source, "object '" + obj.name + "' has a singular transform");
     const glm::mat3 nm(glm::inverseTranspose(m3));
     for (int c = 0; c < 3; ++c)

@@ -45,15 +45,18 @@ std::string animGltf(const std::string& anim, const std::string& nodeExtra = "",
   const std::string b64 =
       "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAA=";
   return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
-    "nodes": [{"mesh": 0)" + nodeExtra + R"(}],
+    "nodes": [{"mesh": 0)" +
+         nodeExtra + R"(}],
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
                   {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR"},
                   {"bufferView": 2, "componentType": 5126, "count": 2, "type": "VEC3"}],
     "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 8},
                     {"buffer": 0, "byteOffset": 44, "byteLength": 24}],
-    "buffers": [{"byteLength": 68, "uri": "data:application/octet-stream;base64,)" + b64 + R"("}],
-    "animations": )" + anim + more + "}";
+    "buffers": [{"byteLength": 68, "uri": "data:application/octet-stream;base64,)" +
+         b64 + R"("}],
+    "animations": )" +
+         anim + more + "}";
 }
 std::string channel(const std::string& target, const std::string& sampler) {
   return R"([{"channels": [{"sampler": 0, "target": )" + target + R"(}], "samplers": [)" + sampler + "]}]";
@@ -75,8 +78,8 @@ TEST(AnimInputRule, OneInputRuleForFoldersAndGltf) {
   std::ofstream(d / "2.obj") << kQuad;
   EXPECT_EQ(loadAnimation(d.string()).poseCount(), 2);
   EXPECT_EQ(loadAnimation(writeGltf("rule.GLTF", animGltf(channel(kTarget, kSampler)))).vertexCount(), 3);
-  EXPECT_HAS(refusal([&] { loadAnimation((d / "1.obj").string()); }), "not a folder of OBJ frames or a .gltf/.glb file");
+  EXPECT_HAS(refusal([&] { loadAnimation((d / "1.obj").string()); }),
+             "not a folder of OBJ frames or a .gltf/.glb file");
   EXPECT_HAS(refusal([&] { loadAnimation("/nonexistent/seq"); }),
              "/nonexistent/seq: not a folder of OBJ frames or a .gltf/.glb file");
 }
-

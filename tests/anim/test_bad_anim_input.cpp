@@ -46,15 +46,18 @@ std::string animGltf(const std::string& anim, const std::string& nodeExtra = "",
   const std::string b64 =
       "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAA=";
   return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
-    "nodes": [{"mesh": 0)" + nodeExtra + R"(}],
+    "nodes": [{"mesh": 0)" +
+         nodeExtra + R"(}],
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
                   {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR"},
                   {"bufferView": 2, "componentType": 5126, "count": 2, "type": "VEC3"}],
     "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 8},
                     {"buffer": 0, "byteOffset": 44, "byteLength": 24}],
-    "buffers": [{"byteLength": 68, "uri": "data:application/octet-stream;base64,)" + b64 + R"("}],
-    "animations": )" + anim + more + "}";
+    "buffers": [{"byteLength": 68, "uri": "data:application/octet-stream;base64,)" +
+         b64 + R"("}],
+    "animations": )" +
+         anim + more + "}";
 }
 std::string channel(const std::string& target, const std::string& sampler) {
   return R"([{"channels": [{"sampler": 0, "target": )" + target + R"(}], "samplers": [)" + sampler + "]}]";
@@ -89,7 +92,8 @@ TEST(BadAnimInput, InvalidGltfAnimationIsRefusedByName) {
              "interp.gltf: animation 0 channel 0: sampler 0 has an unknown interpolation 'BOUNCY'");
   std::string neg = animGltf(channel(kTarget, kSampler));
   neg.replace(neg.find("\"byteOffset\": 36"), 16, "\"byteOffset\": -4");
-  EXPECT_HAS(load("negoffset.gltf", neg), "negoffset.gltf: invalid glTF: $.bufferViews[1].byteOffset must be a non-negative");
+  EXPECT_HAS(load("negoffset.gltf", neg),
+             "negoffset.gltf: invalid glTF: $.bufferViews[1].byteOffset must be a non-negative");
 }
 
 // Defect 11: a key time of 1e30 overflowed static_cast<int> (undefined) and said "no poses".

@@ -2,10 +2,10 @@
 // resolve sorts, --max-resolve 256, and more than any bounded method keeps) goes through
 // every method of the registry, in both arrival orders (lavapipe's arrival order is the
 // submission order: LAVAPIPE.md), with storage roomy enough that only the resolve limits
-// (slots 1024, pool 64 per pixel; capture overflow is tested in test_abuffer.cpp). Wherever a method's pixels are not exactly the
-// reference's, the loss must show in what it reports: geometry or resolve overflow,
-// pixels left at the --max-passes bound, or fewer fragments delivered than expected.
-// kb_ab_linked and kb_ab_sbuffer used to report Rh 1, every count 0 and wrong pixels.
+// (slots 1024, pool 64 per pixel; capture overflow is tested in test_abuffer.cpp). Wherever a method's pixels are not
+// exactly the reference's, the loss must show in what it reports: geometry or resolve overflow, pixels left at the
+// --max-passes bound, or fewer fragments delivered than expected. kb_ab_linked and kb_ab_sbuffer used to report Rh 1,
+// every count 0 and wrong pixels.
 #include <string>
 
 #include "bench.h"

@@ -44,8 +44,8 @@ std::string write(const std::string& name, const std::string& text) {
 const char* kObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
 
 std::string sceneWith(const std::string& object, const std::string& camera = "\"auto\"") {
-  return std::string(R"({"meshes": {"m": {"generator": "cube"}}, "objects": [)") + object +
-         "], \"camera\": " + camera + "}";
+  return std::string(R"({"meshes": {"m": {"generator": "cube"}}, "objects": [)") + object + "], \"camera\": " + camera +
+         "}";
 }
 }  // namespace
 
@@ -56,9 +56,9 @@ TEST(BadInput, SceneNumbersBeyondFloatAreRefused) {
   };
   EXPECT_HAS(parse(sceneWith(R"({"mesh": "m", "translate": [1e39, 0, 0]})")),
              "big.json: objects[0].translate[0]: out of the 32-bit float range");
-  EXPECT_HAS(parse(sceneWith(R"({"mesh": "m", "translate": [1e39, 0, 0]})",
-                             R"({"eye": [0, 0, 5], "target": [0, 0, 0]})")),
-             "objects[0].translate[0]: out of the 32-bit float range");
+  EXPECT_HAS(
+      parse(sceneWith(R"({"mesh": "m", "translate": [1e39, 0, 0]})", R"({"eye": [0, 0, 5], "target": [0, 0, 0]})")),
+      "objects[0].translate[0]: out of the 32-bit float range");
   EXPECT_HAS(parse(sceneWith(R"({"mesh": "m"})", R"({"eye": [1e39, 0, 5], "target": [0, 0, 0]})")),
              "big.json: camera.eye[0]: out of the 32-bit float range");
   EXPECT_HAS(parse(sceneWith(R"({"mesh": "m"})", R"({"eye": [0, 0, 5], "target": [0, 0, 0], "far": 1e39})")),
@@ -86,22 +86,27 @@ TEST(BadInput, DirectoriesAreNamedAsDirectories) {
 
 // Defect 3: a declared count is bounded by the bytes present, before any allocation.
 TEST(BadInput, PlyCountsBoundedByTheBytesPresent) {
-  const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
-                           "property float y\nproperty float z\nend_header\n";
+  const std::string head =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n";
   EXPECT_HAS(refusal([&] { strata::parsePly(head + std::string(36, '\0'), "huge.ply"); }),
              "huge.ply: truncated PLY body: element 'vertex' declares 4000000000 entries, more than the 36 bytes");
-  const std::string ascii = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                            "property float z\nelement face 900000000\nproperty list uchar int vertex_indices\n"
-                            "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
-  EXPECT_HAS(refusal([&] { strata::parsePly(ascii, "faces.ply"); }), "faces.ply: truncated PLY body: element 'face' declares 900000000");
+  const std::string ascii =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 900000000\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_HAS(refusal([&] { strata::parsePly(ascii, "faces.ply"); }),
+             "faces.ply: truncated PLY body: element 'face' declares 900000000");
   // A list length that is no integer (or no int) is refused, not cast.
-  const std::string list = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                           "property float z\nproperty list float float extra\nelement face 1\n"
-                           "property list uchar int vertex_indices\nend_header\n0 0 0 1e30\n1 0 0 0\n0 1 0 0\n3 0 1 2\n";
+  const std::string list =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty list float float extra\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0 1e30\n1 0 0 0\n0 1 0 0\n3 0 1 2\n";
   EXPECT_HAS(refusal([&] { strata::parsePly(list, "list.ply"); }), "list.ply: PLY vertex 0 has a bad list length");
-  const std::string big = "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
-                          "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
-                          "1e39 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string big =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "1e39 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   EXPECT_HAS(refusal([&] { strata::parsePly(big, "big.ply"); }),
              "big.ply: PLY vertex 0 has a coordinate out of the 32-bit float range");
 }
@@ -112,10 +117,12 @@ std::string gltfTriangle(const std::string& node, const std::string& extra = "")
   // 3 float VEC3 positions: (0,0,0) (1,0,0) (0,1,0), base64.
   const std::string b64 = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA";
   return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
-    "nodes": [{"mesh": 0)" + node + R"(}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "nodes": [{"mesh": 0)" +
+         node + R"(}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
     "bufferViews": [{"buffer": 0, "byteLength": 36}],
-    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" + b64 + R"("}])" + extra + "}";
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" +
+         b64 + R"("}])" + extra + "}";
 }
 }  // namespace
 
@@ -125,21 +132,24 @@ TEST(BadInput, GltfNodeTransforms) {
   EXPECT_NO_THROW(strata::loadGltf(write("scale20.gltf", gltfTriangle(R"(, "scale": [1e20, 1e20, 1e20])"))));
   EXPECT_HAS(refusal([&] { strata::loadGltf(write("scale39.gltf", gltfTriangle(R"(, "scale": [1e39, 1, 1])"))); }),
              "scale39.gltf: node 0 scale[0] is not a finite 32-bit float");
-  EXPECT_HAS(refusal([&] {
-               strata::loadGltf(write("m39.gltf", gltfTriangle(R"(, "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 1e39,0,0,1])")));
-             }),
-             "m39.gltf: node 0 matrix[12] is not a finite 32-bit float");
-  EXPECT_HAS(refusal([&] {
-               strata::loadGltf(write("far.gltf", gltfTriangle(R"(, "translation": [3e38, 0, 0], "scale": [1e38, 1, 1])")));
-             }),
-             "far.gltf: mesh 0 ('') primitive 0 vertex 1 is out of the 32-bit float range after its node transform");
+  EXPECT_HAS(
+      refusal([&] {
+        strata::loadGltf(write("m39.gltf", gltfTriangle(R"(, "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 1e39,0,0,1])")));
+      }),
+      "m39.gltf: node 0 matrix[12] is not a finite 32-bit float");
+  EXPECT_HAS(
+      refusal([&] {
+        strata::loadGltf(write("far.gltf", gltfTriangle(R"(, "translation": [3e38, 0, 0], "scale": [1e38, 1, 1])")));
+      }),
+      "far.gltf: mesh 0 ('') primitive 0 vertex 1 is out of the 32-bit float range after its node transform");
 }
 
 TEST(BadInput, GltfDracoIsNamed) {
   // As in a Draco file: the accessor's data live in the extension, not in a bufferView, and
   // tinygltf used to fail first with "accessor[0] invalid bufferView".
   std::string draco = gltfTriangle(
-      "", R"(, "extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"])");
+      "",
+      R"(, "extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"])");
   draco.replace(draco.find("\"bufferView\": 0"), 15, "\"bufferView\": 9");
   EXPECT_HAS(refusal([&] { strata::loadGltf(write("draco.gltf", draco)); }),
              "draco.gltf: extension KHR_draco_mesh_compression is not supported");

@@ -30,7 +30,9 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" "${gen[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER="$cxx" -DSTRATA_FUZZ=ON >/dev/null
 fi
-cmake --build "$build" -j "${STRATA_JOBS:-2}" --target $(printf 'fuzz_%s ' "${targets[@]}") >/dev/null
+# STRATA_FUZZ_NO_BUILD=1: run the targets as built (e.g. while the sources are being edited).
+[ -n "${STRATA_FUZZ_NO_BUILD:-}" ] ||
+  cmake --build "$build" -j "${STRATA_JOBS:-2}" --target $(printf 'fuzz_%s ' "${targets[@]}") >/dev/null
 
 assimp=/usr/share/assimp/models
 seeds_for() {  # $1 target, $2 seed dir

@@ -329,8 +329,7 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     else
       std::snprintf(right, sizeof right, "-");
     std::printf("%-14s %8.4f %8s %10s %10llu %11llu %8s %9s %10s %12s %12s\n", r.method.c_str(), acc.hitRatio, right,
-                exact,
-                static_cast<unsigned long long>(acc.geometryOverflow),
+                exact, static_cast<unsigned long long>(acc.geometryOverflow),
                 static_cast<unsigned long long>(acc.resolveOverflow), oit ? maxDiff : "-", oit ? rmse : "-",
                 oit ? psnr : "-", humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
   }
@@ -685,7 +684,8 @@ int run(int argc, char** argv) {
   };
   if (out.contains("methods")) collectUnfit(out["methods"], "");
   if (out.contains("sweep"))
-    for (const auto& p : out["sweep"]) collectUnfit(p["methods"], " (sweep point " + p["point"].get<std::string>() + ")");
+    for (const auto& p : out["sweep"])
+      collectUnfit(p["methods"], " (sweep point " + p["point"].get<std::string>() + ")");
   if (!unfit.empty()) {
     std::fprintf(stderr, "vkbench: error: %s\n", unfit.c_str());
     return 1;
