@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/finite.h"
 
 namespace strata {
 
@@ -37,6 +38,9 @@ Mesh parseJsMesh(const std::string& text, const std::string& src) {
     const auto& p = positions[i];
     if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
       throw InputError(src, "positions[" + std::to_string(i) + "] is not three numbers");
+    for (int k = 0; k < 3; ++k)  // checked as double before the cast (issue 18)
+      if (!fitsFloat(p[k].get<double>()))
+        throw InputError(src, "positions[" + std::to_string(i) + "] is out of the 32-bit float range");
     m.positions.emplace_back(p[0].get<float>(), p[1].get<float>(), p[2].get<float>());
   }
   for (size_t i = 0; i < cells.size(); ++i) {

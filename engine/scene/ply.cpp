@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -261,10 +262,14 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
           std::vector<uint32_t> poly(n);
           for (int k = 0; k < n; ++k) {
             const double idx = rd.read(p.type);
-            if (idx < 0 || idx >= static_cast<double>(mesh.positions.size()))
-              throw InputError(src, "PLY face " + std::to_string(f) + " index " +
-                                        std::to_string(static_cast<long long>(idx)) + " out of range (" +
+            // NaN, 4e22 and 1.5 are no index (and casting 4e22 to an integer is undefined:
+            // fuzz_ply finding, tests/fuzz/regressions/ply/): print the value as read.
+            if (!(idx >= 0 && idx < static_cast<double>(mesh.positions.size())) || idx != std::floor(idx)) {
+              char value[32];
+              std::snprintf(value, sizeof value, "%.17g", idx);
+              throw InputError(src, "PLY face " + std::to_string(f) + " index " + value + " out of range (" +
                                         std::to_string(mesh.positions.size()) + " vertices)");
+            }
             poly[k] = static_cast<uint32_t>(idx);
           }
           if (p.name != "vertex_indices" && p.name != "vertex_index") continue;

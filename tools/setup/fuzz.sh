@@ -73,8 +73,8 @@ for t in "${targets[@]}"; do
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$art/" "$corpus" "$seeddir" >"$log" 2>&1
   rc=$?
   set -e
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
-  secs=$(grep -o 'stat::new_units_added\|Done [0-9]* runs in [0-9]* second' "$log" | grep -o '[0-9]* second' | grep -o '[0-9]*' | tail -1)
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
+  secs=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | grep -o '[0-9]* second' | grep -o '[0-9]*' | tail -1 || true)
   found=$(find "$art" -type f | wc -l)
   echo "fuzz $t: budget ${budget}s, ${secs:-?} s, ${execs:-?} executions, corpus $(ls "$corpus" | wc -l), findings $found (rc $rc)"
   if [ "$found" -gt 0 ] || [ $rc -ne 0 ]; then
