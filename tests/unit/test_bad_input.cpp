@@ -126,6 +126,18 @@ std::string gltfTriangle(const std::string& node, const std::string& extra = "")
 }
 }  // namespace
 
+// fuzz_ply finding (tests/fuzz/regressions/ply/): a face index of 4e22 was cast to an
+// integer for its message (undefined behaviour); NaN and 1.5 were cast to uint32_t.
+TEST(BadInput, PlyFaceIndicesThatAreNoIntegers) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "property float z\nelement face 1\nproperty list uchar double vertex_indices\nend_header\n"
+                           "0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_HAS(refusal([&] { strata::parsePly(head + "3 0 1 4e22\n", "idx.ply"); }),
+             "idx.ply: PLY face 0 index 4e+22 out of range (3 vertices)");
+  EXPECT_HAS(refusal([&] { strata::parsePly(head + "3 0 1 nan\n", "idx.ply"); }), "PLY face 0 index nan out of range");
+  EXPECT_HAS(refusal([&] { strata::parsePly(head + "3 0 1 1.5\n", "idx.ply"); }), "PLY face 0 index 1.5 out of range");
+}
+
 TEST(BadInput, GltfNodeTransforms) {
   EXPECT_NO_THROW(strata::loadGltf(write("tri.gltf", gltfTriangle(""))));
   // Defect 6: scale 1e20 is valid (a big triangle); it was "normal 0 is not finite".
