@@ -183,7 +183,10 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
         for (auto& w : f) w[2] = 0;
         want = passes::digestOf(f.data(), refCount);
       }
-      if (q[2] == refCount && q[3] == refCount && q[0] == want[0] && q[1] == want[1] && colourRight(p)) {
+      // A k-buffer's pixel is right when its k nearest are, even if fragments past the
+      // resolve's limit were cut (they are counted as resolve overflow either way).
+      if (q[2] == refCount && (bounded || q[3] == refCount) && q[0] == want[0] && q[1] == want[1] &&
+          colourRight(p)) {
         ++a.exactPixels;
         a.rightFragments += refCount;
       }
