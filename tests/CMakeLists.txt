@@ -27,7 +27,8 @@ foreach(t obj ply gltf scene anim)
   target_link_libraries(fuzz_replay_${t} PRIVATE $<IF:$<STREQUAL:${t},anim>,strata_anim,strata_core>)
   add_test(NAME fuzz_replay.${t} COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${t}
            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/${t})
-  set_tests_properties(fuzz_replay.${t} PROPERTIES LABELS unit ENVIRONMENT "STRATA_FUZZ_TMP=${CMAKE_BINARY_DIR}")
+  # A timeout: a regression input that runs for minutes is a finding too (fuzz.sh: -timeout=10).
+  set_tests_properties(fuzz_replay.${t} PROPERTIES LABELS unit TIMEOUT 120 ENVIRONMENT "STRATA_FUZZ_TMP=${CMAKE_BINARY_DIR}")
 endforeach()
 
 if(STRATA_BUILD_GPU)

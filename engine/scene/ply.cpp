@@ -219,6 +219,9 @@ Mesh parsePly(const std::string& bytes, const std::string& src) {
   Reader rd(bytes, bodyStart, format, src);
   bool sawVertex = false;
   for (const Element& e : elements) {
+    // An element without properties holds no bytes: nothing to read, however many entries
+    // it declares (a fuzz_ply finding: 120132127201 empty entries took minutes to skip).
+    if (e.props.empty() && e.name != "vertex") continue;
     if (e.name == "vertex") {
       sawVertex = true;
       int ix = -1, iy = -1, iz = -1;

@@ -176,7 +176,9 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number that overflows a double (1e1111110: a
+    // fuzz_scene finding, tests/fuzz/regressions/scene/).
     throw InputError(source, std::string("malformed JSON: ") + e.what());
   }
   checkKeys(c, j, "scene", {"name", "camera", "background", "meshes", "objects", "description"});
