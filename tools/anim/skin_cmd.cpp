@@ -2,6 +2,7 @@
 // chapter 4) and writes it as glTF 2.0 with a skin and an animation.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "anim/skin_error.h"
 #include "command.h"
 #include "core/error.h"
+#include "core/output_path.h"
 #include "fit_setup.h"
 
 namespace {
@@ -127,11 +129,9 @@ int runSkin(const std::vector<std::string>& args) {
   if (out.empty()) throw InputError(kCmd, "--out FILE is required (.gltf or .glb)");
   checkFitSetup(kCmd, setup);
 
-  {  // fail before a long fit, not after it
-    const std::filesystem::path parent = std::filesystem::absolute(out).parent_path();
-    std::error_code ec;
-    if (!std::filesystem::is_directory(parent, ec)) throw InputError(out, "output folder does not exist");
-  }
+  // Issue 18 (reliab): the output rule of every command, before a long fit: a .gltf or
+  // .glb name, its folder created if missing, the file writable.
+  strata::prepareOutputFile(out, {".gltf", ".glb"}, "glTF output (--out)");
   Stopwatch sw;
   FittedAnimation fa = loadAndFit(kCmd, setup, sw);
   const MeshAnimation& anim = fa.anim;
@@ -156,6 +156,10 @@ int runSkin(const std::vector<std::string>& args) {
     std::printf("  drift bound     %d anchors in %d poses after the corrections\n", fit.anchorCount(), fit.poseCount());
   const SkinError e = skinError(anim.rest, anim.poses, reproduce(fit));
   std::printf("  error           %8.3f s\n", sw.lap());
+  // Issue 18 (reliab): never report a non-finite figure as a result.
+  if (!std::isfinite(e.erms) || !std::isfinite(e.distortion) || !std::isfinite(e.maxVertex))
+    throw strata::Error("strata-anim skin: the fit's error is not finite (E_RMS " + std::to_string(e.erms) +
+                        "): the input is degenerate or too large to fit");
   const GltfExportReport g = exportGltf(out, fit, anim.faces, anim.rest, anim.poses, go);
   std::printf("  export          %8.3f s  %s (%d bones, %d keys%s%s, glTF-viewer E_RMS %.4f)\n", sw.lap(), out.c_str(),
               g.bones, g.poses, g.projected ? ", p2p projected to rest-pose bones" : "",
