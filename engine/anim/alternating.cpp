@@ -431,11 +431,12 @@ double motionError(const Context& c, const std::vector<Affine34>& motion, const 
 // bone), then the worst-fitting bone (largest summed error of the vertices it dominates)
 // is split in two by rigid 2-means on the trajectories; one half becomes bone u.
 // Returns false when no bone can be split.
-bool reinitialiseBone(SkinFit& fit, const Context& c, int u, const std::vector<double>& vertexErr,
-                      std::vector<char>& splitThisRound, std::string& note) {
+// Frees bone u: its weight goes to the vertex's other bones (renormalised); a vertex whose
+// only bone was u goes to the bone whose own motion predicts its trajectory best. No slot
+// names u afterwards.
+void freeBone(SkinFit& fit, const Context& c, int u) {
   SkinWeights& w = fit.weights;
   const int n = c.n;
-  // 1. Free bone u.
   for (int j = 0; j < n; ++j) {
     double freed = 0;
     for (int a = 0; a < kMaxInfluences; ++a)
@@ -469,6 +470,14 @@ bool reinitialiseBone(SkinFit& fit, const Context& c, int u, const std::vector<d
     for (int a = 0; a < kMaxInfluences; ++a)
       if (w.bone(a, j) == u) w.bone(a, j) = w.bone(w.dominantSlot(j), j);
   }
+}
+
+bool reinitialiseBone(SkinFit& fit, const Context& c, int u, const std::vector<double>& vertexErr,
+                      std::vector<char>& splitThisRound, std::string& note) {
+  SkinWeights& w = fit.weights;
+  const int n = c.n;
+  // 1. Free bone u.
+  freeBone(fit, c, u);
   // 2. The worst-fitting bone.
   std::vector<double> boneErr(static_cast<std::size_t>(c.nb), 0.0);
   std::vector<std::vector<int>> dominated(static_cast<std::size_t>(c.nb));
@@ -649,6 +658,136 @@ SkinFit fitAlternating(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Ma
     rep.reinitialised -= snap->count;
     snap.reset();
   }
+  // Sound-bone finishing: no degenerate or redundant bone is left at the end. For each
+  // unsound bone u: its vertices go to their other (best-predicting) bones, and the worst-
+  // fitting bone is split into u (reinitialiseBone), then re-fitted by `finishIterations`
+  // full alternation iterations; the result is kept only if its error is not above the
+  // error before and it has fewer unsound bones. The three worst-fitting bones are tried
+  // in turn. If none gives a sound split, bone u is removed (its vertices merged into
+  // their other bones, the rest re-fitted the same way) and the bone count drops; that is
+  // the only step allowed to raise the error, and the report says so.
+  rep.errBeforeFinish = rep.erms.back();
+  auto refit = [&](SkinFit& f, std::vector<double>& fe) {
+    for (int i = 0; i < std::max(options.finishIterations, 1); ++i) {
+      transformStep(f, c);
+      fe = weightStep(f, c);
+    }
+    return std::accumulate(fe.begin(), fe.end(), 0.0);
+  };
+  for (int round = 0; options.finishSoundBones && round < options.maxReinitialisations; ++round) {
+    const std::vector<int> bad = unsoundBones(fit, minV, options.duplicateTolerance);
+    if (bad.empty()) break;
+    const int u = bad.front();
+    std::vector<char> tried(static_cast<std::size_t>(c.nb), 0);
+    bool fixed = false;
+    std::unique_ptr<SkinFit> best;
+    std::vector<double> bestV;
+    double bestErr = 0;
+    std::string bestNote;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      SkinFit trial = fit;
+      std::vector<char> exclude = tried;
+      std::string note;
+      if (!reinitialiseBone(trial, c, u, vErr, exclude, note)) break;
+      for (int b = 0; b < c.nb; ++b)  // the bone just split is not tried again
+        if (exclude[static_cast<std::size_t>(b)] && b != u) tried[static_cast<std::size_t>(b)] = 1;
+      std::vector<double> tv;
+      const double terr = refit(trial, tv);
+      const auto trialBad = unsoundBones(trial, minV, options.duplicateTolerance);
+      if (trialBad.size() < bad.size() && (!best || terr < bestErr)) {
+        best = std::make_unique<SkinFit>(std::move(trial));
+        bestV = std::move(tv);
+        bestErr = terr;
+        bestNote = note;
+      }
+      if (best && bestErr <= err) break;
+    }
+    // The best sound split is above the error before: continue its alternation (the
+    // stopping rule of the main loop, at most finishMaxIterations more) while it is.
+    for (int i = 0; best && bestErr > err && i < options.finishMaxIterations; ++i) {
+      transformStep(*best, c);
+      std::vector<double> tv = weightStep(*best, c);
+      const double terr = std::accumulate(tv.begin(), tv.end(), 0.0);
+      const double rel = bestErr > 0 ? (bestErr - terr) / bestErr : 0.0;
+      bestErr = terr;
+      bestV = std::move(tv);
+      if (rel < options.tolerance) break;
+    }
+    if (best && bestErr <= err && unsoundBones(*best, minV, options.duplicateTolerance).size() < bad.size()) {
+      fit = std::move(*best);
+      vErr = std::move(bestV);
+      err = bestErr;
+      ++rep.reinitialised;
+      rep.events.push_back("finishing: bone " + std::to_string(u) + " re-initialised:" + bestNote);
+      fixed = true;
+    }
+    if (fixed) {
+      ++rep.finishSteps;
+      rep.erms.push_back(ermsOf(c, err));
+      if (options.progress)
+        options.progress(rep.iterations, rep.erms.back(), secondsSince(t0),
+                         "finishing: sound split of bone " + std::to_string(u));
+      continue;
+    }
+    // No sound split: remove bone u, renumber the bones above it.
+    freeBone(fit, c, u);
+    SkinWeights& w = fit.weights;
+    for (int j = 0; j < c.n; ++j)
+      for (int a = 0; a < kMaxInfluences; ++a) {
+        int& b = w.bone(a, j);
+        if (b == u) {
+          b = w.bone(w.dominantSlot(j), j);
+          w.weight(a, j) = 0.0;
+        }
+      }
+    for (int j = 0; j < c.n; ++j)
+      for (int a = 0; a < kMaxInfluences; ++a)
+        if (w.bone(a, j) > u) --w.bone(a, j);
+    --w.boneCount;
+    for (auto& bones : fit.transforms) bones.erase(bones.begin() + u);
+    --c.nb;
+    err = refit(fit, vErr);
+    ++rep.removed;
+    ++rep.finishSteps;
+    rep.events.push_back("finishing: no sound split for bone " + std::to_string(u) + "; removed");
+    std::string stepNote = "finishing: bone " + std::to_string(u) + " removed";
+    // Grow back: a new bone split off the worst-fitting bone (three worst tried), kept only
+    // if the error does not rise and no bone becomes unsound.
+    const std::size_t badNow = unsoundBones(fit, minV, options.duplicateTolerance).size();
+    std::vector<char> triedGrow(static_cast<std::size_t>(c.nb + 1), 0);
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      SkinFit trial = fit;
+      ++trial.weights.boneCount;
+      for (std::size_t t = 0; t < trial.transforms.size(); ++t)
+        trial.transforms[t].push_back(fit.transforms[t].front());
+      ++c.nb;
+      std::vector<char> exclude = triedGrow;
+      std::string note;
+      const bool split = reinitialiseBone(trial, c, c.nb - 1, vErr, exclude, note);
+      for (int b = 0; b < c.nb - 1; ++b)
+        if (exclude[static_cast<std::size_t>(b)]) triedGrow[static_cast<std::size_t>(b)] = 1;
+      std::vector<double> tv;
+      const double terr = split ? refit(trial, tv) : 0.0;
+      if (split && terr <= err && unsoundBones(trial, minV, options.duplicateTolerance).size() <= badNow) {
+        fit = std::move(trial);
+        vErr = std::move(tv);
+        err = terr;
+        --rep.removed;
+        rep.events.push_back("finishing: bone " + std::to_string(c.nb - 1) + " added:" + note);
+        stepNote += ", bone " + std::to_string(c.nb - 1) + " added by a split";
+        break;
+      }
+      --c.nb;
+      if (!split) break;
+    }
+    // One entry for the removal (and the grow-back, if one was kept): without a kept
+    // grow-back this is the one step that may raise the error.
+    rep.erms.push_back(ermsOf(c, err));
+    if (options.progress)
+      options.progress(rep.iterations, rep.erms.back(), secondsSince(t0),
+                       stepNote + " (" + std::to_string(c.nb) + " bones)");
+  }
+  rep.bones = c.nb;
   rep.degenerateLeft = static_cast<int>(unsoundBones(fit, minV, options.duplicateTolerance).size());
   return fit;
 }

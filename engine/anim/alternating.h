@@ -41,6 +41,14 @@ struct AlternatingOptions {
   double duplicateTolerance = 2e-3;
   /// Re-initialisations allowed in one fit (each splits the worst-fitting bone).
   int maxReinitialisations = 64;
+  /// After the alternation, make every bone sound: split-and-refit each unsound bone
+  /// (kept only if the error does not rise), else remove it (fitAlternating).
+  bool finishSoundBones = true;
+  /// Alternation iterations that re-fit a split (or a removal) in the finishing phase.
+  int finishIterations = 3;
+  /// Further iterations (main-loop stopping rule) for the best sound split while its error
+  /// is still above the error before it.
+  int finishMaxIterations = 15;
   /// Poses sampled to rank a vertex's candidate bones (all when fewer).
   int samplePoses = 8;
   /// Called after the initial fit (iteration 0) and after every iteration.
@@ -55,9 +63,16 @@ struct AlternatingReport {
   bool converged = false;  // the tolerance was met (else maxIterations ran out)
   int reinitialised = 0;   // bones re-initialised by splitting
   int rolledBack = 0;      // re-initialisations undone because the error rose
-  /// Bones still degenerate or redundant at the end (0 unless a re-initialisation was
-  /// rolled back or the cap was hit).
+  /// Bones still degenerate or redundant at the end (0 unless finishSoundBones is off or
+  /// the re-initialisation cap was hit).
   int degenerateLeft = 0;
+  int removed = 0;  // unsound bones removed by the finishing phase (no sound split found)
+  int bones = 0;    // bone count of the returned fit (initial count minus `removed`)
+  /// Entries of `erms` after the iterations: one per finishing step (a kept split or a
+  /// removal), so erms.size() == iterations + 1 + finishSteps.
+  int finishSteps = 0;
+  /// E_RMS at the end of the alternation, before the sound-bone finishing phase.
+  double errBeforeFinish = 0;
   std::vector<std::string> events;
 };
 

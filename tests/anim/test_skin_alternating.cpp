@@ -96,7 +96,7 @@ TEST(SkinAlternating, ErrorNeverRisesAcrossIterations) {
     AlternatingReport rep;
     const SkinFit fit = fitAlternating(a.rest, a.poses, w0, o, &rep);
     const std::string what = std::string(toString(c.model)) + " " + toString(c.kind);
-    ASSERT_EQ(static_cast<int>(rep.erms.size()), rep.iterations + 1) << what;
+    ASSERT_EQ(static_cast<int>(rep.erms.size()), rep.iterations + 1 + rep.finishSteps) << what;
     EXPECT_EQ(rep.iterations, o.maxIterations) << what;
     for (std::size_t i = 1; i < rep.erms.size(); ++i)
       EXPECT_LE(rep.erms[i], rep.erms[i - 1] * (1 + 1e-9)) << what << " iteration " << i;

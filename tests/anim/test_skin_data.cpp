@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "anim/alternating.h"
 #include "anim/bones.h"
 #include "anim/corrections.h"
 #include "anim/fitting.h"
@@ -115,4 +116,40 @@ TEST(DataSkinReal, PcowPoseToPoseChainStaysWithinRestPoseError) {
     std::printf("  pcow %s: %d anchors in %d poses, worst greedy/rest %.2f\n", toString(model), f.anchorCount(),
                 f.poseCount(), worstGreedy);
   }
+}
+
+// Issue 16: no degenerate or redundant bone survives the alternation on real data, and
+// the sound-bone finishing phase does not raise the error. Horse-gallop, every 4th pose
+// (12), 30 trajectory-clustered rigid LBS bones: without the finishing phase the
+// alternation ends with unsound bones (checked, so the test exercises the phase).
+TEST(DataSkinReal, HorseNoDegenerateBoneSurvives) {
+  if (!fs::exists(animDir("horse-gallop"))) GTEST_SKIP() << "shared data absent: " << animDir("horse-gallop");
+  MeshAnimation a = loadObjSequence(animDir("horse-gallop").string());
+  std::vector<Eigen::Matrix3Xd> poses;
+  for (int t = 0; t < a.poseCount(); t += 4) poses.push_back(a.poses[static_cast<std::size_t>(t)]);
+  a.poses = poses;
+  ClusterOptions co;
+  co.bones = 30;
+  const SkinWeights w = weightsFromSegments(a, clusterByTrajectories(a, co));
+  AlternatingOptions o;
+  o.threads = 2;
+  o.finishSoundBones = false;
+  AlternatingReport plain;
+  const SkinFit f0 = fitAlternating(a.rest, a.poses, w, o, &plain);
+  o.finishSoundBones = true;
+  AlternatingReport rep;
+  const SkinFit f1 = fitAlternating(a.rest, a.poses, w, o, &rep);
+  std::printf("without finishing: %d unsound, E_RMS %.4f; with: %d unsound, E_RMS %.4f -> %.4f, %d bones, %d removed\n",
+              plain.degenerateLeft, plain.erms.back(), rep.degenerateLeft, rep.errBeforeFinish, rep.erms.back(),
+              rep.bones, rep.removed);
+  for (const auto& e : rep.events) std::printf("  %s\n", e.c_str());
+  EXPECT_GT(plain.degenerateLeft, 0) << "the data no longer exercises the finishing phase";
+  EXPECT_EQ(rep.degenerateLeft, 0);
+  EXPECT_TRUE(unsoundBones(f1, 0, o.duplicateTolerance).empty());
+  EXPECT_EQ(f1.boneCount(), rep.bones);
+  EXPECT_EQ(rep.bones, 30 - rep.removed);
+  EXPECT_NEAR(rep.errBeforeFinish, plain.erms.back(), 1e-9);
+  EXPECT_LE(rep.erms.back(), rep.errBeforeFinish * (1 + 1e-9)) << "the finishing phase raised the error";
+  EXPECT_NEAR(skinError(a.rest, a.poses, reproduce(f1)).erms, rep.erms.back(), 1e-6 * rep.erms.back());
+  EXPECT_NO_THROW(validateWeights(f1.weights, a.vertexCount(), "horse-gallop"));
 }

@@ -272,6 +272,9 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
                 sw.lap(), ar.iterations, ar.converged ? "converged" : "iteration cap reached", ar.erms.front(),
                 ar.erms.back(), ar.reinitialised, ar.rolledBack ? ", some undone" : "",
                 ar.degenerateLeft ? (", " + std::to_string(ar.degenerateLeft) + " unsound bones left").c_str() : "");
+    if (ar.finishSteps > 0)
+      std::printf("  sound bones     E_RMS %.4f before the finishing phase, %.4f after; %d bones (%d removed)\n",
+                  ar.errBeforeFinish, ar.erms.back(), ar.bones, ar.removed);
     weights = alt.weights;
     fo.directTransforms = alt.transforms;  // p2p: bound by and anchored to the alternated rest-pose fit
     if (fo.method == FitMethod::RestPose) {
