@@ -45,6 +45,11 @@ SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& 
     r.resolutions.push_back(std::move(res));
   }
   r.timings.cleaning = sw.lap();
+  if (o.cleanBoundaries) {
+    for (Resolution& res : r.resolutions)
+      res.cleaned = cleanSegmentBoundaries(anim, g, res.segments, o.boundary, &res.cleanup);
+    r.timings.boundaryCleanup = sw.lap();
+  }
   r.poseColours = colourSequence(g, r.posePartitions);
   r.timings.poseColours = sw.lap();
   for (std::size_t i = 0; i < r.resolutions.size(); ++i)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "anim/boundary_cleanup.h"
 #include "anim/clustering.h"
 #include "anim/colour_propagation.h"
 #include "anim/features.h"
@@ -25,6 +26,10 @@ struct SegmentationOptions {
   int cleaningRounds = 1;                    // CleaningOptions::maxRounds
   bool variable = true;                      // also compute the variable segmentation (3.2.3)
   bool baseline = true;                      // also compute the global baselines
+  /// Boundary clean-up of every resolution (Resolution::cleaned; boundary_cleanup.h);
+  /// iterations 0 with this on still makes the segments connected.
+  bool cleanBoundaries = true;
+  BoundaryCleanupOptions boundary;
   bool realtime = false;  // also replay the poses as a stream: join + clean (first h) at every arrival (3.2.2)
 };
 
@@ -39,6 +44,7 @@ struct SegmentationTimings {
   double variableColours = 0;    // its colour propagation
   double resolutionColours = 0;  // colours of the cleaned resolutions
   double baseline = 0;           // k-means + region growing on the mean feature
+  double boundaryCleanup = 0;    // boundary clean-up, all h values together (not in Table 3.1)
   double realtime = 0;           // the streamed replay: all arrivals' joins and cleanings (not the features)
   double totalOffline() const { return feature + clustering + overSegmentation + cleaning; }
 };
@@ -48,6 +54,10 @@ struct Resolution {
   Partition segments;
   SegmentColours colours;
   CleaningStats stats;
+  /// The segments after the boundary clean-up (empty when it is off) and its report
+  /// (border length per area before = of `segments`, after = of `cleaned`).
+  Partition cleaned;
+  BoundaryCleanupReport cleanup;
 };
 
 struct SegmentationResult {

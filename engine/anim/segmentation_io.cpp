@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "anim/boundary_cleanup.h"
 #include "anim/mesh_animation.h"
 #include "core/error.h"
 
@@ -34,12 +35,25 @@ void writeSegmentationJson(const std::string& path, const MeshAnimation& anim, c
   j["over_segmentation"] = {{"segments", r.overSegmentation.segmentCount()},
                             {"vertex_segment", r.overSegmentation.segments()}};
   nlohmann::json res = nlohmann::json::array();
-  for (const auto& x : r.resolutions)
-    res.push_back({{"h", x.h},
-                   {"segments", labelCount(x.segments)},
-                   {"reductions", x.stats.reductions},
-                   {"vertex_segment", x.segments},
-                   {"segment_colour", coloursJson(x.colours)}});
+  for (const auto& x : r.resolutions) {
+    nlohmann::json one = {{"h", x.h},
+                          {"segments", labelCount(x.segments)},
+                          {"reductions", x.stats.reductions},
+                          {"vertex_segment", x.segments},
+                          {"segment_colour", coloursJson(x.colours)},
+                          {"border_length", measureBorders(anim.faces, anim.rest, x.segments).length},
+                          {"border_per_area", measureBorders(anim.faces, anim.rest, x.segments).perArea()}};
+    if (!x.cleaned.empty())
+      one["cleaned"] = {{"segments", labelCount(x.cleaned)},
+                        {"vertex_segment", x.cleaned},
+                        {"border_length", x.cleanup.after.length},
+                        {"border_per_area", x.cleanup.after.perArea()},
+                        {"border_per_area_before", x.cleanup.before.perArea()},
+                        {"moved_vertices", x.cleanup.moved},
+                        {"absorbed_pieces", x.cleanup.absorbedComponents},
+                        {"iterations", x.cleanup.iterations}};
+    res.push_back(one);
+  }
   j["resolutions"] = res;
   j["baseline"] = {{"kmeans", r.baselineKMeans}, {"region_growing", r.baselineGrowing}};
   if (info.withPoses) {
@@ -56,6 +70,7 @@ void writeSegmentationJson(const std::string& path, const MeshAnimation& anim, c
                     {"pose_colours", t.poseColours},
                     {"over_segmentation", t.overSegmentation},
                     {"cleaning", t.cleaning},
+                    {"boundary_cleanup", t.boundaryCleanup},
                     {"resolution_colours", t.resolutionColours},
                     {"variable", t.variable},
                     {"variable_colours", t.variableColours},

@@ -41,7 +41,8 @@ const char* kFitOptionsUsage =
     "  --threads N             worker threads (default 0 = all cores)\n"
     "  --bones-from clustering|segments  bones from trajectory clustering (default) or one per segment of\n"
     "                          the segmentation module (thesis ch. 3) at --seg-h H (default 0.2) with\n"
-    "                          --seg-clusters N clusters per pose (default 10)\n"
+    "                          --seg-clusters N clusters per pose (default 10), boundaries cleaned by\n"
+    "                          --seg-boundary R rounds (default 5; 0 = connectivity only; -1 = raw segments)\n"
     "  --segments FILE         bones from a segment id file (one id per vertex)\n"
     "  --weights segments|ground-truth  ground truth: the CraGL cylinder/cube skins\n"
     "  --poses K               use the first K poses only\n"
@@ -122,7 +123,9 @@ bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::
   } else if (a == "--seg-h") {
     s.segH = parseDouble(cmd, a, value(), 0.0);
     if (s.segH > 1) throw InputError(cmd, "--seg-h expects a number in [0, 1]");
-  } else if (a == "--seg-clusters")
+  } else if (a == "--seg-boundary")
+    s.segBoundaryRounds = parseInt(cmd, a, value(), -1);
+  else if (a == "--seg-clusters")
     s.segClusters = parseInt(cmd, a, value(), 1);
   else if (a == "--bones-from") {
     s.bonesFrom = value();
@@ -191,7 +194,7 @@ std::vector<int> compactSegments(const std::vector<int>& p) {
   return out;
 }
 
-std::vector<int> segmentBones(const MeshAnimation& anim, double h, int clusters, int threads) {
+std::vector<int> segmentBones(const MeshAnimation& anim, double h, int clusters, int threads, int boundaryRounds) {
   const MeshGraph g = buildMeshGraph(anim);
   SegmentationOptions o;
   o.h = {h};
@@ -200,8 +203,14 @@ std::vector<int> segmentBones(const MeshAnimation& anim, double h, int clusters,
   o.feature.threads = threads;
   o.variable = false;
   o.baseline = false;
+  o.cleanBoundaries = boundaryRounds >= 0;
+  o.boundary.iterations = std::max(boundaryRounds, 0);
   const SegmentationResult r = segmentAnimation(anim, g, o);
-  return compactSegments(r.resolutions.front().segments);
+  const Resolution& res = r.resolutions.front();
+  if (o.cleanBoundaries)
+    std::printf("  boundary clean-up: %d -> %d segments, border/area %.4f -> %.4f\n", labelCount(res.segments),
+                labelCount(res.cleaned), res.cleanup.before.perArea(), res.cleanup.after.perArea());
+  return compactSegments(o.cleanBoundaries ? res.cleaned : res.segments);
 }
 
 FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
@@ -236,7 +245,7 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
     } else if (s.bonesFrom == "segments") {
       std::printf("  segmenting (h = %g, %d clusters per pose) ...\n", s.segH, s.segClusters);
       std::fflush(stdout);
-      segment = segmentBones(anim, s.segH, s.segClusters, s.ao.threads);
+      segment = segmentBones(anim, s.segH, s.segClusters, s.ao.threads, s.segBoundaryRounds);
       std::printf("  bones           %8.3f s  (segmentation at h = %g: %d segments = bones)\n", sw.lap(), s.segH,
                   *std::max_element(segment.begin(), segment.end()) + 1);
     } else {

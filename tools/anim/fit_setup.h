@@ -48,6 +48,8 @@ struct FitSetup {
   std::string bonesFrom = "clustering";
   double segH = 0.2;
   int segClusters = 10;
+  /// Boundary clean-up rounds of the segments (-1 = none: the p2p-cleaned segments as they are).
+  int segBoundaryRounds = 5;
   bool methodSet = false, modelSet = false, transformsSet = false;
 };
 
@@ -71,7 +73,8 @@ struct FittedAnimation {
 /// Segment ids relabelled 0..S-1 in order of first appearance.
 std::vector<int> compactSegments(const std::vector<int>& ids);
 /// One bone per segment of the segmentation module (thesis ch. 3) at one h: ids 0..S-1.
-std::vector<int> segmentBones(const anim::MeshAnimation& anim, double h, int clusters, int threads);
+std::vector<int> segmentBones(const anim::MeshAnimation& anim, double h, int clusters, int threads,
+                              int boundaryRounds = 5);
 
 /// Loads the animation, finds bones and weights, fits; prints one timed line per step.
 FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw);

@@ -31,6 +31,8 @@ const char* kUsage =
     "  --clusters N          clusters per pose (default 10)\n"
     "  --h H[,H...]          p2p-cleaning parameters in [0,1], one resolution each (default 0.05,0.1,0.2)\n"
     "  --rounds R            p2p-cleaning reduction rounds per pose (default 1; 0: until none applies)\n"
+    "  --boundary-rounds N   boundary clean-up: motion-driven border rounds (default 5; 0: connectivity only)\n"
+    "  --no-boundary-cleanup leave the segments as the p2p-cleaning gives them (no 'cleaned' in the JSON)\n"
     "  --method M            hierarchical (default) | growing\n"
     "  --feature F           rotation (default) | velocity | acceleration\n"
     "  --reference R         rest (default) | previous: reference pose of the rotation angle\n"
@@ -129,6 +131,10 @@ int runSegment(const std::vector<std::string>& args) {
       o.realtime = true;
     else if (a == "--rounds")
       o.cleaningRounds = parseInt(a, value(), 0, 1 << 30);
+    else if (a == "--boundary-rounds")
+      o.boundary.iterations = parseInt(a, value(), 0, 1000);
+    else if (a == "--no-boundary-cleanup")
+      o.cleanBoundaries = false;
     else if (a == "--export-frames")
       exportDir = value();
     else if (a == "--png")
@@ -177,6 +183,15 @@ int runSegment(const std::vector<std::string>& args) {
   std::printf("  p2p-cleaning:        %.4f for %zu resolutions:", t.cleaning, r.resolutions.size());
   for (const auto& res : r.resolutions) std::printf("  h=%g -> %d", res.h, labelCount(res.segments));
   std::printf("\n  resolution colours:  %.4f\n", t.resolutionColours);
+  if (o.cleanBoundaries) {
+    std::printf("  boundary clean-up:   %.4f (border length per segment area, before -> after; not in Table 3.1)\n",
+                t.boundaryCleanup);
+    for (const auto& res : r.resolutions)
+      std::printf(
+          "    h=%g: %d -> %d segments, border/area %.4f -> %.4f, %d vertices moved, %d pieces absorbed, %d rounds\n",
+          res.h, labelCount(res.segments), labelCount(res.cleaned), res.cleanup.before.perArea(),
+          res.cleanup.after.perArea(), res.cleanup.moved, res.cleanup.absorbedComponents, res.cleanup.iterations);
+  }
   if (o.variable) {
     int maxSegs = 0;
     for (const auto& v : r.variable) maxSegs = std::max(maxSegs, labelCount(v));

@@ -49,6 +49,8 @@ int compareBones(const FitSetup& setup) {
   so.feature.threads = setup.ao.threads;
   so.variable = false;
   so.baseline = true;
+  so.cleanBoundaries = true;
+  so.boundary.iterations = std::max(setup.segBoundaryRounds, 0);
   const SegmentationResult seg = segmentAnimation(anim, g, so);
   std::printf("  segmentation    %8.3f s\n", sw.lap());
   struct Row {
@@ -59,6 +61,12 @@ int compareBones(const FitSetup& setup) {
   char name[96];
   std::snprintf(name, sizeof name, "segmentation (p2p-cleaned, h = %g)", setup.segH);
   rows.push_back({name, compactSegments(seg.resolutions.front().segments)});
+  {
+    const Resolution& res = seg.resolutions.front();
+    std::snprintf(name, sizeof name, "same, boundaries cleaned (%d rounds; border/area %.4f -> %.4f)",
+                  so.boundary.iterations, res.cleanup.before.perArea(), res.cleanup.after.perArea());
+    rows.push_back({name, compactSegments(res.cleaned)});
+  }
   rows.push_back({"baseline k-means (mean feature)", compactSegments(seg.baselineKMeans)});
   rows.push_back({"baseline region growing", compactSegments(seg.baselineGrowing)});
   {
