@@ -164,6 +164,14 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU AND EXISTS ${STRATA_TEST_DATA_DIR}/an
     --png ${CMAKE_BINARY_DIR}/cli/pcow_seg_sub)
   set_tests_properties(cli.anim_segment_png_subdivided PROPERTIES LABELS "data")
 endif()
+if(STRATA_BUILD_TOOLS AND EXISTS ${STRATA_TEST_DATA_DIR}/anim/pcow)
+  # Issue 16: segment prints the boundary clean-up with border length per area before -> after.
+  strata_cli_test(anim_segment_boundary_cleanup 0
+    "boundary clean-up: .*h=0\\.2: [0-9]+ -> [0-9]+ segments, border/area [0-9.]+ -> [0-9.]+, [0-9]+ vertices moved"
+    $<TARGET_FILE:strata-anim> segment --anim ${STRATA_TEST_DATA_DIR}/anim/pcow --clusters 8 --h 0.2 --poses 40
+    --out ${CMAKE_BINARY_DIR}/cli/pcow_seg_clean.json)
+  set_tests_properties(cli.anim_segment_boundary_cleanup PROPERTIES LABELS "cli;data")
+endif()
 if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   # Device choice by name substring, by option and by $STRATA_DEVICE.
   strata_cli_test(vkbench_device_missing 1 "error: no Vulkan 1.3 device whose name contains 'nosuchgpu' \\(found: "

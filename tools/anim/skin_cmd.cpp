@@ -73,6 +73,8 @@ int compareBones(const FitSetup& setup) {
     ClusterOptions co;
     co.bones = *std::max_element(rows.front().ids.begin(), rows.front().ids.end()) + 1;
     rows.push_back({"trajectory clustering (same count)", clusterByTrajectories(anim, co)});
+    co.bones = *std::max_element(rows[1].ids.begin(), rows[1].ids.end()) + 1;
+    rows.push_back({"trajectory clustering (count of the cleaned segments)", clusterByTrajectories(anim, co)});
   }
   std::printf(
       "\n| bones from | bones | E_RMS one pass | E_RMS alternated | iterations | time (s) "
