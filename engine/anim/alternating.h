@@ -83,7 +83,10 @@ struct AlternatingReport {
 /// lower the error; weights: per vertex the best convex weights with at most 4 non-zeros
 /// among its candidates, kept only when they lower that vertex's error), so the error
 /// never rises between iterations except across a re-initialisation, which is undone if
-/// the iteration after it ends above the error before it.
+/// the iteration after it ends above the error before it. Then the sound-bone finishing
+/// phase (AlternatingOptions::finishSoundBones) leaves no unsound bone: split-and-refit
+/// steps kept only when the error does not rise, else the bone's removal (report.removed,
+/// report.bones) with a grow-back split kept when it does not raise the error.
 SkinFit fitAlternating(const Eigen::Matrix3Xd& rest, const std::vector<Eigen::Matrix3Xd>& targets,
                        const SkinWeights& initial, const AlternatingOptions& options,
                        AlternatingReport* report = nullptr);
