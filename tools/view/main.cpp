@@ -16,7 +16,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -40,6 +42,7 @@
 #include "script.h"
 #include "skinning/skinning_pass.h"
 #include "swapchain.h"
+#include "trim/trim_setup.h"
 #ifdef STRATA_VIEW_IMGUI
 #include <imgui.h>
 
@@ -59,6 +62,7 @@ struct Options {
   uint32_t width = 800, height = 600;
   std::vector<std::string> methods;  // cycled with M; empty: every method the device runs
   passes::MethodParams params;
+  std::optional<TrimRule> trimRule;  // --effect trim:RULE (csg:RULE, collide:RULE): all operands
   std::string screenshot, script, cameraOut, camera, device;
   std::vector<ScriptCommand> scriptCommands;
   uint32_t frames = 0;
@@ -80,7 +84,9 @@ void usage() {
       "                          --method rest) and played by the GPU skinning pass\n"
       "  --methods a,b,...       the methods M cycles through, the first shown (default: all the\n"
       "                          device runs, from the method registry; vkbench --list)\n"
-      "  --effect E              oit, layer:N, heat:N, coplanar (the effect-name table)\n"
+      "  --effect E              oit, layer:N, heat:N, coplanar, trim[:RULE], csg[:RULE],\n"
+      "                          collide[:RULE] (the effect-name table; RULE parity, positive,\n"
+      "                          border replaces the scene's rules)\n"
       "  --k K --slots N --counters S --pool N --max-passes N --coplanar-slots N --max-resolve N\n"
       "  --size WxH              window size (default 800x600)\n"
       "  --camera SPEC           eye=x,y,z;target=x,y,z;... replaces the scene's camera\n"
@@ -96,6 +102,8 @@ void usage() {
       "keys: M / shift+M next / previous method, E / shift+E effect, [ ] layer or heat scale,\n"
       "  K S C O P (shift: halve) k, slots, counters, pool, max passes (doubled), space play /\n"
       "  pause, right / left step the animation, R reset camera, A accuracy on/off, Esc quit;\n"
+      "  trim effects: T rule (scene's, parity, positive, border), L clip plane on/off, X cap\n"
+      "  on/off, - / = move the clip plane along its normal (0.05 of the scene's size)\n"
       "mouse: left drag orbit, right or middle drag pan, wheel zoom\n");
 }
 
@@ -108,12 +116,20 @@ uint32_t parseCount(const std::string& opt, const std::string& v, uint32_t lo, u
   return static_cast<uint32_t>(x);
 }
 
-void setEffect(passes::MethodParams& p, const std::string& spec) {
+bool isTrimEffect(const std::string& e) { return e == "trim" || e == "csg" || e == "collide"; }
+
+/// `spec`: oit, layer:N, heat:N, coplanar, or trim / csg / collide with an optional :RULE
+/// (parity, positive, border) that replaces every operand's rule, as vkbench --effect reads it.
+void setEffect(passes::MethodParams& p, std::optional<TrimRule>& rule, const std::string& spec) {
   const size_t colon = spec.find(':');
   const std::string name = spec.substr(0, colon);
   passes::effectFromName(name);  // unknown effects fail here, naming the known ones
   p.effect = name;
-  if (colon != std::string::npos)
+  if (isTrimEffect(name)) {
+    p.layer = 0;
+    rule.reset();
+    if (colon != std::string::npos) rule = trimRuleFromName(spec.substr(colon + 1), "--effect " + name);
+  } else if (colon != std::string::npos)
     p.layer = parseCount("--effect " + name, spec.substr(colon + 1), 0, 1u << 20);
   else if (name == "heat")
     p.layer = 8;
@@ -145,7 +161,7 @@ Options parseArgs(int argc, char** argv) {
         if (!m.empty()) o.methods.push_back(passes::findMethod(m).name);
       if (o.methods.empty()) throw InputError("--methods", "no method named");
     } else if (a == "--effect")
-      setEffect(o.params, value());
+      setEffect(o.params, o.trimRule, value());
     else if (a == "--k")
       o.params.k = parseCount(a, value(), 1, 1024);
     else if (a == "--slots")
@@ -284,7 +300,8 @@ class Viewer {
     graph::BufferHandle readbackHandle;
     std::unique_ptr<gpu::Buffer> readback;
     passes::FragmentCapture* capture = nullptr;
-    graph::BufferHandle digests;  // per pixel: sorted and stored counts (the overlay's fragments)
+    graph::BufferHandle digests;              // per pixel: sorted and stored counts (the overlay's fragments)
+    std::unique_ptr<passes::TrimSetup> trim;  // trim / csg / collide: what buildTrim was given
   };
   void setupScene();  // CPU only: before the window, so bad input fails without a display
   void createSkinning();
@@ -302,6 +319,17 @@ class Viewer {
   void saveScreenshot();
   void drawPanel();
   bool supported(const std::string& method) const;
+  // Trim / CSG / collide (thesis ch. 8).
+  bool trimEffect() const { return isTrimEffect(params_.effect); }
+  /// Why `method` cannot show the current effect ("" when it can or is untried): the methods
+  /// whose Method::buildTrim declined this trim effect.
+  std::string unavailableReason(const std::string& method) const;
+  /// The clip plane given to trimSetupFor: the scene's (or one through the centre of its
+  /// bounds facing +z) moved by the offset along its normal, with the cap switch; a zero
+  /// normal (clipping off) when the plane is switched off.
+  ClipPlane trimClip() const;
+  void setTrimRule(std::optional<TrimRule> r);
+  void viewMoved();  // the window-space clip plane follows the camera: rebuilt when clipping
   /// Waits for the frames in flight, oldest first, keeping the pass times of the newest.
   void drain();
 
@@ -331,6 +359,12 @@ class Viewer {
   std::vector<std::string> effects_;
   size_t methodIndex_ = 0;
   passes::MethodParams params_;
+  std::optional<TrimRule> trimRule_;  // replaces every operand's rule; empty: the scene's
+  bool clipOn_ = false, capOn_ = false;
+  float clipOffset_ = 0.0f;                       // world units along the plane's normal
+  std::map<std::string, std::string> noVariant_;  // "effect/method" -> reason
+  bool lastBuildNoVariant_ = false;               // the last buildRenderer failed for that
+  int cycleDir_ = 0;  // +1 / -1: the rebuild comes from M / E (skip methods without the variant)
   std::string builtMethod_;
   passes::MethodParams builtParams_;
   uint64_t frameIndex_ = 0, rendered_ = 0;
@@ -362,8 +396,10 @@ class Viewer {
 
 Viewer* viewerOf(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
 
-Viewer::Viewer(const Options& o) : opt_(o), params_(o.params) {
+Viewer::Viewer(const Options& o) : opt_(o), params_(o.params), trimRule_(o.trimRule) {
   setupScene();
+  clipOn_ = scene_.clip.has_value();
+  capOn_ = scene_.clip && scene_.clip->cap;
   // Until the window is open GLFW's errors become part of the one message we print.
   static std::string glfwFailure;
   glfwSetErrorCallback([](int, const char* text) {
@@ -465,6 +501,39 @@ bool Viewer::supported(const std::string& method) const {
   return passes::unsupportedReason(passes::findMethod(method), ctx_->features(), params_).empty();
 }
 
+std::string Viewer::unavailableReason(const std::string& method) const {
+  if (!trimEffect()) return "";
+  const auto it = noVariant_.find(params_.effect + "/" + method);
+  return it == noVariant_.end() ? "" : it->second;
+}
+
+ClipPlane Viewer::trimClip() const {
+  if (!clipOn_) return ClipPlane{glm::vec3(0.0f), glm::vec3(0.0f), false};
+  ClipPlane c;
+  if (scene_.clip) {
+    c = *scene_.clip;
+  } else {
+    glm::vec3 lo, hi;
+    scene_.bounds(lo, hi);
+    c.point = 0.5f * (lo + hi);
+    c.normal = {0.0f, 0.0f, 1.0f};
+  }
+  c.point += glm::normalize(c.normal) * clipOffset_;
+  c.cap = capOn_;
+  return c;
+}
+
+void Viewer::setTrimRule(std::optional<TrimRule> r) {
+  trimRule_ = r;
+  if (trimEffect()) needRebuild_ = true;
+}
+
+void Viewer::viewMoved() {
+  viewChanged_ = true;
+  // clipDepthOf turns the plane into window-space depth for the camera at build time.
+  if (trimEffect() && clipOn_) needRebuild_ = true;
+}
+
 void Viewer::createSkinning() {
   if (!skinInput_) return;
   skin_ = std::make_unique<passes::SkinningPass>(*ctx_, *skinInput_);
@@ -548,6 +617,7 @@ bool Viewer::buildRenderer() {
   const passes::MethodInfo& info = passes::findMethod(name);
   const VkExtent2D ext = swapchain_->extent();
   beforeBuild_ = gpu::liveResources();
+  lastBuildNoVariant_ = false;
   auto r = std::make_unique<Renderer>();
   try {
     // The frame uniforms hold the current camera before any pass that sizes from it (the
@@ -569,7 +639,31 @@ bool Viewer::buildRenderer() {
       skin_->build(g, sh, h.vertices, sg.meshFirstVertex(0));
     }
     r->method->prepare(sg);
-    const graph::ImageHandle color = r->method->build(g, sg, h);
+    graph::ImageHandle color;
+    if (trimEffect()) {
+      // The setup vkbench --effect trim|csg|collide builds (passes/trim/trim_setup.h), for this
+      // camera: the scene's program with the rule override, the viewer's clip plane.
+      const TrimMode mode = params_.effect == "trim"  ? TrimMode::Trim
+                            : params_.effect == "csg" ? TrimMode::Csg
+                                                      : TrimMode::Collide;
+      r->trim = std::make_unique<passes::TrimSetup>(passes::trimSetupFor(scene_, sg, mode, trimRule_, trimClip()));
+      passes::TrimOutputs out;
+      if (!r->method->buildTrim(g, sg, h, *r->trim, out)) {
+        lastBuildNoVariant_ = true;
+        throw Error("no " + params_.effect + " variant");
+      }
+      color = out.image;
+      g.markOutput(out.picks);
+      if (out.pairs.valid()) g.markOutput(out.pairs);
+      const ClipPlane c = trimClip();
+      std::string rules;
+      for (TrimRule t : r->trim->program.operandRule) rules += std::string(rules.empty() ? "" : ",") + trimRuleName(t);
+      std::printf("%s: rules %s, clip %s%.9g,%.9g,%.9g,%.9g,%.9g,%.9g%s\n", params_.effect.c_str(), rules.c_str(),
+                  clipOn_ ? "" : "off ", c.point.x, c.point.y, c.point.z, c.normal.x, c.normal.y, c.normal.z,
+                  clipOn_ && capOn_ ? " cap" : "");
+    } else {
+      color = r->method->build(g, sg, h);
+    }
     if (r->capture) g.markOutput(r->capture->statsBuffer);
     if (r->capture && r->capture->keepsFragments() && opt_.accuracy) {
       // The fragments each pixel delivers, as vkbench counts them (an analysis pass, kept
@@ -655,6 +749,7 @@ bool Viewer::buildRenderer() {
     r->ex->allocate();
   } catch (const Error& e) {
     std::fprintf(stderr, "strata-view: %s: %s\n", name.c_str(), e.what());
+    if (lastBuildNoVariant_) noVariant_[params_.effect + "/" + name] = e.what();
     r.reset();
     if (!(gpu::liveResources() == beforeBuild_)) {
       ++leaks_;
@@ -686,7 +781,15 @@ void Viewer::rebuild() {
   const std::string previous = builtMethod_;
   const passes::MethodParams previousParams = builtParams_;
   destroyRenderer();
+  const int dir = cycleDir_;
+  cycleDir_ = 0;
   if (buildRenderer()) return;
+  // M / E onto a method without the trim variant: on to the next one that has it.
+  for (size_t n = 1; dir != 0 && lastBuildNoVariant_ && n < methods_.size(); ++n) {
+    methodIndex_ = (methodIndex_ + (dir < 0 ? methods_.size() - 1 : 1)) % methods_.size();
+    if (!unavailableReason(methods_[methodIndex_]).empty()) continue;
+    if (buildRenderer()) return;
+  }
   // Fall back to what ran before (a method that does not fit this size, for example).
   for (size_t i = 0; i < methods_.size(); ++i)
     if (methods_[i] == previous) methodIndex_ = i;
@@ -752,12 +855,12 @@ void Viewer::onDrag(int button, double dx, double dy) {
     orbit_->orbit(dx, dy);
   else
     orbit_->pan(dx, dy, fbHeight_ > 0 ? fbHeight_ : 1);
-  viewChanged_ = true;
+  viewMoved();
 }
 
 void Viewer::onScroll(double steps) {
   orbit_->zoom(steps);
-  viewChanged_ = true;
+  viewMoved();
 }
 
 void Viewer::onFramebufferSize(int w, int h) {
@@ -781,15 +884,49 @@ void Viewer::onKey(int key, bool shift) {
       glfwSetWindowShouldClose(window_, GLFW_TRUE);
       break;
     case GLFW_KEY_M:
-      methodIndex_ = (methodIndex_ + (shift ? methods_.size() - 1 : 1)) % methods_.size();
+      // Methods known to lack the current trim effect's variant are skipped.
+      for (size_t n = 0; n < methods_.size(); ++n) {
+        methodIndex_ = (methodIndex_ + (shift ? methods_.size() - 1 : 1)) % methods_.size();
+        if (unavailableReason(methods_[methodIndex_]).empty()) break;
+      }
+      cycleDir_ = shift ? -1 : 1;
       needRebuild_ = true;
       break;
     case GLFW_KEY_E: {
       size_t i = 0;
       while (i < effects_.size() && effects_[i] != params_.effect) ++i;
       i = (i + (shift ? effects_.size() - 1 : 1)) % effects_.size();
-      setEffect(params_, effects_[i]);
+      setEffect(params_, trimRule_, effects_[i]);
+      cycleDir_ = 1;
       needRebuild_ = true;
+      break;
+    }
+    case GLFW_KEY_T:  // trim rule: the scene's, parity, positive, border
+      if (!trimRule_)
+        setTrimRule(TrimRule::Parity);
+      else if (*trimRule_ == TrimRule::Parity)
+        setTrimRule(TrimRule::Positive);
+      else if (*trimRule_ == TrimRule::Positive)
+        setTrimRule(TrimRule::Border);
+      else
+        setTrimRule(std::nullopt);
+      break;
+    case GLFW_KEY_L:
+      clipOn_ = !clipOn_;
+      if (!clipOn_) capOn_ = false;
+      needRebuild_ = trimEffect();
+      break;
+    case GLFW_KEY_X:
+      capOn_ = !capOn_;
+      if (capOn_) clipOn_ = true;  // a cap needs the plane
+      needRebuild_ = trimEffect();
+      break;
+    case GLFW_KEY_MINUS:
+    case GLFW_KEY_EQUAL: {
+      glm::vec3 lo, hi;
+      scene_.bounds(lo, hi);
+      clipOffset_ += (key == GLFW_KEY_MINUS ? -0.05f : 0.05f) * glm::length(hi - lo);
+      needRebuild_ = trimEffect() && clipOn_;
       break;
     }
     case GLFW_KEY_LEFT_BRACKET:
@@ -826,7 +963,7 @@ void Viewer::onKey(int key, bool shift) {
       break;
     case GLFW_KEY_R:
       orbit_->reset(scene_.camera);
-      viewChanged_ = true;
+      viewMoved();
       break;
     case GLFW_KEY_A:
       opt_.accuracy = !opt_.accuracy;
@@ -855,6 +992,8 @@ int keyByName(const std::string& where, std::string name, bool& shift) {
   if (name == "left") return GLFW_KEY_LEFT;
   if (name == "escape") return GLFW_KEY_ESCAPE;
   if (name == "f1") return GLFW_KEY_F1;
+  if (name == "-") return GLFW_KEY_MINUS;
+  if (name == "=") return GLFW_KEY_EQUAL;
   throw InputError(where, "unknown key '" + name + "'");
 }
 
@@ -882,10 +1021,11 @@ void Viewer::applyScript(const ScriptCommand& c) {
     }
   } else if (c.op == "effect") {
     try {
-      setEffect(params_, c.args[0]);
+      setEffect(params_, trimRule_, c.args[0]);
     } catch (const InputError& e) {
       throw InputError(c.where, e.what());
     }
+    cycleDir_ = 1;
     needRebuild_ = true;
   } else if (c.op == "param") {
     const std::string& p = c.args[0];
@@ -904,10 +1044,24 @@ void Viewer::applyScript(const ScriptCommand& c) {
       params_.coplanarSlots = parseCount(opt, c.args[1], 1, 64);
     else if (p == "max-resolve")
       params_.maxResolve = parseCount(opt, c.args[1], 1, 1u << 16);
-    else
+    else if (p == "rule")  // trim effects: parity, positive, border, or scene
+      trimRule_ = c.args[1] == "scene" ? std::nullopt : std::optional(trimRuleFromName(c.args[1], opt));
+    else if (p == "clip") {
+      clipOn_ = parseCount(opt, c.args[1], 0, 1) == 1;
+      if (!clipOn_) capOn_ = false;
+    } else if (p == "cap") {
+      capOn_ = parseCount(opt, c.args[1], 0, 1) == 1;
+      if (capOn_) clipOn_ = true;
+    } else if (p == "clip-offset") {
+      char* end = nullptr;
+      const float v = std::strtof(c.args[1].c_str(), &end);
+      if (c.args[1].empty() || *end || !std::isfinite(v))
+        throw InputError(opt, "expected a number, got '" + c.args[1] + "'");
+      clipOffset_ = v;
+    } else
       throw InputError(c.where, "unknown parameter '" + p +
                                     "' (k, slots, counters, pool, passes, coplanar-slots, "
-                                    "max-resolve)");
+                                    "max-resolve, rule, clip, cap, clip-offset)");
     needRebuild_ = true;
   } else if (c.op == "resize") {
     glfwSetWindowSize(window_, static_cast<int>(num(0)), static_cast<int>(num(1)));
@@ -987,6 +1141,10 @@ void Viewer::refreshOverlay(bool force) {
   if (info.family == "depth peeling") o << " max passes=" << params_.maxPasses;
   o << " | " << params_.effect;
   if (params_.effect == "layer" || params_.effect == "heat") o << ":" << params_.layer;
+  if (trimEffect()) {
+    o << " rule " << (trimRule_ ? trimRuleName(*trimRule_) : "scene");
+    if (clipOn_) o << " clip " << std::showpos << clipOffset_ << std::noshowpos << (capOn_ ? " cap" : "");
+  }
   if (skin_) o << " | pose " << animFrame_ << "/" << animFrames_ << (playing_ ? " >" : " ||");
   stats_ = Stats{};
   double total = 0;
@@ -1087,7 +1245,8 @@ void Viewer::drawPanel() {
   // Method: every entry of the registry; those the device cannot run are shown disabled.
   if (ImGui::BeginCombo("method", methods_[methodIndex_].c_str())) {
     for (const passes::MethodInfo& m : passes::methodRegistry()) {
-      const std::string why = passes::unsupportedReason(m, ctx_->features(), params_);
+      std::string why = passes::unsupportedReason(m, ctx_->features(), params_);
+      if (why.empty()) why = unavailableReason(m.name);
       if (!why.empty()) {
         ImGui::TextDisabled("%s (%s)", m.name.c_str(), why.c_str());
         continue;
@@ -1121,13 +1280,39 @@ void Viewer::drawPanel() {
   if (ImGui::BeginCombo("effect", params_.effect.c_str())) {
     for (const std::string& e : effects_)
       if (ImGui::Selectable(e.c_str(), e == params_.effect)) {
-        setEffect(params_, e);
+        setEffect(params_, trimRule_, e);
+        cycleDir_ = 1;
         needRebuild_ = true;
       }
     ImGui::EndCombo();
   }
   if (params_.effect == "layer") param("layer", params_.layer, 0, 1 << 20);
   if (params_.effect == "heat") param("heat full scale", params_.layer, 1, 1 << 20);
+  if (trimEffect()) {
+    // Trim rule override, clip plane and cap (thesis 8.1, Fig. 8.14).
+    const char* rules[] = {"scene's rules", "parity", "positive", "border"};
+    int ri = trimRule_ ? 1 + static_cast<int>(*trimRule_ == TrimRule::Positive) +
+                             2 * static_cast<int>(*trimRule_ == TrimRule::Border)
+                       : 0;
+    if (ImGui::Combo("rule", &ri, rules, 4))
+      setTrimRule(ri == 0   ? std::nullopt
+                  : ri == 1 ? std::optional(TrimRule::Parity)
+                  : ri == 2 ? std::optional(TrimRule::Positive)
+                            : std::optional(TrimRule::Border));
+    if (ImGui::Checkbox("clip plane", &clipOn_)) {
+      if (!clipOn_) capOn_ = false;
+      needRebuild_ = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Checkbox("cap", &capOn_)) {
+      if (capOn_) clipOn_ = true;
+      needRebuild_ = true;
+    }
+    glm::vec3 lo, hi;
+    scene_.bounds(lo, hi);
+    const float size = glm::length(hi - lo);
+    if (clipOn_ && ImGui::SliderFloat("plane offset", &clipOffset_, -size, size, "%.3f")) needRebuild_ = true;
+  }
   if (skin_) {
     ImGui::Separator();
     if (ImGui::Button(playing_ ? "pause" : "play")) playing_ = !playing_;
