@@ -8,7 +8,7 @@ add_test(NAME viewer_unit COMMAND strata_viewer_unit_tests)
 set_tests_properties(viewer_unit PROPERTIES LABELS "unit;viewer")
 
 find_program(XVFB_RUN xvfb-run)
-foreach(mode match panel switch lifecycle anim)
+foreach(mode match panel switch lifecycle anim trim trimswitch)
   add_test(NAME viewer_${mode}
     COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DVIEWER=$<TARGET_FILE:strata-view> -DVKBENCH=$<TARGET_FILE:vkbench>
             -DXVFB_RUN=${XVFB_RUN} -DIMGUI=${STRATA_VIEWER_IMGUI}
