@@ -138,11 +138,11 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
     ${VKB} --scene ${BAD}/clip_zero.json --effect trim)
   strata_cli_test(vkbench_trim_rule_unknown 1 "error: ${BAD}/rule_unknown.json: rule: unknown trim rule 'nonzero'"
     ${VKB} --scene ${BAD}/rule_unknown.json --effect trim)
-  strata_cli_test(vkbench_trim_effect_rule_unknown 1 "error: --effect: unknown trim rule 'even'"
+  strata_cli_test(vkbench_trim_effect_rule_unknown 2 "error: --effect: unknown trim rule 'even'"
     ${VKB} --effect trim:even)
   strata_cli_test(vkbench_csg_without_expression 1 "error: <built-in:default>: csg: the scene has no 'csg' expression"
     ${VKB} --effect csg --size 64x48)
-  strata_cli_test(vkbench_clip_option_zero 1 "error: --clip: the clip plane's normal is zero"
+  strata_cli_test(vkbench_clip_option_zero 2 "error: --clip: the clip plane's normal is zero"
     ${VKB} --effect trim --clip 0,0,0,0,0,0)
   strata_cli_test(vkbench_nan_obj 1 "error: ${BAD}/nan.obj:2: non-finite coordinate" ${VKB} --scene ${BAD}/nan_scene.json)
   strata_cli_test(vkbench_truncated_obj 1 "error: ${BAD}/truncated.obj:3: vertex record with fewer than 3" ${VKB} --scene ${BAD}/truncated_scene.json)

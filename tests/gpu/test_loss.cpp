@@ -13,6 +13,8 @@
 #include "method.h"
 #include "reference/reference.h"
 #include "scene/scene.h"
+#include "trim/trim_reference.h"
+#include "trim/trim_setup.h"
 
 using namespace strata;
 using strata::testing::GpuTest;
@@ -44,6 +46,21 @@ TEST_F(NoSilentLoss, AThousandLayerPixelInEveryMethodAndBothArrivalOrders) {
     ASSERT_EQ(ref.maxPerPixel, 1000u) << order;
     {
       for (const passes::MethodInfo& m : passes::methodRegistry()) {
+        if (m.family == "trim") {
+          // The trim pass nodes (trim_f2b, trim_dual, trim_2pass) render only the trim: on the
+          // 1000-layer pixel every pixel they cannot decide must be flagged, none wrong.
+          const passes::TrimSetup setup = passes::trimSetupFor(scene, sg, TrimMode::Trim, std::nullopt, std::nullopt);
+          const passes::TrimReference cpu = passes::trimReferenceOf(ref, setup, sg.background());
+          tools::BenchOptions o = options();
+          o.params.effect = "trim";
+          const tools::TrimRun t = tools::runTrimOn(ctx(), sg, m.name, o, setup, &cpu);
+          if (!t.supported) continue;
+          if (m.name == "trim_2pass") continue;  // classification only: checked in test_trim_peel.cpp
+          EXPECT_EQ(t.accuracy.wrongPixels, 0u) << m.name << " (" << order << ")";
+          EXPECT_EQ(t.accuracy.exactPixels + t.accuracy.flaggedPixels, t.accuracy.pixels)
+              << m.name << " (" << order << ")";
+          continue;
+        }
         const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m.name, options(), &ref);
         if (!r.supported) continue;  // a missing device feature, named by the method
         const tools::Accuracy& a = r.accuracy;
