@@ -29,6 +29,44 @@ bool isAnalysisPass(const std::string& pass) {
   return pass == "readback" || (pass.size() > 15 && pass.compare(pass.size() - 15, 15, ".resolve_digest") == 0);
 }
 
+namespace {
+/// Runs the recorded graph warmup + frames times and keeps, for the measured frames, each
+/// pass's GPU ms, the method's total (analysis passes such as the readback copy are the
+/// benchmark's, not the method's: reported apart) and the CPU wall time of a frame.
+struct FrameTimes {
+  std::vector<PassResult> passes;
+  Stats totalGpuMs;
+  Stats cpuWallMs;
+};
+FrameTimes timeFrames(gpu::GraphExecutor& ex, uint32_t warmup, uint32_t frames) {
+  std::vector<std::vector<double>> perPass;
+  std::vector<double> totals, walls;
+  std::vector<std::string> names;
+  for (uint32_t f = 0; f < warmup + frames; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto timings = ex.run();
+    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (f < warmup) continue;
+    if (names.empty()) {
+      for (const auto& t : timings) names.push_back(t.pass);
+      perPass.resize(names.size());
+    }
+    double total = 0;
+    for (size_t i = 0; i < timings.size(); ++i) {
+      perPass[i].push_back(timings[i].gpuMs);
+      if (!isAnalysisPass(timings[i].pass)) total += timings[i].gpuMs;
+    }
+    totals.push_back(total);
+    walls.push_back(wall);
+  }
+  FrameTimes t;
+  for (size_t i = 0; i < names.size(); ++i) t.passes.push_back({names[i], statsOf(perPass[i])});
+  t.totalGpuMs = statsOf(totals);
+  t.cpuWallMs = statsOf(walls);
+  return t;
+}
+}  // namespace
+
 passes::ReferenceFrame referenceFor(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt) {
   passes::SceneGpu sceneGpu(ctx, scene, opt.width, opt.height);
   return passes::captureReference(ctx, sceneGpu);
@@ -142,30 +180,10 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   readback.bind(ex);
   ex.record();
 
-  std::vector<std::vector<double>> perPass;
-  std::vector<double> totals, walls;
-  std::vector<std::string> names;
-  for (uint32_t f = 0; f < opt.warmup + opt.frames; ++f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto timings = ex.run();
-    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (f < opt.warmup) continue;
-    if (names.empty()) {
-      for (const auto& t : timings) names.push_back(t.pass);
-      perPass.resize(names.size());
-    }
-    double total = 0;
-    for (size_t i = 0; i < timings.size(); ++i) {
-      // The readback copy is the benchmark's, not the method's: report it apart.
-      perPass[i].push_back(timings[i].gpuMs);
-      if (!isAnalysisPass(timings[i].pass)) total += timings[i].gpuMs;
-    }
-    totals.push_back(total);
-    walls.push_back(wall);
-  }
-  for (size_t i = 0; i < names.size(); ++i) r.passes.push_back({names[i], statsOf(perPass[i])});
-  r.totalGpuMs = statsOf(totals);
-  r.cpuWallMs = statsOf(walls);
+  FrameTimes times = timeFrames(ex, opt.warmup, opt.frames);
+  r.passes = std::move(times.passes);
+  r.totalGpuMs = times.totalGpuMs;
+  r.cpuWallMs = times.cpuWallMs;
   // The digest buffer is the benchmark's, not the method's.
   r.bytesHeld =
       ex.transientBytes() + method->ownBytes() - (digests.valid() ? ex.transientBuffer(digests).allocatedBytes() : 0);
@@ -256,8 +274,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
       }
       // A k-buffer's pixel is right when its k nearest are, even if fragments past the
       // resolve's limit were cut (they are counted as resolve overflow either way).
-      if (q[2] == refCount && (bounded || q[3] == refCount) && q[0] == want[0] && q[1] == want[1] &&
-          colourRight(p)) {
+      if (q[2] == refCount && (bounded || q[3] == refCount) && q[0] == want[0] && q[1] == want[1] && colourRight(p)) {
         ++a.exactPixels;
         a.rightFragments += refCount;
       }
@@ -305,25 +322,9 @@ TrimRun runTrimOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, const std
   sceneGpu.bind(ex, handles);
   readback.bind(ex);
   ex.record();
-  std::vector<std::vector<double>> perPass;
-  std::vector<double> totals;
-  std::vector<std::string> names;
-  for (uint32_t f = 0; f < opt.warmup + std::max(opt.frames, 1u); ++f) {
-    const auto timings = ex.run();
-    if (f < opt.warmup) continue;
-    if (names.empty()) {
-      for (const auto& t : timings) names.push_back(t.pass);
-      perPass.resize(names.size());
-    }
-    double total = 0;
-    for (size_t i = 0; i < timings.size(); ++i) {
-      perPass[i].push_back(timings[i].gpuMs);
-      if (!isAnalysisPass(timings[i].pass)) total += timings[i].gpuMs;
-    }
-    totals.push_back(total);
-  }
-  for (size_t i = 0; i < names.size(); ++i) r.passes.push_back({names[i], statsOf(perPass[i])});
-  r.totalGpuMs = statsOf(totals);
+  FrameTimes times = timeFrames(ex, opt.warmup, std::max(opt.frames, 1u));
+  r.passes = std::move(times.passes);
+  r.totalGpuMs = times.totalGpuMs;
   r.bytesHeld = ex.transientBytes() + method->ownBytes();
   r.frame = readback.image();
   auto words = [&](graph::BufferHandle b) {
