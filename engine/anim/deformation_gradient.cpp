@@ -102,8 +102,15 @@ Eigen::Matrix3d polarRotation(const Eigen::Matrix3d& X) {
 }
 
 double rotationAngle(const Eigen::Matrix3d& R) {
-  const double c = std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0);
-  return std::isfinite(c) ? std::acos(c) : 0.0;
+  // theta of eq. 2.3 from both halves of the rotation (issue 18, defect 11): cos(theta) =
+  // (tr R - 1) / 2 alone (acos) loses half the digits near 0, so a motionless pose gave
+  // angles of ~1e-8 (sqrt of the rounding) instead of ~1e-16, and the per-pose partitioning
+  // split that noise into 10 segments. With 2 sin(theta) = |(R32 - R23, R13 - R31, R21 - R12)|
+  // and 2 cos(theta) = tr R - 1, atan2 keeps full relative precision over [0, pi].
+  const double s = Eigen::Vector3d(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1)).norm();
+  const double c = R.trace() - 1.0;
+  if (!std::isfinite(s) || !std::isfinite(c)) return 0.0;
+  return std::atan2(s, c);
 }
 
 Eigen::VectorXd faceRotationAngles(const Eigen::Matrix3Xi& faces, const ReferenceFrames& reference,

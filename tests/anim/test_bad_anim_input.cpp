@@ -8,9 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "anim/bones.h"
 #include "anim/gltf_animation.h"
 #include "anim/mesh_animation.h"
+#include "anim/mesh_graph.h"
+#include "anim/segmentation.h"
 #include "anim/skin_testdata.h"
 #include "core/error.h"
 
@@ -92,4 +96,27 @@ TEST(BadAnimInput, MotionlessAnimationClustersWithoutGaps) {
   for (int s : seg) used[static_cast<std::size_t>(s)] = 1;
   for (int s = 0; s < count; ++s) EXPECT_TRUE(used[static_cast<std::size_t>(s)]) << "segment id " << s << " unused";
   EXPECT_NO_THROW(weightsFromSegments(a, seg));
+}
+
+// Defect 11: the default rotation feature split a motionless animation into 10 segments
+// (rounding noise of the angle, ~1e-8 rad, clustered as motion) while velocity and
+// acceleration gave 1. No motion is one segment per connected component, for every feature.
+TEST(BadAnimInput, MotionlessAnimationIsOneSegmentForEveryFeature) {
+  MeshAnimation a = makeDeformableTube(6);
+  // Off-axis, scaled and moved, so the coordinates are not round numbers: a frame inverse
+  // times the same frame is the identity only up to rounding, as in real meshes.
+  const Eigen::Matrix3d M = 1.37 * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  a.rest = (M * a.rest).colwise() + Eigen::Vector3d(0.31, -2.7, 11.3);
+  for (auto& p : a.poses) p = a.rest;
+  const MeshGraph g = buildMeshGraph(a);
+  for (FeatureKind kind : {FeatureKind::RotationAngle, FeatureKind::Velocity, FeatureKind::Acceleration}) {
+    SegmentationOptions o;
+    o.feature.kind = kind;
+    o.baseline = false;
+    const SegmentationResult r = segmentAnimation(a, g, o);
+    for (const Partition& p : r.posePartitions)
+      EXPECT_EQ(*std::max_element(p.begin(), p.end()), 0) << featureName(kind) << ": a pose partition of no motion";
+    for (const Resolution& res : r.resolutions)
+      EXPECT_EQ(*std::max_element(res.segments.begin(), res.segments.end()), 0) << featureName(kind) << " h " << res.h;
+  }
 }

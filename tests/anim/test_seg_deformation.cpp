@@ -66,6 +66,19 @@ TEST(SegDeformation, RotationAngleClampsRoundingNeverNaN) {
   EXPECT_EQ(polarRotation(Eigen::Matrix3d::Constant(std::nan(""))), Eigen::Matrix3d::Identity());
 }
 
+// Issue 18, defect 11: acos((tr R - 1) / 2) loses half the digits near 0 (a rotation of
+// 1e-9 rad read as ~2e-8, the identity as up to ~1.5e-8): small angles must keep their
+// relative precision.
+TEST(SegDeformation, SmallRotationAnglesKeepTheirPrecision) {
+  for (double theta : {1e-12, 1e-9, 1e-6, 1e-3}) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(theta, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    EXPECT_NEAR(rotationAngle(R), theta, 1e-9 * theta) << theta;
+  }
+  const Eigen::Matrix3d nearPi =
+      Eigen::AngleAxisd(std::numbers::pi - 1e-9, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_NEAR(rotationAngle(nearPi), std::numbers::pi - 1e-9, 1e-12);
+}
+
 TEST(SegDeformation, DegenerateFacesAreReportedNotNaN) {
   // Zero area (repeated vertex), collinear, and near-degenerate (sliver of relative
   // height 1e-13) reference triangles; a pose that collapses a good triangle.
