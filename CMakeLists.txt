@@ -62,9 +62,26 @@ if(STRATA_BUILD_VIEWER AND NOT STRATA_BUILD_GPU)
   set(STRATA_BUILD_VIEWER OFF)
 endif()
 
-# Warnings are errors in our own code only.
+# Warnings are errors in our own code only (STRATA_WARNINGS is set on strata's own targets,
+# never on the third-party headers, which are included as SYSTEM).
+option(STRATA_WERROR "Treat warnings in strata's own code as errors" ON)
 set(STRATA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
+if(STRATA_WERROR)
+  list(APPEND STRATA_WARNINGS -Werror)
+endif()
 
+# Render-graph checks: a pass's execute callback that asks the PassContext for a resource its
+# setup did not declare is refused (strata::Error naming the pass and the resource). On in
+# Debug builds and whenever the tests are built; the cost is one scan of the pass's
+# declarations per lookup while recording.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug" OR STRATA_BUILD_TESTS)
+  set(_strata_graph_checks_default ON)
+else()
+  set(_strata_graph_checks_default OFF)
+endif()
+option(STRATA_GRAPH_CHECKS "Refuse undeclared resource accesses in render-graph passes" ${_strata_graph_checks_default})
+
+include(cmake/StrataAbi.cmake)
 add_subdirectory(engine)
 if(STRATA_BUILD_GPU AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/passes/CMakeLists.txt)
   add_subdirectory(shaders)

@@ -26,6 +26,9 @@ target_include_directories(strata_core SYSTEM PUBLIC
 target_include_directories(strata_core SYSTEM PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
 target_link_libraries(strata_core PUBLIC nlohmann_json::nlohmann_json Vulkan::Headers)
 target_compile_options(strata_core PRIVATE ${STRATA_WARNINGS})
+if(STRATA_GRAPH_CHECKS)
+  set_source_files_properties(graph/pass_context.cpp PROPERTIES COMPILE_DEFINITIONS STRATA_GRAPH_CHECKS)
+endif()
 set_target_properties(strata_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 # A sanitizer build's libraries need the sanitizer runtimes at link time: export the flags
 # so that find_package(strata) users (tests/embed) link them too.
@@ -50,6 +53,9 @@ if(STRATA_BUILD_GPU)
   )
   add_library(strata::gpu ALIAS strata_gpu)
   target_link_libraries(strata_gpu PUBLIC strata_core Vulkan::Vulkan PRIVATE strata_shaders)
+  # The generated headers: abi/storage_abi.h (cmake/StrataAbi.cmake), gpu/shader_names.h (shaders/).
+  target_include_directories(strata_gpu PUBLIC $<BUILD_INTERFACE:${STRATA_GENERATED_DIR}>)
+  add_dependencies(strata_gpu strata_abi strata_shaders)
   target_compile_options(strata_gpu PRIVATE ${STRATA_WARNINGS})
   set_target_properties(strata_gpu PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME gpu)
   if(STRATA_SANITIZE)

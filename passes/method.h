@@ -65,6 +65,9 @@ class Method {
   virtual ~Method() = default;
   /// Work that must precede building the graph (e.g. a count pass that sizes exact storage).
   virtual void prepare(const SceneGpu& /*scene*/) {}
+  /// The graph prepare() ran, if any (exact sizing: common/exact_sizing.h), so every GPU
+  /// command the method records is in a graph the caller can see (vkbench --dot).
+  virtual const graph::Graph* sizingGraph() const { return nullptr; }
   virtual graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) = 0;
   /// Trim / CSG / collide with `setup` (its mode): adds the passes that produce `out`, or
   /// returns false when the method has no such variant. vkbench compares `out.picks` with
@@ -89,7 +92,7 @@ struct MethodInfo {
 };
 
 const std::vector<MethodInfo>& methodRegistry();
-/// Throws InputError("--methods", ...) naming the known methods when `name` is unknown.
+/// Throws ParameterError("method", ...) naming the known methods when `name` is unknown.
 const MethodInfo& findMethod(const std::string& name);
 /// Empty if the device can run the method, else why not (the missing feature by name).
 std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f);

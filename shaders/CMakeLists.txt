@@ -9,6 +9,7 @@ file(MAKE_DIRECTORY ${SPV_DIR})
 set(headers)
 set(entries)
 set(includes)
+set(shader_names)
 # strata_shader(NAME SOURCE [DEFINES...]): compiles SOURCE as the embedded shader NAME.
 macro(strata_shader name src)
   string(MAKE_C_IDENTIFIER "spv_${name}" var)
@@ -24,14 +25,15 @@ macro(strata_shader name src)
   endforeach()
   add_custom_command(OUTPUT ${out}
     COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -S ${stage} -I${CMAKE_CURRENT_SOURCE_DIR}/include
-            ${defs} --vn ${var} --depfile ${out}.d -o ${out} ${src}
-    DEPENDS ${src}
+            -I${STRATA_GENERATED_DIR} ${defs} --vn ${var} --depfile ${out}.d -o ${out} ${src}
+    DEPENDS ${src} ${STRATA_ABI_GLSL}
     DEPFILE ${out}.d
     COMMENT "GLSL -> SPIR-V ${name}"
     VERBATIM)
   list(APPEND headers ${out})
   string(APPEND includes "#include \"${name}.h\"\n")
   string(APPEND entries "    {\"${name}\", ${var}, sizeof(${var}) / sizeof(uint32_t)},\n")
+  string(APPEND shader_names "    \"${name}\",\n")
 endmacro()
 foreach(src ${STRATA_SHADER_SOURCES})
   get_filename_component(name ${src} NAME)
@@ -74,7 +76,10 @@ foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kb_mdt64 kpl
   endforeach()
 endforeach()
 configure_file(shader_registry.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shader_registry.cpp @ONLY)
+# The names as a constexpr list for C++ (gpu::shader(): a name CMake does not compile fails the build).
+configure_file(shader_names.h.in ${STRATA_GENERATED_DIR}/gpu/shader_names.h @ONLY)
 add_library(strata_shaders STATIC ${CMAKE_CURRENT_BINARY_DIR}/shader_registry.cpp ${headers})
+add_dependencies(strata_shaders strata_abi)
 target_include_directories(strata_shaders PRIVATE ${SPV_DIR} ${CMAKE_SOURCE_DIR}/engine)
 set_target_properties(strata_shaders PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME shaders)
 install(TARGETS strata_shaders EXPORT strataTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

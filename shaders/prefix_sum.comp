@@ -1,14 +1,16 @@
 #version 460
+#extension GL_GOOGLE_include_directive : require
+#include "strata_abi.glsl"  // binding and constant ids (shaders/abi/storage_abi.json)
 // Exclusive prefix sum of n uints in three dispatches (PreCalc's memory offsets over every
 // pixel, empty ones too): kPhase 0 scans blocks of 1024 in shared memory and writes the
 // block totals, 1 scans the block totals in one workgroup (bounded loop over chunks),
 // 2 adds each block's base.
 layout(local_size_x = 256) in;
-layout(constant_id = 0) const uint kPhase = 0u;
+layout(constant_id = kSpecPhase) const uint kPhase = 0u;
 
-layout(set = 0, binding = 0, std430) readonly buffer Input { uint inputs[]; };
-layout(set = 0, binding = 1, std430) buffer Output { uint outputs[]; };
-layout(set = 0, binding = 2, std430) buffer Blocks { uint blocks[]; };
+layout(set = kSetFrame, binding = kBindingPrefixInput, std430) readonly buffer Input { uint inputs[]; };
+layout(set = kSetFrame, binding = kBindingPrefixOutput, std430) buffer Output { uint outputs[]; };
+layout(set = kSetFrame, binding = kBindingPrefixBlocks, std430) buffer Blocks { uint blocks[]; };
 layout(push_constant) uniform Params { uint n; uint blockCount; } params;
 
 shared uint partial[256];

@@ -6,25 +6,26 @@
 #extension GL_GOOGLE_include_directive : require
 #if defined(CAPTURE_KB_MDT64)
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#include "strata_abi.glsl"  // binding and constant ids (shaders/abi/storage_abi.json)
 #endif
 layout(local_size_x = 8, local_size_y = 8) in;
 
-layout(constant_id = 0) const uint kMaxFragments = 256u;  // local list capacity
-layout(constant_id = 9) const uint kKeepNearest = 0xffffffffu;  // kb_ab_*: the k nearest of the full list
+layout(constant_id = kSpecMaxFragments) const uint kMaxFragments = 256u;  // local list capacity
+layout(constant_id = kSpecKeepNearest) const uint kKeepNearest = 0xffffffffu;  // kb_ab_*: the k nearest of the full list
 
 #include "fragment.glsl"
 Fragment list[kMaxFragments];
 
-layout(set = 0, binding = 0, rgba8) uniform writeonly image2D outImage;
+layout(set = kSetFrame, binding = kBindingResolveImage, rgba8) uniform writeonly image2D outImage;
 #if defined(EFFECT_TRIM) || defined(EFFECT_CSG) || defined(EFFECT_COLLIDE)
 #define EFFECT_TRIM_FAMILY
 // Trim, CSG, collide (shaders/include/trim_effect.glsl): the per-pixel pick of
 // engine/scene/trim.h, the collide pair bits, and the effect's parameter words.
-layout(set = 0, binding = 1, std430) writeonly buffer Picks { uvec2 picks[]; };
-layout(set = 0, binding = 2, std430) readonly buffer TrimParams { uint tp[]; };
-layout(set = 0, binding = 3, std430) writeonly buffer Pairs { uvec2 pairs[]; };
+layout(set = kSetFrame, binding = kBindingResolvePicks, std430) writeonly buffer Picks { uvec2 picks[]; };
+layout(set = kSetFrame, binding = kBindingResolveTrimParams, std430) readonly buffer TrimParams { uint tp[]; };
+layout(set = kSetFrame, binding = kBindingResolvePairs, std430) writeonly buffer Pairs { uvec2 pairs[]; };
 #else
-layout(set = 0, binding = 1, std430) writeonly buffer Digests { uvec4 digests[]; };
+layout(set = kSetFrame, binding = kBindingResolveDigests, std430) writeonly buffer Digests { uvec4 digests[]; };
 #endif
 layout(push_constant) uniform ResolveParams {
   vec4 background;

@@ -1,4 +1,6 @@
 #version 460
+#extension GL_GOOGLE_include_directive : require
+#include "strata_abi.glsl"  // binding and constant ids (shaders/abi/storage_abi.json)
 // GPU skinning (thesis 2.3): skins a pose into the scene's interleaved vertex buffer
 // (position + normal, 6 floats = 24 bytes per vertex, SceneGpu::kVertexStride).
 // kModel 0: linear blend skinning, eq. 2.3/2.4 (blended 3x4 matrix T_j = sum_b w_bj M_b).
@@ -8,22 +10,22 @@
 // The source is the rest pose, or (params.fromRest == 0) this buffer's own previous contents:
 // pose-to-pose playback, v^t = blend(Q^t) v^(t-1) (eq. 4.9 LBS, eq. 4.10-4.11 DQS). Each
 // invocation reads and writes only its own vertex, so skinning in place is race free.
-layout(local_size_x_id = 0) in;
-layout(constant_id = 1) const uint kModel = 0u;
+layout(local_size_x_id = kSpecWorkgroupSize) in;
+layout(constant_id = kSpecModel) const uint kModel = 0u;
 
-layout(set = 0, binding = 0, std430) readonly buffer Rest { vec4 rest[]; };      // 2 per vertex: position (w 1), normal (w 0)
+layout(set = kSetFrame, binding = kBindingSkinRest, std430) readonly buffer Rest { vec4 rest[]; };      // 2 per vertex: position (w 1), normal (w 0)
 struct Influence {
   uvec4 bone;   // slot 0: the dominant influence
   vec4 weight;  // convex
 };
-layout(set = 0, binding = 1, std430) readonly buffer Influences { Influence inf[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Bones { vec4 bones[]; };    // LBS: 3 rows per bone; DQS: real, dual
-layout(set = 0, binding = 3) uniform Params {
+layout(set = kSetFrame, binding = kBindingSkinInfluences, std430) readonly buffer Influences { Influence inf[]; };
+layout(set = kSetFrame, binding = kBindingSkinBones, std430) readonly buffer Bones { vec4 bones[]; };    // LBS: 3 rows per bone; DQS: real, dual
+layout(set = kSetFrame, binding = kBindingSkinParams) uniform Params {
   uint frame;     // which pose of the bone buffer
   uint fromRest;  // 1: skin the rest pose; 0: skin the output in place (pose-to-pose)
   uint pad0, pad1;
 } params;
-layout(set = 0, binding = 4, std430) buffer Out { float outv[]; };  // 6 floats per vertex
+layout(set = kSetFrame, binding = kBindingSkinOut, std430) buffer Out { float outv[]; };  // 6 floats per vertex
 
 layout(push_constant) uniform Push {
   uint vertexCount;

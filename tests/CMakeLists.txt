@@ -58,6 +58,21 @@ if(STRATA_BUILD_GPU)
   gtest_discover_tests(strata_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60
     ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/xdg)
+
+  # Shader names are checked at build time: gpu::shader() with a name shaders/CMakeLists.txt
+  # does not compile must not compile (the same file with a compiled name must).
+  foreach(check good bad)
+    set(def)
+    if(check STREQUAL "bad")
+      set(def -DSTRATA_BAD_NAME)
+    endif()
+    add_test(NAME build.shader_name_${check}
+      COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only ${def} -I${STRATA_GENERATED_DIR}
+              ${CMAKE_CURRENT_SOURCE_DIR}/build_checks/shader_name.cpp)
+    set_tests_properties(build.shader_name_${check} PROPERTIES LABELS unit)
+  endforeach()
+  # Passes only on the consteval refusal of that name (not on any other compile error).
+  set_tests_properties(build.shader_name_bad PROPERTIES PASS_REGULAR_EXPRESSION "shader\\(.*zbuffer_typo\\.frag")
 endif()
 
 if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)

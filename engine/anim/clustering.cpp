@@ -9,13 +9,14 @@
 
 #include "anim/parallel.h"
 #include "core/error.h"
+#include "core/parameter_error.h"
 
 namespace strata::anim {
 
 PartitionMethod parsePartitionMethod(const std::string& name) {
   if (name == "hierarchical") return PartitionMethod::Hierarchical;
   if (name == "growing") return PartitionMethod::RegionGrowing;
-  throw InputError("--method", "unknown partitioning '" + name + "' (hierarchical, growing)");
+  throw ParameterError("partitioning", "unknown partitioning '" + name + "' (hierarchical, growing)");
 }
 
 const char* partitionMethodName(PartitionMethod m) {

@@ -4,6 +4,7 @@
 #include "anim/mesh_animation.h"
 #include "anim/parallel.h"
 #include "core/error.h"
+#include "core/parameter_error.h"
 
 namespace strata::anim {
 
@@ -49,7 +50,7 @@ FeatureKind parseFeatureKind(const std::string& name) {
   if (name == "rotation") return FeatureKind::RotationAngle;
   if (name == "velocity") return FeatureKind::Velocity;
   if (name == "acceleration") return FeatureKind::Acceleration;
-  throw InputError("--feature", "unknown feature '" + name + "' (rotation, velocity, acceleration)");
+  throw ParameterError("feature", "unknown feature '" + name + "' (rotation, velocity, acceleration)");
 }
 
 const char* featureName(FeatureKind k) {

@@ -250,8 +250,8 @@ MeshAnimation loadGltfAnimation(const std::string& path, const GltfBakeOptions& 
         if (comps != 4 || j.size() != 4 * V) throw InputError(path, "JOINTS_0 is not one VEC4 per vertex");
         const std::vector<double> w = readAccessor(model, wt->second, comps, path);
         if (comps != 4 || w.size() != 4 * V) throw InputError(path, "WEIGHTS_0 is not one VEC4 per vertex");
-        for (double x : j)
-          if (!(x >= 0 && x < 65536)) throw InputError(path, "a JOINTS_0 value is out of range");
+        for (double jv : j)
+          if (!(jv >= 0 && jv < 65536)) throw InputError(path, "a JOINTS_0 value is out of range");
         for (std::size_t v = 0; v < V; ++v) {
           q.joints.push_back({static_cast<int>(j[4 * v]), static_cast<int>(j[4 * v + 1]),
                               static_cast<int>(j[4 * v + 2]), static_cast<int>(j[4 * v + 3])});

@@ -4,6 +4,7 @@
 
 #include "anim/mesh_animation.h"
 #include "core/error.h"
+#include "core/parameter_error.h"
 
 namespace strata::anim {
 
@@ -26,9 +27,9 @@ SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& 
   validateAnimation(anim, anim.name.empty() ? "animation" : anim.name);
   if (g.vertexCount != anim.vertexCount())
     throw InputError("segmentation", "graph and animation differ in vertex count");
-  if (o.partition.clusters < 1) throw InputError("--clusters", "must be at least 1");
+  if (o.partition.clusters < 1) throw ParameterError("clusters", "must be at least 1");
   for (double h : o.h)
-    if (!(h >= 0.0 && h <= 1.0)) throw InputError("--h", "every h must be in [0, 1]");
+    if (!(h >= 0.0 && h <= 1.0)) throw ParameterError("h", "every h must be in [0, 1]");
   SegmentationResult r;
   Stopwatch sw;
   r.feature = computeFeature(anim, o.feature);

@@ -127,6 +127,7 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
   if (validation_) {
     layers.push_back("VK_LAYER_KHRONOS_validation");
     instanceExts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    if (options.synchronizationValidation) instanceExts.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
   }
   for (const std::string& e : options.instanceExtensions) instanceExts.push_back(e.c_str());
   VkDebugUtilsMessengerCreateInfoEXT dbg{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
@@ -142,6 +143,13 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
   ici.ppEnabledLayerNames = layers.data();
   ici.enabledExtensionCount = static_cast<uint32_t>(instanceExts.size());
   ici.ppEnabledExtensionNames = instanceExts.data();
+  // Synchronization validation: every hazard the graph's barriers do not cover is an error.
+  const VkValidationFeatureEnableEXT syncValidation = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+  VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+  features.enabledValidationFeatureCount = 1;
+  features.pEnabledValidationFeatures = &syncValidation;
+  syncValidation_ = validation_ && options.synchronizationValidation;
+  if (syncValidation_) dbg.pNext = &features;
   if (validation_) ici.pNext = &dbg;  // messages during instance creation too
   VkResult r = vkCreateInstance(&ici, nullptr, &instance_);
   if (r == VK_ERROR_INCOMPATIBLE_DRIVER)

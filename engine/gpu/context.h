@@ -15,7 +15,12 @@
 namespace strata::gpu {
 
 struct ContextOptions {
-  bool validation = false;      // VK_LAYER_KHRONOS_validation + debug messenger
+  bool validation = false;  // VK_LAYER_KHRONOS_validation + debug messenger
+  /// With `validation`: the layer's synchronization validation too
+  /// (VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT): hazards between
+  /// commands (a missing or too weak barrier) are reported as errors. On by default, so the
+  /// GPU tests, CI and `--validate` runs check every barrier the graph derives.
+  bool synchronizationValidation = true;
   std::string deviceSubstring;  // pick the first device whose name contains it;
                                 // empty: $STRATA_DEVICE, else the first 1.3 device
   bool printMessages = true;    // echo validation messages to stderr
@@ -72,6 +77,8 @@ class Context {
   std::string deviceName() const { return props_.deviceName; }
   std::string driverInfo() const { return driverInfo_; }
   bool validationEnabled() const { return validation_; }
+  /// Validation with synchronization validation (ContextOptions::synchronizationValidation).
+  bool synchronizationValidationEnabled() const { return syncValidation_; }
   uint32_t timestampValidBits() const { return timestampValidBits_; }
   /// VK_EXT_conditional_rendering entry points (null without the feature).
   PFN_vkCmdBeginConditionalRenderingEXT cmdBeginConditionalRendering = nullptr;
@@ -108,6 +115,7 @@ class Context {
   DeviceFeatures features_;
   std::string driverInfo_;
   bool validation_ = false;
+  bool syncValidation_ = false;
   bool printMessages_ = true;
   MessageCounts messages_;
   PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;

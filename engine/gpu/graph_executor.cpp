@@ -1,5 +1,7 @@
 #include "gpu/graph_executor.h"
 
+#include <algorithm>
+
 #include "gpu/vk_check.h"
 
 namespace strata::gpu {
@@ -24,6 +26,43 @@ void fullMemoryBarrier(VkCommandBuffer cmd) {
 
 using graph::ResourceType;
 
+CommandBuffer::CommandBuffer(Context& ctx) : ctx_(&ctx) {
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = ctx.commandPool();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd_));
+}
+CommandBuffer::~CommandBuffer() {
+  if (cmd_) vkFreeCommandBuffers(ctx_->device(), ctx_->commandPool(), 1, &cmd_);
+}
+CommandBuffer& CommandBuffer::operator=(CommandBuffer&& o) noexcept {
+  if (this != &o) {
+    if (cmd_) vkFreeCommandBuffers(ctx_->device(), ctx_->commandPool(), 1, &cmd_);
+    ctx_ = o.ctx_;
+    cmd_ = o.cmd_;
+    o.cmd_ = VK_NULL_HANDLE;
+  }
+  return *this;
+}
+
+Fence::Fence(Context& ctx) : ctx_(&ctx) {
+  VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VK_CHECK(vkCreateFence(ctx.device(), &fci, nullptr, &fence_));
+}
+Fence::~Fence() {
+  if (fence_) vkDestroyFence(ctx_->device(), fence_, nullptr);
+}
+Fence& Fence::operator=(Fence&& o) noexcept {
+  if (this != &o) {
+    if (fence_) vkDestroyFence(ctx_->device(), fence_, nullptr);
+    ctx_ = o.ctx_;
+    fence_ = o.fence_;
+    o.fence_ = VK_NULL_HANDLE;
+  }
+  return *this;
+}
+
 VulkanPassContext& vulkan(graph::PassContext& ctx) {
   auto* v = dynamic_cast<VulkanPassContext*>(&ctx);
   if (!v) throw Error("pass '" + ctx.passName() + "' needs a Vulkan device but runs on the no-device backend");
@@ -36,15 +75,10 @@ GraphExecutor::GraphExecutor(Context& ctx, graph::Graph& graph) : ctx_(ctx), gra
 }
 
 GraphExecutor::~GraphExecutor() {
-  // Pending frames still use the command buffers and the resources: wait for them.
+  // Pending frames still use the command buffers and the resources: wait for them (the
+  // command buffers and fences are freed by their owners after this).
   for (Slot& s : slots_)
-    if (s.pending) vkWaitForFences(ctx_.device(), 1, &s.fence, VK_TRUE, UINT64_MAX);
-  for (Slot& s : slots_) {
-    vkDestroyFence(ctx_.device(), s.fence, nullptr);
-    vkFreeCommandBuffers(ctx_.device(), ctx_.commandPool(), 1, &s.cmd);
-  }
-  if (fence_) vkDestroyFence(ctx_.device(), fence_, nullptr);
-  if (cmd_) vkFreeCommandBuffers(ctx_.device(), ctx_.commandPool(), 1, &cmd_);
+    if (s.pending) vkWaitForFences(ctx_.device(), 1, s.fence.ptr(), VK_TRUE, UINT64_MAX);
 }
 
 void GraphExecutor::bindExternal(graph::ImageHandle h, VkImage image, VkImageView view, VkImageAspectFlags aspect) {
@@ -52,24 +86,13 @@ void GraphExecutor::bindExternal(graph::ImageHandle h, VkImage image, VkImageVie
   bound_[h.index] = Bound{image, view, aspect, VK_NULL_HANDLE};
 }
 
-VkCommandBuffer GraphExecutor::allocateCommandBuffer() {
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = ctx_.commandPool();
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  VkCommandBuffer cmd = VK_NULL_HANDLE;
-  VK_CHECK(vkAllocateCommandBuffers(ctx_.device(), &ai, &cmd));
-  return cmd;
-}
-
 void GraphExecutor::createFrameSlots(uint32_t count) {
   if (!slots_.empty()) throw Error("createFrameSlots: the executor already has frame slots");
   if (!graph_.compiled()) graph_.compile();
   slots_.resize(count);
   for (Slot& s : slots_) {
-    s.cmd = allocateCommandBuffer();
-    VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &s.fence));
+    s.cmd = CommandBuffer(ctx_);
+    s.fence = Fence(ctx_);
     s.pool = std::make_unique<DescriptorPool>(ctx_, 512);
     s.timestamps = std::make_unique<TimestampQueries>(ctx_, static_cast<uint32_t>(graph_.order().size()) + 1);
   }
@@ -79,7 +102,7 @@ std::vector<PassTiming> GraphExecutor::waitSlot(uint32_t slot) {
   Slot& s = slots_.at(slot);
   std::vector<PassTiming> out;
   if (!s.pending) return out;
-  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &s.fence, VK_TRUE, UINT64_MAX));
+  VK_CHECK(vkWaitForFences(ctx_.device(), 1, s.fence.ptr(), VK_TRUE, UINT64_MAX));
   s.pending = false;
   for (const auto& [name, ms] : s.timestamps->resultsMs()) out.push_back({name, ms});
   return out;
@@ -95,9 +118,9 @@ void GraphExecutor::recordSlot(uint32_t slot) {
   allocate();
   s.pool->reset();
   currentPool_ = s.pool.get();
-  VK_CHECK(vkResetCommandBuffer(s.cmd, 0));
+  VK_CHECK(vkResetCommandBuffer(s.cmd.handle(), 0));
   try {
-    recordCommands(s.cmd, *s.timestamps);
+    recordCommands(s.cmd.handle(), *s.timestamps);
   } catch (...) {
     currentPool_ = descriptors_.get();
     throw;
@@ -111,7 +134,7 @@ void GraphExecutor::submitSlot(uint32_t slot, const SlotSync& sync) {
   if (!s.recorded) throw Error("submitSlot: slot " + std::to_string(slot) + " was not recorded");
   if (s.pending) throw Error("submitSlot: slot " + std::to_string(slot) + " is still pending");
   VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-  cbi.commandBuffer = s.cmd;
+  cbi.commandBuffer = s.cmd.handle();
   VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
   wait.semaphore = sync.wait;
   wait.stageMask = sync.waitStages;
@@ -125,8 +148,8 @@ void GraphExecutor::submitSlot(uint32_t slot, const SlotSync& sync) {
   si.pWaitSemaphoreInfos = &wait;
   si.signalSemaphoreInfoCount = sync.signal ? 1 : 0;
   si.pSignalSemaphoreInfos = &signal;
-  VK_CHECK(vkResetFences(ctx_.device(), 1, &s.fence));
-  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &si, s.fence));
+  VK_CHECK(vkResetFences(ctx_.device(), 1, s.fence.ptr()));
+  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &si, s.fence.handle()));
   s.pending = true;
 }
 
@@ -154,20 +177,33 @@ const Buffer& GraphExecutor::transientBuffer(graph::BufferHandle h) const {
   return it->second;
 }
 
+VkImage GraphExecutor::imageOf(uint32_t r) const {
+  auto b = bound_.find(r);
+  if (b != bound_.end()) return b->second.image;
+  return transientImage(graph::ImageHandle{r}).handle();
+}
+VkImageView GraphExecutor::viewOf(uint32_t r) const {
+  auto b = bound_.find(r);
+  if (b != bound_.end()) return b->second.view;
+  return transientImage(graph::ImageHandle{r}).view();
+}
+VkBuffer GraphExecutor::bufferOf(uint32_t r) const {
+  auto b = bound_.find(r);
+  if (b != bound_.end()) return b->second.buffer;
+  return transientBuffer(graph::BufferHandle{r}).handle();
+}
+
 VkImage VulkanPassContext::image(graph::ImageHandle h) {
-  auto b = ex_.bound_.find(h.index);
-  if (b != ex_.bound_.end()) return b->second.image;
-  return ex_.transientImage(h).handle();
+  requireDeclared(h.index, "image");
+  return ex_.imageOf(h.index);
 }
 VkImageView VulkanPassContext::view(graph::ImageHandle h) {
-  auto b = ex_.bound_.find(h.index);
-  if (b != ex_.bound_.end()) return b->second.view;
-  return ex_.transientImage(h).view();
+  requireDeclared(h.index, "image view");
+  return ex_.viewOf(h.index);
 }
 VkBuffer VulkanPassContext::buffer(graph::BufferHandle h) {
-  auto b = ex_.bound_.find(h.index);
-  if (b != ex_.bound_.end()) return b->second.buffer;
-  return ex_.transientBuffer(h).handle();
+  requireDeclared(h.index, "buffer");
+  return ex_.bufferOf(h.index);
 }
 
 void GraphExecutor::allocate() {
@@ -194,10 +230,15 @@ void GraphExecutor::allocate() {
 void GraphExecutor::record() {
   allocate();
   timestamps_ = std::make_unique<TimestampQueries>(ctx_, static_cast<uint32_t>(graph_.order().size()) + 1);
-  cmd_ = allocateCommandBuffer();
-  VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &fence_));
-  recordCommands(cmd_, *timestamps_);
+  // One command buffer and fence for the executor's life: a second record() re-records
+  // into them (run() waits for each submission, so none is pending here).
+  if (!cmd_) {
+    cmd_ = CommandBuffer(ctx_);
+    fence_ = Fence(ctx_);
+  } else {
+    VK_CHECK(vkResetCommandBuffer(cmd_.handle(), 0));
+  }
+  recordCommands(cmd_.handle(), *timestamps_);
 }
 
 void GraphExecutor::recordCommands(VkCommandBuffer cmd, TimestampQueries& timestamps) {
@@ -224,7 +265,7 @@ void GraphExecutor::recordCommands(VkCommandBuffer cmd, TimestampQueries& timest
         ib.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
         ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
         graph::ImageHandle h{b.resource};
-        ib.image = pctx.image(h);
+        ib.image = imageOf(b.resource);
         const VkImageAspectFlags aspect =
             bound_.count(b.resource) ? bound_[b.resource].aspect : transientImage(h).aspect();
         ib.subresourceRange = {aspect, 0, 1, 0, 1};
@@ -237,7 +278,7 @@ void GraphExecutor::recordCommands(VkCommandBuffer cmd, TimestampQueries& timest
         bb.dstAccessMask = b.dstAccess;
         bb.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
         bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        bb.buffer = pctx.buffer(graph::BufferHandle{b.resource});
+        bb.buffer = bufferOf(b.resource);
         bb.size = VK_WHOLE_SIZE;
         bufferBarriers.push_back(bb);
       }
@@ -261,8 +302,10 @@ void GraphExecutor::recordCommands(VkCommandBuffer cmd, TimestampQueries& timest
   fullMemoryBarrier(cmd);
   for (uint32_t p : graph_.order()) {
     const graph::Pass& pass = graph_.passes()[p];
-    recordBarriers(pass.barriers);
+    if (std::find(suppressed_.begin(), suppressed_.end(), pass.name) == suppressed_.end())
+      recordBarriers(pass.barriers);
     pctx.name_ = pass.name;
+    pctx.enterPass(graph_, pass);
     timestamps.begin(cmd, pass.name);
     pass.execute(pctx);
     timestamps.end(cmd, pass.name);
@@ -275,13 +318,13 @@ void GraphExecutor::recordCommands(VkCommandBuffer cmd, TimestampQueries& timest
 std::vector<PassTiming> GraphExecutor::run() {
   if (!cmd_) record();
   VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-  cbi.commandBuffer = cmd_;
+  cbi.commandBuffer = cmd_.handle();
   VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
   si.commandBufferInfoCount = 1;
   si.pCommandBufferInfos = &cbi;
-  VK_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
-  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &si, fence_));
-  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+  VK_CHECK(vkResetFences(ctx_.device(), 1, fence_.ptr()));
+  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &si, fence_.handle()));
+  VK_CHECK(vkWaitForFences(ctx_.device(), 1, fence_.ptr(), VK_TRUE, UINT64_MAX));
   std::vector<PassTiming> out;
   for (const auto& [name, ms] : timestamps_->resultsMs()) out.push_back({name, ms});
   return out;

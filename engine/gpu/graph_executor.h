@@ -18,12 +18,50 @@
 
 namespace strata::gpu {
 
-/// A global memory barrier (synchronization2), for the steps that one pass records itself.
+/// A global memory barrier (synchronization2). The executor's own: every barrier between
+/// passes is derived from their declarations. Outside the executor only passes/peel still
+/// records one (its loop node; to be replaced by one graph pass per iteration).
 void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStages, VkAccessFlags2 srcAccess,
                    VkPipelineStageFlags2 dstStages, VkAccessFlags2 dstAccess);
-/// From everything before to everything after (all stages, all memory): between the steps
-/// of a peeling loop, and at the start of a resubmitted frame.
+/// From everything before to everything after (all stages, all memory): at the start of a
+/// resubmitted frame (and, until passes/peel is split into passes, between its loop steps).
 void fullMemoryBarrier(VkCommandBuffer cmd);
+
+/// A primary command buffer from the context's pool, freed with it.
+class CommandBuffer {
+ public:
+  CommandBuffer() = default;
+  explicit CommandBuffer(Context& ctx);
+  ~CommandBuffer();
+  CommandBuffer(CommandBuffer&& o) noexcept : ctx_(o.ctx_), cmd_(o.cmd_) { o.cmd_ = VK_NULL_HANDLE; }
+  CommandBuffer& operator=(CommandBuffer&& o) noexcept;
+  CommandBuffer(const CommandBuffer&) = delete;
+  CommandBuffer& operator=(const CommandBuffer&) = delete;
+  VkCommandBuffer handle() const { return cmd_; }
+  explicit operator bool() const { return cmd_ != VK_NULL_HANDLE; }
+
+ private:
+  Context* ctx_ = nullptr;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+};
+
+/// A fence, destroyed with it.
+class Fence {
+ public:
+  Fence() = default;
+  explicit Fence(Context& ctx);
+  ~Fence();
+  Fence(Fence&& o) noexcept : ctx_(o.ctx_), fence_(o.fence_) { o.fence_ = VK_NULL_HANDLE; }
+  Fence& operator=(Fence&& o) noexcept;
+  Fence(const Fence&) = delete;
+  Fence& operator=(const Fence&) = delete;
+  VkFence handle() const { return fence_; }
+  const VkFence* ptr() const { return &fence_; }
+
+ private:
+  Context* ctx_ = nullptr;
+  VkFence fence_ = VK_NULL_HANDLE;
+};
 
 struct PassTiming {
   std::string pass;
@@ -72,6 +110,7 @@ class GraphExecutor {
   void waitAllSlots();
 
   /// Compiles the graph if needed, allocates transient resources and records the commands.
+  /// A second call records anew into the same command buffer (after the last run ended).
   void record();
   /// Submits the recorded commands, waits, and returns the time of each live pass.
   std::vector<PassTiming> run();
@@ -82,6 +121,10 @@ class GraphExecutor {
   const Buffer& transientBuffer(graph::BufferHandle h) const;
   DescriptorPool& descriptors() { return *currentPool_; }
   Context& context() { return ctx_; }
+
+  /// Test only: record no barrier before the named pass (the derived ones are dropped), so a
+  /// test can prove that synchronization validation sees the hazard the graph prevents.
+  void suppressBarriersBeforeForTest(const std::string& pass) { suppressed_.push_back(pass); }
 
  private:
   friend class VulkanPassContext;
@@ -100,25 +143,30 @@ class GraphExecutor {
   std::unique_ptr<DescriptorPool> descriptors_;
   DescriptorPool* currentPool_ = nullptr;  // where execute callbacks allocate their sets
   std::unique_ptr<TimestampQueries> timestamps_;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
+  CommandBuffer cmd_;
+  Fence fence_;
   bool allocated_ = false;
+  std::vector<std::string> suppressed_;
   struct Slot {
-    VkCommandBuffer cmd = VK_NULL_HANDLE;
-    VkFence fence = VK_NULL_HANDLE;
+    CommandBuffer cmd;
+    Fence fence;
     std::unique_ptr<DescriptorPool> pool;
     std::unique_ptr<TimestampQueries> timestamps;
     bool recorded = false, pending = false;
   };
   std::vector<Slot> slots_;
   void recordCommands(VkCommandBuffer cmd, TimestampQueries& timestamps);
-  VkCommandBuffer allocateCommandBuffer();
+  // The backend objects behind a resource, unchecked (barriers, bindings).
+  VkImage imageOf(uint32_t resource) const;
+  VkImageView viewOf(uint32_t resource) const;
+  VkBuffer bufferOf(uint32_t resource) const;
 };
 
 /// The PassContext the executor hands to execute callbacks; gpu-specific extras on top.
 class VulkanPassContext final : public graph::PassContext {
  public:
   VulkanPassContext(GraphExecutor& ex, VkCommandBuffer cmd) : ex_(ex), cmd_(cmd) {}
+  // With graph checks on, a handle the running pass did not declare is refused (Error).
   VkCommandBuffer cmd() override { return cmd_; }
   VkImage image(graph::ImageHandle h) override;
   VkImageView view(graph::ImageHandle h) override;

@@ -56,6 +56,16 @@ void Graph::releaseAs(ImageHandle h, Access a) {
   r.output = true;
 }
 
+void Graph::releaseAs(BufferHandle h, Access a) {
+  Resource& r = resources_.at(h.index);
+  if (r.type != ResourceType::Buffer || !r.imported)
+    throw Error("render graph: releaseAs('" + r.name + "'): only an imported buffer can be released");
+  if (a >= Access::Count) throw Error("render graph: releaseAs('" + r.name + "'): no such access");
+  compiled_ = false;
+  r.finalAccess = a;
+  r.output = true;
+}
+
 uint32_t Graph::beginPass(const std::string& name) {
   compiled_ = false;
   for (const Pass& p : passes_)
@@ -302,8 +312,9 @@ void Graph::compile() {
     }
   }
 
-  // 5. Releases: each released image goes from its last state to the layout and the access
-  // of its final access kind (after every pass; the previous accesses are the source scope).
+  // 5. Releases: each released resource goes from its last state to the access (an image:
+  // and the layout) of its final access kind (after every pass; the previous accesses are
+  // the source scope).
   finalBarriers_.clear();
   for (uint32_t r = 0; r < resources_.size(); ++r) {
     const Resource& res = resources_[r];

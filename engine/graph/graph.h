@@ -59,8 +59,8 @@ struct Resource {
   bool imported = false;
   bool output = false;
   ImportState importState;
-  /// Imported images only: the access the image is released to after the last pass
-  /// (Access::Count: none, the image stays as the last pass left it).
+  /// Imported resources only: the access the resource is released to after the last pass
+  /// (Access::Count: none, it stays as the last pass left it).
   Access finalAccess = Access::Count;
   // Filled by compile(): usage flags from every live access, and whether any live pass uses it.
   VkImageUsageFlags imageUsage = 0;
@@ -132,7 +132,10 @@ class Graph {
   /// transitioned to the layout of `a` and made available to `a` (Access::Present for a
   /// swapchain image); also a culling root. Throws strata::Error for a transient image.
   void releaseAs(ImageHandle h, Access a);
-  /// The barriers compile() derived to record after the last pass (one per released image).
+  /// An imported buffer read after the graph (Access::HostRead for a readback buffer): one
+  /// more barrier after the last pass makes its last writes available to `a`; a culling root.
+  void releaseAs(BufferHandle h, Access a);
+  /// The barriers compile() derived to record after the last pass (one per released resource).
   const std::vector<Barrier>& finalBarriers() const { return finalBarriers_; }
 
   /// Adds a pass. `setup(builder, data)` declares accesses and fills the pass's data;

@@ -1,4 +1,5 @@
 #include "ab_fixed/ab_fixed.h"
+#include "gpu/shader_names.h"
 
 namespace strata::passes {
 
@@ -8,7 +9,7 @@ AbFixedMethod::AbFixedMethod(gpu::Context& ctx, const MethodParams& p) : Fragmen
     keep_ = p.k;
     keepInResolve_ = true;
   }
-  storageSpec_.set(1, p.slots);
+  storageSpec_.set(abi::kSpecSlots, p.slots);
 }
 
 void AbFixedMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
@@ -17,7 +18,7 @@ void AbFixedMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneG
   createNodes(g, "ab_fixed.slots", pixels * params_.slots);
   createStats(g);
   addClearPass(g, "ab_fixed.clear", {{pixelWords, 0u}, {statsBuffer, 0u}});
-  addGeometryPass(g, scene, h, "ab_fixed.store", "ab_fixed_store.frag",
+  addGeometryPass(g, scene, h, "ab_fixed.store", gpu::shader("ab_fixed_store.frag"),
                   {{pixelWords, graph::Access::StorageReadWriteFragment},
                    {nodes, graph::Access::StorageWriteFragment},
                    {statsBuffer, graph::Access::StorageReadWriteFragment}});

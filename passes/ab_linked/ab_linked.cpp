@@ -1,6 +1,7 @@
 #include "ab_linked/ab_linked.h"
 
 #include "core/error.h"
+#include "gpu/shader_names.h"
 
 namespace strata::passes {
 
@@ -15,13 +16,13 @@ AbLinkedMethod::AbLinkedMethod(gpu::Context& ctx, const MethodParams& p) : Fragm
 void AbLinkedMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   const uint64_t pixels = uint64_t(scene.width()) * scene.height();
   const uint64_t capacity = pixels * params_.poolPerPixel;
-  setCapacity(capacity, "--pool", "node pool");
+  setCapacity(capacity, "MethodParams::poolPerPixel", "node pool");
   pixelWords = g.createBuffer("ab_linked.heads", {pixels * 4});
   createNodes(g, "ab_linked.nodes", capacity);
   linkWords = g.createBuffer("ab_linked.next", {capacity * 4});
   createStats(g);
   addClearPass(g, "ab_linked.clear", {{pixelWords, 0xffffffffu}, {statsBuffer, 0u}});
-  addGeometryPass(g, scene, h, "ab_linked.store", "ab_linked_store.frag",
+  addGeometryPass(g, scene, h, "ab_linked.store", gpu::shader("ab_linked_store.frag"),
                   {{pixelWords, graph::Access::StorageReadWriteFragment},
                    {nodes, graph::Access::StorageWriteFragment},
                    {linkWords, graph::Access::StorageWriteFragment},

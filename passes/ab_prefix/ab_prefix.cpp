@@ -3,6 +3,7 @@
 #include "common/exact_sizing.h"
 #include "core/error.h"
 #include "gpu/graph_executor.h"
+#include "gpu/shader_names.h"
 
 namespace strata::passes {
 
@@ -13,14 +14,15 @@ AbPrefixMethod::AbPrefixMethod(gpu::Context& ctx, const MethodParams& p) : Fragm
     keepInResolve_ = true;
   }
   scanLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
-      ctx, std::vector<gpu::Binding>{{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                                     {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                                     {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
+      ctx, std::vector<gpu::Binding>{
+               {abi::kBindingPrefixInput, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+               {abi::kBindingPrefixOutput, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+               {abi::kBindingPrefixBlocks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
   scanPipelineLayout_ = std::make_unique<gpu::PipelineLayout>(
       ctx, std::vector<VkDescriptorSetLayout>{scanLayout_->handle()}, 8, VK_SHADER_STAGE_COMPUTE_BIT);
 }
 
-void AbPrefixMethod::prepare(const SceneGpu& scene) { capacity_ = countFragments(ctx_, scene); }
+void AbPrefixMethod::prepare(const SceneGpu& scene) { capacity_ = countExact(scene); }
 
 void AbPrefixMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   if (capacity_ == 0) prepare(scene);
@@ -33,50 +35,64 @@ void AbPrefixMethod::capture(graph::Graph& g, const SceneGpu& scene, const Scene
   const graph::BufferHandle blockSums = g.createBuffer("ab_prefix.block_sums", {uint64_t(blocks + 1) * 4});
   createStats(g);
   addClearPass(g, "ab_prefix.clear", {{pixelWords, 0u}, {statsBuffer, 0u}});
-  addGeometryPass(g, scene, h, "ab_prefix.count", "count.frag",
+  addGeometryPass(g, scene, h, "ab_prefix.count", gpu::shader("count.frag"),
                   {{pixelWords, graph::Access::StorageReadWriteFragment}});
 
-  // Exclusive prefix sum over all W*H counts: three dispatches with barriers between them.
-  for (uint32_t phase = 0; phase < 3; ++phase)
-    pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, "prefix_sum.comp", scanPipelineLayout_->handle(),
-                                                         gpu::SpecConstants().set(0, phase)));
-  const VkPipeline phases[3] = {pipelines_[pipelines_.size() - 3]->handle(),
-                                pipelines_[pipelines_.size() - 2]->handle(),
-                                pipelines_[pipelines_.size() - 1]->handle()};
-  struct Data {};
+  // Exclusive prefix sum over all W*H counts (thesis 5.1.1, the offsets of eq. 5.1 over every
+  // pixel): three passes, one dispatch each, whose declarations give the barriers between them.
+  // scan_blocks: each block of 1024 counts scanned, its total into block_sums; scan_sums: the
+  // block totals scanned in one workgroup; add_bases: each block's base added to its offsets.
+  struct Phase {
+    const char* name;
+    uint32_t groups;
+    graph::Access counts, offsets, sums;  // Access::Count: not touched
+  };
+  using graph::Access;
+  const Phase phases[3] = {
+      {"ab_prefix.scan_blocks", blocks, Access::StorageReadCompute, Access::StorageWriteCompute,
+       Access::StorageWriteCompute},
+      {"ab_prefix.scan_sums", 1, Access::Count, Access::Count, Access::StorageReadWriteCompute},
+      {"ab_prefix.add_bases", blocks, Access::Count, Access::StorageReadWriteCompute, Access::StorageReadCompute}};
   const graph::BufferHandle counts = pixelWords, offsets = linkWords;
-  g.addPass<Data>(
-      "ab_prefix.prefix_sum",
-      [&](graph::PassBuilder& b, Data&) {
-        b.read(counts, graph::Access::StorageReadCompute);
-        b.write(offsets, graph::Access::StorageReadWriteCompute);
-        b.write(blockSums, graph::Access::StorageReadWriteCompute);
-      },
-      [this, counts, offsets, blockSums, phases, pixels, blocks](const Data&, graph::PassContext& pc) {
-        auto& vk = gpu::vulkan(pc);
-        const VkDescriptorSet set = vk.allocateSet(*scanLayout_);
-        gpu::DescriptorWriter()
-            .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(counts))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(offsets))
-            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(blockSums))
-            .update(ctx_, set);
-        const VkCommandBuffer cmd = pc.cmd();
-        const uint32_t push[2] = {pixels, blocks};
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scanPipelineLayout_->handle(), 0, 1, &set, 0,
-                                nullptr);
-        vkCmdPushConstants(cmd, scanPipelineLayout_->handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, 8, push);
-        const uint32_t groups[3] = {blocks, 1, blocks};
-        for (int ph = 0; ph < 3; ++ph) {
-          constexpr VkAccessFlags2 rw = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-          if (ph)
-            gpu::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, rw, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                               rw);
-          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, phases[ph]);
-          vkCmdDispatch(cmd, groups[ph], 1, 1);
-        }
-      });
+  for (uint32_t phase = 0; phase < 3; ++phase) {
+    pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, gpu::shader("prefix_sum.comp"),
+                                                         scanPipelineLayout_->handle(),
+                                                         gpu::SpecConstants().set(abi::kSpecPhase, phase)));
+    const VkPipeline pipeline = pipelines_.back()->handle();
+    const Phase ph = phases[phase];
+    struct Data {};
+    g.addPass<Data>(
+        ph.name,
+        [&](graph::PassBuilder& b, Data&) {
+          for (const auto& [buf, a] : {std::pair{counts, ph.counts}, {offsets, ph.offsets}, {blockSums, ph.sums}}) {
+            if (a == Access::Count) continue;
+            if (graph::isWrite(a))
+              b.write(buf, a);
+            else
+              b.read(buf, a);
+          }
+        },
+        [this, counts, offsets, blockSums, pipeline, ph, pixels, blocks](const Data&, graph::PassContext& pc) {
+          auto& vk = gpu::vulkan(pc);
+          const VkDescriptorSet set = vk.allocateSet(*scanLayout_);
+          // A binding the phase does not touch gets a buffer it declared (never read there).
+          auto bound = [&](graph::BufferHandle buf) { return pc.buffer(pc.declares(buf) ? buf : blockSums); };
+          gpu::DescriptorWriter()
+              .buffer(abi::kBindingPrefixInput, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, bound(counts))
+              .buffer(abi::kBindingPrefixOutput, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, bound(offsets))
+              .buffer(abi::kBindingPrefixBlocks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(blockSums))
+              .update(ctx_, set);
+          const VkCommandBuffer cmd = pc.cmd();
+          const uint32_t push[2] = {pixels, blocks};
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scanPipelineLayout_->handle(), 0, 1, &set, 0,
+                                  nullptr);
+          vkCmdPushConstants(cmd, scanPipelineLayout_->handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, 8, push);
+          vkCmdDispatch(cmd, ph.groups, 1, 1);
+        });
+  }
 
-  addGeometryPass(g, scene, h, "ab_prefix.store", "ab_prefix_store.frag",
+  addGeometryPass(g, scene, h, "ab_prefix.store", gpu::shader("ab_prefix_store.frag"),
                   {{linkWords, graph::Access::StorageReadWriteFragment},
                    {nodes, graph::Access::StorageWriteFragment},
                    {statsBuffer, graph::Access::StorageReadWriteFragment}});

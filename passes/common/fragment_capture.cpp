@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cstring>
 
+#include "common/exact_sizing.h"
 #include "core/error.h"
+#include "core/parameter_error.h"
 #include "gpu/graph_executor.h"
+#include "gpu/shader_names.h"
 #include "trim/trim_setup.h"
 
 namespace strata::passes {
@@ -37,7 +40,9 @@ namespace {
 constexpr VkShaderStageFlags kStorageStages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 std::vector<gpu::Binding> storageBindings() {
   std::vector<gpu::Binding> b;
-  for (uint32_t i : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u})
+  using namespace abi;
+  for (uint32_t i : {kBindingPixelWords, kBindingNodes0, kBindingLinkWords, kBindingSharedCounters, kBindingNodes1,
+                     kBindingNodes2, kBindingNodes3, kBindingStats, kBindingLockWords, kBindingFillWords})
     b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStorageStages});
   return b;
 }
@@ -51,20 +56,28 @@ FragmentCapture::FragmentCapture(gpu::Context& ctx, std::string captureName, con
       sceneLayout_(ctx, SceneGpu::bindings(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT)),
       storageLayout_(ctx, storageBindings()),
       emptyLayout_(ctx, {}),
-      resolveLayout_(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-                           {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                           {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                           {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
+      resolveLayout_(ctx,
+                     {{abi::kBindingResolveImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
+                      {abi::kBindingResolvePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                      {abi::kBindingResolveTrimParams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                      {abi::kBindingResolvePairs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
       geometryLayout_(ctx, {sceneLayout_.handle(), storageLayout_.handle()}, sizeof(uint32_t)),
       computeLayout_(ctx, {emptyLayout_.handle(), storageLayout_.handle()}, 16, VK_SHADER_STAGE_COMPUTE_BIT),
       resolveLayoutPipe_(ctx, {resolveLayout_.handle(), storageLayout_.handle()}, kResolvePushBytes,
                          VK_SHADER_STAGE_COMPUTE_BIT) {
   fetchName_ = name_;
   if (params.maxResolve == 0 || params.maxResolve > 1024)
-    throw InputError("--max-resolve", "must be in 1..1024 (per-pixel local array of the resolve)");
+    throw ParameterError("MethodParams::maxResolve", "must be in 1..1024 (per-pixel local array of the resolve)");
 }
 
 FragmentCapture::~FragmentCapture() = default;
+
+const graph::Graph* FragmentCapture::sizingGraph() const { return sizing_ ? &sizing_->graph() : nullptr; }
+
+uint64_t FragmentCapture::countExact(const SceneGpu& scene, uint32_t bound) {
+  sizing_ = std::make_unique<SizingGraph>(ctx_, scene);
+  return sizing_->run(bound);
+}
 
 graph::ImageHandle FragmentCapture::build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   capture(g, scene, h);
@@ -79,8 +92,9 @@ Effect effectFromName(const std::string& name) {
   if (name == "trim") return Effect::Trim;
   if (name == "csg") return Effect::Csg;
   if (name == "collide") return Effect::Collide;
-  throw InputError("--effect", "unknown effect '" + name +
-                                   "' (oit, layer:N, heat:N, coplanar, trim:parity|positive|border, csg, collide)");
+  throw ParameterError(
+      "MethodParams::effect",
+      "unknown effect '" + name + "' (oit, layer:N, heat:N, coplanar, trim:parity|positive|border, csg, collide)");
 }
 
 graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::string& name, uint64_t count) {
@@ -92,16 +106,19 @@ graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::str
     throw DeviceLimitError("node pool '" + name + "' needs " + std::to_string(nodeBytes_ >> 20) + " MiB, more than " +
                            std::to_string(kMaxNodeRanges) + " storage bindings of maxStorageBufferRange (" +
                            std::to_string(rangeBytes_ >> 20) + " MiB each) can address");
-  storageSpec_.set(4, static_cast<uint32_t>(rangeBytes_ / 16));
+  storageSpec_.set(abi::kSpecNodesPerRange, static_cast<uint32_t>(rangeBytes_ / 16));
   nodes = g.createBuffer(name, {nodeBytes_, true});
   return nodes;
 }
 
 void FragmentCapture::setCapacity(uint64_t count, const std::string& source, const std::string& what) {
-  if (count >= 0xffffffffull)
-    throw InputError(source,
-                     what + " of " + std::to_string(count) + " nodes: more than 32-bit node indices (2^32 - 1)");
-  storageSpec_.set(2, static_cast<uint32_t>(std::max<uint64_t>(count, 1)));
+  if (count >= 0xffffffffull) {
+    const std::string problem =
+        what + " of " + std::to_string(count) + " nodes: more than 32-bit node indices (2^32 - 1)";
+    if (source.rfind("MethodParams::", 0) == 0) throw ParameterError(source, problem);  // a parameter's value
+    throw InputError(source, problem);
+  }
+  storageSpec_.set(abi::kSpecCapacity, static_cast<uint32_t>(std::max<uint64_t>(count, 1)));
 }
 
 graph::BufferHandle FragmentCapture::createStats(graph::Graph& g) {
@@ -110,19 +127,31 @@ graph::BufferHandle FragmentCapture::createStats(graph::Graph& g) {
 }
 
 void FragmentCapture::writeStorage(gpu::Context& ctx, VkDescriptorSet set, graph::PassContext& pc) const {
-  // Bindings a capture does not use get the stats buffer, so every binding is valid.
-  gpu::DescriptorWriter w;
+  // Descriptor writes follow declarations: a binding gets its buffer only when the running
+  // pass declared that buffer. Every other binding of the fixed set-1 layout gets a stand-in
+  // the pass did declare (the stats buffer, which declareUses adds to every pass, else the
+  // first declared storage buffer), so a shader can never reach a buffer behind the graph's
+  // back: an undeclared binding it uses reads and writes the stand-in, and with graph checks
+  // on pc.buffer() refuses any undeclared handle outright.
   const graph::BufferHandle handles[] = {pixelWords, linkWords, sharedCounters, statsBuffer, lockWords, fillWords};
-  const uint32_t bindings[] = {0, 2, 3, 7, 8, 9};
-  for (int i = 0; i < 6; ++i) {
-    const graph::BufferHandle hnd = handles[i].valid() ? handles[i] : statsBuffer;
-    w.buffer(bindings[i], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(hnd));
-  }
-  // The node pool as ranges (binding 1, 4, 5, 6); ranges past its end repeat the first.
-  const uint32_t nodeBindings[kMaxNodeRanges] = {1, 4, 5, 6};
+  graph::BufferHandle standIn = pc.declares(statsBuffer) ? statsBuffer : graph::BufferHandle{};
+  for (const graph::BufferHandle hnd : handles)
+    if (!standIn.valid() && hnd.valid() && pc.declares(hnd)) standIn = hnd;
+  if (!standIn.valid() && nodes.valid() && pc.declares(nodes)) standIn = nodes;
+  if (!standIn.valid())
+    throw Error("pass '" + pc.passName() + "' binds the capture storage but declares none of its buffers");
+  auto declared = [&](graph::BufferHandle hnd) { return hnd.valid() && pc.declares(hnd); };
+  gpu::DescriptorWriter w;
+  const uint32_t bindings[] = {abi::kBindingPixelWords, abi::kBindingLinkWords, abi::kBindingSharedCounters,
+                               abi::kBindingStats,      abi::kBindingLockWords, abi::kBindingFillWords};
+  for (int i = 0; i < 6; ++i)
+    w.buffer(bindings[i], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(declared(handles[i]) ? handles[i] : standIn));
+  // The node pool as ranges; ranges past its end repeat the first.
+  const uint32_t nodeBindings[kMaxNodeRanges] = {abi::kBindingNodes0, abi::kBindingNodes1, abi::kBindingNodes2,
+                                                 abi::kBindingNodes3};
   for (uint32_t r = 0; r < kMaxNodeRanges; ++r) {
-    if (!nodes.valid()) {
-      w.buffer(nodeBindings[r], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(statsBuffer));
+    if (!declared(nodes)) {
+      w.buffer(nodeBindings[r], VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(standIn));
       continue;
     }
     const uint64_t off = uint64_t(r) * rangeBytes_ < nodeBytes_ ? uint64_t(r) * rangeBytes_ : 0;
@@ -146,9 +175,9 @@ void FragmentCapture::declareUses(graph::PassBuilder& b, const std::vector<Use>&
 }
 
 void FragmentCapture::setK(uint32_t k, uint32_t heapMode) {
-  if (k == 0 || k > 1024) throw InputError("--k", "k must be in 1..1024");
+  if (k == 0 || k > 1024) throw ParameterError("MethodParams::k", "k must be in 1..1024");
   keep_ = k;
-  storageSpec_.set(5, k).set(6, 4096u).set(7, heapMode);
+  storageSpec_.set(abi::kSpecK, k).set(abi::kSpecSpinLimit, 4096u).set(abi::kSpecUseHeap, heapMode);
 }
 
 void FragmentCapture::addClearPass(graph::Graph& g, const std::string& pass,
@@ -168,7 +197,7 @@ void FragmentCapture::addGeometryPass(graph::Graph& g, const SceneGpu& scene, co
                                       const std::string& pass, const std::string& fragmentShader,
                                       std::vector<Use> uses) {
   gpu::GraphicsPipelineDesc d;
-  d.vertexShader = "zbuffer.vert";
+  d.vertexShader = gpu::shader("zbuffer.vert");
   d.fragmentShader = fragmentShader;
   d.fragmentSpec = storageSpec_;
   d.layout = geometryLayout_.handle();
@@ -258,8 +287,8 @@ ResolveOutputs FragmentCapture::addResolve(graph::Graph& g, const SceneGpu& scen
                                            const gpu::Buffer* trimParams) {
   const bool trim = trimParams != nullptr;
   gpu::SpecConstants spec = storageSpec_;
-  spec.set(0, params_.maxResolve);
-  if (keepInResolve_) spec.set(9, keep_);
+  spec.set(abi::kSpecMaxFragments, params_.maxResolve);
+  if (keepInResolve_) spec.set(abi::kSpecKeepNearest, keep_);
   const std::string shader = "resolve_" + fetchName_ + "_" + effectName(effect) + ".comp";
   pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, shader, resolveLayoutPipe_.handle(), spec));
   const VkPipeline pipeline = pipelines_.back()->handle();
@@ -294,15 +323,17 @@ ResolveOutputs FragmentCapture::addResolve(graph::Graph& g, const SceneGpu& scen
         // The digest variant writes no image and the others no digests: bind what exists,
         // and the stats buffer / a transient image stand-in never used by that variant.
         gpu::DescriptorWriter wr;
-        wr.buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+        wr.buffer(abi::kBindingResolvePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                   pc.buffer(d.digests.valid() ? d.digests
                             : d.picks.valid() ? d.picks
                                               : statsBuffer));
         // The trim parameters are host-written before the run (visible at submission), so
         // the graph does not track them; the other variants get the stats buffer.
-        wr.buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, trimParams ? trimParams->handle() : pc.buffer(statsBuffer));
-        wr.buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.pairs.valid() ? d.pairs : statsBuffer));
-        if (d.image.valid()) wr.storageImage(0, pc.view(d.image));
+        wr.buffer(abi::kBindingResolveTrimParams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                  trimParams ? trimParams->handle() : pc.buffer(statsBuffer));
+        wr.buffer(abi::kBindingResolvePairs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                  pc.buffer(d.pairs.valid() ? d.pairs : statsBuffer));
+        if (d.image.valid()) wr.storageImage(abi::kBindingResolveImage, pc.view(d.image));
         wr.update(ctx_, sets[0]);
         const VkCommandBuffer cmd = pc.cmd();
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "abi/storage_abi.h"
 #include "gpu/pipeline.h"
 #include "gpu/queries.h"
 #include "method.h"
@@ -20,21 +21,17 @@ class GraphExecutor;
 
 namespace strata::passes {
 
+class SizingGraph;  // common/exact_sizing.h
+
 enum class Effect { Transparency, Layer, Heatmap, Coplanar, Digest, Trim, Csg, Collide };
 const char* effectName(Effect e);
 /// "oit", "layer", "heat", "coplanar", "trim", "csg", "collide" (the image effects); throws
 /// InputError for others.
 Effect effectFromName(const std::string& name);
 
-/// The counters of capture_stats.glsl after a run.
-struct CaptureStats {
-  uint32_t geometryOverflow = 0;
-  uint32_t resolveOverflow = 0;
-  uint32_t nodeCounter = 0;
-  uint32_t totalStored = 0;
-  uint32_t culledDraws = 0;
-  uint32_t composited = 0;
-};
+/// The counters of capture_stats.glsl after a run: one named word per meaning, declared in
+/// shaders/abi/storage_abi.json ("stats") and generated for both sides.
+using CaptureStats = abi::CaptureStats;
 
 struct ResolveOutputs {
   graph::ImageHandle image;     // RGBA8 (not for Effect::Digest)
@@ -72,6 +69,7 @@ class FragmentCapture : public Method {
   /// Bytes exact storage of `fragments` fragments would need with this method's layout.
   virtual uint64_t bytesNeeded(uint64_t fragments, uint32_t width, uint32_t height) const = 0;
   const std::string& captureName() const { return name_; }
+  const graph::Graph* sizingGraph() const override;
 
   /// How many fragments per pixel the method reports at most (the k of a k-buffer); the
   /// accuracy is measured against the reference's k nearest.
@@ -97,7 +95,8 @@ class FragmentCapture : public Method {
   /// A pass that clears storage: each buffer filled with its word.
   void addClearPass(graph::Graph& g, const std::string& pass,
                     std::vector<std::pair<graph::BufferHandle, uint32_t>> fills);
-  /// k-buffer parameters: k (spec 5), the spin bound (6), array/heap/per-pixel (7).
+  /// k-buffer parameters: k (abi::kSpecK), the spin bound (kSpecSpinLimit), array / heap /
+  /// per pixel (kSpecUseHeap).
   void setK(uint32_t k, uint32_t heapMode);
   /// A geometry pass drawing the scene with `fragmentShader` into the storage it declares.
   void addGeometryPass(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const std::string& pass,
@@ -111,15 +110,19 @@ class FragmentCapture : public Method {
   /// The node pool of `count` fragments, bound as up to four ranges of one binding's limit
   /// each; larger pools are refused with a DeviceLimitError naming the limit.
   graph::BufferHandle createNodes(graph::Graph& g, const std::string& name, uint64_t count);
-  /// Sets the node pool's capacity (spec 2, at least 1); node indices are 32-bit, so a pool
+  /// Sets the node pool's capacity (abi::kSpecCapacity, at least 1); node indices are 32-bit, so a pool
   /// of 2^32 - 1 nodes or more is refused with InputError(source, what + ...).
   void setCapacity(uint64_t nodes, const std::string& source, const std::string& what);
   static constexpr uint32_t kMaxNodeRanges = 4;
+  /// Exact sizing (thesis 5.1.1): builds, keeps and runs the SizingGraph of `scene`; the sum
+  /// over pixels of min(f(p), bound).
+  uint64_t countExact(const SceneGpu& scene, uint32_t bound = UINT32_MAX);
+  std::unique_ptr<SizingGraph> sizing_;
 
   gpu::Context& ctx_;
   std::string name_;
   MethodParams params_;
-  gpu::SpecConstants storageSpec_;  // ids 1..3 of capture_storage.glsl
+  gpu::SpecConstants storageSpec_;  // the kSpec* ids of capture_storage.glsl
   gpu::DescriptorSetLayout sceneLayout_;
   gpu::DescriptorSetLayout storageLayout_;
   gpu::DescriptorSetLayout emptyLayout_;

@@ -33,10 +33,9 @@ Readback::Readback(gpu::Context& ctx, graph::Graph& g, graph::ImageHandle image,
         region.imageExtent = {w, h, 1};
         vkCmdCopyImageToBuffer(pc.cmd(), pc.image(d.src), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, pc.buffer(d.dst), 1,
                                &region);
-        // Make the copy visible to the host read after the fence.
-        gpu::memoryBarrier(pc.cmd(), VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                           VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
       });
+  // The host reads the copy after the fence: the graph's final barrier makes it available.
+  g.releaseAs(handle_, graph::Access::HostRead);
 }
 
 void Readback::bind(gpu::GraphExecutor& ex) const { ex.bind(handle_, *host_); }

@@ -1,5 +1,6 @@
 // Reading a graph's colour image back to the CPU: a copy pass into an imported host-visible
-// buffer (a culling root), then a conversion to an RGBA8 image.
+// buffer released to Access::HostRead (a culling root: the graph derives the barrier that
+// makes the copy available to the host), then a conversion to an RGBA8 image.
 #pragma once
 
 #include <memory>

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_inverse.hpp>
 
+#include "abi/storage_abi.h"
 #include "core/error.h"
 #include "gpu/graph_executor.h"
 
@@ -172,13 +173,14 @@ void SceneGpu::declareReads(graph::PassBuilder& b, const Handles& h) const {
 }
 
 std::vector<gpu::Binding> SceneGpu::bindings(VkShaderStageFlags stages) {
-  return {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, stages}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages}};
+  return {{abi::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, stages},
+          {abi::kBindingDrawRecords, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages}};
 }
 
 void SceneGpu::writeDescriptors(gpu::Context& ctx, VkDescriptorSet set) const {
   gpu::DescriptorWriter()
-      .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, frame_.handle())
-      .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, drawRecords_.handle())
+      .buffer(abi::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, frame_.handle())
+      .buffer(abi::kBindingDrawRecords, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, drawRecords_.handle())
       .update(ctx, set);
 }
 

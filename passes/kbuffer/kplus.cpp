@@ -2,6 +2,8 @@
 
 #include "common/exact_sizing.h"
 #include "core/error.h"
+#include "core/parameter_error.h"
+#include "gpu/shader_names.h"
 
 namespace strata::passes {
 
@@ -25,9 +27,9 @@ void KPlusMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu
   createNodes(g, name_ + ".slots", pixels * keep_);
   createStats(g);
   addClearPass(g, name_ + ".clear", {{pixelWords, 0u}, {lockWords, 0u}, {statsBuffer, 0u}});
-  const char* shader = sync_ == Sync::SpinLock    ? "kplus_store_lock.frag"
-                       : sync_ == Sync::Interlock ? "kplus_store_interlock.frag"
-                                                  : "kbuffer_store.frag";
+  const char* shader = sync_ == Sync::SpinLock    ? gpu::shader("kplus_store_lock.frag")
+                       : sync_ == Sync::Interlock ? gpu::shader("kplus_store_interlock.frag")
+                                                  : gpu::shader("kbuffer_store.frag");
   addGeometryPass(g, scene, h, name_ + ".store", shader,
                   {{pixelWords, Access::StorageReadWriteFragment},
                    {lockWords, Access::StorageReadWriteFragment},
@@ -47,8 +49,9 @@ void KbMdtMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu
   createNodes(g, "kb_mdt.slots", pixels * keep_);
   createStats(g);
   addClearPass(g, "kb_mdt.clear", {{linkWords, 0xffffffffu}, {nodes, 0u}, {statsBuffer, 0u}});
-  addGeometryPass(g, scene, h, "kb_mdt.depths", "kb_mdt_depth.frag", {{linkWords, Access::StorageReadWriteFragment}});
-  addGeometryPass(g, scene, h, "kb_mdt.store", "kb_mdt_store.frag",
+  addGeometryPass(g, scene, h, "kb_mdt.depths", gpu::shader("kb_mdt_depth.frag"),
+                  {{linkWords, Access::StorageReadWriteFragment}});
+  addGeometryPass(g, scene, h, "kb_mdt.store", gpu::shader("kb_mdt_store.frag"),
                   {{linkWords, Access::StorageReadFragment}, {nodes, Access::StorageReadWriteFragment}});
 }
 
@@ -64,19 +67,19 @@ void KbMdt64Method::capture(graph::Graph& g, const SceneGpu& scene, const SceneG
   linkWords = g.createBuffer("kb_mdt64.keys", {pixels * keep_ * 8});
   createStats(g);
   addClearPass(g, "kb_mdt64.clear", {{linkWords, 0xffffffffu}, {statsBuffer, 0u}});
-  addGeometryPass(g, scene, h, "kb_mdt64.store", "kb_mdt64_store.frag",
+  addGeometryPass(g, scene, h, "kb_mdt64.store", gpu::shader("kb_mdt64_store.frag"),
                   {{linkWords, Access::StorageReadWriteFragment}});
 }
 
 uint64_t KbMdt64Method::bytesNeeded(uint64_t, uint32_t w, uint32_t h) const { return uint64_t(w) * h * 8ull * keep_; }
 
 KPlusSBufferMethod::KPlusSBufferMethod(gpu::Context& ctx, const MethodParams& p) : FragmentCapture(ctx, "kplus_sb", p) {
-  if (p.counters == 0) throw InputError("--counters", "the S-buffer needs at least one shared counter");
+  if (p.counters == 0) throw ParameterError("MethodParams::counters", "the S-buffer needs at least one shared counter");
   setK(p.k, 2u);
-  storageSpec_.set(3, p.counters).set(8, 1u);
+  storageSpec_.set(abi::kSpecCounters, p.counters).set(abi::kSpecBoundByK, 1u);
 }
 
-void KPlusSBufferMethod::prepare(const SceneGpu& scene) { capacity_ = countFragments(ctx_, scene, keep_); }
+void KPlusSBufferMethod::prepare(const SceneGpu& scene) { capacity_ = countExact(scene, keep_); }
 
 void KPlusSBufferMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   if (capacity_ == 0) prepare(scene);
@@ -91,17 +94,18 @@ void KPlusSBufferMethod::capture(graph::Graph& g, const SceneGpu& scene, const S
   createStats(g);
   addClearPass(g, "kplus_sb.clear",
                {{pixelWords, 0u}, {sharedCounters, 0u}, {lockWords, 0u}, {fillWords, 0u}, {statsBuffer, 0u}});
-  addGeometryPass(g, scene, h, "kplus_sb.count", "count.frag", {{pixelWords, Access::StorageReadWriteFragment}});
+  addGeometryPass(g, scene, h, "kplus_sb.count", gpu::shader("count.frag"),
+                  {{pixelWords, Access::StorageReadWriteFragment}});
   // Offsets from the bounded counts min(f(p), k) (spec constant 8), eq. 5.1.
-  addComputePass(g, "kplus_sb.offsets", "sbuffer_offsets.comp",
+  addComputePass(g, "kplus_sb.offsets", gpu::shader("sbuffer_offsets.comp"),
                  {{pixelWords, Access::StorageReadCompute},
                   {linkWords, Access::StorageWriteCompute},
                   {sharedCounters, Access::StorageReadWriteCompute}},
                  (pixels + 255) / 256, {pixels});
-  addComputePass(g, "kplus_sb.counters", "sbuffer_counters.comp",
+  addComputePass(g, "kplus_sb.counters", gpu::shader("sbuffer_counters.comp"),
                  {{sharedCounters, Access::StorageReadWriteCompute}, {statsBuffer, Access::StorageReadWriteCompute}}, 1,
                  {});
-  addGeometryPass(g, scene, h, "kplus_sb.store", "kplus_sb_store.frag",
+  addGeometryPass(g, scene, h, "kplus_sb.store", gpu::shader("kplus_sb_store.frag"),
                   {{pixelWords, Access::StorageReadFragment},
                    {linkWords, Access::StorageReadFragment},
                    {sharedCounters, Access::StorageReadFragment},

@@ -186,7 +186,7 @@ PeelMethod::~PeelMethod() {
 
 uint32_t PeelMethod::geometryPassesRun(const CaptureStats& s) const {
   if (!shape_.loop) return shape_.initPasses + shape_.perIteration;
-  uint32_t iterations = std::min(s.nodeCounter + (shape_.terminalIteration ? 1u : 0u), maxIterations_);
+  uint32_t iterations = std::min(s.iterationsPeeled + (shape_.terminalIteration ? 1u : 0u), maxIterations_);
   if (!ctx_.features().conditionalRendering) iterations = maxIterations_;  // no GPU-side termination
   return shape_.initPasses + shape_.perIteration * iterations + shape_.finalPasses;
 }

@@ -60,7 +60,7 @@ class PeelMethod final : public FragmentCapture {
   uint32_t geometryPassesRun(const CaptureStats& s) const override;
   /// Pixels still peeling when the bound on passes stopped the loop (storage variants: with
   /// fragments left; Z-buffer variants: that peeled in the last iteration, so may have more).
-  uint32_t pixelsLeftAtBound(const CaptureStats& s) const { return s.totalStored; }
+  uint32_t pixelsLeftAtBound(const CaptureStats& s) const { return s.pixelsLeftAtBound; }
   /// Object-iterations the culling skipped in the last run (0 without culling).
   static uint32_t culledObjectIterations(const CaptureStats& s) { return s.culledDraws; }
   /// Trim variants: the per-pixel pick buffer (uvec2 per pixel, engine/scene/trim.h) that

@@ -2,6 +2,8 @@
 
 #include "common/exact_sizing.h"
 #include "core/error.h"
+#include "core/parameter_error.h"
+#include "gpu/shader_names.h"
 
 namespace strata::passes {
 
@@ -11,11 +13,11 @@ SBufferMethod::SBufferMethod(gpu::Context& ctx, const MethodParams& p) : Fragmen
     keep_ = p.k;
     keepInResolve_ = true;
   }
-  if (p.counters == 0) throw InputError("--counters", "the S-buffer needs at least one shared counter");
-  storageSpec_.set(3, p.counters);
+  if (p.counters == 0) throw ParameterError("MethodParams::counters", "the S-buffer needs at least one shared counter");
+  storageSpec_.set(abi::kSpecCounters, p.counters);
 }
 
-void SBufferMethod::prepare(const SceneGpu& scene) { capacity_ = countFragments(ctx_, scene); }
+void SBufferMethod::prepare(const SceneGpu& scene) { capacity_ = countExact(scene); }
 
 void SBufferMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   if (capacity_ == 0) prepare(scene);
@@ -28,18 +30,19 @@ void SBufferMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneG
   createStats(g);
   using graph::Access;
   addClearPass(g, "sbuffer.clear", {{pixelWords, 0u}, {sharedCounters, 0u}, {statsBuffer, 0u}});
-  addGeometryPass(g, scene, h, "sbuffer.count", "count.frag", {{pixelWords, Access::StorageReadWriteFragment}});
+  addGeometryPass(g, scene, h, "sbuffer.count", gpu::shader("count.frag"),
+                  {{pixelWords, Access::StorageReadWriteFragment}});
   // eq. 5.1: p.address = atomicAdd(C(H(p)), p.counter) for every non-empty pixel.
-  addComputePass(g, "sbuffer.offsets", "sbuffer_offsets.comp",
+  addComputePass(g, "sbuffer.offsets", gpu::shader("sbuffer_offsets.comp"),
                  {{pixelWords, Access::StorageReadCompute},
                   {linkWords, Access::StorageWriteCompute},
                   {sharedCounters, Access::StorageReadWriteCompute}},
                  (pixels + 255) / 256, {pixels});
   // Prefix sums of the S counters, forward for G1 and inverse for G2 (eq. 5.2).
-  addComputePass(g, "sbuffer.counters", "sbuffer_counters.comp",
+  addComputePass(g, "sbuffer.counters", gpu::shader("sbuffer_counters.comp"),
                  {{sharedCounters, Access::StorageReadWriteCompute}, {statsBuffer, Access::StorageReadWriteCompute}}, 1,
                  {});
-  addGeometryPass(g, scene, h, "sbuffer.store", "sbuffer_store.frag",
+  addGeometryPass(g, scene, h, "sbuffer.store", gpu::shader("sbuffer_store.frag"),
                   {{linkWords, Access::StorageReadWriteFragment},
                    {sharedCounters, Access::StorageReadFragment},
                    {nodes, Access::StorageWriteFragment},

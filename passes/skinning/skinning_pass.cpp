@@ -4,8 +4,10 @@
 #include <cstring>
 #include <string>
 
+#include "abi/storage_abi.h"
 #include "core/error.h"
 #include "gpu/graph_executor.h"
+#include "gpu/shader_names.h"
 
 namespace strata::passes {
 namespace {
@@ -53,14 +55,16 @@ SkinningPass::SkinningPass(gpu::Context& ctx, const SkinningInput& in)
       vertexCount_(checkInput(in)),
       boneCount_(in.boneCount),
       frameCount_(static_cast<uint32_t>(in.frames.size() / (floatsPerBone(in.model) * in.boneCount))),
-      setLayout_(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                       {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                       {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                       {3, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                       {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
+      setLayout_(ctx, {{abi::kBindingSkinRest, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {abi::kBindingSkinInfluences, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {abi::kBindingSkinBones, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {abi::kBindingSkinParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {abi::kBindingSkinOut, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
       layout_(ctx, {setLayout_.handle()}, sizeof(PushCpu), VK_SHADER_STAGE_COMPUTE_BIT),
-      pipeline_(ctx, "skin.comp", layout_.handle(),
-                gpu::SpecConstants().set(0, kWorkgroupSize).set(1, static_cast<uint32_t>(in.model))) {
+      pipeline_(ctx, gpu::shader("skin.comp"), layout_.handle(),
+                gpu::SpecConstants()
+                    .set(abi::kSpecWorkgroupSize, kWorkgroupSize)
+                    .set(abi::kSpecModel, static_cast<uint32_t>(in.model))) {
   using gpu::BufferInfo;
   // Rest pose as vec4 pairs (position w=1, normal w=0): aligned loads in the shader.
   std::vector<float> rest(8 * static_cast<size_t>(vertexCount_));
@@ -140,11 +144,11 @@ void SkinningPass::build(graph::Graph& g, const Handles& h, graph::BufferHandle 
         gpu::VulkanPassContext& vk = gpu::vulkan(pc);
         const VkDescriptorSet set = vk.allocateSet(setLayout_);
         gpu::DescriptorWriter()
-            .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.rest))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.influences))
-            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.bones))
-            .buffer(3, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, pc.buffer(h.params))
-            .buffer(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.target))
+            .buffer(abi::kBindingSkinRest, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.rest))
+            .buffer(abi::kBindingSkinInfluences, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.influences))
+            .buffer(abi::kBindingSkinBones, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.bones))
+            .buffer(abi::kBindingSkinParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, pc.buffer(h.params))
+            .buffer(abi::kBindingSkinOut, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.target))
             .update(ctx_, set);
         const VkCommandBuffer cmd = pc.cmd();
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.handle());

@@ -1,14 +1,15 @@
 #include "zbuffer/zbuffer_pass.h"
 
 #include "gpu/graph_executor.h"
+#include "gpu/shader_names.h"
 
 namespace strata::passes {
 namespace {
 
 gpu::GraphicsPipelineDesc zbufferPipeline(VkPipelineLayout layout) {
   gpu::GraphicsPipelineDesc d;
-  d.vertexShader = "zbuffer.vert";
-  d.fragmentShader = "zbuffer.frag";
+  d.vertexShader = gpu::shader("zbuffer.vert");
+  d.fragmentShader = gpu::shader("zbuffer.frag");
   d.layout = layout;
   d.colorFormats = {ZBufferMethod::kColorFormat};
   d.depthFormat = ZBufferMethod::kDepthFormat;

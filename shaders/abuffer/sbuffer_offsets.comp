@@ -5,7 +5,7 @@
 layout(local_size_x = 256) in;
 #include "capture_storage.glsl"
 layout(push_constant) uniform Params { uint n; } params;
-layout(constant_id = 8) const uint kBoundByK = 0u;
+layout(constant_id = kSpecBoundByK) const uint kBoundByK = 0u;
 
 void main() {
   uint p = gl_GlobalInvocationID.x;

@@ -105,7 +105,7 @@ uint fetchFragments(uint p, out uint stored) {
 }
 #elif defined(CAPTURE_KB_MDT64)
 // 64-bit keys (depth : colour); the primitive id is not kept (0).
-layout(set = 1, binding = 2, std430) buffer Keys64 { uint64_t keys64[]; };
+layout(set = kSetCapture, binding = kBindingKeys64, std430) buffer Keys64 { uint64_t keys64[]; };
 uint fetchFragments(uint p, out uint stored) {
   uint n = 0u;
   stored = 0u;

@@ -1,13 +1,10 @@
-// Counters every capture keeps beside its storage (set 1, binding 7): what did not fit is
-// counted, never dropped silently.
+// Counters every capture keeps beside its storage (set 1, kBindingStats): what did not fit is
+// counted, never dropped silently. The members, in order, and what each counts are declared
+// once in shaders/abi/storage_abi.json ("stats"): C++ reads the same words as
+// strata::abi::CaptureStats. One meaning per word: ab_linked's node counter, the S-buffer's
+// total, peeling's iterations and pixels left at the bound each have their own.
 #ifndef STRATA_CAPTURE_STATS_GLSL
 #define STRATA_CAPTURE_STATS_GLSL
-layout(set = 1, binding = 7, std430) buffer CaptureStats {
-  uint geometryOverflow;  // fragments the capture pass could not store
-  uint resolveOverflow;   // fragments a resolve could not sort (beyond its local array)
-  uint nodeCounter;       // linked-list allocation counter
-  uint totalStored;       // S-buffer: total fragments; peeling: pixels left at the bound on passes
-  uint culledDraws;       // peeling with culling (thesis 6.4): object draws skipped
-  uint composited;        // peeling in composite mode: fragments composited pass by pass
-} stats;
+#include "strata_abi.glsl"
+layout(set = kSetCapture, binding = kBindingStats, std430) buffer CaptureStats { STRATA_CAPTURE_STATS_MEMBERS } stats;
 #endif

@@ -1,4 +1,5 @@
-// Set-1 storage of the A-buffer captures. Each capture uses the bindings it needs:
+// Set-1 storage of the A-buffer captures (binding and constant ids: strata_abi.glsl,
+// generated from shaders/abi/storage_abi.json). Each capture uses the bindings it needs:
 //   0 counts (ab_fixed, ab_prefix, sbuffer) or heads (ab_linked), one uint per pixel
 //   1, 4, 5, 6 nodes: the stored fragments, in up to four ranges of kNodesPerRange nodes
 //     (lavapipe binds at most 128 MiB per storage buffer: LAVAPIPE.md)
@@ -10,25 +11,26 @@
 // other invocations enter after it (Alg. 7.6).
 #ifndef STRATA_CAPTURE_STORAGE_GLSL
 #define STRATA_CAPTURE_STORAGE_GLSL
+#include "strata_abi.glsl"
 #include "fragment.glsl"
 #include "capture_stats.glsl"
-layout(set = 1, binding = 0, std430) coherent buffer PixelWords { uint pixelWords[]; };
-layout(set = 1, binding = 1, std430) coherent buffer Nodes0 { Fragment nodes0[]; };
-layout(set = 1, binding = 4, std430) coherent buffer Nodes1 { Fragment nodes1[]; };
-layout(set = 1, binding = 5, std430) coherent buffer Nodes2 { Fragment nodes2[]; };
-layout(set = 1, binding = 6, std430) coherent buffer Nodes3 { Fragment nodes3[]; };
-layout(set = 1, binding = 2, std430) coherent buffer LinkWords { uint linkWords[]; };
-layout(set = 1, binding = 3, std430) coherent buffer SharedCounters { uint sharedCounters[]; };
-layout(set = 1, binding = 8, std430) coherent buffer LockWords { uint lockWords[]; };
-layout(set = 1, binding = 9, std430) coherent buffer FillWords { uint fillWords[]; };
+layout(set = kSetCapture, binding = kBindingPixelWords, std430) coherent buffer PixelWords { uint pixelWords[]; };
+layout(set = kSetCapture, binding = kBindingNodes0, std430) coherent buffer Nodes0 { Fragment nodes0[]; };
+layout(set = kSetCapture, binding = kBindingNodes1, std430) coherent buffer Nodes1 { Fragment nodes1[]; };
+layout(set = kSetCapture, binding = kBindingNodes2, std430) coherent buffer Nodes2 { Fragment nodes2[]; };
+layout(set = kSetCapture, binding = kBindingNodes3, std430) coherent buffer Nodes3 { Fragment nodes3[]; };
+layout(set = kSetCapture, binding = kBindingLinkWords, std430) coherent buffer LinkWords { uint linkWords[]; };
+layout(set = kSetCapture, binding = kBindingSharedCounters, std430) coherent buffer SharedCounters { uint sharedCounters[]; };
+layout(set = kSetCapture, binding = kBindingLockWords, std430) coherent buffer LockWords { uint lockWords[]; };
+layout(set = kSetCapture, binding = kBindingFillWords, std430) coherent buffer FillWords { uint fillWords[]; };
 
-layout(constant_id = 1) const uint kSlots = 16;        // ab_fixed: slots per pixel
-layout(constant_id = 2) const uint kCapacity = 1u;     // node pool size (ab_linked, ab_prefix, sbuffer)
-layout(constant_id = 3) const uint kCounters = 30u;    // sbuffer: S
-layout(constant_id = 4) const uint kNodesPerRange = 0x7fffffffu;  // nodes per binding range
-layout(constant_id = 5) const uint kK = 8u;             // k-buffer depth
-layout(constant_id = 6) const uint kSpinLimit = 4096u;  // bounded spinning (LAVAPIPE.md loop cap)
-layout(constant_id = 7) const uint kUseHeap = 0u;       // k+-buffer: 0 max-array, 1 max-heap, 2 per pixel (K+B-SB)
+layout(constant_id = kSpecSlots) const uint kSlots = 16;        // ab_fixed: slots per pixel
+layout(constant_id = kSpecCapacity) const uint kCapacity = 1u;     // node pool size (ab_linked, ab_prefix, sbuffer)
+layout(constant_id = kSpecCounters) const uint kCounters = 30u;    // sbuffer: S
+layout(constant_id = kSpecNodesPerRange) const uint kNodesPerRange = 0x7fffffffu;  // nodes per binding range
+layout(constant_id = kSpecK) const uint kK = 8u;             // k-buffer depth
+layout(constant_id = kSpecSpinLimit) const uint kSpinLimit = 4096u;  // bounded spinning (LAVAPIPE.md loop cap)
+layout(constant_id = kSpecUseHeap) const uint kUseHeap = 0u;       // k+-buffer: 0 max-array, 1 max-heap, 2 per pixel (K+B-SB)
 
 Fragment loadNode(uint i) {
   uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;

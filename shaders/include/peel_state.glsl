@@ -14,14 +14,14 @@
 #define STRATA_PEEL_STATE_GLSL
 #include "capture_storage.glsl"
 
-layout(constant_id = 10) const uint kBuckets = 8u;        // BUN / BUN-LL: depth buckets per pixel
-layout(constant_id = 11) const uint kStateWords = 16u;    // state words per pixel
-layout(constant_id = 12) const uint kSlotFragments = 2u;  // extracted fragments per pixel
-layout(constant_id = 13) const uint kArrayLength = 8u;    // FP / KB: coplanar fragments per layer
+layout(constant_id = kSpecBuckets) const uint kBuckets = 8u;        // BUN / BUN-LL: depth buckets per pixel
+layout(constant_id = kSpecStateWords) const uint kStateWords = 16u;    // state words per pixel
+layout(constant_id = kSpecSlotFragments) const uint kSlotFragments = 2u;  // extracted fragments per pixel
+layout(constant_id = kSpecArrayLength) const uint kArrayLength = 8u;    // FP / KB: coplanar fragments per layer
 // Composite mode (--peel-composite): the peeled layers are composited pass by pass into the
 // last 8 state words instead of being kept (front: premultiplied colour sum and
 // transmittance, "under"; back: the same, "over", for the DUAL variants).
-layout(constant_id = 14) const uint kComposite = 0u;
+layout(constant_id = kSpecComposite) const uint kComposite = 0u;
 uint accumWord(uint p, uint w) { return p * kStateWords + kStateWords - 8u + w; }
 
 const uint kNone = 0xffffffffu;
@@ -44,7 +44,7 @@ const uint W_CLAIMF = 14u, W_CLAIMB = 15u;
 // BUN's own layout (kBunLayout): F, B (the pixel's depth range), then three words per bucket
 // b: min depth, max depth, count; its slots 2b, 2b+1 are claimed by compare-and-swap on
 // their primitive-id word. 2 + 3 x buckets words in all (+8 in composite mode).
-layout(constant_id = 15) const uint kBunLayout = 0u;
+layout(constant_id = kSpecBunLayout) const uint kBunLayout = 0u;
 uint bucketWord(uint p, uint b, uint w) { return p * kStateWords + 2u + 3u * b + w; }
 
 // BUN keeps its 2 x buckets fragments per pixel in the node pool itself, node p * 2B + slot
@@ -90,15 +90,15 @@ void appendLayer(uint p, Fragment f, bool back) {
 }
 
 // The end of every per-pixel step: `worked` = the pixel took part in this iteration, `more` =
-// it has layers left to peel. Counts the iterations that peeled (stats.nodeCounter), the
+// it has layers left to peel. Counts the iterations that peeled (stats.iterationsPeeled), the
 // pixels left for the next iteration (its predicate word: conditional rendering skips the
 // iterations after the last one on the GPU, without a CPU round trip) and, at the bound on
-// iterations, the pixels still peeling (stats.totalStored): reported, never silent.
+// iterations, the pixels still peeling (stats.pixelsLeftAtBound): reported, never silent.
 void countPeelProgress(bool worked, bool more, uint iteration, uint maxIterations) {
-  if (worked) atomicMax(stats.nodeCounter, iteration + 1u);
+  if (worked) atomicMax(stats.iterationsPeeled, iteration + 1u);
   if (more) {
     atomicAdd(sharedCounters[kPredicateBase + iteration + 1u], 1u);
-    if (iteration + 1u == maxIterations) atomicAdd(stats.totalStored, 1u);
+    if (iteration + 1u == maxIterations) atomicAdd(stats.pixelsLeftAtBound, 1u);
   }
 }
 #endif

@@ -4,8 +4,9 @@
 // frame and never 0 (0 means "no fragment") — METHODS.md.
 #ifndef STRATA_SCENE_DRAW_GLSL
 #define STRATA_SCENE_DRAW_GLSL
+#include "strata_abi.glsl"
 
-layout(set = 0, binding = 0, std140) uniform FrameUniforms {
+layout(set = kSetFrame, binding = kBindingFrameUniforms, std140) uniform FrameUniforms {
   mat4 viewProj;
   vec4 eye;       // xyz: camera position
   vec4 viewport;  // width, height, 1/width, 1/height
@@ -18,7 +19,7 @@ struct DrawRecord {
   uvec4 ids;          // x: primitive base, y: object id, z, w: unused
 };
 
-layout(set = 0, binding = 1, std430) readonly buffer DrawRecords { DrawRecord draws[]; };
+layout(set = kSetFrame, binding = kBindingDrawRecords, std430) readonly buffer DrawRecords { DrawRecord draws[]; };
 
 layout(push_constant) uniform DrawConstants { uint drawIndex; } pc;
 

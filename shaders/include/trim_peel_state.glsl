@@ -14,13 +14,13 @@
 #include "trim_rules.glsl"
 
 // Spec constants of the trim variants (passes/peel/peel.cpp).
-layout(constant_id = 20) const uint kTrimRule = 0u;      // kRuleParity / kRulePositive / kRuleBorder
-layout(constant_id = 21) const uint kTrimClip = 0u;      // 0 none, 1 near (the part in front is cut), 2 far
-layout(constant_id = 22) const uint kTrimCap = 0u;       // 1: capping (draw the plane where interior)
-layout(constant_id = 23) const uint kTrimClassify = 0u;  // 1: classification only (Table 8.2), no walk
-layout(constant_id = 24) const float kClipA = 0.0;       // the plane's window depth at pixel centre
-layout(constant_id = 25) const float kClipB = 0.0;       //   (x + 0.5, y + 0.5): a x' + b y' + c
-layout(constant_id = 26) const float kClipC = 0.0;
+layout(constant_id = kSpecTrimRule) const uint kTrimRule = 0u;      // kRuleParity / kRulePositive / kRuleBorder
+layout(constant_id = kSpecTrimClip) const uint kTrimClip = 0u;      // 0 none, 1 near (the part in front is cut), 2 far
+layout(constant_id = kSpecTrimCap) const uint kTrimCap = 0u;       // 1: capping (draw the plane where interior)
+layout(constant_id = kSpecTrimClassify) const uint kTrimClassify = 0u;  // 1: classification only (Table 8.2), no walk
+layout(constant_id = kSpecClipA) const float kClipA = 0.0;       // the plane's window depth at pixel centre
+layout(constant_id = kSpecClipB) const float kClipB = 0.0;       //   (x + 0.5, y + 0.5): a x' + b y' + c
+layout(constant_id = kSpecClipC) const float kClipC = 0.0;
 const uint kClipNear = 1u, kClipFar = 2u;
 
 // State words.

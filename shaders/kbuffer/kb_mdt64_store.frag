@@ -7,8 +7,8 @@
 #extension GL_EXT_shader_atomic_int64 : require
 #include "capture_frag.glsl"
 #include "capture_stats.glsl"
-layout(set = 1, binding = 2, std430) buffer Keys64 { uint64_t keys64[]; };
-layout(constant_id = 5) const uint kK = 8u;
+layout(set = kSetCapture, binding = kBindingKeys64, std430) buffer Keys64 { uint64_t keys64[]; };
+layout(constant_id = kSpecK) const uint kK = 8u;
 
 void main() {
   uint p = pixelIndex();

@@ -1,8 +1,13 @@
 // Fixture of every GPU test: one Vulkan context per test binary with the validation layer
-// on; a test fails if any warning or error message arrived while it ran.
+// and its synchronization validation on (ContextOptions::synchronizationValidation, the
+// default); a test fails if any warning or error message arrived while it ran, a hazard
+// between two commands included.
 #pragma once
 
+#include <algorithm>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -35,6 +40,19 @@ class GpuTest : public ::testing::Test {
     }
   }
   gpu::Context& ctx() { return context(); }
+  /// For tests that provoke a validation message on purpose: the messages since SetUp (or
+  /// the last call), which no longer fail the test. The caller checks they are the expected ones.
+  std::vector<std::string> takeMessages() {
+    std::vector<std::string> out;
+    {
+      std::lock_guard<std::mutex> lock(context().messages().mutex);
+      const auto& texts = context().messages().texts;
+      const size_t fresh = std::min<size_t>(texts.size(), context().problemCount() - before_);
+      out.assign(texts.end() - static_cast<std::ptrdiff_t>(fresh), texts.end());
+    }
+    before_ = context().problemCount();
+    return out;
+  }
 
  private:
   uint32_t before_ = 0;

@@ -6,6 +6,7 @@
 #include "gpu/pipeline.h"
 #include "gpu/queries.h"
 #include "gpu/resources.h"
+#include "gpu/shader_names.h"
 #include "gpu_test.h"
 
 using namespace strata;
@@ -143,7 +144,8 @@ TEST_F(GpuCore, ComputePipelineWithSpecializationConstants) {
   // LAVAPIPE.md) and its default value from constant 1.
   gpu::DescriptorSetLayout setLayout(ctx(), {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
   gpu::PipelineLayout layout(ctx(), {setLayout.handle()}, 12, VK_SHADER_STAGE_COMPUTE_BIT);
-  gpu::Pipeline fill(ctx(), "fill_u32.comp", layout.handle(), gpu::SpecConstants().set(0, 64u).set(1, 0xdeadbeefu));
+  gpu::Pipeline fill(ctx(), gpu::shader("fill_u32.comp"), layout.handle(),
+                     gpu::SpecConstants().set(0, 64u).set(1, 0xdeadbeefu));
   gpu::DescriptorPool pool(ctx(), 2);
   const uint32_t n = 1000;
   gpu::Buffer b(ctx(), {"words", n * 4 + 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT});
@@ -164,4 +166,98 @@ TEST_F(GpuCore, ComputePipelineWithSpecializationConstants) {
   std::memcpy(w.data(), bytes.data(), bytes.size());
   for (uint32_t i = 0; i < n; ++i) ASSERT_EQ(w[i], 0xdeadbeefu) << i;
   for (uint32_t i = n; i < w.size(); ++i) EXPECT_EQ(w[i], 1u) << "wrote past count at " << i;
+}
+
+// ---- the graph sees all GPU work: declared access only, sync validation live ------------
+
+TEST_F(GpuCore, ExecutorRefusesABufferThePassDidNotDeclare) {
+  if (!graph::graphChecksEnabled()) GTEST_SKIP() << "built without STRATA_GRAPH_CHECKS";
+  graph::Graph g;
+  gpu::Buffer hostA(ctx(), {"a", 256, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::HostVisible});
+  gpu::Buffer hostB(ctx(), {"b", 256, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::HostVisible});
+  const graph::BufferHandle a = g.importBuffer("a", {256});
+  const graph::BufferHandle b = g.importBuffer("b", {256});
+  struct Data {};
+  g.addPass<Data>(
+      "clear_a", [&](graph::PassBuilder& pb, Data&) { pb.write(a, graph::Access::TransferDst); },
+      [&](const Data&, graph::PassContext& pc) {
+        vkCmdFillBuffer(pc.cmd(), pc.buffer(a), 0, VK_WHOLE_SIZE, 1u);
+        vkCmdFillBuffer(pc.cmd(), pc.buffer(b), 0, VK_WHOLE_SIZE, 2u);  // b: not declared
+      });
+  g.addPass<Data>(
+      "touch_b", [&](graph::PassBuilder& pb, Data&) { pb.write(b, graph::Access::TransferDst); },
+      [&](const Data&, graph::PassContext& pc) { vkCmdFillBuffer(pc.cmd(), pc.buffer(b), 0, 4, 3u); });
+  gpu::GraphExecutor ex(ctx(), g);
+  ex.bind(a, hostA);
+  ex.bind(b, hostB);
+  try {
+    ex.record();
+    FAIL() << "an undeclared buffer was handed to a pass";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pass 'clear_a'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'b'"), std::string::npos) << what;
+    EXPECT_NE(what.find("did not declare"), std::string::npos) << what;
+  }
+  // The refused recording left the command buffer open: the executor is dropped unsubmitted.
+}
+
+TEST_F(GpuCore, SynchronizationValidationReportsTheHazardOfASuppressedBarrier) {
+  // Two passes write one buffer: the graph derives a write-after-write barrier between them.
+  // With that barrier suppressed (test-only hook), synchronization validation must report the
+  // hazard, proving it is on in every GPU test; with the barrier, nothing is reported.
+  ASSERT_TRUE(ctx().synchronizationValidationEnabled());
+  for (const bool suppress : {false, true}) {
+    graph::Graph g;
+    gpu::Buffer host(ctx(), {"words", 4096, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::HostVisible});
+    const graph::BufferHandle words = g.importBuffer("words", {4096});
+    struct Data {};
+    for (const uint32_t value : {1u, 2u})
+      g.addPass<Data>(
+          "fill_" + std::to_string(value),
+          [&](graph::PassBuilder& pb, Data&) { pb.write(words, graph::Access::TransferDst); },
+          [words, value](const Data&, graph::PassContext& pc) {
+            vkCmdFillBuffer(pc.cmd(), pc.buffer(words), 0, VK_WHOLE_SIZE, value);
+          });
+    g.releaseAs(words, graph::Access::HostRead);
+    g.compile();
+    ASSERT_FALSE(g.findPass("fill_2")->barriers.empty());
+    gpu::GraphExecutor ex(ctx(), g);
+    ex.bind(words, host);
+    if (suppress) ex.suppressBarriersBeforeForTest("fill_2");
+    ex.run();
+    EXPECT_EQ(static_cast<const uint32_t*>(host.mapped())[1023], 2u);
+    const std::vector<std::string> messages = takeMessages();
+    if (!suppress) {
+      EXPECT_TRUE(messages.empty()) << messages.front();
+      continue;
+    }
+    ASSERT_FALSE(messages.empty()) << "no hazard reported without the barrier";
+    bool waw = false;
+    for (const std::string& m : messages) waw = waw || m.find("SYNC-HAZARD-WRITE-AFTER-WRITE") != std::string::npos;
+    EXPECT_TRUE(waw) << messages.front();
+  }
+}
+
+TEST_F(GpuCore, RecordTwiceReusesTheExecutorsCommandBuffer) {
+  graph::Graph g;
+  gpu::Buffer host(ctx(), {"words", 256, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryKind::HostVisible});
+  const graph::BufferHandle words = g.importBuffer("words", {256});
+  struct Data {};
+  uint32_t value = 5;
+  g.addPass<Data>(
+      "fill", [&](graph::PassBuilder& pb, Data&) { pb.write(words, graph::Access::TransferDst); },
+      [&value, words](const Data&, graph::PassContext& pc) {
+        vkCmdFillBuffer(pc.cmd(), pc.buffer(words), 0, VK_WHOLE_SIZE, value);
+      });
+  g.releaseAs(words, graph::Access::HostRead);
+  gpu::GraphExecutor ex(ctx(), g);
+  ex.bind(words, host);
+  ex.record();
+  ex.run();
+  EXPECT_EQ(static_cast<const uint32_t*>(host.mapped())[0], 5u);
+  value = 9;
+  ex.record();  // re-records into the same command buffer (no second allocation to leak)
+  ex.run();
+  EXPECT_EQ(static_cast<const uint32_t*>(host.mapped())[0], 9u);
 }

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "gpu/graph_executor.h"
 #include "gpu/queries.h"
+#include "gpu/shader_names.h"
 #include "gpu_test.h"
 #include "scene/scene.h"
 #include "zbuffer/zbuffer_pass.h"
@@ -98,8 +99,8 @@ TEST_F(ZBuffer, OcclusionQueriesCountEveryFragmentWithoutDepthTestAndTheNearestW
       ctx(), passes::SceneGpu::bindings(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT));
   gpu::PipelineLayout layout(ctx(), {setLayout.handle()}, 4);
   gpu::GraphicsPipelineDesc d;
-  d.vertexShader = "zbuffer.vert";
-  d.fragmentShader = "zbuffer.frag";
+  d.vertexShader = gpu::shader("zbuffer.vert");
+  d.fragmentShader = gpu::shader("zbuffer.frag");
   d.layout = layout.handle();
   d.colorFormats = {VK_FORMAT_R8G8B8A8_UNORM};
   d.depthFormat = VK_FORMAT_D32_SFLOAT;

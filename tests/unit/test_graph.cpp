@@ -447,3 +447,84 @@ TEST(Graph, ReleaseAfterReadsWaitsForTheReadsAndOnlyImportedImagesRelease) {
   EXPECT_EQ(idle.finalBarriers()[0].oldLayout, VK_IMAGE_LAYOUT_UNDEFINED);
   EXPECT_EQ(idle.finalBarriers()[0].newLayout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
 }
+
+// ---- declared access only ------------------------------------------------------------
+
+TEST(GraphChecks, AnUndeclaredAccessIsRefusedWithThePassAndTheResourceNamed) {
+  if (!graphChecksEnabled()) GTEST_SKIP() << "built without STRATA_GRAPH_CHECKS";
+  Graph g;
+  BufferHandle counts = g.importBuffer("counts", {256});
+  BufferHandle secret = g.importBuffer("secret", {256});
+  ImageHandle color = g.createImage("color", kColor);
+  g.addPass<Empty>(
+      "count",
+      [&](PassBuilder& b, Empty&) {
+        b.write(counts, Access::StorageWriteCompute);
+        b.write(color, Access::StorageWriteCompute);
+      },
+      [&](const Empty&, PassContext& pc) {
+        EXPECT_TRUE(pc.declares(counts));
+        EXPECT_FALSE(pc.declares(secret));
+        EXPECT_EQ(pc.declaredAccess(counts), Access::StorageWriteCompute);
+        pc.buffer(counts);  // declared: fine
+        pc.view(color);
+        pc.buffer(secret);  // not declared: refused
+      });
+  g.addPass<Empty>(
+      "other", [&](PassBuilder& b, Empty&) { b.write(secret, Access::TransferDst); },
+      [](const Empty&, PassContext&) {});
+  try {
+    executeWithoutDevice(g);
+    FAIL() << "an undeclared buffer was handed to a pass";
+  } catch (const strata::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pass 'count'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'secret'"), std::string::npos) << what;
+  }
+}
+
+TEST(GraphChecks, AnUndeclaredImageIsRefusedToo) {
+  if (!graphChecksEnabled()) GTEST_SKIP() << "built without STRATA_GRAPH_CHECKS";
+  Graph g;
+  ImageHandle color = g.createImage("color", kColor);
+  ImageHandle depth = g.createImage("depth", kDepth);
+  BufferHandle host = g.importBuffer("host", {64 * 64 * 4});
+  g.addPass<Empty>(
+      "draw", [&](PassBuilder& b, Empty&) { b.write(color, Access::ColorAttachmentWrite); },
+      [&](const Empty&, PassContext& pc) { pc.view(depth); });
+  g.addPass<Empty>(
+      "copy",
+      [&](PassBuilder& b, Empty&) {
+        b.read(color, Access::TransferSrc);
+        b.write(host, Access::TransferDst);
+      },
+      [](const Empty&, PassContext&) {});
+  EXPECT_THROW(executeWithoutDevice(g), strata::Error);
+}
+
+TEST(Graph, AReleasedBufferGetsAFinalBarrierToTheHost) {
+  Graph g;
+  ImageHandle color = g.createImage("color", kColor);
+  BufferHandle host = g.importBuffer("host", {64 * 64 * 4});
+  g.addPass<Empty>(
+      "draw", [&](PassBuilder& b, Empty&) { b.write(color, Access::ColorAttachmentWrite); },
+      [](const Empty&, PassContext&) {});
+  g.addPass<Empty>(
+      "copy",
+      [&](PassBuilder& b, Empty&) {
+        b.read(color, Access::TransferSrc);
+        b.write(host, Access::TransferDst);
+      },
+      [](const Empty&, PassContext&) {});
+  g.releaseAs(host, Access::HostRead);
+  g.compile();
+  ASSERT_EQ(g.finalBarriers().size(), 1u);
+  const Barrier& b = g.finalBarriers()[0];
+  EXPECT_EQ(b.resource, host.index);
+  EXPECT_NE(b.srcAccess & VK_ACCESS_2_TRANSFER_WRITE_BIT, 0u);
+  EXPECT_EQ(b.dstStages, VK_PIPELINE_STAGE_2_HOST_BIT);
+  EXPECT_EQ(b.dstAccess, VK_ACCESS_2_HOST_READ_BIT);
+  // Only imported buffers can be released.
+  BufferHandle transient = g.createBuffer("transient", {16});
+  EXPECT_THROW(g.releaseAs(transient, Access::HostRead), strata::Error);
+}

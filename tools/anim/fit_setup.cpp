@@ -261,9 +261,9 @@ FittedAnimation loadAndFit(const char* cmd, const FitSetup& s, Stopwatch& sw) {
                      "  warning: --bones %d for %d vertices: each clustering round costs %d x %d x %d trajectory "
                      "tests; this can take minutes\n",
                      s.bones, anim.vertexCount(), s.bones, anim.vertexCount(), std::min(anim.poseCount(), 24));
-      co.progress = [](int done, int total) {
-        std::fprintf(stderr, "\r  bone clustering: round %d/%d", done, total);
-        if (done == total) std::fprintf(stderr, "\n");
+      co.progress = [](int done, int rounds) {
+        std::fprintf(stderr, "\r  bone clustering: round %d/%d", done, rounds);
+        if (done == rounds) std::fprintf(stderr, "\n");
         std::fflush(stderr);
       };
       segment = clusterByTrajectories(anim, co);

@@ -3,6 +3,7 @@
 #include <exception>
 #include <string>
 
+#include "../cli_options.h"
 #include "command.h"
 #include "core/error.h"
 
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
   try {
     return it->second.run(std::vector<std::string>(argv + 2, argv + argc));
   } catch (const strata::Error& e) {
-    std::fprintf(stderr, "strata-anim: error: %s\n", e.what());
+    std::fprintf(stderr, "strata-anim: error: %s\n", strata::tools::cliMessage(e).c_str());
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "strata-anim: internal error: %s\n", e.what());

@@ -46,6 +46,7 @@
 #ifdef STRATA_VIEW_IMGUI
 #include <imgui.h>
 
+#include "../cli_options.h"
 #include "ui.h"
 #endif
 
@@ -1423,7 +1424,7 @@ int main(int argc, char** argv) {
     }
     return rc;
   } catch (const strata::Error& e) {
-    std::fprintf(stderr, "strata-view: %s\n", e.what());
+    std::fprintf(stderr, "strata-view: %s\n", strata::tools::cliMessage(e).c_str());
     return 1;
   }
 }

@@ -174,6 +174,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   if (trimPeel) g.markOutput(trimPeel->trimPicks);
   g.compile();
   r.dot = g.toDot();
+  if (const graph::Graph* sizing = method->sizingGraph()) r.dot += sizing->toDot();  // exact sizing's graph
 
   gpu::GraphExecutor ex(ctx, g);
   sceneGpu.bind(ex, handles);
@@ -192,7 +193,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   if (capture) {
     const passes::CaptureStats st = capture->stats(ex);
     r.geometryPassesRun = capture->geometryPassesRun(st);
-    if (r.geometryPassesRun) r.layersPeeled = st.nodeCounter;
+    if (r.geometryPassesRun) r.layersPeeled = st.iterationsPeeled;
     if (const auto* peel = dynamic_cast<const passes::PeelMethod*>(capture)) {
       r.pixelsLeftAtBound = peel->pixelsLeftAtBound(st);
       r.culledObjectIterations = passes::PeelMethod::culledObjectIterations(st);
@@ -339,7 +340,7 @@ TrimRun runTrimOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, const std
     const passes::CaptureStats st = capture->stats(ex);
     r.accuracy.geometryOverflow = st.geometryOverflow;
     r.geometryPassesRun = capture->geometryPassesRun(st);
-    if (r.geometryPassesRun) r.iterations = st.nodeCounter;
+    if (r.geometryPassesRun) r.iterations = st.iterationsPeeled;
     if (const auto* peel = dynamic_cast<const passes::PeelMethod*>(capture))
       r.pixelsLeftAtBound = peel->pixelsLeftAtBound(st);
   }

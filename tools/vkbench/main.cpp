@@ -13,12 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "../cli_options.h"
 #include "bench.h"
 #include "charts.h"
 #include "common/fragment_capture.h"
 #include "core/error.h"
-#include "scene/camera_spec.h"
 #include "core/output_path.h"
+#include "scene/camera_spec.h"
 
 namespace {
 
@@ -695,7 +696,7 @@ int run(int argc, char** argv) {
   } catch (const strata::UsageError&) {
     throw;
   } catch (const InputError& e) {
-    throw strata::UsageError(e.source(), e.problem());  // the command line itself: exit 2
+    throw strata::UsageError(strata::tools::cliSource(e), e.problem());  // the command line itself: exit 2
   }
   // Outputs are checked (and their folders created) before any work: an unwritable --json
   // must not cost the results of every method (issue 18).
@@ -923,7 +924,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vkbench: error: %s\n", e.what());
     return 2;
   } catch (const strata::Error& e) {
-    std::fprintf(stderr, "vkbench: error: %s\n", e.what());
+    std::fprintf(stderr, "vkbench: error: %s\n", strata::tools::cliMessage(e).c_str());
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vkbench: internal error: %s\n", e.what());
