@@ -6,8 +6,8 @@
 #extension GL_GOOGLE_include_directive : require
 #if defined(CAPTURE_KB_MDT64)
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
-#include "strata_abi.glsl"  // binding and constant ids (shaders/abi/storage_abi.json)
 #endif
+#include "strata_abi.glsl"  // binding and constant ids (shaders/abi/storage_abi.json)
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(constant_id = kSpecMaxFragments) const uint kMaxFragments = 256u;  // local list capacity

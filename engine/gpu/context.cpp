@@ -127,7 +127,7 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
   if (validation_) {
     layers.push_back("VK_LAYER_KHRONOS_validation");
     instanceExts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-    if (options.synchronizationValidation) instanceExts.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+    instanceExts.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
   }
   for (const std::string& e : options.instanceExtensions) instanceExts.push_back(e.c_str());
   VkDebugUtilsMessengerCreateInfoEXT dbg{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
@@ -148,9 +148,14 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
   VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
   features.enabledValidationFeatureCount = 1;
   features.pEnabledValidationFeatures = &syncValidation;
-  syncValidation_ = validation_ && options.synchronizationValidation;
-  if (syncValidation_) dbg.pNext = &features;
+  // $STRATA_SYNC_VALIDATION=0 turns it off for a run (e.g. to time a test without it).
+  const char* syncEnv = std::getenv("STRATA_SYNC_VALIDATION");
+  syncValidation_ = validation_ && options.synchronizationValidation && !(syncEnv && std::strcmp(syncEnv, "0") == 0);
   if (validation_) ici.pNext = &dbg;  // messages during instance creation too
+  if (syncValidation_) {
+    features.pNext = ici.pNext;  // dbg itself keeps pNext null: it also creates the messenger
+    ici.pNext = &features;
+  }
   VkResult r = vkCreateInstance(&ici, nullptr, &instance_);
   if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
     throw Error("no Vulkan 1.3 driver found (install mesa-vulkan-drivers for lavapipe)");

@@ -51,7 +51,6 @@ class OcclusionQueries {
   void end(VkCommandBuffer cmd, const std::string& scope);
   /// Samples that passed the depth test in each scope of the last submission.
   std::map<std::string, uint64_t> results() const;
-  VkQueryPool pool() const { return pool_; }
   uint32_t indexOf(const std::string& scope) const;
 
  private:

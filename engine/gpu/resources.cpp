@@ -135,13 +135,6 @@ VkDeviceSize Buffer::rangeBytes(const Context& ctx, VkDeviceSize elementSize) {
   return maxRange - maxRange % unit;
 }
 
-std::vector<std::pair<VkDeviceSize, VkDeviceSize>> Buffer::storageRanges(VkDeviceSize elementSize) const {
-  std::vector<std::pair<VkDeviceSize, VkDeviceSize>> out;
-  const VkDeviceSize step = rangeBytes(*ctx_, elementSize);
-  for (VkDeviceSize off = 0; off < size_; off += step) out.emplace_back(off, std::min(step, size_ - off));
-  return out;
-}
-
 bool isDepthFormat(VkFormat f) {
   return f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D24_UNORM_S8_UINT || f == VK_FORMAT_D16_UNORM ||
          f == VK_FORMAT_D32_SFLOAT_S8_UINT;

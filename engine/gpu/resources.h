@@ -37,7 +37,7 @@ struct BufferInfo {
   VkBufferUsageFlags usage = 0;
   MemoryKind memory = MemoryKind::Device;
   /// Storage buffers are bound whole; a storage buffer larger than maxStorageBufferRange is
-  /// refused unless the caller binds it as ranges (see Buffer::storageRanges).
+  /// refused unless the caller binds it as ranges (see Buffer::rangeBytes).
   bool splitStorageBinding = false;
 };
 
@@ -61,10 +61,9 @@ class Buffer {
   void upload(const void* data, VkDeviceSize bytes, VkDeviceSize offset = 0);
   /// Reads the whole buffer back (staging copy for device-local memory).
   std::vector<uint8_t> download() const;
-  /// The (offset, range) pieces, each within maxStorageBufferRange, that bind this buffer.
-  /// Every piece but the last holds rangeBytes(elementSize) bytes: a whole number of elements.
-  std::vector<std::pair<VkDeviceSize, VkDeviceSize>> storageRanges(VkDeviceSize elementSize = 4) const;
-  /// Bytes of each full range for elements of `elementSize` bytes.
+  /// Bytes of each full binding range for elements of `elementSize` bytes: a multiple of the
+  /// element and of minStorageBufferOffsetAlignment, within maxStorageBufferRange (a split
+  /// buffer is bound as ranges of this size, FragmentCapture's node pool).
   static VkDeviceSize rangeBytes(const Context& ctx, VkDeviceSize elementSize);
 
  private:

@@ -1,6 +1,10 @@
 // lavapipe tests of the Vulkan layer: features, limits, accounting, queries.
+#include <algorithm>
 #include <cstring>
+#include <utility>
+#include <vector>
 
+#include "abi/storage_abi.h"
 #include "core/error.h"
 #include "gpu/graph_executor.h"
 #include "gpu/pipeline.h"
@@ -47,7 +51,10 @@ TEST_F(GpuCore, SplitBindingCoversTheBufferInRangesWithinTheLimit) {
   gpu::MemoryAccount acct;
   gpu::Buffer b(ctx(), {"pool", limit + limit / 2, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryKind::Device, true},
                 &acct);
-  const auto ranges = b.storageRanges();
+  // Bound as ranges of rangeBytes (as FragmentCapture binds its node pool).
+  std::vector<std::pair<VkDeviceSize, VkDeviceSize>> ranges;
+  const VkDeviceSize step = gpu::Buffer::rangeBytes(ctx(), 4);
+  for (VkDeviceSize off = 0; off < b.size(); off += step) ranges.emplace_back(off, std::min(step, b.size() - off));
   ASSERT_EQ(ranges.size(), 2u);
   VkDeviceSize covered = 0;
   for (const auto& [off, len] : ranges) {
@@ -144,8 +151,9 @@ TEST_F(GpuCore, ComputePipelineWithSpecializationConstants) {
   // LAVAPIPE.md) and its default value from constant 1.
   gpu::DescriptorSetLayout setLayout(ctx(), {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
   gpu::PipelineLayout layout(ctx(), {setLayout.handle()}, 12, VK_SHADER_STAGE_COMPUTE_BIT);
-  gpu::Pipeline fill(ctx(), gpu::shader("fill_u32.comp"), layout.handle(),
-                     gpu::SpecConstants().set(0, 64u).set(1, 0xdeadbeefu));
+  gpu::Pipeline fill(
+      ctx(), gpu::shader("fill_u32.comp"), layout.handle(),
+      gpu::SpecConstants().set(strata::abi::kSpecWorkgroupSize, 64u).set(strata::abi::kSpecDefaultValue, 0xdeadbeefu));
   gpu::DescriptorPool pool(ctx(), 2);
   const uint32_t n = 1000;
   gpu::Buffer b(ctx(), {"words", n * 4 + 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT});
@@ -153,7 +161,9 @@ TEST_F(GpuCore, ComputePipelineWithSpecializationConstants) {
   gpu::DescriptorWriter().buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, b.handle()).update(ctx(), set);
   ctx().submitAndWait([&](VkCommandBuffer cmd) {
     vkCmdFillBuffer(cmd, b.handle(), 0, VK_WHOLE_SIZE, 1u);
-    gpu::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+    // vkCmdFillBuffer is a transfer-class write (synchronization validation files it under
+    // COPY): the barrier's source scope is every transfer stage, not CLEAR alone.
+    gpu::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fill.handle());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout.handle(), 0, 1, &set, 0, nullptr);
