@@ -18,8 +18,8 @@
 #include "charts.h"
 #include "common/fragment_capture.h"
 #include "core/error.h"
-#include "core/output_path.h"
 #include "scene/camera_spec.h"
+#include "core/output_path.h"
 
 namespace {
 
