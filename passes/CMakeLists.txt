@@ -17,7 +17,12 @@ add_library(strata_passes STATIC
   reference/reference.cpp
   trim/trim_setup.cpp
   trim/trim_reference.cpp
+  trim/dyn_trim.cpp
+  trim/dyn_resolve.cpp
+  trim/dyn_reference.cpp
+  trim/dyn_run.cpp
   skinning/skinning_pass.cpp
+  deform/deform_pass.cpp
 )
 add_library(strata::passes ALIAS strata_passes)
 target_include_directories(strata_passes PUBLIC

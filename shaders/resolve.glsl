@@ -16,13 +16,19 @@ layout(constant_id = 9) const uint kKeepNearest = 0xffffffffu;  // kb_ab_*: the 
 Fragment list[kMaxFragments];
 
 layout(set = 0, binding = 0, rgba8) uniform writeonly image2D outImage;
-#if defined(EFFECT_TRIM) || defined(EFFECT_CSG) || defined(EFFECT_COLLIDE)
+#if defined(EFFECT_TRIM) || defined(EFFECT_CSG) || defined(EFFECT_COLLIDE) || defined(EFFECT_TRIMDYN)
 #define EFFECT_TRIM_FAMILY
 // Trim, CSG, collide (shaders/include/trim_effect.glsl): the per-pixel pick of
 // engine/scene/trim.h, the collide pair bits, and the effect's parameter words.
 layout(set = 0, binding = 1, std430) writeonly buffer Picks { uvec2 picks[]; };
 layout(set = 0, binding = 2, std430) readonly buffer TrimParams { uint tp[]; };
+#if defined(EFFECT_TRIMDYN)
+// Dynamic rules (shaders/include/trim_dynamic.glsl): the kept reference-frame bit vectors
+// and the per-triangle frame.class (passes/trim/dyn_trim.h).
+layout(set = 0, binding = 3, std430) buffer DynState { uint ds[]; };
+#else
 layout(set = 0, binding = 3, std430) writeonly buffer Pairs { uvec2 pairs[]; };
+#endif
 #else
 layout(set = 0, binding = 1, std430) writeonly buffer Digests { uvec4 digests[]; };
 #endif

@@ -36,6 +36,10 @@ if(STRATA_BUILD_GPU)
   add_executable(strata_trim_unit_tests unit/test_trim_reference.cpp)
   target_link_libraries(strata_trim_unit_tests PRIVATE strata_passes GTest::gtest_main)
   gtest_discover_tests(strata_trim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  # Dynamic trim rules and the deformation tool (issue 12): CPU only.
+  add_executable(strata_dyntrim_unit_tests unit/test_dyn_rules.cpp unit/test_deform_tool.cpp)
+  target_link_libraries(strata_dyntrim_unit_tests PRIVATE strata_passes strata_anim GTest::gtest_main)
+  gtest_discover_tests(strata_dyntrim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
   add_executable(strata_gpu_tests
     gpu/test_gpu_core.cpp
@@ -48,6 +52,7 @@ if(STRATA_BUILD_GPU)
     gpu/test_coplanarity.cpp
     gpu/test_frame_slots.cpp
     gpu/test_trim.cpp
+    gpu/test_trim_dynamic.cpp
     gpu/test_loss.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )

@@ -58,6 +58,11 @@ class FragmentCapture : public Method {
   /// Adds a trim / CSG / collide resolve (thesis ch. 8) reading the capture, with `setup`
   /// (its mode picks the effect): the image, the pick buffer, for collide the pair bits.
   ResolveOutputs resolveTrim(graph::Graph& g, const SceneGpu& scene, const TrimSetup& setup);
+  /// Adds the dynamic-rule trim resolve (thesis 8.1.2, Alg. 8.11-8.13; passes/trim/dyn_trim.h,
+  /// implemented in passes/trim/dyn_resolve.cpp): `params` host-written, `state` the kept
+  /// bit vectors and frame classes (read and written). The image and the pick buffer.
+  ResolveOutputs resolveDynTrim(graph::Graph& g, const SceneGpu& scene, const gpu::Buffer& params,
+                                graph::BufferHandle state);
   /// Capture, then resolveTrim (Method::buildTrim); false for methods that keep no lists or
   /// no primitive ids.
   bool buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const TrimSetup& setup,

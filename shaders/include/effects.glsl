@@ -68,7 +68,9 @@ vec4 applyEffect(uint n, uint stored) {
 #else
 #error "no effect selected"
 #endif
-#if defined(EFFECT_TRIM_FAMILY)
+#if defined(EFFECT_TRIMDYN)
+#include "trim_dynamic.glsl"
+#elif defined(EFFECT_TRIM_FAMILY)
 #include "trim_effect.glsl"
 #endif
 #endif

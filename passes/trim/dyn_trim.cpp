@@ -1,0 +1,207 @@
+#include "trim/dyn_trim.h"
+
+#include <cstring>
+#include <string>
+
+#include "core/error.h"
+#include "gpu/graph_executor.h"
+
+namespace strata::passes {
+
+namespace {
+struct PushCpu {  // Push of shaders/trimdyn/*.comp
+  uint32_t curFirst, refFirst, count, pixels;
+};
+constexpr uint32_t kGroup = 64;
+uint32_t bitsOf(float x) {
+  uint32_t u;
+  std::memcpy(&u, &x, 4);
+  return u;
+}
+}  // namespace
+
+Scene dynTrimScene(const Mesh& mesh, const Scene& base) {
+  Scene s;
+  s.name = base.name.empty() ? "dyntrim" : base.name;
+  s.source = base.source;
+  s.camera = base.camera;
+  s.background = base.background;
+  s.meshes = {mesh, mesh};
+  s.meshes[0].name = mesh.name + ".current";
+  s.meshes[1].name = mesh.name + ".reference";
+  const glm::vec4 color = base.objects.empty() ? glm::vec4(0.8f, 0.8f, 0.8f, 1.0f) : base.objects[0].color;
+  SceneObject cur;
+  cur.name = "current";
+  cur.mesh = 0;
+  cur.color = color;
+  SceneObject ref = cur;
+  ref.name = "reference";
+  ref.mesh = 1;
+  s.objects = {cur, ref};
+  return s;
+}
+
+DynTrimSetup dynTrimSetupFor(const Scene& scene, const SceneGpu& gpu, DynamicRule rule,
+                             const std::vector<uint32_t>& drawOrder, const ClipPlane* clip) {
+  if (scene.objects.size() != 2 || scene.meshes.size() < 2 ||
+      scene.meshes[0].indices != scene.meshes[1].indices)
+    throw InputError(scene.source, "a dynamic trim scene holds S_t and S_r: two objects with one connectivity");
+  DynTrimSetup s;
+  s.rule = rule;
+  s.firstRule = TrimRule::Border;
+  s.triangles = static_cast<uint32_t>(scene.meshes[0].triangleCount());
+  const auto& draws = gpu.draws();
+  if (draws.size() != 2) throw Error("dynTrimSetupFor: expected two draws");
+  for (uint32_t d = 0; d < 2; ++d) {
+    const uint32_t object = drawOrder.empty() ? d : drawOrder.at(d);
+    s.primitiveBase[object] = draws[d].primitiveBase;
+  }
+  if (clip && clip->normal != glm::vec3(0.0f))
+    s.clip = clipDepthOf(*clip, gpu.viewProj(), gpu.width(), gpu.height(), scene.source);
+  return s;
+}
+
+std::vector<uint32_t> packDynTrimParams(const DynTrimSetup& s, DynFrameKind kind, uint32_t pixels) {
+  std::vector<uint32_t> w(16, 0u);
+  w[0] = static_cast<uint32_t>(s.rule);
+  w[1] = static_cast<uint32_t>(s.firstRule);
+  w[2] = static_cast<uint32_t>(kind);
+  w[3] = static_cast<uint32_t>(s.clip.mode);
+  w[4] = s.clip.cap ? 1u : 0u;
+  w[5] = bitsOf(s.clip.a);
+  w[6] = bitsOf(s.clip.b);
+  w[7] = bitsOf(s.clip.c);
+  for (int i = 0; i < 4; ++i) w[8 + i] = bitsOf(s.capColor[i]);
+  w[12] = s.triangles;
+  w[13] = s.primitiveBase[0];
+  w[14] = s.primitiveBase[1];
+  w[15] = pixels;
+  return w;
+}
+
+DynTrimState::DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh& mesh, const DynTrimSetup& setup)
+    : ctx_(ctx),
+      setup_(setup),
+      pixels_(scene.width() * scene.height()),
+      vertices_(static_cast<uint32_t>(mesh.positions.size())),
+      curFirst_(scene.meshFirstVertex(0)),
+      refFirst_(scene.meshFirstVertex(1)),
+      setLayout_(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
+      layout_(ctx, {setLayout_.handle()}, sizeof(PushCpu), VK_SHADER_STAGE_COMPUTE_BIT),
+      classify_(ctx, "dyn_classify.comp", layout_.handle()),
+      refUpdate_(ctx, "dyn_ref_update.comp", layout_.handle()) {
+  if (scene.meshVertexCount(0) != vertices_ || scene.meshVertexCount(1) != vertices_ ||
+      mesh.triangleCount() != setup.triangles)
+    throw Error("DynTrimState: the scene's two copies do not match the mesh");
+  using gpu::BufferInfo;
+  const uint64_t words = 5ull * pixels_ + setup.triangles;
+  state_ = gpu::Buffer(ctx, BufferInfo{"dyntrim.state", words * 4,
+                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT},
+                       &memory_);
+  std::vector<uint32_t> init(words, 0u);
+  for (uint32_t p = 0; p < pixels_; ++p) init[4ull * pixels_ + p] = kDynCountInvalid;
+  state_.upload(init.data(), init.size() * 4);
+  params_ = gpu::Buffer(ctx,
+                        BufferInfo{"dyntrim.params", 16 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                   gpu::MemoryKind::HostVisible},
+                        &memory_);
+  triangles_ = gpu::Buffer(
+      ctx, BufferInfo{"dyntrim.triangles", mesh.indices.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  triangles_.upload(mesh.indices.data(), mesh.indices.size() * 4);
+  setFrame(DynFrameKind::First);
+}
+
+void DynTrimState::setFrame(DynFrameKind kind) {
+  kind_ = kind;
+  const std::vector<uint32_t> w = packDynTrimParams(setup_, kind, pixels_);
+  params_.upload(w.data(), w.size() * 4);  // host visible: seen by the next submit
+}
+
+DynTrimState::Handles DynTrimState::importInto(graph::Graph& g) const {
+  const graph::ImportState uploaded{graph::Access::TransferDst, false};
+  return {g.importBuffer("dyntrim.state", {state_.size()}, uploaded),
+          g.importBuffer("dyntrim.triangles", {triangles_.size()}, uploaded)};
+}
+
+void DynTrimState::bind(gpu::GraphExecutor& ex, const Handles& h) const {
+  ex.bind(h.state, state_);
+  ex.bind(h.triangles, triangles_);
+}
+
+void DynTrimState::addClassifyPass(graph::Graph& g, const SceneGpu::Handles& sh, const Handles& h) {
+  struct Data {};
+  g.addPass<Data>(
+      "dyntrim.classify",
+      [&](graph::PassBuilder& b, Data&) {
+        b.read(sh.vertices, graph::Access::StorageReadCompute);
+        b.read(h.triangles, graph::Access::StorageReadCompute);
+        b.write(h.state, graph::Access::StorageReadWriteCompute);
+      },
+      [this, sh, h](const Data&, graph::PassContext& pc) {
+        gpu::VulkanPassContext& vk = gpu::vulkan(pc);
+        const VkDescriptorSet set = vk.allocateSet(setLayout_);
+        gpu::DescriptorWriter()
+            .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(sh.vertices))
+            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.triangles))
+            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.state))
+            .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, params_.handle())
+            .update(ctx_, set);
+        const VkCommandBuffer cmd = pc.cmd();
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, classify_.handle());
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.handle(), 0, 1, &set, 0, nullptr);
+        const PushCpu push{curFirst_, refFirst_, setup_.triangles, pixels_};
+        vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        vkCmdDispatch(cmd, (setup_.triangles + kGroup - 1) / kGroup, 1, 1);
+      });
+}
+
+ResolveOutputs DynTrimState::addResolve(graph::Graph& g, FragmentCapture& capture, const SceneGpu& scene,
+                                        const Handles& h) {
+  return capture.resolveDynTrim(g, scene, params_, h.state);
+}
+
+void DynTrimState::addReferenceUpdatePass(graph::Graph& g, const SceneGpu::Handles& sh, const Handles& h) {
+  struct Data {};
+  g.addPass<Data>(
+      "dyntrim.reference_update",
+      [&](graph::PassBuilder& b, Data&) {
+        b.write(sh.vertices, graph::Access::StorageReadWriteCompute);
+        b.read(h.triangles, graph::Access::StorageReadCompute);
+        b.read(h.state, graph::Access::StorageReadCompute);  // after the resolve that keeps the bit vectors
+      },
+      [this, sh, h](const Data&, graph::PassContext& pc) {
+        gpu::VulkanPassContext& vk = gpu::vulkan(pc);
+        const VkDescriptorSet set = vk.allocateSet(setLayout_);
+        gpu::DescriptorWriter()
+            .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(sh.vertices))
+            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.triangles))
+            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.state))
+            .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, params_.handle())
+            .update(ctx_, set);
+        const VkCommandBuffer cmd = pc.cmd();
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, refUpdate_.handle());
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.handle(), 0, 1, &set, 0, nullptr);
+        const PushCpu push{curFirst_, refFirst_, vertices_, pixels_};
+        vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+        vkCmdDispatch(cmd, (vertices_ + kGroup - 1) / kGroup, 1, 1);
+      });
+}
+
+std::vector<bool> movedTriangles(const std::vector<glm::vec3>& current, const std::vector<glm::vec3>& reference,
+                                 const std::vector<uint32_t>& indices) {
+  if (current.size() != reference.size())
+    throw Error("movedTriangles: the frames have " + std::to_string(current.size()) + " and " +
+                std::to_string(reference.size()) + " vertices");
+  std::vector<bool> moved(indices.size() / 3, false);
+  for (size_t t = 0; t < moved.size(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t v = indices[3 * t + c];
+      moved[t] = moved[t] || std::memcmp(&current[v], &reference[v], sizeof(glm::vec3)) != 0;
+    }
+  return moved;
+}
+
+}  // namespace strata::passes

@@ -1,0 +1,101 @@
+// Trim rendering with dynamic rules (thesis 8.1.1, 8.1.2, Alg. 8.11-8.13) on every capture
+// that keeps whole lists: the current frame S_t and the reference frame S_r are one scene of
+// two objects with the same triangles (object 0: S_t, object 1: S_r, dynTrimScene), drawn
+// from one viewport into the capture; a compute pass gives every triangle its frame.class
+// (bit-exact comparison of its three vertices in both copies, shaders/trimdyn/
+// dyn_classify.comp); the capture's trimdyn resolve (shaders/include/trim_dynamic.glsl)
+// walks the merged sorted list with the reference frame's per-pixel bit vector (4 x 32 bits,
+// kept in DynTrimState across frames, rewritten on the frames that start a new sequence);
+// a last pass copies S_t into S_r's vertices on those frames (dyn_ref_update.comp).
+//
+// Per frame: DynTrimState::setFrame(kind) (host write), then run the graph. The CPU
+// reference is dyn_reference.h.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "common/fragment_capture.h"
+#include "common/scene_gpu.h"
+#include "gpu/pipeline.h"
+#include "gpu/resources.h"
+#include "graph/graph.h"
+#include "scene/scene.h"
+#include "scene/trim_dynamic.h"
+
+namespace strata::passes {
+
+/// What a frame does with the reference frame (Alg. 8.11 lines 2-5).
+enum class DynFrameKind : uint32_t {
+  First = 0,      // S_0: reference classes from the static rule; this frame becomes S_r
+  Follow = 1,     // a frame of the current sequence: the kept bit vector
+  Reference = 2,  // the last frame of a sequence: classified with the kept bit vector, then kept as the new S_r
+};
+
+struct DynTrimSetup {
+  DynamicRule rule = DynamicRule::Confluent;
+  TrimRule firstRule = TrimRule::Border;  // i(p, S_0): the alternating border rule (8.1.1)
+  ClipDepth clip;
+  glm::vec4 capColor{0.95f, 0.75f, 0.25f, 1.0f};
+  uint32_t triangles = 0;           // per frame
+  uint32_t primitiveBase[2] = {0, 0};  // S_t's and S_r's first primitive id - 1 in the frame
+};
+
+/// The scene of one dynamic trim frame: `mesh` twice (mesh 0 / object 0 = S_t, mesh 1 /
+/// object 1 = S_r), with `base`'s camera, background and colour of its first object.
+Scene dynTrimScene(const Mesh& mesh, const Scene& base);
+
+/// The setup for a scene from dynTrimScene as uploaded (`drawOrder` as given to SceneGpu),
+/// with an optional clip plane (normal 0: none).
+DynTrimSetup dynTrimSetupFor(const Scene& scene, const SceneGpu& gpu, DynamicRule rule,
+                             const std::vector<uint32_t>& drawOrder = {}, const ClipPlane* clip = nullptr);
+
+/// The parameter words of shaders/include/trim_dynamic.glsl for frame `kind`.
+std::vector<uint32_t> packDynTrimParams(const DynTrimSetup& s, DynFrameKind kind, uint32_t pixels);
+
+/// The state a dynamic trim keeps across frames (the bit vectors) and its two compute passes.
+class DynTrimState {
+ public:
+  DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh& mesh, const DynTrimSetup& setup);
+
+  struct Handles {
+    graph::BufferHandle state, triangles;
+  };
+  Handles importInto(graph::Graph& g) const;
+  void bind(gpu::GraphExecutor& ex, const Handles& h) const;
+
+  /// frame.class of every triangle: reads the scene's vertices, writes the state buffer. Add
+  /// after whatever writes S_t's vertices (skinning, the deformation tool), before capture.
+  void addClassifyPass(graph::Graph& g, const SceneGpu::Handles& sh, const Handles& h);
+  /// Capture's trimdyn resolve: image + picks.
+  ResolveOutputs addResolve(graph::Graph& g, FragmentCapture& capture, const SceneGpu& scene, const Handles& h);
+  /// Copies S_t's vertices into S_r's on First / Reference frames (after the capture).
+  void addReferenceUpdatePass(graph::Graph& g, const SceneGpu::Handles& sh, const Handles& h);
+
+  /// Host write of the frame kind, between runs.
+  void setFrame(DynFrameKind kind);
+  DynFrameKind frameKind() const { return kind_; }
+  const DynTrimSetup& setup() const { return setup_; }
+  const gpu::Buffer& paramsBuffer() const { return params_; }
+  VkDeviceSize bytesHeld() const { return memory_.current(); }
+
+ private:
+  gpu::Context& ctx_;
+  DynTrimSetup setup_;
+  uint32_t pixels_, vertices_, curFirst_, refFirst_;
+  DynFrameKind kind_ = DynFrameKind::First;
+  gpu::MemoryAccount memory_;
+  gpu::Buffer state_, params_, triangles_;
+  gpu::DescriptorSetLayout setLayout_;
+  gpu::PipelineLayout layout_;
+  gpu::Pipeline classify_, refUpdate_;
+};
+
+/// Bit-exact frame.class of every triangle on the host (the CPU reference's, independent of
+/// the GPU pass): true where a vertex of the triangle differs between `current` and `reference`.
+std::vector<bool> movedTriangles(const std::vector<glm::vec3>& current, const std::vector<glm::vec3>& reference,
+                                 const std::vector<uint32_t>& indices);
+
+}  // namespace strata::passes

@@ -1,0 +1,278 @@
+// Trim rendering with dynamic rules (thesis 8.1.1, 8.1.2, Alg. 8.11-8.13) through the trimdyn
+// resolve of every exact capture, validation on: over every frame of a deformation sequence
+// made with the deformation tool (a sphere whose top is pushed down through its bottom, then
+// a side pushed in), each rule's pick buffer equals the CPU reference's (passes/trim/
+// dyn_reference) on every pixel, with the reference frame switched mid-sequence; the first
+// frame equals the static alternating border rule; the answer does not depend on the draw
+// or triangle order; the deformation tool's GPU passes match its CPU evaluation.
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include <glm/geometric.hpp>
+
+#include "anim/deform_tool.h"
+#include "common/fragment_capture.h"
+#include "deform/deform_pass.h"
+#include "gpu/graph_executor.h"
+#include "gpu_test.h"
+#include "reference/reference.h"
+#include "scene/generators.h"
+#include "trim/dyn_reference.h"
+#include "trim/dyn_run.h"
+#include "trim/trim_reference.h"
+
+using namespace strata;
+using strata::testing::GpuTest;
+
+namespace {
+
+constexpr uint32_t kW = 96, kH = 72;
+
+Mesh baseSphere() {
+  return makeDeformedSphere(24, 12, [](const glm::vec3& p) { return p; });
+}
+
+Scene baseScene() {
+  Scene s;
+  s.name = "dynsphere";
+  s.source = "<test:dynsphere>";
+  s.camera.eye = {2.4f, 1.2f, 3.4f};
+  s.camera.target = {0.0f, -0.3f, 0.0f};
+  SceneObject o;
+  o.color = {0.7f, 0.8f, 0.9f, 1.0f};
+  s.objects = {o};
+  return s;
+}
+
+// The sequence: the top pulled down through the bottom (frames 1-4), then a side pushed in
+// (5-7); reference frames 0 and 4.
+struct Sequence {
+  Mesh mesh;
+  anim::StrokeScript script;
+  std::vector<anim::StrokeField> fields;
+  std::vector<std::vector<float>> frames;  // positions
+};
+Sequence sequence() {
+  Sequence q;
+  q.mesh = baseSphere();
+  q.script = anim::parseStrokeScript(
+      R"({"strokes":[{"vertex":0,"displacement":[0,-2.5,0],"radius":0.9,"frames":[1,4],"smooth":1},
+                     {"point":[1,0,0],"displacement":[-1.5,0,0],"radius":0.6,"frames":[5,7]}]})",
+      "<test strokes>", q.mesh);
+  q.fields = anim::strokeFields(q.mesh, q.script);
+  q.frames = anim::evaluateStrokes(q.mesh, q.script, q.fields);
+  return q;
+}
+
+std::vector<float> positionNormal(const std::vector<float>& p, const std::vector<uint32_t>& indices) {
+  const std::vector<float> n = anim::weightedNormals(p, indices);
+  std::vector<float> out;
+  for (size_t v = 0; v < p.size() / 3; ++v)
+    out.insert(out.end(), {p[3 * v], p[3 * v + 1], p[3 * v + 2], n[3 * v], n[3 * v + 1], n[3 * v + 2]});
+  return out;
+}
+std::vector<glm::vec3> vec3s(const std::vector<float>& p) {
+  std::vector<glm::vec3> v(p.size() / 3);
+  for (size_t i = 0; i < v.size(); ++i) v[i] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
+  return v;
+}
+
+passes::DynFrameKind kindOf(const anim::StrokeScript& s, int t) {
+  if (t == 0) return passes::DynFrameKind::First;
+  return std::binary_search(s.referenceFrames.begin(), s.referenceFrames.end(), t) ? passes::DynFrameKind::Reference
+                                                                                 : passes::DynFrameKind::Follow;
+}
+
+passes::MethodParams params() {
+  passes::MethodParams p;
+  p.slots = 24;
+  p.poolPerPixel = 16;
+  p.k = 48;
+  return p;
+}
+
+// Runs the whole sequence on `method`; per frame the GPU picks mapped to (object 0's
+// triangle in the unshuffled mesh) + flags, after checking them against the CPU reference.
+struct Run {
+  std::vector<std::vector<std::array<uint32_t, 2>>> picks;  // pick as original triangle + 1
+  uint64_t shown = 0, violations = 0;
+};
+Run runSequence(gpu::Context& ctx, const Sequence& q, const std::string& method, DynamicRule rule,
+                bool shuffle = false, const ClipPlane* clip = nullptr) {
+  Mesh mesh = q.mesh;
+  std::vector<uint32_t> perm(mesh.triangleCount());
+  std::iota(perm.begin(), perm.end(), 0u);
+  if (shuffle) {
+    std::mt19937 rng(99);
+    std::shuffle(perm.begin(), perm.end(), rng);
+    std::vector<uint32_t> idx;
+    for (uint32_t t : perm) idx.insert(idx.end(), {q.mesh.indices[3 * t], q.mesh.indices[3 * t + 1], q.mesh.indices[3 * t + 2]});
+    mesh.indices = idx;
+  }
+  const Scene s = passes::dynTrimScene(mesh, baseScene());
+  const std::vector<uint32_t> order = shuffle ? std::vector<uint32_t>{1, 0} : std::vector<uint32_t>{};
+  passes::SceneGpu sg(ctx, s, kW, kH, order);
+  const passes::DynTrimSetup setup = passes::dynTrimSetupFor(s, sg, rule, order, clip);
+  passes::DynTrimState state(ctx, sg, mesh, setup);
+  passes::DynTrimReference cpu(kW, kH, setup);
+  passes::DynTrimRunner runner(ctx, sg, state, method, params());
+  std::vector<glm::vec3> refPos = vec3s(q.frames[0]);
+  Run out;
+  for (int t = 0; t < q.script.frames; ++t) {
+    SCOPED_TRACE(method + std::string(" ") + dynamicRuleName(rule) + " frame " + std::to_string(t) +
+                 (shuffle ? " shuffled" : ""));
+    sg.updateMeshVertices(0, positionNormal(q.frames[t], mesh.indices));
+    const passes::DynFrameKind kind = kindOf(q.script, t);
+    state.setFrame(kind);
+    const passes::ReferenceFrame ref = passes::captureReference(ctx, sg);
+    const std::vector<glm::vec3> cur = vec3s(q.frames[t]);
+    const auto want = cpu.frame(ref, passes::movedTriangles(cur, refPos, mesh.indices), kind);
+    if (t > 0) runner.rebuild();  // exact A-buffers size their pool for this frame
+    const passes::DynFrameResult r = runner.run();
+    EXPECT_EQ(r.stats.geometryOverflow, 0u);
+    const passes::DynCompare c = passes::compareDynTrim(r.picks, want);
+    EXPECT_EQ(c.wrong, 0u);
+    EXPECT_EQ(c.flagged, 0u);
+    EXPECT_EQ(c.exact, c.pixels);
+    out.shown += c.shown;
+    out.violations += c.violations;
+    std::vector<std::array<uint32_t, 2>> mapped(r.picks.size());
+    for (size_t p = 0; p < r.picks.size(); ++p) {
+      uint32_t pick = r.picks[p][0];
+      if (pick != kTrimPickNone && pick != kTrimPickCap) pick = perm.at(pick - 1 - setup.primitiveBase[0]) + 1;
+      mapped[p] = {pick, r.picks[p][1]};
+    }
+    out.picks.push_back(mapped);
+    if (kind != passes::DynFrameKind::Follow) refPos = cur;
+  }
+  // The GPU kept S_r as the host did: S_r's vertices are the last reference frame's.
+  const auto bytes = sg.vertexBuffer().download();
+  std::vector<float> words(bytes.size() / 4);
+  std::memcpy(words.data(), bytes.data(), words.size() * 4);
+  const uint32_t rf = sg.meshFirstVertex(1);
+  for (size_t v = 0; v < refPos.size(); ++v)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(words[6 * (rf + v) + k], refPos[v][k]) << "S_r vertex " << v;
+  return out;
+}
+
+}  // namespace
+
+using TrimDynamic = GpuTest;
+
+// Every exact capture, the confluent rule (one test per capture: ctest runs them in parallel).
+#define DYN_EXACT_TEST(NAME, METHOD)                                                  \
+  TEST_F(TrimDynamic, NAME) {                                                         \
+    const Sequence q = sequence();                                                    \
+    const Run r = runSequence(ctx(), q, METHOD, DynamicRule::Confluent);              \
+    EXPECT_GT(r.shown, 2000u);                                                        \
+  }
+DYN_EXACT_TEST(ConfluentAbFixed, "ab_fixed")
+DYN_EXACT_TEST(ConfluentAbLinked, "ab_linked")
+DYN_EXACT_TEST(ConfluentAbPrefix, "ab_prefix")
+DYN_EXACT_TEST(ConfluentSbuffer, "sbuffer")
+DYN_EXACT_TEST(ConfluentKplusArray, "kplus_array")
+DYN_EXACT_TEST(ConfluentKplusSb, "kplus_sb")
+DYN_EXACT_TEST(ConfluentKbAbLinked, "kb_ab_linked")
+
+TEST_F(TrimDynamic, EveryRuleEqualsTheCpuReference) {
+  const Sequence q = sequence();
+  for (DynamicRule rule : {DynamicRule::ConstructiveOr, DynamicRule::ConstructiveAnd, DynamicRule::ConstructiveAndNot,
+                           DynamicRule::Homogeneous})
+    runSequence(ctx(), q, "ab_linked", rule);
+}
+
+TEST_F(TrimDynamic, ClippedAndCappedEqualsTheCpuReference) {
+  const Sequence q = sequence();
+  const ClipPlane near{{0.0f, 0.0f, 0.2f}, {0.3f, 0.2f, 1.0f}, true};
+  runSequence(ctx(), q, "ab_prefix", DynamicRule::Confluent, false, &near);
+  const ClipPlane far{{0.0f, 0.0f, -0.1f}, {0.0f, 0.0f, -1.0f}, true};
+  runSequence(ctx(), q, "ab_linked", DynamicRule::ConstructiveOr, false, &far);
+}
+
+TEST_F(TrimDynamic, IndependentOfDrawAndTriangleOrder) {
+  const Sequence q = sequence();
+  const Run a = runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent);
+  const Run b = runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent, true);
+  ASSERT_EQ(a.picks.size(), b.picks.size());
+  for (size_t t = 0; t < a.picks.size(); ++t) EXPECT_TRUE(a.picks[t] == b.picks[t]) << "frame " << t;
+}
+
+TEST_F(TrimDynamic, FirstFrameIsTheStaticBorderRule) {
+  // S_0 alone through the static trim reference (alternating border) shows what the dynamic
+  // rules show on the first frame (object 0's primitive ids are the same in both scenes).
+  const Sequence q = sequence();
+  Scene single = baseScene();
+  single.meshes = {q.mesh};
+  single.rule = TrimRule::Border;
+  passes::SceneGpu one(ctx(), single, kW, kH);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), one);
+  const passes::TrimReference stat =
+      passes::trimReferenceOf(ref, passes::trimSetupFor(single, one, TrimMode::Trim, TrimRule::Border), one.background());
+  for (DynamicRule rule : {DynamicRule::ConstructiveOr, DynamicRule::Confluent, DynamicRule::Homogeneous}) {
+    const Run r = runSequence(ctx(), q, "ab_linked", rule);
+    size_t same = 0;
+    for (size_t p = 0; p < stat.pixels.size(); ++p) same += r.picks[0][p][0] == stat.pixels[p].pick ? 1 : 0;
+    EXPECT_EQ(same, stat.pixels.size()) << dynamicRuleName(rule);
+  }
+}
+
+TEST_F(TrimDynamic, DeformationPassesMatchTheCpuWarp) {
+  const Sequence q = sequence();
+  Scene s = baseScene();
+  s.meshes = {q.mesh};
+  passes::SceneGpu sg(ctx(), s, kW, kH);
+  sg.updateMeshVertices(0, positionNormal(q.frames[0], q.mesh.indices));
+  passes::DeformInput in;
+  in.vertexCount = static_cast<uint32_t>(q.mesh.positions.size());
+  in.indices = q.mesh.indices;
+  for (size_t k = 0; k < q.script.strokes.size(); ++k) {
+    const anim::Stroke& st = q.script.strokes[k];
+    passes::DeformStroke d;
+    for (int i = 0; i < 3; ++i) d.displacement[i] = static_cast<float>(st.displacement[i]);
+    d.radius = static_cast<float>(st.radius);
+    d.firstFrame = st.firstFrame;
+    d.lastFrame = st.lastFrame;
+    d.smooth = st.smooth;
+    d.weight = q.fields[k].weight;
+    d.distance = q.fields[k].distance;
+    in.strokes.push_back(d);
+  }
+  passes::DeformPass deform(ctx(), in);
+  graph::Graph g;
+  const auto sh = sg.importInto(g);
+  const auto dh = deform.importInto(g);
+  deform.build(g, dh, sh.vertices, sg.meshFirstVertex(0));
+  g.compile();
+  gpu::GraphExecutor ex(ctx(), g);
+  sg.bind(ex, sh);
+  deform.bind(ex, dh);
+  ex.record();
+  const std::vector<float> start = q.frames[0];
+  for (int t = 1; t < q.script.frames; ++t) {
+    deform.setFrame(static_cast<uint32_t>(t));
+    ex.run();
+    const auto bytes = sg.vertexBuffer().download();
+    std::vector<float> w(bytes.size() / 4);
+    std::memcpy(w.data(), bytes.data(), w.size() * 4);
+    ASSERT_EQ(w.size(), 6 * q.mesh.positions.size());  // vertex count unchanged
+    const std::vector<float>& want = q.frames[static_cast<size_t>(t)];
+    std::vector<float> got(want.size());
+    float worst = 0.0f;
+    for (size_t v = 0; v < q.mesh.positions.size(); ++v)
+      for (int k = 0; k < 3; ++k) {
+        got[3 * v + k] = w[6 * v + k];
+        worst = std::max(worst, std::abs(w[6 * v + k] - want[3 * v + k]));
+        bool far = true;
+        for (size_t s2 = 0; s2 < q.fields.size(); ++s2)
+          far = far && q.fields[s2].distance[v] >= static_cast<float>(q.script.strokes[s2].radius);
+        if (far) EXPECT_EQ(w[6 * v + k], start[3 * v + k]) << "vertex " << v << " beyond every radius moved";
+      }
+    EXPECT_LT(worst, 2e-5f) << "frame " << t;
+    const std::vector<float> n = anim::weightedNormals(got, q.mesh.indices);
+    float worstN = 0.0f;
+    for (size_t v = 0; v < q.mesh.positions.size(); ++v)
+      for (int k = 0; k < 3; ++k) worstN = std::max(worstN, std::abs(w[6 * v + 3 + k] - n[3 * v + k]));
+    EXPECT_LT(worstN, 1e-4f) << "frame " << t;
+  }
+}
