@@ -94,11 +94,11 @@ passes::MethodParams params() {
 
 // Runs the whole sequence on `method`; per frame the GPU picks mapped to (object 0's
 // triangle in the unshuffled mesh) + flags, after checking them against the CPU reference.
-struct Run {
+struct SeqRun {
   std::vector<std::vector<std::array<uint32_t, 2>>> picks;  // pick as original triangle + 1
   uint64_t shown = 0, violations = 0;
 };
-Run runSequence(gpu::Context& ctx, const Sequence& q, const std::string& method, DynamicRule rule,
+SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& method, DynamicRule rule,
                 bool shuffle = false, const ClipPlane* clip = nullptr) {
   Mesh mesh = q.mesh;
   std::vector<uint32_t> perm(mesh.triangleCount());
@@ -118,7 +118,7 @@ Run runSequence(gpu::Context& ctx, const Sequence& q, const std::string& method,
   passes::DynTrimReference cpu(kW, kH, setup);
   passes::DynTrimRunner runner(ctx, sg, state, method, params());
   std::vector<glm::vec3> refPos = vec3s(q.frames[0]);
-  Run out;
+  SeqRun out;
   for (int t = 0; t < q.script.frames; ++t) {
     SCOPED_TRACE(method + std::string(" ") + dynamicRuleName(rule) + " frame " + std::to_string(t) +
                  (shuffle ? " shuffled" : ""));
@@ -164,7 +164,7 @@ using TrimDynamic = GpuTest;
 #define DYN_EXACT_TEST(NAME, METHOD)                                                  \
   TEST_F(TrimDynamic, NAME) {                                                         \
     const Sequence q = sequence();                                                    \
-    const Run r = runSequence(ctx(), q, METHOD, DynamicRule::Confluent);              \
+    const SeqRun r = runSequence(ctx(), q, METHOD, DynamicRule::Confluent);              \
     EXPECT_GT(r.shown, 2000u);                                                        \
   }
 DYN_EXACT_TEST(ConfluentAbFixed, "ab_fixed")
@@ -192,8 +192,8 @@ TEST_F(TrimDynamic, ClippedAndCappedEqualsTheCpuReference) {
 
 TEST_F(TrimDynamic, IndependentOfDrawAndTriangleOrder) {
   const Sequence q = sequence();
-  const Run a = runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent);
-  const Run b = runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent, true);
+  const SeqRun a = runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent);
+  const SeqRun b = runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent, true);
   ASSERT_EQ(a.picks.size(), b.picks.size());
   for (size_t t = 0; t < a.picks.size(); ++t) EXPECT_TRUE(a.picks[t] == b.picks[t]) << "frame " << t;
 }
@@ -210,7 +210,7 @@ TEST_F(TrimDynamic, FirstFrameIsTheStaticBorderRule) {
   const passes::TrimReference stat =
       passes::trimReferenceOf(ref, passes::trimSetupFor(single, one, TrimMode::Trim, TrimRule::Border), one.background());
   for (DynamicRule rule : {DynamicRule::ConstructiveOr, DynamicRule::Confluent, DynamicRule::Homogeneous}) {
-    const Run r = runSequence(ctx(), q, "ab_linked", rule);
+    const SeqRun r = runSequence(ctx(), q, "ab_linked", rule);
     size_t same = 0;
     for (size_t p = 0; p < stat.pixels.size(); ++p) same += r.picks[0][p][0] == stat.pixels[p].pick ? 1 : 0;
     EXPECT_EQ(same, stat.pixels.size()) << dynamicRuleName(rule);
