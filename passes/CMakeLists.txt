@@ -21,6 +21,7 @@ add_library(strata_passes STATIC
   trim/dyn_resolve.cpp
   trim/dyn_reference.cpp
   trim/dyn_run.cpp
+  trim/dyn_render.cpp
   skinning/skinning_pass.cpp
   deform/deform_pass.cpp
 )

@@ -85,18 +85,19 @@ DeformPass::DeformPass(gpu::Context& ctx, const DeformInput& in)
   setFrame(0);
 }
 
-void DeformPass::setFrame(uint32_t t) {
+void DeformPass::setFrame(uint32_t t, bool cumulative) {
   std::vector<uint32_t> w(4 + 8ull * std::max(strokeCount_, 1u), 0u);
   uint32_t iterations = 0;
   w[1] = strokeCount_;
   for (uint32_t s = 0; s < strokeCount_; ++s) {
     const DeformStroke& st = strokes_[s];
-    const bool active = t >= st.firstFrame && t <= st.lastFrame;
+    const bool active = t >= st.firstFrame && (cumulative || t <= st.lastFrame);
     const float steps = static_cast<float>(st.lastFrame - st.firstFrame + 1);
+    const float share = cumulative ? std::min(1.0f, static_cast<float>(t - st.firstFrame + 1) / steps) : 1.0f / steps;
     uint32_t* o = &w[4 + 8 * s];
     o[0] = active ? 1u : 0u;
     o[1] = bitsOf(st.radius);
-    for (int k = 0; k < 3; ++k) o[2 + k] = bitsOf(st.displacement[k] / steps);
+    for (int k = 0; k < 3; ++k) o[2 + k] = bitsOf(cumulative ? st.displacement[k] * share : st.displacement[k] / steps);
     o[5] = st.smooth;
     if (active) iterations = std::max(iterations, st.smooth);
   }

@@ -49,8 +49,12 @@ class DeformPass {
   /// passes writing vertices [firstVertex, firstVertex + vertexCount) of `target`.
   void build(graph::Graph& g, const Handles& h, graph::BufferHandle target, uint32_t firstVertex);
 
-  /// The strokes of frame t (host write between runs); frame 0 moves nothing.
-  void setFrame(uint32_t t);
+  /// The strokes of frame t (host write between runs); frame 0 moves nothing. In place
+  /// (default) each active stroke adds its per-frame step to the previous frame's result;
+  /// `cumulative` (on top of a pass that rewrites the vertices every frame, e.g. GPU
+  /// skinning) adds each started stroke's whole displacement so far, d * min(1, (t - first
+  /// + 1) / frames), and smooths every frame from its first on.
+  void setFrame(uint32_t t, bool cumulative = false);
   uint32_t vertexCount() const { return vertexCount_; }
   VkDeviceSize bytesHeld() const { return memory_.current(); }
 

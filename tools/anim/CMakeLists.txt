@@ -3,7 +3,7 @@
 # and strata_passes linked, only with STRATA_BUILD_GPU.
 file(GLOB STRATA_ANIM_CMDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_cmd.cpp)
 if(NOT STRATA_BUILD_GPU)
-  list(REMOVE_ITEM STRATA_ANIM_CMDS ${CMAKE_CURRENT_SOURCE_DIR}/play_cmd.cpp)
+  list(REMOVE_ITEM STRATA_ANIM_CMDS ${CMAKE_CURRENT_SOURCE_DIR}/play_cmd.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_cmd.cpp)
 endif()
 if(STRATA_BUILD_GPU)
   set(STRATA_SEGMENT_RENDER segment_render_gpu.cpp)

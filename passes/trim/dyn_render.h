@@ -1,0 +1,52 @@
+// Rendering a deforming self-crossing animation trimmed with a dynamic rule, frame by frame
+// through one graph (passes/trim/dyn_run.h): whatever writes S_t (GPU skinning, the
+// deformation tool, or host uploads) -> frame.class -> capture -> trimdyn resolve -> S_r
+// bookkeeping -> PNG. Used by `strata-anim render` (tools/anim/render_cmd.cpp) and the
+// figures; the command only parses options and wires the vertex sources.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "trim/dyn_run.h"
+
+namespace strata::passes {
+
+struct DynRenderJob {
+  Mesh mesh;   // S_t's mesh as first uploaded (normals included)
+  Scene base;  // camera, background, colour of its first object
+  uint32_t width = 640, height = 480;
+  std::string method = "ab_linked";
+  MethodParams params;
+  DynamicRule rule = DynamicRule::Confluent;
+  std::optional<ClipPlane> clip;
+  uint32_t frames = 1;                 // frames 0 .. frames-1 of the job
+  std::vector<uint32_t> referenceFrames;  // frames that start a sequence (empty: every frame)
+  DynVertexSource source;              // passes writing S_t (may be empty)
+  std::function<void(uint32_t frame, SceneGpu&)> setFrame;  // before each run (host writes)
+  std::string outDir;                  // PNG per frame (empty: none)
+  std::string prefix = "frame";
+  bool rebuildEachFrame = false;       // exact A-buffers: size the pool for every frame
+  /// Also the static rule per frame (CPU trim reference of S_t alone, `staticRule`), for the
+  /// temporal-coherence figure; needs S_t's vertices back from the GPU each frame.
+  bool coherence = false;
+  TrimRule staticRule = TrimRule::Border;
+};
+
+struct DynRenderFrame {
+  uint32_t frame = 0;
+  DynFrameKind kind = DynFrameKind::First;
+  double gpuMs = 0.0;
+  uint64_t shown = 0, flagged = 0, violations = 0, open = 0, lost = 0;
+  // Temporal coherence (with `coherence`, from the second frame): pixels whose shown surface
+  // was a triangle that did not move since the previous frame, and of those, the ones whose
+  // pick changed: with the dynamic rule and with the static rule.
+  uint64_t steadyDynamic = 0, flipsDynamic = 0, steadyStatic = 0, flipsStatic = 0;
+};
+
+/// Runs the job; throws InputError for a method without a dynamic trim variant.
+std::vector<DynRenderFrame> renderDynTrim(gpu::Context& ctx, const DynRenderJob& job);
+
+}  // namespace strata::passes

@@ -1,0 +1,346 @@
+// strata-anim render: a deforming, self-crossing animation rendered trimmed with a dynamic
+// rule (thesis 8.1.1, 8.1.2), frame by frame through one graph: [GPU skinning of a fit of
+// --anim] -> [the deformation tool's passes of --strokes] -> frame.class -> capture ->
+// trimdyn resolve -> reference-frame bookkeeping -> PNG. Option parsing only; the work is
+// passes/trim/dyn_render.h (renderDynTrim) and engine/anim/deform_tool.h.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "anim/deform_tool.h"
+#include "anim/fitting.h"
+#include "anim/skinning.h"
+#include "command.h"
+#include "core/error.h"
+#include "core/output_path.h"
+#include "deform/deform_pass.h"
+#include "fit_setup.h"
+#include "gpu/context.h"
+#include "scene/generators.h"
+#include "scene/obj.h"
+#include "scene/ply.h"
+#include "skinning/skinning_pass.h"
+#include "trim/dyn_render.h"
+
+namespace {
+using namespace strata;
+using namespace strata::anim;
+using namespace strata::tools;
+const char* kCmd = "strata-anim render";
+
+std::vector<float> flat(const std::vector<glm::vec3>& v) {
+  std::vector<float> out;
+  for (const glm::vec3& p : v) out.insert(out.end(), {p.x, p.y, p.z});
+  return out;
+}
+
+// As `play`: the GPU pass's input from a fit (SKINNING.md, "GPU layout").
+passes::SkinningInput skinningInputOf(const SkinFit& fit, const Mesh& rest) {
+  passes::SkinningInput in;
+  in.model = fit.model == SkinModel::Lbs ? passes::SkinningModel::Lbs : passes::SkinningModel::Dqs;
+  in.restPositions = flat(rest.positions);
+  in.restNormals = flat(rest.normals);
+  const GpuInfluences inf = packInfluences(fit.weights);
+  in.bones = inf.bone;
+  in.weights = inf.weight;
+  in.boneCount = static_cast<uint32_t>(fit.boneCount());
+  for (const BonePose& pose : fit.transforms) {
+    const std::vector<float> f = fit.model == SkinModel::Lbs ? packBoneMatrices(pose) : packDualQuats(toDualQuats(pose));
+    in.frames.insert(in.frames.end(), f.begin(), f.end());
+  }
+  in.sequential = fit.method == FitMethod::PoseToPose;
+  return in;
+}
+
+Mesh loadMeshArg(const std::string& spec) {
+  if (spec.rfind("builtin:sphere", 0) == 0) {
+    uint32_t seg = 48;
+    const size_t q = spec.find("?segments=");
+    if (q != std::string::npos) seg = static_cast<uint32_t>(parseInt(kCmd, "--mesh", spec.substr(q + 10), 4));
+    return makeDeformedSphere(seg, seg / 2, [](const glm::vec3& p) { return p; });
+  }
+  const std::string ext = std::filesystem::path(spec).extension().string();
+  Mesh m = ext == ".ply" ? loadPly(spec) : loadObj(spec);
+  validateMesh(m, spec);
+  return m;
+}
+
+std::vector<float> numbers(const std::string& opt, const std::string& v, size_t n) {
+  std::vector<float> f;
+  std::stringstream ss(v);
+  std::string x;
+  while (std::getline(ss, x, ',')) {
+    char* end = nullptr;
+    const float y = std::strtof(x.c_str(), &end);
+    if (x.empty() || *end || !std::isfinite(y)) throw InputError(opt, "expected " + std::to_string(n) + " numbers, got '" + v + "'");
+    f.push_back(y);
+  }
+  if (f.size() != n) throw InputError(opt, "expected " + std::to_string(n) + " comma-separated numbers, got '" + v + "'");
+  return f;
+}
+
+// A camera that frames the bounds of every frame, looking across the wider horizontal axis.
+Camera frameCamera(const std::vector<std::vector<glm::vec3>>& frames, float aspect) {
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& f : frames)
+    for (const glm::vec3& p : f) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+  const glm::vec3 ext = hi - lo, centre = 0.5f * (lo + hi);
+  const glm::vec3 right = ext.x >= ext.z ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, -1);
+  const glm::vec3 back = glm::cross(right, glm::vec3(0, 1, 0));
+  Camera c;
+  c.fovyDegrees = 35.0f;
+  const float r = 0.5f * glm::length(ext);
+  const float tanY = std::tan(glm::radians(c.fovyDegrees) * 0.5f);
+  const float dist = r / std::min(tanY, tanY * aspect) * 1.05f;
+  c.target = centre;
+  c.eye = centre + glm::normalize(back + glm::vec3(0.35f, 0.3f, 0.0f)) * dist;
+  c.nearPlane = std::max(dist - 2.0f * r, dist * 0.01f);
+  c.farPlane = dist + 2.0f * r;
+  return c;
+}
+
+int runRender(const std::vector<std::string>& args) {
+  FitSetup fitSetup;
+  std::string meshSpec, strokesPath, outDir, writeAnim, referenceSpec = "every";
+  passes::DynRenderJob job;
+  job.params.poolPerPixel = 24;
+  job.params.slots = 32;
+  job.params.k = 32;
+  int first = 0, last = -1;
+  bool validation = false, cap = false;
+  std::optional<ClipPlane> clip;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& { return optionValue(kCmd, args, i); };
+    if (parseFitOption(kCmd, args, i, fitSetup)) continue;
+    if (a == "--mesh") meshSpec = value();
+    else if (a == "--strokes") strokesPath = value();
+    else if (a == "--out") outDir = value();
+    else if (a == "--write-anim") writeAnim = value();
+    else if (a == "--capture") job.method = value();
+    else if (a == "--rule") job.rule = dynamicRuleFromName(value(), "--rule");
+    else if (a == "--reference") referenceSpec = value();
+    else if (a == "--coherence") job.coherence = true;
+    else if (a == "--validation") validation = true;
+    else if (a == "--cap") cap = true;
+    else if (a == "--pool") job.params.poolPerPixel = static_cast<uint32_t>(parseInt(kCmd, "--pool", value(), 1));
+    else if (a == "--clip") {
+      const std::vector<float> f = numbers("--clip", value(), 6);
+      clip = ClipPlane{{f[0], f[1], f[2]}, {f[3], f[4], f[5]}, false};
+    } else if (a == "--size") {
+      const std::string v = value();
+      const size_t x = v.find('x');
+      if (x == std::string::npos) throw InputError(kCmd, "--size expects WxH, got '" + v + "'");
+      job.width = static_cast<uint32_t>(parseInt(kCmd, "--size", v.substr(0, x), 1));
+      job.height = static_cast<uint32_t>(parseInt(kCmd, "--size", v.substr(x + 1), 1));
+    } else if (a == "--frames") {
+      const std::string v = value();
+      const size_t c = v.find(':');
+      if (c == std::string::npos) throw InputError(kCmd, "--frames expects A:B, got '" + v + "'");
+      first = parseInt(kCmd, "--frames", v.substr(0, c), 0);
+      last = parseInt(kCmd, "--frames", v.substr(c + 1), 1);
+      if (last <= first) throw InputError(kCmd, "--frames A:B needs A < B, got '" + v + "'");
+    } else {
+      throw InputError(kCmd, "unknown option '" + a + "'");
+    }
+  }
+  if (cap) {
+    if (!clip) throw InputError(kCmd, "--cap needs --clip");
+    clip->cap = true;
+  }
+  job.clip = clip;
+  const bool skinned = !fitSetup.dir.empty();
+  if (skinned == !meshSpec.empty()) throw InputError(kCmd, "give either --anim DIR (skinned) or --mesh FILE|builtin:sphere");
+  if (!skinned && strokesPath.empty()) throw InputError(kCmd, "--mesh needs --strokes FILE (what deforms it)");
+  if (outDir.empty()) throw InputError(kCmd, "--out DIR is required (the PNG frames go there)");
+  if (skinned) checkFitSetup(kCmd, fitSetup);
+  prepareOutputDir(outDir, "output folder (--out)");
+  job.outDir = outDir;
+
+  Stopwatch sw;
+  std::optional<FittedAnimation> fa;
+  Mesh mesh;
+  if (skinned) {
+    fa = loadAndFit(kCmd, fitSetup, sw);
+    mesh = toMesh(fa->fit.rest, fa->anim.faces, fa->anim.name);
+    if (last < 0) last = fa->anim.poseCount();
+    if (last > fa->anim.poseCount())
+      throw InputError(kCmd, "--frames: the animation has " + std::to_string(fa->anim.poseCount()) + " poses");
+    if (fa->fit.method == FitMethod::PoseToPose && first != 0)
+      throw InputError(kCmd, "--frames: a pose-to-pose fit plays from pose 0 (use --method rest for A > 0)");
+  } else {
+    mesh = loadMeshArg(meshSpec);
+  }
+  if (mesh.normals.size() != mesh.positions.size()) computeNormals(mesh);
+
+  // The deformation tool's strokes (the fields from S_t's first frame).
+  std::optional<StrokeScript> script;
+  std::vector<StrokeField> fields;
+  if (!strokesPath.empty()) {
+    Mesh start = mesh;
+    if (skinned) {
+      const Eigen::Matrix3Xd& p = fa->anim.poses[static_cast<size_t>(first)];
+      for (size_t v = 0; v < start.positions.size(); ++v)
+        start.positions[v] = {float(p(0, long(v))), float(p(1, long(v))), float(p(2, long(v)))};
+      computeNormals(start);
+    }
+    script = loadStrokeScript(strokesPath, start);
+    fields = strokeFields(start, *script);
+  }
+  job.frames = skinned ? static_cast<uint32_t>(last - first) : static_cast<uint32_t>(script->frames);
+  if (!skinned && last > 0) job.frames = std::min<uint32_t>(job.frames, static_cast<uint32_t>(last));
+  if (referenceSpec == "first") job.referenceFrames = {0};
+  else if (referenceSpec == "strokes" && script) job.referenceFrames.assign(script->referenceFrames.begin(), script->referenceFrames.end());
+  else if (referenceSpec != "every")
+    throw InputError("--reference", "expected every, first or strokes, got '" + referenceSpec + "'");
+
+  // The frames the camera must see: the CPU evaluation (tool) or the poses (skinned).
+  std::vector<std::vector<glm::vec3>> view;
+  if (script) {
+    const auto frames = evaluateStrokes(mesh, *script, fields);
+    if (!writeAnim.empty()) {
+      writeObjSequence(strokeAnimation(mesh, frames, "strokes"), writeAnim);
+      std::printf("  wrote the tool's animation (CPU evaluation) -> %s.obj + %s/N.obj\n", writeAnim.c_str(), writeAnim.c_str());
+    }
+    for (const auto& f : frames) {
+      std::vector<glm::vec3> v(f.size() / 3);
+      for (size_t i = 0; i < v.size(); ++i) v[i] = {f[3 * i], f[3 * i + 1], f[3 * i + 2]};
+      view.push_back(v);
+    }
+  }
+  if (skinned)
+    for (int t = first; t < last; ++t) {
+      const Eigen::Matrix3Xd& p = fa->anim.poses[static_cast<size_t>(t)];
+      std::vector<glm::vec3> v(static_cast<size_t>(p.cols()));
+      for (size_t i = 0; i < v.size(); ++i) v[i] = {float(p(0, long(i))), float(p(1, long(i))), float(p(2, long(i)))};
+      view.push_back(v);
+    }
+  job.base.source = skinned ? fitSetup.dir : meshSpec;
+  job.base.camera = frameCamera(view, float(job.width) / float(job.height));
+  job.base.objects.push_back({});
+  job.base.objects[0].color = {0.75f, 0.8f, 0.9f, 1.0f};
+  job.mesh = mesh;
+
+  gpu::ContextOptions co;
+  co.validation = validation;
+  gpu::Context ctx(co);
+  std::optional<passes::SkinningPass> skin;
+  std::optional<passes::DeformPass> deform;
+  std::optional<passes::SkinningPass::Handles> skinHandles;
+  std::optional<passes::DeformPass::Handles> deformHandles;
+  if (skinned) skin.emplace(ctx, skinningInputOf(fa->fit, mesh));
+  if (script) {
+    passes::DeformInput in;
+    in.vertexCount = static_cast<uint32_t>(mesh.positions.size());
+    in.indices = mesh.indices;
+    for (size_t k = 0; k < script->strokes.size(); ++k) {
+      const Stroke& st = script->strokes[k];
+      passes::DeformStroke d;
+      for (int c = 0; c < 3; ++c) d.displacement[c] = static_cast<float>(st.displacement[c]);
+      d.radius = static_cast<float>(st.radius);
+      d.firstFrame = static_cast<uint32_t>(st.firstFrame);
+      d.lastFrame = static_cast<uint32_t>(st.lastFrame);
+      d.smooth = static_cast<uint32_t>(st.smooth);
+      d.weight = fields[k].weight;
+      d.distance = fields[k].distance;
+      in.strokes.push_back(d);
+    }
+    deform.emplace(ctx, in);
+  }
+  job.source.build = [&](graph::Graph& g, const passes::SceneGpu::Handles& h) {
+    if (skin) {
+      skinHandles = skin->importInto(g);
+      skin->build(g, *skinHandles, h.vertices, 0);  // S_t is mesh 0 of the dynamic trim scene
+    }
+    if (deform) {
+      deformHandles = deform->importInto(g);
+      deform->build(g, *deformHandles, h.vertices, 0);
+    }
+  };
+  job.source.bind = [&](gpu::GraphExecutor& ex) {
+    if (skin) skin->bind(ex, *skinHandles);
+    if (deform) deform->bind(ex, *deformHandles);
+  };
+  job.setFrame = [&](uint32_t t, passes::SceneGpu&) {
+    if (skin) skin->setFrame(static_cast<uint32_t>(first) + t, fa->fit.fromRest(first + static_cast<int>(t)));
+    if (deform) deform->setFrame(t, skinned);  // on top of skinning: the whole displacement so far
+  };
+  job.rebuildEachFrame = job.method == "ab_prefix" || job.method == "sbuffer" || job.method == "kplus_sb" ||
+                         job.method == "kb_ab_sbuffer";
+  std::printf("  setup           %8.3f s  (%s, %ux%u, %s, rule %s, %u frames%s)\n", sw.lap(),
+              ctx.properties().deviceName, job.width, job.height, job.method.c_str(), dynamicRuleName(job.rule),
+              job.frames, skinned ? ", GPU skinning" : "");
+  const std::vector<passes::DynRenderFrame> frames = passes::renderDynTrim(ctx, job);
+  double ms = 0;
+  uint64_t flagged = 0, violations = 0, lost = 0, sd = 0, fd = 0, ss = 0, fs = 0;
+  for (const auto& f : frames) {
+    ms += f.gpuMs;
+    flagged += f.flagged;
+    violations += f.violations;
+    lost += f.lost;
+    sd += f.steadyDynamic;
+    fd += f.flipsDynamic;
+    ss += f.steadyStatic;
+    fs += f.flipsStatic;
+    std::printf("  frame %4u  %-9s  %8.2f ms  shown %7llu  flagged %5llu  violations %5llu\n", f.frame,
+                f.kind == passes::DynFrameKind::First ? "first" : f.kind == passes::DynFrameKind::Reference ? "reference" : "follow",
+                f.gpuMs, (unsigned long long)f.shown, (unsigned long long)f.flagged, (unsigned long long)f.violations);
+  }
+  std::printf("  render          %8.3f s  %zu frames, %.2f ms GPU per frame (whole graph), lost fragments %llu\n",
+              sw.lap(), frames.size(), frames.empty() ? 0.0 : ms / double(frames.size()), (unsigned long long)lost);
+  if (job.coherence)
+    std::printf("  coherence: pick flips on unmoved shown surfaces: dynamic %llu of %llu (%.3f %%), static %s %llu of %llu (%.3f %%)\n",
+                (unsigned long long)fd, (unsigned long long)sd, sd ? 100.0 * double(fd) / double(sd) : 0.0,
+                trimRuleName(job.staticRule), (unsigned long long)fs, (unsigned long long)ss,
+                ss ? 100.0 * double(fs) / double(ss) : 0.0);
+  if (violations)
+    std::printf("  homogeneous rule: %llu pixel-frames show a deformation that breaks component homogeneity (yellow)\n",
+                (unsigned long long)violations);
+  std::printf("frames -> %s/frame_NNNN.png\n", outDir.c_str());
+  int rc = 0;
+  if (validation) {
+    const uint32_t n = ctx.problemCount();
+    std::printf("validation: %u warnings/errors\n", n);
+    if (n) rc = 1;
+  }
+  if (flagged) {
+    std::printf("error: %llu pixel-frames flagged (capture too small or reference bookkeeping lost); raise --pool\n",
+                (unsigned long long)flagged);
+    rc = 1;
+  }
+  return rc;
+}
+
+const strata::tools::RegisterAnimCommand reg(
+    "render",
+    {"render a deforming self-crossing animation trimmed with a dynamic rule (thesis 8.1.1-8.1.2) to PNG frames: "
+     "--anim DIR [fit options] | --mesh FILE|builtin:sphere --strokes FILE, --out DIR [--rule R] [--capture M] "
+     "[--clip P,N --cap] [--frames A:B] [--reference every|first|strokes] [--coherence] [--validation]",
+     runRender, [] {
+       return std::string(
+                  "usage: strata-anim render (--anim DIR --bones N --method rest|p2p --model lbs|dqs | --mesh FILE|builtin:sphere)\n"
+                  "                          [--strokes FILE] --out DIR [options]\n"
+                  "Renders S_t trimmed with a dynamic rule (one graph per frame: skinning -> deformation tool ->\n"
+                  "frame.class -> capture -> trimdyn resolve -> reference bookkeeping).\n"
+                  "  --out DIR               folder for frame_NNNN.png (required)\n"
+                  "  --strokes FILE          deformation tool script (passes/README.md \"Dynamic trim\")\n"
+                  "  --rule R                constructive-or|constructive-and|constructive-andnot|confluent|homogeneous\n"
+                  "  --capture M             the capture (ab_linked default; any method that keeps lists)\n"
+                  "  --clip PX,PY,PZ,NX,NY,NZ  clipping plane; --cap caps it\n"
+                  "  --frames A:B            poses A..B-1 (skinned) / the first B frames (strokes)\n"
+                  "  --reference every|first|strokes  frames that start a sequence (default every)\n"
+                  "  --coherence             also measure pick flips vs the static border rule\n"
+                  "  --write-anim DIR        write the tool's animation (CPU evaluation) as an OBJ sequence\n"
+                  "  --size WxH, --pool N, --validation\n") +
+              strata::tools::kFitOptionsUsage;
+     }});
+}  // namespace
