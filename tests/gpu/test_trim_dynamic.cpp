@@ -53,12 +53,12 @@ struct Sequence {
   std::vector<anim::StrokeField> fields;
   std::vector<std::vector<float>> frames;  // positions
 };
-Sequence sequence() {
+Sequence sequence(const char* second = R"({"point":[1,0,0],"displacement":[-1.5,0,0],"radius":0.6,"frames":[5,7]})") {
   Sequence q;
   q.mesh = baseSphere();
   q.script = anim::parseStrokeScript(
-      R"({"strokes":[{"vertex":0,"displacement":[0,-2.5,0],"radius":0.9,"frames":[1,4],"smooth":1},
-                     {"point":[1,0,0],"displacement":[-1.5,0,0],"radius":0.6,"frames":[5,7]}]})",
+      std::string(R"({"strokes":[{"vertex":0,"displacement":[0,-2.5,0],"radius":0.9,"frames":[1,4],"smooth":1},)") +
+          second + "]}",
       "<test strokes>", q.mesh);
   q.fields = anim::strokeFields(q.mesh, q.script);
   q.frames = anim::evaluateStrokes(q.mesh, q.script, q.fields);
@@ -97,9 +97,10 @@ passes::MethodParams params() {
 struct SeqRun {
   std::vector<std::vector<std::array<uint32_t, 2>>> picks;  // pick as original triangle + 1
   uint64_t shown = 0, violations = 0;
+  std::vector<uint64_t> violationsPerFrame;
 };
 SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& method, DynamicRule rule,
-                bool shuffle = false, const ClipPlane* clip = nullptr) {
+                bool shuffle = false, const ClipPlane* clip = nullptr, int frames = -1) {
   Mesh mesh = q.mesh;
   std::vector<uint32_t> perm(mesh.triangleCount());
   std::iota(perm.begin(), perm.end(), 0u);
@@ -119,7 +120,7 @@ SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& meth
   passes::DynTrimRunner runner(ctx, sg, state, method, params());
   std::vector<glm::vec3> refPos = vec3s(q.frames[0]);
   SeqRun out;
-  for (int t = 0; t < q.script.frames; ++t) {
+  for (int t = 0; t < (frames < 0 ? q.script.frames : frames); ++t) {
     SCOPED_TRACE(method + std::string(" ") + dynamicRuleName(rule) + " frame " + std::to_string(t) +
                  (shuffle ? " shuffled" : ""));
     sg.updateMeshVertices(0, positionNormal(q.frames[t], mesh.indices));
@@ -137,6 +138,7 @@ SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& meth
     EXPECT_EQ(c.exact, c.pixels);
     out.shown += c.shown;
     out.violations += c.violations;
+    out.violationsPerFrame.push_back(c.violations);
     std::vector<std::array<uint32_t, 2>> mapped(r.picks.size());
     for (size_t p = 0; p < r.picks.size(); ++p) {
       uint32_t pick = r.picks[p][0];
@@ -210,11 +212,26 @@ TEST_F(TrimDynamic, FirstFrameIsTheStaticBorderRule) {
   const passes::TrimReference stat =
       passes::trimReferenceOf(ref, passes::trimSetupFor(single, one, TrimMode::Trim, TrimRule::Border), one.background());
   for (DynamicRule rule : {DynamicRule::ConstructiveOr, DynamicRule::Confluent, DynamicRule::Homogeneous}) {
-    const SeqRun r = runSequence(ctx(), q, "ab_linked", rule);
+    const SeqRun r = runSequence(ctx(), q, "ab_linked", rule, false, nullptr, 1);
     size_t same = 0;
     for (size_t p = 0; p < stat.pixels.size(); ++p) same += r.picks[0][p][0] == stat.pixels[p].pick ? 1 : 0;
     EXPECT_EQ(same, stat.pixels.size()) << dynamicRuleName(rule);
   }
+}
+
+TEST_F(TrimDynamic, HomogeneousRuleReportsMovingTheTrimmedOffCap) {
+  // Frames 1-4 push the top through the bottom: the part below the bottom is trimmed off
+  // (exterior on both sides). Frames 5-7 (reference frame 4) move that part sideways, which
+  // the homogeneous confluent rule forbids: reported on the GPU as on the CPU, and only there.
+  const Sequence q = sequence(R"({"vertex":0,"displacement":[0.6,0,0],"radius":0.5,"frames":[5,7]})");
+  const SeqRun r = runSequence(ctx(), q, "ab_linked", DynamicRule::Homogeneous);
+  ASSERT_EQ(r.violationsPerFrame.size(), 8u);
+  for (int t = 0; t <= 4; ++t) EXPECT_EQ(r.violationsPerFrame[static_cast<size_t>(t)], 0u) << "frame " << t;
+  uint64_t later = 0;
+  for (int t = 5; t <= 7; ++t) later += r.violationsPerFrame[static_cast<size_t>(t)];
+  EXPECT_GT(later, 10u);
+  // The confluent rule renders the same deformation without a report.
+  EXPECT_EQ(runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent).violations, 0u);
 }
 
 TEST_F(TrimDynamic, DeformationPassesMatchTheCpuWarp) {
