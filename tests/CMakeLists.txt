@@ -199,6 +199,28 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --frames 4:2 --out ${CMAKE_BINARY_DIR}/cli/play)
   strata_cli_test(anim_play_no_out 1 "error: strata-anim play: --out DIR is required"
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs)
+  # strata-anim render (issue 12): the dynamic trim of a deforming sphere, validation on; bad
+  # strokes, rules and captures refused by name.
+  set(STROKES ${CMAKE_SOURCE_DIR}/assets/strokes)
+  strata_cli_test(anim_render_sphere 0 "frame +14 +reference .*coherence: .*validation: 0 warnings/errors"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
+    --size 96x72 --coherence --validation --out ${CMAKE_BINARY_DIR}/cli/render_sphere)
+  strata_cli_test(anim_render_bad_rule 1 "error: --rule: unknown dynamic trim rule 'sticky'"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${STROKES}/sphere_push.json --rule sticky --out ${CMAKE_BINARY_DIR}/cli/r)
+  strata_cli_test(anim_render_bad_vertex 1 "error: ${BAD}/strokes_vertex.json: strokes\\[0\\].vertex: 99999 is not a vertex of the mesh"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${BAD}/strokes_vertex.json --out ${CMAKE_BINARY_DIR}/cli/r)
+  strata_cli_test(anim_render_nan 1 "error: ${BAD}/strokes_nan.json: strokes\\[0\\].displacement: not a finite number"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${BAD}/strokes_nan.json --out ${CMAKE_BINARY_DIR}/cli/r)
+  strata_cli_test(anim_render_no_lists 1 "error: zbuffer: no dynamic trim variant"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=16" --strokes ${STROKES}/sphere_push.json --capture zbuffer
+    --size 32x24 --out ${CMAKE_BINARY_DIR}/cli/r)
+  if(EXISTS ${STRATA_TEST_DATA_DIR}/anim/horse-gallop)
+    # A fitted, GPU-skinned real animation made self-crossing by the tool, trimmed frame by frame.
+    strata_cli_test(anim_render_horse 0 "GPU skinning.*frame +3 +reference .*flagged +0 .*validation: 0 warnings/errors"
+      $<TARGET_FILE:strata-anim> render --anim ${STRATA_TEST_DATA_DIR}/anim/horse-gallop --bones 8 --method rest --model lbs
+      --frames 0:4 --strokes ${STROKES}/horse_push.json --size 160x120 --validation --out ${CMAKE_BINARY_DIR}/cli/render_horse)
+    set_tests_properties(cli.anim_render_horse PROPERTIES LABELS "cli;data")
+  endif()
 endif()
 if(STRATA_BUILD_TOOLS)
   # Issue 18, defects 4, 9, 11: one output rule and one input rule for every command.
