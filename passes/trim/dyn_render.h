@@ -44,7 +44,24 @@ struct DynRenderFrame {
   // was a triangle that did not move since the previous frame, and of those, the ones whose
   // pick changed: with the dynamic rule and with the static rule.
   uint64_t steadyDynamic = 0, flipsDynamic = 0, steadyStatic = 0, flipsStatic = 0;
+  uint64_t differ = 0;  // pixels where the dynamic and the static rule show different surfaces
 };
+
+/// Thesis Table 8.3 style: one method's GPU time for trimming S_t with the static border rule
+/// (S_t alone, the capture's trim effect) and with a dynamic rule (S_t and S_r, after S_r's
+/// first frame kept its bit vectors), median of `runs`, same size and camera.
+struct TrimTimingRow {
+  std::string method;
+  uint64_t facets = 0;            // S_t's triangles
+  uint64_t fragments = 0;         // S_t alone
+  uint64_t dynamicFragments = 0;  // S_t + S_r as captured (the reference copies of unmoved triangles included)
+  uint32_t layers = 0;            // most fragments per pixel, S_t alone
+  double staticMs = 0, dynamicMs = 0;
+  uint64_t staticFlagged = 0, dynamicFlagged = 0;
+};
+TrimTimingRow timeStaticVsDynamic(gpu::Context& ctx, const Mesh& reference, const Mesh& current, const Scene& base,
+                                  uint32_t width, uint32_t height, const std::string& method,
+                                  const MethodParams& params, DynamicRule rule, uint32_t runs = 5);
 
 /// Runs the job; throws InputError for a method without a dynamic trim variant.
 std::vector<DynRenderFrame> renderDynTrim(gpu::Context& ctx, const DynRenderJob& job);

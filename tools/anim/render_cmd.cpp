@@ -59,6 +59,13 @@ passes::SkinningInput skinningInputOf(const SkinFit& fit, const Mesh& rest) {
 }
 
 Mesh loadMeshArg(const std::string& spec) {
+  if (spec.rfind("builtin:torus", 0) == 0) {  // the subdivided B-spline torus of builtin:nurbs
+    uint32_t level = 2;
+    const size_t q = spec.find("?level=");
+    if (q != std::string::npos) level = static_cast<uint32_t>(parseInt(kCmd, "--mesh", spec.substr(q + 7), 0));
+    if (level > 6) throw InputError(spec, "level must be in 0..6");
+    return makeBSplineTorus(level);
+  }
   if (spec.rfind("builtin:sphere", 0) == 0) {
     uint32_t seg = 48;
     const size_t q = spec.find("?segments=");
@@ -116,7 +123,7 @@ int runRender(const std::vector<std::string>& args) {
   job.params.slots = 32;
   job.params.k = 32;
   int first = 0, last = -1;
-  bool validation = false, cap = false;
+  bool validation = false, cap = false, table = false;
   std::optional<ClipPlane> clip;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -130,6 +137,7 @@ int runRender(const std::vector<std::string>& args) {
     else if (a == "--rule") job.rule = dynamicRuleFromName(value(), "--rule");
     else if (a == "--reference") referenceSpec = value();
     else if (a == "--coherence") job.coherence = true;
+    else if (a == "--table") table = true;
     else if (a == "--validation") validation = true;
     else if (a == "--cap") cap = true;
     else if (a == "--pool") job.params.poolPerPixel = static_cast<uint32_t>(parseInt(kCmd, "--pool", value(), 1));
@@ -281,7 +289,7 @@ int runRender(const std::vector<std::string>& args) {
               job.frames, skinned ? ", GPU skinning" : "");
   const std::vector<passes::DynRenderFrame> frames = passes::renderDynTrim(ctx, job);
   double ms = 0;
-  uint64_t flagged = 0, violations = 0, lost = 0, sd = 0, fd = 0, ss = 0, fs = 0;
+  uint64_t flagged = 0, violations = 0, lost = 0, sd = 0, fd = 0, ss = 0, fs = 0, differ = 0, pixels = 0;
   for (const auto& f : frames) {
     ms += f.gpuMs;
     flagged += f.flagged;
@@ -291,6 +299,8 @@ int runRender(const std::vector<std::string>& args) {
     fd += f.flipsDynamic;
     ss += f.steadyStatic;
     fs += f.flipsStatic;
+    differ += f.differ;
+    pixels += uint64_t(job.width) * job.height;
     std::printf("  frame %4u  %-9s  %8.2f ms  shown %7llu  flagged %5llu  violations %5llu\n", f.frame,
                 f.kind == passes::DynFrameKind::First ? "first" : f.kind == passes::DynFrameKind::Reference ? "reference" : "follow",
                 f.gpuMs, (unsigned long long)f.shown, (unsigned long long)f.flagged, (unsigned long long)f.violations);
@@ -302,10 +312,36 @@ int runRender(const std::vector<std::string>& args) {
                 (unsigned long long)fd, (unsigned long long)sd, sd ? 100.0 * double(fd) / double(sd) : 0.0,
                 trimRuleName(job.staticRule), (unsigned long long)fs, (unsigned long long)ss,
                 ss ? 100.0 * double(fs) / double(ss) : 0.0);
+  if (job.coherence)
+    std::printf("  dynamic vs static border: %llu of %llu pixel-frames show a different surface (%.3f %%)\n",
+                (unsigned long long)differ, (unsigned long long)pixels, pixels ? 100.0 * double(differ) / double(pixels) : 0.0);
   if (violations)
     std::printf("  homogeneous rule: %llu pixel-frames show a deformation that breaks component homogeneity (yellow)\n",
                 (unsigned long long)violations);
   std::printf("frames -> %s/frame_NNNN.png\n", outDir.c_str());
+  if (table && view.size() >= 2) {
+    // Table 8.3 style: static (border rule, S_t alone) against the dynamic rule, first frame as S_r, last as S_t.
+    auto meshOf = [&](const std::vector<glm::vec3>& p) {
+      Mesh m = mesh;
+      m.positions = p;
+      computeNormals(m);
+      return m;
+    };
+    const Mesh refMesh = meshOf(view.front()), curMesh = meshOf(view.back());
+    std::printf("\n  trim time, static (border) vs dynamic (%s), %ux%u, median of 5 (whole graph, GPU ms):\n",
+                dynamicRuleName(job.rule), job.width, job.height);
+    std::printf("  %-10s %9s %10s %10s %7s %10s %10s %7s %9s\n", "method", "facets", "fragments", "dyn frags", "layers",
+                "static ms", "dynamic ms", "ratio", "flagged");
+    for (const char* m : {"ab_fixed", "ab_linked"}) {
+      passes::MethodParams p = job.params;
+      const passes::TrimTimingRow r = passes::timeStaticVsDynamic(ctx, refMesh, curMesh, job.base, job.width,
+                                                                  job.height, m, p, job.rule);
+      std::printf("  %-10s %9llu %10llu %10llu %7u %10.2f %10.2f %7.2f %4llu/%llu\n", m, (unsigned long long)r.facets,
+                  (unsigned long long)r.fragments, (unsigned long long)r.dynamicFragments, r.layers, r.staticMs,
+                  r.dynamicMs, r.staticMs > 0 ? r.dynamicMs / r.staticMs : 0.0, (unsigned long long)r.staticFlagged,
+                  (unsigned long long)r.dynamicFlagged);
+    }
+  }
   int rc = 0;
   if (validation) {
     const uint32_t n = ctx.problemCount();
@@ -339,6 +375,7 @@ const strata::tools::RegisterAnimCommand reg(
                   "  --frames A:B            poses A..B-1 (skinned) / the first B frames (strokes)\n"
                   "  --reference every|first|strokes  frames that start a sequence (default every)\n"
                   "  --coherence             also measure pick flips vs the static border rule\n"
+                  "  --table                 time static vs dynamic trimming (ab_fixed, ab_linked), first vs last frame\n"
                   "  --write-anim DIR        write the tool's animation (CPU evaluation) as an OBJ sequence\n"
                   "  --size WxH, --pool N, --validation\n") +
               strata::tools::kFitOptionsUsage;
