@@ -118,7 +118,8 @@ StrokeScript parseStrokeScript(const std::string& text, const std::string& sourc
   if (j.contains("frames")) {
     const double f = numberOf(j["frames"], source, "frames");
     if (f != std::floor(f) || f < lastFrame + 1 || f > 100001)
-      throw InputError(source, "frames: must be an integer >= " + std::to_string(lastFrame + 1) + " (the last stroke's end + 1)");
+      throw InputError(
+          source, "frames: must be an integer >= " + std::to_string(lastFrame + 1) + " (the last stroke's end + 1)");
     s.frames = static_cast<int>(f);
   }
   std::set<int> refs{0};
@@ -290,7 +291,8 @@ void requireSameConnectivity(const Mesh& reference, const Mesh& frame, const std
                                  " vertices, the frame " + std::to_string(frame.positions.size()) +
                                  " (dynamic rules need one connectivity)");
   if (reference.indices != frame.indices)
-    throw InputError(source, "the reference frame's triangles differ from the frame's (dynamic rules need one connectivity)");
+    throw InputError(source,
+                     "the reference frame's triangles differ from the frame's (dynamic rules need one connectivity)");
 }
 
 void writeObjSequence(const MeshAnimation& anim, const std::string& dir) {
@@ -307,7 +309,8 @@ void writeObjSequence(const MeshAnimation& anim, const std::string& dir) {
   std::string base = dir;
   while (base.size() > 1 && base.back() == '/') base.pop_back();
   write(anim.rest, base + ".obj");
-  for (size_t i = 0; i < anim.poses.size(); ++i) write(anim.poses[i], (fs::path(dir) / (std::to_string(i + 1) + ".obj")).string());
+  for (size_t i = 0; i < anim.poses.size(); ++i)
+    write(anim.poses[i], (fs::path(dir) / (std::to_string(i + 1) + ".obj")).string());
 }
 
 }  // namespace strata::anim

@@ -80,8 +80,7 @@ std::vector<std::vector<float>> evaluateStrokes(const Mesh& mesh, const StrokeSc
 std::vector<float> weightedNormals(const std::vector<float>& positions, const std::vector<uint32_t>& indices);
 
 /// The frames as a MeshAnimation (rest = frame 0).
-MeshAnimation strokeAnimation(const Mesh& mesh, const std::vector<std::vector<float>>& frames,
-                              const std::string& name);
+MeshAnimation strokeAnimation(const Mesh& mesh, const std::vector<std::vector<float>>& frames, const std::string& name);
 
 /// Refuses a reference frame `frame` whose connectivity differs from the animation's.
 void requireSameConnectivity(const Mesh& reference, const Mesh& frame, const std::string& source);

@@ -31,11 +31,13 @@ DeformPass::DeformPass(gpu::Context& ctx, const DeformInput& in)
     : ctx_(ctx),
       vertexCount_(in.vertexCount),
       strokeCount_(static_cast<uint32_t>(in.strokes.size())),
-      setLayout_(ctx, [] {
-        std::vector<gpu::Binding> b;
-        for (uint32_t i = 0; i < 7; ++i) b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT});
-        return b;
-      }()),
+      setLayout_(ctx,
+                 [] {
+                   std::vector<gpu::Binding> b;
+                   for (uint32_t i = 0; i < 7; ++i)
+                     b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT});
+                   return b;
+                 }()),
       layout_(ctx, {setLayout_.handle()}, sizeof(PushCpu), VK_SHADER_STAGE_COMPUTE_BIT),
       warp_(ctx, "deform_warp.comp", layout_.handle()),
       smooth_(ctx, "deform_smooth.comp", layout_.handle()),
@@ -144,7 +146,7 @@ void DeformPass::build(graph::Graph& g, const Handles& h, graph::BufferHandle ta
           }
         },
         [this, h, target, scratch, &pipe, iteration, firstVertex, readsScratch, writesScratch](const Data&,
-                                                                                                graph::PassContext& pc) {
+                                                                                               graph::PassContext& pc) {
           gpu::VulkanPassContext& vk = gpu::vulkan(pc);
           const VkDescriptorSet set = vk.allocateSet(setLayout_);
           const bool scratchBound = readsScratch || writesScratch;

@@ -44,8 +44,10 @@ std::vector<TrimPixel> DynTrimReference::frame(const ReferenceFrame& ref, const 
       if (object <= 1) {
         const uint32_t tri = f[2] - 1 - setup_.primitiveBase[object];
         if (tri < setup_.triangles) {
-          if (object == 0) e.origin = moved[tri] ? Origin::Current : Origin::Both;
-          else if (moved[tri]) e.origin = Origin::Reference;
+          if (object == 0)
+            e.origin = moved[tri] ? Origin::Current : Origin::Both;
+          else if (moved[tri])
+            e.origin = Origin::Reference;
         }
       }
       if (e.origin != Origin::None) list.push_back(e);
@@ -93,7 +95,8 @@ std::vector<TrimPixel> DynTrimReference::frame(const ReferenceFrame& ref, const 
       size_t j = i;
       while (j < list.size() && list[j].depthBits == list[i].depthBits) ++j;
       const float depth = list[i].depth;
-      if (!planeSeen && ((mode == ClipDepth::Mode::Near && depth > zc) || (mode == ClipDepth::Mode::Far && depth >= zc)))
+      if (!planeSeen &&
+          ((mode == ClipDepth::Mode::Near && depth > zc) || (mode == ClipDepth::Mode::Far && depth >= zc)))
         capAtPlane();
       bool current = false, reference = false, referenceOnly = false;
       int firstCurrent = -1;
@@ -117,7 +120,8 @@ std::vector<TrimPixel> DynTrimReference::frame(const ReferenceFrame& ref, const 
         const bool refBefore = inRef;
         ++refGroups;
         inRef = refClass(refGroups, wr);
-        if (homogeneous && referenceOnly && refBefore == inRef) r.flags |= kTrimFlagViolation;  // trimmed-off part moved
+        if (homogeneous && referenceOnly && refBefore == inRef)
+          r.flags |= kTrimFlagViolation;  // trimmed-off part moved
       }
       inCur = dynamicRuleInside(wc, wr, inRef, setup_.rule);
       if (current) {

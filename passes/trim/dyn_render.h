@@ -22,13 +22,13 @@ struct DynRenderJob {
   MethodParams params;
   DynamicRule rule = DynamicRule::Confluent;
   std::optional<ClipPlane> clip;
-  uint32_t frames = 1;                 // frames 0 .. frames-1 of the job
-  std::vector<uint32_t> referenceFrames;  // frames that start a sequence (empty: every frame)
-  DynVertexSource source;              // passes writing S_t (may be empty)
+  uint32_t frames = 1;                                      // frames 0 .. frames-1 of the job
+  std::vector<uint32_t> referenceFrames;                    // frames that start a sequence (empty: every frame)
+  DynVertexSource source;                                   // passes writing S_t (may be empty)
   std::function<void(uint32_t frame, SceneGpu&)> setFrame;  // before each run (host writes)
-  std::string outDir;                  // PNG per frame (empty: none)
+  std::string outDir;                                       // PNG per frame (empty: none)
   std::string prefix = "frame";
-  bool rebuildEachFrame = false;       // exact A-buffers: size the pool for every frame
+  bool rebuildEachFrame = false;  // exact A-buffers: size the pool for every frame
   /// Also the static rule per frame (CPU trim reference of S_t alone, `staticRule`), for the
   /// temporal-coherence figure; needs S_t's vertices back from the GPU each frame.
   bool coherence = false;

@@ -43,8 +43,7 @@ Scene dynTrimScene(const Mesh& mesh, const Scene& base) {
 
 DynTrimSetup dynTrimSetupFor(const Scene& scene, const SceneGpu& gpu, DynamicRule rule,
                              const std::vector<uint32_t>& drawOrder, const ClipPlane* clip) {
-  if (scene.objects.size() != 2 || scene.meshes.size() < 2 ||
-      scene.meshes[0].indices != scene.meshes[1].indices)
+  if (scene.objects.size() != 2 || scene.meshes.size() < 2 || scene.meshes[0].indices != scene.meshes[1].indices)
     throw InputError(scene.source, "a dynamic trim scene holds S_t and S_r: two objects with one connectivity");
   DynTrimSetup s;
   s.rule = rule;
@@ -98,16 +97,16 @@ DynTrimState::DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh&
     throw Error("DynTrimState: the scene's two copies do not match the mesh");
   using gpu::BufferInfo;
   const uint64_t words = 5ull * pixels_ + setup.triangles;
-  state_ = gpu::Buffer(ctx, BufferInfo{"dyntrim.state", words * 4,
-                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT},
-                       &memory_);
+  state_ = gpu::Buffer(
+      ctx,
+      BufferInfo{"dyntrim.state", words * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT},
+      &memory_);
   std::vector<uint32_t> init(words, 0u);
   for (uint32_t p = 0; p < pixels_; ++p) init[4ull * pixels_ + p] = kDynCountInvalid;
   state_.upload(init.data(), init.size() * 4);
-  params_ = gpu::Buffer(ctx,
-                        BufferInfo{"dyntrim.params", 16 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                   gpu::MemoryKind::HostVisible},
-                        &memory_);
+  params_ = gpu::Buffer(
+      ctx, BufferInfo{"dyntrim.params", 16 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryKind::HostVisible},
+      &memory_);
   triangles_ = gpu::Buffer(
       ctx, BufferInfo{"dyntrim.triangles", mesh.indices.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
   triangles_.upload(mesh.indices.data(), mesh.indices.size() * 4);

@@ -39,7 +39,7 @@ struct DynTrimSetup {
   TrimRule firstRule = TrimRule::Border;  // i(p, S_0): the alternating border rule (8.1.1)
   ClipDepth clip;
   glm::vec4 capColor{0.95f, 0.75f, 0.25f, 1.0f};
-  uint32_t triangles = 0;           // per frame
+  uint32_t triangles = 0;              // per frame
   uint32_t primitiveBase[2] = {0, 0};  // S_t's and S_r's first primitive id - 1 in the frame
 };
 

@@ -81,7 +81,7 @@ std::vector<glm::vec3> vec3s(const std::vector<float>& p) {
 passes::DynFrameKind kindOf(const anim::StrokeScript& s, int t) {
   if (t == 0) return passes::DynFrameKind::First;
   return std::binary_search(s.referenceFrames.begin(), s.referenceFrames.end(), t) ? passes::DynFrameKind::Reference
-                                                                                 : passes::DynFrameKind::Follow;
+                                                                                   : passes::DynFrameKind::Follow;
 }
 
 passes::MethodParams params() {
@@ -100,7 +100,7 @@ struct SeqRun {
   std::vector<uint64_t> violationsPerFrame;
 };
 SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& method, DynamicRule rule,
-                bool shuffle = false, const ClipPlane* clip = nullptr, int frames = -1) {
+                   bool shuffle = false, const ClipPlane* clip = nullptr, int frames = -1) {
   Mesh mesh = q.mesh;
   std::vector<uint32_t> perm(mesh.triangleCount());
   std::iota(perm.begin(), perm.end(), 0u);
@@ -108,7 +108,8 @@ SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& meth
     std::mt19937 rng(99);
     std::shuffle(perm.begin(), perm.end(), rng);
     std::vector<uint32_t> idx;
-    for (uint32_t t : perm) idx.insert(idx.end(), {q.mesh.indices[3 * t], q.mesh.indices[3 * t + 1], q.mesh.indices[3 * t + 2]});
+    for (uint32_t t : perm)
+      idx.insert(idx.end(), {q.mesh.indices[3 * t], q.mesh.indices[3 * t + 1], q.mesh.indices[3 * t + 2]});
     mesh.indices = idx;
   }
   const Scene s = passes::dynTrimScene(mesh, baseScene());
@@ -163,11 +164,11 @@ SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& meth
 using TrimDynamic = GpuTest;
 
 // Every exact capture, the confluent rule (one test per capture: ctest runs them in parallel).
-#define DYN_EXACT_TEST(NAME, METHOD)                                                  \
-  TEST_F(TrimDynamic, NAME) {                                                         \
-    const Sequence q = sequence();                                                    \
-    const SeqRun r = runSequence(ctx(), q, METHOD, DynamicRule::Confluent);              \
-    EXPECT_GT(r.shown, 2000u);                                                        \
+#define DYN_EXACT_TEST(NAME, METHOD)                                        \
+  TEST_F(TrimDynamic, NAME) {                                               \
+    const Sequence q = sequence();                                          \
+    const SeqRun r = runSequence(ctx(), q, METHOD, DynamicRule::Confluent); \
+    EXPECT_GT(r.shown, 2000u);                                              \
   }
 DYN_EXACT_TEST(ConfluentAbFixed, "ab_fixed")
 DYN_EXACT_TEST(ConfluentAbLinked, "ab_linked")
@@ -209,8 +210,8 @@ TEST_F(TrimDynamic, FirstFrameIsTheStaticBorderRule) {
   single.rule = TrimRule::Border;
   passes::SceneGpu one(ctx(), single, kW, kH);
   const passes::ReferenceFrame ref = passes::captureReference(ctx(), one);
-  const passes::TrimReference stat =
-      passes::trimReferenceOf(ref, passes::trimSetupFor(single, one, TrimMode::Trim, TrimRule::Border), one.background());
+  const passes::TrimReference stat = passes::trimReferenceOf(
+      ref, passes::trimSetupFor(single, one, TrimMode::Trim, TrimRule::Border), one.background());
   for (DynamicRule rule : {DynamicRule::ConstructiveOr, DynamicRule::Confluent, DynamicRule::Homogeneous}) {
     const SeqRun r = runSequence(ctx(), q, "ab_linked", rule, false, nullptr, 1);
     size_t same = 0;

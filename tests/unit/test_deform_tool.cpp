@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include "anim/deform_tool.h"
 #include "core/error.h"
@@ -121,7 +121,8 @@ TEST(DeformTool, FalloffIsZeroBeyondTheRadiusAndSmoothingKeepsTheMesh) {
   EXPECT_EQ(a.vertexCount(), static_cast<int>(m.positions.size()));
   EXPECT_EQ(a.poseCount(), 5);
   for (size_t t = 0; t < m.triangleCount(); ++t)
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(a.faces(k, static_cast<Eigen::Index>(t)), static_cast<int>(m.indices[3 * t + k]));
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(a.faces(k, static_cast<Eigen::Index>(t)), static_cast<int>(m.indices[3 * t + k]));
   validateAnimation(a, "pushed");
   // Written as an OBJ sequence and read back by the loader the other modules use.
   const std::string dir = (std::filesystem::temp_directory_path() / "strata_deform_test" / "pushed").string();

@@ -62,7 +62,7 @@ RandomPixel randomPixel(std::mt19937& rng, uint32_t triangles) {
     const float d = depth(rng);
     if (rng() % 3 == 0) {
       p.moved[t] = true;
-      fs.push_back({d, 1, t, front});                             // where it was (S_r)
+      fs.push_back({d, 1, t, front});                                       // where it was (S_r)
       fs.push_back({std::min(d + depth(rng) * 0.3f, 0.99f), 0, t, front});  // where it is (S_t)
     } else {
       fs.push_back({d, 0, t, front});  // unmoved: S_t's copy
@@ -105,8 +105,7 @@ TEST(DynRules, Definitions) {
     dynamicRuleFromName("sticky", "--rule");
     FAIL() << "unknown rule accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--rule: unknown dynamic trim rule 'sticky'"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("--rule: unknown dynamic trim rule 'sticky'"), std::string::npos) << e.what();
   }
 }
 
@@ -153,9 +152,12 @@ TEST(DynRules, ConfluenceOnRandomLists) {
     const auto px = ref.frame(f, p.moved, DynFrameKind::Follow, &tr);
     ASSERT_EQ(px[0].flags & kTrimFlagOverflow, 0u);
     for (size_t g = 0; g < tr[0].inCur.size(); ++g) {
-      if (tr[0].wc[g] > tr[0].wr[g]) EXPECT_TRUE(tr[0].inCur[g]);
-      else if (tr[0].wc[g] < tr[0].wr[g]) EXPECT_FALSE(tr[0].inCur[g]);
-      else EXPECT_EQ(tr[0].inCur[g], tr[0].inRef[g]);
+      if (tr[0].wc[g] > tr[0].wr[g])
+        EXPECT_TRUE(tr[0].inCur[g]);
+      else if (tr[0].wc[g] < tr[0].wr[g])
+        EXPECT_FALSE(tr[0].inCur[g]);
+      else
+        EXPECT_EQ(tr[0].inCur[g], tr[0].inRef[g]);
     }
   }
 }
@@ -190,8 +192,8 @@ TEST(DynRules, HomogeneousReportsMovingATrimmedOffPart) {
   // (0.4 / 0.5, both sides interior). Moving that sheet (triangle 2) is what the homogeneous
   // rule forbids: reported, not rendered as if nothing happened.
   const uint32_t T = 4;
-  std::vector<Frag> fs = {{0.2f, 0, 0, true},  {0.2f, 1, 0, true},  {0.8f, 0, 1, false}, {0.8f, 1, 1, false},
-                          {0.4f, 1, 2, false}, {0.45f, 0, 2, false}, {0.5f, 0, 3, true}, {0.5f, 1, 3, true}};
+  std::vector<Frag> fs = {{0.2f, 0, 0, true},  {0.2f, 1, 0, true},   {0.8f, 0, 1, false}, {0.8f, 1, 1, false},
+                          {0.4f, 1, 2, false}, {0.45f, 0, 2, false}, {0.5f, 0, 3, true},  {0.5f, 1, 3, true}};
   std::vector<bool> moved = {false, false, true, false};
   for (DynamicRule rule : {DynamicRule::Confluent, DynamicRule::Homogeneous}) {
     DynTrimReference ref(1, 1, setupOf(rule, T));
@@ -233,7 +235,7 @@ TEST(DynRules, BookkeepingMismatchAndTooManyLayersAreFlagged) {
   const auto first = d.frame(frameOf(deep, 130), std::vector<bool>(130, false), DynFrameKind::First);
   EXPECT_EQ(first[0].flags & kTrimFlagOverflow, 0u);
   EXPECT_FALSE(d.keptValid(0));
-  EXPECT_NE(d.frame(frameOf(deep, 130), std::vector<bool>(130, false), DynFrameKind::Follow)[0].flags &
-                kTrimFlagOverflow,
-            0u);
+  EXPECT_NE(
+      d.frame(frameOf(deep, 130), std::vector<bool>(130, false), DynFrameKind::Follow)[0].flags & kTrimFlagOverflow,
+      0u);
 }

@@ -51,7 +51,8 @@ passes::SkinningInput skinningInputOf(const SkinFit& fit, const Mesh& rest) {
   in.weights = inf.weight;
   in.boneCount = static_cast<uint32_t>(fit.boneCount());
   for (const BonePose& pose : fit.transforms) {
-    const std::vector<float> f = fit.model == SkinModel::Lbs ? packBoneMatrices(pose) : packDualQuats(toDualQuats(pose));
+    const std::vector<float> f =
+        fit.model == SkinModel::Lbs ? packBoneMatrices(pose) : packDualQuats(toDualQuats(pose));
     in.frames.insert(in.frames.end(), f.begin(), f.end());
   }
   in.sequential = fit.method == FitMethod::PoseToPose;
@@ -85,10 +86,12 @@ std::vector<float> numbers(const std::string& opt, const std::string& v, size_t 
   while (std::getline(ss, x, ',')) {
     char* end = nullptr;
     const float y = std::strtof(x.c_str(), &end);
-    if (x.empty() || *end || !std::isfinite(y)) throw InputError(opt, "expected " + std::to_string(n) + " numbers, got '" + v + "'");
+    if (x.empty() || *end || !std::isfinite(y))
+      throw InputError(opt, "expected " + std::to_string(n) + " numbers, got '" + v + "'");
     f.push_back(y);
   }
-  if (f.size() != n) throw InputError(opt, "expected " + std::to_string(n) + " comma-separated numbers, got '" + v + "'");
+  if (f.size() != n)
+    throw InputError(opt, "expected " + std::to_string(n) + " comma-separated numbers, got '" + v + "'");
   return f;
 }
 
@@ -129,18 +132,30 @@ int runRender(const std::vector<std::string>& args) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& { return optionValue(kCmd, args, i); };
     if (parseFitOption(kCmd, args, i, fitSetup)) continue;
-    if (a == "--mesh") meshSpec = value();
-    else if (a == "--strokes") strokesPath = value();
-    else if (a == "--out") outDir = value();
-    else if (a == "--write-anim") writeAnim = value();
-    else if (a == "--capture") job.method = value();
-    else if (a == "--rule") job.rule = dynamicRuleFromName(value(), "--rule");
-    else if (a == "--reference") referenceSpec = value();
-    else if (a == "--coherence") job.coherence = true;
-    else if (a == "--table") table = true;
-    else if (a == "--validation") validation = true;
-    else if (a == "--cap") cap = true;
-    else if (a == "--pool") job.params.poolPerPixel = static_cast<uint32_t>(parseInt(kCmd, "--pool", value(), 1));
+    if (a == "--mesh")
+      meshSpec = value();
+    else if (a == "--strokes")
+      strokesPath = value();
+    else if (a == "--out")
+      outDir = value();
+    else if (a == "--write-anim")
+      writeAnim = value();
+    else if (a == "--capture")
+      job.method = value();
+    else if (a == "--rule")
+      job.rule = dynamicRuleFromName(value(), "--rule");
+    else if (a == "--reference")
+      referenceSpec = value();
+    else if (a == "--coherence")
+      job.coherence = true;
+    else if (a == "--table")
+      table = true;
+    else if (a == "--validation")
+      validation = true;
+    else if (a == "--cap")
+      cap = true;
+    else if (a == "--pool")
+      job.params.poolPerPixel = static_cast<uint32_t>(parseInt(kCmd, "--pool", value(), 1));
     else if (a == "--clip") {
       const std::vector<float> f = numbers("--clip", value(), 6);
       clip = ClipPlane{{f[0], f[1], f[2]}, {f[3], f[4], f[5]}, false};
@@ -167,7 +182,8 @@ int runRender(const std::vector<std::string>& args) {
   }
   job.clip = clip;
   const bool skinned = !fitSetup.dir.empty();
-  if (skinned == !meshSpec.empty()) throw InputError(kCmd, "give either --anim DIR (skinned) or --mesh FILE|builtin:sphere");
+  if (skinned == !meshSpec.empty())
+    throw InputError(kCmd, "give either --anim DIR (skinned) or --mesh FILE|builtin:sphere");
   if (!skinned && strokesPath.empty()) throw InputError(kCmd, "--mesh needs --strokes FILE (what deforms it)");
   if (outDir.empty()) throw InputError(kCmd, "--out DIR is required (the PNG frames go there)");
   if (skinned) checkFitSetup(kCmd, fitSetup);
@@ -206,8 +222,10 @@ int runRender(const std::vector<std::string>& args) {
   }
   job.frames = skinned ? static_cast<uint32_t>(last - first) : static_cast<uint32_t>(script->frames);
   if (!skinned && last > 0) job.frames = std::min<uint32_t>(job.frames, static_cast<uint32_t>(last));
-  if (referenceSpec == "first") job.referenceFrames = {0};
-  else if (referenceSpec == "strokes" && script) job.referenceFrames.assign(script->referenceFrames.begin(), script->referenceFrames.end());
+  if (referenceSpec == "first")
+    job.referenceFrames = {0};
+  else if (referenceSpec == "strokes" && script)
+    job.referenceFrames.assign(script->referenceFrames.begin(), script->referenceFrames.end());
   else if (referenceSpec != "every")
     throw InputError("--reference", "expected every, first or strokes, got '" + referenceSpec + "'");
 
@@ -217,7 +235,8 @@ int runRender(const std::vector<std::string>& args) {
     const auto frames = evaluateStrokes(mesh, *script, fields);
     if (!writeAnim.empty()) {
       writeObjSequence(strokeAnimation(mesh, frames, "strokes"), writeAnim);
-      std::printf("  wrote the tool's animation (CPU evaluation) -> %s.obj + %s/N.obj\n", writeAnim.c_str(), writeAnim.c_str());
+      std::printf("  wrote the tool's animation (CPU evaluation) -> %s.obj + %s/N.obj\n", writeAnim.c_str(),
+                  writeAnim.c_str());
     }
     for (const auto& f : frames) {
       std::vector<glm::vec3> v(f.size() / 3);
@@ -282,8 +301,8 @@ int runRender(const std::vector<std::string>& args) {
     if (skin) skin->setFrame(static_cast<uint32_t>(first) + t, fa->fit.fromRest(first + static_cast<int>(t)));
     if (deform) deform->setFrame(t, skinned);  // on top of skinning: the whole displacement so far
   };
-  job.rebuildEachFrame = job.method == "ab_prefix" || job.method == "sbuffer" || job.method == "kplus_sb" ||
-                         job.method == "kb_ab_sbuffer";
+  job.rebuildEachFrame =
+      job.method == "ab_prefix" || job.method == "sbuffer" || job.method == "kplus_sb" || job.method == "kb_ab_sbuffer";
   std::printf("  setup           %8.3f s  (%s, %ux%u, %s, rule %s, %u frames%s)\n", sw.lap(),
               ctx.properties().deviceName, job.width, job.height, job.method.c_str(), dynamicRuleName(job.rule),
               job.frames, skinned ? ", GPU skinning" : "");
@@ -302,19 +321,24 @@ int runRender(const std::vector<std::string>& args) {
     differ += f.differ;
     pixels += uint64_t(job.width) * job.height;
     std::printf("  frame %4u  %-9s  %8.2f ms  shown %7llu  flagged %5llu  violations %5llu\n", f.frame,
-                f.kind == passes::DynFrameKind::First ? "first" : f.kind == passes::DynFrameKind::Reference ? "reference" : "follow",
+                f.kind == passes::DynFrameKind::First       ? "first"
+                : f.kind == passes::DynFrameKind::Reference ? "reference"
+                                                            : "follow",
                 f.gpuMs, (unsigned long long)f.shown, (unsigned long long)f.flagged, (unsigned long long)f.violations);
   }
   std::printf("  render          %8.3f s  %zu frames, %.2f ms GPU per frame (whole graph), lost fragments %llu\n",
               sw.lap(), frames.size(), frames.empty() ? 0.0 : ms / double(frames.size()), (unsigned long long)lost);
   if (job.coherence)
-    std::printf("  coherence: pick flips on unmoved shown surfaces: dynamic %llu of %llu (%.3f %%), static %s %llu of %llu (%.3f %%)\n",
-                (unsigned long long)fd, (unsigned long long)sd, sd ? 100.0 * double(fd) / double(sd) : 0.0,
-                trimRuleName(job.staticRule), (unsigned long long)fs, (unsigned long long)ss,
-                ss ? 100.0 * double(fs) / double(ss) : 0.0);
+    std::printf(
+        "  coherence: pick flips on unmoved shown surfaces: dynamic %llu of %llu (%.3f %%), static %s %llu of %llu "
+        "(%.3f %%)\n",
+        (unsigned long long)fd, (unsigned long long)sd, sd ? 100.0 * double(fd) / double(sd) : 0.0,
+        trimRuleName(job.staticRule), (unsigned long long)fs, (unsigned long long)ss,
+        ss ? 100.0 * double(fs) / double(ss) : 0.0);
   if (job.coherence)
     std::printf("  dynamic vs static border: %llu of %llu pixel-frames show a different surface (%.3f %%)\n",
-                (unsigned long long)differ, (unsigned long long)pixels, pixels ? 100.0 * double(differ) / double(pixels) : 0.0);
+                (unsigned long long)differ, (unsigned long long)pixels,
+                pixels ? 100.0 * double(differ) / double(pixels) : 0.0);
   if (violations)
     std::printf("  homogeneous rule: %llu pixel-frames show a deformation that breaks component homogeneity (yellow)\n",
                 (unsigned long long)violations);
@@ -334,8 +358,8 @@ int runRender(const std::vector<std::string>& args) {
                 "static ms", "dynamic ms", "ratio", "flagged");
     for (const char* m : {"ab_fixed", "ab_linked"}) {
       passes::MethodParams p = job.params;
-      const passes::TrimTimingRow r = passes::timeStaticVsDynamic(ctx, refMesh, curMesh, job.base, job.width,
-                                                                  job.height, m, p, job.rule);
+      const passes::TrimTimingRow r =
+          passes::timeStaticVsDynamic(ctx, refMesh, curMesh, job.base, job.width, job.height, m, p, job.rule);
       std::printf("  %-10s %9llu %10llu %10llu %7u %10.2f %10.2f %7.2f %4llu/%llu\n", m, (unsigned long long)r.facets,
                   (unsigned long long)r.fragments, (unsigned long long)r.dynamicFragments, r.layers, r.staticMs,
                   r.dynamicMs, r.staticMs > 0 ? r.dynamicMs / r.staticMs : 0.0, (unsigned long long)r.staticFlagged,
@@ -363,19 +387,22 @@ const strata::tools::RegisterAnimCommand reg(
      "[--clip P,N --cap] [--frames A:B] [--reference every|first|strokes] [--coherence] [--validation]",
      runRender, [] {
        return std::string(
-                  "usage: strata-anim render (--anim DIR --bones N --method rest|p2p --model lbs|dqs | --mesh FILE|builtin:sphere)\n"
+                  "usage: strata-anim render (--anim DIR --bones N --method rest|p2p --model lbs|dqs | --mesh "
+                  "FILE|builtin:sphere)\n"
                   "                          [--strokes FILE] --out DIR [options]\n"
                   "Renders S_t trimmed with a dynamic rule (one graph per frame: skinning -> deformation tool ->\n"
                   "frame.class -> capture -> trimdyn resolve -> reference bookkeeping).\n"
                   "  --out DIR               folder for frame_NNNN.png (required)\n"
                   "  --strokes FILE          deformation tool script (passes/README.md \"Dynamic trim\")\n"
-                  "  --rule R                constructive-or|constructive-and|constructive-andnot|confluent|homogeneous\n"
+                  "  --rule R                "
+                  "constructive-or|constructive-and|constructive-andnot|confluent|homogeneous\n"
                   "  --capture M             the capture (ab_linked default; any method that keeps lists)\n"
                   "  --clip PX,PY,PZ,NX,NY,NZ  clipping plane; --cap caps it\n"
                   "  --frames A:B            poses A..B-1 (skinned) / the first B frames (strokes)\n"
                   "  --reference every|first|strokes  frames that start a sequence (default every)\n"
                   "  --coherence             also measure pick flips vs the static border rule\n"
-                  "  --table                 time static vs dynamic trimming (ab_fixed, ab_linked), first vs last frame\n"
+                  "  --table                 time static vs dynamic trimming (ab_fixed, ab_linked), first vs last "
+                  "frame\n"
                   "  --write-anim DIR        write the tool's animation (CPU evaluation) as an OBJ sequence\n"
                   "  --size WxH, --pool N, --validation\n") +
               strata::tools::kFitOptionsUsage;
