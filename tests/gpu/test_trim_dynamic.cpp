@@ -235,6 +235,80 @@ TEST_F(TrimDynamic, HomogeneousRuleReportsMovingTheTrimmedOffCap) {
   EXPECT_EQ(runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent).violations, 0u);
 }
 
+TEST_F(TrimDynamic, OneGraphDeformationToolToTrimEqualsTheCpuReference) {
+  // The whole frame in one graph: deformation passes -> frame.class -> capture -> trimdyn
+  // resolve -> S_r update, run frame after frame. The CPU reference sees the same frames
+  // through a mirror scene holding the vertices the GPU produced (read back after each run).
+  const Sequence q = sequence();
+  const Scene s = passes::dynTrimScene(q.mesh, baseScene());
+  passes::SceneGpu sg(ctx(), s, kW, kH), mirror(ctx(), s, kW, kH);
+  const passes::DynTrimSetup setup = passes::dynTrimSetupFor(s, sg, DynamicRule::Confluent);
+  passes::DynTrimState state(ctx(), sg, q.mesh, setup);
+  passes::DynTrimReference cpu(kW, kH, setup);
+  passes::DeformInput in;
+  in.vertexCount = static_cast<uint32_t>(q.mesh.positions.size());
+  in.indices = q.mesh.indices;
+  for (size_t k = 0; k < q.script.strokes.size(); ++k) {
+    const anim::Stroke& st = q.script.strokes[k];
+    passes::DeformStroke d;
+    for (int i = 0; i < 3; ++i) d.displacement[i] = static_cast<float>(st.displacement[i]);
+    d.radius = static_cast<float>(st.radius);
+    d.firstFrame = st.firstFrame;
+    d.lastFrame = st.lastFrame;
+    d.smooth = st.smooth;
+    d.weight = q.fields[k].weight;
+    d.distance = q.fields[k].distance;
+    in.strokes.push_back(d);
+  }
+  passes::DeformPass deform(ctx(), in);
+  passes::DeformPass::Handles dh;
+  passes::DynVertexSource src;
+  src.build = [&](graph::Graph& g, const passes::SceneGpu::Handles& h) {
+    dh = deform.importInto(g);
+    deform.build(g, dh, h.vertices, sg.meshFirstVertex(0));
+  };
+  src.bind = [&](gpu::GraphExecutor& ex) { deform.bind(ex, dh); };
+  passes::DynTrimRunner runner(ctx(), sg, state, "ab_linked", params(), src);
+  auto download = [&](uint32_t mesh) {
+    const auto bytes = sg.vertexBuffer().download();
+    std::vector<float> w(bytes.size() / 4), out;
+    std::memcpy(w.data(), bytes.data(), w.size() * 4);
+    for (uint32_t v = 0; v < sg.meshVertexCount(mesh); ++v)
+      for (int k = 0; k < 6; ++k) out.push_back(w[6 * (sg.meshFirstVertex(mesh) + v) + k]);
+    return out;
+  };
+  std::vector<float> refBefore = download(1);
+  uint64_t shown = 0;
+  for (int t = 0; t < q.script.frames; ++t) {
+    SCOPED_TRACE("frame " + std::to_string(t));
+    const passes::DynFrameKind kind = kindOf(q.script, t);
+    deform.setFrame(static_cast<uint32_t>(t));
+    state.setFrame(kind);
+    const passes::DynFrameResult r = runner.run();
+    const std::vector<float> cur = download(0);
+    mirror.updateMeshVertices(0, cur);
+    mirror.updateMeshVertices(1, refBefore);
+    auto pos = [](const std::vector<float>& pn) {
+      std::vector<glm::vec3> p(pn.size() / 6);
+      for (size_t v = 0; v < p.size(); ++v) p[v] = {pn[6 * v], pn[6 * v + 1], pn[6 * v + 2]};
+      return p;
+    };
+    const auto want = cpu.frame(passes::captureReference(ctx(), mirror),
+                                passes::movedTriangles(pos(cur), pos(refBefore), q.mesh.indices), kind);
+    const passes::DynCompare c = passes::compareDynTrim(r.picks, want);
+    EXPECT_EQ(c.wrong, 0u);
+    EXPECT_EQ(c.flagged, 0u);
+    shown += c.shown;
+    // The GPU's S_r after the frame: the previous one, or this frame's S_t on a reference frame.
+    const std::vector<float> refAfter = download(1);
+    for (size_t v = 0; v < refAfter.size() / 6; ++v)
+      for (int k = 0; k < 3; ++k)
+        ASSERT_EQ(refAfter[6 * v + k], kind == passes::DynFrameKind::Follow ? refBefore[6 * v + k] : cur[6 * v + k]);
+    refBefore = refAfter;
+  }
+  EXPECT_GT(shown, 2000u);
+}
+
 TEST_F(TrimDynamic, DeformationPassesMatchTheCpuWarp) {
   const Sequence q = sequence();
   Scene s = baseScene();
