@@ -16,8 +16,9 @@
 namespace strata::passes {
 
 /// One pixel's walk, for the property tests: per gap of the merged list (gap 0: in front of
-/// every fragment) w(p, S_t), w(p, S_r), i(p, S_r), i(p, S_t), and whether the fragment
-/// group in front of it held a current (S_t) fragment.
+/// every fragment) w(p, S_t), w(p, S_r), i(p, S_r) of the first surface, i(p, S_t) (with CSG:
+/// the combined class), and whether the fragment group in front of it held a current (S_t)
+/// fragment.
 struct DynTrace {
   std::vector<int> wc, wr;
   std::vector<bool> inRef, inCur, behindCurrent;
@@ -32,13 +33,13 @@ class DynTrimReference {
   std::vector<TrimPixel> frame(const ReferenceFrame& ref, const std::vector<bool>& moved, DynFrameKind kind,
                                std::vector<DynTrace>* traces = nullptr);
 
-  /// The kept classes of pixel p's reference gaps (empty when not trusted).
-  const std::vector<bool>& kept(uint32_t p) const { return kept_[p]; }
-  bool keptValid(uint32_t p) const { return valid_[p]; }
+  /// The kept classes of pixel p's reference gaps of surface s (empty when not trusted).
+  const std::vector<bool>& kept(uint32_t p, uint32_t s = 0) const { return kept_[s][p]; }
+  bool keptValid(uint32_t p, uint32_t s = 0) const { return valid_[s][p]; }
   /// Seeds pixel p's reference classes (tests: a reference classification chosen freely).
-  void setKept(uint32_t p, std::vector<bool> classes) {
-    kept_[p] = std::move(classes);
-    valid_[p] = true;
+  void setKept(uint32_t p, std::vector<bool> classes, uint32_t s = 0) {
+    kept_[s][p] = std::move(classes);
+    valid_[s][p] = true;
   }
 
   uint64_t violations = 0;  // pixels flagged kTrimFlagViolation in the last frame
@@ -46,8 +47,8 @@ class DynTrimReference {
  private:
   uint32_t width_, height_;
   DynTrimSetup setup_;
-  std::vector<std::vector<bool>> kept_;
-  std::vector<bool> valid_;
+  std::vector<std::vector<std::vector<bool>>> kept_;  // per surface, per pixel
+  std::vector<std::vector<bool>> valid_;
 };
 
 }  // namespace strata::passes

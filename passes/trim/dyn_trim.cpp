@@ -10,9 +10,20 @@ namespace strata::passes {
 
 namespace {
 struct PushCpu {  // Push of shaders/trimdyn/*.comp
-  uint32_t curFirst, refFirst, count, pixels;
+  uint32_t curFirst, refFirst, count, classOffset, indexOffset;
 };
 constexpr uint32_t kGroup = 64;
+// Between the per-surface dispatches of one pass (they write disjoint words of one buffer).
+void computeBarrier(VkCommandBuffer cmd) {
+  VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  mb.srcStageMask = mb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  mb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  di.memoryBarrierCount = 1;
+  di.pMemoryBarriers = &mb;
+  vkCmdPipelineBarrier2(cmd, &di);
+}
 uint32_t bitsOf(float x) {
   uint32_t u;
   std::memcpy(&u, &x, 4);
@@ -41,19 +52,72 @@ Scene dynTrimScene(const Mesh& mesh, const Scene& base) {
   return s;
 }
 
+const char* dynCsgName(DynCsg op) {
+  switch (op) {
+    case DynCsg::None:
+      return "none";
+    case DynCsg::Union:
+      return "union";
+    case DynCsg::Intersection:
+      return "intersection";
+    case DynCsg::Difference:
+      return "difference";
+  }
+  return "?";
+}
+
+DynCsg dynCsgFromName(const std::string& name, const std::string& source) {
+  if (name == "union") return DynCsg::Union;
+  if (name == "intersection") return DynCsg::Intersection;
+  if (name == "difference") return DynCsg::Difference;
+  throw InputError(source, "unknown CSG operation '" + name + "' (union, intersection, difference)");
+}
+
+Scene dynTrimCsgScene(const Mesh& a, const Mesh& b, const Scene& base, const glm::mat4& transformB,
+                      const glm::vec4& colorB) {
+  Scene s = dynTrimScene(a, base);
+  s.meshes.push_back(b);
+  s.meshes.push_back(b);
+  s.meshes[2].name = b.name + ".current";
+  s.meshes[3].name = b.name + ".reference";
+  for (uint32_t k = 0; k < 2; ++k) {
+    SceneObject o;
+    o.name = k == 0 ? "b.current" : "b.reference";
+    o.mesh = 2 + k;
+    o.transform = transformB;
+    o.color = colorB;
+    s.objects.push_back(o);
+  }
+  return s;
+}
+
 DynTrimSetup dynTrimSetupFor(const Scene& scene, const SceneGpu& gpu, DynamicRule rule,
-                             const std::vector<uint32_t>& drawOrder, const ClipPlane* clip) {
-  if (scene.objects.size() != 2 || scene.meshes.size() < 2 || scene.meshes[0].indices != scene.meshes[1].indices)
-    throw InputError(scene.source, "a dynamic trim scene holds S_t and S_r: two objects with one connectivity");
+                             const std::vector<uint32_t>& drawOrder, const ClipPlane* clip, DynCsg csg) {
+  const size_t objects = csg == DynCsg::None ? 2 : 4;
+  if (scene.objects.size() != objects || scene.meshes.size() < objects)
+    throw InputError(scene.source, csg == DynCsg::None
+                                       ? "a dynamic trim scene holds S_t and S_r: two objects with one connectivity"
+                                       : "a dynamic CSG scene holds S_t and S_r of two surfaces: four objects");
+  for (size_t m = 0; m < objects; m += 2)
+    if (scene.meshes[m].indices != scene.meshes[m + 1].indices ||
+        scene.meshes[m].positions.size() != scene.meshes[m + 1].positions.size())
+      throw InputError(scene.source, "the reference frame's connectivity differs from the frame's (surface " +
+                                         std::to_string(m / 2) + "): dynamic rules need one connectivity");
   DynTrimSetup s;
   s.rule = rule;
   s.firstRule = TrimRule::Border;
   s.triangles = static_cast<uint32_t>(scene.meshes[0].triangleCount());
+  s.surfaces = csg == DynCsg::None ? 1 : 2;
+  s.csg = csg;
+  if (csg != DynCsg::None) s.triangles2 = static_cast<uint32_t>(scene.meshes[2].triangleCount());
   const auto& draws = gpu.draws();
-  if (draws.size() != 2) throw Error("dynTrimSetupFor: expected two draws");
-  for (uint32_t d = 0; d < 2; ++d) {
+  if (draws.size() != objects) throw Error("dynTrimSetupFor: expected one draw per object");
+  for (uint32_t d = 0; d < objects; ++d) {
     const uint32_t object = drawOrder.empty() ? d : drawOrder.at(d);
-    s.primitiveBase[object] = draws[d].primitiveBase;
+    if (object < 2)
+      s.primitiveBase[object] = draws[d].primitiveBase;
+    else
+      s.primitiveBase2[object - 2] = draws[d].primitiveBase;
   }
   if (clip && clip->normal != glm::vec3(0.0f))
     s.clip = clipDepthOf(*clip, gpu.viewProj(), gpu.width(), gpu.height(), scene.source);
@@ -61,7 +125,7 @@ DynTrimSetup dynTrimSetupFor(const Scene& scene, const SceneGpu& gpu, DynamicRul
 }
 
 std::vector<uint32_t> packDynTrimParams(const DynTrimSetup& s, DynFrameKind kind, uint32_t pixels) {
-  std::vector<uint32_t> w(16, 0u);
+  std::vector<uint32_t> w(24, 0u);
   w[0] = static_cast<uint32_t>(s.rule);
   w[1] = static_cast<uint32_t>(s.firstRule);
   w[2] = static_cast<uint32_t>(kind);
@@ -71,20 +135,26 @@ std::vector<uint32_t> packDynTrimParams(const DynTrimSetup& s, DynFrameKind kind
   w[6] = bitsOf(s.clip.b);
   w[7] = bitsOf(s.clip.c);
   for (int i = 0; i < 4; ++i) w[8 + i] = bitsOf(s.capColor[i]);
-  w[12] = s.triangles;
-  w[13] = s.primitiveBase[0];
-  w[14] = s.primitiveBase[1];
+  w[12] = s.surfaces;
+  w[13] = static_cast<uint32_t>(s.csg);
   w[15] = pixels;
+  const uint32_t classes = 5 * s.surfaces * pixels;  // after the bit vectors and the counts
+  w[16] = s.triangles;
+  w[17] = s.primitiveBase[0];
+  w[18] = s.primitiveBase[1];
+  w[19] = classes;
+  w[20] = s.triangles2;
+  w[21] = s.primitiveBase2[0];
+  w[22] = s.primitiveBase2[1];
+  w[23] = classes + s.triangles;
   return w;
 }
 
-DynTrimState::DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh& mesh, const DynTrimSetup& setup)
+DynTrimState::DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh& mesh, const DynTrimSetup& setup,
+                           const Mesh* meshB)
     : ctx_(ctx),
       setup_(setup),
       pixels_(scene.width() * scene.height()),
-      vertices_(static_cast<uint32_t>(mesh.positions.size())),
-      curFirst_(scene.meshFirstVertex(0)),
-      refFirst_(scene.meshFirstVertex(1)),
       setLayout_(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
                        {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
                        {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
@@ -92,24 +162,39 @@ DynTrimState::DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh&
       layout_(ctx, {setLayout_.handle()}, sizeof(PushCpu), VK_SHADER_STAGE_COMPUTE_BIT),
       classify_(ctx, "dyn_classify.comp", layout_.handle()),
       refUpdate_(ctx, "dyn_ref_update.comp", layout_.handle()) {
-  if (scene.meshVertexCount(0) != vertices_ || scene.meshVertexCount(1) != vertices_ ||
-      mesh.triangleCount() != setup.triangles)
-    throw Error("DynTrimState: the scene's two copies do not match the mesh");
+  if ((setup.surfaces == 2) != (meshB != nullptr)) throw Error("DynTrimState: one mesh per surface");
+  const uint32_t classes = 5 * setup.surfaces * pixels_;
+  std::vector<uint32_t> indices = mesh.indices;
+  surfaces_.push_back({static_cast<uint32_t>(mesh.positions.size()), scene.meshFirstVertex(0), scene.meshFirstVertex(1),
+                       setup.triangles, classes, 0});
+  if (meshB) {
+    surfaces_.push_back({static_cast<uint32_t>(meshB->positions.size()), scene.meshFirstVertex(2),
+                         scene.meshFirstVertex(3), setup.triangles2, classes + setup.triangles,
+                         static_cast<uint32_t>(indices.size())});
+    indices.insert(indices.end(), meshB->indices.begin(), meshB->indices.end());
+  }
+  for (uint32_t k = 0; k < surfaces_.size(); ++k) {
+    const Surface& sf = surfaces_[k];
+    const Mesh& m = k == 0 ? mesh : *meshB;
+    if (scene.meshVertexCount(2 * k) != sf.vertices || scene.meshVertexCount(2 * k + 1) != sf.vertices ||
+        m.triangleCount() != sf.triangles)
+      throw Error("DynTrimState: the scene's two copies do not match the mesh");
+  }
   using gpu::BufferInfo;
-  const uint64_t words = 5ull * pixels_ + setup.triangles;
-  state_ = gpu::Buffer(
-      ctx,
-      BufferInfo{"dyntrim.state", words * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT},
-      &memory_);
+  const uint64_t words = uint64_t(classes) + setup.triangles + setup.triangles2;
+  state_ = gpu::Buffer(ctx, BufferInfo{"dyntrim.state", words * 4,
+                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT},
+                       &memory_);
   std::vector<uint32_t> init(words, 0u);
-  for (uint32_t p = 0; p < pixels_; ++p) init[4ull * pixels_ + p] = kDynCountInvalid;
+  for (uint32_t p = 0; p < setup.surfaces * pixels_; ++p) init[4ull * setup.surfaces * pixels_ + p] = kDynCountInvalid;
   state_.upload(init.data(), init.size() * 4);
-  params_ = gpu::Buffer(
-      ctx, BufferInfo{"dyntrim.params", 16 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryKind::HostVisible},
-      &memory_);
-  triangles_ = gpu::Buffer(
-      ctx, BufferInfo{"dyntrim.triangles", mesh.indices.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
-  triangles_.upload(mesh.indices.data(), mesh.indices.size() * 4);
+  params_ = gpu::Buffer(ctx,
+                        BufferInfo{"dyntrim.params", 24 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                   gpu::MemoryKind::HostVisible},
+                        &memory_);
+  triangles_ =
+      gpu::Buffer(ctx, BufferInfo{"dyntrim.triangles", indices.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  triangles_.upload(indices.data(), indices.size() * 4);
   setFrame(DynFrameKind::First);
 }
 
@@ -151,9 +236,12 @@ void DynTrimState::addClassifyPass(graph::Graph& g, const SceneGpu::Handles& sh,
         const VkCommandBuffer cmd = pc.cmd();
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, classify_.handle());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.handle(), 0, 1, &set, 0, nullptr);
-        const PushCpu push{curFirst_, refFirst_, setup_.triangles, pixels_};
-        vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-        vkCmdDispatch(cmd, (setup_.triangles + kGroup - 1) / kGroup, 1, 1);
+        for (const Surface& sf : surfaces_) {
+          if (&sf != &surfaces_.front()) computeBarrier(cmd);
+          const PushCpu push{sf.curFirst, sf.refFirst, sf.triangles, sf.classOffset, sf.indexOffset};
+          vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+          vkCmdDispatch(cmd, (sf.triangles + kGroup - 1) / kGroup, 1, 1);
+        }
       });
 }
 
@@ -183,9 +271,12 @@ void DynTrimState::addReferenceUpdatePass(graph::Graph& g, const SceneGpu::Handl
         const VkCommandBuffer cmd = pc.cmd();
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, refUpdate_.handle());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.handle(), 0, 1, &set, 0, nullptr);
-        const PushCpu push{curFirst_, refFirst_, vertices_, pixels_};
-        vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-        vkCmdDispatch(cmd, (vertices_ + kGroup - 1) / kGroup, 1, 1);
+        for (const Surface& sf : surfaces_) {
+          if (&sf != &surfaces_.front()) computeBarrier(cmd);
+          const PushCpu push{sf.curFirst, sf.refFirst, sf.vertices, sf.classOffset, sf.indexOffset};
+          vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+          vkCmdDispatch(cmd, (sf.vertices + kGroup - 1) / kGroup, 1, 1);
+        }
       });
 }
 

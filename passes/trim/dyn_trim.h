@@ -34,23 +34,41 @@ enum class DynFrameKind : uint32_t {
   Reference = 2,  // the last frame of a sequence: classified with the kept bit vector, then kept as the new S_r
 };
 
+/// CSG of two self-trimmed surfaces (Alg. 8.14): each classified by the dynamic rule with
+/// its own reference bit vector, combined by a logic op.
+enum class DynCsg : uint32_t { None = 0, Union = 1, Intersection = 2, Difference = 3 };
+const char* dynCsgName(DynCsg op);
+/// "union", "intersection", "difference"; InputError(source, ...) otherwise.
+DynCsg dynCsgFromName(const std::string& name, const std::string& source);
+
 struct DynTrimSetup {
   DynamicRule rule = DynamicRule::Confluent;
   TrimRule firstRule = TrimRule::Border;  // i(p, S_0): the alternating border rule (8.1.1)
   ClipDepth clip;
   glm::vec4 capColor{0.95f, 0.75f, 0.25f, 1.0f};
-  uint32_t triangles = 0;              // per frame
-  uint32_t primitiveBase[2] = {0, 0};  // S_t's and S_r's first primitive id - 1 in the frame
+  uint32_t triangles = 0;              // per frame (surface A)
+  uint32_t primitiveBase[2] = {0, 0};  // S_t's and S_r's first primitive id - 1 in the frame (A)
+  // A second surface B (objects 2, 3) for CSG: A op B.
+  uint32_t surfaces = 1;
+  DynCsg csg = DynCsg::None;
+  uint32_t triangles2 = 0;
+  uint32_t primitiveBase2[2] = {0, 0};
 };
 
 /// The scene of one dynamic trim frame: `mesh` twice (mesh 0 / object 0 = S_t, mesh 1 /
 /// object 1 = S_r), with `base`'s camera, background and colour of its first object.
 Scene dynTrimScene(const Mesh& mesh, const Scene& base);
 
-/// The setup for a scene from dynTrimScene as uploaded (`drawOrder` as given to SceneGpu),
+/// Two surfaces for CSG (Alg. 8.14): meshes A, A, B, B; objects 0 / 1 = A's S_t / S_r, 2 / 3 =
+/// B's, B placed by `transformB` and drawn in `colorB`.
+Scene dynTrimCsgScene(const Mesh& a, const Mesh& b, const Scene& base, const glm::mat4& transformB,
+                      const glm::vec4& colorB);
+
+/// The setup for a scene from dynTrimScene (or dynTrimCsgScene, with `csg`) as uploaded (`drawOrder` as given to SceneGpu),
 /// with an optional clip plane (normal 0: none).
 DynTrimSetup dynTrimSetupFor(const Scene& scene, const SceneGpu& gpu, DynamicRule rule,
-                             const std::vector<uint32_t>& drawOrder = {}, const ClipPlane* clip = nullptr);
+                             const std::vector<uint32_t>& drawOrder = {}, const ClipPlane* clip = nullptr,
+                             DynCsg csg = DynCsg::None);
 
 /// The parameter words of shaders/include/trim_dynamic.glsl for frame `kind`.
 std::vector<uint32_t> packDynTrimParams(const DynTrimSetup& s, DynFrameKind kind, uint32_t pixels);
@@ -58,7 +76,9 @@ std::vector<uint32_t> packDynTrimParams(const DynTrimSetup& s, DynFrameKind kind
 /// The state a dynamic trim keeps across frames (the bit vectors) and its two compute passes.
 class DynTrimState {
  public:
-  DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh& mesh, const DynTrimSetup& setup);
+  /// `meshB`: the second surface of a CSG setup.
+  DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh& mesh, const DynTrimSetup& setup,
+               const Mesh* meshB = nullptr);
 
   struct Handles {
     graph::BufferHandle state, triangles;
@@ -84,7 +104,11 @@ class DynTrimState {
  private:
   gpu::Context& ctx_;
   DynTrimSetup setup_;
-  uint32_t pixels_, vertices_, curFirst_, refFirst_;
+  uint32_t pixels_;
+  struct Surface {
+    uint32_t vertices, curFirst, refFirst, triangles, classOffset, indexOffset;
+  };
+  std::vector<Surface> surfaces_;
   DynFrameKind kind_ = DynFrameKind::First;
   gpu::MemoryAccount memory_;
   gpu::Buffer state_, params_, triangles_;

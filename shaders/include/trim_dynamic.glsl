@@ -10,16 +10,22 @@
 // 1 = moved): object 0 gives 2 or 1 (current), object 1 gives 0 (reference only) or nothing
 // (the reference copy of an unmoved triangle: that primitive is drawn once, as S_t's).
 //
+// CSG of self-trimmed surfaces (Alg. 8.14): with two surfaces A and B (objects 0, 1 = A's
+// S_t, S_r; 2, 3 = B's), each keeps its own reference bit vector and dynamic classification,
+// and the pixel's class is A op B (OR: union, AND: intersection, AND NOT: difference), the
+// LOGIC_OP of the thesis on the two characterisations.
+//
 // Parameter words tp (passes/trim/dyn_trim.cpp packDynTrimParams):
 //   tp[0] dynamic rule (0 constructive OR, 1 AND, 2 AND-NOT, 3 confluent, 4 homogeneous),
 //   tp[1] static rule of the first frame, tp[2] frame kind (0: the first frame S_0 (the
 //   reference classes by the static rule, kept), 1: a frame of the sequence (the kept bit
 //   vector), 2: a new reference frame (the kept bit vector; this frame's classes kept)),
 //   tp[3] clip mode, tp[4] cap, tp[5..7] plane depth a, b, c, tp[8..11] cap colour,
-//   tp[12] triangles per frame, tp[13] primitive base of object 0, tp[14] of object 1,
-//   tp[15] pixels.
-// ds: [4 words per pixel: the bit vector PC_r][1 word per pixel: its group count, or
-// kDynInvalid][1 word per triangle: frame class 2 / 1].
+//   tp[12] surfaces (1, 2), tp[13] CSG op (1 union, 2 intersection, 3 difference),
+//   tp[15] pixels; surface s: tp[16 + 4s] triangles, tp[17 + 4s] / tp[18 + 4s] primitive
+//   base of its S_t / S_r object, tp[19 + 4s] its first frame-class word in ds.
+// ds: [surface s: 4 words per pixel, the bit vector PC_r][surface s: 1 word per pixel, its
+// group count or kDynInvalid][1 word per triangle: frame class 2 / 1].
 #ifndef STRATA_TRIM_DYNAMIC_GLSL
 #define STRATA_TRIM_DYNAMIC_GLSL
 #include "trim_rules.glsl"
@@ -38,23 +44,31 @@ bool dynamicRuleInside(int wc, int wr, bool inRef, uint rule) {
   return changed ? wc > wr : inRef;  // confluent, homogeneous
 }
 
-uint dynFrameClass(Fragment f) {
+// frame.class of a fragment and its surface (kDynSkip: not drawn in effect).
+uint dynFrameClass(Fragment f, out uint surface) {
   uint o = fragmentObject(f);
-  if (o > 1u) return kDynSkip;
-  uint tri = fragmentPrimitive(f) - 1u - tp[13u + o];
-  if (tri >= tp[12]) return kDynSkip;
-  bool moved = ds[5u * tp[15] + tri] == 1u;
-  if (o == 0u) return moved ? 1u : 2u;
+  surface = o >> 1;
+  if (surface >= tp[12]) return kDynSkip;
+  uint tri = fragmentPrimitive(f) - 1u - tp[17u + 4u * surface + (o & 1u)];
+  if (tri >= tp[16u + 4u * surface]) return kDynSkip;
+  bool moved = ds[tp[19u + 4u * surface] + tri] == 1u;
+  if ((o & 1u) == 0u) return moved ? 1u : 2u;
   return moved ? 0u : kDynSkip;
 }
 
 bool dynBit(uint base, uint k) { return ((ds[base + (k >> 5)] >> (k & 31u)) & 1u) != 0u; }
 
+// The pixel's class from the surfaces' (Alg. 8.14 LOGIC_OP).
+bool dynCombine(bool a, bool b) {
+  if (tp[12] < 2u) return a;
+  if (tp[13] == 1u) return a || b;
+  if (tp[13] == 2u) return a && b;
+  return a && !b;
+}
+
 vec4 applyEffect(uint n, uint stored) {
-  const uint rule = tp[0], kind = tp[2], clipMode = tp[3];
+  const uint rule = tp[0], kind = tp[2], clipMode = tp[3], S = tp[12], P = tp[15];
   const bool cap = tp[4] != 0u;
-  const uint bitsBase = 4u * pixel, countAt = 4u * tp[15] + pixel;
-  const uint keptCount = ds[countAt];
   uint flags = 0u;
 
   precise float ax = uintBitsToFloat(tp[5]) * (float(pixel % rp.width) + 0.5);
@@ -63,18 +77,26 @@ vec4 applyEffect(uint n, uint stored) {
   precise float zc = sxy + uintBitsToFloat(tp[7]);
   bool planeOnRay = clipMode != 0u && zc >= 0.0 && zc <= 1.0;
 
+  // Per surface: pc.index, pr.index (Alg. 8.12: ADD blending of +-1 per fragment), the
+  // reference groups passed (pr.count), the current groups passed, pr.class, pc.class.
+  int wc[2] = int[2](0, 0), wr[2] = int[2](0, 0), totalC[2] = int[2](0, 0), totalR[2] = int[2](0, 0);
+  uint rk[2] = uint[2](0u, 0u), nc[2] = uint[2](0u, 0u), kept[2], bitsAt[2];
+  bool inRef[2], inCur[2], newOverflow[2] = bool[2](false, false);
+  uvec4 newBits[2];
   // Without a whole list (or a kept bit vector) no gap can be classified.
-  bool trusted = gListComplete && (kind == 0u || keptCount != kDynInvalid);
-  int wc = 0, wr = 0;  // pc.index, pr.index (Alg. 8.12: ADD blending of +-1 per fragment)
-  uint rk = 0u, nc = 0u;  // reference groups passed (pr.count), current groups passed
-  bool inRef = kind == 0u ? staticRuleInside(0, tp[1]) : (trusted && dynBit(bitsBase, 0u));
-  bool inCur = dynamicRuleInside(0, 0, inRef, rule);  // pc.class
-  uvec4 newBits = uvec4(inCur ? 1u : 0u, 0u, 0u, 0u);
-  bool newOverflow = false;
+  bool trusted = gListComplete;
+  for (uint s = 0u; s < 2u; ++s) {
+    bitsAt[s] = 4u * (s * P + pixel);
+    kept[s] = s < S ? ds[4u * S * P + s * P + pixel] : 0u;
+    if (s < S && kind != 0u && kept[s] == kDynInvalid) trusted = false;
+    inRef[s] = kind == 0u ? staticRuleInside(0, tp[1]) : (s < S && trusted && dynBit(bitsAt[s], 0u));
+    inCur[s] = dynamicRuleInside(0, 0, inRef[s], rule);
+    newBits[s] = uvec4(inCur[s] ? 1u : 0u, 0u, 0u, 0u);
+  }
+  bool inAll = dynCombine(inCur[0], inCur[1]);
   uint pick = kTrimPickNone;
   int pickIndex = -1;
   bool found = false, pastPlane = false, capChecked = clipMode != 1u;
-  int totalC = 0, totalR = 0;
 
   uint i = 0u;
   while (i < n) {
@@ -85,78 +107,86 @@ vec4 applyEffect(uint n, uint stored) {
     // Near plane: the class at the plane is the one in front of the first group behind it.
     if (!capChecked && depth > zc) {
       capChecked = true;
-      if (cap && inCur && planeOnRay && !found) {
+      if (cap && inAll && planeOnRay && !found) {
         pick = kTrimPickCap;
         found = true;
       }
     }
     if (clipMode == 2u && !pastPlane && !(depth < zc)) {
       pastPlane = true;
-      if (cap && inCur && planeOnRay && !found) {
+      if (cap && inAll && planeOnRay && !found) {
         pick = kTrimPickCap;
         found = true;
       }
     }
-    bool hasCur = false, hasRef = false, hasRefOnly = false;
+    bool hasCur[2] = bool[2](false, false), hasRef[2] = bool[2](false, false), hasRefOnly[2] = bool[2](false, false);
     int firstCur = -1;
     for (uint k = i; k < end; ++k) {
-      uint c = dynFrameClass(list[k]);
+      uint s;
+      uint c = dynFrameClass(list[k], s);
       if (c == kDynSkip) continue;
-      int s = fragmentFrontFacing(list[k]) ? 1 : -1;
+      int w = fragmentFrontFacing(list[k]) ? 1 : -1;
       if (c != 1u) {  // in S_r (Alg. 8.13 lines 6-9)
-        wr += s;
-        totalR += s;
-        hasRef = true;
-        hasRefOnly = hasRefOnly || c == 0u;
+        wr[s] += w;
+        totalR[s] += w;
+        hasRef[s] = true;
+        hasRefOnly[s] = hasRefOnly[s] || c == 0u;
       }
       if (c != 0u) {  // in S_t (lines 10-17)
-        wc += s;
-        totalC += s;
-        hasCur = true;
+        wc[s] += w;
+        totalC[s] += w;
+        hasCur[s] = true;
         if (firstCur < 0) firstCur = int(k);
       }
     }
     i = end;
-    if (!hasCur && !hasRef) continue;
-    bool before = inCur;
-    if (hasRef) {
-      bool prevRef = inRef;
-      ++rk;  // pr.class := BC_r[++pr.count]
-      if (kind == 0u) inRef = staticRuleInside(wr, tp[1]);
-      else if (rk > kDynMaxGroups || rk > keptCount) trusted = false;
-      else inRef = dynBit(bitsBase, rk);
-      // Homogeneous rule: a trimmed-off part (not on the reference border) was moved.
-      if (rule == 4u && hasRefOnly && prevRef == inRef) flags |= kTrimFlagViolation;
-    }
-    inCur = dynamicRuleInside(wc, wr, inRef, rule);  // CL_a
-    if (hasCur) {
-      ++nc;
-      if (nc > kDynMaxGroups) newOverflow = true;
-      else if (inCur) newBits[nc >> 5] |= 1u << (nc & 31u);
-      bool candidate = (clipMode != 1u || depth > zc) && (clipMode != 2u || depth < zc);
-      if (candidate && !found && inCur != before) {  // CL_a != CL_b: the trim
-        pick = fragmentPrimitive(list[firstCur]);
-        pickIndex = firstCur;
-        found = true;
+    bool before = inAll;
+    for (uint s = 0u; s < S; ++s) {
+      if (!hasCur[s] && !hasRef[s]) continue;
+      bool classBefore = inCur[s];
+      if (hasRef[s]) {
+        bool prevRef = inRef[s];
+        ++rk[s];  // pr.class := BC_r[++pr.count]
+        if (kind == 0u) inRef[s] = staticRuleInside(wr[s], tp[1]);
+        else if (rk[s] > kDynMaxGroups || rk[s] > kept[s]) trusted = false;
+        else inRef[s] = dynBit(bitsAt[s], rk[s]);
+        // Homogeneous rule: a trimmed-off part (not on the reference border) was moved.
+        if (rule == 4u && hasRefOnly[s] && prevRef == inRef[s]) flags |= kTrimFlagViolation;
       }
-    } else if (rule == 4u && inCur != before) {
-      flags |= kTrimFlagViolation;  // the class changes where no current surface passes
+      inCur[s] = dynamicRuleInside(wc[s], wr[s], inRef[s], rule);  // CL_a
+      if (hasCur[s]) {
+        ++nc[s];
+        if (nc[s] > kDynMaxGroups) newOverflow[s] = true;
+        else if (inCur[s]) newBits[s][nc[s] >> 5] |= 1u << (nc[s] & 31u);
+      } else if (rule == 4u && inCur[s] != classBefore) {
+        flags |= kTrimFlagViolation;  // the class changes where no current surface passes
+      }
+    }
+    inAll = dynCombine(inCur[0], inCur[1]);
+    bool candidate = (clipMode != 1u || depth > zc) && (clipMode != 2u || depth < zc);
+    if (firstCur >= 0 && candidate && !found && inAll != before) {  // CL_a != CL_b: the trim
+      pick = fragmentPrimitive(list[firstCur]);
+      pickIndex = firstCur;
+      found = true;
     }
   }
-  if (!capChecked && cap && inCur && planeOnRay && !found) {
+  if (!capChecked && cap && inAll && planeOnRay && !found) {
     pick = kTrimPickCap;  // the plane lies behind every fragment
     found = true;
   }
-  if (clipMode == 2u && !pastPlane && cap && inCur && planeOnRay && !found) pick = kTrimPickCap;
-  if (kind != 0u && keptCount != kDynInvalid && rk != keptCount) trusted = false;  // bookkeeping lost
-  if (gListComplete && (totalC != 0 || totalR != 0)) flags |= kTrimFlagOpen;
+  if (clipMode == 2u && !pastPlane && cap && inAll && planeOnRay && !found) pick = kTrimPickCap;
+  for (uint s = 0u; s < S; ++s) {
+    if (kind != 0u && kept[s] != kDynInvalid && rk[s] != kept[s]) trusted = false;  // bookkeeping lost
+    if (gListComplete && (totalC[s] != 0 || totalR[s] != 0)) flags |= kTrimFlagOpen;
+  }
   if (!trusted) flags |= kTrimFlagOverflow;
   // A new reference frame keeps its classification (Alg. 8.11 lines 2-5), once.
-  if (kind != 1u) {
-    bool ok = trusted && !newOverflow;
-    for (uint k = 0u; k < 4u; ++k) ds[bitsBase + k] = ok ? newBits[k] : 0u;
-    ds[countAt] = ok ? nc : kDynInvalid;
-  }
+  if (kind != 1u)
+    for (uint s = 0u; s < S; ++s) {
+      bool ok = trusted && !newOverflow[s];
+      for (uint k = 0u; k < 4u; ++k) ds[bitsAt[s] + k] = ok ? newBits[s][k] : 0u;
+      ds[4u * S * P + s * P + pixel] = ok ? nc[s] : kDynInvalid;
+    }
   picks[pixel] = uvec2(pick, flags);
 
   if ((flags & kTrimFlagOverflow) != 0u) return vec4(1.0, 0.0, 1.0, 1.0);

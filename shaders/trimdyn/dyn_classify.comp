@@ -9,7 +9,7 @@ layout(set = 0, binding = 1, std430) readonly buffer Triangles { uint idx[]; };
 layout(set = 0, binding = 2, std430) buffer State { uint ds[]; };
 layout(set = 0, binding = 3, std430) readonly buffer Params { uint tp[]; };
 layout(push_constant) uniform Push {
-  uint curFirst, refFirst, count, pixels;
+  uint curFirst, refFirst, count, classOffset, indexOffset;
 } pc;
 
 void main() {
@@ -17,8 +17,8 @@ void main() {
   if (t >= pc.count) return;
   bool moved = false;
   for (uint c = 0u; c < 3u; ++c) {
-    uint v = idx[3u * t + c];
+    uint v = idx[pc.indexOffset + 3u * t + c];
     for (uint k = 0u; k < 3u; ++k) moved = moved || vtx[6u * (pc.curFirst + v) + k] != vtx[6u * (pc.refFirst + v) + k];
   }
-  ds[5u * pc.pixels + t] = moved ? 1u : 2u;
+  ds[pc.classOffset + t] = moved ? 1u : 2u;
 }

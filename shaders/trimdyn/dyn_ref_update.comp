@@ -9,7 +9,7 @@ layout(set = 0, binding = 1, std430) readonly buffer Triangles { uint idx[]; };
 layout(set = 0, binding = 2, std430) buffer State { uint ds[]; };
 layout(set = 0, binding = 3, std430) readonly buffer Params { uint tp[]; };
 layout(push_constant) uniform Push {
-  uint curFirst, refFirst, count, pixels;
+  uint curFirst, refFirst, count, classOffset, indexOffset;
 } pc;
 
 void main() {

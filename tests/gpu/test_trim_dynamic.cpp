@@ -10,6 +10,7 @@
 #include <random>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/deform_tool.h"
 #include "common/fragment_capture.h"
@@ -307,6 +308,54 @@ TEST_F(TrimDynamic, OneGraphDeformationToolToTrimEqualsTheCpuReference) {
     refBefore = refAfter;
   }
   EXPECT_GT(shown, 2000u);
+}
+
+TEST_F(TrimDynamic, CsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) {
+  // Alg. 8.14 (thesis Fig. 8.15 in kind): A, a sphere pushed through itself by the strokes,
+  // and B, a second sphere beside it deformed by the same strokes, each classified by the
+  // dynamic rule with its own reference bit vector, combined by union, intersection and
+  // difference at every gap; the GPU equals the CPU reference on every frame.
+  const Sequence q = sequence();
+  const glm::mat4 toB = glm::translate(glm::mat4(1.0f), glm::vec3(0.8f, 0.1f, 0.0f));
+  for (passes::DynCsg op : {passes::DynCsg::Union, passes::DynCsg::Intersection, passes::DynCsg::Difference}) {
+    SCOPED_TRACE(passes::dynCsgName(op));
+    const Scene s = passes::dynTrimCsgScene(q.mesh, q.mesh, baseScene(), toB, {0.9f, 0.6f, 0.4f, 1.0f});
+    passes::SceneGpu sg(ctx(), s, kW, kH);
+    const passes::DynTrimSetup setup = passes::dynTrimSetupFor(s, sg, DynamicRule::Confluent, {}, nullptr, op);
+    passes::DynTrimState state(ctx(), sg, q.mesh, setup, &q.mesh);
+    passes::DynTrimReference cpu(kW, kH, setup);
+    passes::DynTrimRunner runner(ctx(), sg, state, "ab_linked", params());
+    std::vector<glm::vec3> refA = vec3s(q.frames[0]), refB = refA;
+    uint64_t shown = 0, fromB = 0;
+    for (int t = 0; t < q.script.frames; ++t) {
+      SCOPED_TRACE("frame " + std::to_string(t));
+      // A deforms over the first half, B over the whole sequence (one frame behind).
+      const std::vector<float>& a = q.frames[static_cast<size_t>(std::min(t, 4))];
+      const std::vector<float>& b = q.frames[static_cast<size_t>(std::max(t - 1, 0))];
+      sg.updateMeshVertices(0, positionNormal(a, q.mesh.indices));
+      sg.updateMeshVertices(2, positionNormal(b, q.mesh.indices));
+      const passes::DynFrameKind kind = kindOf(q.script, t);
+      state.setFrame(kind);
+      const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+      std::vector<bool> moved = passes::movedTriangles(vec3s(a), refA, q.mesh.indices);
+      const std::vector<bool> movedB = passes::movedTriangles(vec3s(b), refB, q.mesh.indices);
+      moved.insert(moved.end(), movedB.begin(), movedB.end());
+      const auto want = cpu.frame(ref, moved, kind);
+      const passes::DynFrameResult r = runner.run();
+      const passes::DynCompare c = passes::compareDynTrim(r.picks, want);
+      EXPECT_EQ(c.wrong, 0u);
+      EXPECT_EQ(c.flagged, 0u);
+      shown += c.shown;
+      for (const auto& px : r.picks)
+        fromB += px[0] != kTrimPickNone && px[0] != kTrimPickCap && px[0] > setup.primitiveBase2[0] ? 1 : 0;
+      if (kind != passes::DynFrameKind::Follow) {
+        refA = vec3s(a);
+        refB = vec3s(b);
+      }
+    }
+    EXPECT_GT(shown, 1000u);
+    if (op != passes::DynCsg::Difference) EXPECT_GT(fromB, 100u);  // B's surface takes part
+  }
 }
 
 TEST_F(TrimDynamic, DeformationPassesMatchTheCpuWarp) {

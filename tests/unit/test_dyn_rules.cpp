@@ -221,6 +221,68 @@ TEST(DynRules, HomogeneousReportsMovingATrimmedOffPart) {
     if (tr[0].inCur[g] != tr[0].inCur[g - 1]) EXPECT_TRUE(tr[0].behindCurrent[g]) << g;
 }
 
+TEST(DynRules, CsgCombinesTheSurfacesClassesByTheLogicOp) {
+  // Alg. 8.14: two surfaces, each with its own reference classes; at every gap the pixel's
+  // class is A op B of the classes each would have alone.
+  std::mt19937 rng(31);
+  for (int it = 0; it < 300; ++it) {
+    RandomPixel a = randomPixel(rng, 8), b = randomPixel(rng, 8);
+    // Merge: B's fragments become objects 2 / 3, primitive ids after A's 16.
+    ReferenceFrame f = a.frame;
+    for (FragmentWords w : b.frame.fragments) {
+      w[2] += 16;
+      w[3] += 2u << 8;
+      f.fragments.push_back(w);
+    }
+    std::sort(f.fragments.begin(), f.fragments.end(), fragmentLess);
+    f.begin = {0, static_cast<uint32_t>(f.fragments.size())};
+    std::vector<bool> classesA, classesB;
+    for (size_t k = 0; k <= refGroupsOf(a, 8); ++k) classesA.push_back(rng() % 2 == 0);
+    for (size_t k = 0; k <= refGroupsOf(b, 8); ++k) classesB.push_back(rng() % 2 == 0);
+    std::vector<bool> moved = a.moved;
+    moved.insert(moved.end(), b.moved.begin(), b.moved.end());
+    for (DynCsg op : {DynCsg::Union, DynCsg::Intersection, DynCsg::Difference}) {
+      DynTrimSetup s = setupOf(DynamicRule::Confluent, 8);
+      s.surfaces = 2;
+      s.csg = op;
+      s.triangles2 = 8;
+      s.primitiveBase2[0] = 16;
+      s.primitiveBase2[1] = 24;
+      DynTrimReference both(1, 1, s), onlyA(1, 1, setupOf(DynamicRule::Confluent, 8)),
+          onlyB(1, 1, setupOf(DynamicRule::Confluent, 8));
+      both.setKept(0, classesA, 0);
+      both.setKept(0, classesB, 1);
+      onlyA.setKept(0, classesA);
+      onlyB.setKept(0, classesB);
+      std::vector<DynTrace> tab, ta, tb;
+      const auto px = both.frame(f, moved, DynFrameKind::Follow, &tab);
+      onlyA.frame(a.frame, a.moved, DynFrameKind::Follow, &ta);
+      onlyB.frame(b.frame, b.moved, DynFrameKind::Follow, &tb);
+      ASSERT_EQ(px[0].flags & kTrimFlagOverflow, 0u);
+      // Walk A's and B's own gap sequences alongside the merged one by depth.
+      std::vector<std::pair<uint32_t, int>> events;  // (depth bits, 0 = A / 1 = B) of each group
+      auto groups = [](const ReferenceFrame& r) {
+        std::vector<uint32_t> d;
+        for (const auto& w : r.fragments)
+          if (d.empty() || d.back() != w[0]) d.push_back(w[0]);
+        return d;
+      };
+      const auto da = groups(a.frame), db = groups(b.frame), dm = groups(f);
+      ASSERT_EQ(tab[0].inCur.size(), dm.size() + 1);
+      for (size_t g = 0; g <= dm.size(); ++g) {
+        // The classes of A and B in front of merged gap g: the gaps of each behind the same depths.
+        const uint32_t depth = g == 0 ? 0u : dm[g - 1];
+        size_t ga = 0, gb = 0;
+        while (ga < da.size() && g > 0 && da[ga] <= depth) ++ga;
+        while (gb < db.size() && g > 0 && db[gb] <= depth) ++gb;
+        const bool ia = ta[0].inCur[ga], ib = tb[0].inCur[gb];
+        const bool want = op == DynCsg::Union ? (ia || ib) : op == DynCsg::Intersection ? (ia && ib) : (ia && !ib);
+        EXPECT_EQ(tab[0].inCur[g], want) << dynCsgName(op) << " gap " << g;
+      }
+    }
+  }
+}
+
 TEST(DynRules, BookkeepingMismatchAndTooManyLayersAreFlagged) {
   const uint32_t T = 2;
   std::vector<Frag> fs = {{0.3f, 0, 0, true}, {0.3f, 1, 0, true}, {0.6f, 0, 1, false}, {0.6f, 1, 1, false}};
