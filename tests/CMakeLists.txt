@@ -205,6 +205,11 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
   strata_cli_test(anim_render_sphere 0 "frame +14 +reference .*coherence: .*validation: 0 warnings/errors"
     $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
     --size 96x72 --coherence --validation --out ${CMAKE_BINARY_DIR}/cli/render_sphere)
+  strata_cli_test(anim_render_csg 0 "frame +14 +reference .*flagged +0 .*validation: 0 warnings/errors"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
+    --csg difference --strokes2 ${STROKES}/sphere_pull_left.json --size 96x72 --validation --out ${CMAKE_BINARY_DIR}/cli/render_csg)
+  strata_cli_test(anim_render_bad_csg 1 "error: --csg: unknown CSG operation 'xor'"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${STROKES}/sphere_push.json --csg xor --out ${CMAKE_BINARY_DIR}/cli/r)
   strata_cli_test(anim_render_bad_rule 1 "error: --rule: unknown dynamic trim rule 'sticky'"
     $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${STROKES}/sphere_push.json --rule sticky --out ${CMAKE_BINARY_DIR}/cli/r)
   strata_cli_test(anim_render_bad_vertex 1 "error: ${BAD}/strokes_vertex.json: strokes\\[0\\].vertex: 99999 is not a vertex of the mesh"

@@ -27,8 +27,9 @@ gpu::Buffer storage(gpu::Context& ctx, const char* name, const void* data, size_
 }
 }  // namespace
 
-DeformPass::DeformPass(gpu::Context& ctx, const DeformInput& in)
+DeformPass::DeformPass(gpu::Context& ctx, const DeformInput& in, std::string name)
     : ctx_(ctx),
+      name_(std::move(name)),
       vertexCount_(in.vertexCount),
       strokeCount_(static_cast<uint32_t>(in.strokes.size())),
       setLayout_(ctx,
@@ -109,11 +110,11 @@ void DeformPass::setFrame(uint32_t t, bool cumulative) {
 
 DeformPass::Handles DeformPass::importInto(graph::Graph& g) const {
   const graph::ImportState uploaded{graph::Access::TransferDst, false};
-  return {g.importBuffer("deform.fields", {fields_.size()}, uploaded),
-          g.importBuffer("deform.adjacency", {adjacency_.size()}, uploaded),
-          g.importBuffer("deform.vertex_faces", {vertexFaces_.size()}, uploaded),
-          g.importBuffer("deform.triangles", {triangles_.size()}, uploaded),
-          g.importBuffer("deform.strokes", {params_.size()}, uploaded)};
+  return {g.importBuffer(name_ + ".fields", {fields_.size()}, uploaded),
+          g.importBuffer(name_ + ".adjacency", {adjacency_.size()}, uploaded),
+          g.importBuffer(name_ + ".vertex_faces", {vertexFaces_.size()}, uploaded),
+          g.importBuffer(name_ + ".triangles", {triangles_.size()}, uploaded),
+          g.importBuffer(name_ + ".strokes", {params_.size()}, uploaded)};
 }
 
 void DeformPass::bind(gpu::GraphExecutor& ex, const Handles& h) const {
@@ -128,7 +129,7 @@ void DeformPass::build(graph::Graph& g, const Handles& h, graph::BufferHandle ta
   if (g.resource(target).buffer.size < (uint64_t(firstVertex) + vertexCount_) * 24u)
     throw Error("DeformPass: target '" + g.resource(target).name + "' holds fewer vertices than the mesh");
   const graph::BufferHandle scratch =
-      maxSmooth_ ? g.createBuffer("deform.scratch", {uint64_t(vertexCount_) * 12}) : graph::BufferHandle{};
+      maxSmooth_ ? g.createBuffer(name_ + ".scratch", {uint64_t(vertexCount_) * 12}) : graph::BufferHandle{};
   auto add = [&](const std::string& name, const gpu::Pipeline& pipe, uint32_t iteration, bool readsScratch,
                  bool writesScratch) {
     struct Data {};
@@ -167,12 +168,12 @@ void DeformPass::build(graph::Graph& g, const Handles& h, graph::BufferHandle ta
           vkCmdDispatch(cmd, (vertexCount_ + kGroup - 1) / kGroup, 1, 1);
         });
   };
-  add("deform.warp", warp_, 0, false, false);
+  add(name_ + ".warp", warp_, 0, false, false);
   for (uint32_t i = 0; i < maxSmooth_; ++i) {
-    add("deform.smooth" + std::to_string(i), smooth_, i, false, true);
-    add("deform.smooth_copy" + std::to_string(i), copy_, i, true, false);
+    add(name_ + ".smooth" + std::to_string(i), smooth_, i, false, true);
+    add(name_ + ".smooth_copy" + std::to_string(i), copy_, i, true, false);
   }
-  add("deform.normals", normals_, 0, false, false);
+  add(name_ + ".normals", normals_, 0, false, false);
 }
 
 }  // namespace strata::passes

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "gpu/pipeline.h"
@@ -37,7 +38,8 @@ struct DeformInput {
 class DeformPass {
  public:
   /// Validates sizes (throws strata::Error) and uploads the fields and the mesh graph.
-  DeformPass(gpu::Context& ctx, const DeformInput& input);
+  /// `name` prefixes its passes and buffers in a graph (two meshes deformed in one graph).
+  DeformPass(gpu::Context& ctx, const DeformInput& input, std::string name = "deform");
 
   struct Handles {
     graph::BufferHandle fields, adjacency, vertexFaces, triangles, strokes;
@@ -60,6 +62,7 @@ class DeformPass {
 
  private:
   gpu::Context& ctx_;
+  std::string name_;
   uint32_t vertexCount_, strokeCount_, maxSmooth_ = 0;
   std::vector<DeformStroke> strokes_;  // without the fields
   gpu::MemoryAccount memory_;

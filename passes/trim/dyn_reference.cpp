@@ -70,8 +70,10 @@ std::vector<TrimPixel> DynTrimReference::frame(const ReferenceFrame& ref, const 
         const uint32_t tri = f[2] - 1 - bases[surface][copy];
         if (tri < tris[surface]) {
           const bool m = moved[(surface ? setup_.triangles : 0) + tri];
-          if (copy == 0) e.origin = m ? Origin::Current : Origin::Both;
-          else if (m) e.origin = Origin::Reference;
+          if (copy == 0)
+            e.origin = m ? Origin::Current : Origin::Both;
+          else if (m)
+            e.origin = Origin::Reference;
         }
       }
       if (e.origin != Origin::None) list.push_back(e);
@@ -124,7 +126,8 @@ std::vector<TrimPixel> DynTrimReference::frame(const ReferenceFrame& ref, const 
       size_t j = i;
       while (j < list.size() && list[j].depthBits == list[i].depthBits) ++j;
       const float depth = list[i].depth;
-      if (!planeSeen && ((mode == ClipDepth::Mode::Near && depth > zc) || (mode == ClipDepth::Mode::Far && depth >= zc)))
+      if (!planeSeen &&
+          ((mode == ClipDepth::Mode::Near && depth > zc) || (mode == ClipDepth::Mode::Far && depth >= zc)))
         capAtPlane();
       bool current[2] = {false, false}, reference[2] = {false, false}, referenceOnly[2] = {false, false};
       int firstCurrent = -1;
@@ -155,8 +158,10 @@ std::vector<TrimPixel> DynTrimReference::frame(const ReferenceFrame& ref, const 
           if (homogeneous && referenceOnly[s] && refBefore == inRef[s]) r.flags |= kTrimFlagViolation;
         }
         inCur[s] = dynamicRuleInside(wc[s], wr[s], inRef[s], setup_.rule);
-        if (current[s]) classes[s].push_back(inCur[s]);
-        else if (homogeneous && inCur[s] != classBefore) r.flags |= kTrimFlagViolation;
+        if (current[s])
+          classes[s].push_back(inCur[s]);
+        else if (homogeneous && inCur[s] != classBefore)
+          r.flags |= kTrimFlagViolation;
       }
       inAll = combine(setup_, inCur[0], inCur[1]);
       const bool behindNear = mode != ClipDepth::Mode::Near || depth > zc;

@@ -116,11 +116,15 @@ TrimTimingRow timeStaticVsDynamic(gpu::Context& ctx, const Mesh& reference, cons
 }
 
 std::vector<DynRenderFrame> renderDynTrim(gpu::Context& ctx, const DynRenderJob& job) {
-  const Scene scene = dynTrimScene(job.mesh, job.base);
+  const bool csg = job.csg != DynCsg::None;
+  if (csg && !job.meshB) throw InputError("--csg", "needs a second surface");
+  if (csg && job.coherence) throw InputError("--coherence", "measures a single surface (not with --csg)");
+  const Scene scene = csg ? dynTrimCsgScene(job.mesh, *job.meshB, job.base, job.transformB, {0.95f, 0.65f, 0.4f, 1.0f})
+                          : dynTrimScene(job.mesh, job.base);
   SceneGpu sg(ctx, scene, job.width, job.height);
   const ClipPlane* clip = job.clip ? &*job.clip : nullptr;
-  const DynTrimSetup setup = dynTrimSetupFor(scene, sg, job.rule, {}, clip);
-  DynTrimState state(ctx, sg, job.mesh, setup);
+  const DynTrimSetup setup = dynTrimSetupFor(scene, sg, job.rule, {}, clip, job.csg);
+  DynTrimState state(ctx, sg, job.mesh, setup, csg ? &*job.meshB : nullptr);
   DynTrimRunner runner(ctx, sg, state, job.method, job.params, job.source);
   if (!job.outDir.empty()) std::filesystem::create_directories(job.outDir);
 

@@ -33,6 +33,11 @@ struct DynRenderJob {
   /// temporal-coherence figure; needs S_t's vertices back from the GPU each frame.
   bool coherence = false;
   TrimRule staticRule = TrimRule::Border;
+  /// CSG of two self-trimmed surfaces (Alg. 8.14): `meshB` placed by `transformB` (objects 2,
+  /// 3; SceneGpu mesh 2 is its S_t), combined with `mesh` by `csg`.
+  DynCsg csg = DynCsg::None;
+  std::optional<Mesh> meshB;
+  glm::mat4 transformB{1.0f};
 };
 
 struct DynRenderFrame {

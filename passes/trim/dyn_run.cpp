@@ -28,7 +28,7 @@ void DynTrimRunner::rebuild() {
   graph::Graph& g = *g_;
   const SceneGpu::Handles sh = scene_.importInto(g);
   const DynTrimState::Handles dh = state_.importInto(g);
-  if (source_.build) source_.build(g, sh);
+  if (source_.build) source_.build(g, scene_, sh);
   state_.addClassifyPass(g, sh, dh);
   capture->capture(g, scene_, sh);
   out_ = state_.addResolve(g, *capture, scene_, dh);

@@ -23,7 +23,7 @@ namespace strata::passes {
 /// Passes that write S_t's vertices (SceneGpu mesh 0) before the frame classes: `build`
 /// adds them (importing what they own), `bind` binds what they imported.
 struct DynVertexSource {
-  std::function<void(graph::Graph&, const SceneGpu::Handles&)> build;
+  std::function<void(graph::Graph&, const SceneGpu&, const SceneGpu::Handles&)> build;
   std::function<void(gpu::GraphExecutor&)> bind;
 };
 

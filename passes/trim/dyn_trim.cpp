@@ -182,18 +182,18 @@ DynTrimState::DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh&
   }
   using gpu::BufferInfo;
   const uint64_t words = uint64_t(classes) + setup.triangles + setup.triangles2;
-  state_ = gpu::Buffer(ctx, BufferInfo{"dyntrim.state", words * 4,
-                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT},
-                       &memory_);
+  state_ = gpu::Buffer(
+      ctx,
+      BufferInfo{"dyntrim.state", words * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT},
+      &memory_);
   std::vector<uint32_t> init(words, 0u);
   for (uint32_t p = 0; p < setup.surfaces * pixels_; ++p) init[4ull * setup.surfaces * pixels_ + p] = kDynCountInvalid;
   state_.upload(init.data(), init.size() * 4);
-  params_ = gpu::Buffer(ctx,
-                        BufferInfo{"dyntrim.params", 24 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                   gpu::MemoryKind::HostVisible},
-                        &memory_);
-  triangles_ =
-      gpu::Buffer(ctx, BufferInfo{"dyntrim.triangles", indices.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}, &memory_);
+  params_ = gpu::Buffer(
+      ctx, BufferInfo{"dyntrim.params", 24 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryKind::HostVisible},
+      &memory_);
+  triangles_ = gpu::Buffer(ctx, BufferInfo{"dyntrim.triangles", indices.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT},
+                           &memory_);
   triangles_.upload(indices.data(), indices.size() * 4);
   setFrame(DynFrameKind::First);
 }

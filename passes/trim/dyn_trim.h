@@ -64,8 +64,8 @@ Scene dynTrimScene(const Mesh& mesh, const Scene& base);
 Scene dynTrimCsgScene(const Mesh& a, const Mesh& b, const Scene& base, const glm::mat4& transformB,
                       const glm::vec4& colorB);
 
-/// The setup for a scene from dynTrimScene (or dynTrimCsgScene, with `csg`) as uploaded (`drawOrder` as given to SceneGpu),
-/// with an optional clip plane (normal 0: none).
+/// The setup for a scene from dynTrimScene (or dynTrimCsgScene, with `csg`) as uploaded (`drawOrder` as given to
+/// SceneGpu), with an optional clip plane (normal 0: none).
 DynTrimSetup dynTrimSetupFor(const Scene& scene, const SceneGpu& gpu, DynamicRule rule,
                              const std::vector<uint32_t>& drawOrder = {}, const ClipPlane* clip = nullptr,
                              DynCsg csg = DynCsg::None);

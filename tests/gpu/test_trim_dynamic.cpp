@@ -264,7 +264,7 @@ TEST_F(TrimDynamic, OneGraphDeformationToolToTrimEqualsTheCpuReference) {
   passes::DeformPass deform(ctx(), in);
   passes::DeformPass::Handles dh;
   passes::DynVertexSource src;
-  src.build = [&](graph::Graph& g, const passes::SceneGpu::Handles& h) {
+  src.build = [&](graph::Graph& g, const passes::SceneGpu&, const passes::SceneGpu::Handles& h) {
     dh = deform.importInto(g);
     deform.build(g, dh, h.vertices, sg.meshFirstVertex(0));
   };

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/deform_tool.h"
 #include "anim/fitting.h"
@@ -120,7 +121,8 @@ Camera frameCamera(const std::vector<std::vector<glm::vec3>>& frames, float aspe
 
 int runRender(const std::vector<std::string>& args) {
   FitSetup fitSetup;
-  std::string meshSpec, strokesPath, outDir, writeAnim, referenceSpec = "every";
+  std::string meshSpec, strokesPath, outDir, writeAnim, referenceSpec = "every", mesh2Spec, strokes2Path;
+  glm::vec3 offset2(0.8f, 0.1f, 0.0f);
   passes::DynRenderJob job;
   job.params.poolPerPixel = 24;
   job.params.slots = 32;
@@ -150,7 +152,16 @@ int runRender(const std::vector<std::string>& args) {
       job.coherence = true;
     else if (a == "--table")
       table = true;
-    else if (a == "--validation")
+    else if (a == "--csg")
+      job.csg = passes::dynCsgFromName(value(), "--csg");
+    else if (a == "--mesh2")
+      mesh2Spec = value();
+    else if (a == "--strokes2")
+      strokes2Path = value();
+    else if (a == "--offset2") {
+      const std::vector<float> f = numbers("--offset2", value(), 3);
+      offset2 = {f[0], f[1], f[2]};
+    } else if (a == "--validation")
       validation = true;
     else if (a == "--cap")
       cap = true;
@@ -205,6 +216,22 @@ int runRender(const std::vector<std::string>& args) {
     mesh = loadMeshArg(meshSpec);
   }
   if (mesh.normals.size() != mesh.positions.size()) computeNormals(mesh);
+  const bool csg = job.csg != passes::DynCsg::None;
+  if (!csg && (!mesh2Spec.empty() || !strokes2Path.empty()))
+    throw InputError(kCmd, "--mesh2 / --strokes2 need --csg union|intersection|difference");
+  std::optional<StrokeScript> script2;
+  std::vector<StrokeField> fields2;
+  if (csg) {
+    if (skinned) throw InputError("--csg", "combines two meshes (--mesh), not a skinned animation");
+    Mesh b = mesh2Spec.empty() ? mesh : loadMeshArg(mesh2Spec);
+    if (b.normals.size() != b.positions.size()) computeNormals(b);
+    job.meshB = b;
+    job.transformB = glm::translate(glm::mat4(1.0f), offset2);
+    if (!strokes2Path.empty()) {
+      script2 = loadStrokeScript(strokes2Path, b);
+      fields2 = strokeFields(b, *script2);
+    }
+  }
 
   // The deformation tool's strokes (the fields from S_t's first frame).
   std::optional<StrokeScript> script;
@@ -221,6 +248,7 @@ int runRender(const std::vector<std::string>& args) {
     fields = strokeFields(start, *script);
   }
   job.frames = skinned ? static_cast<uint32_t>(last - first) : static_cast<uint32_t>(script->frames);
+  if (script2) job.frames = std::max<uint32_t>(job.frames, static_cast<uint32_t>(script2->frames));
   if (!skinned && last > 0) job.frames = std::min<uint32_t>(job.frames, static_cast<uint32_t>(last));
   if (referenceSpec == "first")
     job.referenceFrames = {0};
@@ -265,25 +293,29 @@ int runRender(const std::vector<std::string>& args) {
   std::optional<passes::SkinningPass::Handles> skinHandles;
   std::optional<passes::DeformPass::Handles> deformHandles;
   if (skinned) skin.emplace(ctx, skinningInputOf(fa->fit, mesh));
-  if (script) {
+  auto deformInput = [](const Mesh& m, const StrokeScript& sc, const std::vector<StrokeField>& fs) {
     passes::DeformInput in;
-    in.vertexCount = static_cast<uint32_t>(mesh.positions.size());
-    in.indices = mesh.indices;
-    for (size_t k = 0; k < script->strokes.size(); ++k) {
-      const Stroke& st = script->strokes[k];
+    in.vertexCount = static_cast<uint32_t>(m.positions.size());
+    in.indices = m.indices;
+    for (size_t k = 0; k < sc.strokes.size(); ++k) {
+      const Stroke& st = sc.strokes[k];
       passes::DeformStroke d;
       for (int c = 0; c < 3; ++c) d.displacement[c] = static_cast<float>(st.displacement[c]);
       d.radius = static_cast<float>(st.radius);
       d.firstFrame = static_cast<uint32_t>(st.firstFrame);
       d.lastFrame = static_cast<uint32_t>(st.lastFrame);
       d.smooth = static_cast<uint32_t>(st.smooth);
-      d.weight = fields[k].weight;
-      d.distance = fields[k].distance;
+      d.weight = fs[k].weight;
+      d.distance = fs[k].distance;
       in.strokes.push_back(d);
     }
-    deform.emplace(ctx, in);
-  }
-  job.source.build = [&](graph::Graph& g, const passes::SceneGpu::Handles& h) {
+    return in;
+  };
+  if (script) deform.emplace(ctx, deformInput(mesh, *script, fields));
+  std::optional<passes::DeformPass> deform2;
+  std::optional<passes::DeformPass::Handles> deform2Handles;
+  if (script2) deform2.emplace(ctx, deformInput(*job.meshB, *script2, fields2), "deform_b");
+  job.source.build = [&](graph::Graph& g, const passes::SceneGpu& sg, const passes::SceneGpu::Handles& h) {
     if (skin) {
       skinHandles = skin->importInto(g);
       skin->build(g, *skinHandles, h.vertices, 0);  // S_t is mesh 0 of the dynamic trim scene
@@ -292,14 +324,20 @@ int runRender(const std::vector<std::string>& args) {
       deformHandles = deform->importInto(g);
       deform->build(g, *deformHandles, h.vertices, 0);
     }
+    if (deform2) {
+      deform2Handles = deform2->importInto(g);
+      deform2->build(g, *deform2Handles, h.vertices, sg.meshFirstVertex(2));  // B's S_t
+    }
   };
   job.source.bind = [&](gpu::GraphExecutor& ex) {
     if (skin) skin->bind(ex, *skinHandles);
     if (deform) deform->bind(ex, *deformHandles);
+    if (deform2) deform2->bind(ex, *deform2Handles);
   };
   job.setFrame = [&](uint32_t t, passes::SceneGpu&) {
     if (skin) skin->setFrame(static_cast<uint32_t>(first) + t, fa->fit.fromRest(first + static_cast<int>(t)));
     if (deform) deform->setFrame(t, skinned);  // on top of skinning: the whole displacement so far
+    if (deform2) deform2->setFrame(t);
   };
   job.rebuildEachFrame =
       job.method == "ab_prefix" || job.method == "sbuffer" || job.method == "kplus_sb" || job.method == "kb_ab_sbuffer";
@@ -343,7 +381,8 @@ int runRender(const std::vector<std::string>& args) {
     std::printf("  homogeneous rule: %llu pixel-frames show a deformation that breaks component homogeneity (yellow)\n",
                 (unsigned long long)violations);
   std::printf("frames -> %s/frame_NNNN.png\n", outDir.c_str());
-  if (table && view.size() >= 2) {
+  if (table && csg) std::printf("  --table: not with --csg (skipped)\n");
+  if (table && !csg && view.size() >= 2) {
     // Table 8.3 style: static (border rule, S_t alone) against the dynamic rule, first frame as S_r, last as S_t.
     auto meshOf = [&](const std::vector<glm::vec3>& p) {
       Mesh m = mesh;
