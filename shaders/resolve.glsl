@@ -17,13 +17,19 @@ layout(constant_id = kSpecKeepNearest) const uint kKeepNearest = 0xffffffffu;  /
 Fragment list[kMaxFragments];
 
 layout(set = kSetFrame, binding = kBindingResolveImage, rgba8) uniform writeonly image2D outImage;
-#if defined(EFFECT_TRIM) || defined(EFFECT_CSG) || defined(EFFECT_COLLIDE)
+#if defined(EFFECT_TRIM) || defined(EFFECT_CSG) || defined(EFFECT_COLLIDE) || defined(EFFECT_TRIMDYN)
 #define EFFECT_TRIM_FAMILY
 // Trim, CSG, collide (shaders/include/trim_effect.glsl): the per-pixel pick of
 // engine/scene/trim.h, the collide pair bits, and the effect's parameter words.
 layout(set = kSetFrame, binding = kBindingResolvePicks, std430) writeonly buffer Picks { uvec2 picks[]; };
 layout(set = kSetFrame, binding = kBindingResolveTrimParams, std430) readonly buffer TrimParams { uint tp[]; };
+#if defined(EFFECT_TRIMDYN)
+// Dynamic rules (shaders/include/trim_dynamic.glsl): the kept reference-frame bit vectors
+// and the per-triangle frame.class (passes/trim/dyn_trim.h).
+layout(set = kSetFrame, binding = kBindingResolveDynState, std430) buffer DynState { uint ds[]; };
+#else
 layout(set = kSetFrame, binding = kBindingResolvePairs, std430) writeonly buffer Pairs { uvec2 pairs[]; };
+#endif
 #else
 layout(set = kSetFrame, binding = kBindingResolveDigests, std430) writeonly buffer Digests { uvec4 digests[]; };
 #endif

@@ -36,6 +36,10 @@ if(STRATA_BUILD_GPU)
   add_executable(strata_trim_unit_tests unit/test_trim_reference.cpp)
   target_link_libraries(strata_trim_unit_tests PRIVATE strata_passes GTest::gtest_main)
   gtest_discover_tests(strata_trim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  # Dynamic trim rules and the deformation tool (issue 12): CPU only.
+  add_executable(strata_dyntrim_unit_tests unit/test_dyn_rules.cpp unit/test_deform_tool.cpp)
+  target_link_libraries(strata_dyntrim_unit_tests PRIVATE strata_passes strata_anim GTest::gtest_main)
+  gtest_discover_tests(strata_dyntrim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
   add_executable(strata_gpu_tests
     gpu/test_gpu_core.cpp
@@ -48,6 +52,7 @@ if(STRATA_BUILD_GPU)
     gpu/test_coplanarity.cpp
     gpu/test_frame_slots.cpp
     gpu/test_trim.cpp
+    gpu/test_trim_dynamic.cpp
     gpu/test_loss.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )
@@ -209,6 +214,33 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --frames 4:2 --out ${CMAKE_BINARY_DIR}/cli/play)
   strata_cli_test(anim_play_no_out 1 "error: strata-anim play: --out DIR is required"
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs)
+  # strata-anim render (issue 12): the dynamic trim of a deforming sphere, validation on; bad
+  # strokes, rules and captures refused by name.
+  set(STROKES ${CMAKE_SOURCE_DIR}/assets/strokes)
+  strata_cli_test(anim_render_sphere 0 "frame +14 +reference .*coherence: .*validation: 0 warnings/errors"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
+    --size 96x72 --coherence --validation --out ${CMAKE_BINARY_DIR}/cli/render_sphere)
+  strata_cli_test(anim_render_csg 0 "frame +14 +reference .*flagged +0 .*validation: 0 warnings/errors"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
+    --csg difference --strokes2 ${STROKES}/sphere_pull_left.json --size 96x72 --validation --out ${CMAKE_BINARY_DIR}/cli/render_csg)
+  strata_cli_test(anim_render_bad_csg 1 "error: --csg: unknown CSG operation 'xor'"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${STROKES}/sphere_push.json --csg xor --out ${CMAKE_BINARY_DIR}/cli/r)
+  strata_cli_test(anim_render_bad_rule 1 "error: --rule: unknown dynamic trim rule 'sticky'"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${STROKES}/sphere_push.json --rule sticky --out ${CMAKE_BINARY_DIR}/cli/r)
+  strata_cli_test(anim_render_bad_vertex 1 "error: ${BAD}/strokes_vertex.json: strokes\\[0\\].vertex: 99999 is not a vertex of the mesh"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${BAD}/strokes_vertex.json --out ${CMAKE_BINARY_DIR}/cli/r)
+  strata_cli_test(anim_render_nan 1 "error: ${BAD}/strokes_nan.json: strokes\\[0\\].displacement: not a finite number"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${BAD}/strokes_nan.json --out ${CMAKE_BINARY_DIR}/cli/r)
+  strata_cli_test(anim_render_no_lists 1 "error: zbuffer: no dynamic trim variant"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=16" --strokes ${STROKES}/sphere_push.json --capture zbuffer
+    --size 32x24 --out ${CMAKE_BINARY_DIR}/cli/r)
+  if(EXISTS ${STRATA_TEST_DATA_DIR}/anim/horse-gallop)
+    # A fitted, GPU-skinned real animation made self-crossing by the tool, trimmed frame by frame.
+    strata_cli_test(anim_render_horse 0 "GPU skinning.*frame +3 +reference .*flagged +0 .*validation: 0 warnings/errors"
+      $<TARGET_FILE:strata-anim> render --anim ${STRATA_TEST_DATA_DIR}/anim/horse-gallop --bones 8 --method rest --model lbs
+      --frames 0:4 --strokes ${STROKES}/horse_push.json --size 160x120 --validation --out ${CMAKE_BINARY_DIR}/cli/render_horse)
+    set_tests_properties(cli.anim_render_horse PROPERTIES LABELS "cli;data")
+  endif()
 endif()
 if(STRATA_BUILD_TOOLS)
   # Issue 18, defects 4, 9, 11: one output rule and one input rule for every command.
