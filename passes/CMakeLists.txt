@@ -13,6 +13,14 @@ add_library(strata_passes STATIC
   sbuffer/sbuffer.cpp
   kbuffer/kplus.cpp
   peel/peel.cpp
+  peel/peel_loop.cpp
+  peel/peel_cull.cpp
+  peel/peel_table.cpp
+  peel/variants/bun.cpp
+  peel/variants/bun_ll.cpp
+  peel/variants/coplanar_arrays.cpp
+  peel/variants/ll.cpp
+  peel/variants/trim.cpp
   peel/trim_peel.cpp
   reference/reference.cpp
   trim/trim_setup.cpp

@@ -1,5 +1,7 @@
 #include "method.h"
 
+#include <algorithm>
+
 #include "ab_fixed/ab_fixed.h"
 #include "ab_linked/ab_linked.h"
 #include "ab_prefix/ab_prefix.h"
@@ -11,8 +13,18 @@
 
 namespace strata::passes {
 
+namespace {
+// The registry with the peeling family's rows (passes/peel/peel_table.cpp) after `after`.
+std::vector<MethodInfo> withPeeling(std::vector<MethodInfo> v, const std::string& after) {
+  auto at = std::find_if(v.begin(), v.end(), [&](const MethodInfo& m) { return m.name == after; });
+  const std::vector<MethodInfo> peel = peelMethodInfos();
+  v.insert(at == v.end() ? at : at + 1, peel.begin(), peel.end());
+  return v;
+}
+}  // namespace
+
 const std::vector<MethodInfo>& methodRegistry() {
-  static const std::vector<MethodInfo> registry = {
+  static const std::vector<MethodInfo> registry = withPeeling({
       {"zbuffer", "z-buffer", "2.4", "1", "depth + colour", Capabilities{false, true, false, false, false, false},
        [](gpu::Context& ctx, const MethodParams&) { return std::make_unique<ZBufferMethod>(ctx); }},
       {"ab_fixed", "a-buffer", "2.4.2", "1", "4 + 16*slots B (fixed)",
@@ -61,57 +73,7 @@ const std::vector<MethodInfo>& methodRegistry() {
       {"kb_mdt64", "k-buffer", "1.3.3 (future)", "1", "8k B (64-bit depth:colour)",
        Capabilities{false, true, false, true, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<KbMdt64Method>(ctx, p); }},
-      {"f2b", "depth peeling", "2.4.2", "one per layer (+1)", "64 + 20 B",
-       Capabilities{false, true, false, false, false, false, true},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2b); }},
-      {"dual", "depth peeling", "2.4.2", "1 + one per 2 layers", "64 + 32 B",
-       Capabilities{false, true, false, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Dual); }},
-      {"bun", "depth peeling", "2.4.2", "3 (bounds, keys, payload)", "8 + 12 B x buckets + 32 B x buckets",
-       Capabilities{false, true, false, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Bun); }},
-      {"f2b_2p", "depth peeling", "6.2.1, Alg. 6.3", "1 + 2 per pair of coplanar fragments", "64 + 32 B",
-       Capabilities{true, false, true, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2b2p); }},
-      {"f2b_3p", "depth peeling", "6.2.1", "3 per pair of coplanar fragments (+3)", "64 + 4 + 32 B",
-       Capabilities{true, false, true, false, false, false, true},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2b3p); }},
-      {"dual_2p", "depth peeling", "6.2.2", "1 + 2 per iteration (2 per end)", "64 + 64 B",
-       Capabilities{true, false, true, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Dual2p); }},
-      {"f2b_ll", "depth peeling", "6.2.3, Alg. 6.4", "2 per layer (+2)", "64 + 4 B + pool",
-       Capabilities{true, false, true, false, false, false, true},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bLl); }},
-      {"dual_ll", "depth peeling", "6.2.3", "1 + one per 2 layers", "64 B + pool (both ends)",
-       Capabilities{true, false, true, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::DualLl); }},
-      {"bun_ll", "depth peeling", "6.2.4", "2 (bounds, store)", "64 + 4 B x buckets + pool split per bucket",
-       Capabilities{true, false, true, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::BunLl); }},
-      {"f2b_fp", "depth peeling", "6.3.1, Alg. 6.5", "2 per layer (+2)", "64 + 4 + 16 B x slots",
-       Capabilities{false, true, true, false, false, false, true},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bFp); }},
-      {"dual_fp", "depth peeling", "6.3.1", "1 + one per 2 layers", "64 + 32 B x slots",
-       Capabilities{false, true, true, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::DualFp); }},
-      {"f2b_kb", "depth peeling", "6.3.1, Alg. 6.5", "2 per layer (+2)", "64 + 4 + 16 B x slots",
-       Capabilities{false, true, true, false, false, false, true},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::F2bKb); }},
-      // Trim variants that are their own pass nodes (passes/peel/trim_peel.h): the answer per
-      // pixel (the boundary fragment or the cap) and the pick buffer; --effect trim:RULE.
-      {"trim_f2b", "trim", "8.1.2 (F2B)", "1 + one per layer up to the boundary + 1 (shade)", "96 B",
-       Capabilities{true, false, true, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<PeelMethod>(ctx, p, PeelVariant::TrimF2b); }},
-      {"trim_dual", "trim", "8.1.2 (DUAL)", "1 + one per 2 layers up to the boundary + 1 (shade)", "96 B",
-       Capabilities{true, false, true, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) {
-         return std::make_unique<PeelMethod>(ctx, p, PeelVariant::TrimDual);
-       }},
-      {"trim_2pass", "trim", "8.1.2, Alg. 8.9-8.10", "2 + 1 (shade)", "96 B",
-       Capabilities{true, false, true, false, false, false},
-       [](gpu::Context& ctx, const MethodParams& p) {
-         return std::make_unique<PeelMethod>(ctx, p, PeelVariant::Trim2pass);
-       }},
+      // Here: the peeling family and its trim variants (passes/peel/peel_table.cpp).
       {"kb_ab_fixed", "k-buffer", "7.2", "1", "as ab_fixed", Capabilities{true, true, true, false, false, false},
        [](gpu::Context& ctx, MethodParams p) {
          p.keepNearest = true;
@@ -128,7 +90,7 @@ const std::vector<MethodInfo>& methodRegistry() {
          p.keepNearest = true;
          return std::make_unique<SBufferMethod>(ctx, p);
        }},
-  };
+  }, "kb_mdt64");
   return registry;
 }
 
@@ -150,8 +112,7 @@ std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f)
 
 std::string unsupportedReason(const MethodInfo& m, const gpu::DeviceFeatures& f, const MethodParams& p) {
   std::string why = unsupportedReason(m, f);
-  if (why.empty() && p.culling && !m.caps.culls)
-    why = "no geometry culling (--culling: f2b, f2b_3p, f2b_ll, f2b_fp, f2b_kb)";
+  if (why.empty() && p.culling && !m.caps.culls) why = "no geometry culling (--culling: " + cullingVariantNames() + ")";
   if (why.empty() && p.culling && !f.conditionalRendering) why = "--culling needs conditionalRendering";
   return why;
 }

@@ -264,7 +264,17 @@ void GraphExecutor::recordCommands(VkCommandBuffer cmd, TimestampQueries& timest
     recordBarriers(pass.barriers);
     pctx.name_ = pass.name;
     timestamps.begin(cmd, pass.name);
+    // A conditional pass (graph::PassPredicate): its commands run only where the predicate
+    // word is non-zero; without the device feature the pass runs unconditionally.
+    const bool conditional = pass.predicate.valid() && ctx_.features().conditionalRendering;
+    if (conditional) {
+      VkConditionalRenderingBeginInfoEXT ci{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
+      ci.buffer = pctx.buffer(graph::BufferHandle{pass.predicate.resource});
+      ci.offset = pass.predicate.offset;
+      ctx_.cmdBeginConditionalRendering(cmd, &ci);
+    }
     pass.execute(pctx);
+    if (conditional) ctx_.cmdEndConditionalRendering(cmd);
     timestamps.end(cmd, pass.name);
   }
   // Released external images (a swapchain image to PRESENT_SRC).

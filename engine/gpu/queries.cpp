@@ -97,4 +97,14 @@ std::map<std::string, uint64_t> OcclusionQueries::results() const {
   return out;
 }
 
+QueryPool::QueryPool(Context& ctx, VkQueryType type, uint32_t count) : ctx_(ctx), count_(count) {
+  if (count == 0) throw Error("query pool: needs at least one query");
+  VkQueryPoolCreateInfo ci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+  ci.queryType = type;
+  ci.queryCount = count;
+  VK_CHECK(vkCreateQueryPool(ctx.device(), &ci, nullptr, &pool_));
+}
+
+QueryPool::~QueryPool() { vkDestroyQueryPool(ctx_.device(), pool_, nullptr); }
+
 }  // namespace strata::gpu

@@ -61,4 +61,22 @@ class OcclusionQueries {
   std::vector<std::string> scopes_;
 };
 
+/// A plain query pool owned RAII (created with `count` queries of `type`, destroyed with the
+/// object), for passes that address queries by index (one per scene object: peeling's
+/// bounding-box culling). Reset, begin / end and copies are recorded by the pass that owns it.
+class QueryPool {
+ public:
+  QueryPool(Context& ctx, VkQueryType type, uint32_t count);
+  ~QueryPool();
+  QueryPool(const QueryPool&) = delete;
+  QueryPool& operator=(const QueryPool&) = delete;
+  VkQueryPool handle() const { return pool_; }
+  uint32_t count() const { return count_; }
+
+ private:
+  Context& ctx_;
+  VkQueryPool pool_ = VK_NULL_HANDLE;
+  uint32_t count_;
+};
+
 }  // namespace strata::gpu

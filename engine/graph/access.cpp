@@ -68,6 +68,15 @@ constexpr std::array<AccessInfo, static_cast<size_t>(Access::Count)> kTable{{
      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT},
     // The release of a swapchain image: its semaphore signal (all commands) follows the barrier.
     {"present", VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, false, 0, 0},
+    // Predicates of conditional rendering (VK_EXT_conditional_rendering): the word a pass's
+    // commands are conditioned on, read by the conditional-rendering stage.
+    {"conditional_rendering_read", VK_PIPELINE_STAGE_2_CONDITIONAL_RENDERING_BIT_EXT,
+     VK_ACCESS_2_CONDITIONAL_RENDERING_READ_BIT_EXT, kGeneral, false, 0, VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT},
+    {"storage_predicate_fragment", kFrag | VK_PIPELINE_STAGE_2_CONDITIONAL_RENDERING_BIT_EXT,
+     VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
+         VK_ACCESS_2_CONDITIONAL_RENDERING_READ_BIT_EXT,
+     kGeneral, true, VK_IMAGE_USAGE_STORAGE_BIT,
+     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT},
 }};
 static_assert(!kTable.back().name.empty(), "every Access kind needs its row in kTable");
 

@@ -34,6 +34,8 @@ enum class Access : uint8_t {
   ColorAttachmentStorageGeneral,  // rendered to and read as a storage image in one pass (GENERAL)
   StoragePredicateCompute,        // storage read-write in compute and a conditional-rendering predicate
   Present,                        // handed to the presentation engine (PRESENT_SRC_KHR); final access only
+  ConditionalRenderingRead,       // read only as a conditional-rendering predicate (PassBuilder::conditionalOn)
+  StoragePredicateFragment,       // storage read-write in fragment shaders and a conditional-rendering predicate
   Count
 };
 

@@ -109,6 +109,26 @@ BufferHandle PassBuilder::createBuffer(const std::string& name, const BufferDesc
 }
 void PassBuilder::sideEffect() { graph_.passes_[pass_].sideEffect = true; }
 
+void PassBuilder::conditionalOn(BufferHandle h, uint64_t offset) {
+  Pass& pass = graph_.passes_[pass_];
+  if (h.index >= graph_.resources_.size() || graph_.resources_[h.index].type != ResourceType::Buffer)
+    throw Error("render graph: pass '" + pass.name + "' is conditional on an invalid buffer handle");
+  const Resource& res = graph_.resources_[h.index];
+  const ResourceAccess* declared = nullptr;
+  for (const ResourceAccess& ra : pass.accesses)
+    if (ra.resource == h.index) declared = &ra;
+  if (!declared || (accessInfo(declared->access).stages & VK_PIPELINE_STAGE_2_CONDITIONAL_RENDERING_BIT_EXT) == 0)
+    throw Error("render graph: pass '" + pass.name + "' is conditional on '" + res.name +
+                "' without declaring it with a conditional-rendering access kind");
+  if (offset % 4 != 0 || offset + 4 > res.buffer.size)
+    throw Error("render graph: pass '" + pass.name + "' is conditional on word offset " + std::to_string(offset) +
+                " of '" + res.name + "' (" + std::to_string(res.buffer.size) +
+                " bytes): not an aligned word inside it");
+  if (pass.predicate.valid())
+    throw Error("render graph: pass '" + pass.name + "' is conditional twice (conditional rendering does not nest)");
+  pass.predicate = PassPredicate{h.index, offset};
+}
+
 // ---- compiling --------------------------------------------------------------------------
 
 namespace {
@@ -352,6 +372,8 @@ std::string Graph::toDot() const {
     o << "  p" << p << " [shape=box, label=\"" << escape(pass.name);
     if (culled) o << "\\n(culled)";
     if (pass.sideEffect) o << "\\n(side effect)";
+    if (pass.predicate.valid())
+      o << "\\n(if " << escape(resources_[pass.predicate.resource].name) << " @" << pass.predicate.offset << ")";
     o << "\""
       << (culled ? ", style=\"dashed,filled\", fillcolor=gray85, fontcolor=gray40"
                  : ", style=filled, fillcolor=lightblue")

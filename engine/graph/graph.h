@@ -86,10 +86,23 @@ struct Barrier {
 
 class PassContext;  // defined by the backend that executes the graph
 
+/// A pass's conditional-rendering predicate (VK_EXT_conditional_rendering): the backend
+/// records the pass's commands between begin and end of conditional rendering on the 32-bit
+/// word at `offset` of buffer `resource`, so its draws and dispatches run only where that
+/// word is non-zero when the GPU reaches them (barriers, timestamps, copies and attachment
+/// load / store operations are not conditional). A backend without the feature runs the pass
+/// unconditionally. Declared with PassBuilder::conditionalOn.
+struct PassPredicate {
+  uint32_t resource = UINT32_MAX;
+  uint64_t offset = 0;
+  bool valid() const { return resource != UINT32_MAX; }
+};
+
 struct Pass {
   std::string name;
   std::vector<ResourceAccess> accesses;
   bool sideEffect = false;
+  PassPredicate predicate;  // invalid: unconditional
   std::function<void(PassContext&)> execute;
   // Filled by compile():
   bool culled = true;
@@ -110,6 +123,13 @@ class PassBuilder {
   BufferHandle createBuffer(const std::string& name, const BufferDesc& desc);
   /// The pass has effects outside the graph (a query, a host write): never culled.
   void sideEffect();
+  /// Records the whole pass under conditional rendering on the 32-bit word at `offset` of
+  /// `h` (see PassPredicate). The pass must already have declared `h` with an access kind
+  /// that the conditional-rendering stage reads (Access::ConditionalRenderingRead,
+  /// StoragePredicateCompute, StoragePredicateFragment); `offset` a multiple of 4 inside
+  /// the buffer. Throws strata::Error otherwise. Commands that begin their own conditional
+  /// rendering cannot be in such a pass (conditional rendering does not nest).
+  void conditionalOn(BufferHandle h, uint64_t offset);
 
  private:
   friend class Graph;

@@ -1,11 +1,14 @@
-// Depth peeling and its coplanarity-aware (z-fighting) variants as one pass node each
-// (thesis 2.4.2 and chapter 6): F2B, DUAL, BUN; F2B-2P, F2B-3P, DUAL-2P (Alg. 6.3);
-// F2B-LL, DUAL-LL (Alg. 6.4); BUN-LL (6.2.4); F2B-FP, DUAL-FP, F2B-KB (Alg. 6.5).
+// Depth peeling and its coplanarity-aware (z-fighting) variants (thesis 2.4.2 and chapter 6):
+// F2B, DUAL, BUN; F2B-2P, F2B-3P, DUAL-2P (Alg. 6.3); F2B-LL, DUAL-LL (Alg. 6.4); BUN-LL
+// (6.2.4); F2B-FP, DUAL-FP, F2B-KB (Alg. 6.5); and the trim variants (8.1.2). What each
+// variant draws is its row of peel_table.cpp; this class runs a row.
 //
-// Every multi-pass variant runs its iterations inside its node: iteration i is recorded
-// under conditional rendering on the count of pixels the previous iteration left to peel,
-// so the loop ends on the GPU without a CPU round trip; the bound `maxPasses` on geometry
-// passes caps it and the pixels left unpeeled at the bound are counted and reported.
+// The loop is unrolled into graph passes up to the bound `maxPasses` on geometry passes
+// (peel_loop.cpp): every geometry pass, per-pixel step, culling query and combine of every
+// iteration is its own pass with its declared accesses, so the graph places every barrier
+// and times every pass. Iteration i's passes are conditional (graph::PassPredicate) on the
+// count of pixels the previous iteration left to peel, so the loop ends on the GPU without a
+// CPU round trip; the pixels left unpeeled at the bound are counted and reported.
 // With `culling` (6.4) the Z-buffer variants skip, for the remaining passes, every object
 // whose bounding box lies entirely in front of the pixels' last peeled depth (an occlusion
 // query on the box per iteration, copied to a predicate word per object; results reused:
@@ -20,33 +23,14 @@
 #include <vector>
 
 #include "common/fragment_capture.h"
+#include "gpu/queries.h"
+#include "peel/peel_table.h"
 
 namespace strata::passes {
-
-// Trim variants (thesis 8.1.2; passes/peel/trim_peel.h says what they compute): TrimF2b,
-// TrimDual peel until every pixel has its answer; Trim2pass is Alg. 8.9 + 8.10.
-enum class PeelVariant {
-  F2b,
-  Dual,
-  Bun,
-  F2b2p,
-  F2b3p,
-  Dual2p,
-  F2bLl,
-  DualLl,
-  BunLl,
-  F2bFp,
-  DualFp,
-  F2bKb,
-  TrimF2b,
-  TrimDual,
-  Trim2pass
-};
 
 class PeelMethod final : public FragmentCapture {
  public:
   PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v);
-  ~PeelMethod() override;
   void capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) override;
   uint64_t bytesNeeded(uint64_t fragments, uint32_t w, uint32_t h) const override;
   VkDeviceSize ownBytes() const override { return own_.current(); }
@@ -69,25 +53,44 @@ class PeelMethod final : public FragmentCapture {
   graph::BufferHandle trimPicks;
 
  private:
-  struct Shape {
-    bool zbuffer;              // hardware depth test finds the next layer (F2B family)
-    uint32_t initPasses;       // geometry passes before the loop
-    uint32_t perIteration;     // geometry passes per iteration
-    bool terminalIteration;    // Z-buffer variants: one more iteration finds nothing left
-    bool loop;                 // multi-pass (BUN and BUN-LL are not)
-    uint32_t finalPasses = 0;  // geometry passes after the loop (trim: the shade pass)
+  static constexpr uint32_t kPredicateBase = 4;  // peel_state.glsl: sharedCounters[4 + i] = iteration i's predicate
+  static constexpr uint32_t kNone = 0xffffffffu;
+  // The descriptor sets every pass of the loop binds, allocated and written by the loop's
+  // first pass (the reset) in every recording, so a loop of any length needs four sets; the
+  // layer target's set (F2B) and the culling set are written by their first user.
+  struct LoopSets {
+    VkDescriptorSet geometry[2] = {};  // scene, storage
+    VkDescriptorSet step[2] = {};      // layer target (F2B) or empty, storage
+    VkDescriptorSet cull[2] = {};      // box samples / object predicates / cullable, storage
+    bool stepImageWritten = false, cullWritten = false;
   };
-  static Shape shapeOf(PeelVariant v);
-
+  struct GeometryPipeline {
+    VkPipeline pipeline;
+    PeelDepth depth;
+    std::string kind;  // the pass name's last part (the shader's stem)
+  };
+  uint32_t geometryPassesPerIteration() const { return static_cast<uint32_t>(row_.iteration.size()); }
+  bool loops() const { return row_.iterationStep[0] != 0; }
+  bool zbuffer() const;  // a hardware depth test finds the next layer (the F2B family)
+  VkPipeline stepPipeline(const std::string& shader);
+  GeometryPipeline geometryPipeline(const PeelGeometryPass& gp);
+  /// The unrolled loop (peel_loop.cpp): reset, init passes and step, every iteration's
+  /// geometry passes, step and (culling) box test and combine, the final passes.
+  void addLoopPasses(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h);
+  // Culling (thesis 6.4, peel_cull.cpp): the boxes, the query pool, the predicate buffers;
+  // after iteration i, the box test against the peeled depth and the combine dispatch.
+  void setUpCulling(graph::Graph& g, const SceneGpu& scene,
+                    std::vector<std::pair<graph::BufferHandle, uint32_t>>& fills);
+  void addCullPasses(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, uint32_t iteration,
+                     const std::shared_ptr<LoopSets>& sets);
   void recordScene(VkCommandBuffer cmd, const SceneGpu& scene, bool culled, VkBuffer objectPredicates) const;
 
+  const PeelRow& row_;
+  PeelLayout layout_;
+  graph::ImageHandle depth_, target_;  // Z-buffer variants' depth, F2B's layer target
+  VkPipeline boxPipeline_ = VK_NULL_HANDLE, combinePipeline_ = VK_NULL_HANDLE;
   PeelVariant variant_;
-  Shape shape_;
   uint32_t maxIterations_ = 1;
-  uint32_t buckets_ = 1;
-  uint32_t stateWords_ = 16;
-  uint32_t slotFragments_ = 0;
-  uint32_t arrayLength_ = 0;
   bool culling_ = false;
   bool composite_ = false;
   bool trim_ = false;
@@ -97,7 +100,7 @@ class PeelMethod final : public FragmentCapture {
   std::unique_ptr<gpu::DescriptorSetLayout> imageLayout_, cullLayout_;
   std::unique_ptr<gpu::PipelineLayout> stepLayout_, cullCombineLayout_;
   std::unique_ptr<gpu::Buffer> boxes_, cullable_;
-  VkQueryPool boxPool_ = VK_NULL_HANDLE;
+  std::unique_ptr<gpu::QueryPool> boxQueries_;  // one occlusion query per object (culling)
   graph::BufferHandle objectPredicates_, boxResults_;
   uint32_t objects_ = 0;
   std::vector<uint32_t> cullableHost_;

@@ -27,6 +27,12 @@ uint bucketOf(uint p, uint z) {
 
 void main() {
   uint p = pixelIndex();
+#if defined(PASS_F2B) || defined(PASS_DEPTH)
+  // F2B (2.4.2) and the depth pass of Alg. 6.4: the depth test (LESS) keeps the nearest
+  // fragment behind the last layer; the fragments at or in front of it are dropped first,
+  // before any shading (the discard disables early-z: every fragment runs this test).
+  if (STATE(p, W_STARTED) != 0u && floatBitsToUint(gl_FragCoord.z) <= STATE(p, W_LAST)) discard;
+#endif
   Fragment f = makeFragment();
   uint z = f.x, id = f.z;
 #if defined(PASS_INIT_MIN)
@@ -37,13 +43,10 @@ void main() {
   atomicMin(STATE(p, W_F), z);
   atomicMax(STATE(p, W_B), z);
 #elif defined(PASS_F2B)
-  // F2B (2.4.2): the depth test (LESS) keeps the nearest fragment behind the last layer.
-  if (STATE(p, W_STARTED) != 0u && z <= STATE(p, W_LAST)) discard;
   outFragment = f;
 #elif defined(PASS_DEPTH)
   // Alg. 6.4 pass 1 (F2B-LL, -FP, -KB, -3P): a depth-only pass, LESS test, finds the next
-  // layer behind the last finished one.
-  if (STATE(p, W_STARTED) != 0u && z <= STATE(p, W_LAST)) discard;
+  // layer behind the last finished one (the test above).
 #elif defined(PASS_EQUAL_LL)
   // Alg. 6.4 pass 2 (F2B-LL): EQUAL test, no depth writes; every fragment at the layer's
   // depth joins the pixel's list (all coplanar ones, in one iteration).

@@ -129,6 +129,16 @@ void main() {
   }
   return;
 #endif
+#if defined(STEP_LL) || defined(STEP_DUAL_LL)
+  // Composite mode: the pool holds one iteration's layer at a time (takeList empties the
+  // lists); the next iteration appends from the start again. No invocation of this step
+  // appends (composite mode gathers, it does not append), so resetting here is race-free.
+  if (kComposite != 0u && p == 0u) {
+    sharedCounters[0] = 0u;
+    sharedCounters[1] = 0u;
+    sharedCounters[2] = 0u;
+  }
+#endif
   bool worked = false, more = false;
 #if defined(STEP_RESET)
 #elif defined(STEP_INIT)

@@ -1,0 +1,129 @@
+// The peeling loop as graph passes (thesis 2.4.2, 6.4): a row of peel_table.cpp unrolled to
+// the bound on geometry passes. Every geometry pass, per-pixel step, culling box test and
+// combine dispatch of every iteration is one graph pass that declares what it touches, so
+// the graph derives every barrier between them and the executor times each one. Iteration
+// i's passes are conditional on predicate word i (sharedCounters[4 + i]: the pixels the
+// previous step left to peel), so the loop still ends on the GPU.
+#include <algorithm>
+
+#include "gpu/graph_executor.h"
+#include "peel/peel.h"
+
+namespace strata::passes {
+
+using graph::Access;
+
+void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
+  const uint32_t w = scene.width(), ht = scene.height();
+  const uint64_t pixels = uint64_t(w) * ht;
+  const uint32_t groups = static_cast<uint32_t>((pixels + 63) / 64);
+  auto sets = std::make_shared<LoopSets>();
+
+  std::vector<GeometryPipeline> init, iteration, final;
+  for (const PeelGeometryPass& gp : row_.init) init.push_back(geometryPipeline(gp));
+  for (const PeelGeometryPass& gp : row_.iteration) iteration.push_back(geometryPipeline(gp));
+  for (const PeelGeometryPass& gp : row_.final) final.push_back(geometryPipeline(gp));
+  const VkPipeline reset = stepPipeline(trim_ ? "trim_step_reset.comp" : "peel_step_reset.comp");
+  const VkPipeline initStep = row_.initStep[0] ? stepPipeline(row_.initStep) : VK_NULL_HANDLE;
+  const VkPipeline iterationStep = loops() ? stepPipeline(row_.iterationStep) : VK_NULL_HANDLE;
+
+  auto storageUses = [this](Access a, Access counters) {
+    return std::vector<Use>{{pixelWords, a}, {linkWords, a}, {nodes, a},
+                            {lockWords, a},  {fillWords, a}, {sharedCounters, counters}};
+  };
+  auto predicateWord = [](uint32_t i) { return uint64_t(kPredicateBase + i) * 4; };
+
+  // A compute step over every pixel; `iter` is the iteration it ends (kNone: the init step,
+  // which sets predicate 0), `predicate` the word it is conditional on (kNone: none).
+  auto addStep = [&](const std::string& pass, VkPipeline pipeline, uint32_t iter, uint32_t predicate, bool first) {
+    struct Data {};
+    g.addPass<Data>(
+        pass,
+        [&](graph::PassBuilder& b, Data&) {
+          declareUses(b, storageUses(Access::StorageReadWriteCompute, Access::StoragePredicateCompute),
+                      Access::StorageReadWriteCompute);
+          if (row_.colourTarget && !first && iter != kNone) b.read(target_, Access::StorageReadCompute);
+          if (predicate != kNone) b.conditionalOn(sharedCounters, predicateWord(predicate));
+        },
+        [this, &scene, sets, pipeline, iter, first, groups, w, ht](const Data&, graph::PassContext& pc) {
+          auto& vk = gpu::vulkan(pc);
+          if (first) {  // the loop's first pass: this recording's sets
+            *sets = LoopSets{};
+            sets->geometry[0] = vk.allocateSet(sceneLayout_);
+            sets->geometry[1] = vk.allocateSet(storageLayout_);
+            scene.writeDescriptors(ctx_, sets->geometry[0]);
+            writeStorage(ctx_, sets->geometry[1], pc);
+            sets->step[0] = vk.allocateSet(*imageLayout_);
+            sets->step[1] = sets->geometry[1];
+          }
+          if (row_.colourTarget && !first && !sets->stepImageWritten && iter != kNone) {
+            gpu::DescriptorWriter().storageImage(0, pc.view(target_)).update(ctx_, sets->step[0]);
+            sets->stepImageWritten = true;
+          }
+          const VkCommandBuffer cmd = pc.cmd();
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, stepLayout_->handle(), 0, 2, sets->step, 0,
+                                  nullptr);
+          const uint32_t push[4] = {w, ht, iter, maxIterations_};
+          vkCmdPushConstants(cmd, stepLayout_->handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, 16, push);
+          vkCmdDispatch(cmd, groups, 1, 1);
+        });
+  };
+
+  // A geometry pass: the scene drawn with `gp` into the storage (and the depth / layer
+  // target it needs). `clearDepth`: the iteration's first depth pass starts from 1.0;
+  // `perObject`: culling, every object's draws on its own predicate; `predicate`: the word
+  // the whole pass is conditional on (kNone: none).
+  auto addGeometry = [&](const std::string& pass, const GeometryPipeline& gp, bool clearDepth, bool perObject,
+                         uint32_t predicate) {
+    struct Data {};
+    g.addPass<Data>(
+        pass,
+        [&](graph::PassBuilder& b, Data&) {
+          scene.declareReads(b, h);
+          if (row_.colourTarget) b.write(target_, Access::ColorAttachmentStorageGeneral);
+          if (gp.depth != PeelDepth::None || row_.colourTarget) b.write(depth_, Access::DepthAttachmentWrite);
+          std::vector<Use> uses = storageUses(Access::StorageReadWriteFragment, Access::StoragePredicateFragment);
+          if (perObject) uses.push_back({objectPredicates_, Access::ConditionalRenderingRead});
+          declareUses(b, uses, Access::StorageReadWriteFragment);
+          if (predicate != kNone) b.conditionalOn(sharedCounters, predicateWord(predicate));
+        },
+        [this, &scene, sets, gp, clearDepth, perObject, w, ht](const Data&, graph::PassContext& pc) {
+          const VkCommandBuffer cmd = pc.cmd();
+          if (row_.colourTarget) {
+            const VkClearColorValue empty{};  // primitive id 0: no fragment
+            beginColorDepthRendering(cmd, pc.view(target_), VK_IMAGE_LAYOUT_GENERAL, pc.view(depth_), w, ht, empty,
+                                     culling_);  // culling tests boxes against this depth
+          } else if (gp.depth != PeelDepth::None) {
+            beginDepthRendering(cmd, pc.view(depth_), w, ht, clearDepth);
+          } else {
+            beginNoAttachments(cmd, w, ht);
+          }
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, gp.pipeline);
+          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, sets->geometry,
+                                  0, nullptr);
+          recordScene(cmd, scene, perObject, perObject ? pc.buffer(objectPredicates_) : VK_NULL_HANDLE);
+          vkCmdEndRendering(cmd);
+        });
+  };
+
+  addStep(name_ + ".reset", reset, 0, kNone, true);
+  for (size_t j = 0; j < init.size(); ++j) addGeometry(name_ + "." + init[j].kind, init[j], j == 0, false, kNone);
+  // The loop's init step is iteration "-1": it sets predicate 0.
+  if (initStep) addStep(name_ + ".init_step", initStep, loops() ? kNone : 0u, kNone, false);
+  for (uint32_t i = 0; loops() && i < maxIterations_; ++i) {
+    // Iteration i runs only if pixels are left to peel (predicate word i); the Z-buffer
+    // variants always run their first iteration. With culling, each object's draws carry
+    // their own predicate (which includes the iteration's): conditional rendering does not
+    // nest, so those geometry passes are not conditional as a whole.
+    const uint32_t predicate = i > 0 || !zbuffer() ? i : kNone;
+    const std::string it = name_ + ".it" + std::to_string(i) + ".";
+    for (size_t j = 0; j < iteration.size(); ++j)
+      addGeometry(it + iteration[j].kind, iteration[j], j == 0, culling_, culling_ ? kNone : predicate);
+    addStep(it + "step", iterationStep, i, predicate, false);
+    if (culling_ && i + 1 < maxIterations_) addCullPasses(g, scene, h, i, sets);
+  }
+  for (const GeometryPipeline& gp : final) addGeometry(name_ + "." + gp.kind, gp, false, false, kNone);
+}
+
+}  // namespace strata::passes
