@@ -41,18 +41,8 @@ endforeach()
 strata_shader(kplus_store_lock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl KPLUS)
 strata_shader(kplus_store_interlock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl INTERLOCK)
 strata_shader(kbuffer_store.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl NOLOCK)
-# Peeling passes (passes/peel) from two templates: geometry passes and per-pixel steps.
-foreach(pass init_min init_minmax f2b depth equal_ll equal_fp equal_kb equal_count equal_extract count_2p extract_2p
-        dual dual_ll dual_fp bun_keys bun_payload bun_ll)
-  string(TOUPPER ${pass} P)
-  strata_shader(peel_${pass}.frag ${CMAKE_CURRENT_SOURCE_DIR}/peel/peel_geometry.glsl PASS_${P})
-endforeach()
-strata_shader(peel_count_2p_dual.frag ${CMAKE_CURRENT_SOURCE_DIR}/peel/peel_geometry.glsl PASS_COUNT_2P DUAL)
-strata_shader(peel_extract_2p_dual.frag ${CMAKE_CURRENT_SOURCE_DIR}/peel/peel_geometry.glsl PASS_EXTRACT_2P DUAL)
-foreach(step reset init f2b ll fp kb 3p 2p dual dual_ll dual_fp dual_2p bun)
-  string(TOUPPER ${step} S)
-  strata_shader(peel_step_${step}.comp ${CMAKE_CURRENT_SOURCE_DIR}/peel/peel_step.glsl STEP_${S})
-endforeach()
+# Peeling passes (passes/peel): one .frag per geometry pass and one .comp per step in
+# shaders/peel/, compiled by the glob above (passes/peel/peel_table.cpp names them).
 # Trim variants that are their own pass nodes (passes/peel: trim_f2b, trim_dual, trim_2pass).
 foreach(pass trim_init trim_layer trim_index trim_closest trim_shade)
   string(TOUPPER ${pass} P)

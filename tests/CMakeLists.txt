@@ -8,6 +8,7 @@ set(STRATA_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real d
 add_executable(strata_unit_tests
   unit/test_obj.cpp
   unit/test_graph.cpp
+  graph/test_graph_predicate.cpp
   unit/test_scene.cpp
   unit/test_bad_input.cpp
 )
@@ -33,7 +34,7 @@ endforeach()
 
 if(STRATA_BUILD_GPU)
   # The CPU trim reference (links strata_passes, runs without a device).
-  add_executable(strata_trim_unit_tests unit/test_trim_reference.cpp)
+  add_executable(strata_trim_unit_tests unit/test_trim_reference.cpp unit/test_peel_table.cpp)
   target_link_libraries(strata_trim_unit_tests PRIVATE strata_passes GTest::gtest_main)
   gtest_discover_tests(strata_trim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

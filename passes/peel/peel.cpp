@@ -57,7 +57,8 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
     cullLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
         ctx, std::vector<gpu::Binding>{{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
                                        {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                                       {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
+                                       {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                                       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
     cullCombineLayout_ = std::make_unique<gpu::PipelineLayout>(
         ctx, std::vector<VkDescriptorSetLayout>{cullLayout_->handle(), storageLayout_.handle()}, 8,
         VK_SHADER_STAGE_COMPUTE_BIT);
@@ -70,12 +71,16 @@ bool PeelMethod::zbuffer() const {
   return false;
 }
 
+uint32_t PeelMethod::iterationsRun(const CaptureStats& s) const {
+  if (!loops()) return 0;
+  // stats.nodeCounter: the iterations that peeled something (countPeelProgress).
+  if (!ctx_.features().conditionalRendering) return maxIterations_;  // no GPU-side termination
+  return std::min(s.nodeCounter + (row_.terminalIteration ? 1u : 0u), maxIterations_);
+}
+
 uint32_t PeelMethod::geometryPassesRun(const CaptureStats& s) const {
   const uint32_t fixed = static_cast<uint32_t>(row_.init.size() + row_.final.size());
-  if (!loops()) return fixed;
-  uint32_t iterations = std::min(s.nodeCounter + (row_.terminalIteration ? 1u : 0u), maxIterations_);
-  if (!ctx_.features().conditionalRendering) iterations = maxIterations_;  // no GPU-side termination
-  return fixed + geometryPassesPerIteration() * iterations;
+  return fixed + geometryPassesPerIteration() * iterationsRun(s);
 }
 
 uint64_t PeelMethod::bytesNeeded(uint64_t, uint32_t w, uint32_t h) const {

@@ -45,6 +45,8 @@ class PeelMethod final : public FragmentCapture {
   /// Pixels still peeling when the bound on passes stopped the loop (storage variants: with
   /// fragments left; Z-buffer variants: that peeled in the last iteration, so may have more).
   uint32_t pixelsLeftAtBound(const CaptureStats& s) const { return s.totalStored; }
+  /// Loop iterations the last run executed (of the maxIterations unrolled; 0 without a loop).
+  uint32_t iterationsRun(const CaptureStats& s) const;
   /// Object-iterations the culling skipped in the last run (0 without culling).
   static uint32_t culledObjectIterations(const CaptureStats& s) { return s.culledDraws; }
   /// Trim variants: the per-pixel pick buffer (uvec2 per pixel, engine/scene/trim.h) that
@@ -61,8 +63,8 @@ class PeelMethod final : public FragmentCapture {
   struct LoopSets {
     VkDescriptorSet geometry[2] = {};  // scene, storage
     VkDescriptorSet step[2] = {};      // layer target (F2B) or empty, storage
-    VkDescriptorSet cull[2] = {};      // box samples / object predicates / cullable, storage
-    bool stepImageWritten = false, cullWritten = false;
+    VkDescriptorSet cull[2][2] = {};   // per parity: box samples / predicates i, i + 1 / cullable, storage
+    bool stepImageWritten = false, cullWritten[2] = {false, false};
   };
   struct GeometryPipeline {
     VkPipeline pipeline;
@@ -100,8 +102,8 @@ class PeelMethod final : public FragmentCapture {
   std::unique_ptr<gpu::DescriptorSetLayout> imageLayout_, cullLayout_;
   std::unique_ptr<gpu::PipelineLayout> stepLayout_, cullCombineLayout_;
   std::unique_ptr<gpu::Buffer> boxes_, cullable_;
-  std::unique_ptr<gpu::QueryPool> boxQueries_;  // one occlusion query per object (culling)
-  graph::BufferHandle objectPredicates_, boxResults_;
+  std::unique_ptr<gpu::QueryPool> boxQueries_;            // one occlusion query per object (culling)
+  graph::BufferHandle objectPredicates_[2], boxResults_;  // iteration i's predicates: [i % 2]
   uint32_t objects_ = 0;
   std::vector<uint32_t> cullableHost_;
   gpu::MemoryAccount own_;

@@ -65,9 +65,13 @@ void PeelMethod::setUpCulling(graph::Graph& g, const SceneGpu& scene,
   cullableHost_ = cullable;
   if (!boxQueries_ || boxQueries_->count() != objects_)
     boxQueries_ = std::make_unique<gpu::QueryPool>(ctx_, VK_QUERY_TYPE_OCCLUSION, objects_);
-  objectPredicates_ = g.createBuffer(name_ + ".object_predicates", {uint64_t(objects_) * 4});
+  // Iteration i's object predicates are objectPredicates_[i % 2]; the combine after i writes
+  // the other one, so every write follows the reads of the one before (no write after an
+  // untracked predicate read).
+  objectPredicates_[0] = g.createBuffer(name_ + ".object_predicates0", {uint64_t(objects_) * 4});
+  objectPredicates_[1] = g.createBuffer(name_ + ".object_predicates1", {uint64_t(objects_) * 4});
   boxResults_ = g.createBuffer(name_ + ".box_samples", {uint64_t(objects_) * 4});
-  fills.push_back({objectPredicates_, 1u});
+  fills.push_back({objectPredicates_[0], 1u});
   fills.push_back({boxResults_, 0u});
 
   gpu::GraphicsPipelineDesc d;
@@ -91,6 +95,7 @@ void PeelMethod::addCullPasses(graph::Graph& g, const SceneGpu& scene, const Sce
                                const std::shared_ptr<LoopSets>& sets) {
   const uint32_t w = scene.width(), ht = scene.height();
   const std::string it = name_ + ".it" + std::to_string(i) + ".";
+  const graph::BufferHandle current = objectPredicates_[i % 2], next = objectPredicates_[(i + 1) % 2];
   struct Data {};
   // The boxes of the objects still drawn, tested against the depth just peeled; the sample
   // counts copied out (the copy waits for every query: each is begun and ended).
@@ -99,13 +104,13 @@ void PeelMethod::addCullPasses(graph::Graph& g, const SceneGpu& scene, const Sce
       [&](graph::PassBuilder& b, Data&) {
         scene.declareReads(b, h);
         b.write(depth_, Access::DepthAttachmentWrite);  // loaded and tested; the layout of the peel passes
-        b.read(objectPredicates_, Access::ConditionalRenderingRead);
+        b.read(current, Access::ConditionalRenderingRead);
         b.write(boxResults_, Access::TransferDst);
       },
-      [this, sets, w, ht](const Data&, graph::PassContext& pc) {
+      [this, sets, current, w, ht](const Data&, graph::PassContext& pc) {
         const VkCommandBuffer cmd = pc.cmd();
         const VkQueryPool pool = boxQueries_->handle();
-        const VkBuffer predicates = pc.buffer(objectPredicates_);
+        const VkBuffer predicates = pc.buffer(current);
         vkCmdResetQueryPool(cmd, pool, 0, objects_);
         beginDepthRendering(cmd, pc.view(depth_), w, ht, false);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, boxPipeline_);
@@ -136,26 +141,29 @@ void PeelMethod::addCullPasses(graph::Graph& g, const SceneGpu& scene, const Sce
       it + "cull_combine",
       [&](graph::PassBuilder& b, Data&) {
         b.read(boxResults_, Access::StorageReadCompute);
-        b.write(objectPredicates_, Access::StorageReadWriteCompute);
+        b.read(current, Access::StorageReadCompute);
+        b.write(next, Access::StorageWriteCompute);
         b.read(sharedCounters, Access::StorageReadCompute);
         b.write(statsBuffer, Access::StorageReadWriteCompute);
       },
-      [this, sets, i](const Data&, graph::PassContext& pc) {
-        if (!sets->cullWritten) {
+      [this, sets, i, current, next](const Data&, graph::PassContext& pc) {
+        const uint32_t parity = i % 2;
+        if (!sets->cullWritten[parity]) {
           auto& vk = gpu::vulkan(pc);
-          sets->cull[0] = vk.allocateSet(*cullLayout_);
-          sets->cull[1] = sets->geometry[1];
+          sets->cull[parity][0] = vk.allocateSet(*cullLayout_);
+          sets->cull[parity][1] = sets->geometry[1];
           gpu::DescriptorWriter()
               .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(boxResults_))
-              .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(objectPredicates_))
+              .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(current))
               .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cullable_->handle())
-              .update(ctx_, sets->cull[0]);
-          sets->cullWritten = true;
+              .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(next))
+              .update(ctx_, sets->cull[parity][0]);
+          sets->cullWritten[parity] = true;
         }
         const VkCommandBuffer cmd = pc.cmd();
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, combinePipeline_);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cullCombineLayout_->handle(), 0, 2, sets->cull, 0,
-                                nullptr);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cullCombineLayout_->handle(), 0, 2,
+                                sets->cull[parity], 0, nullptr);
         const uint32_t push[2] = {objects_, i};
         vkCmdPushConstants(cmd, cullCombineLayout_->handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, 8, push);
         vkCmdDispatch(cmd, (objects_ + 63) / 64, 1, 1);

@@ -75,7 +75,8 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
   // `perObject`: culling, every object's draws on its own predicate; `predicate`: the word
   // the whole pass is conditional on (kNone: none).
   auto addGeometry = [&](const std::string& pass, const GeometryPipeline& gp, bool clearDepth, bool perObject,
-                         uint32_t predicate) {
+                         uint32_t predicate, uint32_t iter) {
+    const graph::BufferHandle objects = perObject ? objectPredicates_[iter % 2] : graph::BufferHandle{};
     struct Data {};
     g.addPass<Data>(
         pass,
@@ -84,11 +85,11 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
           if (row_.colourTarget) b.write(target_, Access::ColorAttachmentStorageGeneral);
           if (gp.depth != PeelDepth::None || row_.colourTarget) b.write(depth_, Access::DepthAttachmentWrite);
           std::vector<Use> uses = storageUses(Access::StorageReadWriteFragment, Access::StoragePredicateFragment);
-          if (perObject) uses.push_back({objectPredicates_, Access::ConditionalRenderingRead});
+          if (perObject) uses.push_back({objects, Access::ConditionalRenderingRead});
           declareUses(b, uses, Access::StorageReadWriteFragment);
           if (predicate != kNone) b.conditionalOn(sharedCounters, predicateWord(predicate));
         },
-        [this, &scene, sets, gp, clearDepth, perObject, w, ht](const Data&, graph::PassContext& pc) {
+        [this, &scene, sets, gp, clearDepth, perObject, objects, w, ht](const Data&, graph::PassContext& pc) {
           const VkCommandBuffer cmd = pc.cmd();
           if (row_.colourTarget) {
             const VkClearColorValue empty{};  // primitive id 0: no fragment
@@ -102,13 +103,13 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, gp.pipeline);
           vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, sets->geometry,
                                   0, nullptr);
-          recordScene(cmd, scene, perObject, perObject ? pc.buffer(objectPredicates_) : VK_NULL_HANDLE);
+          recordScene(cmd, scene, perObject, perObject ? pc.buffer(objects) : VK_NULL_HANDLE);
           vkCmdEndRendering(cmd);
         });
   };
 
   addStep(name_ + ".reset", reset, 0, kNone, true);
-  for (size_t j = 0; j < init.size(); ++j) addGeometry(name_ + "." + init[j].kind, init[j], j == 0, false, kNone);
+  for (size_t j = 0; j < init.size(); ++j) addGeometry(name_ + "." + init[j].kind, init[j], j == 0, false, kNone, 0);
   // The loop's init step is iteration "-1": it sets predicate 0.
   if (initStep) addStep(name_ + ".init_step", initStep, loops() ? kNone : 0u, kNone, false);
   for (uint32_t i = 0; loops() && i < maxIterations_; ++i) {
@@ -119,11 +120,11 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
     const uint32_t predicate = i > 0 || !zbuffer() ? i : kNone;
     const std::string it = name_ + ".it" + std::to_string(i) + ".";
     for (size_t j = 0; j < iteration.size(); ++j)
-      addGeometry(it + iteration[j].kind, iteration[j], j == 0, culling_, culling_ ? kNone : predicate);
+      addGeometry(it + iteration[j].kind, iteration[j], j == 0, culling_, culling_ ? kNone : predicate, i);
     addStep(it + "step", iterationStep, i, predicate, false);
     if (culling_ && i + 1 < maxIterations_) addCullPasses(g, scene, h, i, sets);
   }
-  for (const GeometryPipeline& gp : final) addGeometry(name_ + "." + gp.kind, gp, false, false, kNone);
+  for (const GeometryPipeline& gp : final) addGeometry(name_ + "." + gp.kind, gp, false, false, kNone, 0);
 }
 
 }  // namespace strata::passes

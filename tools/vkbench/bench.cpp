@@ -1,6 +1,7 @@
 #include "bench.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -27,6 +28,38 @@ Stats statsOf(std::vector<double> v) {
 
 bool isAnalysisPass(const std::string& pass) {
   return pass == "readback" || (pass.size() > 15 && pass.compare(pass.size() - 15, 15, ".resolve_digest") == 0);
+}
+
+std::vector<PassGroup> foldIterationPasses(const std::vector<PassResult>& passes, uint32_t iterationsRun) {
+  std::vector<PassGroup> out;
+  for (const PassResult& p : passes) {
+    // "<method>.it<i>.<kind>"
+    const size_t at = p.name.find(".it");
+    size_t end = at == std::string::npos ? at : at + 3;
+    while (end != std::string::npos && end < p.name.size() && std::isdigit(static_cast<unsigned char>(p.name[end])))
+      ++end;
+    const bool folded = at != std::string::npos && end > at + 3 && end < p.name.size() && p.name[end] == '.';
+    if (!folded) {
+      out.push_back({p.name, p.gpuMs, p.gpuMs.median, 1, 1});
+      continue;
+    }
+    const uint32_t i = static_cast<uint32_t>(std::stoul(p.name.substr(at + 3, end - at - 3)));
+    const std::string name = p.name.substr(0, at) + ".it*" + p.name.substr(end);
+    auto g = std::find_if(out.begin(), out.end(), [&](const PassGroup& x) { return x.name == name; });
+    if (g == out.end()) {
+      out.push_back({name, {}, 0, 0, 0});
+      g = out.end() - 1;
+    }
+    g->sumMs.median += p.gpuMs.median;
+    g->sumMs.min += p.gpuMs.min;
+    g->sumMs.max += p.gpuMs.max;
+    ++g->copies;
+    if (i < iterationsRun) {
+      g->ranSumMs += p.gpuMs.median;
+      ++g->ran;
+    }
+  }
+  return out;
 }
 
 namespace {
@@ -196,6 +229,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
     if (const auto* peel = dynamic_cast<const passes::PeelMethod*>(capture)) {
       r.pixelsLeftAtBound = peel->pixelsLeftAtBound(st);
       r.culledObjectIterations = passes::PeelMethod::culledObjectIterations(st);
+      r.iterationsRun = peel->iterationsRun(st);
     }
   }
   if (trimPeel) {

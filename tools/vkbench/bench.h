@@ -30,17 +30,17 @@ struct PassResult {
 /// Accuracy against the exact reference (METHODS.md "Accuracy").
 struct Accuracy {
   bool computed = false;
-  uint64_t generated = 0;    // fragments rasterized (occlusion query of the reference)
-  uint64_t captured = 0;     // fragments the method delivered to its resolve
-  uint64_t expected = 0;     // what an exact method of this kind delivers (k nearest for k-buffers)
-  double hitRatio = 0.0;     // Rh = captured / generated (k-buffers: / expected)
-  uint64_t exactPixels = 0;  // pixels whose sorted list equals the reference's (and, when the
-                             // frame is transparency, whose colour matches within 1)
+  uint64_t generated = 0;       // fragments rasterized (occlusion query of the reference)
+  uint64_t captured = 0;        // fragments the method delivered to its resolve
+  uint64_t expected = 0;        // what an exact method of this kind delivers (k nearest for k-buffers)
+  double hitRatio = 0.0;        // Rh = captured / generated (k-buffers: / expected)
+  uint64_t exactPixels = 0;     // pixels whose sorted list equals the reference's (and, when the
+                                // frame is transparency, whose colour matches within 1)
   uint64_t rightFragments = 0;  // expected fragments delivered in exact pixels (a lower bound on
                                 // the right fragments delivered: a digest cannot tell which
                                 // fragments of a wrong list are right)
   double rightRatio = 0.0;      // Rr = rightFragments / expected: 1 only when every pixel is right
-  bool listsCompared = true; // false: the method keeps no lists (peeling, --peel-composite)
+  bool listsCompared = true;    // false: the method keeps no lists (peeling, --peel-composite)
   uint64_t pixels = 0;
   uint64_t geometryOverflow = 0;         // fragments the capture could not store
   uint64_t resolveOverflow = 0;          // stored fragments the resolve could not sort
@@ -59,6 +59,18 @@ struct TrimPeelAccuracy {
   uint64_t differsFromTrim = 0;   // classification only: pixels whose answer is not the trim's
 };
 
+/// The passes of an unrolled loop (`<method>.it<i>.<kind>`: peeling's iterations) folded
+/// into one row per kind: the sums of their medians / minima / maxima over every copy and
+/// over the copies that ran (the first `iterationsRun`), and the mean per copy that ran;
+/// every other pass is one row of its own (copies 1).
+struct PassGroup {
+  std::string name;     // "<method>.it*.<kind>" for a folded kind
+  Stats sumMs;          // over every copy (the skipped ones cost their attachment clears)
+  double ranSumMs = 0;  // median sum over the copies that ran
+  uint32_t copies = 1, ran = 1;
+};
+std::vector<PassGroup> foldIterationPasses(const std::vector<PassResult>& passes, uint32_t iterationsRun);
+
 struct MethodResult {
   std::string method;
   bool supported = true;
@@ -75,6 +87,7 @@ struct MethodResult {
   uint32_t layersPeeled = 0;            // peeling: iterations that peeled something (F2B: layers)
   uint32_t pixelsLeftAtBound = 0;       // peeling: pixels with layers left when --max-passes stopped it
   uint32_t culledObjectIterations = 0;  // peeling with --culling: object draws skipped, per iteration
+  uint32_t iterationsRun = 0;           // peeling: loop iterations the last frame ran (of the unrolled ones)
   std::vector<uint32_t> trimPicks;      // trim variants: the pick buffer, uvec2 per pixel
   TrimPeelAccuracy trim;                // trim variants: against the CPU reference
 };

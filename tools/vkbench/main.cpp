@@ -17,8 +17,8 @@
 #include "charts.h"
 #include "common/fragment_capture.h"
 #include "core/error.h"
-#include "scene/camera_spec.h"
 #include "core/output_path.h"
+#include "scene/camera_spec.h"
 
 namespace {
 
@@ -333,11 +333,17 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
       c.methods.back()["dot"] = file;
     }
     if (quiet) continue;
-    for (const auto& p : r.passes) {
+    // Peeling's unrolled iterations (<method>.it<i>.<kind>) print as one row per kind: the sum
+    // over every copy, then over the iterations that ran and the mean per such iteration.
+    for (const auto& p : strata::tools::foldIterationPasses(r.passes, r.iterationsRun)) {
       char range[64];
-      std::snprintf(range, sizeof range, "(%.3f..%.3f)", p.gpuMs.min, p.gpuMs.max);
-      std::printf("%-14s %-22s %12.3f %22s%s\n", m.c_str(), p.name.c_str(), p.gpuMs.median, range,
+      std::snprintf(range, sizeof range, "(%.3f..%.3f)", p.sumMs.min, p.sumMs.max);
+      std::printf("%-14s %-22s %12.3f %22s%s", m.c_str(), p.name.c_str(), p.sumMs.median, range,
                   strata::tools::isAnalysisPass(p.name) ? "  (analysis, not in total)" : "");
+      if (p.copies > 1)
+        std::printf("  sum of %u; %u ran: %.3f, %.3f per iteration", p.copies, p.ran, p.ranSumMs,
+                    p.ran ? p.ranSumMs / p.ran : 0.0);
+      std::printf("\n");
     }
     char range[64];
     std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);

@@ -1,0 +1,23 @@
+#version 460
+// Geometry pass `peel_dual` of the peeling family (passes/peel/peel_table.cpp lists which
+// variants draw it; shaders/include/peel_state.glsl documents the state words).
+#extension GL_GOOGLE_include_directive : require
+#include "capture_frag.glsl"
+#include "peel_state.glsl"
+
+void main() {
+  uint p = pixelIndex();
+  Fragment f = makeFragment();
+  uint z = f.x, id = f.z;
+  // DUAL (2.4.2), one pass per iteration: the fragments at the current min and max depth
+  // are peeled, the ones strictly between give the next min-max pair.
+  uint F = STATE(p, W_F), B = STATE(p, W_B);
+  bool back = B > F && z == B;
+  if (z == F || back) {
+    // One fragment per end: the first to claim it (ties are lost, as in classic DUAL).
+    if (atomicCompSwap(STATE(p, back ? W_CLAIMB : W_CLAIMF), 0u, id) == 0u) storeSlot(p, back ? 1u : 0u, f);
+  } else if (z > F && z < B) {
+    atomicMin(STATE(p, W_NEXTF), z);
+    atomicMax(STATE(p, W_NEXTB), z);
+  }
+}

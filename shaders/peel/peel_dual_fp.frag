@@ -1,0 +1,25 @@
+#version 460
+// Geometry pass `peel_dual_fp` of the peeling family (passes/peel/peel_table.cpp lists which
+// variants draw it; shaders/include/peel_state.glsl documents the state words).
+#extension GL_GOOGLE_include_directive : require
+#include "capture_frag.glsl"
+#include "peel_state.glsl"
+
+void main() {
+  uint p = pixelIndex();
+  Fragment f = makeFragment();
+  uint z = f.x, id = f.z;
+  // DUAL (2.4.2), one pass per iteration: the fragments at the current min and max depth
+  // are peeled, the ones strictly between give the next min-max pair.
+  uint F = STATE(p, W_F), B = STATE(p, W_B);
+  bool back = B > F && z == B;
+  if (z == F || back) {
+    // DUAL-FP (6.3.1): two fixed arrays, front and back, with their own counters.
+    uint i = atomicAdd(STATE(p, back ? W_CNTB : W_CNTF), 1u);
+    if (i < kArrayLength) storeSlot(p, (back ? kArrayLength : 0u) + i, f);
+    else atomicAdd(stats.geometryOverflow, 1u);
+  } else if (z > F && z < B) {
+    atomicMin(STATE(p, W_NEXTF), z);
+    atomicMax(STATE(p, W_NEXTB), z);
+  }
+}

@@ -1,0 +1,21 @@
+#version 460
+// Geometry pass `peel_equal_fp` of the peeling family (passes/peel/peel_table.cpp lists which
+// variants draw it; shaders/include/peel_state.glsl documents the state words).
+#extension GL_GOOGLE_include_directive : require
+#include "capture_frag.glsl"
+#include "peel_state.glsl"
+
+// EQUAL-test passes write storage: the depth test must run before the shader (early-z), or
+// fragments that fail it would still have their side effects.
+layout(early_fragment_tests) in;
+
+void main() {
+  uint p = pixelIndex();
+  Fragment f = makeFragment();
+  uint z = f.x, id = f.z;
+  // Alg. 6.5, F2B-FP: a per-pixel counter gives the array position; a full array is counted.
+  uint i = atomicAdd(STATE(p, W_CNTF), 1u);
+  if (i < kArrayLength) storeSlot(p, i, f);
+  else atomicAdd(stats.geometryOverflow, 1u);
+  STATE(p, W_NEXTF) = z;
+}

@@ -1,0 +1,20 @@
+#version 460
+// Geometry pass `peel_extract_2p` of the peeling family (passes/peel/peel_table.cpp lists which
+// variants draw it; shaders/include/peel_state.glsl documents the state words).
+#extension GL_GOOGLE_include_directive : require
+#include "capture_frag.glsl"
+#include "peel_state.glsl"
+
+void main() {
+  uint p = pixelIndex();
+  Fragment f = makeFragment();
+  uint z = f.x, id = f.z;
+  // Alg. 6.3, extraction pass: the colours of id_min and id_max at the layer, and the next
+  // layer (the min depth behind it) once the counter says this one is done (<= 2 left).
+  uint F = STATE(p, W_F);
+  if (z == F) {
+    if (id == STATE(p, W_NFLO)) storeSlot(p, 0u, f);
+    if (id == STATE(p, W_NFHI)) storeSlot(p, 1u, f);
+  }
+  if (z > F && STATE(p, W_CNTF) <= 2u) atomicMin(STATE(p, W_NEXTF), z);
+}

@@ -1,0 +1,14 @@
+#version 460
+// Geometry pass `peel_init_min` of the peeling family (passes/peel/peel_table.cpp lists which
+// variants draw it; shaders/include/peel_state.glsl documents the state words).
+#extension GL_GOOGLE_include_directive : require
+#include "capture_frag.glsl"
+#include "peel_state.glsl"
+
+void main() {
+  uint p = pixelIndex();
+  Fragment f = makeFragment();
+  uint z = f.x, id = f.z;
+  // The closest depth layer (initial pass of F2B-2P).
+  atomicMin(STATE(p, W_F), z);
+}
