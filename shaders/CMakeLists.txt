@@ -43,18 +43,8 @@ strata_shader(kplus_store_interlock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kpl
 strata_shader(kbuffer_store.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl NOLOCK)
 # Peeling passes (passes/peel): one .frag per geometry pass and one .comp per step in
 # shaders/peel/, compiled by the glob above (passes/peel/peel_table.cpp names them).
-# Trim variants that are their own pass nodes (passes/peel: trim_f2b, trim_dual, trim_2pass).
-foreach(pass trim_init trim_layer trim_index trim_closest trim_shade)
-  string(TOUPPER ${pass} P)
-  strata_shader(${pass}.frag ${CMAKE_CURRENT_SOURCE_DIR}/trim/trim_geometry.glsl PASS_${P})
-endforeach()
-strata_shader(trim_init_dual.frag ${CMAKE_CURRENT_SOURCE_DIR}/trim/trim_geometry.glsl PASS_TRIM_INIT DUAL)
-strata_shader(trim_layer_dual.frag ${CMAKE_CURRENT_SOURCE_DIR}/trim/trim_geometry.glsl PASS_TRIM_LAYER DUAL)
-foreach(step reset init walk classify closest)
-  string(TOUPPER ${step} S)
-  strata_shader(trim_step_${step}.comp ${CMAKE_CURRENT_SOURCE_DIR}/trim/trim_step.glsl STEP_TRIM_${S})
-endforeach()
-strata_shader(trim_step_init_dual.comp ${CMAKE_CURRENT_SOURCE_DIR}/trim/trim_step.glsl STEP_TRIM_INIT DUAL)
+# Trim variants that are their own pass nodes (passes/peel: trim_f2b, trim_dual, trim_2pass):
+# one .frag per geometry pass and one .comp per step in shaders/trim/, compiled by the glob.
 # Resolve variants: every capture x every effect from one template (resolve.glsl).
 foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kb_mdt64 kplus_sb bun bun_ll)
   string(TOUPPER ${capture} CAP)

@@ -1,6 +1,5 @@
-#version 460
 // The per-pixel steps of the trim variants (passes/peel: trim_f2b, trim_dual, trim_2pass;
-// thesis 8.1.2), one STEP_* define each, dispatched by the peeling node after each pass.
+// thesis 8.1.2), one compute shader each (shaders/trim/trim_step_*.comp), run by the peeling loop after each pass.
 //
 // What a pixel computes (the CPU reference: passes/trim/trim_reference.h; classification
 // only: passes/peel/trim_peel.h):
@@ -12,7 +11,8 @@
 //   classification only (Table 8.2, and trim_2pass always): the same cap, else the nearest
 //     fragment of the walk (clipping + capping of the classified solid, no walk to a
 //     boundary).
-#extension GL_GOOGLE_include_directive : require
+#ifndef STRATA_TRIM_STEP_COMMON_GLSL
+#define STRATA_TRIM_STEP_COMMON_GLSL
 layout(local_size_x = 64) in;
 #include "trim_peel_state.glsl"
 layout(push_constant) uniform Params { uint width, height, iteration, maxIterations; } params;
@@ -98,75 +98,4 @@ void clearLayerWords(uint p) {
   TSTATE(p, T_NEXTB) = 0u;
 }
 
-void main() {
-  uint p = gl_GlobalInvocationID.x;
-  if (p >= params.width * params.height) return;
-  bool worked = false, more = false;
-#if defined(STEP_TRIM_RESET)
-  for (uint w = 0u; w < kStateWords; ++w) TSTATE(p, w) = 0u;
-  TSTATE(p, T_F) = kNone;
-  clearLayerWords(p);
-  TSTATE(p, T_CLIP) = floatBitsToUint(clipDepthAt(p % params.width, p / params.width));
-  return;
-#elif defined(STEP_TRIM_INIT)
-  // After the initial pass: pixels with a fragment start. DUAL's back end starts behind the
-  // last layer with the pixel's whole signed count; F2B has none (B = kNone).
-  TSTATE(p, T_WB) = uint(int(TSTATE(p, T_TF)) - int(TSTATE(p, T_TB)));
-#if !defined(DUAL)
-  TSTATE(p, T_B) = kNone;
 #endif
-  more = TSTATE(p, T_F) != kNone;
-#elif defined(STEP_TRIM_WALK)
-  // trim_f2b (B = kNone: one layer per iteration, front to back) and trim_dual (8.1.2: a
-  // front and a back layer per iteration) after each layer pass.
-  uint F = TSTATE(p, T_F);
-  if (F != kNone) {
-    worked = true;
-    uint B = TSTATE(p, T_B);
-    bool back = B != kNone && B > F;
-    uint r = frontLayer(p, F);
-    if (r != kDone && back && backLayer(p, B)) {
-      // The back end passed the near plane: every layer of the walk is counted, and w
-      // behind B is w(zc).
-      finishFromBack(p, tInt(p, T_WB), 0);
-    } else if (r == kAdvance) {
-      uint nextF = TSTATE(p, T_NEXTF);
-      if (B == kNone) {
-        if (nextF == kNone) finishWalk(p, tInt(p, T_WF));
-        else {
-          TSTATE(p, T_F) = nextF;
-          more = true;
-        }
-      } else if (nextF == kNone) {  // the two ends met
-        int wf = tInt(p, T_WF);
-        finishFromBack(p, wf, TSTATE(p, T_WFARSET) != 0u ? tInt(p, T_WFAR) : wf);
-      } else {
-        TSTATE(p, T_F) = nextF;
-        TSTATE(p, T_B) = TSTATE(p, T_NEXTB);  // = nextF: one layer left, the back end rests
-        more = true;
-      }
-    }
-    clearLayerWords(p);
-  }
-#elif defined(STEP_TRIM_CLASSIFY)
-  // trim_2pass, after Alg. 8.9: p.class = static_rule(p.index). Near plane, interior, capping:
-  // the plane; no fragment in the walk: nothing (far plane: the cap if the walk ends inside);
-  // else pass 2 finds the closest one.
-  int w = int(TSTATE(p, T_FF)) - int(TSTATE(p, T_FB));
-  TSTATE(p, T_WF) = uint(w);
-  if (capAtStart(p, w)) trimFinish(p, kTrimPickCap, 0u);
-  else if (TSTATE(p, T_F) == kNone) trimFinish(p, capAtEnd(p, w) ? kTrimPickCap : kTrimPickNone, 0u);
-  else more = true;
-  clearLayerWords(p);
-#elif defined(STEP_TRIM_CLOSEST)
-  // trim_2pass, after Alg. 8.10: the closest fragment behind the plane is shown.
-  uint F = TSTATE(p, T_F);
-  if (TSTATE(p, T_DONE) == 0u && F != kNone) {
-    worked = true;
-    trimFinish(p, TSTATE(p, T_FKEY) >> 1, F);
-  }
-#else
-#error "no STEP_ selected"
-#endif
-  countPeelProgress(worked, more, params.iteration, params.maxIterations);
-}
