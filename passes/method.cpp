@@ -24,9 +24,13 @@ const std::vector<MethodInfo>& methodRegistry() {
       {"ab_prefix", "a-buffer", "2.4.2, 5.2", "2 + prefix sum", "8 B + 16 B/fragment (exact)",
        Capabilities{true, false, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<AbPrefixMethod>(ctx, p); }},
-      {"sbuffer", "a-buffer", "5.1", "2 + S counters", "8 B + 16 B/fragment (exact)",
+      {"sbuffer", "a-buffer", "5.1, 9 (tile hash)", "2 + S counters", "4 B + 4 B/tile + 16 B/fragment (exact)",
        Capabilities{true, false, true, false, false, false},
        [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<SBufferMethod>(ctx, p); }},
+      // The S-buffer with eq. 5.1's hash H(p) = p mod S, beside the tile hash (issue 17).
+      {"sbuffer_eq51", "a-buffer", "5.1", "2 + S counters", "8 B + 16 B/fragment (exact)",
+       Capabilities{true, false, true, false, false, false},
+       [](gpu::Context& ctx, const MethodParams& p) { return std::make_unique<SBufferMethod>(ctx, p, true); }},
       // k-buffers: k nearest per pixel. Capabilities: exact (the k nearest), bounded.
       {"kplus_array", "k+-buffer", "7.1.1-7.1.2", "1", "8 + 16k B (spin lock)",
        Capabilities{true, true, true, false, false, false},

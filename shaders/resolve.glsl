@@ -48,11 +48,17 @@ void main() {
   if (xy.x >= rp.width || xy.y >= rp.height) return;
   pixel = xy.y * rp.width + xy.x;
   uint stored;
+#if defined(CAPTURE_SPAN)
+  uint base;
+  uint n = fetchSpan(pixel, base, stored);
+  sortSpan(base, n);  // nodes [base, base + n) sorted into list[0..n)
+#else
   uint n = fetchFragments(pixel, stored);
+  sortFragments(n);
+#endif
   if (stored > n) atomicAdd(stats.resolveOverflow, stored - n);
   gListComplete = n == stored && stored >= fragmentsReceived(pixel, stored);
   gListNearest = gListComplete || kCaptureKeepsNearest;
-  sortFragments(n);
   // A k-buffer reports the k nearest: the rest of a complete A-buffer list is dropped by
   // design. A list cut at kMaxFragments (stored > n) may lack some of the k nearest: the cut
   // stays counted (stored - n) so that the digest reports it as resolve overflow (issue 18).

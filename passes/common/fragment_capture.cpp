@@ -93,6 +93,8 @@ graph::BufferHandle FragmentCapture::createNodes(graph::Graph& g, const std::str
                            std::to_string(kMaxNodeRanges) + " storage bindings of maxStorageBufferRange (" +
                            std::to_string(rangeBytes_ >> 20) + " MiB each) can address");
   storageSpec_.set(4, static_cast<uint32_t>(rangeBytes_ / 16));
+  // kNodeRanges (capture_storage.glsl): the ranges in use, so one-range pools skip the rest.
+  storageSpec_.set(16, static_cast<uint32_t>((nodeBytes_ + rangeBytes_ - 1) / rangeBytes_));
   nodes = g.createBuffer(name, {nodeBytes_, true});
   return nodes;
 }

@@ -97,7 +97,7 @@ void KPlusSBufferMethod::capture(graph::Graph& g, const SceneGpu& scene, const S
                  {{pixelWords, Access::StorageReadCompute},
                   {linkWords, Access::StorageWriteCompute},
                   {sharedCounters, Access::StorageReadWriteCompute}},
-                 (pixels + 255) / 256, {pixels});
+                 (pixels + 255) / 256, {pixels, scene.width(), scene.height()});
   addComputePass(g, "kplus_sb.counters", "sbuffer_counters.comp",
                  {{sharedCounters, Access::StorageReadWriteCompute}, {statsBuffer, Access::StorageReadWriteCompute}}, 1,
                  {});

@@ -1,7 +1,10 @@
 // How each A-buffer capture hands a pixel's fragments to a resolve (the "capture include"
 // of ARCHITECTURE.md). fetchFragments(p, stored) copies at most kMaxFragments of pixel p's
 // stored fragments into list[] and returns how many it copied; `stored` is how many the
-// capture holds for p (more than copied: the resolve counts the rest as overflow).
+// capture holds for p (more than copied: the resolve counts the rest as overflow). The
+// captures whose pixel lists are contiguous (CAPTURE_SPAN) also give fetchSpan(p, base,
+// stored): the same n fragments as nodes [base, base + n), which the resolve sorts without
+// copying them first.
 #ifndef STRATA_CAPTURE_FETCH_GLSL
 #define STRATA_CAPTURE_FETCH_GLSL
 #include "capture_storage.glsl"
@@ -28,11 +31,11 @@ void takeIfStored(uint i, inout uint n, inout uint stored) {
 }
 
 #if defined(CAPTURE_AB_FIXED)
-uint fetchFragments(uint p, out uint stored) {
+#define CAPTURE_SPAN
+uint fetchSpan(uint p, out uint base, out uint stored) {
   stored = min(pixelWords[p], kSlots);
-  uint n = min(stored, kMaxFragments);
-  for (uint i = 0u; i < n; ++i) list[i] = loadNode(p * kSlots + i);
-  return n;
+  base = p * kSlots;
+  return min(stored, kMaxFragments);
 }
 #elif defined(CAPTURE_AB_LINKED)
 uint fetchFragments(uint p, out uint stored) {
@@ -42,27 +45,44 @@ uint fetchFragments(uint p, out uint stored) {
   return n;
 }
 #elif defined(CAPTURE_AB_PREFIX)
-uint fetchFragments(uint p, out uint stored) {
+#define CAPTURE_SPAN
+uint fetchSpan(uint p, out uint base, out uint stored) {
   uint count = pixelWords[p];
   uint start = linkWords[p] - count;  // the store pass advanced the offset past the bin
   uint end = min(start + count, kCapacity);
   stored = end > start ? end - start : 0u;
-  uint n = min(stored, kMaxFragments);
-  for (uint i = 0u; i < n; ++i) list[i] = loadNode(start + i);
-  return n;
+  base = start;
+  return min(stored, kMaxFragments);
 }
 #elif defined(CAPTURE_SBUFFER)
-uint fetchFragments(uint p, out uint stored) {
-  uint count = pixelWords[p];
-  uint h = p % kCounters;
-  uint first = linkWords[p] - count + sharedCounters[kCounters + h];  // A(p) of the first fragment
+#define CAPTURE_SPAN
+#include "sbuffer_hash.glsl"
+// f(p) and the pixel's first address A(p) (without Cpr); eq. 5.1: the store pass advanced
+// p.address past the bin; tile hash: the local offset, advanced past the bin, that starts
+// where the previous pixel of the tile ends.
+uint sbufferBin(uint p, out uint first) {
+  uvec2 xy = uvec2(p % rp.width, p / rp.width);
+  if (kCounterHash == 0u) {
+    uint count = pixelWords[p];
+    first = linkWords[p] - count;
+    return count;
+  }
+  uint prev = tilePrevious(xy, rp.width);
+  uint start = prev == 0xffffffffu ? 0u : pixelWords[prev];
+  first = linkWords[tileOf(xy, rp.width)] + start;
+  return pixelWords[p] - start;
+}
+uint fetchSpan(uint p, out uint base, out uint stored) {
+  uint first;
+  uint count = sbufferBin(p, first);
+  uint h = counterOf(uvec2(p % rp.width, p / rp.width), rp.width);
+  first += sharedCounters[kCounters + h];  // A(p) of the first fragment
   uint total = sharedCounters[2u * kCounters];
   uint start = h <= kCounters / 2u ? first : total - first - count;  // eq. 5.2, G2 grows downwards
   uint end = min(start + count, kCapacity);
   stored = end > start ? end - start : 0u;
-  uint n = min(stored, kMaxFragments);
-  for (uint i = 0u; i < n; ++i) list[i] = loadNode(start + i);
-  return n;
+  base = start;
+  return min(stored, kMaxFragments);
 }
 #elif defined(CAPTURE_BUN)
 // BUN (thesis 2.4.2): two slots per bucket (min, max), in the node pool at p * 2B; empty
@@ -86,11 +106,11 @@ uint fetchFragments(uint p, out uint stored) {
 }
 #elif defined(CAPTURE_KBUFFER)
 // kplus_array, kplus_heap and the classic k-buffer: k slots per pixel, fill in pixelWords.
-uint fetchFragments(uint p, out uint stored) {
+#define CAPTURE_SPAN
+uint fetchSpan(uint p, out uint base, out uint stored) {
   stored = min(pixelWords[p], kK);
-  uint n = min(stored, kMaxFragments);
-  for (uint i = 0u; i < n; ++i) list[i] = loadNode(p * kK + i);
-  return n;
+  base = p * kK;
+  return min(stored, kMaxFragments);
 }
 #elif defined(CAPTURE_KB_MDT)
 // Slots whose key survived pass 1 and whose payload pass 2 wrote (primitive id != 0).
@@ -118,27 +138,44 @@ uint fetchFragments(uint p, out uint stored) {
   return n;
 }
 #elif defined(CAPTURE_KPLUS_SB)
-uint fetchFragments(uint p, out uint stored) {
+#define CAPTURE_SPAN
+uint fetchSpan(uint p, out uint base, out uint stored) {
   uint cap = min(pixelWords[p], kK);
   uint h = p % kCounters;
   uint a = linkWords[p] + sharedCounters[kCounters + h];
   uint total = sharedCounters[2u * kCounters];
-  uint base = h <= kCounters / 2u ? a : total - a - cap;
+  base = h <= kCounters / 2u ? a : total - a - cap;
   stored = base + cap <= kCapacity ? min(fillWords[p], cap) : 0u;
-  uint n = min(stored, kMaxFragments);
-  for (uint i = 0u; i < n; ++i) list[i] = loadNode(base + i);
-  return n;
+  return min(stored, kMaxFragments);
 }
 #else
 #error "no capture selected"
+#endif
+
+#if defined(CAPTURE_SPAN)
+// The contiguous captures keep a pixel's fragments as one span of nodes [base, base + n):
+// fetchSpan gives it (resolve.glsl sorts it straight from the nodes: sort.glsl sortSpan);
+// fetchFragments copies it into list[] for any other use.
+uint fetchFragments(uint p, out uint stored) {
+  uint base;
+  uint n = fetchSpan(p, base, stored);
+  for (uint i = 0u; i < n; ++i) list[i] = loadNode(base + i);
+  return n;
+}
+#define STRATA_SORT_SPAN
 #endif
 
 // For the effects that must know whether a pixel's list is whole (trim, CSG, collide):
 // how many fragments pixel p received as far as the capture knows (at least `stored`; a
 // k-buffer that is full may have culled more, so it reports one more than it holds), and
 // whether what a capture keeps is always the nearest of them (the k-buffers).
-#if defined(CAPTURE_AB_FIXED) || defined(CAPTURE_AB_PREFIX) || defined(CAPTURE_SBUFFER) || defined(CAPTURE_KPLUS_SB)
+#if defined(CAPTURE_AB_FIXED) || defined(CAPTURE_AB_PREFIX) || defined(CAPTURE_KPLUS_SB)
 uint fragmentsReceived(uint p, uint stored) { return max(pixelWords[p], stored); }
+#elif defined(CAPTURE_SBUFFER)
+uint fragmentsReceived(uint p, uint stored) {
+  uint first;
+  return max(sbufferBin(p, first), stored);
+}
 #elif defined(CAPTURE_KBUFFER) || defined(CAPTURE_KB_MDT) || defined(CAPTURE_KB_MDT64)
 uint fragmentsReceived(uint p, uint stored) { return stored < kK ? stored : stored + 1u; }
 #else

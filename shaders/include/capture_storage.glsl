@@ -30,7 +30,15 @@ layout(constant_id = 5) const uint kK = 8u;             // k-buffer depth
 layout(constant_id = 6) const uint kSpinLimit = 4096u;  // bounded spinning (LAVAPIPE.md loop cap)
 layout(constant_id = 7) const uint kUseHeap = 0u;       // k+-buffer: 0 max-array, 1 max-heap, 2 per pixel (K+B-SB)
 
+// How many of the four node ranges the pool uses (set with kNodesPerRange by
+// FragmentCapture::createNodes). A spec constant, so that a one-range pool (every pool up to
+// 128 MiB) compiles to one plain access: llvmpipe executes every branch of an if with the
+// lanes masked, so the three unused ranges used to cost three more masked loads per node
+// (issue 17).
+layout(constant_id = 16) const uint kNodeRanges = 4u;
+
 Fragment loadNode(uint i) {
+  if (kNodeRanges == 1u) return nodes0[i];
   uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;
   if (r == 0u) return nodes0[j];
   if (r == 1u) return nodes1[j];
@@ -39,6 +47,10 @@ Fragment loadNode(uint i) {
 }
 
 void storeNode(uint i, Fragment f) {
+  if (kNodeRanges == 1u) {
+    nodes0[i] = f;
+    return;
+  }
   uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;
   if (r == 0u) nodes0[j] = f;
   else if (r == 1u) nodes1[j] = f;

@@ -151,6 +151,36 @@ TEST_F(ABuffer, SBufferIsExactForAnyCounterCount) {
   }
 }
 
+// The tile hash of the S-buffer (sbuffer_hash.glsl) beside eq. 5.1: exact for tiles that
+// do not divide the frame (edge tiles narrower and shorter), for one counter and many, and
+// one word per pixel less than eq. 5.1's layout.
+TEST_F(ABuffer, SBufferTileHashIsExactForAnyTileAndCounterCount) {
+  const Scene scene = shuffledTriangles(builtinScene("default"), 7);
+  constexpr uint32_t w = 61, h = 37;  // prime sizes: every tile size leaves partial tiles
+  passes::SceneGpu sg(ctx(), scene, w, h);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  ASSERT_GT(ref.maxPerPixel, 2u);
+  tools::BenchOptions o = options();
+  o.width = w;
+  o.height = h;
+  o.params.counters = 30;
+  const tools::MethodResult eq51 = tools::runMethodOn(ctx(), sg, "sbuffer_eq51", o, &ref);
+  EXPECT_EQ(eq51.accuracy.exactPixels, eq51.accuracy.pixels);
+  for (uint32_t tile : {1u, 3u, 8u, 64u})
+    for (uint32_t s : {1u, 2u, 30u}) {
+      o.params.counterTile = tile;
+      o.params.counters = s;
+      const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "sbuffer", o, &ref);
+      EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << "tile " << tile << ", S = " << s;
+      EXPECT_EQ(r.accuracy.geometryOverflow, 0u) << "tile " << tile << ", S = " << s;
+      EXPECT_EQ(r.accuracy.resolveOverflow, 0u) << "tile " << tile << ", S = " << s;
+      if (tile == 8u && s == 30u) {
+        const uint64_t tiles = ((w + 7) / 8) * ((h + 7) / 8);
+        EXPECT_EQ(eq51.bytesHeld - r.bytesHeld, uint64_t(w) * h * 4 - tiles * 4);
+      }
+    }
+}
+
 TEST_F(ABuffer, HeavyPixelsAreSortedWithTheHeapPath) {
   // 200 quads: lists far above the insertion-sort threshold, still exact.
   Scene scene;

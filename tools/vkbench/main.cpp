@@ -54,6 +54,7 @@ void usage() {
       "  --frames N                 measured frames, median reported (default 5)\n"
       "  --warmup N                 unmeasured frames first (default 1)\n"
       "  --k K --slots N --counters S  method parameters (k-buffer depth, A-buffer slots, S-buffer counters)\n"
+      "  --counter-tile T           sbuffer: counter hash by TxT screen tile (default 8); 0: eq. 5.1 p mod S\n"
       "  --json FILE                write all results as JSON\n"
       "  --png DIR                  write each method's frame as DIR/<scene>_<method>.png\n"
       "  --dot DIR                  write each method's compiled graph as DIR/<method>.dot\n"
@@ -139,6 +140,8 @@ Args parseArgs(int argc, char** argv) {
       a.params.slots = parseCount(o, value(i), 1, 4096);
     else if (o == "--counters")
       a.params.counters = parseCount(o, value(i), 1, 4096);
+    else if (o == "--counter-tile")  // sbuffer's tile hash: tile side; 0 = eq. 5.1 (p mod S)
+      a.params.counterTileHash = (a.params.counterTile = parseCount(o, value(i), 0, 64)) != 0;
     else if (o == "--json")
       a.json = value(i);
     else if (o == "--png")
