@@ -27,13 +27,11 @@ struct Capabilities {
 
 /// Per-method parameters (specialization constants in the shaders).
 struct MethodParams {
-  uint32_t k = 8;          // k-buffer depth
-  uint32_t slots = 16;     // fixed A-buffer slots per pixel
-  uint32_t counters = 30;  // S-buffer shared counters S
-  // S-buffer counter hash (shaders/include/sbuffer_hash.glsl): by screen tile of
-  // counterTile x counterTile pixels (default) or eq. 5.1's p mod S (method sbuffer_eq51).
-  bool counterTileHash = true;
-  uint32_t counterTile = 8;
+  uint32_t k = 8;              // k-buffer depth
+  uint32_t slots = 16;         // fixed A-buffer slots per pixel
+  uint32_t counters = 30;      // S-buffer shared counters S
+  bool tileHash = true;        // S-buffer H: by screen tile (sbuffer_hash.glsl); false: eq. 5.1 p mod S
+  uint32_t counterTile = 8;    // S-buffer tile hash: tile side in pixels
   uint32_t poolPerPixel = 8;   // ab_linked: node pool sized for this many fragments per pixel
   uint32_t maxResolve = 256;   // resolve: the longest per-pixel list it sorts (the rest is counted)
   uint64_t bindingLimit = 0;   // bytes per storage binding range; 0: the device's maxStorageBufferRange

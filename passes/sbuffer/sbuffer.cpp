@@ -8,7 +8,7 @@
 namespace strata::passes {
 
 SBufferMethod::SBufferMethod(gpu::Context& ctx, const MethodParams& p, bool forcePixelHash)
-    : FragmentCapture(ctx, "sbuffer", p), tileHash_(p.counterTileHash && !forcePixelHash) {
+    : FragmentCapture(ctx, "sbuffer", p), tileHash_(p.tileHash && !forcePixelHash) {
   if (p.keepNearest) {
     // kb_ab_* (thesis 7.2): the k nearest selected from the full A-buffer at resolve.
     keep_ = p.k;

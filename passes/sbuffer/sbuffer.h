@@ -1,7 +1,7 @@
 // sbuffer (thesis chapter 5): count pass, memory referencing through S shared counters
 // chosen by a hash H with inverse mapping for the second half (eq. 5.2), a node buffer of
 // exactly F, store pass. S is a parameter (the thesis peaks near 30). H is either eq. 5.1's
-// p mod S (`sbuffer_eq51`, or MethodParams::counterTileHash = false) or, by default, the
+// p mod S (`sbuffer_eq51`, or MethodParams::tileHash = false) or, by default, the
 // screen-tile hash of shaders/include/sbuffer_hash.glsl (tile mod S, the tile's pixels
 // together), which needs one word per pixel instead of two.
 #pragma once

@@ -17,8 +17,8 @@
 #include "charts.h"
 #include "common/fragment_capture.h"
 #include "core/error.h"
-#include "scene/camera_spec.h"
 #include "core/output_path.h"
+#include "scene/camera_spec.h"
 
 namespace {
 
@@ -141,7 +141,7 @@ Args parseArgs(int argc, char** argv) {
     else if (o == "--counters")
       a.params.counters = parseCount(o, value(i), 1, 4096);
     else if (o == "--counter-tile")  // sbuffer's tile hash: tile side; 0 = eq. 5.1 (p mod S)
-      a.params.counterTileHash = (a.params.counterTile = parseCount(o, value(i), 0, 64)) != 0;
+      a.params.tileHash = (a.params.counterTile = parseCount(o, value(i), 0, 64)) != 0;
     else if (o == "--json")
       a.json = value(i);
     else if (o == "--png")
