@@ -1,5 +1,6 @@
 #include "anim/oversegmentation.h"
 
+#include <algorithm>
 #include <string>
 
 #include "core/error.h"
@@ -38,14 +39,65 @@ Partition join(const MeshGraph& g, const Partition& a, const Partition& b) {
   return equalLabelComponents(g, {&a, &b});
 }
 
+namespace {
+// Union-find over vertices, reset per level (path halving; union by smaller index keeps
+// each root the smallest vertex of its set, so labels come out in first-occurrence order).
+struct VertexSets {
+  std::vector<int> parent;
+  int find(int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      const int p = parent[static_cast<std::size_t>(x)];
+      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(p)];
+      x = p;
+    }
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (a < b) std::swap(a, b);
+    parent[static_cast<std::size_t>(a)] = b;
+  }
+};
+}  // namespace
+
 OverSegmentation overSegmentLevels(const MeshGraph& g, const std::vector<Partition>& posePartitions) {
+  for (const Partition& p : posePartitions) checkSize(g, p, "over-segmentation");
+  // Alg. 3.1 for every prefix at once. Level i's segments are the connected components of
+  // the edges whose two ends have equal labels in poses 0 .. i-1 (Def. 3.2-3.3); an edge
+  // of level i is an edge of level i-1 whose ends agree in pose i-1, so the edge set only
+  // shrinks: each level filters the previous level's edges (O(live edges)) and labels the
+  // components by union-find. Labels are numbered in order of each segment's smallest
+  // vertex, as the BFS of equalLabelComponents numbers them (identical partitions).
   OverSegmentation os;
   os.levels.reserve(posePartitions.size() + 1);
-  Partition zero;
-  os.levels.push_back(equalLabelComponents(g, {&meshComponentsSeed(g, zero)}));
+  const auto n = static_cast<std::size_t>(g.vertexCount);
+  std::vector<std::pair<int, int>> live = g.edges;
+  VertexSets sets;
+  std::vector<int> label(n, -1);
+  const auto components = [&] {
+    sets.parent.resize(n);
+    for (std::size_t v = 0; v < n; ++v) sets.parent[v] = static_cast<int>(v);
+    for (const auto& [u, v] : live) sets.unite(u, v);
+    Partition out(n);
+    int next = 0;
+    for (std::size_t v = 0; v < n; ++v) {
+      const int r = sets.find(static_cast<int>(v));  // r <= v: its label is set first
+      int& l = label[static_cast<std::size_t>(r)];
+      if (static_cast<std::size_t>(r) == v) l = next++;
+      out[v] = l;
+    }
+    return out;
+  };
+  os.levels.push_back(components());
   for (const Partition& p : posePartitions) {
-    checkSize(g, p, "over-segmentation");
-    os.levels.push_back(join(g, os.levels.back(), p));
+    live.erase(std::remove_if(live.begin(), live.end(),
+                              [&](const std::pair<int, int>& e) {
+                                return p[static_cast<std::size_t>(e.first)] != p[static_cast<std::size_t>(e.second)];
+                              }),
+               live.end());
+    os.levels.push_back(components());
   }
   return os;
 }

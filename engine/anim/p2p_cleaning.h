@@ -21,8 +21,9 @@ struct CleaningContext {
   std::vector<std::vector<double>> levelArea;    // [pose][segment of levels[pose]]
 };
 
+/// `threads`: workers over the poses (0: all cores); the result does not depend on it.
 CleaningContext prepareCleaning(const MeshGraph& g, const std::vector<Partition>& posePartitions,
-                                const OverSegmentation& os);
+                                const OverSegmentation& os, int threads = 1);
 
 struct CleaningOptions {
   double h = 0.05;                // in [0, 1]

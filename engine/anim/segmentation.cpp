@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "anim/mesh_animation.h"
+#include "anim/parallel.h"
 #include "core/error.h"
 
 namespace strata::anim {
@@ -37,13 +38,14 @@ SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& 
   r.timings.clustering = sw.lap();
   r.overSegmentation = overSegmentLevels(g, r.posePartitions);
   r.timings.overSegmentation = sw.lap();
-  const CleaningContext ctx = prepareCleaning(g, r.posePartitions, r.overSegmentation);
-  for (double h : o.h) {
-    Resolution res;
-    res.h = h;
-    res.segments = p2pClean(ctx, {h, 0, o.cleaningRounds}, &res.stats);
-    r.resolutions.push_back(std::move(res));
-  }
+  const CleaningContext ctx = prepareCleaning(g, r.posePartitions, r.overSegmentation, o.partition.threads);
+  // The resolutions are independent (3.2.4): one per worker (o.partition.threads, 0 = all cores).
+  r.resolutions.resize(o.h.size());
+  parallelFor(static_cast<int>(o.h.size()), o.partition.threads, [&](int i) {
+    Resolution& res = r.resolutions[static_cast<std::size_t>(i)];
+    res.h = o.h[static_cast<std::size_t>(i)];
+    res.segments = p2pClean(ctx, {res.h, 0, o.cleaningRounds}, &res.stats);
+  });
   r.timings.cleaning = sw.lap();
   if (o.cleanBoundaries) {
     for (Resolution& res : r.resolutions)

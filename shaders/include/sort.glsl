@@ -1,23 +1,19 @@
 // The one sort path of every resolve (and so of every capture): list[0..n) into the
-// reference order (depth bits, then primitive id; fragment.glsl).
+// reference order (depth bits, then primitive id; fragment.glsl): insertion sort up to 32
+// fragments, heapsort (O(n log n), no recursion) above. Every loop is bounded by
+// n <= kMaxFragments, inside lavapipe's per-invocation loop budget.
 //
-// Why it is shaped this way (issue 17, measured on lavapipe): a shader invocation runs as one
-// lane of an 8-wide SIMD batch of neighbouring pixels, and list[] (kMaxFragments uvec4s) is
-// scratch memory, so every dynamically indexed list[] access is a masked gather or scatter of
-// four words per lane, and a data-dependent loop runs as long as its slowest lane. The old
-// insertion sort moved uvec4s through scratch n^2/4 times per pixel. Now:
-//   - n <= 16 (every pixel of the default scene, most of any scene): the fragments go into
-//     registers (an array indexed by constants only, which the compiler keeps in registers),
-//     a fixed Batcher odd-even merge network of 5 / 19 / 63 compare-exchanges sorts them with
-//     straight-line selects (no divergence, no scratch), and they are written back once. The
-//     network is chosen per pixel, but a tier's work is skipped when no lane of the batch
-//     needs it (STRATA_ANY: a loop that runs at most once, and loops exit when every lane is
-//     done on llvmpipe as on GPUs);
-//   - 16 < n <= 32: insertion sort in list[];
-//   - n > 32: heapsort (O(n log n), no recursion).
-// Every loop is bounded by n <= kMaxFragments, inside lavapipe's per-invocation loop budget.
-// Callers: sortFragments(n) sorts list[0..n) in place; the contiguous captures call
-// sortSpan(base, n), which loads nodes [base, base + n) straight into the registers.
+// On lavapipe (issue 17) an invocation is one lane of an 8-wide SIMD batch of neighbouring
+// pixels, list[] lives in scratch memory (every dynamically indexed access is a per-lane
+// gather or scatter of four words), a data-dependent loop runs as long as its slowest lane
+// and both sides of an if run masked. Measured there on the default scene: the resolve
+// without any sort costs 0.35-0.45x its capture's store pass, the sort the rest. Register
+// sorting networks (Batcher, 5 / 19 / 63 compare-exchanges for 4 / 8 / 16 fragments) and
+// register rank sorts (keys only, each fragment written once at its rank) were 3-7x slower
+// than insertion sort there: 16 uvec4 or uvec2 keys per lane do not fit the 16 AVX2
+// registers, and the straight-line code runs every tier masked. What is kept: the
+// contiguous captures (CAPTURE_SPAN) insert each node into list[] as it is read
+// (sortSpan), so no fragment is written unsorted and read back.
 #ifndef STRATA_SORT_GLSL
 #define STRATA_SORT_GLSL
 #include "fragment.glsl"
