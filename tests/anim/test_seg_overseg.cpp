@@ -54,6 +54,27 @@ TEST(SegOverSeg, LevelsRefineEachOther) {  // Property 3.1
   }
 }
 
+// overSegmentLevels filters live edges and labels components by union-find (issue 17); its
+// labels must be exactly the BFS's (equalLabelComponents numbers segments by their first
+// vertex), not just the same partition, since segment ids are written out and compared.
+TEST(SegOverSeg, LevelsHaveExactlyTheBfsLabelsOnRandomPartitions) {
+  Fixture f;
+  std::mt19937 rng(11);
+  std::vector<Partition> poses(12, Partition(static_cast<std::size_t>(f.g.vertexCount)));
+  for (Partition& p : poses)
+    for (int& l : p) l = static_cast<int>(rng() % 3u);  // many small, scattered segments
+  const OverSegmentation os = overSegmentLevels(f.g, poses);
+  ASSERT_EQ(os.levels.size(), poses.size() + 1);
+  EXPECT_GT(os.segmentCount(), 50);
+  Partition zero(static_cast<std::size_t>(f.g.vertexCount), 0);
+  EXPECT_EQ(os.levels[0], equalLabelComponents(f.g, {&zero}));
+  for (std::size_t i = 1; i < os.levels.size(); ++i) {
+    std::vector<const Partition*> prefix;
+    for (std::size_t j = 0; j < i; ++j) prefix.push_back(&poses[j]);
+    EXPECT_EQ(os.levels[i], equalLabelComponents(f.g, prefix)) << "level " << i;
+  }
+}
+
 TEST(SegOverSeg, JoinOrderDoesNotMatter) {
   Fixture f;
   const Partition reference = canonical(overSegment(f.g, f.poses));
