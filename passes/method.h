@@ -30,6 +30,8 @@ struct MethodParams {
   uint32_t k = 8;              // k-buffer depth
   uint32_t slots = 16;         // fixed A-buffer slots per pixel
   uint32_t counters = 30;      // S-buffer shared counters S
+  bool tileHash = true;        // S-buffer H: by screen tile (sbuffer_hash.glsl); false: eq. 5.1 p mod S
+  uint32_t counterTile = 8;    // S-buffer tile hash: tile side in pixels
   uint32_t poolPerPixel = 8;   // ab_linked: node pool sized for this many fragments per pixel
   uint32_t maxResolve = 256;   // resolve: the longest per-pixel list it sorts (the rest is counted)
   uint64_t bindingLimit = 0;   // bytes per storage binding range; 0: the device's maxStorageBufferRange

@@ -17,6 +17,7 @@ inline std::string optionFor(const std::string& parameter) {
       {"MethodParams::k", "--k"},
       {"MethodParams::maxResolve", "--max-resolve"},
       {"MethodParams::counters", "--counters"},
+      {"MethodParams::counterTile", "--counter-tile"},
       {"MethodParams::poolPerPixel", "--pool"},
       {"MethodParams::effect", "--effect"},
       {"MethodParams::maxPasses", "--max-passes"},

@@ -12,8 +12,8 @@ ResolveOutputs FragmentCapture::resolveDynTrim(graph::Graph& g, const SceneGpu& 
   if (!keepsFragments() || !keepsPrimitiveIds())
     throw InputError(name_, "no dynamic trim variant (the method keeps no fragment lists with primitive ids)");
   gpu::SpecConstants spec = storageSpec_;
-  spec.set(0, params_.maxResolve);
-  if (keepInResolve_) spec.set(9, keep_);
+  spec.set(abi::kSpecMaxFragments, params_.maxResolve);
+  if (keepInResolve_) spec.set(abi::kSpecKeepNearest, keep_);
   const std::string shader = "resolve_" + fetchName_ + "_trimdyn.comp";
   pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, shader, resolveLayoutPipe_.handle(), spec));
   const VkPipeline pipeline = pipelines_.back()->handle();
