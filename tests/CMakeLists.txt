@@ -31,6 +31,9 @@ foreach(t obj ply gltf scene anim)
   set_tests_properties(fuzz_replay.${t} PROPERTIES LABELS unit TIMEOUT 120 ENVIRONMENT "STRATA_FUZZ_TMP=${CMAKE_BINARY_DIR}")
 endforeach()
 
+if(STRATA_BUILD_GPU AND NOT TARGET strata_bench)  # vkbench's library, which the GPU tests link
+  add_subdirectory(${CMAKE_SOURCE_DIR}/tools/vkbench/lib ${CMAKE_BINARY_DIR}/tools/vkbench/lib)
+endif()
 if(STRATA_BUILD_GPU)
   # The CPU trim reference (links strata_passes, runs without a device).
   add_executable(strata_trim_unit_tests unit/test_trim_reference.cpp)
@@ -49,10 +52,9 @@ if(STRATA_BUILD_GPU)
     gpu/test_frame_slots.cpp
     gpu/test_trim.cpp
     gpu/test_loss.cpp
-    ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )
-  target_include_directories(strata_gpu_tests PRIVATE gpu ${CMAKE_SOURCE_DIR}/tools/vkbench)
-  target_link_libraries(strata_gpu_tests PRIVATE strata_passes strata_anim GTest::gtest_main)
+  target_include_directories(strata_gpu_tests PRIVATE gpu)
+  target_link_libraries(strata_gpu_tests PRIVATE strata_bench strata_anim GTest::gtest_main)
   target_compile_definitions(strata_gpu_tests PRIVATE
     STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_TEST_DATA_DIR="${STRATA_TEST_DATA_DIR}")
   gtest_discover_tests(strata_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60
@@ -61,9 +63,9 @@ if(STRATA_BUILD_GPU)
 endif()
 
 if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
-  add_executable(strata_image_tests image/test_golden.cpp ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp)
-  target_include_directories(strata_image_tests PRIVATE gpu ${CMAKE_SOURCE_DIR}/tools/vkbench)
-  target_link_libraries(strata_image_tests PRIVATE strata_passes GTest::gtest_main)
+  add_executable(strata_image_tests image/test_golden.cpp)
+  target_include_directories(strata_image_tests PRIVATE gpu)
+  target_link_libraries(strata_image_tests PRIVATE strata_bench GTest::gtest_main)
   target_compile_definitions(strata_image_tests PRIVATE STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(strata_image_tests PROPERTIES LABELS image DISCOVERY_TIMEOUT 60
     ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
@@ -164,6 +166,25 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   endforeach()
   strata_cli_test(vkbench_creates_output_folders 0 "results ->" ${VKB} --size 32x24 --frames 1 --warmup 0
     --json ${CMAKE_BINARY_DIR}/cli/new/a/b.json --csv ${CMAKE_BINARY_DIR}/cli/new/c/d.csv --png ${CMAKE_BINARY_DIR}/cli/new/png)
+  # Issue 15: --help, --version, --opt=value, usage errors exit 2 with one message.
+  strata_cli_test(vkbench_help 0 "usage: vkbench \\[OPTIONS\\].*--sweep KIND.*--charts DIR.*Exit codes: 0 ok" ${VKB} --help)
+  strata_cli_test(vkbench_version 0 "vkbench 0\\.[0-9]+\\.[0-9]+ \\(" ${VKB} --version)
+  strata_cli_test(vkbench_opt_equals_value 0 "zbuffer +total" ${VKB} --size=32x24 --frames=1 --warmup=0 --no-accuracy)
+  strata_cli_test(vkbench_missing_value 2 "error: command line: --size: 1 required WxH missing" ${VKB} --size)
+  strata_cli_test(vkbench_bad_sweep_value 2 "error: --sweep k: expected an integer in 1..1024, got 'x'" ${VKB} --sweep k:x)
+  strata_cli_test(vkbench_unknown_sweep 2 "error: --sweep: unknown sweep 'colour'" ${VKB} --sweep colour)
+  # Charts: CSV + matplotlib SVGs on a tiny budget sweep of a scene named 'R&D <test>' (valid
+  # XML), --no-accuracy says what it leaves out, a Python without matplotlib is refused first.
+  find_program(STRATA_TEST_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT STRATA_TEST_PYTHON3)
+    find_program(STRATA_TEST_PYTHON3 NAMES python3)
+  endif()
+  if(STRATA_TEST_PYTHON3)
+    add_test(NAME cli.vkbench_charts
+      COMMAND ${STRATA_TEST_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_charts.py ${VKB} ${CMAKE_BINARY_DIR}/cli/charts_test)
+    set_tests_properties(cli.vkbench_charts PROPERTIES LABELS cli TIMEOUT 300
+      ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
+  endif()
   # Issue 18, defect 8: a method that does not fit fails the run under --sweep too.
   strata_cli_test_reject(vkbench_sweep_unfit_exit 1 "ab_fixed skipped.*error: ab_fixed \\(sweep point 1024x768\\) does not fit"
     "NO-SUCH-TEXT" ${VKB} --methods ab_fixed --slots 1024 --frames 1 --warmup 0 --no-accuracy --sweep resolution:32x24,1024x768)
@@ -190,9 +211,9 @@ endif()
 if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
   strata_cli_test(anim_play_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/play)
-  strata_cli_test(anim_play_bad_frames 1 "error: strata-anim play: --frames A:B needs A < B, got '4:2'"
+  strata_cli_test(anim_play_bad_frames 2 "error: strata-anim play: --frames A:B needs A < B, got '4:2'"
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --frames 4:2 --out ${CMAKE_BINARY_DIR}/cli/play)
-  strata_cli_test(anim_play_no_out 1 "error: strata-anim play: --out DIR is required"
+  strata_cli_test(anim_play_no_out 2 "error: strata-anim play: --out DIR is required"
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs)
 endif()
 if(STRATA_BUILD_TOOLS)
@@ -214,19 +235,34 @@ if(STRATA_BUILD_TOOLS)
     $<TARGET_FILE:strata-anim> segment --anim /nonexistent/seq --clusters 8 --out ${CMAKE_BINARY_DIR}/cli/seg.json)
   strata_cli_test(anim_skin_missing_dir 1 "error: /nonexistent/seq: not a folder of OBJ frames"
     $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
-  strata_cli_test(anim_skin_bad_drift_bound 1 "error: strata-anim skin: --drift-bound expects a number >= 0"
+  strata_cli_test(anim_skin_bad_drift_bound 2 "error: strata-anim skin: --drift-bound expects a number >= 0"
     $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method p2p --model lbs --drift-bound -1 --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
 endif()
 if(STRATA_BUILD_TOOLS)
+  # Option errors of strata-anim are usage errors (exit 2) like vkbench's (issue 15; these
+  # tests pinned exit 1 before); --version, --opt=value, unknown options and commands.
+  strata_cli_test(anim_version 0 "strata-anim 0\\.[0-9]+\\.[0-9]+ \\(" $<TARGET_FILE:strata-anim> --version)
+  strata_cli_test(anim_opt_equals_value 1 "error: /nonexistent/seq: not a folder of OBJ frames"
+    $<TARGET_FILE:strata-anim> info --anim=/nonexistent/seq)
+  strata_cli_test(anim_unknown_option 2 "error: --bogus: unknown option \\(see --help\\)"
+    $<TARGET_FILE:strata-anim> info --anim /nonexistent/seq --bogus 3)
+  strata_cli_test(anim_unknown_command 2 "error: command line: unknown command 'bogus'" $<TARGET_FILE:strata-anim> bogus)
+  strata_cli_test(anim_no_command 2 "error: command line: no command given" $<TARGET_FILE:strata-anim>)
+  strata_cli_test(anim_missing_value 2 "error: command line: --anim: 1 required DIR\\|FILE missing"
+    $<TARGET_FILE:strata-anim> info --anim)
+  strata_cli_test(anim_help 0 "usage: strata-anim \\[OPTIONS\\] \\[SUBCOMMAND\\].*info.*segment.*skin"
+    $<TARGET_FILE:strata-anim> --help)
+  strata_cli_test(anim_segment_bad_h 2 "error: --h: expected numbers in \\[0, 1\\]"
+    $<TARGET_FILE:strata-anim> segment --anim /nonexistent/seq --h 2)
   # Every strata-anim command has --help (exit 0, usage on stdout).
   foreach(cmd info skin play segment)
     strata_cli_test(anim_${cmd}_help 0 "usage: strata-anim ${cmd}" $<TARGET_FILE:strata-anim> ${cmd} --help)
   endforeach()
-  strata_cli_test(anim_skin_bad_transforms 1 "error: strata-anim skin: --transforms expects rigid or affine, got 'shear'"
+  strata_cli_test(anim_skin_bad_transforms 2 "error: strata-anim skin: --transforms expects rigid or affine, got 'shear'"
     $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --transforms shear --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
-  strata_cli_test(anim_skin_dqs_affine 1 "error: strata-anim skin: --transforms affine applies to --model lbs only"
+  strata_cli_test(anim_skin_dqs_affine 2 "error: strata-anim skin: --transforms affine applies to --model lbs only"
     $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model dqs --transforms affine --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
-  strata_cli_test(anim_skin_bad_tolerance 1 "error: strata-anim skin: --tolerance expects a number >= 0"
+  strata_cli_test(anim_skin_bad_tolerance 2 "error: strata-anim skin: --tolerance expects a number >= 0"
     $<TARGET_FILE:strata-anim> skin --anim /nonexistent/seq --bones 4 --method rest --model lbs --tolerance -1 --out ${CMAKE_BINARY_DIR}/cli/skin.glb)
 endif()
 if(STRATA_BUILD_TOOLS AND EXISTS ${STRATA_TEST_DATA_DIR}/anim/horse-gallop)

@@ -1,3 +1,4 @@
+add_subdirectory(common)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anim/CMakeLists.txt)
   add_subdirectory(anim)
 endif()

@@ -12,6 +12,7 @@
 #include "anim/gltf_animation.h"
 #include "anim/mesh_graph.h"
 #include "anim/segmentation.h"
+#include "cli_support.h"
 #include "core/error.h"
 
 namespace strata::tools {
@@ -30,28 +31,6 @@ int parseInt(const char* cmd, const std::string& opt, const std::string& v, int 
   return x;
 }
 
-const char* kFitOptionsUsage =
-    "  --anim DIR              OBJ sequence folder (rest pose DIR.obj beside it)\n"
-    "  --bones N               bone count (trajectory clustering)\n"
-    "  --method rest|p2p       rest-pose or pose-to-pose fitting (required)\n"
-    "  --model lbs|dqs         linear blend or dual quaternion skinning (required)\n"
-    "  --transforms rigid|affine  LBS bones: rigid (default, a skeleton) or free affine 3x4 (not a skeleton)\n"
-    "  --max-iterations N      alternating weights/transforms iterations (default 30 LBS, 8 DQS; 0 = one pass)\n"
-    "  --tolerance X           stop when an iteration lowers the squared error by less than X (relative; default "
-    "1e-2)\n"
-    "  --threads N             worker threads (default 0 = all cores)\n"
-    "  --bones-from clustering|segments  bones from trajectory clustering (default) or one per segment of\n"
-    "                          the segmentation module (thesis ch. 3) at --seg-h H (default 0.2) with\n"
-    "                          --seg-clusters N clusters per pose (default 10), boundaries cleaned by\n"
-    "                          --seg-boundary R rounds (default 5; 0 = connectivity only; -1 = raw segments)\n"
-    "  --segments FILE         bones from a segment id file (one id per vertex)\n"
-    "  --weights segments|ground-truth  ground truth: the CraGL cylinder/cube skins\n"
-    "  --poses K               use the first K poses only\n"
-    "  --drift-bound BETA      p2p: per-pose error <= BETA x the rest-pose fit's (default 1; 0 = greedy chain)\n"
-    "  --open-loop             p2p: fit from the original previous pose (eq. 4.7 literally)\n"
-    "  --refine SWEEPS         p2p affine LBS: sequence refinement sweeps\n"
-    "  --dqs-iterations N      DQS: LM iterations per pose after Kabsch\n";
-
 namespace {
 double parseDouble(const char* cmd, const std::string& opt, const std::string& v, double lo) {
   std::size_t used = 0;
@@ -62,7 +41,7 @@ double parseDouble(const char* cmd, const std::string& opt, const std::string& v
     used = 0;
   }
   if (used != v.size() || !(x >= lo) || !std::isfinite(x))
-    throw InputError(cmd, opt + " expects a number >= " + std::to_string(lo) + ", got '" + v + "'");
+    throw UsageError(cmd, opt + " expects a number >= " + std::to_string(lo) + ", got '" + v + "'");
   return x;
 }
 
@@ -85,102 +64,133 @@ void progressLine(const char* what, int done, int total) {
   }
 }
 
-bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::size_t& i, FitSetup& s) {
-  const std::string& a = args[i];
-  auto value = [&]() -> const std::string& { return optionValue(cmd, args, i); };
-  if (a == "--anim")
-    s.dir = value();
-  else if (a == "--bones")
-    s.bones = parseInt(cmd, a, value(), 1);
-  else if (a == "--poses")
-    s.poses = parseInt(cmd, a, value(), 1);
-  else if (a == "--segments")
-    s.segFile = value();
-  else if (a == "--open-loop")
-    s.fo.closedLoop = false;
-  else if (a == "--refine")
-    s.fo.refineSweeps = parseInt(cmd, a, value(), 0);
-  else if (a == "--drift-bound") {
-    const std::string& v = value();
-    std::size_t used = 0;
-    double x = -1;
-    try {
-      x = std::stod(v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != v.size() || !(x >= 0) || !std::isfinite(x))
-      throw InputError(cmd, "--drift-bound expects a number >= 0 (0 = off), got '" + v + "'");
-    s.fo.driftBound = x;
-  } else if (a == "--dqs-iterations")
-    s.fo.dqsIterations = parseInt(cmd, a, value(), 0);
-  else if (a == "--max-iterations")
-    s.maxIterations = parseInt(cmd, a, value(), 0);
-  else if (a == "--tolerance")
-    s.ao.tolerance = parseDouble(cmd, a, value(), 0.0);
-  else if (a == "--threads") {
-    s.ao.threads = parseInt(cmd, a, value(), 0);
+void addFitOptions(CLI::App& app, const char* cmd, FitSetup& s) {
+  // Each value is checked as it is stored (an InputError here is a usage error: exit 2).
+  const char* g = "Fit";
+  auto text = [&](const char* name, const char* type, const char* help, std::function<void(const std::string&)> f) {
+    app.add_option_function<std::string>(name, std::move(f), help)->type_name(type)->group(g);
+  };
+  text("--anim", "DIR|FILE", "OBJ sequence folder (rest pose DIR.obj beside it) or a .gltf/.glb file",
+       [&s](const std::string& v) { s.dir = v; });
+  text("--bones", "N", "bone count (trajectory clustering)",
+       [&s, cmd](const std::string& v) { s.bones = parseInt(cmd, "--bones", v, 1); });
+  text("--poses", "K", "use the first K poses only",
+       [&s, cmd](const std::string& v) { s.poses = parseInt(cmd, "--poses", v, 1); });
+  text("--segments", "FILE", "bones from a segment id file (one id per vertex)",
+       [&s](const std::string& v) { s.segFile = v; });
+  app.add_flag_callback(
+         "--open-loop", [&s] { s.fo.closedLoop = false; },
+         "p2p: fit from the original previous pose (eq. 4.7 literally)")
+      ->group(g);
+  text("--refine", "SWEEPS", "p2p affine LBS: sequence refinement sweeps",
+       [&s, cmd](const std::string& v) { s.fo.refineSweeps = parseInt(cmd, "--refine", v, 0); });
+  text("--drift-bound", "BETA", "p2p: per-pose error <= BETA x the rest-pose fit's (default 1; 0 = greedy chain)",
+       [&s, cmd](const std::string& v) {
+         std::size_t used = 0;
+         double x = -1;
+         try {
+           x = std::stod(v, &used);
+         } catch (const std::exception&) {
+           used = 0;
+         }
+         if (used != v.size() || !(x >= 0) || !std::isfinite(x))
+           throw UsageError(cmd, "--drift-bound expects a number >= 0 (0 = off), got '" + v + "'");
+         s.fo.driftBound = x;
+       });
+  text("--dqs-iterations", "N", "DQS: LM iterations per pose after Kabsch",
+       [&s, cmd](const std::string& v) { s.fo.dqsIterations = parseInt(cmd, "--dqs-iterations", v, 0); });
+  text("--max-iterations", "N", "alternating weights/transforms iterations (default 30 LBS, 8 DQS; 0 = one pass)",
+       [&s, cmd](const std::string& v) { s.maxIterations = parseInt(cmd, "--max-iterations", v, 0); });
+  text("--tolerance", "X", "stop when an iteration lowers the squared error by less than X (relative; default 1e-2)",
+       [&s, cmd](const std::string& v) { s.ao.tolerance = parseDouble(cmd, "--tolerance", v, 0.0); });
+  text("--threads", "N", "worker threads (default 0 = all cores)", [&s, cmd](const std::string& v) {
+    s.ao.threads = parseInt(cmd, "--threads", v, 0);
     s.fo.threads = s.ao.threads;
-  } else if (a == "--seg-h") {
-    s.segH = parseDouble(cmd, a, value(), 0.0);
-    if (s.segH > 1) throw InputError(cmd, "--seg-h expects a number in [0, 1]");
-  } else if (a == "--seg-boundary")
-    s.segBoundaryRounds = parseInt(cmd, a, value(), -1);
-  else if (a == "--seg-clusters")
-    s.segClusters = parseInt(cmd, a, value(), 1);
-  else if (a == "--bones-from") {
-    s.bonesFrom = value();
-    if (s.bonesFrom != "clustering" && s.bonesFrom != "segments")
-      throw InputError(cmd, "--bones-from expects clustering or segments, got '" + s.bonesFrom + "'");
-  } else if (a == "--transforms") {
-    const std::string& v = value();
-    if (v == "rigid")
-      s.fo.transformKind = TransformKind::Rigid;
-    else if (v == "affine")
-      s.fo.transformKind = TransformKind::Affine;
-    else
-      throw InputError(cmd, "--transforms expects rigid or affine, got '" + v + "'");
-    s.transformsSet = true;
-  } else if (a == "--weights") {
-    s.weightsSource = value();
-    if (s.weightsSource != "segments" && s.weightsSource != "ground-truth")
-      throw InputError(cmd, "--weights expects segments or ground-truth, got '" + s.weightsSource + "'");
-  } else if (a == "--method") {
-    const std::string& v = value();
+  });
+  text("--seg-h", "H", "--bones-from segments: the segmentation's h in [0, 1] (default 0.2)",
+       [&s, cmd](const std::string& v) {
+         s.segH = parseDouble(cmd, "--seg-h", v, 0.0);
+         if (s.segH > 1) throw UsageError(cmd, "--seg-h expects a number in [0, 1]");
+       });
+  text("--seg-boundary", "R",
+       "--bones-from segments: boundary clean-up rounds (default 5; 0 = connectivity only; -1 = raw segments)",
+       [&s, cmd](const std::string& v) { s.segBoundaryRounds = parseInt(cmd, "--seg-boundary", v, -1); });
+  text("--seg-clusters", "N", "--bones-from segments: clusters per pose (default 10)",
+       [&s, cmd](const std::string& v) { s.segClusters = parseInt(cmd, "--seg-clusters", v, 1); });
+  text("--bones-from", "clustering|segments",
+       "bones from trajectory clustering (default) or one per segment of the segmentation module (thesis ch. 3)",
+       [&s, cmd](const std::string& v) {
+         s.bonesFrom = v;
+         if (v != "clustering" && v != "segments")
+           throw UsageError(cmd, "--bones-from expects clustering or segments, got '" + v + "'");
+       });
+  text("--transforms", "rigid|affine", "LBS bones: rigid (default, a skeleton) or free affine 3x4 (not a skeleton)",
+       [&s, cmd](const std::string& v) {
+         if (v == "rigid")
+           s.fo.transformKind = TransformKind::Rigid;
+         else if (v == "affine")
+           s.fo.transformKind = TransformKind::Affine;
+         else
+           throw UsageError(cmd, "--transforms expects rigid or affine, got '" + v + "'");
+         s.transformsSet = true;
+       });
+  text("--weights", "segments|ground-truth", "weights from the bones' segments, or the CraGL cylinder/cube skins",
+       [&s, cmd](const std::string& v) {
+         s.weightsSource = v;
+         if (v != "segments" && v != "ground-truth")
+           throw UsageError(cmd, "--weights expects segments or ground-truth, got '" + v + "'");
+       });
+  text("--method", "rest|p2p", "rest-pose or pose-to-pose fitting (required)", [&s, cmd](const std::string& v) {
     if (v == "rest")
       s.fo.method = FitMethod::RestPose;
     else if (v == "p2p")
       s.fo.method = FitMethod::PoseToPose;
     else
-      throw InputError(cmd, "--method expects rest or p2p, got '" + v + "'");
+      throw UsageError(cmd, "--method expects rest or p2p, got '" + v + "'");
     s.methodSet = true;
-  } else if (a == "--model") {
-    const std::string& v = value();
+  });
+  text("--model", "lbs|dqs", "linear blend or dual quaternion skinning (required)", [&s, cmd](const std::string& v) {
     if (v == "lbs")
       s.fo.model = SkinModel::Lbs;
     else if (v == "dqs")
       s.fo.model = SkinModel::Dqs;
     else
-      throw InputError(cmd, "--model expects lbs or dqs, got '" + v + "'");
+      throw UsageError(cmd, "--model expects lbs or dqs, got '" + v + "'");
     s.modelSet = true;
-  } else {
-    return false;
+  });
+}
+
+bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::size_t& i, FitSetup& s) {
+  CLI::App app;  // the fit options alone, parsed one at a time
+  addFitOptions(app, cmd, s);
+  const CLI::Option* opt = app.get_option_no_throw(args[i]);
+  if (!opt) return false;
+  std::vector<std::string> one{args[i]};
+  if (opt->get_expected_min() > 0) {
+    if (i + 1 >= args.size()) throw UsageError(cmd, "option " + args[i] + " needs a value");
+    one.push_back(args[++i]);
+  }
+  std::reverse(one.begin(), one.end());  // CLI11 parses a vector from its back
+  try {
+    app.parse(one);  // the option's callback checks and stores the value
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(cmd, e.what());
   }
   return true;
 }
 
 void checkFitSetup(const char* cmd, const FitSetup& s) {
-  if (s.dir.empty()) throw InputError(cmd, "--anim DIR is required");
-  if (!s.methodSet || !s.modelSet) throw InputError(cmd, "--method {rest,p2p} and --model {lbs,dqs} are required");
+  if (s.dir.empty()) throw UsageError(cmd, "--anim DIR is required");
+  if (!s.methodSet || !s.modelSet) throw UsageError(cmd, "--method {rest,p2p} and --model {lbs,dqs} are required");
   if (s.weightsSource == "segments" && s.bones == 0 && s.segFile.empty() && s.bonesFrom != "segments")
-    throw InputError(cmd, "--bones N (or --segments FILE, or --bones-from segments) is required");
+    throw UsageError(cmd, "--bones N (or --segments FILE, or --bones-from segments) is required");
   if (s.bonesFrom == "segments" && (!s.segFile.empty() || s.weightsSource != "segments"))
-    throw InputError(cmd, "--bones-from segments cannot be combined with --segments FILE or --weights ground-truth");
+    throw UsageError(cmd, "--bones-from segments cannot be combined with --segments FILE or --weights ground-truth");
   if (s.transformsSet && s.fo.model == SkinModel::Dqs && s.fo.transformKind == TransformKind::Affine)
-    throw InputError(cmd, "--transforms affine applies to --model lbs only (DQS bones are rigid)");
+    throw UsageError(cmd, "--transforms affine applies to --model lbs only (DQS bones are rigid)");
   if (s.fo.refineSweeps > 0 && (s.fo.method != FitMethod::PoseToPose || s.fo.model != SkinModel::Lbs ||
                                 s.fo.transformKind != TransformKind::Affine))
-    throw InputError(cmd, "--refine applies to --method p2p --model lbs --transforms affine only");
+    throw UsageError(cmd, "--refine applies to --method p2p --model lbs --transforms affine only");
 }
 
 // Segment ids relabelled 0..S-1 in order of first appearance.

@@ -10,6 +10,10 @@
 #include "anim/fitting.h"
 #include "anim/mesh_animation.h"
 
+namespace CLI {
+class App;
+}
+
 namespace strata::tools {
 
 /// Parses an integer >= lo; InputError(cmd, ...) naming `opt` otherwise.
@@ -53,15 +57,15 @@ struct FitSetup {
   bool methodSet = false, modelSet = false, transformsSet = false;
 };
 
-/// The usage lines of the fit options (shared by skin and play --help).
-extern const char* kFitOptionsUsage;
-
-/// If args[i] is a fit option (--anim --bones --poses --segments --weights --method --model
+/// Declares the fit options (--anim --bones --poses --segments --weights --method --model
 /// --transforms --open-loop --refine --drift-bound --dqs-iterations --max-iterations --tolerance
-/// --threads --bones-from --seg-h --seg-clusters), consumes it and its value (advancing i) and
-/// returns true.
+/// --threads --bones-from --seg-h --seg-boundary --seg-clusters) on a command, storing into `s`
+/// (which must outlive the parse); a bad value is a UsageError naming `cmd`.
+void addFitOptions(CLI::App& app, const char* cmd, FitSetup& s);
+/// For a hand-written parser (strata-view): if args[i] is a fit option, consumes it and its
+/// value (advancing i), stores it through addFitOptions' checks and returns true.
 bool parseFitOption(const char* cmd, const std::vector<std::string>& args, std::size_t& i, FitSetup& s);
-/// Throws InputError(cmd, ...) when a required fit option is missing or inconsistent.
+/// Throws UsageError(cmd, ...) when a required fit option is missing or inconsistent.
 void checkFitSetup(const char* cmd, const FitSetup& s);
 
 struct FittedAnimation {

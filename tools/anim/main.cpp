@@ -1,36 +1,32 @@
-// strata-anim: segment, fit and skin mesh animations. Subcommands live in *_cmd.cpp.
+// strata-anim: segment, fit and skin mesh animations. Subcommands live in *_cmd.cpp
+// (command.h says how to add one); the command line is CLI11's (tools/common/cli_support.h).
 #include <cstdio>
-#include <exception>
+#include <map>
 #include <string>
 
+#include "cli_support.h"
 #include "command.h"
 #include "core/error.h"
 
 int main(int argc, char** argv) {
-  auto& cmds = strata::tools::animCommands();
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::fprintf(stderr, "usage: strata-anim <command> [options]\ncommands:\n");
-    for (const auto& [name, cmd] : cmds) std::fprintf(stderr, "  %-10s %s\n", name.c_str(), cmd.summary.c_str());
-    return argc < 2 ? 2 : 0;
-  }
-  auto it = cmds.find(argv[1]);
-  if (it == cmds.end()) {
-    std::fprintf(stderr, "strata-anim: unknown command '%s' (try --help)\n", argv[1]);
-    return 2;
-  }
-  if (it->second.usage)
-    for (int i = 2; i < argc; ++i)
-      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-        std::printf("%s", it->second.usage().c_str());
-        return 0;
-      }
-  try {
-    return it->second.run(std::vector<std::string>(argv + 2, argv + argc));
-  } catch (const strata::Error& e) {
-    std::fprintf(stderr, "strata-anim: error: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "strata-anim: internal error: %s\n", e.what());
-    return 3;
-  }
+  return strata::cli::guardedMain("strata-anim", [&]() -> int {
+    CLI::App app{"strata-anim: segment, fit and skin mesh animations (thesis ch. 3 and 4).", "strata-anim"};
+    strata::cli::configure(app);
+    app.require_subcommand(0, 1);
+    app.footer(
+        "strata-anim COMMAND --help lists a command's options. Exit codes: 0 ok, 1 input problem, 2 usage, "
+        "3 internal error.");
+    const CLI::Option* versionFlag = app.add_flag("--version")->description("print the version and exit");
+    std::map<std::string, std::function<int()>> runs;
+    for (const auto& [name, cmd] : strata::tools::animCommands()) {
+      CLI::App* sub = app.add_subcommand(name, cmd.summary);
+      runs[name] = cmd.define(*sub);
+    }
+    if (argc < 2) throw strata::UsageError("command line", "no command given (see strata-anim --help)");
+    if (argv[1][0] != '-' && !runs.count(argv[1]))
+      throw strata::UsageError("command line", std::string("unknown command '") + argv[1] + "' (see --help)");
+    if (!strata::cli::parse(app, argc, argv, versionFlag)) return 0;
+    for (const CLI::App* sub : app.get_subcommands()) return runs.at(sub->get_name())();
+    throw strata::UsageError("command line", "no command given (see strata-anim --help)");
+  });
 }

@@ -13,6 +13,8 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <CLI/CLI.hpp>
+#include <memory>
 #include "anim/fitting.h"
 #include "anim/skin_error.h"
 #include "anim/skinning.h"
@@ -94,29 +96,46 @@ void parseSize(const std::string& v, uint32_t& w, uint32_t& h) {
   if (w > 65536 || h > 65536) throw InputError(kCmd, "--size: expected integers in 1..65536, got '" + v + "'");
 }
 
-int runPlay(const std::vector<std::string>& args) {
+struct PlayOptions {
   FitSetup setup;
   std::string outDir;
   FrameRange frames;
   uint32_t width = 960, height = 480;
   bool validation = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& { return optionValue(kCmd, args, i); };
-    if (parseFitOption(kCmd, args, i, setup)) continue;
-    if (a == "--out")
-      outDir = value();
-    else if (a == "--frames")
-      frames = parseFrames(value());
-    else if (a == "--size")
-      parseSize(value(), width, height);
-    else if (a == "--validation")
-      validation = true;
-    else
-      throw InputError(kCmd, "unknown option '" + a + "'");
-  }
+};
+
+int runPlay(PlayOptions& o);
+
+std::function<int()> definePlay(CLI::App& cmd) {
+  auto o = std::make_shared<PlayOptions>();
+  cmd.description(
+      "Fits as `skin` does, then renders the original (left) and the GPU-skinned fit (right) to PNG frames.\n"
+      "usage: strata-anim play --anim DIR --bones N --method rest|p2p --model lbs|dqs --out DIR [options]");
+  addFitOptions(cmd, kCmd, o->setup);
+  const char* g = "Play";
+  cmd.add_option("--out", o->outDir, "folder for frame_NNNN.png (required; created if missing)")
+      ->type_name("DIR")
+      ->group(g);
+  cmd.add_option_function<std::string>(
+         "--frames", [o](const std::string& v) { o->frames = parseFrames(v); }, "poses A..B-1 (default: all)")
+      ->type_name("A:B")
+      ->group(g);
+  cmd.add_option_function<std::string>(
+         "--size", [o](const std::string& v) { parseSize(v, o->width, o->height); }, "image size (default 960x480)")
+      ->type_name("WxH")
+      ->group(g);
+  cmd.add_flag("--validation", o->validation, "Vulkan validation layers on; any message fails")->group(g);
+  return [o] { return runPlay(*o); };
+}
+
+int runPlay(PlayOptions& o) {
+  FitSetup& setup = o.setup;
+  const std::string& outDir = o.outDir;
+  FrameRange& frames = o.frames;
+  const uint32_t width = o.width, height = o.height;
+  const bool validation = o.validation;
   checkFitSetup(kCmd, setup);
-  if (outDir.empty()) throw InputError(kCmd, "--out DIR is required (the PNG frames go there)");
+  if (outDir.empty()) throw UsageError(kCmd, "--out DIR is required (the PNG frames go there)");
   strata::prepareOutputDir(outDir, "output folder (--out)");
 
   Stopwatch sw;
@@ -227,19 +246,6 @@ int runPlay(const std::vector<std::string>& args) {
 
 const strata::tools::RegisterAnimCommand reg(
     "play", {"fit as `skin` does and render original (left) and fitted (right) through the render graph (GPU "
-             "skinning pass + zbuffer) to PNG frames: --anim DIR --bones N --method {rest,p2p} --model {lbs,dqs} "
-             "[--frames A:B (poses A..B-1)] --out DIR [--size WxH] [--validation] [--poses K] [--segments FILE] "
-             "[--weights segments|ground-truth]",
-             runPlay, [] {
-               return std::string(
-                          "usage: strata-anim play --anim DIR --bones N --method rest|p2p --model lbs|dqs "
-                          "--out DIR [options]\n"
-                          "Fits as `skin` does, then renders the original (left) and the GPU-skinned fit "
-                          "(right) to PNG frames.\n"
-                          "  --out DIR               folder for frame_NNNN.png (required)\n"
-                          "  --frames A:B            poses A..B-1 (default: all)\n"
-                          "  --size WxH              image size\n"
-                          "  --validation            Vulkan validation layers on; any message fails\n") +
-                      strata::tools::kFitOptionsUsage;
-             }});
+             "skinning pass + zbuffer) to PNG frames (see play --help)",
+             definePlay});
 }  // namespace

@@ -9,6 +9,8 @@
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+#include <memory>
 #include "anim/gltf_animation.h"
 #include "anim/mesh_animation.h"
 #include "anim/segmentation.h"
@@ -23,29 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace strata::anim;
 const char* kCmd = "strata-anim segment";
-
-const char* kUsage =
-    "usage: strata-anim segment (--anim DIR | --gltf FILE) [options]\n"
-    "  --anim DIR            OBJ sequence folder (rest pose DIR.obj beside it)\n"
-    "  --gltf FILE           or a glTF 2.0 file (.gltf/.glb): skins and morph targets baked to poses\n"
-    "  --gltf-poses N        poses sampled from the glTF animation (default: 24 per second)\n"
-    "  --clusters N          clusters per pose (default 10)\n"
-    "  --h H[,H...]          p2p-cleaning parameters in [0,1], one resolution each (default 0.05,0.1,0.2)\n"
-    "  --rounds R            p2p-cleaning reduction rounds per pose (default 1; 0: until none applies)\n"
-    "  --boundary-rounds N   boundary clean-up: motion-driven border rounds (default 5; 0: connectivity only)\n"
-    "  --no-boundary-cleanup leave the segments as the p2p-cleaning gives them (no 'cleaned' in the JSON)\n"
-    "  --method M            hierarchical (default) | growing\n"
-    "  --feature F           rotation (default) | velocity | acceleration\n"
-    "  --reference R         rest (default) | previous: reference pose of the rotation angle\n"
-    "  --poses N             use only the first N poses\n"
-    "  --subdivide-to V      midpoint-subdivide every pose to about V vertices first\n"
-    "  --realtime            also time the streamed (real-time, 3.2.2) replay: join + clean at every pose\n"
-    "  --threads N           worker threads (default: all cores)\n"
-    "  --out FILE            JSON output (segment id per vertex per resolution, colours, timings)\n"
-    "  --with-poses          also write the per-pose partitions and their colours to the JSON\n"
-    "  --export-frames DIR   write per-vertex-coloured PLY frames (one per resolution, plus the pose partition)\n"
-    "  --png DIR             render the frames (see --frames) of every resolution to PNG through the engine\n"
-    "  --frames LIST         frames to export, e.g. 0,10,47 (default: first, middle, last)\n";
 
 int parseInt(const std::string& opt, const std::string& v, int lo, int hi) {
   try {
@@ -83,69 +62,88 @@ std::vector<double> parseHList(const std::string& v) {
   return hs;
 }
 
-int runSegment(const std::vector<std::string>& args) {
+struct SegmentOptions {
   std::string dir, gltf, out, exportDir, framesArg, pngDir;
   GltfBakeOptions bake;
   SegmentationOptions o;
   int poseLimit = 0, subdivideTo = 0;
   bool withPoses = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& { return strata::tools::optionValue(kCmd, args, i); };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--anim")
-      dir = value();
-    else if (a == "--gltf")
-      gltf = value();
-    else if (a == "--gltf-poses")
-      bake.poses = parseInt(a, value(), 1, 10000);
-    else if (a == "--clusters")
-      o.partition.clusters = parseInt(a, value(), 1, 100000);
-    else if (a == "--h")
-      o.h = parseHList(value());
-    else if (a == "--method")
-      o.partition.method = parsePartitionMethod(value());
-    else if (a == "--feature")
-      o.feature.kind = parseFeatureKind(value());
-    else if (a == "--reference") {
-      const std::string& r = value();
-      if (r == "rest")
-        o.feature.reference = ReferencePose::Rest;
-      else if (r == "previous")
-        o.feature.reference = ReferencePose::Previous;
-      else
-        throw strata::InputError(a, "expected rest or previous, got '" + r + "'");
-    } else if (a == "--poses")
-      poseLimit = parseInt(a, value(), 1, 1 << 30);
-    else if (a == "--subdivide-to")
-      subdivideTo = parseInt(a, value(), 1, 50'000'000);
-    else if (a == "--threads") {
-      o.partition.threads = parseInt(a, value(), 0, 1024);
-      o.feature.threads = o.partition.threads;
-    } else if (a == "--out")
-      out = value();
-    else if (a == "--with-poses")
-      withPoses = true;
-    else if (a == "--realtime")
-      o.realtime = true;
-    else if (a == "--rounds")
-      o.cleaningRounds = parseInt(a, value(), 0, 1 << 30);
-    else if (a == "--boundary-rounds")
-      o.boundary.iterations = parseInt(a, value(), 0, 1000);
-    else if (a == "--no-boundary-cleanup")
-      o.cleanBoundaries = false;
-    else if (a == "--export-frames")
-      exportDir = value();
-    else if (a == "--png")
-      pngDir = value();
-    else if (a == "--frames")
-      framesArg = value();
-    else
-      throw strata::InputError(kCmd, "unknown option '" + a + "' (see --help)");
-  }
-  if (dir.empty() == gltf.empty()) throw strata::InputError(kCmd, "give one of --anim DIR or --gltf FILE (see --help)");
+};
+
+int runSegment(SegmentOptions& so);
+
+std::function<int()> defineSegment(CLI::App& cmd) {
+  auto so = std::make_shared<SegmentOptions>();
+  cmd.description(
+      "The multi-resolution segmentation of thesis ch. 3, with the step timings of Table 3.1.\n"
+      "usage: strata-anim segment (--anim DIR | --gltf FILE) [options]");
+  SegmentationOptions& o = so->o;
+  auto text = [&cmd](const char* name, const char* type, const char* help, std::function<void(const std::string&)> f) {
+    cmd.add_option_function<std::string>(name, std::move(f), help)->type_name(type);
+  };
+  auto flag = [&cmd](const char* name, const char* help, std::function<void()> f) {
+    cmd.add_flag_callback(name, std::move(f), help);
+  };
+  cmd.add_option("--anim", so->dir, "OBJ sequence folder (rest pose DIR.obj beside it), or a .gltf/.glb file")
+      ->type_name("DIR");
+  cmd.add_option("--gltf", so->gltf, "or a glTF 2.0 file (.gltf/.glb): skins and morph targets baked to poses")
+      ->type_name("FILE");
+  text("--gltf-poses", "N", "poses sampled from the glTF animation (default: 24 per second)",
+       [so](const std::string& v) { so->bake.poses = parseInt("--gltf-poses", v, 1, 10000); });
+  text("--clusters", "N", "clusters per pose (default 10)",
+       [&o](const std::string& v) { o.partition.clusters = parseInt("--clusters", v, 1, 100000); });
+  text("--h", "H[,H...]", "p2p-cleaning parameters in [0,1], one resolution each (default 0.05,0.1,0.2)",
+       [&o](const std::string& v) { o.h = parseHList(v); });
+  text("--rounds", "R", "p2p-cleaning reduction rounds per pose (default 1; 0: until none applies)",
+       [&o](const std::string& v) { o.cleaningRounds = parseInt("--rounds", v, 0, 1 << 30); });
+  text("--boundary-rounds", "N", "boundary clean-up: motion-driven border rounds (default 5; 0: connectivity only)",
+       [&o](const std::string& v) { o.boundary.iterations = parseInt("--boundary-rounds", v, 0, 1000); });
+  flag("--no-boundary-cleanup", "leave the segments as the p2p-cleaning gives them (no 'cleaned' in the JSON)",
+       [&o] { o.cleanBoundaries = false; });
+  text("--method", "M", "hierarchical (default) | growing",
+       [&o](const std::string& v) { o.partition.method = parsePartitionMethod(v); });
+  text("--feature", "F", "rotation (default) | velocity | acceleration",
+       [&o](const std::string& v) { o.feature.kind = parseFeatureKind(v); });
+  text("--reference", "R", "rest (default) | previous: reference pose of the rotation angle",
+       [&o](const std::string& r) {
+         if (r == "rest")
+           o.feature.reference = ReferencePose::Rest;
+         else if (r == "previous")
+           o.feature.reference = ReferencePose::Previous;
+         else
+           throw strata::UsageError("--reference", "expected rest or previous, got '" + r + "'");
+       });
+  text("--poses", "N", "use only the first N poses",
+       [so](const std::string& v) { so->poseLimit = parseInt("--poses", v, 1, 1 << 30); });
+  text("--subdivide-to", "V", "midpoint-subdivide every pose to about V vertices first",
+       [so](const std::string& v) { so->subdivideTo = parseInt("--subdivide-to", v, 1, 50'000'000); });
+  flag("--realtime", "also time the streamed (real-time, 3.2.2) replay: join + clean at every pose",
+       [&o] { o.realtime = true; });
+  text("--threads", "N", "worker threads (default: all cores)", [&o](const std::string& v) {
+    o.partition.threads = parseInt("--threads", v, 0, 1024);
+    o.feature.threads = o.partition.threads;
+  });
+  cmd.add_option("--out", so->out, "JSON output (segment id per vertex per resolution, colours, timings)")
+      ->type_name("FILE");
+  cmd.add_flag("--with-poses", so->withPoses, "also write the per-pose partitions and their colours to the JSON");
+  cmd.add_option("--export-frames", so->exportDir,
+                 "write per-vertex-coloured PLY frames (one per resolution, plus the pose partition)")
+      ->type_name("DIR");
+  cmd.add_option("--png", so->pngDir, "render the frames (see --frames) of every resolution to PNG through the engine")
+      ->type_name("DIR");
+  cmd.add_option("--frames", so->framesArg, "frames to export, e.g. 0,10,47 (default: first, middle, last)")
+      ->type_name("LIST");
+  return [so] { return runSegment(*so); };
+}
+
+int runSegment(SegmentOptions& so) {
+  const std::string &dir = so.dir, &gltf = so.gltf, &out = so.out, &exportDir = so.exportDir, &framesArg = so.framesArg,
+                    &pngDir = so.pngDir;
+  const GltfBakeOptions& bake = so.bake;
+  SegmentationOptions& o = so.o;
+  const int poseLimit = so.poseLimit, subdivideTo = so.subdivideTo;
+  const bool withPoses = so.withPoses;
+  if (dir.empty() == gltf.empty()) throw strata::UsageError(kCmd, "give one of --anim DIR or --gltf FILE (see --help)");
 
   // Outputs first (the one rule, core/output_path.h), then the input (the one input rule:
   // --anim takes an OBJ folder or a glTF file, as in every command; --gltf a glTF file).
@@ -260,5 +258,5 @@ int runSegment(const std::vector<std::string>& args) {
 }
 
 const strata::tools::RegisterAnimCommand reg("segment", {"multi-resolution segmentation (thesis ch. 3), JSON + timings",
-                                                         runSegment});
+                                                         defineSegment});
 }  // namespace

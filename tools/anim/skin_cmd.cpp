@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+#include <memory>
 #include "anim/bones.h"
 #include "anim/corrections.h"
 #include "anim/fitting.h"
@@ -99,44 +101,69 @@ int compareBones(const FitSetup& setup) {
   return 0;
 }
 
-int runSkin(const std::vector<std::string>& args) {
+struct SkinOptions {
   std::string out;
   FitSetup setup;
   bool vertexCorr = false, weightCorr = false, compare = false;
   GltfExportOptions go;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& { return optionValue(kCmd, args, i); };
-    if (parseFitOption(kCmd, args, i, setup)) continue;
-    if (a == "--out")
-      out = value();
-    else if (a == "--compare-bones")
-      compare = true;
-    else if (a == "--corrections") {
-      std::stringstream ss(value());
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        if (item == "vertex")
-          vertexCorr = true;
-        else if (item == "weights")
-          weightCorr = true;
-        else if (item != "none")
-          throw InputError(kCmd, "--corrections expects a list of vertex,weights, got '" + item + "'");
-      }
-    } else if (a == "--fps") {
-      try {
-        go.framesPerSecond = std::stod(value());
-      } catch (const std::exception&) {
-        go.framesPerSecond = -1;
-      }
-      if (!(go.framesPerSecond > 0)) throw InputError(kCmd, "--fps expects a positive number");
-    } else {
-      throw InputError(kCmd, "unknown option '" + a + "'");
-    }
-  }
-  if (setup.dir.empty()) throw InputError(kCmd, "--anim DIR is required");
+};
+
+int runSkin(SkinOptions& o);
+
+std::function<int()> defineSkin(CLI::App& cmd) {
+  auto o = std::make_shared<SkinOptions>();
+  cmd.description(
+      "Fits a skinning representation (thesis ch. 4) and writes it as glTF 2.0 (skin + animation).\n"
+      "usage: strata-anim skin --anim DIR --bones N --method rest|p2p --model lbs|dqs --out FILE [options]");
+  addFitOptions(cmd, kCmd, o->setup);
+  const char* g = "Skin";
+  cmd.add_option("--out", o->out, ".gltf (embedded buffer) or .glb (required)")->type_name("FILE")->group(g);
+  cmd.add_option_function<std::string>(
+         "--corrections",
+         [o](const std::string& v) {
+           std::stringstream ss(v);
+           std::string item;
+           while (std::getline(ss, item, ',')) {
+             if (item == "vertex")
+               o->vertexCorr = true;
+             else if (item == "weights")
+               o->weightCorr = true;
+             else if (item != "none")
+               throw strata::UsageError(kCmd, "--corrections expects a list of vertex,weights, got '" + item + "'");
+           }
+         },
+         "vertex,weights (thesis 4.1.2) after the fit (default none)")
+      ->type_name("LIST")
+      ->group(g);
+  cmd.add_option_function<std::string>(
+         "--fps",
+         [o](const std::string& v) {
+           try {
+             o->go.framesPerSecond = std::stod(v);
+           } catch (const std::exception&) {
+             o->go.framesPerSecond = -1;
+           }
+           if (!(o->go.framesPerSecond > 0) || !std::isfinite(o->go.framesPerSecond))
+             throw strata::UsageError(kCmd, "--fps expects a positive number");
+         },
+         "animation keys per second (default 30)")
+      ->type_name("X")
+      ->group(g);
+  cmd.add_flag("--compare-bones", o->compare,
+               "no fit/export: thesis Fig. 3.11's comparison, E_RMS of rigid LBS with one bone per segment for the "
+               "segmentation at --seg-h, its k-means and region-growing baselines and trajectory clustering")
+      ->group(g);
+  return [o] { return runSkin(*o); };
+}
+
+int runSkin(SkinOptions& o) {
+  std::string& out = o.out;
+  FitSetup& setup = o.setup;
+  const bool vertexCorr = o.vertexCorr, weightCorr = o.weightCorr, compare = o.compare;
+  GltfExportOptions& go = o.go;
+  if (setup.dir.empty()) throw strata::UsageError(kCmd, "--anim DIR is required");
   if (compare) return compareBones(setup);
-  if (out.empty()) throw InputError(kCmd, "--out FILE is required (.gltf or .glb)");
+  if (out.empty()) throw strata::UsageError(kCmd, "--out FILE is required (.gltf or .glb)");
   checkFitSetup(kCmd, setup);
 
   // Issue 18 (reliab): the output rule of every command, before a long fit: a .gltf or
@@ -180,24 +207,7 @@ int runSkin(const std::vector<std::string>& args) {
   return 0;
 }
 
-std::string skinUsage() {
-  return std::string(
-             "usage: strata-anim skin --anim DIR --bones N --method rest|p2p --model lbs|dqs --out FILE [options]\n"
-             "Fits a skinning representation (thesis ch. 4) and writes it as glTF 2.0 (skin + animation).\n"
-             "  --out FILE              .gltf (embedded buffer) or .glb (required)\n"
-             "  --corrections LIST      vertex,weights (thesis 4.1.2) after the fit (default none)\n"
-             "  --fps X                 animation keys per second (default 30)\n"
-             "  --compare-bones         no fit/export: thesis Fig. 3.11's comparison, E_RMS of rigid LBS with one "
-             "bone\n"
-             "                          per segment for the segmentation at --seg-h, its k-means and region-growing\n"
-             "                          baselines and trajectory clustering with the same bone count\n") +
-         kFitOptionsUsage;
-}
-
 const strata::tools::RegisterAnimCommand reg(
-    "skin", {"fit LBS/DQS skinning (rest-pose or pose-to-pose, corrections) and write glTF: --anim DIR --bones N "
-             "--method {rest,p2p} --model {lbs,dqs} [--transforms rigid|affine] [--corrections vertex,weights] "
-             "[--max-iterations N] [--tolerance X] [--threads N] [--bones-from clustering|segments] ... --out FILE "
-             "(see skin --help)",
-             runSkin, skinUsage});
+    "skin",
+    {"fit LBS/DQS skinning (rest-pose or pose-to-pose, corrections) and write glTF (see skin --help)", defineSkin});
 }  // namespace

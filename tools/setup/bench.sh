@@ -2,8 +2,9 @@
 # Command (1) of the README: install, build, and run vkbench on the built-in default scene,
 # the Z-buffer, the A-buffers and the k-buffers side by side (k = 8). Prints the results
 # tables and writes out/vkbench.json, out/default_<method>.png (with _diff.png against the
-# reference), the compiled graphs out/<method>.dot and SVG charts. Extra arguments go to
-# vkbench and override these (e.g. --methods zbuffer --size 640x480).
+# reference), the compiled graphs out/<method>.dot and the SVG charts (drawn with matplotlib:
+# README "Charts"). Extra arguments go to vkbench and override these, since a repeated option
+# keeps its last value (e.g. --methods zbuffer --size 640x480).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 bash "$root/tools/setup/deps.sh"

@@ -9,6 +9,8 @@ packages=(
   assimp-testmodels  # real glTF/PLY models (and broken ones) for scenes, tests and fuzz seeds
   clang-14 libfuzzer-14-dev  # the loaders' libFuzzer targets (tools/setup/fuzz.sh)
   libglfw3-dev libimgui-dev xvfb xauth  # strata-view (GLFW window, Dear ImGui panel), its tests under xvfb-run
+  libcli11-dev  # the command lines of vkbench and strata-anim (tools/common/cli_support.h)
+  python3-matplotlib  # vkbench --charts draws with tools/vkbench/plot_charts.py
 )
 command -v npm >/dev/null || packages+=(npm)  # fetches the Stanford bunny (npm "bunny") and gltf-validator
 

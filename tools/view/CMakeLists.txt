@@ -7,7 +7,7 @@ target_compile_options(strata_view_core PRIVATE ${STRATA_WARNINGS})
 
 add_executable(strata-view main.cpp swapchain.cpp ${PROJECT_SOURCE_DIR}/tools/anim/fit_setup.cpp
   ${PROJECT_SOURCE_DIR}/tools/anim/command.cpp)
-target_link_libraries(strata-view PRIVATE strata_view_core strata_passes strata_anim glfw)
+target_link_libraries(strata-view PRIVATE strata_view_core strata_passes strata_anim strata_cli glfw)
 target_compile_options(strata-view PRIVATE ${STRATA_WARNINGS})
 install(TARGETS strata-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -188,6 +188,11 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   r.bytesHeld =
       ex.transientBytes() + method->ownBytes() - (digests.valid() ? ex.transientBuffer(digests).allocatedBytes() : 0);
   r.sceneBytes = sceneGpu.bytesHeld();
+  if (const auto* peel = dynamic_cast<const passes::PeelMethod*>(capture);
+      peel && capture->keepsFragments() && name != "bun") {  // BUN's pool is its own bucket slots
+    for (graph::BufferHandle b : {capture->pixelWords, capture->linkWords, capture->nodes})
+      if (b.valid()) r.keptLayerBytes += ex.transientBuffer(b).allocatedBytes();
+  }
   r.frame = readback.image();
   if (capture) {
     const passes::CaptureStats st = capture->stats(ex);
@@ -231,7 +236,10 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   }
   // The image error is the transparency's: only measured when the frame is transparency.
   const bool oit = opt.params.effect == "oit";
-  if (oit) a.transparencyError = compareImages(r.frame, expectedImage, {1, 0.0});
+  if (oit) {
+    a.transparencyError = compareImages(r.frame, expectedImage, {1, 0.0});
+    a.fullTransparencyError = bounded ? compareImages(r.frame, ref->transparency, {1, 0.0}) : a.transparencyError;
+  }
   // Issue 18 (defect 7): an exact pixel has the right list and, where the frame is the
   // transparency, the right colour (within 1 of 255, the tolerance of the image error):
   // kb_mdt64's lists match by depth while its colours differ at depth ties.
@@ -277,6 +285,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
       if (q[2] == refCount && (bounded || q[3] == refCount) && q[0] == want[0] && q[1] == want[1] && colourRight(p)) {
         ++a.exactPixels;
         a.rightFragments += refCount;
+        if (refCount == ref->count(static_cast<uint32_t>(p))) ++a.fullExactPixels;  // it held them all
       }
     }
   } else {
@@ -288,6 +297,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
       a.captured += n > 0 ? 1 : 0;
       if (n <= 1) {  // (its frame is shaded, not composited: no colour to compare)
         ++a.exactPixels;
+        ++a.fullExactPixels;
         a.rightFragments += n;
       }
     }
@@ -417,6 +427,8 @@ nlohmann::json toJson(const MethodResult& r) {
   j["cpu_wall_ms"] = stats(r.cpuWallMs);
   j["bytes_held"] = r.bytesHeld;
   j["scene_bytes"] = r.sceneBytes;
+  j["kept_layer_bytes"] = r.keptLayerBytes;         // vkbench's pool of peeled layers (in bytes_held)
+  j["own_bytes"] = r.bytesHeld - r.keptLayerBytes;  // the method's own storage
   if (r.geometryPassesRun) {
     j["geometry_passes_run"] = r.geometryPassesRun;
     j["iterations_run"] = r.layersPeeled;
@@ -447,7 +459,9 @@ nlohmann::json toJson(const MethodResult& r) {
         {"transparency_max_abs", a.transparencyError.maxChannelDifference},
         {"transparency_rmse", a.transparencyError.rmse},
         {"transparency_psnr_db", std::isinf(a.transparencyError.psnr) ? json(nullptr) : json(a.transparencyError.psnr)},
-        {"bytes_needed", a.bytesNeeded}};
+        {"bytes_needed", a.bytesNeeded},
+        {"full_exact_pixels", a.listsCompared ? nlohmann::json(a.fullExactPixels) : nlohmann::json(nullptr)},
+        {"full_transparency_rmse", a.fullTransparencyError.rmse}};
   }
   return j;
 }

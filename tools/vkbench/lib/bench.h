@@ -1,5 +1,6 @@
-// vkbench's engine: runs methods on a scene through the render graph and collects per-pass
-// GPU times, CPU wall time, memory held and the frame; separate from main() for testing.
+// vkbench's engine (library strata_bench): runs methods on a scene through the render graph
+// and collects per-pass GPU times, CPU wall time, memory held, the frame and the accuracy
+// against the exact reference. The tests link it as vkbench does.
 #pragma once
 
 #include <string>
@@ -30,22 +31,27 @@ struct PassResult {
 /// Accuracy against the exact reference (METHODS.md "Accuracy").
 struct Accuracy {
   bool computed = false;
-  uint64_t generated = 0;    // fragments rasterized (occlusion query of the reference)
-  uint64_t captured = 0;     // fragments the method delivered to its resolve
-  uint64_t expected = 0;     // what an exact method of this kind delivers (k nearest for k-buffers)
-  double hitRatio = 0.0;     // Rh = captured / generated (k-buffers: / expected)
-  uint64_t exactPixels = 0;  // pixels whose sorted list equals the reference's (and, when the
-                             // frame is transparency, whose colour matches within 1)
+  uint64_t generated = 0;       // fragments rasterized (occlusion query of the reference)
+  uint64_t captured = 0;        // fragments the method delivered to its resolve
+  uint64_t expected = 0;        // what an exact method of this kind delivers (k nearest for k-buffers)
+  double hitRatio = 0.0;        // Rh = captured / generated (k-buffers: / expected)
+  uint64_t exactPixels = 0;     // pixels whose sorted list equals the reference's (and, when the
+                                // frame is transparency, whose colour matches within 1)
   uint64_t rightFragments = 0;  // expected fragments delivered in exact pixels (a lower bound on
                                 // the right fragments delivered: a digest cannot tell which
                                 // fragments of a wrong list are right)
   double rightRatio = 0.0;      // Rr = rightFragments / expected: 1 only when every pixel is right
-  bool listsCompared = true; // false: the method keeps no lists (peeling, --peel-composite)
+  bool listsCompared = true;    // false: the method keeps no lists (peeling, --peel-composite)
   uint64_t pixels = 0;
   uint64_t geometryOverflow = 0;         // fragments the capture could not store
   uint64_t resolveOverflow = 0;          // stored fragments the resolve could not sort
-  ImageCompareResult transparencyError;  // against the reference composite
-  uint64_t bytesNeeded = 0;              // exact storage of the generated fragments in the method's layout
+  ImageCompareResult transparencyError;  // against the reference composite (k-buffers: of the k nearest)
+  // Against the full reference, for every method alike (the accuracy-time chart's axis): a
+  // k-buffer's pixel is right only when it holds every fragment of the pixel, and its image
+  // is compared with the composite of all of them (issue 15).
+  uint64_t fullExactPixels = 0;
+  ImageCompareResult fullTransparencyError;
+  uint64_t bytesNeeded = 0;  // exact storage of the generated fragments in the method's layout
 };
 
 /// Trim variants run as methods (passes/peel/trim_peel.h): the picked primitive per pixel
@@ -66,7 +72,11 @@ struct MethodResult {
   std::vector<PassResult> passes;
   Stats totalGpuMs;
   Stats cpuWallMs;
-  uint64_t bytesHeld = 0;   // transient graph resources + the method's own
+  uint64_t bytesHeld = 0;  // transient graph resources + the method's own
+  // Of bytesHeld, the pool in which vkbench keeps the peeled layers (heads, links, nodes) so
+  // that the effects and the accuracy check can read them: the benchmark's, not the method's
+  // (a peeling method itself needs only bytesNeeded). 0 for every other method.
+  uint64_t keptLayerBytes = 0;
   uint64_t sceneBytes = 0;  // the scene's buffers (shared by all methods)
   std::string dot;          // the compiled graph
   ImageRGBA8 frame;

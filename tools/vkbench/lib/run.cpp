@@ -1,0 +1,115 @@
+#include "run.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "core/error.h"
+#include "report.h"
+#include "scene/camera_spec.h"
+#include "tables.h"
+
+namespace strata::bench {
+
+using tools::MethodResult;
+
+Scene loadSceneFor(const Options& o, uint32_t w, uint32_t h, const std::string& key, const std::string& value) {
+  const float aspect = static_cast<float>(w) / static_cast<float>(h);
+  const bool builtin = o.scene.rfind("builtin:", 0) == 0;
+  Scene s = !builtin ? loadScene(o.scene)
+                     : builtinScene(key.empty() ? o.scene.substr(8) : withParam(o.scene.substr(8), key, value), aspect);
+  if (!o.camera.empty() && o.camera[0] == '@') {  // --camera @FILE: the spec is in FILE
+    std::ifstream f(o.camera.substr(1));
+    std::string spec;
+    if (!f || !std::getline(f, spec)) throw InputError(o.camera.substr(1), "cannot read a camera spec");
+    s.camera = parseCameraSpec(spec, o.camera.substr(1), s.camera);
+  } else if (!o.camera.empty()) {
+    s.camera = parseCameraSpec(o.camera, "--camera", s.camera);
+  }
+  return s;
+}
+
+Scene sceneAt(const Options& o, const SweepPoint& p) {
+  Scene s = p.density > 0 ? loadSceneFor(o, p.width, p.height, "pd", std::to_string(p.density))
+                          : loadSceneFor(o, p.width, p.height, p.sceneKey, p.sceneValue);
+  if (p.zoom != 1.0f) {
+    s.camera.eye = s.camera.target + (s.camera.eye - s.camera.target) / p.zoom;
+    s.camera.nearPlane = std::min(s.camera.nearPlane, 0.05f);
+  }
+  return s;
+}
+
+tools::BenchOptions benchOptionsAt(const Options& o, const SweepPoint& p) {
+  tools::BenchOptions bo;
+  bo.width = p.width;
+  bo.height = p.height;
+  bo.frames = o.frames;
+  bo.warmup = o.warmup;
+  bo.params = paramsAt(o, p);
+  return bo;
+}
+
+namespace {
+
+nlohmann::json referenceJson(const passes::ReferenceFrame& ref, const passes::Coplanarity& cop) {
+  return {{"fragments", ref.total()},
+          {"max_per_pixel", ref.maxPerPixel},
+          {"coplanarity",
+           {{"cp", cop.cp()},
+            {"f2b_hit_ratio", cop.f2bHitRatio()},
+            {"covered_pixels", cop.coveredPixels},
+            {"coplanar_pixels", cop.coplanarPixels},
+            {"coplanar_fragments", cop.coplanarFragments},
+            {"max_coplanar_per_pixel", cop.maxPerPixel}}}};
+}
+
+// One method; a method that cannot fit on this device says so and the others still run.
+MethodResult runOne(gpu::Context& ctx, const Scene& scene, const std::string& m, const tools::BenchOptions& bo,
+                    const passes::ReferenceFrame* ref) {
+  try {
+    return tools::runMethod(ctx, scene, m, bo, ref);
+  } catch (const DeviceLimitError& e) {
+    MethodResult skipped;
+    skipped.method = m;
+    skipped.supported = false;
+    skipped.skipReason = std::string("does not fit: ") + e.what();
+    return skipped;
+  }
+}
+
+}  // namespace
+
+Configuration runConfiguration(gpu::Context& ctx, const Scene& scene, const Options& o, const tools::BenchOptions& bo,
+                               bool quiet) {
+  Configuration c;
+  std::unique_ptr<passes::ReferenceFrame> ref;
+  ImageRGBA8 refImage;
+  if (o.accuracy) {
+    ref = std::make_unique<passes::ReferenceFrame>(tools::referenceFor(ctx, scene, bo));
+    c.coplanarity = passes::coplanarityOf(*ref);
+    c.reference = referenceJson(*ref, c.coplanarity);
+    if (!quiet) printReference(*ref, c.coplanarity);
+    // The reference image of the chosen effect, drawn on the CPU from the exact lists: the
+    // composite, the layer view, the heat map or the coplanarity map (issue 18: layer and
+    // heat used to be diffed against the composite, so every right pixel showed as wrong).
+    refImage = passes::referenceEffectImage(*ref, bo.params.effect, bo.params.layer, scene.background);
+    writeReferencePng(o, scene.name, refImage);
+  }
+  if (!quiet) printPassHeader();
+  for (const std::string& m : o.methods) {
+    MethodResult r = runOne(ctx, scene, m, bo, ref.get());
+    nlohmann::json j = tools::toJson(r);
+    if (r.supported) writeMethodFiles(o, scene.name, r, ref ? &refImage : nullptr, j);
+    if (!quiet || !r.supported) printMethodRows(r, o);  // a skipped method is said under --sweep too
+    c.methods.push_back(std::move(j));
+    c.results.push_back(std::move(r));
+  }
+  if (ref && !quiet) {
+    printAccuracyTable(c.results, ref->total(), o);
+    printTimeRatios(c.results);
+  }
+  return c;
+}
+
+}  // namespace strata::bench
