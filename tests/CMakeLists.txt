@@ -36,6 +36,11 @@ if(STRATA_BUILD_GPU AND NOT TARGET strata_bench)  # vkbench's library, which the
 endif()
 if(STRATA_BUILD_GPU)
   # The CPU trim reference (links strata_passes, runs without a device).
+  # vkbench's command line and plan (the library strata_bench, no device).
+  add_executable(strata_bench_unit_tests unit/test_vkbench_options.cpp)
+  target_link_libraries(strata_bench_unit_tests PRIVATE strata_bench GTest::gtest_main)
+  gtest_discover_tests(strata_bench_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
   add_executable(strata_trim_unit_tests unit/test_trim_reference.cpp)
   target_link_libraries(strata_trim_unit_tests PRIVATE strata_passes GTest::gtest_main)
   gtest_discover_tests(strata_trim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -170,6 +175,7 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   strata_cli_test(vkbench_help 0 "usage: vkbench \\[OPTIONS\\].*--sweep KIND.*--charts DIR.*Exit codes: 0 ok" ${VKB} --help)
   strata_cli_test(vkbench_version 0 "vkbench 0\\.[0-9]+\\.[0-9]+ \\(" ${VKB} --version)
   strata_cli_test(vkbench_opt_equals_value 0 "zbuffer +total" ${VKB} --size=32x24 --frames=1 --warmup=0 --no-accuracy)
+  strata_cli_test(vkbench_last_value_wins 0 "64x48, 1 frames" ${VKB} --size 10x10 --size=64x48 --frames 1 --warmup 0 --no-accuracy)
   strata_cli_test(vkbench_missing_value 2 "error: command line: --size: 1 required WxH missing" ${VKB} --size)
   strata_cli_test(vkbench_bad_sweep_value 2 "error: --sweep k: expected an integer in 1..1024, got 'x'" ${VKB} --sweep k:x)
   strata_cli_test(vkbench_unknown_sweep 2 "error: --sweep: unknown sweep 'colour'" ${VKB} --sweep colour)
@@ -213,6 +219,10 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --out ${CMAKE_BINARY_DIR}/cli/play)
   strata_cli_test(anim_play_bad_frames 2 "error: strata-anim play: --frames A:B needs A < B, got '4:2'"
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --frames 4:2 --out ${CMAKE_BINARY_DIR}/cli/play)
+  strata_cli_test(anim_play_unwritable_out 1 "error: /proc/version/play: cannot create the output folder \\(--out\\)"
+    $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs --out /proc/version/play)
+  strata_cli_test(anim_segment_unwritable_png 1 "error: /proc/version/png: cannot create the PNG folder \\(--png\\)"
+    $<TARGET_FILE:strata-anim> segment --anim /nonexistent/seq --png /proc/version/png)
   strata_cli_test(anim_play_no_out 2 "error: strata-anim play: --out DIR is required"
     $<TARGET_FILE:strata-anim> play --anim /nonexistent/seq --bones 4 --method rest --model lbs)
 endif()

@@ -108,7 +108,7 @@ int runPlay(PlayOptions& o);
 
 std::function<int()> definePlay(CLI::App& cmd) {
   auto o = std::make_shared<PlayOptions>();
-  cmd.description(
+  cmd.footer(
       "Fits as `skin` does, then renders the original (left) and the GPU-skinned fit (right) to PNG frames.\n"
       "usage: strata-anim play --anim DIR --bones N --method rest|p2p --model lbs|dqs --out DIR [options]");
   addFitOptions(cmd, kCmd, o->setup);
@@ -245,7 +245,5 @@ int runPlay(PlayOptions& o) {
 }
 
 const strata::tools::RegisterAnimCommand reg(
-    "play", {"fit as `skin` does and render original (left) and fitted (right) through the render graph (GPU "
-             "skinning pass + zbuffer) to PNG frames (see play --help)",
-             definePlay});
+    "play", {"fit as `skin` does, render original | fit through the render graph to PNG frames", definePlay});
 }  // namespace

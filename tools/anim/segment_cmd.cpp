@@ -74,7 +74,7 @@ int runSegment(SegmentOptions& so);
 
 std::function<int()> defineSegment(CLI::App& cmd) {
   auto so = std::make_shared<SegmentOptions>();
-  cmd.description(
+  cmd.footer(
       "The multi-resolution segmentation of thesis ch. 3, with the step timings of Table 3.1.\n"
       "usage: strata-anim segment (--anim DIR | --gltf FILE) [options]");
   SegmentationOptions& o = so->o;

@@ -112,7 +112,7 @@ int runSkin(SkinOptions& o);
 
 std::function<int()> defineSkin(CLI::App& cmd) {
   auto o = std::make_shared<SkinOptions>();
-  cmd.description(
+  cmd.footer(
       "Fits a skinning representation (thesis ch. 4) and writes it as glTF 2.0 (skin + animation).\n"
       "usage: strata-anim skin --anim DIR --bones N --method rest|p2p --model lbs|dqs --out FILE [options]");
   addFitOptions(cmd, kCmd, o->setup);

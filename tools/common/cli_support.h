@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,14 +22,38 @@ enum ExitCode : int { kOk = 0, kInputProblem = 1, kUsage = 2, kInternal = 3 };
 
 inline const char* version() { return STRATA_VERSION_STRING; }
 
+/// CLI11's help with option descriptions wrapped to fit 100 columns.
+class WrappingFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_desc(const CLI::Option* opt) const override {
+    const std::string d = CLI::Formatter::make_option_desc(opt);
+    const std::size_t width = 100 - get_column_width();
+    std::string out, line;
+    std::size_t i = 0;
+    while (i < d.size()) {
+      const std::size_t sp = d.find(' ', i);
+      const std::string word = d.substr(i, sp == std::string::npos ? std::string::npos : sp - i);
+      i = sp == std::string::npos ? d.size() : sp + 1;
+      if (!line.empty() && line.size() + 1 + word.size() > width) {
+        out += line + "\n";
+        line.clear();
+      }
+      line += (line.empty() ? "" : " ") + word;
+    }
+    return out + line;
+  }
+};
+
 /// The one set-up of every tool's parser: a repeated option keeps its last value (scripts
 /// append overrides: tools/setup/bench.sh "$@"), `--opt value` and `--opt=value` both
 /// parse (CLI11), help says "usage:", and unknown arguments are collected so that the tool
 /// names the first one itself ("--frame: unknown option").
 inline void configure(CLI::App& app) {
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  app.get_formatter()->label("Usage", "usage");
-  app.get_formatter()->column_width(34);
+  auto fmt = std::make_shared<WrappingFormatter>();
+  fmt->label("Usage", "usage");
+  fmt->column_width(34);
+  app.formatter(fmt);
   app.allow_extras();
 }
 

@@ -64,18 +64,23 @@ nlohmann::json referenceJson(const passes::ReferenceFrame& ref, const passes::Co
             {"max_coplanar_per_pixel", cop.maxPerPixel}}}};
 }
 
-// One method; a method that cannot fit on this device says so and the others still run.
+// One method; a method that cannot fit on this device says so and the others still run
+// (the run exits 1). At a sweep point, a method that refuses the point's parameters (f2b_3p
+// with a budget of 2 passes) is skipped there too, and the sweep goes on (that is no failure).
 MethodResult runOne(gpu::Context& ctx, const Scene& scene, const std::string& m, const tools::BenchOptions& bo,
-                    const passes::ReferenceFrame* ref) {
+                    const passes::ReferenceFrame* ref, bool sweepPoint) {
+  MethodResult skipped;
+  skipped.method = m;
+  skipped.supported = false;
   try {
     return tools::runMethod(ctx, scene, m, bo, ref);
   } catch (const DeviceLimitError& e) {
-    MethodResult skipped;
-    skipped.method = m;
-    skipped.supported = false;
     skipped.skipReason = std::string("does not fit: ") + e.what();
-    return skipped;
+  } catch (const InputError& e) {
+    if (!sweepPoint || e.source().rfind("--", 0) != 0) throw;  // a parameter refused, at a sweep point
+    skipped.skipReason = std::string("not at this point: ") + e.what();
   }
+  return skipped;
 }
 
 }  // namespace
@@ -98,7 +103,7 @@ Configuration runConfiguration(gpu::Context& ctx, const Scene& scene, const Opti
   }
   if (!quiet) printPassHeader();
   for (const std::string& m : o.methods) {
-    MethodResult r = runOne(ctx, scene, m, bo, ref.get());
+    MethodResult r = runOne(ctx, scene, m, bo, ref.get(), quiet);
     nlohmann::json j = tools::toJson(r);
     if (r.supported) writeMethodFiles(o, scene.name, r, ref ? &refImage : nullptr, j);
     if (!quiet || !r.supported) printMethodRows(r, o);  // a skipped method is said under --sweep too

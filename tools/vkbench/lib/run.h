@@ -30,7 +30,8 @@ Scene sceneAt(const Options& o, const SweepPoint& p);
 /// The benchmark options (size, frames, method parameters) at a sweep point.
 tools::BenchOptions benchOptionsAt(const Options& o, const SweepPoint& p);
 
-/// The reference and every method; the tables unless `quiet`; PNG and dot files as asked.
+/// The reference and every method; the tables unless `quiet` (a sweep point: there a method
+/// that refuses the point's parameters is skipped, not an error); PNG and dot files as asked.
 Configuration runConfiguration(gpu::Context& ctx, const Scene& scene, const Options& o, const tools::BenchOptions& bo,
                                bool quiet);
 /// Trim / CSG / collide: every method with a trim variant against the CPU trim reference.
