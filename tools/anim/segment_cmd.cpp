@@ -131,8 +131,10 @@ std::function<int()> defineSegment(CLI::App& cmd) {
       ->type_name("DIR");
   cmd.add_option("--png", so->pngDir, "render the frames (see --frames) of every resolution to PNG through the engine")
       ->type_name("DIR");
-  cmd.add_option("--frames", so->framesArg, "frames to export, e.g. 0,10,47 (default: first, middle, last)")
-      ->type_name("LIST");
+  text("--frames", "LIST", "frames to export, e.g. 0,10,47 (default: first, middle, last)", [so](const std::string& v) {
+    for (const std::string& f : splitList(v)) parseInt("--frames", f, 0, 1 << 30);  // the syntax; the range later
+    so->framesArg = v;
+  });
   return [so] { return runSegment(*so); };
 }
 
