@@ -13,6 +13,64 @@
 
 namespace strata::bench {
 
+namespace {
+
+// One row of the trim table: time, bytes, passes, exact / flagged / wrong / open / collide.
+void printTrimRow(const std::string& m, const tools::TrimRun& r, bool hasReference) {
+  const bool cpu = hasReference;
+  const tools::TrimAccuracy& acc = r.accuracy;
+  char range[64], exact[32], passes[16];
+  std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);
+  std::snprintf(exact, sizeof exact, "%.2f%%", cpu ? 100.0 * double(acc.exactPixels) / double(acc.pixels) : 0.0);
+  std::snprintf(passes, sizeof passes, "%u", r.geometryPassesRun);
+  std::printf("%-14s %10.3f %22s %12s %8s %9s %9llu %8s %8llu %9llu %8llu\n", m.c_str(), r.totalGpuMs.median, range,
+              humanBytes(r.bytesHeld).c_str(), r.geometryPassesRun ? passes : "-", cpu ? exact : "-",
+              static_cast<unsigned long long>(acc.flaggedPixels), cpu ? std::to_string(acc.wrongPixels).c_str() : "-",
+              static_cast<unsigned long long>(acc.openPixels), static_cast<unsigned long long>(acc.collidingPixels),
+              static_cast<unsigned long long>(acc.geometryOverflow));
+}
+
+// The method's JSON entry: times, passes, bytes, the trim accuracy (null where not measured).
+void addTrimJson(nlohmann::json& j, const tools::TrimRun& r, bool hasReference) {
+  const bool cpu = hasReference;
+  const tools::TrimAccuracy& acc = r.accuracy;
+  j["supported"] = true;
+  j["total_gpu_ms"] = {{"median", r.totalGpuMs.median}, {"min", r.totalGpuMs.min}, {"max", r.totalGpuMs.max}};
+  nlohmann::json ps = nlohmann::json::array();
+  for (const auto& p : r.passes) ps.push_back({{"pass", p.name}, {"gpu_ms", p.gpuMs.median}});
+  j["passes"] = ps;
+  j["bytes_held"] = r.bytesHeld;
+  if (r.geometryPassesRun) j["geometry_passes_run"] = r.geometryPassesRun;
+  if (r.iterations) j["iterations_run"] = r.iterations;
+  if (r.pixelsLeftAtBound) j["pixels_left_at_bound"] = r.pixelsLeftAtBound;
+  j["trim_accuracy"] = {{"pixels", acc.pixels},
+                        {"exact_pixels", cpu ? nlohmann::json(acc.exactPixels) : nlohmann::json(nullptr)},
+                        {"flagged_pixels", acc.flaggedPixels},
+                        {"wrong_pixels", cpu ? nlohmann::json(acc.wrongPixels) : nlohmann::json(nullptr)},
+                        {"open_pixels", acc.openPixels},
+                        {"colliding_pixels", acc.collidingPixels},
+                        {"geometry_overflow", acc.geometryOverflow}};
+}
+
+// --png: the method's frame and its diff against the CPU reference's image.
+void writeTrimFiles(const Options& a, const std::string& sceneName, const std::string& m, const tools::TrimRun& r,
+                    const passes::TrimReference* cpu, nlohmann::json& j) {
+  if (!a.pngDir.empty()) {
+    std::filesystem::create_directories(a.pngDir);
+    const auto dir = std::filesystem::path(a.pngDir);
+    const std::string file = (dir / (sceneName + "_" + a.params.effect + "_" + m + ".png")).string();
+    writePng(file, r.frame);
+    j["png"] = file;
+    if (cpu) {
+      const std::string diff = (dir / (sceneName + "_" + a.params.effect + "_" + m + "_diff.png")).string();
+      writePng(diff, diffImage(r.frame, cpu->image));
+      j["diff_png"] = diff;
+    }
+  }
+}
+
+}  // namespace
+
 // Trim / CSG / collide: every method with a trim variant against the CPU trim reference.
 Configuration runTrimConfiguration(gpu::Context& ctx, const Scene& scene, const Options& a,
                                    const tools::BenchOptions& bo) {
@@ -98,46 +156,11 @@ Configuration runTrimConfiguration(gpu::Context& ctx, const Scene& scene, const 
       c.methods.push_back(j);
       continue;
     }
-    const tools::TrimAccuracy& acc = r.accuracy;
-    char range[64], exact[32], passes[16];
-    std::snprintf(range, sizeof range, "(%.3f..%.3f)", r.totalGpuMs.min, r.totalGpuMs.max);
-    std::snprintf(exact, sizeof exact, "%.2f%%", cpu ? 100.0 * double(acc.exactPixels) / double(acc.pixels) : 0.0);
-    std::snprintf(passes, sizeof passes, "%u", r.geometryPassesRun);
-    std::printf("%-14s %10.3f %22s %12s %8s %9s %9llu %8s %8llu %9llu %8llu\n", m.c_str(), r.totalGpuMs.median, range,
-                humanBytes(r.bytesHeld).c_str(), r.geometryPassesRun ? passes : "-", cpu ? exact : "-",
-                static_cast<unsigned long long>(acc.flaggedPixels), cpu ? std::to_string(acc.wrongPixels).c_str() : "-",
-                static_cast<unsigned long long>(acc.openPixels), static_cast<unsigned long long>(acc.collidingPixels),
-                static_cast<unsigned long long>(acc.geometryOverflow));
+    printTrimRow(m, r, cpu != nullptr);
     times.emplace_back(m, r.totalGpuMs.median);
-    j["supported"] = true;
-    j["total_gpu_ms"] = {{"median", r.totalGpuMs.median}, {"min", r.totalGpuMs.min}, {"max", r.totalGpuMs.max}};
-    nlohmann::json ps = nlohmann::json::array();
-    for (const auto& p : r.passes) ps.push_back({{"pass", p.name}, {"gpu_ms", p.gpuMs.median}});
-    j["passes"] = ps;
-    j["bytes_held"] = r.bytesHeld;
-    if (r.geometryPassesRun) j["geometry_passes_run"] = r.geometryPassesRun;
-    if (r.iterations) j["iterations_run"] = r.iterations;
-    if (r.pixelsLeftAtBound) j["pixels_left_at_bound"] = r.pixelsLeftAtBound;
-    j["trim_accuracy"] = {{"pixels", acc.pixels},
-                          {"exact_pixels", cpu ? nlohmann::json(acc.exactPixels) : nlohmann::json(nullptr)},
-                          {"flagged_pixels", acc.flaggedPixels},
-                          {"wrong_pixels", cpu ? nlohmann::json(acc.wrongPixels) : nlohmann::json(nullptr)},
-                          {"open_pixels", acc.openPixels},
-                          {"colliding_pixels", acc.collidingPixels},
-                          {"geometry_overflow", acc.geometryOverflow}};
-    if (!a.pngDir.empty()) {
-      std::filesystem::create_directories(a.pngDir);
-      const auto dir = std::filesystem::path(a.pngDir);
-      const std::string file = (dir / (scene.name + "_" + a.params.effect + "_" + m + ".png")).string();
-      writePng(file, r.frame);
-      j["png"] = file;
-      if (cpu) {
-        const std::string diff = (dir / (scene.name + "_" + a.params.effect + "_" + m + "_diff.png")).string();
-        writePng(diff, diffImage(r.frame, cpu->image));
-        j["diff_png"] = diff;
-      }
-    }
-    if (cpu && acc.wrongPixels > 0) c.trimWrong = true;
+    addTrimJson(j, r, cpu != nullptr);
+    writeTrimFiles(a, scene.name, m, r, cpu.get(), j);
+    if (cpu && r.accuracy.wrongPixels > 0) c.trimWrong = true;
     c.methods.push_back(j);
   }
   double base = 0;
