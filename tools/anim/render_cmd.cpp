@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -13,6 +15,8 @@
 
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+
+#include <CLI/CLI.hpp>
 
 #include "anim/deform_tool.h"
 #include "anim/fitting.h"
@@ -119,84 +123,137 @@ Camera frameCamera(const std::vector<std::vector<glm::vec3>>& frames, float aspe
   return c;
 }
 
-int runRender(const std::vector<std::string>& args) {
+struct RenderOptions {
   FitSetup fitSetup;
   std::string meshSpec, strokesPath, outDir, writeAnim, referenceSpec = "every", mesh2Spec, strokes2Path;
-  glm::vec3 offset2(0.8f, 0.1f, 0.0f);
+  glm::vec3 offset2{0.8f, 0.1f, 0.0f};
   passes::DynRenderJob job;
-  job.params.poolPerPixel = 24;
-  job.params.slots = 32;
-  job.params.k = 32;
   int first = 0, last = -1;
   bool validation = false, cap = false, table = false;
   std::optional<ClipPlane> clip;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& { return optionValue(kCmd, args, i); };
-    if (parseFitOption(kCmd, args, i, fitSetup)) continue;
-    if (a == "--mesh")
-      meshSpec = value();
-    else if (a == "--strokes")
-      strokesPath = value();
-    else if (a == "--out")
-      outDir = value();
-    else if (a == "--write-anim")
-      writeAnim = value();
-    else if (a == "--capture")
-      job.method = value();
-    else if (a == "--rule")
-      job.rule = dynamicRuleFromName(value(), "--rule");
-    else if (a == "--reference")
-      referenceSpec = value();
-    else if (a == "--coherence")
-      job.coherence = true;
-    else if (a == "--table")
-      table = true;
-    else if (a == "--csg")
-      job.csg = passes::dynCsgFromName(value(), "--csg");
-    else if (a == "--mesh2")
-      mesh2Spec = value();
-    else if (a == "--strokes2")
-      strokes2Path = value();
-    else if (a == "--offset2") {
-      const std::vector<float> f = numbers("--offset2", value(), 3);
-      offset2 = {f[0], f[1], f[2]};
-    } else if (a == "--validation")
-      validation = true;
-    else if (a == "--cap")
-      cap = true;
-    else if (a == "--pool")
-      job.params.poolPerPixel = static_cast<uint32_t>(parseInt(kCmd, "--pool", value(), 1));
-    else if (a == "--clip") {
-      const std::vector<float> f = numbers("--clip", value(), 6);
-      clip = ClipPlane{{f[0], f[1], f[2]}, {f[3], f[4], f[5]}, false};
-    } else if (a == "--size") {
-      const std::string v = value();
-      const size_t x = v.find('x');
-      if (x == std::string::npos) throw InputError(kCmd, "--size expects WxH, got '" + v + "'");
-      job.width = static_cast<uint32_t>(parseInt(kCmd, "--size", v.substr(0, x), 1));
-      job.height = static_cast<uint32_t>(parseInt(kCmd, "--size", v.substr(x + 1), 1));
-    } else if (a == "--frames") {
-      const std::string v = value();
-      const size_t c = v.find(':');
-      if (c == std::string::npos) throw InputError(kCmd, "--frames expects A:B, got '" + v + "'");
-      first = parseInt(kCmd, "--frames", v.substr(0, c), 0);
-      last = parseInt(kCmd, "--frames", v.substr(c + 1), 1);
-      if (last <= first) throw InputError(kCmd, "--frames A:B needs A < B, got '" + v + "'");
-    } else {
-      throw InputError(kCmd, "unknown option '" + a + "'");
-    }
+  RenderOptions() {
+    job.params.poolPerPixel = 24;
+    job.params.slots = 32;
+    job.params.k = 32;
   }
+};
+
+int runRender(RenderOptions& o);
+
+// The options (CLI11, tools/anim/command.h); a value an option refuses is a usage error.
+std::function<int()> defineRender(CLI::App& cmd) {
+  auto o = std::make_shared<RenderOptions>();
+  cmd.footer(
+      "Renders S_t trimmed with a dynamic rule (one graph per frame: skinning -> deformation tool ->\n"
+      "frame.class -> capture -> trimdyn resolve -> reference bookkeeping).\n"
+      "usage: strata-anim render (--anim DIR --bones N --method rest|p2p --model lbs|dqs | --mesh FILE|builtin:sphere)\n"
+      "                          [--strokes FILE] --out DIR [options]");
+  addFitOptions(cmd, kCmd, o->fitSetup);
+  const char* g = "Render";
+  cmd.add_option("--mesh", o->meshSpec, "the surface the strokes deform: OBJ, PLY, builtin:sphere[?segments=N], builtin:torus[?level=L]")
+      ->type_name("FILE")
+      ->group(g);
+  cmd.add_option("--strokes", o->strokesPath, "deformation tool script (passes/README.md \"Dynamic trim\")")
+      ->type_name("FILE")
+      ->group(g);
+  cmd.add_option("--out", o->outDir, "folder for frame_NNNN.png (required; created if missing)")->type_name("DIR")->group(g);
+  cmd.add_option("--write-anim", o->writeAnim, "write the tool's animation (CPU evaluation) as an OBJ sequence")
+      ->type_name("DIR")
+      ->group(g);
+  cmd.add_option("--capture", o->job.method, "the capture (ab_linked default; any method that keeps lists)")
+      ->type_name("M")
+      ->group(g);
+  cmd.add_option_function<std::string>(
+         "--rule", [o](const std::string& v) { o->job.rule = dynamicRuleFromName(v, "--rule"); },
+         "constructive-or|constructive-and|constructive-andnot|confluent|homogeneous")
+      ->type_name("R")
+      ->group(g);
+  cmd.add_option("--reference", o->referenceSpec, "frames that start a sequence: every (default), first, strokes")
+      ->type_name("every|first|strokes")
+      ->group(g);
+  cmd.add_flag("--coherence", o->job.coherence, "also measure pick flips vs the static border rule")->group(g);
+  cmd.add_flag("--table", o->table, "time static vs dynamic trimming (ab_fixed, ab_linked), first vs last frame")
+      ->group(g);
+  cmd.add_option_function<std::string>(
+         "--csg", [o](const std::string& v) { o->job.csg = passes::dynCsgFromName(v, "--csg"); },
+         "combine with a second self-trimmed surface: union|intersection|difference (Alg. 8.14)")
+      ->type_name("OP")
+      ->group(g);
+  cmd.add_option("--mesh2", o->mesh2Spec, "--csg: the second surface (default: --mesh again)")->type_name("FILE")->group(g);
+  cmd.add_option("--strokes2", o->strokes2Path, "--csg: the second surface's strokes")->type_name("FILE")->group(g);
+  cmd.add_option_function<std::string>(
+         "--offset2",
+         [o](const std::string& v) {
+           const std::vector<float> f = numbers("--offset2", v, 3);
+           o->offset2 = {f[0], f[1], f[2]};
+         },
+         "--csg: where the second surface sits (default 0.8,0.1,0)")
+      ->type_name("X,Y,Z")
+      ->group(g);
+  cmd.add_option_function<std::string>(
+         "--clip",
+         [o](const std::string& v) {
+           const std::vector<float> f = numbers("--clip", v, 6);
+           o->clip = ClipPlane{{f[0], f[1], f[2]}, {f[3], f[4], f[5]}, false};
+         },
+         "clipping plane (point, normal)")
+      ->type_name("PX,PY,PZ,NX,NY,NZ")
+      ->group(g);
+  cmd.add_flag("--cap", o->cap, "cap the clipping plane where the solid is interior")->group(g);
+  cmd.add_option_function<std::string>(
+         "--pool",
+         [o](const std::string& v) { o->job.params.poolPerPixel = static_cast<uint32_t>(parseInt(kCmd, "--pool", v, 1)); },
+         "node pool for N fragments per pixel (default 24)")
+      ->type_name("N")
+      ->group(g);
+  cmd.add_option_function<std::string>(
+         "--size",
+         [o](const std::string& v) {
+           const size_t x = v.find('x');
+           if (x == std::string::npos) throw InputError(kCmd, "--size expects WxH, got '" + v + "'");
+           o->job.width = static_cast<uint32_t>(parseInt(kCmd, "--size", v.substr(0, x), 1));
+           o->job.height = static_cast<uint32_t>(parseInt(kCmd, "--size", v.substr(x + 1), 1));
+         },
+         "image size")
+      ->type_name("WxH")
+      ->group(g);
+  cmd.add_option_function<std::string>(
+         "--frames",
+         [o](const std::string& v) {
+           const size_t c = v.find(':');
+           if (c == std::string::npos) throw InputError(kCmd, "--frames expects A:B, got '" + v + "'");
+           o->first = parseInt(kCmd, "--frames", v.substr(0, c), 0);
+           o->last = parseInt(kCmd, "--frames", v.substr(c + 1), 1);
+           if (o->last <= o->first) throw InputError(kCmd, "--frames A:B needs A < B, got '" + v + "'");
+         },
+         "poses A..B-1 (skinned) / the first B frames (strokes)")
+      ->type_name("A:B")
+      ->group(g);
+  cmd.add_flag("--validation", o->validation, "Vulkan validation layers on; any message fails")->group(g);
+  return [o] { return runRender(*o); };
+}
+
+int runRender(RenderOptions& o) {
+  FitSetup& fitSetup = o.fitSetup;
+  const std::string &meshSpec = o.meshSpec, &strokesPath = o.strokesPath, &outDir = o.outDir,
+                    &writeAnim = o.writeAnim, &referenceSpec = o.referenceSpec, &mesh2Spec = o.mesh2Spec,
+                    &strokes2Path = o.strokes2Path;
+  const glm::vec3 offset2 = o.offset2;
+  passes::DynRenderJob& job = o.job;
+  const int first = o.first;
+  int last = o.last;
+  const bool validation = o.validation, cap = o.cap, table = o.table;
+  std::optional<ClipPlane>& clip = o.clip;
   if (cap) {
-    if (!clip) throw InputError(kCmd, "--cap needs --clip");
+    if (!clip) throw UsageError(kCmd, "--cap needs --clip");
     clip->cap = true;
   }
   job.clip = clip;
   const bool skinned = !fitSetup.dir.empty();
   if (skinned == !meshSpec.empty())
-    throw InputError(kCmd, "give either --anim DIR (skinned) or --mesh FILE|builtin:sphere");
-  if (!skinned && strokesPath.empty()) throw InputError(kCmd, "--mesh needs --strokes FILE (what deforms it)");
-  if (outDir.empty()) throw InputError(kCmd, "--out DIR is required (the PNG frames go there)");
+    throw UsageError(kCmd, "give either --anim DIR (skinned) or --mesh FILE|builtin:sphere");
+  if (!skinned && strokesPath.empty()) throw UsageError(kCmd, "--mesh needs --strokes FILE (what deforms it)");
+  if (outDir.empty()) throw UsageError(kCmd, "--out DIR is required (the PNG frames go there)");
   if (skinned) checkFitSetup(kCmd, fitSetup);
   prepareOutputDir(outDir, "output folder (--out)");
   job.outDir = outDir;
@@ -218,7 +275,7 @@ int runRender(const std::vector<std::string>& args) {
   if (mesh.normals.size() != mesh.positions.size()) computeNormals(mesh);
   const bool csg = job.csg != passes::DynCsg::None;
   if (!csg && (!mesh2Spec.empty() || !strokes2Path.empty()))
-    throw InputError(kCmd, "--mesh2 / --strokes2 need --csg union|intersection|difference");
+    throw UsageError(kCmd, "--mesh2 / --strokes2 need --csg union|intersection|difference");
   std::optional<StrokeScript> script2;
   std::vector<StrokeField> fields2;
   if (csg) {
@@ -255,7 +312,7 @@ int runRender(const std::vector<std::string>& args) {
   else if (referenceSpec == "strokes" && script)
     job.referenceFrames.assign(script->referenceFrames.begin(), script->referenceFrames.end());
   else if (referenceSpec != "every")
-    throw InputError("--reference", "expected every, first or strokes, got '" + referenceSpec + "'");
+    throw UsageError("--reference", "expected every, first or strokes, got '" + referenceSpec + "'");
 
   // The frames the camera must see: the CPU evaluation (tool) or the poses (skinned).
   std::vector<std::vector<glm::vec3>> view;
@@ -420,30 +477,7 @@ int runRender(const std::vector<std::string>& args) {
 }
 
 const strata::tools::RegisterAnimCommand reg(
-    "render",
-    {"render a deforming self-crossing animation trimmed with a dynamic rule (thesis 8.1.1-8.1.2) to PNG frames: "
-     "--anim DIR [fit options] | --mesh FILE|builtin:sphere --strokes FILE, --out DIR [--rule R] [--capture M] "
-     "[--clip P,N --cap] [--frames A:B] [--reference every|first|strokes] [--coherence] [--validation]",
-     runRender, [] {
-       return std::string(
-                  "usage: strata-anim render (--anim DIR --bones N --method rest|p2p --model lbs|dqs | --mesh "
-                  "FILE|builtin:sphere)\n"
-                  "                          [--strokes FILE] --out DIR [options]\n"
-                  "Renders S_t trimmed with a dynamic rule (one graph per frame: skinning -> deformation tool ->\n"
-                  "frame.class -> capture -> trimdyn resolve -> reference bookkeeping).\n"
-                  "  --out DIR               folder for frame_NNNN.png (required)\n"
-                  "  --strokes FILE          deformation tool script (passes/README.md \"Dynamic trim\")\n"
-                  "  --rule R                "
-                  "constructive-or|constructive-and|constructive-andnot|confluent|homogeneous\n"
-                  "  --capture M             the capture (ab_linked default; any method that keeps lists)\n"
-                  "  --clip PX,PY,PZ,NX,NY,NZ  clipping plane; --cap caps it\n"
-                  "  --frames A:B            poses A..B-1 (skinned) / the first B frames (strokes)\n"
-                  "  --reference every|first|strokes  frames that start a sequence (default every)\n"
-                  "  --coherence             also measure pick flips vs the static border rule\n"
-                  "  --table                 time static vs dynamic trimming (ab_fixed, ab_linked), first vs last "
-                  "frame\n"
-                  "  --write-anim DIR        write the tool's animation (CPU evaluation) as an OBJ sequence\n"
-                  "  --size WxH, --pool N, --validation\n") +
-              strata::tools::kFitOptionsUsage;
-     }});
+    "render", {"render a deforming self-crossing animation trimmed with a dynamic rule (thesis 8.1.1-8.1.2) to PNG "
+               "frames",
+               defineRender});
 }  // namespace

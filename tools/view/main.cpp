@@ -46,7 +46,7 @@
 #ifdef STRATA_VIEW_IMGUI
 #include <imgui.h>
 
-#include "../cli_options.h"
+#include "../common/cli_options.h"
 #include "ui.h"
 #endif
 

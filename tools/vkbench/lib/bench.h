@@ -1,5 +1,6 @@
-// vkbench's engine: runs methods on a scene through the render graph and collects per-pass
-// GPU times, CPU wall time, memory held and the frame; separate from main() for testing.
+// vkbench's engine (library strata_bench): runs methods on a scene through the render graph
+// and collects per-pass GPU times, CPU wall time, memory held, the frame and the accuracy
+// against the exact reference. The tests link it as vkbench does.
 #pragma once
 
 #include <string>
@@ -44,8 +45,13 @@ struct Accuracy {
   uint64_t pixels = 0;
   uint64_t geometryOverflow = 0;         // fragments the capture could not store
   uint64_t resolveOverflow = 0;          // stored fragments the resolve could not sort
-  ImageCompareResult transparencyError;  // against the reference composite
-  uint64_t bytesNeeded = 0;              // exact storage of the generated fragments in the method's layout
+  ImageCompareResult transparencyError;  // against the reference composite (k-buffers: of the k nearest)
+  // Against the full reference, for every method alike (the accuracy-time chart's axis): a
+  // k-buffer's pixel is right only when it holds every fragment of the pixel, and its image
+  // is compared with the composite of all of them (issue 15).
+  uint64_t fullExactPixels = 0;
+  ImageCompareResult fullTransparencyError;
+  uint64_t bytesNeeded = 0;  // exact storage of the generated fragments in the method's layout
 };
 
 /// Trim variants run as methods (passes/peel/trim_peel.h): the picked primitive per pixel
@@ -78,7 +84,11 @@ struct MethodResult {
   std::vector<PassResult> passes;
   Stats totalGpuMs;
   Stats cpuWallMs;
-  uint64_t bytesHeld = 0;   // transient graph resources + the method's own
+  uint64_t bytesHeld = 0;  // transient graph resources + the method's own
+  // Of bytesHeld, the pool in which vkbench keeps the peeled layers (heads, links, nodes) so
+  // that the effects and the accuracy check can read them: the benchmark's, not the method's
+  // (a peeling method itself needs only bytesNeeded). 0 for every other method.
+  uint64_t keptLayerBytes = 0;
   uint64_t sceneBytes = 0;  // the scene's buffers (shared by all methods)
   std::string dot;          // the compiled graph
   ImageRGBA8 frame;
