@@ -83,9 +83,25 @@ endif()
 
 # --- package config: find_package(strata) from an installed tree -------------------
 include(CMakePackageConfigHelpers)
+set(STRATA_INSTALL_GLSLDIR ${CMAKE_INSTALL_DATADIR}/strata/glsl)
+set(STRATA_INSTALL_EXAMPLESDIR ${CMAKE_INSTALL_DATADIR}/strata/examples)
 configure_package_config_file(cmake/strataConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/strataConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata
+  PATH_VARS STRATA_INSTALL_GLSLDIR STRATA_INSTALL_EXAMPLESDIR)
+# The embedding API (issue 13): strata_add_shaders() here too, for in-tree users; the public
+# headers of include/strata/, the GLSL includes, the examples and the docs installed.
+set(STRATA_GLSL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders/include)
+include(cmake/StrataShaders.cmake)
+install(FILES cmake/StrataShaders.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata)
+install(DIRECTORY include/strata/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strata FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY shaders/include/ DESTINATION ${STRATA_INSTALL_GLSLDIR} FILES_MATCHING PATTERN "*.glsl")
+install(FILES shaders/resolve.glsl DESTINATION ${STRATA_INSTALL_GLSLDIR})
+install(DIRECTORY examples/ DESTINATION ${STRATA_INSTALL_EXAMPLESDIR})
+install(FILES engine/graph/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME GRAPH.md)
+install(FILES passes/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME PASSES.md)
+install(FILES docs/EMBEDDING.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES assets/scenes/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME SCENES.md)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/strataConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/strataConfig.cmake

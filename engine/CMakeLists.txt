@@ -20,7 +20,8 @@ add_library(strata_core STATIC
 add_library(strata::core ALIAS strata_core)
 target_include_directories(strata_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/strata>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/strata>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(strata_core SYSTEM PUBLIC
   $<BUILD_INTERFACE:${GLM_INCLUDE_DIR}>)
 target_include_directories(strata_core SYSTEM PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})

@@ -4,6 +4,7 @@ add_library(strata_passes STATIC
   method.cpp
   common/scene_gpu.cpp
   common/readback.cpp
+  common/buffer_readback.cpp
   zbuffer/zbuffer_pass.cpp
   common/fragment_capture.cpp
   common/exact_sizing.cpp
@@ -18,6 +19,8 @@ add_library(strata_passes STATIC
   trim/trim_setup.cpp
   trim/trim_reference.cpp
   skinning/skinning_pass.cpp
+  frame/auto_method.cpp
+  frame/frame.cpp
 )
 add_library(strata::passes ALIAS strata_passes)
 target_include_directories(strata_passes PUBLIC

@@ -13,7 +13,13 @@
 #include "graph/graph.h"
 #include "scene/trim.h"
 
+namespace strata::gpu {
+class GraphExecutor;
+}
+
 namespace strata::passes {
+
+struct CaptureStats;  // common/fragment_capture.h
 
 struct Capabilities {
   bool exact = false;             // reports exactly the rasterized fragments it claims to
@@ -76,6 +82,10 @@ class Method {
   }
   /// Bytes the method holds outside the graph's transient resources.
   virtual VkDeviceSize ownBytes() const { return 0; }
+  /// The capture's counters after a run of `ex` (fragments stored, lost at capture and at
+  /// resolve): true with `out` filled for methods that keep fragments (every
+  /// FragmentCapture), false for the others; no cast to FragmentCapture needed.
+  virtual bool captureStats(const gpu::GraphExecutor& /*ex*/, CaptureStats& /*out*/) const { return false; }
 };
 
 struct MethodInfo {

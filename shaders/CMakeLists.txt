@@ -68,7 +68,7 @@ strata_shader(trim_step_init_dual.comp ${CMAKE_CURRENT_SOURCE_DIR}/trim/trim_ste
 # Resolve variants: every capture x every effect from one template (resolve.glsl).
 foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kb_mdt64 kplus_sb bun bun_ll)
   string(TOUPPER ${capture} CAP)
-  foreach(effect oit layer heat coplanar digest trim csg collide)
+  foreach(effect oit over layer heat coplanar digest trim csg collide)
     string(TOUPPER ${effect} EFF)
     strata_shader(resolve_${capture}_${effect}.comp ${CMAKE_CURRENT_SOURCE_DIR}/resolve.glsl CAPTURE_${CAP} EFFECT_${EFF})
   endforeach()

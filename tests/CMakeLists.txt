@@ -10,6 +10,7 @@ add_executable(strata_unit_tests
   unit/test_graph.cpp
   unit/test_scene.cpp
   unit/test_bad_input.cpp
+  unit/test_scene_requests.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_core GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE
@@ -49,14 +50,16 @@ if(STRATA_BUILD_GPU)
     gpu/test_frame_slots.cpp
     gpu/test_trim.cpp
     gpu/test_loss.cpp
+    gpu/test_frame.cpp
     ${CMAKE_SOURCE_DIR}/tools/vkbench/bench.cpp
   )
   target_include_directories(strata_gpu_tests PRIVATE gpu ${CMAKE_SOURCE_DIR}/tools/vkbench)
   target_link_libraries(strata_gpu_tests PRIVATE strata_passes strata_anim GTest::gtest_main)
   target_compile_definitions(strata_gpu_tests PRIVATE
     STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_TEST_DATA_DIR="${STRATA_TEST_DATA_DIR}")
+  # STRATA_COST_MODEL: the auto method choice's cost model, calibrated once per build tree.
   gtest_discover_tests(strata_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60
-    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
+    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;STRATA_COST_MODEL=${CMAKE_BINARY_DIR}/cost_model.json")
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/xdg)
 endif()
 
@@ -73,8 +76,8 @@ if(STRATA_BUILD_GPU)
   add_test(NAME embed.find_package
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
             -DWORK_DIR=${CMAKE_BINARY_DIR}/embed_test -P ${CMAKE_CURRENT_SOURCE_DIR}/embed/run_embed_test.cmake)
-  set_tests_properties(embed.find_package PROPERTIES LABELS embed TIMEOUT 600
-    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
+  set_tests_properties(embed.find_package PROPERTIES LABELS embed TIMEOUT 900
+    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;STRATA_COST_MODEL=${CMAKE_BINARY_DIR}/cost_model.json")
 endif()
 
 # Command-line behaviour of the tools: the main job works, bad input gets one message

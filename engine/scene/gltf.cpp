@@ -313,7 +313,30 @@ void checkGltfSchemaOfFile(const std::string& path, bool binary) {
         throw InputError(path, "extension " + e.get<std::string>() + " is not supported");
 }
 
-Mesh loadGltf(const std::string& path) {
+namespace {
+// alphaMode of one primitive (glTF 2.0 3.9.4: OPAQUE, MASK with alphaCutoff, BLEND).
+void summarizeMaterial(const tinygltf::Model& model, const tinygltf::Primitive& prim, const std::string& src,
+                       GltfMaterialSummary& out) {
+  if (prim.material < 0) return;  // the default material: OPAQUE
+  if (prim.material >= static_cast<int>(model.materials.size()))
+    throw InputError(src, "a primitive refers to material " + std::to_string(prim.material) + ", which does not exist");
+  const tinygltf::Material& m = model.materials[prim.material];
+  const double a = m.pbrMetallicRoughness.baseColorFactor.size() == 4 ? m.pbrMetallicRoughness.baseColorFactor[3] : 1.0;
+  const std::string where = "material " + std::to_string(prim.material) + " ('" + m.name + "')";
+  if (!(a >= 0.0 && a <= 1.0)) throw InputError(src, where + ": baseColorFactor alpha must be in [0, 1]");
+  if (m.alphaMode == "BLEND") {
+    out.blendAlpha = out.mode == GltfMaterialSummary::Mode::Blend ? std::min(out.blendAlpha, float(a)) : float(a);
+    out.mode = GltfMaterialSummary::Mode::Blend;
+  } else if (m.alphaMode == "MASK") {
+    if (out.mode == GltfMaterialSummary::Mode::Opaque) out.mode = GltfMaterialSummary::Mode::Mask;
+    if (a < m.alphaCutoff) ++out.masked;
+  } else if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty()) {
+    throw InputError(src, where + ": unknown alphaMode '" + m.alphaMode + "' (OPAQUE, MASK, BLEND)");
+  }
+}
+}  // namespace
+
+Mesh loadGltf(const std::string& path, GltfMaterialSummary* materials) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "cannot open file");
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a glTF file");
@@ -354,10 +377,12 @@ Mesh loadGltf(const std::string& path) {
         throw InputError(path, "node " + std::to_string(n) + " refers to mesh " + std::to_string(node.mesh) +
                                    ", which does not exist");
       const tinygltf::Mesh& mesh = model.meshes[node.mesh];
-      for (size_t p = 0; p < mesh.primitives.size(); ++p)
+      for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+        if (materials) summarizeMaterial(model, mesh.primitives[p], path, *materials);
         appendPrimitive(model, mesh.primitives[p], world, path,
                         "mesh " + std::to_string(node.mesh) + " ('" + mesh.name + "') primitive " + std::to_string(p),
                         out);
+      }
     }
     for (int c : node.children) visit(c, world);
     state[n] = 2;

@@ -10,6 +10,18 @@
 
 namespace strata {
 
-Mesh loadGltf(const std::string& path);
+/// The materials of the primitives loadGltf merged, reduced to what a scene object takes
+/// (issue 13): alphaMode BLEND anywhere makes the mesh transparent with the smallest
+/// baseColorFactor alpha of its BLEND primitives; MASK and OPAQUE are opaque (strata reads
+/// no textures, so a MASK primitive is either kept whole, factor alpha >= alphaCutoff, or
+/// cut whole: `masked` counts the primitives cut).
+struct GltfMaterialSummary {
+  enum class Mode { Opaque, Mask, Blend };
+  Mode mode = Mode::Opaque;  // the most transparent mode among the primitives
+  float blendAlpha = 1.0f;   // Blend: the smallest factor alpha of the BLEND primitives
+  uint32_t masked = 0;       // MASK primitives whose factor alpha is below their cutoff
+};
+
+Mesh loadGltf(const std::string& path, GltfMaterialSummary* materials = nullptr);
 
 }  // namespace strata

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -116,7 +117,7 @@ void checkKeys(const Ctx& c, const json& j, const std::string& where, std::initi
   }
 }
 
-Mesh meshFrom(const Ctx& c, const json& j, const std::string& where) {
+Mesh meshFrom(const Ctx& c, const json& j, const std::string& where, GltfMaterialSummary* gltfMaterials) {
   checkKeys(c, j, where,
             {"generator", "obj", "ply", "gltf", "js", "n", "coverage", "aspect", "spacing", "count", "size", "seed",
              "slices", "stacks", "major", "minor", "major_segments", "minor_segments"});
@@ -126,7 +127,7 @@ Mesh meshFrom(const Ctx& c, const json& j, const std::string& where) {
   try {
     if (j.contains("obj")) return loadObj(c.path(j["obj"], where + ".obj"));
     if (j.contains("ply")) return loadPly(c.path(j["ply"], where + ".ply"));
-    if (j.contains("gltf")) return loadGltf(c.path(j["gltf"], where + ".gltf"));
+    if (j.contains("gltf")) return loadGltf(c.path(j["gltf"], where + ".gltf"), gltfMaterials);
     if (j.contains("js")) return loadJsMesh(c.path(j["js"], where + ".js"));
   } catch (const InputError& e) {
     // Keep the mesh file's own message, and say which scene asked for it.
@@ -257,7 +258,141 @@ void parseTrimFields(const Ctx& c, const json& j, Scene& s) {
   }
 }
 
+bool flag(const Ctx& c, const json& j, const std::string& where) {
+  if (!j.is_boolean()) c.fail(where, "expected true or false");
+  return j.get<bool>();
+}
+
+// Per-object requests (issue 13): material, trim, clip, check_coplanarity. collide_with
+// names other objects, so it is resolved in parseFrameRequests once every object is known.
+void parseObjectRequests(const Ctx& c, const json& o, const std::string& where, const GltfMaterialSummary& gltf,
+                         SceneObject& obj) {
+  if (o.contains("material")) {
+    const std::string m = c.string(o["material"], where + ".material");
+    if (m == "opaque")
+      obj.material = Material::Opaque;
+    else if (m == "transparent")
+      obj.material = Material::Transparent;
+    else
+      c.fail(where + ".material", "unknown material '" + m + "' (opaque, transparent)");
+    if (obj.material == Material::Opaque && obj.color.a < 1.0f)
+    {
+      char a[32];
+      std::snprintf(a, sizeof a, "%g", double(obj.color.a));
+      c.fail(where + ".material",
+             std::string("opaque, but alpha is ") + a + " (an opaque object has alpha 1; use \"transparent\")");
+    }
+  } else if (!o.contains("alpha")) {
+    // glTF alphaMode (2.0, 3.9.4) when the scene says nothing: BLEND is transparent with the
+    // material's alpha, MASK and OPAQUE are opaque.
+    if (gltf.mode == GltfMaterialSummary::Mode::Blend) {
+      obj.material = Material::Transparent;
+      obj.color.a = gltf.blendAlpha;
+    } else if (gltf.mode == GltfMaterialSummary::Mode::Mask) {
+      obj.material = Material::Opaque;
+    }
+  }
+  if (o.contains("trim")) obj.trim = flag(c, o["trim"], where + ".trim");
+  if (o.contains("clip")) obj.clipped = flag(c, o["clip"], where + ".clip");
+  if (o.contains("check_coplanarity")) obj.checkCoplanarity = flag(c, o["check_coplanarity"], where + ".check_coplanarity");
+}
+
+void parseFrameRequests(const Ctx& c, const json& j, Scene& s) {
+  const json& objs = j["objects"];
+  for (size_t i = 0; i < objs.size(); ++i) {
+    const std::string where = "objects[" + std::to_string(i) + "]";
+    if (s.objects[i].clipped && !s.clip) c.fail(where + ".clip", "the scene has no 'clip' plane to cut it with");
+    if (!objs[i].contains("collide_with")) continue;
+    const json& cw = objs[i]["collide_with"];
+    if (!cw.is_array() || cw.empty()) c.fail(where + ".collide_with", "expected a non-empty array of object names");
+    for (size_t k = 0; k < cw.size(); ++k) {
+      const std::string at = where + ".collide_with[" + std::to_string(k) + "]";
+      const std::string name = c.string(cw[k], at);
+      uint32_t found = UINT32_MAX;
+      for (size_t o = 0; o < s.objects.size(); ++o)
+        if (s.objects[o].name == name) found = static_cast<uint32_t>(o);
+      if (found == UINT32_MAX) c.fail(at, "unknown object '" + name + "'");
+      if (found == i) c.fail(at, "an object cannot collide with itself");
+      auto& list = s.objects[i].collideWith;
+      if (std::find(list.begin(), list.end(), found) == list.end()) list.push_back(found);
+    }
+  }
+  // One effect program per frame: trim (objects with "trim" or "clip"), csg, or collide.
+  bool trim = false, collide = false;
+  for (const auto& o : s.objects) {
+    trim = trim || o.trim || o.clipped;
+    collide = collide || !o.collideWith.empty();
+  }
+  if (int(trim) + int(s.csg.has_value()) + int(collide) > 1)
+    c.fail("objects", std::string("the scene asks for ") + (trim ? "trim/clip " : "") + (s.csg ? "csg " : "") +
+                          (collide ? "collide_with " : "") + "at once; a frame computes one of trim, csg, collide");
+  if (j.contains("frame")) {
+    const json& f = j["frame"];
+    checkKeys(c, f, "frame", {"accuracy", "memory_budget_mib"});
+    if (f.contains("accuracy"))
+      s.frame.accuracy = parseAccuracy(c.string(f["accuracy"], "frame.accuracy"), c.source, "frame.accuracy");
+    if (f.contains("memory_budget_mib")) {
+      const float mib = c.number(f["memory_budget_mib"], "frame.memory_budget_mib");
+      if (!(mib > 0.0f && mib <= 1048576.0f)) c.fail("frame.memory_budget_mib", "must be in (0, 1048576] MiB");
+      s.frame.memoryBudget = static_cast<uint64_t>(double(mib) * 1048576.0);
+    }
+  }
+}
+
 }  // namespace
+
+const char* materialName(Material m) { return m == Material::Opaque ? "opaque" : "transparent"; }
+
+Material materialOf(const SceneObject& o) {
+  if (o.material) return *o.material;
+  return o.color.a < 1.0f ? Material::Transparent : Material::Opaque;
+}
+
+std::string AccuracyRequirement::text() const {
+  switch (kind) {
+    case Kind::Exact:
+      return "exact";
+    case Kind::KNearest:
+      return "k-nearest:" + std::to_string(k);
+    case Kind::Approximate: {
+      char b[32];
+      std::snprintf(b, sizeof b, "approximate:%g", double(maxImageError));
+      return b;
+    }
+  }
+  return "?";
+}
+
+AccuracyRequirement parseAccuracy(const std::string& text, const std::string& source, const std::string& where) {
+  const auto fail = [&](const std::string& what) -> AccuracyRequirement {
+    throw InputError(source, where + ": '" + text + "': " + what +
+                                 " (exact, k-nearest:K with K in 1..1024, approximate:E with E in (0, 255] levels)");
+  };
+  AccuracyRequirement r;
+  if (text == "exact") return r;
+  const size_t colon = text.find(':');
+  const std::string kind = text.substr(0, colon);
+  if (colon == std::string::npos || colon + 1 == text.size()) {
+    if (kind == "k-nearest" || kind == "approximate") return fail("needs a value after ':'");
+    return fail("unknown accuracy requirement");
+  }
+  const std::string v = text.substr(colon + 1);
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (end == v.c_str() || *end || !std::isfinite(x)) return fail("'" + v + "' is not a number");
+  if (kind == "k-nearest") {
+    if (x != std::floor(x) || x < 1 || x > 1024) return fail("K must be an integer in 1..1024");
+    r.kind = AccuracyRequirement::Kind::KNearest;
+    r.k = static_cast<uint32_t>(x);
+  } else if (kind == "approximate") {
+    if (!(x > 0 && x <= 255)) return fail("the max image error must be in (0, 255]");
+    r.kind = AccuracyRequirement::Kind::Approximate;
+    r.maxImageError = static_cast<float>(x);
+  } else {
+    return fail("unknown accuracy requirement");
+  }
+  return r;
+}
 
 Scene parseScene(const std::string& text, const std::string& source, const std::string& baseDir) {
   Ctx c{source, baseDir};
@@ -270,7 +405,8 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
     throw InputError(source, std::string("malformed JSON: ") + e.what());
   }
   checkKeys(c, j, "scene",
-            {"name", "camera", "background", "meshes", "objects", "description", "rule", "clip", "csg", "csg_define"});
+            {"name", "camera", "background", "meshes", "objects", "description", "rule", "clip", "csg", "csg_define",
+             "frame"});
   Scene s;
   s.source = source;
   s.name = j.contains("name") ? c.string(j["name"], "name") : fs::path(source).stem().string();
@@ -279,8 +415,10 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
   if (!j.contains("meshes") || !j["meshes"].is_object() || j["meshes"].empty())
     c.fail("meshes", "a scene needs a non-empty object 'meshes' (name -> mesh source)");
   std::vector<std::string> names;
+  std::vector<GltfMaterialSummary> meshMaterials;
   for (auto it = j["meshes"].begin(); it != j["meshes"].end(); ++it) {
-    Mesh m = meshFrom(c, it.value(), "meshes." + it.key());
+    meshMaterials.emplace_back();
+    Mesh m = meshFrom(c, it.value(), "meshes." + it.key(), &meshMaterials.back());
     m.name = it.key();
     if (m.normals.empty()) computeNormals(m);
     validateMesh(m, source);
@@ -292,7 +430,9 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
   for (size_t i = 0; i < j["objects"].size(); ++i) {
     const json& o = j["objects"][i];
     const std::string where = "objects[" + std::to_string(i) + "]";
-    checkKeys(c, o, where, {"name", "mesh", "translate", "rotate_deg", "scale", "color", "alpha", "flip", "rule"});
+    checkKeys(c, o, where,
+              {"name", "mesh", "translate", "rotate_deg", "scale", "color", "alpha", "flip", "rule", "material", "trim",
+               "clip", "check_coplanarity", "collide_with"});
     SceneObject obj;
     const std::string mesh = c.string(o.value("mesh", json()), where + ".mesh");
     auto it = std::find(names.begin(), names.end(), mesh);
@@ -321,6 +461,7 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
       if (obj.color.a < 0.0f || obj.color.a > 1.0f) c.fail(where + ".alpha", "must be in [0, 1]");
     }
     if (o.contains("rule")) obj.rule = ruleFrom(c, o["rule"], where + ".rule");
+    parseObjectRequests(c, o, where, meshMaterials[obj.mesh], obj);
     s.objects.push_back(obj);
     if (o.contains("flip")) {
       if (!o["flip"].is_boolean()) c.fail(where + ".flip", "expected true or false");
@@ -328,6 +469,7 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
     }
   }
   parseTrimFields(c, j, s);
+  parseFrameRequests(c, j, s);
 
   glm::vec3 lo, hi;
   s.bounds(lo, hi);

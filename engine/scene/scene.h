@@ -28,6 +28,30 @@ struct Camera {
   glm::mat4 projection(float aspect) const;
 };
 
+/// How the frame builder draws an object (issue 13): opaque through the Z-buffer,
+/// transparent through a fragment capture tested against the opaque depth.
+enum class Material { Opaque, Transparent };
+const char* materialName(Material m);
+
+/// The frame's accuracy requirement: every fragment (exact), the K nearest of every pixel
+/// (k-nearest), or an image within a maximum error (approximate; 8-bit levels per channel).
+struct AccuracyRequirement {
+  enum class Kind { Exact, KNearest, Approximate };
+  Kind kind = Kind::Exact;
+  uint32_t k = 0;            // KNearest: K in 1..1024
+  float maxImageError = 0;   // Approximate: in (0, 255]
+  std::string text() const;  // "exact", "k-nearest:8", "approximate:2"
+};
+/// Parses "exact", "k-nearest:K" (K in 1..1024) or "approximate:E" (E in (0, 255], max
+/// channel error in 8-bit levels); throws InputError(source, where + ": ...") otherwise.
+AccuracyRequirement parseAccuracy(const std::string& text, const std::string& source, const std::string& where);
+
+/// Frame-level requests of a scene ("frame": {"accuracy": ..., "memory_budget_mib": N}).
+struct FrameRequest {
+  AccuracyRequirement accuracy;  // default exact: what every exact method delivered before
+  uint64_t memoryBudget = 0;     // bytes the capture may hold; 0: no budget (the device's limits)
+};
+
 struct SceneObject {
   std::string name;
   uint32_t mesh = 0;  // index into Scene::meshes
@@ -35,7 +59,17 @@ struct SceneObject {
   glm::vec4 color{0.8f, 0.8f, 0.8f, 1.0f};  // rgb, alpha (1 = opaque)
   bool flip = false;                        // "flip": orientation reversed (its mesh is a reversed copy)
   std::optional<TrimRule> rule;             // "rule": its static rule as a CSG / collide operand
+  // What the frame computes for the object (issue 13; assets/scenes/README.md "Materials
+  // and requests"). Defaults reproduce the scenes written before these fields existed.
+  std::optional<Material> material;  // "material": opaque | transparent; unset: transparent iff alpha < 1
+  bool trim = false;                 // "trim": a self-trimmed surface under its rule (the trim effect)
+  bool clipped = false;              // "clip": true: the scene's clip plane (and its cap) cuts this object
+  bool checkCoplanarity = false;     // "check_coplanarity": the coplanarity detector over this object
+  std::vector<uint32_t> collideWith; // "collide_with": objects whose interiors are tested against its own
 };
+
+/// Opaque or transparent: what the object's material is once the default is applied.
+Material materialOf(const SceneObject& o);
 
 struct Scene {
   std::string name;
@@ -48,6 +82,7 @@ struct Scene {
   TrimRule rule = TrimRule::Parity;  // "rule": the scene's static rule (objects may override)
   std::optional<ClipPlane> clip;     // "clip": {"point", "normal", "cap"}
   std::optional<CsgExpr> csg;        // "csg": ["-", "a", ["|", "b", "c"]]
+  FrameRequest frame;                // "frame": accuracy requirement and memory budget
 
   size_t triangleCount() const;  // over all objects
   /// World-space bounds of all objects.

@@ -29,6 +29,8 @@ const char* effectName(Effect e) {
       return "csg";
     case Effect::Collide:
       return "collide";
+    case Effect::Over:
+      return "over";
   }
   return "?";
 }
@@ -172,8 +174,11 @@ void FragmentCapture::addGeometryPass(graph::Graph& g, const SceneGpu& scene, co
   d.fragmentShader = fragmentShader;
   d.fragmentSpec = storageSpec_;
   d.layout = geometryLayout_.handle();
-  d.depthTest = false;
+  const graph::ImageHandle depth = depthTest_;
+  d.depthTest = depth.valid();
   d.depthWrite = false;
+  d.depthCompare = VK_COMPARE_OP_LESS;
+  if (depth.valid()) d.depthFormat = VK_FORMAT_D32_SFLOAT;
   d.vertexStride = SceneGpu::kVertexStride;
   d.attributes = {{0, VK_FORMAT_R32G32B32_SFLOAT, 0}, {1, VK_FORMAT_R32G32B32_SFLOAT, 12}};
   pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, d));
@@ -186,16 +191,20 @@ void FragmentCapture::addGeometryPass(graph::Graph& g, const SceneGpu& scene, co
       [&](graph::PassBuilder& b, Data&) {
         scene.declareReads(b, h);
         declareUses(b, uses, Access::StorageReadWriteFragment);
+        if (depth.valid()) b.read(depth, Access::DepthAttachmentRead);
         if (query) b.sideEffect();
       },
-      [this, &scene, pipeline, query](const Data&, graph::PassContext& pc) {
+      [this, &scene, pipeline, query, depth](const Data&, graph::PassContext& pc) {
         auto& vk = gpu::vulkan(pc);
         const VkDescriptorSet sets[2] = {vk.allocateSet(sceneLayout_), vk.allocateSet(storageLayout_)};
         scene.writeDescriptors(ctx_, sets[0]);
         writeStorage(ctx_, sets[1], pc);
         const VkCommandBuffer cmd = pc.cmd();
         if (query) query->reset(cmd);
-        beginNoAttachments(cmd, scene.width(), scene.height());
+        if (depth.valid())
+          beginDepthTestRendering(cmd, pc.view(depth), scene.width(), scene.height());
+        else
+          beginNoAttachments(cmd, scene.width(), scene.height());
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, sets, 0, nullptr);
         if (query) query->begin(cmd, "generated");
@@ -316,6 +325,12 @@ ResolveOutputs FragmentCapture::addResolve(graph::Graph& g, const SceneGpu& scen
         vkCmdDispatch(cmd, (w + 7) / 8, (hgt + 7) / 8, 1);
       });
   return {out.image, out.digests, out.picks, out.pairs};
+}
+
+bool FragmentCapture::captureStats(const gpu::GraphExecutor& ex, CaptureStats& out) const {
+  if (!statsBuffer.valid()) return false;
+  out = stats(ex);
+  return true;
 }
 
 CaptureStats FragmentCapture::stats(const gpu::GraphExecutor& ex) const {

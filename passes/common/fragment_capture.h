@@ -20,7 +20,9 @@ class GraphExecutor;
 
 namespace strata::passes {
 
-enum class Effect { Transparency, Layer, Heatmap, Coplanar, Digest, Trim, Csg, Collide };
+/// Over: the transparency kept premultiplied (rgb = C, a = 1 - T) for compositing over
+/// another image (passes/frame); not offered by effectFromName.
+enum class Effect { Transparency, Layer, Heatmap, Coplanar, Digest, Trim, Csg, Collide, Over };
 const char* effectName(Effect e);
 /// "oit", "layer", "heat", "coplanar", "trim", "csg", "collide" (the image effects); throws
 /// InputError for others.
@@ -63,9 +65,16 @@ class FragmentCapture : public Method {
   bool buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const TrimSetup& setup,
                  TrimOutputs& out) override;
 
+  /// Tests every geometry pass against `depth` (D32_SFLOAT, LESS, no write), so only the
+  /// fragments in front of it are captured: the frame builder's transparent objects against
+  /// the opaque objects' Z-buffer (passes/frame). Call before capture(); the capture shaders
+  /// run the test early (capture_frag.glsl), so a rejected fragment stores nothing.
+  void testAgainstDepth(graph::ImageHandle depth) { depthTest_ = depth; }
+
   /// Counts the samples of the first geometry pass in this occlusion scope ("generated").
   void countSamplesWith(gpu::OcclusionQueries* q) { occlusion_ = q; }
   CaptureStats stats(const gpu::GraphExecutor& ex) const;
+  bool captureStats(const gpu::GraphExecutor& ex, CaptureStats& out) const override;
   /// Geometry passes the last run executed, for methods whose count depends on the scene
   /// (peeling); 0 for methods with a fixed number.
   virtual uint32_t geometryPassesRun(const CaptureStats&) const { return 0; }
@@ -129,6 +138,7 @@ class FragmentCapture : public Method {
   gpu::PipelineLayout resolveLayoutPipe_;
   std::vector<std::unique_ptr<gpu::Pipeline>> pipelines_;
   gpu::OcclusionQueries* occlusion_ = nullptr;
+  graph::ImageHandle depthTest_;  // testAgainstDepth
   bool firstGeometryPass_ = true;
   std::string fetchName_;       // the capture include of its resolves (default: name_)
   uint32_t keep_ = UINT32_MAX;  // k: what the method reports per pixel at most

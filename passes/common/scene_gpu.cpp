@@ -257,6 +257,20 @@ void beginDepthRendering(VkCommandBuffer cmd, VkImageView depth, uint32_t w, uin
   setViewport(cmd, w, h);
 }
 
+void beginDepthTestRendering(VkCommandBuffer cmd, VkImageView depth, uint32_t w, uint32_t h) {
+  VkRenderingAttachmentInfo d{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  d.imageView = depth;
+  d.imageLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL;
+  d.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+  d.storeOp = VK_ATTACHMENT_STORE_OP_NONE;
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {w, h}};
+  ri.layerCount = 1;
+  ri.pDepthAttachment = &d;
+  vkCmdBeginRendering(cmd, &ri);
+  setViewport(cmd, w, h);
+}
+
 void beginNoAttachments(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
   VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
   ri.renderArea = {{0, 0}, {w, h}};

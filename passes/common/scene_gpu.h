@@ -112,6 +112,9 @@ void beginColorDepthRendering(VkCommandBuffer cmd, VkImageView color, VkImageLay
                               uint32_t width, uint32_t height, const VkClearColorValue& clear, bool keepDepth);
 /// Depth-only rendering (depth pass: cleared to 1; EQUAL pass: kept), full-extent viewport.
 void beginDepthRendering(VkCommandBuffer cmd, VkImageView depth, uint32_t width, uint32_t height, bool clear);
+/// Rendering with a read-only depth attachment (DEPTH_READ_ONLY_OPTIMAL, loaded, not
+/// stored): a depth test against another pass's depth, full-extent viewport.
+void beginDepthTestRendering(VkCommandBuffer cmd, VkImageView depth, uint32_t width, uint32_t height);
 /// Rendering without attachments (passes that only write storage), full-extent viewport.
 void beginNoAttachments(VkCommandBuffer cmd, uint32_t width, uint32_t height);
 

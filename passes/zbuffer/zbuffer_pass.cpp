@@ -52,6 +52,7 @@ graph::ImageHandle ZBufferMethod::build(graph::Graph& g, const SceneGpu& scene, 
         scene.recordDraws(cmd, layout_.handle());
         vkCmdEndRendering(cmd);
       });
+  depth = data.depth;
   return data.color;
 }
 

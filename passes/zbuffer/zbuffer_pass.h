@@ -14,6 +14,10 @@ class ZBufferMethod final : public Method {
   explicit ZBufferMethod(gpu::Context& ctx);
   graph::ImageHandle build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) override;
 
+  /// The depth target of the last build() (D32_SFLOAT): the frame builder tests the
+  /// transparent objects' capture against it (FragmentCapture::testAgainstDepth).
+  graph::ImageHandle depth;
+
   static constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
   static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 

@@ -7,6 +7,12 @@
 #include "shading.glsl"
 #include "fragment.glsl"
 
+// Depth and stencil tests before the shader runs, so a capture pass drawn against a depth
+// attachment (the frame builder's transparent objects tested against the opaque depth,
+// passes/frame) never stores a fragment the test rejects; without a depth attachment
+// nothing is tested and nothing changes.
+layout(early_fragment_tests) in;
+
 layout(location = 0) in vec3 vNormal;
 layout(location = 1) in vec3 vWorld;
 

@@ -18,6 +18,20 @@ vec4 applyEffect(uint n, uint stored) {
   }
   return vec4(c + t * rp.background.rgb, 1.0);
 }
+#elif defined(EFFECT_OVER)
+// The same compositing kept premultiplied for a later "over" (the frame builder's
+// transparent objects over the opaque ones, passes/frame): rgb = C, a = 1 - T_n, so the
+// frame is C + T_n * opaque without the background.
+vec4 applyEffect(uint n, uint stored) {
+  vec3 c = vec3(0.0);
+  float t = 1.0;
+  for (uint i = 0u; i < n; ++i) {
+    vec4 f = fragmentColor(list[i]);
+    c += t * f.a * f.rgb;
+    t *= 1.0 - f.a;
+  }
+  return vec4(c, 1.0 - t);
+}
 #elif defined(EFFECT_LAYER)
 // The n-th layer view (thesis 2.4.2): the colour of layer rp.layer (0 = nearest), opaque.
 vec4 applyEffect(uint n, uint stored) {

@@ -24,3 +24,24 @@ execute_process(COMMAND ${WORK_DIR}/build/embed_example ${WORK_DIR}/embed.png RE
 if(r)
   message(FATAL_ERROR "the example failed: ${r}")
 endif()
+
+# The installed examples (share/strata/examples, issue 13): a frame from a scene file, and a
+# custom compute pass with its own SPIR-V (strata_add_shaders) that consumes a strata capture.
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${prefix}/share/strata/examples -B ${WORK_DIR}/examples
+                        -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release RESULT_VARIABLE r)
+if(r)
+  message(FATAL_ERROR "configuring the installed examples against the installed package failed: ${r}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/examples -j 2 RESULT_VARIABLE r)
+if(r)
+  message(FATAL_ERROR "building the installed examples failed: ${r}")
+endif()
+execute_process(COMMAND ${WORK_DIR}/examples/frame_from_scene ${SOURCE_DIR}/assets/scenes/mixed.json
+                        ${WORK_DIR}/mixed_frame.png RESULT_VARIABLE r)
+if(r)
+  message(FATAL_ERROR "the frame_from_scene example failed: ${r}")
+endif()
+execute_process(COMMAND ${WORK_DIR}/examples/custom_pass RESULT_VARIABLE r)
+if(r)
+  message(FATAL_ERROR "the custom_pass example failed: ${r}")
+endif()

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bench.h"
+#include "frame_bench.h"
 #include "charts.h"
 #include "common/fragment_capture.h"
 #include "core/error.h"
@@ -38,6 +39,10 @@ struct Args {
   std::optional<strata::ClipPlane> clip;
   bool cap = false;
   float ghost = 0.0f;
+  // Issue 13: --methods auto's requirement and budget (default: the scene's "frame"), --frame.
+  std::optional<strata::AccuracyRequirement> accuracyReq;
+  std::optional<uint64_t> budget;
+  bool frame = false;
 };
 
 bool isTrimEffect(const std::string& e) { return e == "trim" || e == "csg" || e == "collide"; }
@@ -49,7 +54,13 @@ void usage() {
       "  --camera SPEC              eye=x,y,z;target=x,y,z;up=x,y,z;fovy=D;near=N;far=F replaces the\n"
       "                             scene's camera (fields left out keep it); @FILE reads it from FILE\n"
       "                             (strata-view --camera-out)\n"
-      "  --methods a,b,...          methods to compare (default: zbuffer; --list shows all)\n"
+      "  --methods a,b,...          methods to compare (default: zbuffer; --list shows all); auto: chosen\n"
+      "                             from GPU-measured scene statistics and this device's cost model\n"
+      "  --accuracy REQ             auto's requirement: exact, k-nearest:K, approximate:E (default: the\n"
+      "                             scene's \"frame\".\"accuracy\", else exact)\n"
+      "  --budget MIB               auto's memory budget (default: the scene's, else none)\n"
+      "  --frame                    build the scene-driven frame (passes/frame) and a fixed-method frame;\n"
+      "                             the capture is auto or the one method of --methods\n"
       "  --size WxH                 viewport (default 1024x768)\n"
       "  --frames N                 measured frames, median reported (default 5)\n"
       "  --warmup N                 unmeasured frames first (default 1)\n"
@@ -122,7 +133,8 @@ Args parseArgs(int argc, char** argv) {
       for (std::string m; std::getline(ss, m, ',');)
         if (!m.empty()) a.methods.push_back(m);
       if (a.methods.empty()) throw InputError("--methods", "no method named");
-      for (const auto& m : a.methods) strata::passes::findMethod(m);  // unknown names fail early
+      for (const auto& m : a.methods)
+        if (m != "auto") strata::passes::findMethod(m);  // unknown names fail early
     } else if (o == "--size") {
       const std::string v = value(i);
       const size_t x = v.find('x');
@@ -205,6 +217,17 @@ Args parseArgs(int argc, char** argv) {
       a.ghost = std::strtof(v.c_str(), &end);
       if (v.empty() || *end || !(a.ghost >= 0.0f && a.ghost <= 1.0f))
         throw InputError("--ghost", "expected an opacity in [0, 1], got '" + v + "'");
+    } else if (o == "--accuracy") {
+      a.accuracyReq = strata::parseAccuracy(value(i), "--accuracy", "requirement");
+    } else if (o == "--budget") {
+      const std::string v = value(i);
+      char* end = nullptr;
+      const double mib = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(mib > 0 && mib <= 1048576))
+        throw InputError("--budget", "expected MiB in (0, 1048576], got '" + v + "'");
+      a.budget = static_cast<uint64_t>(mib * 1048576.0);
+    } else if (o == "--frame") {
+      a.frame = true;
     } else if (o == "--csv")
       a.csv = value(i);
     else if (o == "--charts")
@@ -299,9 +322,19 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
     std::printf("%-14s %-22s %12s %22s %12s\n", "method", "pass", "GPU ms", "(min..max)", "bytes held");
     std::printf("%s\n", std::string(86, '-').c_str());
   }
+  const strata::AccuracyRequirement req = a.accuracyReq.value_or(scene.frame.accuracy);
   for (const std::string& m : a.methods) {
     try {
-      c.results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
+      if (m == "auto") {
+        auto ar = strata::tools::runAuto(ctx, scene, bo, req, a.budget.value_or(scene.frame.memoryBudget), ref.get());
+        std::printf("%s\n", ar.choice.line.c_str());
+        ar.result.method = "auto";
+        c.results.push_back(ar.result);
+        c.methods.push_back(strata::tools::toJson(ar));
+        if (!c.results.back().supported) continue;
+      } else {
+        c.results.push_back(strata::tools::runMethod(ctx, scene, m, bo, ref.get()));
+      }
     } catch (const strata::DeviceLimitError& e) {
       // A method that cannot fit on this device says so; the others still run.
       MethodResult skipped;
@@ -311,7 +344,7 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
       c.results.push_back(skipped);
     }
     const MethodResult& r = c.results.back();
-    c.methods.push_back(strata::tools::toJson(r));
+    if (m != "auto") c.methods.push_back(strata::tools::toJson(r));
     if (!r.supported) {
       std::printf("%-14s skipped: %s\n", m.c_str(), r.skipReason.c_str());
       continue;
@@ -386,6 +419,14 @@ Configuration runConfiguration(strata::gpu::Context& ctx, const strata::Scene& s
                 exact, static_cast<unsigned long long>(acc.geometryOverflow),
                 static_cast<unsigned long long>(acc.resolveOverflow), oit ? maxDiff : "-", oit ? rmse : "-",
                 oit ? psnr : "-", humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
+  }
+  // --methods auto: its regret against the fixed methods of this run (issue 13).
+  nlohmann::json regret;
+  const std::string regretLine = strata::tools::autoRegret(c.results, req, *ref, regret);
+  if (!regretLine.empty()) {
+    std::printf("\n%s\n", regretLine.c_str());
+    for (auto& j : c.methods)
+      if (j.value("method", "") == "auto" && j.contains("auto")) j["auto"]["regret"] = regret;
   }
   // Time ratios within this run (lavapipe times are CPU times: only ratios compare).
   const MethodResult *base = nullptr, *zb = nullptr;
@@ -745,6 +786,19 @@ int run(int argc, char** argv) {
   bo.frames = a.frames;
   bo.warmup = a.warmup;
   bo.params = a.params;
+  if (a.frame) {  // issue 13: the scene-driven frame against a fixed-method frame
+    if (a.methods.size() > 1) throw InputError("--frame", "takes one capture method or auto, not a list");
+    const std::string fm = a.methods[0] == "zbuffer" ? "auto" : a.methods[0];
+    const nlohmann::json fj =
+        strata::tools::runFrameBench(ctx, scene, bo, fm, a.accuracyReq, a.budget, a.pngDir, a.dotDir);
+    if (!a.json.empty())
+      std::ofstream(a.json) << nlohmann::json{{"tool", "vkbench"}, {"device", ctx.deviceName()},
+                                              {"scene", scene.name}, {"width", a.width},
+                                              {"height", a.height}, {"frame", fj}}
+                                   .dump(2)
+                            << "\n";
+    return ctx.problemCount() ? 1 : 0;
+  }
 
   nlohmann::json out{{"tool", "vkbench"},
                      {"device", ctx.deviceName()},

@@ -1,0 +1,283 @@
+// Issue 13: the frame builder (passes/frame) and the automatic method choice. Graph contents
+// per scene (what is present, what is absent), the image against the exact reference
+// composite, the auto choice per scene, and that auto never misses its requirement.
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "bench.h"
+#include "common/exact_sizing.h"
+#include "common/scene_gpu.h"
+#include "core/error.h"
+#include "frame/auto_method.h"
+#include "frame/frame.h"
+#include "gpu_test.h"
+#include "reference/reference.h"
+#include "scene/scene.h"
+
+using namespace strata;
+using strata::testing::GpuTest;
+
+namespace {
+
+constexpr uint32_t kW = 128, kH = 96;
+
+// A mostly opaque scene: a back wall, two opaque boxes, one transparent ball in front.
+const char* kMixed = R"({"name": "mixed", "meshes": {"box": {"generator": "cube"},
+    "ball": {"generator": "sphere", "slices": 24, "stacks": 12}, "wall": {"generator": "quad"}},
+  "objects": [
+    {"name": "wall", "mesh": "wall", "translate": [0, 0, -1.5], "scale": 3, "color": [0.7, 0.7, 0.6]},
+    {"name": "box1", "mesh": "box", "translate": [-0.6, 0, 0], "rotate_deg": [20, 30, 0], "scale": 0.6, "color": [0.8, 0.3, 0.2]},
+    {"name": "box2", "mesh": "box", "translate": [0.7, -0.2, -0.4], "rotate_deg": [10, 50, 0], "scale": 0.5, "color": [0.2, 0.5, 0.8]},
+    {"name": "glass", "mesh": "ball", "translate": [0.1, 0.1, 0.6], "scale": 0.7, "color": [0.3, 0.9, 0.4], "alpha": 0.45}
+  ],
+  "camera": {"eye": [0, 0.3, 4], "target": [0, 0, 0], "fovy_deg": 45, "near": 0.5, "far": 20}})";
+
+Scene mixed(const std::string& extra = "") {
+  std::string s = kMixed;
+  if (!extra.empty()) s.insert(s.rfind('}'), extra);
+  return parseScene(s, "mixed.json", ".");
+}
+
+std::vector<uint32_t> shuffled(size_t n, uint32_t seed) {
+  std::vector<uint32_t> o(n);
+  std::iota(o.begin(), o.end(), 0u);
+  std::mt19937 rng(seed);
+  std::shuffle(o.begin(), o.end(), rng);
+  return o;
+}
+
+bool hasPass(const std::vector<std::string>& passes, const std::string& part) {
+  return std::any_of(passes.begin(), passes.end(),
+                     [&](const std::string& p) { return p.find(part) != std::string::npos; });
+}
+
+int maxDiff(const ImageRGBA8& a, const ImageRGBA8& b) {
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.height, b.height);
+  int d = 0;
+  for (size_t i = 0; i < a.pixels.size() && i < b.pixels.size(); ++i)
+    d = std::max(d, std::abs(int(a.pixels[i]) - int(b.pixels[i])));
+  return d;
+}
+
+// The device's cost model, calibrated once per test binary (a short run) unless cached.
+const passes::CostModel& model(gpu::Context& ctx) {
+  static passes::CostModel m = passes::loadOrCalibrateCostModel(ctx);
+  return m;
+}
+
+}  // namespace
+
+class FrameTest : public GpuTest {};
+
+TEST_F(FrameTest, OpaqueOnlyHasNoCapture) {
+  Scene s = mixed();
+  s.objects.pop_back();  // no transparent object left
+  passes::FrameOptions o;
+  o.width = kW;
+  o.height = kH;
+  passes::Frame f(ctx(), s, o);
+  const auto live = f.livePasses();
+  EXPECT_TRUE(hasPass(live, "zbuffer"));
+  EXPECT_FALSE(hasPass(live, "resolve"));
+  EXPECT_FALSE(hasPass(live, "store"));
+  EXPECT_FALSE(hasPass(live, "composite"));
+  EXPECT_EQ(live.size(), 2u) << f.dot();  // zbuffer, readback
+  EXPECT_TRUE(f.plan().transparentMethod.empty());
+  EXPECT_FALSE(f.plan().choice.has_value());  // nothing to choose: auto measured nothing
+}
+
+TEST_F(FrameTest, MixedSceneCapturesOnlyTheTransparentObject) {
+  const Scene s = mixed();
+  passes::FrameOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.method = "ab_linked";
+  o.params.poolPerPixel = 8;
+  o.drawOrder = shuffled(s.objects.size(), 3);
+  passes::Frame f(ctx(), s, o);
+  ASSERT_EQ(f.plan().opaque.size(), 3u);
+  ASSERT_EQ(f.plan().transparent.size(), 1u);
+  const auto live = f.livePasses();
+  EXPECT_TRUE(hasPass(live, "zbuffer"));
+  EXPECT_TRUE(hasPass(live, "ab_linked.store"));
+  EXPECT_TRUE(hasPass(live, "resolve_over"));
+  EXPECT_TRUE(hasPass(live, "frame.composite"));
+  EXPECT_FALSE(hasPass(live, "resolve_oit"));
+  EXPECT_FALSE(hasPass(live, "trim") || hasPass(live, "csg") || hasPass(live, "collide") || hasPass(live, "coplanar"));
+  EXPECT_NE(f.dot().find("frame.composite"), std::string::npos);
+  f.run();
+
+  // The exact reference of the whole scene: opaque objects have alpha 1, so its composite is
+  // the frame: transparent fragments in front of the nearest opaque one over its colour.
+  passes::SceneGpu all(ctx(), s, kW, kH, o.drawOrder);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), all);
+  // Two 8-bit roundings (the premultiplied capture image, then the composite) against one.
+  EXPECT_LE(maxDiff(f.image(), ref.transparency), 2);
+
+  // The fixed-method frame (every object captured) holds every fragment; the scene-driven
+  // one only the transparent ball's in front of the opaque depth.
+  passes::FrameOptions all_ = o;
+  all_.captureEverything = true;
+  all_.params.poolPerPixel = 16;
+  passes::Frame fixed(ctx(), s, all_);
+  fixed.run();
+  EXPECT_FALSE(hasPass(fixed.livePasses(), "zbuffer"));
+  EXPECT_LE(maxDiff(fixed.image(), ref.transparency), 1);
+  EXPECT_LT(f.bytesHeld(), fixed.bytesHeld());  // the capture's pool
+}
+
+TEST_F(FrameTest, TransparentOnlyMatchesTheReference) {
+  const Scene s = builtinScene("default", float(kW) / kH);
+  for (const std::string m : {"ab_prefix", "kplus_array"}) {
+    passes::FrameOptions o;
+    o.width = kW;
+    o.height = kH;
+    o.method = m;
+    o.params.k = 16;
+    o.drawOrder = shuffled(s.objects.size(), 11);
+    passes::Frame f(ctx(), s, o);
+    const auto live = f.livePasses();
+    EXPECT_FALSE(hasPass(live, "zbuffer")) << m;
+    EXPECT_FALSE(hasPass(live, "composite")) << m;
+    EXPECT_TRUE(hasPass(live, "resolve_oit")) << m;
+    f.run();
+    passes::SceneGpu all(ctx(), s, kW, kH, o.drawOrder);
+    const auto ref = passes::captureReference(ctx(), all);
+    ASSERT_LE(ref.maxPerPixel, 16u);
+    EXPECT_LE(maxDiff(f.image(), ref.transparency), 1) << m;
+  }
+}
+
+TEST_F(FrameTest, EffectsOnlyWhereAsked) {
+  // The coplanarity check on one object: its detector pass, nothing else added.
+  {
+    const Scene s = mixed();
+    Scene c = s;
+    c.objects[3].checkCoplanarity = true;
+    passes::FrameOptions o;
+    o.width = kW;
+    o.height = kH;
+    o.method = "ab_prefix";
+    passes::Frame f(ctx(), c, o);
+    EXPECT_TRUE(hasPass(f.livePasses(), "resolve_coplanar"));
+    EXPECT_FALSE(hasPass(f.livePasses(), "trim"));
+    f.run();
+    EXPECT_EQ(f.coplanarityImage().width, kW);
+    passes::Frame plain(ctx(), s, o);
+    EXPECT_FALSE(hasPass(plain.livePasses(), "coplanar"));
+    EXPECT_EQ(plain.coplanarityImage().width, 0u);
+    EXPECT_LT(plain.livePasses().size(), f.livePasses().size());
+  }
+  // A trim request: the selfcross scene's objects marked "trim" get the trim effect, and the
+  // picks equal the whole-scene trim of the same objects.
+  {
+    Scene s = builtinScene("selfcross", float(kW) / kH);
+    for (auto& ob : s.objects) ob.trim = true;
+    passes::FrameOptions o;
+    o.width = kW;
+    o.height = kH;
+    o.method = "ab_linked";
+    o.params.poolPerPixel = 16;
+    passes::Frame f(ctx(), s, o);
+    EXPECT_EQ(f.plan().effectMode, TrimMode::Trim);
+    EXPECT_TRUE(hasPass(f.livePasses(), "resolve_trim"));
+    EXPECT_FALSE(hasPass(f.livePasses(), "zbuffer"));
+    f.run();
+    const auto picks = f.picks();
+    ASSERT_EQ(picks.size(), size_t(kW) * kH);
+    uint64_t shown = 0;
+    for (const auto& p : picks) shown += p[0] != kTrimPickNone ? 1 : 0;
+    EXPECT_GT(shown, 0u);
+  }
+  // A csg expression: the operands through the effect, the other objects (none here) not.
+  {
+    const Scene s = builtinScene("cubeminus", float(kW) / kH);
+    passes::FrameOptions o;
+    o.width = kW;
+    o.height = kH;
+    o.method = "ab_prefix";
+    passes::Frame f(ctx(), s, o);
+    EXPECT_EQ(f.plan().effectMode, TrimMode::Csg);
+    EXPECT_TRUE(hasPass(f.livePasses(), "resolve_csg"));
+  }
+}
+
+TEST_F(FrameTest, AutoChoosesPerScene) {
+  const auto& m = model(ctx());
+  EXPECT_EQ(m.device, ctx().deviceName());
+  for (const auto& name : passes::autoCandidates()) EXPECT_TRUE(m.has(name)) << name;
+  // Exact on the default scene: a method that keeps every fragment.
+  const Scene d = builtinScene("default", float(kW) / kH);
+  const auto exact = passes::chooseMethodFor(ctx(), d, kW, kH, AccuracyRequirement{}, 0, m);
+  EXPECT_NE(exact.line.find("auto -> " + exact.chosen.method + ": exact required"), std::string::npos) << exact.line;
+  EXPECT_GT(exact.chosen.predictedMs, 0.0);
+  EXPECT_EQ(exact.stats.fragments, passes::countFragments(ctx(), passes::SceneGpu(ctx(), d, kW, kH)));
+  // k-nearest: the k+-buffers take k = K (or the max, when smaller).
+  AccuracyRequirement k4;
+  k4.kind = AccuracyRequirement::Kind::KNearest;
+  k4.k = 4;
+  const auto kn = passes::chooseMethodFor(ctx(), d, kW, kH, k4, 0, m);
+  for (const auto& c : kn.considered)
+    if (c.method.rfind("kplus", 0) == 0) EXPECT_EQ(c.params.k, std::min(4u, kn.stats.maxPerPixel)) << c.method;
+  // A budget that only the smallest fits picks the smallest; one that none fits is refused.
+  uint64_t smallest = UINT64_MAX;
+  std::string smallestName;
+  for (const auto& c : exact.considered)
+    if (c.predictedMs >= 0 && c.bytes < smallest) smallest = c.bytes, smallestName = c.method;
+  const auto tight = passes::chooseMethodFor(ctx(), d, kW, kH, AccuracyRequirement{}, smallest, m);
+  EXPECT_LE(tight.chosen.bytes, smallest);
+  EXPECT_NE(tight.line.find("fits"), std::string::npos);
+  try {
+    passes::chooseMethodFor(ctx(), d, kW, kH, AccuracyRequirement{}, smallest / 4, m);
+    ADD_FAILURE() << "a budget below every candidate accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no method meets 'exact' within"), std::string::npos) << e.what();
+  }
+  // The frame builder's default is auto, with the choice in its plan.
+  passes::FrameOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.costModel = &m;
+  passes::Frame f(ctx(), mixed(), o);
+  ASSERT_TRUE(f.plan().choice.has_value());
+  EXPECT_EQ(f.plan().transparentMethod, f.plan().choice->chosen.method);
+  EXPECT_NE(f.plan().summary().find("auto -> "), std::string::npos);
+}
+
+TEST_F(FrameTest, AutoNeverMissesTheRequirement) {
+  const auto& m = model(ctx());
+  struct Case {
+    std::string scene;
+    std::string req;
+  };
+  const Case cases[] = {{"default", "exact"},         {"cubes", "exact"},         {"threecubes", "exact"},
+                        {"synthetic?n=24", "exact"},  {"default", "k-nearest:3"}, {"quads", "k-nearest:5"},
+                        {"default", "approximate:8"}, {"quads", "approximate:30"}};
+  for (const Case& c : cases) {
+    const Scene s = builtinScene(c.scene, float(kW) / kH);
+    const AccuracyRequirement req = parseAccuracy(c.req, "test", "req");
+    const auto choice = passes::chooseMethodFor(ctx(), s, kW, kH, req, 0, m);
+    tools::BenchOptions bo;
+    bo.width = kW;
+    bo.height = kH;
+    bo.frames = 1;
+    bo.warmup = 0;
+    bo.params = choice.chosen.params;
+    const auto ref = tools::referenceFor(ctx(), s, bo);
+    const auto r = tools::runMethod(ctx(), s, choice.chosen.method, bo, &ref);
+    const auto& a = r.accuracy;
+    ASSERT_TRUE(r.supported) << r.skipReason;
+    EXPECT_EQ(a.geometryOverflow, 0u) << c.scene << " " << c.req << " " << choice.line;
+    EXPECT_EQ(a.resolveOverflow, 0u) << choice.line;
+    if (req.kind == AccuracyRequirement::Kind::Approximate) {
+      EXPECT_LE(a.transparencyError.maxChannelDifference, int(req.maxImageError)) << choice.line;
+    } else {
+      // Exact: every list right; k-nearest: the k (<= K when the max is smaller) nearest right.
+      EXPECT_EQ(a.exactPixels, a.pixels) << c.scene << " " << c.req << " " << choice.line;
+      if (req.kind == AccuracyRequirement::Kind::KNearest && choice.chosen.method.rfind("kplus", 0) == 0)
+        EXPECT_EQ(choice.chosen.params.k, std::min(req.k, ref.maxPerPixel));
+    }
+  }
+}
