@@ -315,7 +315,64 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
   VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &pool_));
 }
 
+Context::Context(const ExternalDevice& e) : adopted_(true) {
+  if (!e.instance || !e.physicalDevice || !e.device || !e.queue)
+    throw Error("gpu::Context(ExternalDevice): instance, physical device, device and queue are all needed");
+  instance_ = e.instance;
+  physical_ = e.physicalDevice;
+  device_ = e.device;
+  queue_ = e.queue;
+  queueFamily_ = e.queueFamily;
+  vkGetPhysicalDeviceProperties(physical_, &props_);
+  if (props_.apiVersion < VK_API_VERSION_1_3)
+    throw Error(std::string("gpu::Context(ExternalDevice): ") + props_.deviceName + " is not a Vulkan 1.3 device");
+  vkGetPhysicalDeviceMemoryProperties(physical_, &memProps_);
+  VkPhysicalDeviceDriverProperties driverProps{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+  VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  props2.pNext = &driverProps;
+  vkGetPhysicalDeviceProperties2(physical_, &props2);
+  driverInfo_ = std::string(driverProps.driverName) + " " + driverProps.driverInfo;
+  uint32_t qn = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_, &qn, nullptr);
+  std::vector<VkQueueFamilyProperties> qf(qn);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_, &qn, qf.data());
+  if (queueFamily_ >= qn || !(qf[queueFamily_].queueFlags & VK_QUEUE_GRAPHICS_BIT) ||
+      !(qf[queueFamily_].queueFlags & VK_QUEUE_COMPUTE_BIT))
+    throw Error("gpu::Context(ExternalDevice): queue family " + std::to_string(queueFamily_) +
+                " does not support graphics and compute");
+  timestampValidBits_ = qf[queueFamily_].timestampValidBits;
+  VkPhysicalDeviceFeatures f{};
+  vkGetPhysicalDeviceFeatures(physical_, &f);
+  features_.int64BufferAtomics = e.enabled.int64BufferAtomics;
+  features_.fragmentShaderInterlock = e.enabled.fragmentShaderInterlock;
+  features_.conditionalRendering = e.enabled.conditionalRendering;
+  features_.float32BufferAtomics = e.enabled.float32BufferAtomics;
+  features_.geometryShader = f.geometryShader;
+  features_.tessellationShader = f.tessellationShader;
+  features_.fragmentStoresAndAtomics = f.fragmentStoresAndAtomics;
+  features_.shaderClock = e.enabled.shaderClock;
+  features_.occlusionQueryPrecise = e.enabled.occlusionQueryPrecise;
+  if (features_.conditionalRendering) {
+    cmdBeginConditionalRendering = reinterpret_cast<PFN_vkCmdBeginConditionalRenderingEXT>(
+        vkGetDeviceProcAddr(device_, "vkCmdBeginConditionalRenderingEXT"));
+    cmdEndConditionalRendering = reinterpret_cast<PFN_vkCmdEndConditionalRenderingEXT>(
+        vkGetDeviceProcAddr(device_, "vkCmdEndConditionalRenderingEXT"));
+    if (!cmdBeginConditionalRendering || !cmdEndConditionalRendering) features_.conditionalRendering = false;
+  }
+  VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  pci.queueFamilyIndex = queueFamily_;
+  VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &pool_));
+}
+
 Context::~Context() {
+  if (adopted_) {  // the application's instance and device: only what strata made goes
+    if (device_) {
+      vkDeviceWaitIdle(device_);
+      vkDestroyCommandPool(device_, pool_, nullptr);
+    }
+    return;
+  }
   if (device_) {
     vkDeviceWaitIdle(device_);
     vkDestroyCommandPool(device_, pool_, nullptr);

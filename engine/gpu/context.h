@@ -43,6 +43,29 @@ struct DeviceFeatures {
   std::vector<std::pair<std::string, bool>> list() const;
 };
 
+/// An application's own Vulkan 1.3 instance, device and queue for strata to use (issue 13,
+/// embedding). strata does not destroy them. The device must have been created with
+/// Vulkan 1.3's dynamicRendering, synchronization2 and maintenance4, and
+/// fragmentStoresAndAtomics; `enabled` says which optional features it also enabled (strata
+/// uses no other; leave false what was not enabled). The queue must support graphics and
+/// compute. strata has no debug messenger on an adopted instance: the application's sees
+/// the validation messages, and problemCount() stays 0.
+struct ExternalDevice {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  uint32_t queueFamily = 0;
+  struct Enabled {
+    bool int64BufferAtomics = false;
+    bool fragmentShaderInterlock = false;
+    bool conditionalRendering = false;
+    bool float32BufferAtomics = false;
+    bool occlusionQueryPrecise = false;
+    bool shaderClock = false;
+  } enabled;
+};
+
 struct MessageCounts {
   std::atomic<uint32_t> errors{0};
   std::atomic<uint32_t> warnings{0};
@@ -54,7 +77,12 @@ struct MessageCounts {
 class Context {
  public:
   explicit Context(const ContextOptions& options = {});
+  /// Adopts an application's instance, device and queue (not destroyed with the Context).
+  /// Throws strata::Error when the device is not Vulkan 1.3 or a handle is missing.
+  explicit Context(const ExternalDevice& external);
   ~Context();
+  /// True when the instance and device belong to the application (ExternalDevice).
+  bool adopted() const { return adopted_; }
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
 
@@ -108,6 +136,7 @@ class Context {
   DeviceFeatures features_;
   std::string driverInfo_;
   bool validation_ = false;
+  bool adopted_ = false;
   bool printMessages_ = true;
   MessageCounts messages_;
   PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;

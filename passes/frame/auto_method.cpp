@@ -307,9 +307,10 @@ CostModel calibrateCostModel(gpu::Context& ctx) {
         for (const auto& pt : ex.run()) t += pt.gpuMs;
         if (f > 0) totals.push_back(t);  // the first frame warms up
       }
-      std::sort(totals.begin(), totals.end());
+      // The fastest of the measured frames: on a shared machine the others carry the noise
+      // of whatever else ran (timings only ever get slower, never faster, from contention).
       xs[m].push_back(featuresOf(m, p, st));
-      ys[m].push_back(totals[totals.size() / 2]);
+      ys[m].push_back(*std::min_element(totals.begin(), totals.end()));
     }
   }
   for (const std::string& m : autoCandidates()) model.coefficients[m] = fitNonNegative(xs[m], ys[m]);
@@ -394,12 +395,14 @@ CostModel loadOrCalibrateCostModel(gpu::Context& ctx, bool* calibrated) {
 }
 
 AutoChoice chooseMethod(const SceneStats& s, const AccuracyRequirement& req, uint64_t budget, const CostModel& model,
-                        const gpu::DeviceFeatures& features, uint64_t bindingLimit, const std::string& source) {
+                        const gpu::DeviceFeatures& features, uint64_t bindingLimit, const std::string& source,
+                        const std::vector<std::string>& exclude) {
   AutoChoice out;
   out.stats = s;
   const Candidate* best = nullptr;
   const Candidate* second = nullptr;
   for (const std::string& m : autoCandidates()) {
+    if (std::find(exclude.begin(), exclude.end(), m) != exclude.end()) continue;
     Candidate c;
     c.method = m;
     const bool meets = paramsFor(m, req, s, c.params, c.why);

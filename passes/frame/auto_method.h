@@ -91,9 +91,11 @@ struct AutoChoice {
 };
 /// Picks the cheapest candidate meeting `req` within `budget` bytes (0: no budget) on this
 /// device. Throws InputError(source, ...) when none does, naming the smallest need.
+/// `exclude`: candidates not to take (the frame builder's methods already in its graph:
+/// one graph holds one instance of a method, whose pass names are its own).
 AutoChoice chooseMethod(const SceneStats& stats, const AccuracyRequirement& req, uint64_t budget,
                         const CostModel& model, const gpu::DeviceFeatures& features, uint64_t bindingLimit,
-                        const std::string& source);
+                        const std::string& source, const std::vector<std::string>& exclude = {});
 /// Measures the whole scene (every object captured, as vkbench's methods do) and chooses.
 AutoChoice chooseMethodFor(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32_t height,
                            const AccuracyRequirement& req, uint64_t budget, const CostModel& model);

@@ -187,17 +187,26 @@ void Frame::build() {
   };
   // An exact capture of `sub` for the effect and the coplanarity detector (they read whole
   // lists): the fixed method when it has lists, else the cheapest exact one.
+  // One graph holds one instance of a method (its pass names are its own): a part that would
+  // take a method already in the graph takes another.
+  std::vector<std::string> used;
   const auto exactCapture = [&](const Scene& sub, std::string& name) -> std::unique_ptr<Method> {
     MethodParams p = opt_.params;
+    const auto isUsed = [&](const std::string& m) { return std::find(used.begin(), used.end(), m) != used.end(); };
     if (opt_.method != "auto") {
+      // The fixed method, or the first exact self-sizing A-buffer not in the graph yet.
       name = opt_.method;
+      for (const char* alt : {"ab_prefix", "sbuffer"})
+        if (isUsed(name)) name = alt;
+      if (isUsed(name)) throw Error("frame: no exact capture left for another part of the graph");
     } else {
       const SceneStats st = measureSceneStats(ctx_, sub, w, h, nullptr, 0);
       const AutoChoice c = chooseMethod(st, AccuracyRequirement{}, budget, costModel(), ctx_.features(),
-                                        gpu::Buffer::rangeBytes(ctx_, 16), s.source);
+                                        gpu::Buffer::rangeBytes(ctx_, 16), s.source, used);
       name = c.chosen.method;
       p = c.chosen.params;
     }
+    used.push_back(name);
     return findMethod(name).create(ctx_, p);
   };
 
@@ -285,6 +294,7 @@ void Frame::build() {
     }
     plan_.transparentMethod = name;
     plan_.transparentParams = p;
+    used.push_back(name);
     methods_.push_back(std::move(m));
   }
 

@@ -162,6 +162,9 @@ TEST_F(FrameTest, EffectsOnlyWhereAsked) {
     o.method = "ab_prefix";
     passes::Frame f(ctx(), c, o);
     EXPECT_TRUE(hasPass(f.livePasses(), "resolve_coplanar"));
+    // One instance of a method per graph: the detector's capture is another exact one.
+    EXPECT_EQ(f.plan().transparentMethod, "ab_prefix");
+    EXPECT_EQ(f.plan().coplanarMethod, "sbuffer");
     EXPECT_FALSE(hasPass(f.livePasses(), "trim"));
     f.run();
     EXPECT_EQ(f.coplanarityImage().width, kW);
@@ -280,4 +283,43 @@ TEST_F(FrameTest, AutoNeverMissesTheRequirement) {
         EXPECT_EQ(choice.chosen.params.k, std::min(req.k, ref.maxPerPixel));
     }
   }
+}
+
+TEST_F(FrameTest, AdoptsAnExternalDevice) {
+  // The application's instance, device and queue (here the fixture's): strata renders with
+  // them and destroys neither; validation messages reach the application's messenger (the
+  // fixture's, which fails the test on any).
+  gpu::ExternalDevice e;
+  e.instance = ctx().instance();
+  e.physicalDevice = ctx().physicalDevice();
+  e.device = ctx().device();
+  e.queue = ctx().queue();
+  e.queueFamily = ctx().queueFamily();
+  e.enabled.int64BufferAtomics = ctx().features().int64BufferAtomics;
+  e.enabled.fragmentShaderInterlock = ctx().features().fragmentShaderInterlock;
+  e.enabled.conditionalRendering = ctx().features().conditionalRendering;
+  e.enabled.float32BufferAtomics = ctx().features().float32BufferAtomics;
+  e.enabled.occlusionQueryPrecise = ctx().features().occlusionQueryPrecise;
+  e.enabled.shaderClock = ctx().features().shaderClock;
+  const Scene s = mixed();
+  passes::FrameOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.method = "ab_linked";
+  ImageRGBA8 viaAdopted;
+  {
+    gpu::Context adopted(e);
+    EXPECT_TRUE(adopted.adopted());
+    EXPECT_EQ(adopted.deviceName(), ctx().deviceName());
+    passes::Frame f(adopted, s, o);
+    f.run();
+    viaAdopted = f.image();
+  }
+  // The device outlived the adopted context: the fixture's still renders the same frame.
+  passes::Frame f(ctx(), s, o);
+  f.run();
+  EXPECT_EQ(viaAdopted.pixels, f.image().pixels);
+  gpu::ExternalDevice missing = e;
+  missing.queue = VK_NULL_HANDLE;
+  EXPECT_THROW(gpu::Context{missing}, Error);
 }
