@@ -275,8 +275,7 @@ void parseObjectRequests(const Ctx& c, const json& o, const std::string& where, 
       obj.material = Material::Transparent;
     else
       c.fail(where + ".material", "unknown material '" + m + "' (opaque, transparent)");
-    if (obj.material == Material::Opaque && obj.color.a < 1.0f)
-    {
+    if (obj.material == Material::Opaque && obj.color.a < 1.0f) {
       char a[32];
       std::snprintf(a, sizeof a, "%g", double(obj.color.a));
       c.fail(where + ".material",
@@ -294,7 +293,8 @@ void parseObjectRequests(const Ctx& c, const json& o, const std::string& where, 
   }
   if (o.contains("trim")) obj.trim = flag(c, o["trim"], where + ".trim");
   if (o.contains("clip")) obj.clipped = flag(c, o["clip"], where + ".clip");
-  if (o.contains("check_coplanarity")) obj.checkCoplanarity = flag(c, o["check_coplanarity"], where + ".check_coplanarity");
+  if (o.contains("check_coplanarity"))
+    obj.checkCoplanarity = flag(c, o["check_coplanarity"], where + ".check_coplanarity");
 }
 
 void parseFrameRequests(const Ctx& c, const json& j, Scene& s) {

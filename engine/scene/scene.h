@@ -61,11 +61,11 @@ struct SceneObject {
   std::optional<TrimRule> rule;             // "rule": its static rule as a CSG / collide operand
   // What the frame computes for the object (issue 13; assets/scenes/README.md "Materials
   // and requests"). Defaults reproduce the scenes written before these fields existed.
-  std::optional<Material> material;  // "material": opaque | transparent; unset: transparent iff alpha < 1
-  bool trim = false;                 // "trim": a self-trimmed surface under its rule (the trim effect)
-  bool clipped = false;              // "clip": true: the scene's clip plane (and its cap) cuts this object
-  bool checkCoplanarity = false;     // "check_coplanarity": the coplanarity detector over this object
-  std::vector<uint32_t> collideWith; // "collide_with": objects whose interiors are tested against its own
+  std::optional<Material> material;   // "material": opaque | transparent; unset: transparent iff alpha < 1
+  bool trim = false;                  // "trim": a self-trimmed surface under its rule (the trim effect)
+  bool clipped = false;               // "clip": true: the scene's clip plane (and its cap) cuts this object
+  bool checkCoplanarity = false;      // "check_coplanarity": the coplanarity detector over this object
+  std::vector<uint32_t> collideWith;  // "collide_with": objects whose interiors are tested against its own
 };
 
 /// Opaque or transparent: what the object's material is once the default is applied.
