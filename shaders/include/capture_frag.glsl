@@ -10,8 +10,11 @@
 // Depth and stencil tests before the shader runs, so a capture pass drawn against a depth
 // attachment (the frame builder's transparent objects tested against the opaque depth,
 // passes/frame) never stores a fragment the test rejects; without a depth attachment
-// nothing is tested and nothing changes.
+// nothing is tested and nothing changes. Passes that discard before a depth write (the
+// peeling family's) define STRATA_LATE_FRAGMENT_TESTS and declare their own.
+#ifndef STRATA_LATE_FRAGMENT_TESTS
 layout(early_fragment_tests) in;
+#endif
 
 layout(location = 0) in vec3 vNormal;
 layout(location = 1) in vec3 vWorld;

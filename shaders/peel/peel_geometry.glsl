@@ -3,6 +3,8 @@
 // Thesis 2.4.2 (F2B, DUAL, BUN) and chapter 6 (Alg. 6.3-6.5). Fragments that share a depth
 // are told apart by primitive id (unique in the frame, never 0: scene_draw.glsl).
 #extension GL_GOOGLE_include_directive : require
+// These passes pick their own fragment tests (a discard before a depth write must stay late).
+#define STRATA_LATE_FRAGMENT_TESTS
 #include "capture_frag.glsl"
 #include "peel_state.glsl"
 

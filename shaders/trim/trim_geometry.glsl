@@ -4,6 +4,8 @@
 // test: the layers are found and counted with 32-bit storage atomics (the thesis's MAX / ADD
 // blending), so every fragment of a layer is counted, coplanar ones included.
 #extension GL_GOOGLE_include_directive : require
+// These passes pick their own fragment tests (a discard before a depth write must stay late).
+#define STRATA_LATE_FRAGMENT_TESTS
 #include "capture_frag.glsl"
 #include "trim_peel_state.glsl"
 
