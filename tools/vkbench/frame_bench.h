@@ -1,6 +1,6 @@
 // vkbench's hooks for issue 13, library code beside bench.*: `--methods auto` (measure the
 // scene, choose, run the choice; its regret against the fixed methods of the same run) and
-// `--frame` (the scene-driven frame of passes/frame against a fixed-method frame).
+// `--scene-frame` (the scene-driven frame of passes/frame against a fixed-method frame).
 #pragma once
 
 #include <optional>
@@ -35,7 +35,7 @@ bool meetsRequirement(const Accuracy& a, const AccuracyRequirement& req, const p
 std::string autoRegret(const std::vector<MethodResult>& results, const AccuracyRequirement& req,
                        const passes::ReferenceFrame& ref, nlohmann::json& out);
 
-/// `--frame`: the scene-driven frame (method "auto" or a fixed capture) and the fixed-method
+/// `--scene-frame`: the scene-driven frame (method "auto" or a fixed capture) and the fixed-method
 /// frame (every object through the same capture): passes built and live, GPU ms, bytes, and
 /// the largest channel difference between their images. Writes frame.dot / frame_fixed.dot
 /// and <scene>_frame.png when the folders are given.

@@ -39,7 +39,7 @@ struct Args {
   std::optional<strata::ClipPlane> clip;
   bool cap = false;
   float ghost = 0.0f;
-  // Issue 13: --methods auto's requirement and budget (default: the scene's "frame"), --frame.
+  // Issue 13: --methods auto's requirement and budget (default: the scene's "frame"), --scene-frame.
   std::optional<strata::AccuracyRequirement> accuracyReq;
   std::optional<uint64_t> budget;
   bool frame = false;
@@ -59,7 +59,7 @@ void usage() {
       "  --accuracy REQ             auto's requirement: exact, k-nearest:K, approximate:E (default: the\n"
       "                             scene's \"frame\".\"accuracy\", else exact)\n"
       "  --budget MIB               auto's memory budget (default: the scene's, else none)\n"
-      "  --frame                    build the scene-driven frame (passes/frame) and a fixed-method frame;\n"
+      "  --scene-frame              build the scene-driven frame (passes/frame) and a fixed-method frame;\n"
       "                             the capture is auto or the one method of --methods\n"
       "  --size WxH                 viewport (default 1024x768)\n"
       "  --frames N                 measured frames, median reported (default 5)\n"
@@ -226,7 +226,7 @@ Args parseArgs(int argc, char** argv) {
       if (v.empty() || *end || !(mib > 0 && mib <= 1048576))
         throw InputError("--budget", "expected MiB in (0, 1048576], got '" + v + "'");
       a.budget = static_cast<uint64_t>(mib * 1048576.0);
-    } else if (o == "--frame") {
+    } else if (o == "--scene-frame") {
       a.frame = true;
     } else if (o == "--csv")
       a.csv = value(i);
@@ -787,7 +787,7 @@ int run(int argc, char** argv) {
   bo.warmup = a.warmup;
   bo.params = a.params;
   if (a.frame) {  // issue 13: the scene-driven frame against a fixed-method frame
-    if (a.methods.size() > 1) throw InputError("--frame", "takes one capture method or auto, not a list");
+    if (a.methods.size() > 1) throw InputError("--scene-frame", "takes one capture method or auto, not a list");
     const std::string fm = a.methods[0] == "zbuffer" ? "auto" : a.methods[0];
     const nlohmann::json fj =
         strata::tools::runFrameBench(ctx, scene, bo, fm, a.accuracyReq, a.budget, a.pngDir, a.dotDir);
