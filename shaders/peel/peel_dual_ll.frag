@@ -2,6 +2,8 @@
 // Geometry pass `peel_dual_ll` of the peeling family (passes/peel/peel_table.cpp lists which
 // variants draw it; shaders/include/peel_state.glsl documents the state words).
 #extension GL_GOOGLE_include_directive : require
+// Peeling picks its own fragment tests (a discard before a depth write must stay late).
+#define STRATA_LATE_FRAGMENT_TESTS
 #include "capture_frag.glsl"
 #include "peel_state.glsl"
 

@@ -3,6 +3,8 @@
 // variants draw it; thesis 8.1.2). No hardware depth test: the layers are found and counted
 // with 32-bit storage atomics (the thesis's MAX / ADD blending), coplanar ones included.
 #extension GL_GOOGLE_include_directive : require
+// Peeling picks its own fragment tests (a discard before a depth write must stay late).
+#define STRATA_LATE_FRAGMENT_TESTS
 #include "capture_frag.glsl"
 #include "trim_peel_state.glsl"
 

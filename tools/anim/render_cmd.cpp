@@ -146,17 +146,21 @@ std::function<int()> defineRender(CLI::App& cmd) {
   cmd.footer(
       "Renders S_t trimmed with a dynamic rule (one graph per frame: skinning -> deformation tool ->\n"
       "frame.class -> capture -> trimdyn resolve -> reference bookkeeping).\n"
-      "usage: strata-anim render (--anim DIR --bones N --method rest|p2p --model lbs|dqs | --mesh FILE|builtin:sphere)\n"
+      "usage: strata-anim render (--anim DIR --bones N --method rest|p2p --model lbs|dqs | --mesh "
+      "FILE|builtin:sphere)\n"
       "                          [--strokes FILE] --out DIR [options]");
   addFitOptions(cmd, kCmd, o->fitSetup);
   const char* g = "Render";
-  cmd.add_option("--mesh", o->meshSpec, "the surface the strokes deform: OBJ, PLY, builtin:sphere[?segments=N], builtin:torus[?level=L]")
+  cmd.add_option("--mesh", o->meshSpec,
+                 "the surface the strokes deform: OBJ, PLY, builtin:sphere[?segments=N], builtin:torus[?level=L]")
       ->type_name("FILE")
       ->group(g);
   cmd.add_option("--strokes", o->strokesPath, "deformation tool script (passes/README.md \"Dynamic trim\")")
       ->type_name("FILE")
       ->group(g);
-  cmd.add_option("--out", o->outDir, "folder for frame_NNNN.png (required; created if missing)")->type_name("DIR")->group(g);
+  cmd.add_option("--out", o->outDir, "folder for frame_NNNN.png (required; created if missing)")
+      ->type_name("DIR")
+      ->group(g);
   cmd.add_option("--write-anim", o->writeAnim, "write the tool's animation (CPU evaluation) as an OBJ sequence")
       ->type_name("DIR")
       ->group(g);
@@ -179,7 +183,9 @@ std::function<int()> defineRender(CLI::App& cmd) {
          "combine with a second self-trimmed surface: union|intersection|difference (Alg. 8.14)")
       ->type_name("OP")
       ->group(g);
-  cmd.add_option("--mesh2", o->mesh2Spec, "--csg: the second surface (default: --mesh again)")->type_name("FILE")->group(g);
+  cmd.add_option("--mesh2", o->mesh2Spec, "--csg: the second surface (default: --mesh again)")
+      ->type_name("FILE")
+      ->group(g);
   cmd.add_option("--strokes2", o->strokes2Path, "--csg: the second surface's strokes")->type_name("FILE")->group(g);
   cmd.add_option_function<std::string>(
          "--offset2",
@@ -202,7 +208,9 @@ std::function<int()> defineRender(CLI::App& cmd) {
   cmd.add_flag("--cap", o->cap, "cap the clipping plane where the solid is interior")->group(g);
   cmd.add_option_function<std::string>(
          "--pool",
-         [o](const std::string& v) { o->job.params.poolPerPixel = static_cast<uint32_t>(parseInt(kCmd, "--pool", v, 1)); },
+         [o](const std::string& v) {
+           o->job.params.poolPerPixel = static_cast<uint32_t>(parseInt(kCmd, "--pool", v, 1));
+         },
          "node pool for N fragments per pixel (default 24)")
       ->type_name("N")
       ->group(g);
@@ -235,9 +243,8 @@ std::function<int()> defineRender(CLI::App& cmd) {
 
 int runRender(RenderOptions& o) {
   FitSetup& fitSetup = o.fitSetup;
-  const std::string &meshSpec = o.meshSpec, &strokesPath = o.strokesPath, &outDir = o.outDir,
-                    &writeAnim = o.writeAnim, &referenceSpec = o.referenceSpec, &mesh2Spec = o.mesh2Spec,
-                    &strokes2Path = o.strokes2Path;
+  const std::string &meshSpec = o.meshSpec, &strokesPath = o.strokesPath, &outDir = o.outDir, &writeAnim = o.writeAnim,
+                    &referenceSpec = o.referenceSpec, &mesh2Spec = o.mesh2Spec, &strokes2Path = o.strokes2Path;
   const glm::vec3 offset2 = o.offset2;
   passes::DynRenderJob& job = o.job;
   const int first = o.first;

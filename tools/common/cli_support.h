@@ -13,8 +13,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/error.h"
 #include "cli_options.h"
+#include "core/error.h"
 #include "strata_version.h"
 
 namespace strata::cli {

@@ -4,7 +4,7 @@ if(NOT TARGET strata_cli)
   add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../common ${CMAKE_BINARY_DIR}/tools/common)
 endif()
 add_library(strata_bench STATIC
-  app.cpp bench.cpp charts.cpp options.cpp report.cpp run.cpp run_trim.cpp sweep.cpp tables.cpp)
+  app.cpp bench.cpp charts.cpp frame_bench.cpp options.cpp report.cpp run.cpp run_trim.cpp sweep.cpp tables.cpp)
 target_include_directories(strata_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(strata_bench PUBLIC strata_passes PRIVATE strata_cli)
 target_compile_definitions(strata_bench PRIVATE

@@ -1,9 +1,12 @@
 #include "app.h"
 
+#include <fstream>
+
 #include <cstdio>
 
 #include "charts.h"
 #include "cli_support.h"
+#include "frame_bench.h"
 #include "report.h"
 #include "run.h"
 #include "sweep.h"
@@ -31,6 +34,17 @@ int runVkbench(Options o) {
       o.sweep.empty() ? std::vector<SweepPoint>{singlePoint(o)}
                       : sweepPoints(o, builtin && scene.name == "synthetic", builtin && scene.name == "peelstack");
   printRunHeader(scene, o, ctx);
+  if (o.sceneFrame) {  // issue 13: the scene-driven frame against a fixed-method frame
+    const std::string fm = o.methods[0] == "zbuffer" ? "auto" : o.methods[0];
+    json fj = tools::runFrameBench(ctx, scene, benchOptionsAt(o, plan.front()), fm, o.accuracyReq, o.budget, o.pngDir,
+                                   o.dotDir);
+    if (!o.json.empty()) {
+      json fout = provenanceJson(o, ctx, scene);
+      fout["frame"] = std::move(fj);
+      std::ofstream(o.json) << fout.dump(2) << "\n";
+    }
+    return ctx.problemCount() ? 1 : 0;
+  }
 
   json out = provenanceJson(o, ctx, scene);
   CsvWriter csv(o);

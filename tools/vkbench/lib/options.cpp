@@ -28,7 +28,8 @@ namespace {
 
 // The options CLI11 reads as text; finishOptions() turns them into Options (and checks them).
 struct Raw {
-  std::string methods, size, frames, warmup, k, slots, counters, counterTile, pool, maxResolve, maxPasses, coplanarSlots, buckets;
+  std::string methods, size, frames, warmup, k, slots, counters, counterTile, accuracy, budget, pool, maxResolve,
+      maxPasses, coplanarSlots, buckets;
   std::string clip, ghost;
 };
 
@@ -74,7 +75,8 @@ void finishOptions(const Raw& r, Options& o) {
     for (std::string m; std::getline(ss, m, ',');)
       if (!m.empty()) o.methods.push_back(m);
     if (o.methods.empty()) throw UsageError("--methods", "no method named");
-    for (const auto& m : o.methods) passes::findMethod(m);  // unknown names fail early
+    for (const auto& m : o.methods)
+      if (m != "auto") passes::findMethod(m);  // unknown names fail early
   }
   if (!r.size.empty()) {
     const size_t x = r.size.find('x');
@@ -87,6 +89,16 @@ void finishOptions(const Raw& r, Options& o) {
   count("--k", r.k, 1, 1024, o.params.k);
   count("--slots", r.slots, 1, 4096, o.params.slots);
   count("--counters", r.counters, 1, 4096, o.params.counters);
+  if (!r.accuracy.empty()) o.accuracyReq = parseAccuracy(r.accuracy, "--accuracy", "requirement");
+  if (!r.budget.empty()) {
+    char* end = nullptr;
+    const double mib = std::strtod(r.budget.c_str(), &end);
+    if (*end || !(mib > 0 && mib <= 1048576))
+      throw UsageError("--budget", "expected MiB in (0, 1048576], got '" + r.budget + "'");
+    o.budget = static_cast<uint64_t>(mib * 1048576.0);
+  }
+  if (o.sceneFrame && o.methods.size() > 1)
+    throw UsageError("--scene-frame", "takes one capture method or auto, not a list");
   if (!r.counterTile.empty())  // sbuffer's tile hash: the tile side; 0 = eq. 5.1 (p mod S)
     o.params.tileHash = (o.params.counterTile = parseCount("--counter-tile", r.counterTile, 0, 64)) != 0;
   count("--pool", r.pool, 1, 4096, o.params.poolPerPixel);
@@ -134,7 +146,9 @@ ParsedCommandLine parseCommandLine(int argc, const char* const* argv) {
                  "out keep it); @FILE reads it from FILE (strata-view --camera-out)")
       ->type_name("SPEC|@FILE")
       ->group(run);
-  app.add_option("--methods", r.methods, "methods to compare (default zbuffer; --list shows all)")
+  app.add_option("--methods", r.methods,
+                 "methods to compare (default zbuffer; --list shows all); auto: chosen from GPU-measured scene "
+                 "statistics and this device's cost model")
       ->type_name("a,b,...")
       ->group(run);
   app.add_option("--size", r.size, "viewport (default 1024x768)")->type_name("WxH")->group(run);
@@ -157,6 +171,18 @@ ParsedCommandLine parseCommandLine(int argc, const char* const* argv) {
       ->type_name("KIND[:v1,v2,..]")
       ->group(run);
 
+  app.add_option("--accuracy", r.accuracy,
+                 "auto's requirement: exact, k-nearest:K, approximate:E (default: the scene's frame.accuracy, "
+                 "else exact)")
+      ->type_name("REQ")
+      ->group(run);
+  app.add_option("--budget", r.budget, "auto's memory budget in MiB (default: the scene's, else none)")
+      ->type_name("MIB")
+      ->group(run);
+  app.add_flag("--scene-frame", o.sceneFrame,
+               "build the scene-driven frame (passes/frame) and a fixed-method frame; the capture is auto or "
+               "the one method of --methods")
+      ->group(run);
   const char* params = "Method parameters";
   app.add_option("--k", r.k, "k-buffer depth (default 8)")->type_name("K")->group(params);
   app.add_option("--slots", r.slots, "ab_fixed: slots per pixel (default 16)")->type_name("N")->group(params);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "method.h"
+#include "scene/scene.h"
 #include "scene/trim.h"
 
 namespace strata::bench {
@@ -30,6 +31,11 @@ struct Options {
   std::optional<ClipPlane> clip;
   bool cap = false;
   float ghost = 0.0f;
+  // Issue 13: --methods auto's requirement and budget (default: the scene's "frame"), and
+  // --scene-frame (the scene-driven frame of passes/frame against a fixed-method frame).
+  std::optional<AccuracyRequirement> accuracyReq;
+  std::optional<uint64_t> budget;
+  bool sceneFrame = false;
   /// The command line as given (argv[0] first), recorded in the JSON.
   std::vector<std::string> commandLine;
 };

@@ -1,5 +1,8 @@
 #include "run.h"
 
+#include "cli_options.h"
+#include "frame_bench.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -77,8 +80,9 @@ MethodResult runOne(gpu::Context& ctx, const Scene& scene, const std::string& m,
   } catch (const DeviceLimitError& e) {
     skipped.skipReason = std::string("does not fit: ") + e.what();
   } catch (const InputError& e) {
-    if (!sweepPoint || e.source().rfind("--", 0) != 0) throw;  // a parameter refused, at a sweep point
-    skipped.skipReason = std::string("not at this point: ") + e.what();
+    // A parameter refused (a ParameterError naming MethodParams::..., or an option), at a sweep point.
+    if (!sweepPoint || tools::cliSource(e).rfind("--", 0) != 0) throw;
+    skipped.skipReason = std::string("not at this point: ") + tools::cliMessage(e);
   }
   return skipped;
 }
@@ -102,9 +106,20 @@ Configuration runConfiguration(gpu::Context& ctx, const Scene& scene, const Opti
     writeReferencePng(o, scene.name, refImage);
   }
   if (!quiet) printPassHeader();
+  const AccuracyRequirement req = o.accuracyReq.value_or(scene.frame.accuracy);
   for (const std::string& m : o.methods) {
-    MethodResult r = runOne(ctx, scene, m, bo, ref.get(), quiet);
-    nlohmann::json j = tools::toJson(r);
+    MethodResult r;
+    nlohmann::json j;
+    if (m == "auto") {  // issue 13: measure the scene, choose by the device's cost model, run the choice
+      tools::AutoRun ar = tools::runAuto(ctx, scene, bo, req, o.budget.value_or(scene.frame.memoryBudget), ref.get());
+      std::printf("%s\n", ar.choice.line.c_str());
+      ar.result.method = "auto";
+      j = tools::toJson(ar);
+      r = std::move(ar.result);
+    } else {
+      r = runOne(ctx, scene, m, bo, ref.get(), quiet);
+      j = tools::toJson(r);
+    }
     if (r.supported) writeMethodFiles(o, scene.name, r, ref ? &refImage : nullptr, j);
     if (!quiet || !r.supported) printMethodRows(r, o);  // a skipped method is said under --sweep too
     c.methods.push_back(std::move(j));
@@ -112,6 +127,14 @@ Configuration runConfiguration(gpu::Context& ctx, const Scene& scene, const Opti
   }
   if (ref && !quiet) {
     printAccuracyTable(c.results, ref->total(), o);
+    // --methods auto: its regret against the fixed methods of this run (issue 13).
+    nlohmann::json regret;
+    const std::string regretLine = tools::autoRegret(c.results, req, *ref, regret);
+    if (!regretLine.empty()) {
+      std::printf("\n%s\n", regretLine.c_str());
+      for (auto& j : c.methods)
+        if (j.value("method", "") == "auto" && j.contains("auto")) j["auto"]["regret"] = regret;
+    }
     printTimeRatios(c.results);
   }
   return c;
