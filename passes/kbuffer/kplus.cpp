@@ -97,8 +97,11 @@ void KPlusSBufferMethod::capture(graph::Graph& g, const SceneGpu& scene, const S
   addGeometryPass(g, scene, h, "kplus_sb.count", gpu::shader("count.frag"),
                   {{pixelWords, Access::StorageReadWriteFragment}});
   // Offsets from the bounded counts min(f(p), k) (spec constant 8), eq. 5.1.
+  // sbuffer_offsets.comp writes the counts in its tile-hash branch: synchronization
+  // validation judges the shader's static accesses, not the branch a spec constant takes,
+  // so the counts are declared read-write (the graph then orders the later reads after it).
   addComputePass(g, "kplus_sb.offsets", gpu::shader("sbuffer_offsets.comp"),
-                 {{pixelWords, Access::StorageReadCompute},
+                 {{pixelWords, Access::StorageReadWriteCompute},
                   {linkWords, Access::StorageWriteCompute},
                   {sharedCounters, Access::StorageReadWriteCompute}},
                  (pixels + 255) / 256, {pixels, scene.width(), scene.height()});

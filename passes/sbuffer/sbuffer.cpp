@@ -52,7 +52,9 @@ void SBufferMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneG
   // hash: local offsets inside each tile, then one atomicAdd(C(H(t)), tile total) per tile.
   const uint32_t items = tileHash_ ? static_cast<uint32_t>(tileCount) : pixels;
   addComputePass(g, "sbuffer.offsets", gpu::shader("sbuffer_offsets.comp"),
-                 {{pixelWords, tileHash_ ? Access::StorageReadWriteCompute : Access::StorageReadCompute},
+                 // Read-write for eq. 5.1 too: the shader's tile branch writes the counts, and
+                 // synchronization validation judges static accesses, not the branch taken.
+                 {{pixelWords, Access::StorageReadWriteCompute},
                   {linkWords, Access::StorageWriteCompute},
                   {sharedCounters, Access::StorageReadWriteCompute}},
                  (items + 255) / 256, {items, scene.width(), scene.height()});
