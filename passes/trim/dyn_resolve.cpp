@@ -39,11 +39,11 @@ ResolveOutputs FragmentCapture::resolveDynTrim(graph::Graph& g, const SceneGpu& 
         const VkDescriptorSet sets[2] = {vk.allocateSet(resolveLayout_), vk.allocateSet(storageLayout_)};
         writeStorage(ctx_, sets[1], pc);
         gpu::DescriptorWriter wr;
-        wr.storageImage(0, pc.view(d.image));
-        wr.buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.picks));
+        wr.storageImage(abi::kBindingResolveImage, pc.view(d.image));
+        wr.buffer(abi::kBindingResolvePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.picks));
         // Host-written between runs (visible at submission), so the graph does not track it.
-        wr.buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, params.handle());
-        wr.buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.state));
+        wr.buffer(abi::kBindingResolveTrimParams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, params.handle());
+        wr.buffer(abi::kBindingResolveDynState, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.state));
         wr.update(ctx_, sets[0]);
         const VkCommandBuffer cmd = pc.cmd();
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);

@@ -30,6 +30,7 @@
 #include "scene/mesh.h"
 #include "scene/scene.h"
 #include "skinning/skinning_pass.h"
+#include "skinning_input.h"
 #include "zbuffer/zbuffer_pass.h"
 
 namespace {
@@ -38,13 +39,6 @@ using namespace strata::anim;
 using namespace strata::tools;
 const char* kCmd = "strata-anim play";
 
-std::vector<float> flatten(const std::vector<glm::vec3>& v) {
-  std::vector<float> out;
-  out.reserve(3 * v.size());
-  for (const glm::vec3& p : v) out.insert(out.end(), {p.x, p.y, p.z});
-  return out;
-}
-
 std::vector<float> interleave(const Mesh& m) {
   std::vector<float> out;
   out.reserve(6 * m.positions.size());
@@ -52,26 +46,6 @@ std::vector<float> interleave(const Mesh& m) {
     out.insert(out.end(),
                {m.positions[i].x, m.positions[i].y, m.positions[i].z, m.normals[i].x, m.normals[i].y, m.normals[i].z});
   return out;
-}
-
-// The GPU pass's input from a fit: LBS bones as 3x4 rows, DQS bones as dual quaternions
-// (SKINNING.md, "GPU layout"); pose-to-pose fits play sequentially (Q^t on pose t-1).
-passes::SkinningInput skinningInput(const SkinFit& fit, const Mesh& rest) {
-  passes::SkinningInput in;
-  in.model = fit.model == SkinModel::Lbs ? passes::SkinningModel::Lbs : passes::SkinningModel::Dqs;
-  in.restPositions = flatten(rest.positions);
-  in.restNormals = flatten(rest.normals);
-  const GpuInfluences inf = packInfluences(fit.weights);
-  in.bones = inf.bone;
-  in.weights = inf.weight;
-  in.boneCount = static_cast<uint32_t>(fit.boneCount());
-  for (const BonePose& pose : fit.transforms) {
-    const std::vector<float> f =
-        fit.model == SkinModel::Lbs ? packBoneMatrices(pose) : packDualQuats(toDualQuats(pose));
-    in.frames.insert(in.frames.end(), f.begin(), f.end());
-  }
-  in.sequential = fit.method == FitMethod::PoseToPose;
-  return in;
 }
 
 struct FrameRange {
@@ -192,7 +166,7 @@ int runPlay(PlayOptions& o) {
   co.validation = validation;
   gpu::Context ctx(co);
   passes::SceneGpu sg(ctx, scene, width, height);
-  passes::SkinningPass skin(ctx, skinningInput(fit, scene.meshes[1]));
+  passes::SkinningPass skin(ctx, skinningInputOf(fit, scene.meshes[1]));
   passes::ZBufferMethod zbuffer(ctx);
   graph::Graph g;
   const auto h = sg.importInto(g);

@@ -31,6 +31,7 @@
 #include "scene/obj.h"
 #include "scene/ply.h"
 #include "skinning/skinning_pass.h"
+#include "skinning_input.h"
 #include "trim/dyn_render.h"
 
 namespace {
@@ -38,31 +39,6 @@ using namespace strata;
 using namespace strata::anim;
 using namespace strata::tools;
 const char* kCmd = "strata-anim render";
-
-std::vector<float> flat(const std::vector<glm::vec3>& v) {
-  std::vector<float> out;
-  for (const glm::vec3& p : v) out.insert(out.end(), {p.x, p.y, p.z});
-  return out;
-}
-
-// As `play`: the GPU pass's input from a fit (SKINNING.md, "GPU layout").
-passes::SkinningInput skinningInputOf(const SkinFit& fit, const Mesh& rest) {
-  passes::SkinningInput in;
-  in.model = fit.model == SkinModel::Lbs ? passes::SkinningModel::Lbs : passes::SkinningModel::Dqs;
-  in.restPositions = flat(rest.positions);
-  in.restNormals = flat(rest.normals);
-  const GpuInfluences inf = packInfluences(fit.weights);
-  in.bones = inf.bone;
-  in.weights = inf.weight;
-  in.boneCount = static_cast<uint32_t>(fit.boneCount());
-  for (const BonePose& pose : fit.transforms) {
-    const std::vector<float> f =
-        fit.model == SkinModel::Lbs ? packBoneMatrices(pose) : packDualQuats(toDualQuats(pose));
-    in.frames.insert(in.frames.end(), f.begin(), f.end());
-  }
-  in.sequential = fit.method == FitMethod::PoseToPose;
-  return in;
-}
 
 Mesh loadMeshArg(const std::string& spec) {
   if (spec.rfind("builtin:torus", 0) == 0) {  // the subdivided B-spline torus of builtin:nurbs
