@@ -314,6 +314,12 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
   dci.ppEnabledExtensionNames = deviceExts.data();
   VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));
   vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
+  finishDevice();
+}
+
+// The device-level entry points of optional features and the command pool: the last step
+// of both constructors (a created and an adopted device alike).
+void Context::finishDevice() {
   if (features_.conditionalRendering) {
     cmdBeginConditionalRendering = reinterpret_cast<PFN_vkCmdBeginConditionalRenderingEXT>(
         vkGetDeviceProcAddr(device_, "vkCmdBeginConditionalRenderingEXT"));
@@ -321,7 +327,6 @@ Context::Context(const ContextOptions& options) : printMessages_(options.printMe
         vkGetDeviceProcAddr(device_, "vkCmdEndConditionalRenderingEXT"));
     if (!cmdBeginConditionalRendering || !cmdEndConditionalRendering) features_.conditionalRendering = false;
   }
-
   VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   pci.queueFamilyIndex = queueFamily_;
@@ -365,17 +370,7 @@ Context::Context(const ExternalDevice& e) : adopted_(true) {
   features_.fragmentStoresAndAtomics = f.fragmentStoresAndAtomics;
   features_.shaderClock = e.enabled.shaderClock;
   features_.occlusionQueryPrecise = e.enabled.occlusionQueryPrecise;
-  if (features_.conditionalRendering) {
-    cmdBeginConditionalRendering = reinterpret_cast<PFN_vkCmdBeginConditionalRenderingEXT>(
-        vkGetDeviceProcAddr(device_, "vkCmdBeginConditionalRenderingEXT"));
-    cmdEndConditionalRendering = reinterpret_cast<PFN_vkCmdEndConditionalRenderingEXT>(
-        vkGetDeviceProcAddr(device_, "vkCmdEndConditionalRenderingEXT"));
-    if (!cmdBeginConditionalRendering || !cmdEndConditionalRendering) features_.conditionalRendering = false;
-  }
-  VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-  pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-  pci.queueFamilyIndex = queueFamily_;
-  VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &pool_));
+  finishDevice();
 }
 
 Context::~Context() {

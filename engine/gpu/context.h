@@ -126,6 +126,7 @@ class Context {
   void setName(VkObjectType type, uint64_t handle, const std::string& name) const;
 
  private:
+  void finishDevice();
   static VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                   VkDebugUtilsMessageTypeFlagsEXT types,
                                                   const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);

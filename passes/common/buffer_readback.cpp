@@ -30,9 +30,10 @@ BufferReadback::BufferReadback(gpu::Context& ctx, graph::Graph& g, graph::Buffer
       [n](const Data& d, graph::PassContext& pc) {
         const VkBufferCopy region{0, 0, n};
         vkCmdCopyBuffer(pc.cmd(), pc.buffer(d.src), pc.buffer(d.dst), 1, &region);
-        gpu::memoryBarrier(pc.cmd(), VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                           VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
       });
+  // The host reads the copy after the fence: the graph's final barrier makes it available
+  // (no barrier of the pass's own: engine/graph/README.md, "Released buffers").
+  g.releaseAs(handle_, graph::Access::HostRead);
 }
 
 void BufferReadback::bind(gpu::GraphExecutor& ex) const { ex.bind(handle_, *host_); }

@@ -3,8 +3,10 @@
 #include <cstring>
 #include <string>
 
+#include "abi/storage_abi.h"
 #include "core/error.h"
 #include "gpu/graph_executor.h"
+#include "gpu/shader_names.h"
 
 namespace strata::passes {
 
@@ -13,17 +15,6 @@ struct PushCpu {  // Push of shaders/trimdyn/*.comp
   uint32_t curFirst, refFirst, count, classOffset, indexOffset;
 };
 constexpr uint32_t kGroup = 64;
-// Between the per-surface dispatches of one pass (they write disjoint words of one buffer).
-void computeBarrier(VkCommandBuffer cmd) {
-  VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  mb.srcStageMask = mb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  mb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  mb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  di.memoryBarrierCount = 1;
-  di.pMemoryBarriers = &mb;
-  vkCmdPipelineBarrier2(cmd, &di);
-}
 uint32_t bitsOf(float x) {
   uint32_t u;
   std::memcpy(&u, &x, 4);
@@ -155,13 +146,13 @@ DynTrimState::DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh&
     : ctx_(ctx),
       setup_(setup),
       pixels_(scene.width() * scene.height()),
-      setLayout_(ctx, {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                       {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                       {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
+      setLayout_(ctx, {{abi::kBindingDynVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {abi::kBindingDynTriangles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {abi::kBindingDynState, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {abi::kBindingDynParams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
       layout_(ctx, {setLayout_.handle()}, sizeof(PushCpu), VK_SHADER_STAGE_COMPUTE_BIT),
-      classify_(ctx, "dyn_classify.comp", layout_.handle()),
-      refUpdate_(ctx, "dyn_ref_update.comp", layout_.handle()) {
+      classify_(ctx, gpu::shader("dyn_classify.comp"), layout_.handle()),
+      refUpdate_(ctx, gpu::shader("dyn_ref_update.comp"), layout_.handle()) {
   if ((setup.surfaces == 2) != (meshB != nullptr)) throw Error("DynTrimState: one mesh per surface");
   const uint32_t classes = 5 * setup.surfaces * pixels_;
   std::vector<uint32_t> indices = mesh.indices;
@@ -216,33 +207,9 @@ void DynTrimState::bind(gpu::GraphExecutor& ex, const Handles& h) const {
 }
 
 void DynTrimState::addClassifyPass(graph::Graph& g, const SceneGpu::Handles& sh, const Handles& h) {
-  struct Data {};
-  g.addPass<Data>(
-      "dyntrim.classify",
-      [&](graph::PassBuilder& b, Data&) {
-        b.read(sh.vertices, graph::Access::StorageReadCompute);
-        b.read(h.triangles, graph::Access::StorageReadCompute);
-        b.write(h.state, graph::Access::StorageReadWriteCompute);
-      },
-      [this, sh, h](const Data&, graph::PassContext& pc) {
-        gpu::VulkanPassContext& vk = gpu::vulkan(pc);
-        const VkDescriptorSet set = vk.allocateSet(setLayout_);
-        gpu::DescriptorWriter()
-            .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(sh.vertices))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.triangles))
-            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.state))
-            .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, params_.handle())
-            .update(ctx_, set);
-        const VkCommandBuffer cmd = pc.cmd();
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, classify_.handle());
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.handle(), 0, 1, &set, 0, nullptr);
-        for (const Surface& sf : surfaces_) {
-          if (&sf != &surfaces_.front()) computeBarrier(cmd);
-          const PushCpu push{sf.curFirst, sf.refFirst, sf.triangles, sf.classOffset, sf.indexOffset};
-          vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-          vkCmdDispatch(cmd, (sf.triangles + kGroup - 1) / kGroup, 1, 1);
-        }
-      });
+  // frame.class per triangle: reads both frames' vertices, writes the class words.
+  addPerSurfacePasses(g, "dyntrim.classify", classify_, sh, h, graph::Access::StorageReadCompute,
+                      graph::Access::StorageReadWriteCompute, false);
 }
 
 ResolveOutputs DynTrimState::addResolve(graph::Graph& g, FragmentCapture& capture, const SceneGpu& scene,
@@ -251,33 +218,52 @@ ResolveOutputs DynTrimState::addResolve(graph::Graph& g, FragmentCapture& captur
 }
 
 void DynTrimState::addReferenceUpdatePass(graph::Graph& g, const SceneGpu::Handles& sh, const Handles& h) {
+  // S_r <- S_t on a frame that starts a sequence; reads the state after the resolve that
+  // keeps the bit vectors.
+  addPerSurfacePasses(g, "dyntrim.reference_update", refUpdate_, sh, h, graph::Access::StorageReadWriteCompute,
+                      graph::Access::StorageReadCompute, true);
+}
+
+// One pass per surface (its own dispatch over its triangles or vertices): the surfaces
+// touch disjoint words of the same buffers, and the graph derives the barrier between the
+// passes, so no pass places one of its own.
+void DynTrimState::addPerSurfacePasses(graph::Graph& g, const std::string& name, const gpu::Pipeline& pipeline,
+                                       const SceneGpu::Handles& sh, const Handles& h, graph::Access vertexAccess,
+                                       graph::Access stateAccess, bool perVertex) {
   struct Data {};
-  g.addPass<Data>(
-      "dyntrim.reference_update",
-      [&](graph::PassBuilder& b, Data&) {
-        b.write(sh.vertices, graph::Access::StorageReadWriteCompute);
-        b.read(h.triangles, graph::Access::StorageReadCompute);
-        b.read(h.state, graph::Access::StorageReadCompute);  // after the resolve that keeps the bit vectors
-      },
-      [this, sh, h](const Data&, graph::PassContext& pc) {
-        gpu::VulkanPassContext& vk = gpu::vulkan(pc);
-        const VkDescriptorSet set = vk.allocateSet(setLayout_);
-        gpu::DescriptorWriter()
-            .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(sh.vertices))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.triangles))
-            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.state))
-            .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, params_.handle())
-            .update(ctx_, set);
-        const VkCommandBuffer cmd = pc.cmd();
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, refUpdate_.handle());
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.handle(), 0, 1, &set, 0, nullptr);
-        for (const Surface& sf : surfaces_) {
-          if (&sf != &surfaces_.front()) computeBarrier(cmd);
-          const PushCpu push{sf.curFirst, sf.refFirst, sf.vertices, sf.classOffset, sf.indexOffset};
+  for (size_t i = 0; i < surfaces_.size(); ++i) {
+    const Surface sf = surfaces_[i];
+    g.addPass<Data>(
+        surfaces_.size() == 1 ? name : name + "." + std::to_string(i),
+        [&](graph::PassBuilder& b, Data&) {
+          if (vertexAccess == graph::Access::StorageReadCompute)
+            b.read(sh.vertices, vertexAccess);
+          else
+            b.write(sh.vertices, vertexAccess);
+          b.read(h.triangles, graph::Access::StorageReadCompute);
+          if (stateAccess == graph::Access::StorageReadCompute)
+            b.read(h.state, stateAccess);
+          else
+            b.write(h.state, stateAccess);
+        },
+        [this, sh, h, sf, perVertex, &pipeline](const Data&, graph::PassContext& pc) {
+          gpu::VulkanPassContext& vk = gpu::vulkan(pc);
+          const VkDescriptorSet set = vk.allocateSet(setLayout_);
+          gpu::DescriptorWriter()
+              .buffer(abi::kBindingDynVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(sh.vertices))
+              .buffer(abi::kBindingDynTriangles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.triangles))
+              .buffer(abi::kBindingDynState, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.state))
+              .buffer(abi::kBindingDynParams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, params_.handle())
+              .update(ctx_, set);
+          const VkCommandBuffer cmd = pc.cmd();
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
+          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.handle(), 0, 1, &set, 0, nullptr);
+          const uint32_t count = perVertex ? sf.vertices : sf.triangles;
+          const PushCpu push{sf.curFirst, sf.refFirst, count, sf.classOffset, sf.indexOffset};
           vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-          vkCmdDispatch(cmd, (sf.vertices + kGroup - 1) / kGroup, 1, 1);
-        }
-      });
+          vkCmdDispatch(cmd, (count + kGroup - 1) / kGroup, 1, 1);
+        });
+  }
 }
 
 std::vector<bool> movedTriangles(const std::vector<glm::vec3>& current, const std::vector<glm::vec3>& reference,

@@ -102,6 +102,9 @@ class DynTrimState {
   VkDeviceSize bytesHeld() const { return memory_.current(); }
 
  private:
+  void addPerSurfacePasses(graph::Graph& g, const std::string& name, const gpu::Pipeline& pipeline,
+                           const SceneGpu::Handles& sh, const Handles& h, graph::Access vertexAccess,
+                           graph::Access stateAccess, bool perVertex);
   gpu::Context& ctx_;
   DynTrimSetup setup_;
   uint32_t pixels_;

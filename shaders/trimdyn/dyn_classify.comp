@@ -3,11 +3,13 @@
 // equal in S_t (object 0's vertex range) and S_r (object 1's), else 1 (moved since the
 // reference frame). Written into the dynamic trim state (shaders/include/trim_dynamic.glsl)
 // after its per-pixel words; passes/trim/dyn_trim.cpp.
+#extension GL_GOOGLE_include_directive : require
+#include "strata_abi.glsl"
 layout(local_size_x = 64) in;
-layout(set = 0, binding = 0, std430) readonly buffer Vertices { uint vtx[]; };  // 6 words per vertex
-layout(set = 0, binding = 1, std430) readonly buffer Triangles { uint idx[]; };
-layout(set = 0, binding = 2, std430) buffer State { uint ds[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Params { uint tp[]; };
+layout(set = kSetFrame, binding = kBindingDynVertices, std430) readonly buffer Vertices { uint vtx[]; };  // 6 words per vertex
+layout(set = kSetFrame, binding = kBindingDynTriangles, std430) readonly buffer Triangles { uint idx[]; };
+layout(set = kSetFrame, binding = kBindingDynState, std430) buffer State { uint ds[]; };
+layout(set = kSetFrame, binding = kBindingDynParams, std430) readonly buffer Params { uint tp[]; };
 layout(push_constant) uniform Push {
   uint curFirst, refFirst, count, classOffset, indexOffset;
 } pc;

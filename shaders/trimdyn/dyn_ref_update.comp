@@ -3,11 +3,13 @@
 // reference frame S_r (Alg. 8.11 lines 2-5): after its capture, S_t's vertices (object 0's
 // range) are copied into S_r's (object 1's). Other frames leave S_r as it is. tp[2] is the
 // frame kind of shaders/include/trim_dynamic.glsl (0 first frame, 1 follow, 2 reference).
+#extension GL_GOOGLE_include_directive : require
+#include "strata_abi.glsl"
 layout(local_size_x = 64) in;
-layout(set = 0, binding = 0, std430) buffer Vertices { uint vtx[]; };
-layout(set = 0, binding = 1, std430) readonly buffer Triangles { uint idx[]; };
-layout(set = 0, binding = 2, std430) buffer State { uint ds[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Params { uint tp[]; };
+layout(set = kSetFrame, binding = kBindingDynVertices, std430) buffer Vertices { uint vtx[]; };
+layout(set = kSetFrame, binding = kBindingDynTriangles, std430) readonly buffer Triangles { uint idx[]; };
+layout(set = kSetFrame, binding = kBindingDynState, std430) buffer State { uint ds[]; };
+layout(set = kSetFrame, binding = kBindingDynParams, std430) readonly buffer Params { uint tp[]; };
 layout(push_constant) uniform Push {
   uint curFirst, refFirst, count, classOffset, indexOffset;
 } pc;
