@@ -1,5 +1,7 @@
 #include "deform/deform_pass.h"
 
+#include "abi/storage_abi.h"
+
 #include <algorithm>
 #include <cstring>
 #include <set>
@@ -32,13 +34,16 @@ DeformPass::DeformPass(gpu::Context& ctx, const DeformInput& in, std::string nam
       name_(std::move(name)),
       vertexCount_(in.vertexCount),
       strokeCount_(static_cast<uint32_t>(in.strokes.size())),
-      setLayout_(ctx,
-                 [] {
-                   std::vector<gpu::Binding> b;
-                   for (uint32_t i = 0; i < 7; ++i)
-                     b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT});
-                   return b;
-                 }()),
+      setLayout_(
+          ctx,
+          [] {
+            std::vector<gpu::Binding> b;
+            for (uint32_t i : {abi::kBindingDeformVertices, abi::kBindingDeformScratch, abi::kBindingDeformFields,
+                               abi::kBindingDeformAdjacency, abi::kBindingDeformVertexFaces,
+                               abi::kBindingDeformTriangles, abi::kBindingDeformStrokes})
+              b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT});
+            return b;
+          }()),
       layout_(ctx, {setLayout_.handle()}, sizeof(PushCpu), VK_SHADER_STAGE_COMPUTE_BIT),
       warp_(ctx, "deform_warp.comp", layout_.handle()),
       smooth_(ctx, "deform_smooth.comp", layout_.handle()),
@@ -152,13 +157,14 @@ void DeformPass::build(graph::Graph& g, const Handles& h, graph::BufferHandle ta
           const VkDescriptorSet set = vk.allocateSet(setLayout_);
           const bool scratchBound = readsScratch || writesScratch;
           gpu::DescriptorWriter()
-              .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(target))
-              .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(scratchBound ? scratch : h.fields))
-              .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.fields))
-              .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.adjacency))
-              .buffer(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.vertexFaces))
-              .buffer(5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.triangles))
-              .buffer(6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.strokes))
+              .buffer(abi::kBindingDeformVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(target))
+              .buffer(abi::kBindingDeformScratch, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                      pc.buffer(scratchBound ? scratch : h.fields))
+              .buffer(abi::kBindingDeformFields, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.fields))
+              .buffer(abi::kBindingDeformAdjacency, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.adjacency))
+              .buffer(abi::kBindingDeformVertexFaces, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.vertexFaces))
+              .buffer(abi::kBindingDeformTriangles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.triangles))
+              .buffer(abi::kBindingDeformStrokes, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.strokes))
               .update(ctx_, set);
           const VkCommandBuffer cmd = pc.cmd();
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipe.handle());

@@ -1,5 +1,7 @@
 #include "frame/frame.h"
 
+#include "abi/storage_abi.h"
+
 #include <algorithm>
 #include <cstring>
 #include <numeric>
@@ -223,9 +225,11 @@ void Frame::build() {
 
   const auto computePass = [&](const std::string& name, const std::string& shader, graph::ImageHandle target,
                                graph::ImageHandle other, graph::BufferHandle picks) {
-    std::vector<gpu::Binding> bindings{{0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-                                       {1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT}};
-    if (picks.valid()) bindings.push_back({2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT});
+    std::vector<gpu::Binding> bindings{
+        {abi::kBindingFrameImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
+        {abi::kBindingFrameOther, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT}};
+    if (picks.valid())
+      bindings.push_back({abi::kBindingFramePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT});
     setLayouts_.push_back(std::make_unique<gpu::DescriptorSetLayout>(ctx_, bindings));
     const gpu::DescriptorSetLayout* setLayout = setLayouts_.back().get();
     layouts_.push_back(std::make_unique<gpu::PipelineLayout>(
@@ -245,9 +249,9 @@ void Frame::build() {
           auto& vk = gpu::vulkan(pc);
           const VkDescriptorSet set = vk.allocateSet(*setLayout);
           gpu::DescriptorWriter wr;
-          wr.storageImage(0, pc.view(target));
-          wr.storageImage(1, pc.view(other));
-          if (picks.valid()) wr.buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(picks));
+          wr.storageImage(abi::kBindingFrameImage, pc.view(target));
+          wr.storageImage(abi::kBindingFrameOther, pc.view(other));
+          if (picks.valid()) wr.buffer(abi::kBindingFramePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(picks));
           wr.update(ctx_, set);
           const VkCommandBuffer cmd = pc.cmd();
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);

@@ -1,5 +1,7 @@
 #include "peel/peel.h"
 
+#include "abi/storage_abi.h"
+
 #include <algorithm>
 #include <cstring>
 
@@ -49,18 +51,19 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
   fetchName_ = layout_.fetch;
   claimsAll_ = true;  // every method here claims all fragments; what it loses is counted
   imageLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
-      ctx, row_.colourTarget
-               ? std::vector<gpu::Binding>{{0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT}}
-               : std::vector<gpu::Binding>{});
+      ctx, row_.colourTarget ? std::vector<gpu::Binding>{{abi::kBindingPeeledImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                                          VK_SHADER_STAGE_COMPUTE_BIT}}
+                             : std::vector<gpu::Binding>{});
   stepLayout_ = std::make_unique<gpu::PipelineLayout>(
       ctx, std::vector<VkDescriptorSetLayout>{imageLayout_->handle(), storageLayout_.handle()}, 16,
       VK_SHADER_STAGE_COMPUTE_BIT);
   if (culling_) {
     cullLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
-        ctx, std::vector<gpu::Binding>{{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                                       {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                                       {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                                       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
+        ctx, std::vector<gpu::Binding>{
+                 {abi::kBindingCullBoxSamples, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                 {abi::kBindingCullObjectPredicates, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                 {abi::kBindingCullCullable, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                 {abi::kBindingCullNextPredicates, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}});
     cullCombineLayout_ = std::make_unique<gpu::PipelineLayout>(
         ctx, std::vector<VkDescriptorSetLayout>{cullLayout_->handle(), storageLayout_.handle()}, 8,
         VK_SHADER_STAGE_COMPUTE_BIT);
@@ -222,8 +225,9 @@ graph::ImageHandle PeelMethod::build(graph::Graph& g, const SceneGpu& scene, con
         auto& vk = gpu::vulkan(pc);
         const VkDescriptorSet sets[2] = {vk.allocateSet(resolveLayout_), vk.allocateSet(storageLayout_)};
         gpu::DescriptorWriter()
-            .storageImage(0, pc.view(d.image))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(trim_ ? trimPicks : statsBuffer))
+            .storageImage(abi::kBindingResolveImage, pc.view(d.image))
+            .buffer(abi::kBindingResolvePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                    pc.buffer(trim_ ? trimPicks : statsBuffer))
             .update(ctx_, sets[0]);
         writeStorage(ctx_, sets[1], pc);
         const VkCommandBuffer cmd = pc.cmd();

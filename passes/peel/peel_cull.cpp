@@ -8,6 +8,8 @@
 // nest), so there is no CPU round trip. Two graph passes per iteration: the box test (with
 // the query copy) and the combine.
 #include "gpu/graph_executor.h"
+
+#include "abi/storage_abi.h"
 #include "peel/peel.h"
 
 namespace strata::passes {
@@ -153,10 +155,10 @@ void PeelMethod::addCullPasses(graph::Graph& g, const SceneGpu& scene, const Sce
           sets->cull[parity][0] = vk.allocateSet(*cullLayout_);
           sets->cull[parity][1] = sets->geometry[1];
           gpu::DescriptorWriter()
-              .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(boxResults_))
-              .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(current))
-              .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cullable_->handle())
-              .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(next))
+              .buffer(abi::kBindingCullBoxSamples, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(boxResults_))
+              .buffer(abi::kBindingCullObjectPredicates, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(current))
+              .buffer(abi::kBindingCullCullable, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cullable_->handle())
+              .buffer(abi::kBindingCullNextPredicates, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(next))
               .update(ctx_, sets->cull[parity][0]);
           sets->cullWritten[parity] = true;
         }

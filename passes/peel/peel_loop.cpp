@@ -6,6 +6,8 @@
 // previous step left to peel), so the loop still ends on the GPU.
 #include <algorithm>
 
+#include "abi/storage_abi.h"
+
 #include "gpu/graph_executor.h"
 #include "peel/peel.h"
 
@@ -57,7 +59,7 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
             sets->step[1] = sets->geometry[1];
           }
           if (row_.colourTarget && !first && !sets->stepImageWritten && iter != kNone) {
-            gpu::DescriptorWriter().storageImage(0, pc.view(target_)).update(ctx_, sets->step[0]);
+            gpu::DescriptorWriter().storageImage(abi::kBindingPeeledImage, pc.view(target_)).update(ctx_, sets->step[0]);
             sets->stepImageWritten = true;
           }
           const VkCommandBuffer cmd = pc.cmd();

@@ -4,14 +4,15 @@
 // vertex neighbours, CSR vertex faces, triangles) and the frame's stroke words (host-written):
 //   sp[0] smoothing iterations this frame, sp[1] strokes;
 //   stroke s at 4 + 8 s: active, radius, dx, dy, dz (this frame's step), smooth.
+#include "strata_abi.glsl"
 layout(local_size_x = 64) in;
-layout(set = 0, binding = 0, std430) buffer Vertices { float vtx[]; };
-layout(set = 0, binding = 1, std430) buffer Scratch { float tmp[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Fields { float field[]; };
-layout(set = 0, binding = 3, std430) readonly buffer Adjacency { uint adj[]; };     // V + 1 offsets, then neighbours
-layout(set = 0, binding = 4, std430) readonly buffer VertexFaces { uint vf[]; };   // V + 1 offsets, then faces
-layout(set = 0, binding = 5, std430) readonly buffer Triangles { uint idx[]; };
-layout(set = 0, binding = 6, std430) readonly buffer Strokes { uint sp[]; };
+layout(set = kSetFrame, binding = kBindingDeformVertices, std430) buffer Vertices { float vtx[]; };
+layout(set = kSetFrame, binding = kBindingDeformScratch, std430) buffer Scratch { float tmp[]; };
+layout(set = kSetFrame, binding = kBindingDeformFields, std430) readonly buffer Fields { float field[]; };
+layout(set = kSetFrame, binding = kBindingDeformAdjacency, std430) readonly buffer Adjacency { uint adj[]; };     // V + 1 offsets, then neighbours
+layout(set = kSetFrame, binding = kBindingDeformVertexFaces, std430) readonly buffer VertexFaces { uint vf[]; };   // V + 1 offsets, then faces
+layout(set = kSetFrame, binding = kBindingDeformTriangles, std430) readonly buffer Triangles { uint idx[]; };
+layout(set = kSetFrame, binding = kBindingDeformStrokes, std430) readonly buffer Strokes { uint sp[]; };
 layout(push_constant) uniform Push {
   uint first, count, strokes, iteration;
 } pc;

@@ -8,10 +8,10 @@
 #extension GL_GOOGLE_include_directive : require
 layout(local_size_x = 64) in;
 #include "peel_state.glsl"
-layout(set = 0, binding = 0, std430) readonly buffer BoxSamples { uint boxSamples[]; };
-layout(set = 0, binding = 1, std430) readonly buffer ObjectPredicates { uint objectPredicates[]; };  // iteration i's
-layout(set = 0, binding = 3, std430) writeonly buffer NextPredicates { uint nextPredicates[]; };    // i + 1's
-layout(set = 0, binding = 2, std430) readonly buffer Cullable { uint cullable[]; };
+layout(set = kSetFrame, binding = kBindingCullBoxSamples, std430) readonly buffer BoxSamples { uint boxSamples[]; };
+layout(set = kSetFrame, binding = kBindingCullObjectPredicates, std430) readonly buffer ObjectPredicates { uint objectPredicates[]; };  // iteration i's
+layout(set = kSetFrame, binding = kBindingCullNextPredicates, std430) writeonly buffer NextPredicates { uint nextPredicates[]; };    // i + 1's
+layout(set = kSetFrame, binding = kBindingCullCullable, std430) readonly buffer Cullable { uint cullable[]; };
 layout(push_constant) uniform Params { uint objects, iteration; } params;
 void main() {
   uint o = gl_GlobalInvocationID.x;

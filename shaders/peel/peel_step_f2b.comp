@@ -2,7 +2,8 @@
 // Per-pixel step `peel_step_f2b` of the peeling family (passes/peel/peel_table.cpp lists
 // which variants run it; shaders/include/peel_step_common.glsl has what every step shares).
 #extension GL_GOOGLE_include_directive : require
-layout(set = 0, binding = 0, rgba32ui) uniform readonly uimage2D peeled;
+#include "strata_abi.glsl"
+layout(set = kSetFrame, binding = kBindingPeeledImage, rgba32ui) uniform readonly uimage2D peeled;
 #include "peel_step_common.glsl"
 
 void main() {

@@ -6,8 +6,8 @@
 #extension GL_GOOGLE_include_directive : require
 layout(local_size_x = 8, local_size_y = 8) in;
 #include "trim_peel_state.glsl"
-layout(set = 0, binding = 0, rgba8) uniform writeonly image2D outImage;
-layout(set = 0, binding = 1, std430) writeonly buffer Picks { uvec2 picks[]; };
+layout(set = kSetFrame, binding = kBindingResolveImage, rgba8) uniform writeonly image2D outImage;
+layout(set = kSetFrame, binding = kBindingResolvePicks, std430) writeonly buffer Picks { uvec2 picks[]; };
 layout(push_constant) uniform ResolveParams {
   vec4 background;
   uint width;
