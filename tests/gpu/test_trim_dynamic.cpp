@@ -14,6 +14,7 @@
 
 #include "anim/deform_tool.h"
 #include "common/fragment_capture.h"
+#include "deform/deform_input.h"
 #include "deform/deform_pass.h"
 #include "gpu/graph_executor.h"
 #include "gpu_test.h"
@@ -246,22 +247,7 @@ TEST_F(TrimDynamic, OneGraphDeformationToolToTrimEqualsTheCpuReference) {
   const passes::DynTrimSetup setup = passes::dynTrimSetupFor(s, sg, DynamicRule::Confluent);
   passes::DynTrimState state(ctx(), sg, q.mesh, setup);
   passes::DynTrimReference cpu(kW, kH, setup);
-  passes::DeformInput in;
-  in.vertexCount = static_cast<uint32_t>(q.mesh.positions.size());
-  in.indices = q.mesh.indices;
-  for (size_t k = 0; k < q.script.strokes.size(); ++k) {
-    const anim::Stroke& st = q.script.strokes[k];
-    passes::DeformStroke d;
-    for (int i = 0; i < 3; ++i) d.displacement[i] = static_cast<float>(st.displacement[i]);
-    d.radius = static_cast<float>(st.radius);
-    d.firstFrame = st.firstFrame;
-    d.lastFrame = st.lastFrame;
-    d.smooth = st.smooth;
-    d.weight = q.fields[k].weight;
-    d.distance = q.fields[k].distance;
-    in.strokes.push_back(d);
-  }
-  passes::DeformPass deform(ctx(), in);
+  passes::DeformPass deform(ctx(), passes::deformInputOf(q.mesh, q.script, q.fields));
   passes::DeformPass::Handles dh;
   passes::DynVertexSource src;
   src.build = [&](graph::Graph& g, const passes::SceneGpu&, const passes::SceneGpu::Handles& h) {
@@ -364,22 +350,7 @@ TEST_F(TrimDynamic, DeformationPassesMatchTheCpuWarp) {
   s.meshes = {q.mesh};
   passes::SceneGpu sg(ctx(), s, kW, kH);
   sg.updateMeshVertices(0, positionNormal(q.frames[0], q.mesh.indices));
-  passes::DeformInput in;
-  in.vertexCount = static_cast<uint32_t>(q.mesh.positions.size());
-  in.indices = q.mesh.indices;
-  for (size_t k = 0; k < q.script.strokes.size(); ++k) {
-    const anim::Stroke& st = q.script.strokes[k];
-    passes::DeformStroke d;
-    for (int i = 0; i < 3; ++i) d.displacement[i] = static_cast<float>(st.displacement[i]);
-    d.radius = static_cast<float>(st.radius);
-    d.firstFrame = st.firstFrame;
-    d.lastFrame = st.lastFrame;
-    d.smooth = st.smooth;
-    d.weight = q.fields[k].weight;
-    d.distance = q.fields[k].distance;
-    in.strokes.push_back(d);
-  }
-  passes::DeformPass deform(ctx(), in);
+  passes::DeformPass deform(ctx(), passes::deformInputOf(q.mesh, q.script, q.fields));
   graph::Graph g;
   const auto sh = sg.importInto(g);
   const auto dh = deform.importInto(g);

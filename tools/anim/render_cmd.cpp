@@ -24,6 +24,7 @@
 #include "command.h"
 #include "core/error.h"
 #include "core/output_path.h"
+#include "deform/deform_input.h"
 #include "deform/deform_pass.h"
 #include "fit_setup.h"
 #include "gpu/context.h"
@@ -333,28 +334,10 @@ int runRender(RenderOptions& o) {
   std::optional<passes::SkinningPass::Handles> skinHandles;
   std::optional<passes::DeformPass::Handles> deformHandles;
   if (skinned) skin.emplace(ctx, skinningInputOf(fa->fit, mesh));
-  auto deformInput = [](const Mesh& m, const StrokeScript& sc, const std::vector<StrokeField>& fs) {
-    passes::DeformInput in;
-    in.vertexCount = static_cast<uint32_t>(m.positions.size());
-    in.indices = m.indices;
-    for (size_t k = 0; k < sc.strokes.size(); ++k) {
-      const Stroke& st = sc.strokes[k];
-      passes::DeformStroke d;
-      for (int c = 0; c < 3; ++c) d.displacement[c] = static_cast<float>(st.displacement[c]);
-      d.radius = static_cast<float>(st.radius);
-      d.firstFrame = static_cast<uint32_t>(st.firstFrame);
-      d.lastFrame = static_cast<uint32_t>(st.lastFrame);
-      d.smooth = static_cast<uint32_t>(st.smooth);
-      d.weight = fs[k].weight;
-      d.distance = fs[k].distance;
-      in.strokes.push_back(d);
-    }
-    return in;
-  };
-  if (script) deform.emplace(ctx, deformInput(mesh, *script, fields));
+  if (script) deform.emplace(ctx, passes::deformInputOf(mesh, *script, fields));
   std::optional<passes::DeformPass> deform2;
   std::optional<passes::DeformPass::Handles> deform2Handles;
-  if (script2) deform2.emplace(ctx, deformInput(*job.meshB, *script2, fields2), "deform_b");
+  if (script2) deform2.emplace(ctx, passes::deformInputOf(*job.meshB, *script2, fields2), "deform_b");
   job.source.build = [&](graph::Graph& g, const passes::SceneGpu& sg, const passes::SceneGpu::Handles& h) {
     if (skin) {
       skinHandles = skin->importInto(g);
