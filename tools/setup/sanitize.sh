@@ -14,7 +14,10 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${STRATA_ASAN_BUILD_DIR:-$root/build-asan}"
 bash "$root/tools/setup/deps.sh"
-STRATA_BUILD_DIR="$build" bash "$root/tools/setup/build.sh" -DSTRATA_SANITIZE=ON
+# -O1 with line tables only: the usual optimisation level for ASan (full reports, readable
+# stacks), and quicker to compile than RelWithDebInfo's -O2 -g on 2 cores.
+STRATA_BUILD_DIR="$build" bash "$root/tools/setup/build.sh" -DSTRATA_SANITIZE=ON \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$root/tools/setup/lsan.supp:print_suppressions=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
