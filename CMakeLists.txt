@@ -8,6 +8,10 @@ option(STRATA_BUILD_TOOLS "Build vkbench and the other command-line tools" ON)
 option(STRATA_BUILD_TESTS "Build the test suite (GoogleTest, CTest)" ON)
 option(STRATA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STRATA_FUZZ "Build the libFuzzer targets of the loaders (clang; CPU libraries only)" OFF)
+# libstrata.so beside the static archives, from the same object files (cmake/StrataShared.cmake);
+# with it the install holds the shared library and the archives only on request
+# (docs/EMBEDDING.md, *Shared or static*).
+option(STRATA_SHARED "Build and install the shared library libstrata.so (the static archives stay in the build tree)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,6 +42,7 @@ if(STRATA_FUZZ)
   set(STRATA_BUILD_GPU OFF CACHE BOOL "" FORCE)
   set(STRATA_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
   set(STRATA_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(STRATA_SHARED OFF CACHE BOOL "" FORCE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -81,6 +86,15 @@ else()
 endif()
 option(STRATA_GRAPH_CHECKS "Refuse undeclared resource accesses in render-graph passes" ${_strata_graph_checks_default})
 
+# Install components: strata_devel (headers, CMake package, GLSL, examples, docs),
+# strata_shared (libstrata.so), strata_static (the archives: part of the default install only
+# without STRATA_SHARED), strata_debug (libstrata.so's separate debug information, on request).
+if(STRATA_SHARED)
+  set(STRATA_STATIC_INSTALL_EXCLUDE EXCLUDE_FROM_ALL)
+else()
+  set(STRATA_STATIC_INSTALL_EXCLUDE)
+endif()
+include(cmake/StrataLibrary.cmake)  # strata_library(): PIC objects, hidden inlines, install
 if(STRATA_BUILD_GPU)
   include(cmake/StrataAbi.cmake)  # the storage ABI headers (GPU layer, passes, shaders)
 endif()
@@ -88,6 +102,9 @@ add_subdirectory(engine)
 if(STRATA_BUILD_GPU AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/passes/CMakeLists.txt)
   add_subdirectory(shaders)
   add_subdirectory(passes)
+endif()
+if(STRATA_SHARED)
+  include(cmake/StrataShared.cmake)  # libstrata.so from the objects of the libraries above
 endif()
 if(STRATA_BUILD_TOOLS)
   add_subdirectory(tools)
@@ -112,18 +129,22 @@ configure_package_config_file(cmake/strataConfig.cmake.in
 # headers of include/strata/, the GLSL includes, the examples and the docs installed.
 set(STRATA_GLSL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders/include)
 include(cmake/StrataShaders.cmake)
-install(FILES cmake/StrataShaders.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata)
-install(DIRECTORY include/strata/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strata FILES_MATCHING PATTERN "*.h")
-install(DIRECTORY shaders/include/ DESTINATION ${STRATA_INSTALL_GLSLDIR} FILES_MATCHING PATTERN "*.glsl")
-install(FILES shaders/resolve.glsl DESTINATION ${STRATA_INSTALL_GLSLDIR})
-install(DIRECTORY examples/ DESTINATION ${STRATA_INSTALL_EXAMPLESDIR})
-install(FILES engine/graph/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME GRAPH.md)
-install(FILES passes/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME PASSES.md)
-install(FILES docs/EMBEDDING.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(FILES assets/scenes/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME SCENES.md)
+set(_dev COMPONENT strata_devel)
+install(FILES cmake/StrataShaders.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata ${_dev})
+install(DIRECTORY include/strata/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strata ${_dev} FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY shaders/include/ DESTINATION ${STRATA_INSTALL_GLSLDIR} ${_dev} FILES_MATCHING PATTERN "*.glsl")
+install(FILES shaders/resolve.glsl DESTINATION ${STRATA_INSTALL_GLSLDIR} ${_dev})
+install(DIRECTORY examples/ DESTINATION ${STRATA_INSTALL_EXAMPLESDIR} ${_dev})
+install(FILES engine/graph/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} ${_dev} RENAME GRAPH.md)
+install(FILES passes/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} ${_dev} RENAME PASSES.md)
+install(FILES docs/EMBEDDING.md DESTINATION ${CMAKE_INSTALL_DOCDIR} ${_dev})
+install(FILES assets/scenes/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} ${_dev} RENAME SCENES.md)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/strataConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/strataConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/strataConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata)
-install(EXPORT strataTargets NAMESPACE strata:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata ${_dev})
+# The two flavours' targets (strataConfig.cmake includes one): the static archives, and with
+# STRATA_SHARED libstrata.so (cmake/StrataShared.cmake installs its export set).
+install(EXPORT strataStaticTargets NAMESPACE strata:: FILE strataStaticTargets.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strata COMPONENT strata_static ${STRATA_STATIC_INSTALL_EXCLUDE})

@@ -14,4 +14,4 @@ add_custom_command(OUTPUT ${STRATA_ABI_H} ${STRATA_ABI_GLSL}
   COMMENT "storage ABI -> abi/storage_abi.h, strata_abi.glsl"
   VERBATIM)
 add_custom_target(strata_abi DEPENDS ${STRATA_ABI_H} ${STRATA_ABI_GLSL})
-install(FILES ${STRATA_ABI_H} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strata/abi)
+install(FILES ${STRATA_ABI_H} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strata/abi COMPONENT strata_devel)

@@ -39,10 +39,9 @@ endif()
 
 add_subdirectory(anim)
 
-install(TARGETS strata_core EXPORT strataTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+strata_library(strata_core)  # cmake/StrataLibrary.cmake: install, objects of libstrata.so
 install(DIRECTORY core scene image graph gpu anim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strata
-  FILES_MATCHING PATTERN "*.h")
+  COMPONENT strata_devel FILES_MATCHING PATTERN "*.h")
 
 if(STRATA_BUILD_GPU)
   add_library(strata_gpu STATIC
@@ -63,5 +62,5 @@ if(STRATA_BUILD_GPU)
     target_compile_definitions(strata_gpu PRIVATE STRATA_KEEP_VULKAN_DRIVERS)  # gpu/context.cpp
     target_link_libraries(strata_gpu PRIVATE ${CMAKE_DL_LIBS})
   endif()
-  install(TARGETS strata_gpu EXPORT strataTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  strata_library(strata_gpu)
 endif()

@@ -43,6 +43,6 @@ target_include_directories(strata_passes PUBLIC
 target_link_libraries(strata_passes PUBLIC strata_gpu)
 target_compile_options(strata_passes PRIVATE ${STRATA_WARNINGS})
 set_target_properties(strata_passes PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME passes)
-install(TARGETS strata_passes EXPORT strataTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+strata_library(strata_passes)
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strata/passes
-  FILES_MATCHING PATTERN "*.h")
+  COMPONENT strata_devel FILES_MATCHING PATTERN "*.h")

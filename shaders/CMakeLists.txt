@@ -62,4 +62,4 @@ add_library(strata_shaders STATIC ${CMAKE_CURRENT_BINARY_DIR}/shader_registry.cp
 add_dependencies(strata_shaders strata_abi)
 target_include_directories(strata_shaders PRIVATE ${SPV_DIR} ${CMAKE_SOURCE_DIR}/engine)
 set_target_properties(strata_shaders PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME shaders)
-install(TARGETS strata_shaders EXPORT strataTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+strata_library(strata_shaders)

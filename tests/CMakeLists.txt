@@ -101,11 +101,34 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
 endif()
 
 if(STRATA_BUILD_GPU)
-  add_test(NAME embed.find_package
-    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-            -DWORK_DIR=${CMAKE_BINARY_DIR}/embed_test -P ${CMAKE_CURRENT_SOURCE_DIR}/embed/run_embed_test.cmake)
-  set_tests_properties(embed.find_package PROPERTIES LABELS embed TIMEOUT 900
-    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;STRATA_COST_MODEL=${CMAKE_BINARY_DIR}/cost_model.json")
+  # The examples built against a static install (the archives) and, with STRATA_SHARED, a
+  # shared one (libstrata.so, which the programs must need), each through a plain find_package.
+  set(_flavours static)
+  if(STRATA_SHARED)
+    list(APPEND _flavours shared)
+  endif()
+  foreach(flavour ${_flavours})
+    if(flavour STREQUAL "static")
+      set(name embed.find_package)
+    else()
+      set(name embed.find_package_shared)
+    endif()
+    add_test(NAME ${name}
+      COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+              -DWORK_DIR=${CMAKE_BINARY_DIR}/embed_test_${flavour} -DFLAVOUR=${flavour} -DREADELF=${CMAKE_READELF}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/embed/run_embed_test.cmake)
+    # The two install into separate prefixes but share the cost-model cache: one at a time.
+    set_tests_properties(${name} PROPERTIES LABELS embed TIMEOUT 900 RESOURCE_LOCK strata_embed
+      ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;STRATA_COST_MODEL=${CMAKE_BINARY_DIR}/cost_model.json")
+  endforeach()
+endif()
+if(STRATA_SHARED)
+  # libstrata.so exports the namespace strata and nothing else (cmake/strata.map).
+  add_test(NAME embed.shared_symbols
+    COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:strata_shared> -DNM=${CMAKE_NM} -DREADELF=${CMAKE_READELF}
+            -DSOVERSION=${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/embed/check_symbols.cmake)
+  set_tests_properties(embed.shared_symbols PROPERTIES LABELS "embed;unit")
 endif()
 
 # Command-line behaviour of the tools: the main job works, bad input gets one message

@@ -7,5 +7,4 @@ target_link_libraries(strata_anim PUBLIC strata_core Eigen3::Eigen)
 target_include_directories(strata_anim SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 target_compile_options(strata_anim PRIVATE ${STRATA_WARNINGS})
 set_target_properties(strata_anim PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME anim)
-install(TARGETS strata_anim EXPORT strataTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+strata_library(strata_anim)

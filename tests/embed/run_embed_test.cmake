@@ -1,16 +1,62 @@
-# ctest driver: install the build tree into a fresh prefix, configure and build the example
-# against it with find_package(strata), and run it.
-foreach(v BUILD_DIR SOURCE_DIR WORK_DIR)
+# ctest driver: install one flavour of the build tree (FLAVOUR static: the archives; shared:
+# libstrata.so) with the headers and the CMake package into a fresh prefix, configure and
+# build the example and the installed examples against it with a plain find_package(strata)
+# (the prefix holds only that flavour, so the package picks it), check what the programs link
+# (readelf: libstrata.so.<soversion> NEEDED for shared, not for static), and run them; each
+# exits non-zero on any validation message.
+foreach(v BUILD_DIR SOURCE_DIR WORK_DIR FLAVOUR READELF)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "${v} not set")
   endif()
 endforeach()
+if(NOT FLAVOUR MATCHES "^(static|shared)$")
+  message(FATAL_ERROR "FLAVOUR must be static or shared, not '${FLAVOUR}'")
+endif()
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} RESULT_VARIABLE r OUTPUT_QUIET)
-if(r)
-  message(FATAL_ERROR "install failed: ${r}")
+foreach(component strata_devel strata_${FLAVOUR})
+  execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --component ${component}
+                  RESULT_VARIABLE r OUTPUT_QUIET)
+  if(r)
+    message(FATAL_ERROR "install of ${component} failed: ${r}")
+  endif()
+endforeach()
+# The prefix holds the one flavour: no archive in a shared install, no libstrata.so in a static one.
+file(GLOB_RECURSE archives ${prefix}/*.a)
+file(GLOB_RECURSE sos ${prefix}/*.so*)
+if(FLAVOUR STREQUAL "shared" AND (archives OR NOT sos))
+  message(FATAL_ERROR "shared install: expected libstrata.so and no archive, found: ${sos} ${archives}")
 endif()
+if(FLAVOUR STREQUAL "static" AND (sos OR NOT archives))
+  message(FATAL_ERROR "static install: expected archives and no shared library, found: ${sos} ${archives}")
+endif()
+
+# readelf -d PROGRAM: its NEEDED libstrata.so.* entry (empty if none).
+function(needed_strata program out)
+  execute_process(COMMAND ${READELF} -d ${program} OUTPUT_VARIABLE dyn RESULT_VARIABLE r)
+  if(r)
+    message(FATAL_ERROR "readelf -d ${program} failed: ${r}")
+  endif()
+  string(REGEX MATCH "NEEDED\\)[ \t]+Shared library: \\[libstrata\\.so[^]]*\\]" m "${dyn}")
+  set(${out} "${m}" PARENT_SCOPE)
+endfunction()
+function(check_links program)
+  needed_strata(${program} m)
+  if(FLAVOUR STREQUAL "shared" AND NOT m)
+    message(FATAL_ERROR "${program} was linked against the shared install but does not need libstrata.so")
+  endif()
+  if(FLAVOUR STREQUAL "static" AND m)
+    message(FATAL_ERROR "${program} was linked against the static install but needs a shared strata: ${m}")
+  endif()
+  message(STATUS "${program}: ${FLAVOUR} strata ${m}")
+endfunction()
+function(run_checked)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE r)
+  if(r)
+    message(FATAL_ERROR "failed (${r}): ${ARGN}")
+  endif()
+endfunction()
+
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/embed -B ${WORK_DIR}/build
                         -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release RESULT_VARIABLE r)
 if(r)
@@ -20,10 +66,8 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build -j 2 RESULT_V
 if(r)
   message(FATAL_ERROR "building the example failed: ${r}")
 endif()
-execute_process(COMMAND ${WORK_DIR}/build/embed_example ${WORK_DIR}/embed.png RESULT_VARIABLE r)
-if(r)
-  message(FATAL_ERROR "the example failed: ${r}")
-endif()
+check_links(${WORK_DIR}/build/embed_example)
+run_checked(${WORK_DIR}/build/embed_example ${WORK_DIR}/embed.png)
 
 # The installed examples (share/strata/examples, issue 13): a frame from a scene file, and a
 # custom compute pass with its own SPIR-V (strata_add_shaders) that consumes a strata capture.
@@ -36,12 +80,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/examples -j 2 RESUL
 if(r)
   message(FATAL_ERROR "building the installed examples failed: ${r}")
 endif()
-execute_process(COMMAND ${WORK_DIR}/examples/frame_from_scene ${SOURCE_DIR}/assets/scenes/mixed.json
-                        ${WORK_DIR}/mixed_frame.png RESULT_VARIABLE r)
-if(r)
-  message(FATAL_ERROR "the frame_from_scene example failed: ${r}")
-endif()
-execute_process(COMMAND ${WORK_DIR}/examples/custom_pass RESULT_VARIABLE r)
-if(r)
-  message(FATAL_ERROR "the custom_pass example failed: ${r}")
-endif()
+check_links(${WORK_DIR}/examples/frame_from_scene)
+check_links(${WORK_DIR}/examples/custom_pass)
+run_checked(${WORK_DIR}/examples/frame_from_scene ${SOURCE_DIR}/assets/scenes/mixed.json ${WORK_DIR}/mixed_frame.png)
+run_checked(${WORK_DIR}/examples/custom_pass)

@@ -16,4 +16,5 @@ if(STRATA_BUILD_GPU)
   target_link_libraries(strata-anim PRIVATE strata_passes)
 endif()
 target_compile_options(strata-anim PRIVATE ${STRATA_WARNINGS})
+strata_split_debug(strata-anim)  # cmake/StrataLibrary.cmake
 install(TARGETS strata-anim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,6 +9,7 @@ add_executable(strata-view main.cpp swapchain.cpp ${PROJECT_SOURCE_DIR}/tools/an
   ${PROJECT_SOURCE_DIR}/tools/anim/command.cpp)
 target_link_libraries(strata-view PRIVATE strata_view_core strata_passes strata_anim strata_cli glfw)
 target_compile_options(strata-view PRIVATE ${STRATA_WARNINGS})
+strata_split_debug(strata-view)  # cmake/StrataLibrary.cmake
 install(TARGETS strata-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The Dear ImGui panel, when Debian's libimgui-dev is there (headers and libimgui.a with the

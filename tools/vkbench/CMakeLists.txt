@@ -9,5 +9,6 @@ add_subdirectory(lib)
 add_executable(vkbench main.cpp)
 target_link_libraries(vkbench PRIVATE strata_bench)
 target_compile_options(vkbench PRIVATE ${STRATA_WARNINGS})
+strata_split_debug(vkbench)  # cmake/StrataLibrary.cmake
 install(TARGETS vkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES plot_charts.py DESTINATION ${CMAKE_INSTALL_DATADIR}/strata)
