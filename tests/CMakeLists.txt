@@ -121,6 +121,16 @@ if(STRATA_BUILD_GPU)
     set_tests_properties(${name} PROPERTIES LABELS embed TIMEOUT 900 RESOURCE_LOCK strata_embed
       ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;STRATA_COST_MODEL=${CMAKE_BINARY_DIR}/cost_model.json")
   endforeach()
+  if(STRATA_SHARED)
+    set_tests_properties(embed.find_package_shared PROPERTIES FIXTURES_SETUP strata_shared_prefix)
+    # Asking a shared-only install for the static libraries is refused with the reason.
+    add_test(NAME embed.find_package_missing_flavour
+      COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/embed -B ${CMAKE_BINARY_DIR}/embed_test_missing
+              -DCMAKE_PREFIX_PATH=${CMAKE_BINARY_DIR}/embed_test_shared/prefix -Dstrata_SHARED_LIBS=OFF)
+    set_tests_properties(embed.find_package_missing_flavour PROPERTIES LABELS embed
+      FIXTURES_REQUIRED strata_shared_prefix
+      PASS_REGULAR_EXPRESSION "strata: the static libraries are not installed in")
+  endif()
 endif()
 if(STRATA_SHARED)
   # libstrata.so exports the namespace strata and nothing else (cmake/strata.map).
