@@ -137,6 +137,7 @@ if(STRATA_SHARED)
   add_test(NAME embed.shared_symbols
     COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:strata_shared> -DNM=${CMAKE_NM} -DREADELF=${CMAKE_READELF}
             -DSOVERSION=${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+            "-DHEADER_DIRS=${CMAKE_SOURCE_DIR}/engine;${CMAKE_SOURCE_DIR}/passes;${CMAKE_SOURCE_DIR}/include"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/embed/check_symbols.cmake)
   set_tests_properties(embed.shared_symbols PROPERTIES LABELS "embed;unit")
 endif()

@@ -1,11 +1,13 @@
 # ctest driver: the ABI of libstrata.so is what its headers promise (cmake/strata.map).
 #  - every defined dynamic symbol is in the namespace strata (or is the type information,
 #    virtual table, thunk or guard variable of something there): no third-party code
-#    (tinygltf, stb, nlohmann::json, Eigen), no std:: template instantiation, no internal;
+#    (tinygltf, stb, nlohmann::json, Eigen), no std:: template instantiation, and no internal:
+#    each exported name is declared in an installed header (HEADER_DIRS);
 #  - the public API an embedding program uses is there (the examples' calls, strata::Error's
 #    type information for catch);
 #  - SONAME libstrata.so.<SOVERSION>; NEEDED only system libraries (no glslang, no static
 #    helper library leaked into the link).
+cmake_minimum_required(VERSION 3.25)
 foreach(v LIB NM READELF SOVERSION)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "${v} not set")
@@ -34,6 +36,39 @@ if(bad)
   list(SUBLIST bad 0 40 shown)
   string(REPLACE ";" "\n  " shown "${shown}")
   message(FATAL_ERROR "${LIB}: ${nbad} of ${count} exported symbols are outside the namespace strata, e.g.:\n  ${shown}")
+endif()
+# No internal: every exported name is declared in an installed header (the leaf name of each
+# function or variable, found as a whole word in the headers of HEADER_DIRS).
+if(DEFINED HEADER_DIRS)
+  set(headers "")
+  foreach(d ${HEADER_DIRS})
+    file(GLOB_RECURSE hs ${d}/*.h)
+    foreach(h ${hs})
+      file(READ ${h} text)
+      string(APPEND headers "${text}\n")
+    endforeach()
+  endforeach()
+  set(internal)
+  set(leaves_seen)
+  foreach(line ${lines})
+    if(NOT line MATCHES "^[0-9a-f]+ [A-Za-z] (strata::.*)$")
+      continue()  # type information, virtual tables, thunks, guards: of a class checked below
+    endif()
+    string(REGEX REPLACE "\\(.*" "" base "${CMAKE_MATCH_1}")
+    string(REPLACE "[abi:cxx11]" "" base "${base}")
+    string(REGEX MATCH "[A-Za-z_][A-Za-z0-9_]*$" leaf "${base}")
+    if(NOT leaf OR leaf MATCHES "^operator" OR leaf IN_LIST leaves_seen)
+      continue()
+    endif()
+    list(APPEND leaves_seen ${leaf})
+    if(NOT headers MATCHES "[^A-Za-z0-9_]${leaf}[^A-Za-z0-9_]")
+      list(APPEND internal "${base}")
+    endif()
+  endforeach()
+  if(internal)
+    string(REPLACE ";" "\n  " internal "${internal}")
+    message(FATAL_ERROR "${LIB}: exported but declared in no installed header (make it internal: an anonymous namespace):\n  ${internal}")
+  endif()
 endif()
 if(count LESS 100)
   message(FATAL_ERROR "${LIB}: only ${count} exported symbols: the public API is missing")
