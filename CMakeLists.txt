@@ -11,7 +11,7 @@ option(STRATA_FUZZ "Build the libFuzzer targets of the loaders (clang; CPU libra
 # libstrata.so beside the static archives, from the same object files (cmake/StrataShared.cmake);
 # with it the install holds the shared library and the archives only on request
 # (docs/EMBEDDING.md, *Shared or static*).
-option(STRATA_SHARED "Build and install the shared library libstrata.so (the static archives stay in the build tree)" ON)
+option(STRATA_SHARED "Build and install the shared library libstrata.so (the static archives: install --component strata_static)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -88,7 +88,8 @@ option(STRATA_GRAPH_CHECKS "Refuse undeclared resource accesses in render-graph 
 
 # Install components: strata_devel (headers, CMake package, GLSL, examples, docs),
 # strata_shared (libstrata.so), strata_static (the archives: part of the default install only
-# without STRATA_SHARED), strata_debug (libstrata.so's separate debug information, on request).
+# without STRATA_SHARED), strata_debug (the separate debug information of libstrata.so and the tools, on request);
+# the tools are in the default component.
 if(STRATA_SHARED)
   set(STRATA_STATIC_INSTALL_EXCLUDE EXCLUDE_FROM_ALL)
 else()
