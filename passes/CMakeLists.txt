@@ -31,6 +31,7 @@ add_library(strata_passes STATIC
   trim/dyn_reference.cpp
   trim/dyn_run.cpp
   trim/dyn_render.cpp
+  trim/dyn_table.cpp
   skinning/skinning_pass.cpp
   deform/deform_pass.cpp
   frame/auto_method.cpp

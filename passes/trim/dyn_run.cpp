@@ -54,6 +54,7 @@ DynFrameResult DynTrimRunner::run() {
   std::memcpy(r.picks.data(), bytes.data(), r.picks.size() * 8);
   r.image = readback_->image();
   r.stats = dynamic_cast<FragmentCapture&>(*m_).stats(*ex_);
+  r.geometryPasses = dynamic_cast<FragmentCapture&>(*m_).geometryPassesRun(r.stats);
   return r;
 }
 

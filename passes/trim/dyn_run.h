@@ -31,7 +31,8 @@ struct DynFrameResult {
   std::vector<std::array<uint32_t, 2>> picks;  // (pick, flags) per pixel
   ImageRGBA8 image;
   CaptureStats stats;
-  double gpuMs = 0.0;  // the whole graph
+  double gpuMs = 0.0;           // the whole graph
+  uint32_t geometryPasses = 0;  // geometry passes the capture ran (peeling), 0 for single-pass captures
   std::vector<gpu::PassTiming> passes;
 };
 

@@ -11,9 +11,15 @@
 namespace strata::passes {
 
 namespace {
-struct PushCpu {  // Push of shaders/trimdyn/*.comp
-  uint32_t curFirst, refFirst, count, classOffset, indexOffset;
+struct PushCpu {  // Push of shaders/trimdyn/*.comp (dyn_cull.comp reads all; the others the first five)
+  uint32_t curFirst, refFirst, count, classOffset, indexOffset, drawFirst, mode;
 };
+// First index of the draw whose primitives start at `primitiveBase` (S_r's object).
+uint32_t drawFirstIndex(const SceneGpu& scene, uint32_t primitiveBase) {
+  for (const DrawRange& d : scene.draws())
+    if (d.primitiveBase == primitiveBase) return d.firstIndex;
+  throw Error("DynTrimState: no draw starts at primitive " + std::to_string(primitiveBase));
+}
 constexpr uint32_t kGroup = 64;
 uint32_t bitsOf(float x) {
   uint32_t u;
@@ -149,19 +155,21 @@ DynTrimState::DynTrimState(gpu::Context& ctx, const SceneGpu& scene, const Mesh&
       setLayout_(ctx, {{abi::kBindingDynVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
                        {abi::kBindingDynTriangles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
                        {abi::kBindingDynState, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                       {abi::kBindingDynParams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
+                       {abi::kBindingDynParams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+                       {abi::kBindingDynDrawIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}}),
       layout_(ctx, {setLayout_.handle()}, sizeof(PushCpu), VK_SHADER_STAGE_COMPUTE_BIT),
       classify_(ctx, gpu::shader("dyn_classify.comp"), layout_.handle()),
-      refUpdate_(ctx, gpu::shader("dyn_ref_update.comp"), layout_.handle()) {
+      refUpdate_(ctx, gpu::shader("dyn_ref_update.comp"), layout_.handle()),
+      cull_(ctx, gpu::shader("dyn_cull.comp"), layout_.handle()) {
   if ((setup.surfaces == 2) != (meshB != nullptr)) throw Error("DynTrimState: one mesh per surface");
   const uint32_t classes = 5 * setup.surfaces * pixels_;
   std::vector<uint32_t> indices = mesh.indices;
   surfaces_.push_back({static_cast<uint32_t>(mesh.positions.size()), scene.meshFirstVertex(0), scene.meshFirstVertex(1),
-                       setup.triangles, classes, 0});
+                       setup.triangles, classes, 0, drawFirstIndex(scene, setup.primitiveBase[1])});
   if (meshB) {
     surfaces_.push_back({static_cast<uint32_t>(meshB->positions.size()), scene.meshFirstVertex(2),
                          scene.meshFirstVertex(3), setup.triangles2, classes + setup.triangles,
-                         static_cast<uint32_t>(indices.size())});
+                         static_cast<uint32_t>(indices.size()), drawFirstIndex(scene, setup.primitiveBase2[1])});
     indices.insert(indices.end(), meshB->indices.begin(), meshB->indices.end());
   }
   for (uint32_t k = 0; k < surfaces_.size(); ++k) {
@@ -210,6 +218,7 @@ void DynTrimState::addClassifyPass(graph::Graph& g, const SceneGpu::Handles& sh,
   // frame.class per triangle: reads both frames' vertices, writes the class words.
   addPerSurfacePasses(g, "dyntrim.classify", classify_, sh, h, graph::Access::StorageReadCompute,
                       graph::Access::StorageReadWriteCompute, false);
+  if (setup_.cullUnmoved) addCullPasses(g, "dyntrim.cull", sh, h, false);
 }
 
 ResolveOutputs DynTrimState::addResolve(graph::Graph& g, FragmentCapture& capture, const SceneGpu& scene,
@@ -222,6 +231,41 @@ void DynTrimState::addReferenceUpdatePass(graph::Graph& g, const SceneGpu::Handl
   // keeps the bit vectors.
   addPerSurfacePasses(g, "dyntrim.reference_update", refUpdate_, sh, h, graph::Access::StorageReadWriteCompute,
                       graph::Access::StorageReadCompute, true);
+  if (setup_.cullUnmoved) addCullPasses(g, "dyntrim.cull_restore", sh, h, true);
+}
+
+// S_r's index range per surface: degenerate where frame.class is 2 (before the capture), or
+// as uploaded (restore, after the last geometry pass: its write follows their IndexBuffer
+// reads, so the graph orders it after them).
+void DynTrimState::addCullPasses(graph::Graph& g, const std::string& name, const SceneGpu::Handles& sh,
+                                 const Handles& h, bool restore) {
+  struct Data {};
+  for (size_t i = 0; i < surfaces_.size(); ++i) {
+    const Surface sf = surfaces_[i];
+    g.addPass<Data>(
+        surfaces_.size() == 1 ? name : name + "." + std::to_string(i),
+        [&](graph::PassBuilder& b, Data&) {
+          b.read(h.triangles, graph::Access::StorageReadCompute);
+          b.read(h.state, graph::Access::StorageReadCompute);  // statically read by the shader in both modes
+          b.write(sh.indices, graph::Access::StorageWriteCompute);
+        },
+        [this, sh, h, sf, restore](const Data&, graph::PassContext& pc) {
+          gpu::VulkanPassContext& vk = gpu::vulkan(pc);
+          const VkDescriptorSet set = vk.allocateSet(setLayout_);
+          gpu::DescriptorWriter()
+              .buffer(abi::kBindingDynTriangles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.triangles))
+              .buffer(abi::kBindingDynState, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(h.state))
+              .buffer(abi::kBindingDynDrawIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(sh.indices))
+              .update(ctx_, set);
+          const VkCommandBuffer cmd = pc.cmd();
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_.handle());
+          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.handle(), 0, 1, &set, 0, nullptr);
+          const PushCpu push{sf.curFirst,    sf.refFirst,     sf.triangles,     sf.classOffset,
+                             sf.indexOffset, sf.refDrawFirst, restore ? 1u : 0u};
+          vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+          vkCmdDispatch(cmd, (sf.triangles + kGroup - 1) / kGroup, 1, 1);
+        });
+  }
 }
 
 // One pass per surface (its own dispatch over its triangles or vertices): the surfaces
@@ -259,7 +303,7 @@ void DynTrimState::addPerSurfacePasses(graph::Graph& g, const std::string& name,
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
           vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.handle(), 0, 1, &set, 0, nullptr);
           const uint32_t count = perVertex ? sf.vertices : sf.triangles;
-          const PushCpu push{sf.curFirst, sf.refFirst, count, sf.classOffset, sf.indexOffset};
+          const PushCpu push{sf.curFirst, sf.refFirst, count, sf.classOffset, sf.indexOffset, sf.refDrawFirst, 0u};
           vkCmdPushConstants(cmd, layout_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
           vkCmdDispatch(cmd, (count + kGroup - 1) / kGroup, 1, 1);
         });

@@ -53,6 +53,12 @@ struct DynTrimSetup {
   DynCsg csg = DynCsg::None;
   uint32_t triangles2 = 0;
   uint32_t primitiveBase2[2] = {0, 0};
+  /// Draw an unmoved triangle once (thesis 8.1.2): S_r's copy of every frame.class-2
+  /// triangle is made degenerate in the scene's index buffer before the capture
+  /// (shaders/trimdyn/dyn_cull.comp) and restored after it, so the capture holds each
+  /// unmoved fragment once, as S_t's, carrying class 2. false: both copies drawn (the
+  /// resolve skips S_r's), for the before/after measurement.
+  bool cullUnmoved = true;
 };
 
 /// The scene of one dynamic trim frame: `mesh` twice (mesh 0 / object 0 = S_t, mesh 1 /
@@ -88,10 +94,14 @@ class DynTrimState {
 
   /// frame.class of every triangle: reads the scene's vertices, writes the state buffer. Add
   /// after whatever writes S_t's vertices (skinning, the deformation tool), before capture.
+  /// With `cullUnmoved` it also adds `dyntrim.cull` (S_r's unmoved triangles made degenerate
+  /// in the scene's index buffer); addReferenceUpdatePass then restores the index buffer, so
+  /// a graph that calls this must call that after its last geometry pass.
   void addClassifyPass(graph::Graph& g, const SceneGpu::Handles& sh, const Handles& h);
   /// Capture's trimdyn resolve: image + picks.
   ResolveOutputs addResolve(graph::Graph& g, FragmentCapture& capture, const SceneGpu& scene, const Handles& h);
-  /// Copies S_t's vertices into S_r's on First / Reference frames (after the capture).
+  /// Copies S_t's vertices into S_r's on First / Reference frames (after the capture); with
+  /// `cullUnmoved` also `dyntrim.cull_restore` (S_r's index range as uploaded again).
   void addReferenceUpdatePass(graph::Graph& g, const SceneGpu::Handles& sh, const Handles& h);
 
   /// Host write of the frame kind, between runs.
@@ -102,6 +112,8 @@ class DynTrimState {
   VkDeviceSize bytesHeld() const { return memory_.current(); }
 
  private:
+  void addCullPasses(graph::Graph& g, const std::string& name, const SceneGpu::Handles& sh, const Handles& h,
+                     bool restore);
   void addPerSurfacePasses(graph::Graph& g, const std::string& name, const gpu::Pipeline& pipeline,
                            const SceneGpu::Handles& sh, const Handles& h, graph::Access vertexAccess,
                            graph::Access stateAccess, bool perVertex);
@@ -110,6 +122,7 @@ class DynTrimState {
   uint32_t pixels_;
   struct Surface {
     uint32_t vertices, curFirst, refFirst, triangles, classOffset, indexOffset;
+    uint32_t refDrawFirst;  // first index of S_r's draw in the scene's index buffer
   };
   std::vector<Surface> surfaces_;
   DynFrameKind kind_ = DynFrameKind::First;
@@ -117,7 +130,7 @@ class DynTrimState {
   gpu::Buffer state_, params_, triangles_;
   gpu::DescriptorSetLayout setLayout_;
   gpu::PipelineLayout layout_;
-  gpu::Pipeline classify_, refUpdate_;
+  gpu::Pipeline classify_, refUpdate_, cull_;
 };
 
 /// Bit-exact frame.class of every triangle on the host (the CPU reference's, independent of

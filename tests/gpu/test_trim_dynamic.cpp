@@ -100,9 +100,13 @@ struct SeqRun {
   std::vector<std::vector<std::array<uint32_t, 2>>> picks;  // pick as original triangle + 1
   uint64_t shown = 0, violations = 0;
   std::vector<uint64_t> violationsPerFrame;
+  // Per frame: fragments the capture stored (ab_linked's node counter), the exact reference's
+  // fragments of the two-object scene as uploaded, and of those the reference copies of
+  // unmoved triangles (object 1, frame.class 2).
+  std::vector<uint64_t> stored, referenceTotal, unmovedCopies;
 };
 SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& method, DynamicRule rule,
-                   bool shuffle = false, const ClipPlane* clip = nullptr, int frames = -1) {
+                   bool shuffle = false, const ClipPlane* clip = nullptr, int frames = -1, bool cull = true) {
   Mesh mesh = q.mesh;
   std::vector<uint32_t> perm(mesh.triangleCount());
   std::iota(perm.begin(), perm.end(), 0u);
@@ -117,7 +121,8 @@ SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& meth
   const Scene s = passes::dynTrimScene(mesh, baseScene());
   const std::vector<uint32_t> order = shuffle ? std::vector<uint32_t>{1, 0} : std::vector<uint32_t>{};
   passes::SceneGpu sg(ctx, s, kW, kH, order);
-  const passes::DynTrimSetup setup = passes::dynTrimSetupFor(s, sg, rule, order, clip);
+  passes::DynTrimSetup setup = passes::dynTrimSetupFor(s, sg, rule, order, clip);
+  setup.cullUnmoved = cull;
   passes::DynTrimState state(ctx, sg, mesh, setup);
   passes::DynTrimReference cpu(kW, kH, setup);
   passes::DynTrimRunner runner(ctx, sg, state, method, params());
@@ -131,10 +136,19 @@ SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& meth
     state.setFrame(kind);
     const passes::ReferenceFrame ref = passes::captureReference(ctx, sg);
     const std::vector<glm::vec3> cur = vec3s(q.frames[t]);
-    const auto want = cpu.frame(ref, passes::movedTriangles(cur, refPos, mesh.indices), kind);
+    const std::vector<bool> moved = passes::movedTriangles(cur, refPos, mesh.indices);
+    const auto want = cpu.frame(ref, moved, kind);
+    uint64_t unmovedCopies = 0;
+    for (const passes::FragmentWords& f : ref.fragments) {
+      const uint32_t tri = f[2] - 1 - setup.primitiveBase[1];
+      unmovedCopies += (f[3] >> 8) == 1 && tri < moved.size() && !moved[tri] ? 1 : 0;
+    }
+    out.referenceTotal.push_back(ref.total());
+    out.unmovedCopies.push_back(unmovedCopies);
     if (t > 0) runner.rebuild();  // exact A-buffers size their pool for this frame
     const passes::DynFrameResult r = runner.run();
     EXPECT_EQ(r.stats.geometryOverflow, 0u);
+    out.stored.push_back(r.stats.nodeCounter);
     const passes::DynCompare c = passes::compareDynTrim(r.picks, want);
     EXPECT_EQ(c.wrong, 0u);
     EXPECT_EQ(c.flagged, 0u);
@@ -179,6 +193,34 @@ DYN_EXACT_TEST(ConfluentSbuffer, "sbuffer")
 DYN_EXACT_TEST(ConfluentKplusArray, "kplus_array")
 DYN_EXACT_TEST(ConfluentKplusSb, "kplus_sb")
 DYN_EXACT_TEST(ConfluentKbAbLinked, "kb_ab_linked")
+
+TEST_F(TrimDynamic, UnmovedTrianglesAreCapturedOnce) {
+  // Culling S_r's copies of the frame.class-2 triangles (thesis 8.1.2: a primitive in both
+  // frames is drawn once): the capture stores exactly the exact reference's fragments less
+  // those copies, on every frame (so the scene's index buffer was restored between runs: the
+  // reference, drawn from it, still sees both copies), and shows the same picks as without
+  // the culling, both equal to the CPU reference (runSequence checks every pixel).
+  const Sequence q = sequence();
+  const SeqRun culled = runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent, false, nullptr, -1, true);
+  const SeqRun both = runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent, false, nullptr, -1, false);
+  ASSERT_EQ(culled.stored.size(), static_cast<size_t>(q.script.frames));
+  ASSERT_EQ(both.stored.size(), culled.stored.size());
+  uint64_t dropped = 0;
+  for (size_t t = 0; t < culled.stored.size(); ++t) {
+    SCOPED_TRACE("frame " + std::to_string(t));
+    EXPECT_EQ(both.referenceTotal[t], culled.referenceTotal[t]);
+    EXPECT_EQ(both.stored[t], both.referenceTotal[t]);
+    EXPECT_EQ(culled.stored[t], culled.referenceTotal[t] - culled.unmovedCopies[t]);
+    EXPECT_EQ(both.stored[t] - culled.stored[t], culled.unmovedCopies[t]);
+    EXPECT_TRUE(culled.picks[t] == both.picks[t]);
+    dropped += culled.unmovedCopies[t];
+  }
+  // Not trivial: frame 0 (S_r = S_t) loses the whole reference copy, later frames a part.
+  EXPECT_EQ(culled.unmovedCopies[0] * 2, culled.referenceTotal[0]);
+  EXPECT_GT(culled.unmovedCopies[3], 0u);
+  EXPECT_LT(culled.unmovedCopies[3] * 2, culled.referenceTotal[3]);
+  EXPECT_GT(dropped, 10000u);
+}
 
 TEST_F(TrimDynamic, EveryRuleEqualsTheCpuReference) {
   const Sequence q = sequence();

@@ -3,6 +3,7 @@
 // --anim] -> [the deformation tool's passes of --strokes] -> frame.class -> capture ->
 // trimdyn resolve -> reference-frame bookkeeping -> PNG. Option parsing only; the work is
 // passes/trim/dyn_render.h (renderDynTrim) and engine/anim/deform_tool.h.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -34,32 +35,13 @@
 #include "skinning/skinning_pass.h"
 #include "skinning_input.h"
 #include "trim/dyn_render.h"
+#include "trim/dyn_table.h"
 
 namespace {
 using namespace strata;
 using namespace strata::anim;
 using namespace strata::tools;
 const char* kCmd = "strata-anim render";
-
-Mesh loadMeshArg(const std::string& spec) {
-  if (spec.rfind("builtin:torus", 0) == 0) {  // the subdivided B-spline torus of builtin:nurbs
-    uint32_t level = 2;
-    const size_t q = spec.find("?level=");
-    if (q != std::string::npos) level = static_cast<uint32_t>(parseInt(kCmd, "--mesh", spec.substr(q + 7), 0));
-    if (level > 6) throw InputError(spec, "level must be in 0..6");
-    return makeBSplineTorus(level);
-  }
-  if (spec.rfind("builtin:sphere", 0) == 0) {
-    uint32_t seg = 48;
-    const size_t q = spec.find("?segments=");
-    if (q != std::string::npos) seg = static_cast<uint32_t>(parseInt(kCmd, "--mesh", spec.substr(q + 10), 4));
-    return makeDeformedSphere(seg, seg / 2, [](const glm::vec3& p) { return p; });
-  }
-  const std::string ext = std::filesystem::path(spec).extension().string();
-  Mesh m = ext == ".ply" ? loadPly(spec) : loadObj(spec);
-  validateMesh(m, spec);
-  return m;
-}
 
 std::vector<float> numbers(const std::string& opt, const std::string& v, size_t n) {
   std::vector<float> f;
@@ -75,29 +57,6 @@ std::vector<float> numbers(const std::string& opt, const std::string& v, size_t 
   if (f.size() != n)
     throw InputError(opt, "expected " + std::to_string(n) + " comma-separated numbers, got '" + v + "'");
   return f;
-}
-
-// A camera that frames the bounds of every frame, looking across the wider horizontal axis.
-Camera frameCamera(const std::vector<std::vector<glm::vec3>>& frames, float aspect) {
-  glm::vec3 lo(1e30f), hi(-1e30f);
-  for (const auto& f : frames)
-    for (const glm::vec3& p : f) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
-  const glm::vec3 ext = hi - lo, centre = 0.5f * (lo + hi);
-  const glm::vec3 right = ext.x >= ext.z ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, -1);
-  const glm::vec3 back = glm::cross(right, glm::vec3(0, 1, 0));
-  Camera c;
-  c.fovyDegrees = 35.0f;
-  const float r = 0.5f * glm::length(ext);
-  const float tanY = std::tan(glm::radians(c.fovyDegrees) * 0.5f);
-  const float dist = r / std::min(tanY, tanY * aspect) * 1.05f;
-  c.target = centre;
-  c.eye = centre + glm::normalize(back + glm::vec3(0.35f, 0.3f, 0.0f)) * dist;
-  c.nearPlane = std::max(dist - 2.0f * r, dist * 0.01f);
-  c.farPlane = dist + 2.0f * r;
-  return c;
 }
 
 struct RenderOptions {
@@ -254,7 +213,7 @@ int runRender(RenderOptions& o) {
     if (fa->fit.method == FitMethod::PoseToPose && first != 0)
       throw InputError(kCmd, "--frames: a pose-to-pose fit plays from pose 0 (use --method rest for A > 0)");
   } else {
-    mesh = loadMeshArg(meshSpec);
+    mesh = passes::loadDynMesh(meshSpec);
   }
   if (mesh.normals.size() != mesh.positions.size()) computeNormals(mesh);
   const bool csg = job.csg != passes::DynCsg::None;
@@ -264,7 +223,7 @@ int runRender(RenderOptions& o) {
   std::vector<StrokeField> fields2;
   if (csg) {
     if (skinned) throw InputError("--csg", "combines two meshes (--mesh), not a skinned animation");
-    Mesh b = mesh2Spec.empty() ? mesh : loadMeshArg(mesh2Spec);
+    Mesh b = mesh2Spec.empty() ? mesh : passes::loadDynMesh(mesh2Spec);
     if (b.normals.size() != b.positions.size()) computeNormals(b);
     job.meshB = b;
     job.transformB = glm::translate(glm::mat4(1.0f), offset2);
@@ -321,7 +280,7 @@ int runRender(RenderOptions& o) {
       view.push_back(v);
     }
   job.base.source = skinned ? fitSetup.dir : meshSpec;
-  job.base.camera = frameCamera(view, float(job.width) / float(job.height));
+  job.base.camera = passes::dynFrameCamera(view, float(job.width) / float(job.height));
   job.base.objects.push_back({});
   job.base.objects[0].color = {0.75f, 0.8f, 0.9f, 1.0f};
   job.mesh = mesh;
@@ -405,30 +364,41 @@ int runRender(RenderOptions& o) {
                 (unsigned long long)violations);
   std::printf("frames -> %s/frame_NNNN.png\n", outDir.c_str());
   if (table && csg) std::printf("  --table: not with --csg (skipped)\n");
+  bool tableWrong = false;
   if (table && !csg && view.size() >= 2) {
-    // Table 8.3 style: static (border rule, S_t alone) against the dynamic rule, first frame as S_r, last as S_t.
+    // Table 8.3 style (passes/trim/dyn_table.h, the one vkbench --trim-dynamic runs): the
+    // first frame as S_r, the last as S_t.
     auto meshOf = [&](const std::vector<glm::vec3>& p) {
       Mesh m = mesh;
       m.positions = p;
       computeNormals(m);
       return m;
     };
-    const Mesh refMesh = meshOf(view.front()), curMesh = meshOf(view.back());
-    std::printf("\n  trim time, static (border) vs dynamic (%s), %ux%u, median of 5 (whole graph, GPU ms):\n",
-                dynamicRuleName(job.rule), job.width, job.height);
-    std::printf("  %-10s %9s %10s %10s %7s %10s %10s %7s %9s\n", "method", "facets", "fragments", "dyn frags", "layers",
-                "static ms", "dynamic ms", "ratio", "flagged");
-    for (const char* m : {"ab_fixed", "ab_linked"}) {
-      passes::MethodParams p = job.params;
-      const passes::TrimTimingRow r =
-          passes::timeStaticVsDynamic(ctx, refMesh, curMesh, job.base, job.width, job.height, m, p, job.rule);
-      std::printf("  %-10s %9llu %10llu %10llu %7u %10.2f %10.2f %7.2f %4llu/%llu\n", m, (unsigned long long)r.facets,
-                  (unsigned long long)r.fragments, (unsigned long long)r.dynamicFragments, r.layers, r.staticMs,
-                  r.dynamicMs, r.staticMs > 0 ? r.dynamicMs / r.staticMs : 0.0, (unsigned long long)r.staticFlagged,
-                  (unsigned long long)r.dynamicFlagged);
+    passes::DynTableOptions to;
+    to.width = job.width;
+    to.height = job.height;
+    to.params = job.params;
+    to.rule = job.rule;
+    const passes::DynTableModel model{job.base.source, meshOf(view.front()), meshOf(view.back())};
+    const std::vector<passes::DynTableRow> rows = passes::runDynTable(ctx, {model}, job.base, to);
+    std::printf("\n");
+    passes::printDynTable(stdout, rows, to);
+    for (const passes::DynTableRow& r : rows)
+      if (r.staticWrong || r.dynamicWrong) {
+        std::printf("error: %s: pixels unlike the CPU reference\n", r.method.c_str());
+        tableWrong = true;
+      }
+    if (skinned && !frames.empty()) {
+      std::vector<double> per;
+      for (const auto& f : frames) per.push_back(f.gpuMs);
+      std::sort(per.begin(), per.end());
+      std::printf(
+          "  skinned graph (skinning -> deformation -> frame.class -> %s capture -> trimdyn -> S_r update): "
+          "median %.2f ms per frame (%.2f..%.2f) over %zu frames\n",
+          job.method.c_str(), per[per.size() / 2], per.front(), per.back(), per.size());
     }
   }
-  int rc = 0;
+  int rc = tableWrong ? 1 : 0;
   if (validation) {
     const uint32_t n = ctx.problemCount();
     std::printf("validation: %u warnings/errors\n", n);
