@@ -130,6 +130,14 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   strata_cli_test(vkbench_default 0 "zbuffer +total.*validation: 0 warnings/errors.*results ->"
     ${VKB} --validation --size 320x240 --frames 2 --json ${CMAKE_BINARY_DIR}/cli/default.json --png ${CMAKE_BINARY_DIR}/cli)
   strata_cli_test(vkbench_list 0 "zbuffer +z-buffer.*supported.*shaderBufferInt64Atomics" ${VKB} --list)
+  # Issue 12: the static-vs-dynamic trim table (passes/trim/dyn_table.h), every variant checked
+  # against the CPU references; a malformed spec is a usage error.
+  strata_cli_test(vkbench_trim_dynamic 0
+    "ab_linked +528 +[0-9]+ +[0-9]+ +[0-9]+ +[0-9]+ .*static 0 wrong 0 flagged; dynamic 0 wrong 0 flagged.*trim_dual.*validation: 0 warnings/errors"
+    ${VKB} --trim-dynamic "builtin:sphere?segments=24@${CMAKE_SOURCE_DIR}/assets/strokes/sphere_push.json" --size 96x72
+    --frames 1 --pool 24 --slots 24 --validation --csv ${CMAKE_BINARY_DIR}/cli/trim_dynamic.csv)
+  strata_cli_test(vkbench_trim_dynamic_bad_spec 2 "error: --trim-dynamic: expected table or MESH@STROKES"
+    ${VKB} --trim-dynamic builtin:sphere --size 32x24)
   # Peeling: the passes each ran, the bound, culling refused by name where it cannot apply.
   strata_cli_test(vkbench_peeling 0 "f2b +geometry passes run: [0-9]+ \\([0-9]+ iterations peeled\\).*dual_2p +geometry passes run.*validation: 0 warnings/errors"
     ${VKB} --validation --scene builtin:threecubes --size 160x120 --frames 1 --warmup 0 --methods f2b,dual_2p,bun_ll)
@@ -269,6 +277,24 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
   strata_cli_test(anim_render_no_lists 1 "error: zbuffer: no dynamic trim variant"
     $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=16" --strokes ${STROKES}/sphere_push.json --capture zbuffer
     --size 32x24 --out ${CMAKE_BINARY_DIR}/cli/r)
+  # Temporal coherence (passes/README.md): the confluent rule flips no pixel away from moving
+  # geometry on the crossing dents and on the clipped torus whose fingers cross the hole into
+  # the opposite tube, where the static parity rule does flip (the measure is not trivially
+  # 0); a rule that trims unmoved surfaces behind swept volumes (constructive-or) flips too.
+  strata_cli_test(anim_render_coherence_dents 0 "coherence: pick flips away from moving geometry: dynamic 0 of [1-9][0-9]* "
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${STROKES}/sphere_dents_cross.json
+    --size 128x96 --coherence --out ${CMAKE_BINARY_DIR}/cli/render_coh_dents)
+  strata_cli_test(anim_render_coherence_torus 0
+    "coherence: pick flips away from moving geometry: dynamic 0 of [1-9][0-9]* .*static rules: parity [1-9][0-9]* of"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:torus?level=3" --strokes ${STROKES}/torus_fingers.json
+    --clip 0,0,0,0,1,0 --cap --size 128x96 --coherence --validation
+    --coherence-csv ${CMAKE_BINARY_DIR}/cli/render_coh_torus.csv --out ${CMAKE_BINARY_DIR}/cli/render_coh_torus)
+  strata_cli_test(anim_render_coherence_constructive 0 "coherence: pick flips away from moving geometry: dynamic [1-9][0-9]* of"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${STROKES}/sphere_push.json --rule constructive-or
+    --size 128x96 --coherence --out ${CMAKE_BINARY_DIR}/cli/render_coh_constructive)
+  strata_cli_test(anim_render_coherence_csv_alone 2 "error: strata-anim render: --coherence-csv needs --coherence"
+    $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${STROKES}/sphere_push.json
+    --coherence-csv ${CMAKE_BINARY_DIR}/cli/r.csv --out ${CMAKE_BINARY_DIR}/cli/r)
   if(EXISTS ${STRATA_TEST_DATA_DIR}/anim/horse-gallop)
     # A fitted, GPU-skinned real animation made self-crossing by the tool, trimmed frame by frame.
     strata_cli_test(anim_render_horse 0 "GPU skinning.*frame +3 +reference .*flagged +0 .*validation: 0 warnings/errors"

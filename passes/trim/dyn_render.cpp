@@ -115,6 +115,45 @@ TrimTimingRow timeStaticVsDynamic(gpu::Context& ctx, const Mesh& reference, cons
   return row;
 }
 
+void coherenceFlips(const std::vector<uint32_t>& previous, const std::vector<uint32_t>& current,
+                    const std::vector<bool>& moved, uint64_t& steady, uint64_t& flips,
+                    const std::vector<std::array<uint32_t, 2>>& capPrevious,
+                    const std::vector<std::array<uint32_t, 2>>& capCurrent) {
+  auto movedTriangle = [&](uint32_t id) { return id != 0 && (id - 1 >= moved.size() || moved[id - 1]); };
+  auto movedPick = [&](uint32_t pick, const std::vector<std::array<uint32_t, 2>>& cap, size_t p) {
+    if (pick == kTrimPickNone) return false;
+    if (pick == kTrimPickCap) return p < cap.size() && (movedTriangle(cap[p][0]) || movedTriangle(cap[p][1]));
+    return movedTriangle(pick);
+  };
+  for (size_t p = 0; p < previous.size() && p < current.size(); ++p) {
+    if (previous[p] == kTrimPickNone || movedPick(previous[p], capPrevious, p)) continue;  // not unmoved geometry
+    ++steady;
+    flips += current[p] != previous[p] && !movedPick(current[p], capCurrent, p) ? 1 : 0;
+  }
+}
+
+namespace {
+// Per pixel, the triangles (+ 1) of the nearest fragments in front of and behind the clip
+// plane in S_t's sorted lists: the surfaces the cap is the cross-section of.
+std::vector<std::array<uint32_t, 2>> capBrackets(const ReferenceFrame& rf, const ClipDepth& clip) {
+  std::vector<std::array<uint32_t, 2>> out;
+  if (clip.mode == ClipDepth::Mode::None) return out;
+  out.assign(size_t(rf.width) * rf.height, {0u, 0u});
+  for (uint32_t p = 0; p < out.size(); ++p) {
+    const float zc = clip.a * (float(p % rf.width) + 0.5f) + clip.b * (float(p / rf.width) + 0.5f) + clip.c;
+    for (uint32_t i = rf.begin[p]; i < rf.begin[p + 1]; ++i) {
+      float d;
+      std::memcpy(&d, &rf.fragments[i][0], 4);
+      if (d < zc)
+        out[p][0] = rf.fragments[i][2];
+      else if (out[p][1] == 0)
+        out[p][1] = rf.fragments[i][2];
+    }
+  }
+  return out;
+}
+}  // namespace
+
 std::vector<DynRenderFrame> renderDynTrim(gpu::Context& ctx, const DynRenderJob& job) {
   const bool csg = job.csg != DynCsg::None;
   if (csg && !job.meshB) throw InputError("--csg", "needs a second surface");
@@ -143,7 +182,8 @@ std::vector<DynRenderFrame> renderDynTrim(gpu::Context& ctx, const DynRenderJob&
   }
   std::vector<DynRenderFrame> out;
   std::vector<glm::vec3> previous;
-  std::vector<uint32_t> prevDyn, prevStat;
+  std::vector<uint32_t> prevDyn, prevStat[3];
+  std::vector<std::array<uint32_t, 2>> prevCap;
   for (uint32_t t = 0; t < job.frames; ++t) {
     DynRenderFrame f;
     f.frame = t;
@@ -172,39 +212,41 @@ std::vector<DynRenderFrame> renderDynTrim(gpu::Context& ctx, const DynRenderJob&
       const std::vector<glm::vec3> cur = positionsOf(sg, 0);
       single->updateMeshVertices(0, interleaved(cur, job.mesh));
       const ReferenceFrame rf = captureReference(ctx, *single);
-      const TrimReference st =
-          trimReferenceOf(rf, trimSetupFor(one, *single, TrimMode::Trim, job.staticRule), single->background());
-      if (!job.outDir.empty()) {  // the static rule's frame beside the dynamic one
-        char name[64];
-        std::snprintf(name, sizeof name, "static_%04u.png", t);
-        writePng((std::filesystem::path(job.outDir) / name).string(), st.image);
-      }
-      std::vector<uint32_t> dyn(r.picks.size()), stat(st.pixels.size());
+      std::vector<uint32_t> dyn(r.picks.size());
       for (size_t p = 0; p < dyn.size(); ++p) {
         const uint32_t pick = r.picks[p][0];
         dyn[p] = pick == kTrimPickNone || pick == kTrimPickCap ? pick : pick - setup.primitiveBase[0];
-        stat[p] = st.pixels[p].pick;  // S_t alone: ids 1..T are the same triangles
-        f.differ += dyn[p] != stat[p] ? 1 : 0;
       }
+      // Each static rule on S_t alone (CPU trim reference; ids 1..T are the same triangles).
+      std::vector<uint32_t> stat[3];
+      for (uint32_t k = 0; k < 3; ++k) {
+        const TrimRule rule = static_cast<TrimRule>(k);
+        one.rule = rule;
+        const TrimReference st =
+            trimReferenceOf(rf, trimSetupFor(one, *single, TrimMode::Trim, rule, job.clip), single->background());
+        stat[k].resize(st.pixels.size());
+        for (size_t p = 0; p < st.pixels.size(); ++p) stat[k][p] = st.pixels[p].pick;
+        if (rule == job.staticRule && !job.outDir.empty()) {  // the static rule's frame beside the dynamic one
+          char name[64];
+          std::snprintf(name, sizeof name, "static_%04u.png", t);
+          writePng((std::filesystem::path(job.outDir) / name).string(), st.image);
+        }
+      }
+      const std::vector<std::array<uint32_t, 2>> cap = capBrackets(rf, setup.clip);
+      const std::vector<uint32_t>& chosen = stat[static_cast<uint32_t>(job.staticRule)];
+      for (size_t p = 0; p < dyn.size(); ++p) f.differ += dyn[p] != chosen[p] ? 1 : 0;
       if (t > 0) {
         const std::vector<bool> moved = movedTriangles(cur, previous, job.mesh.indices);
-        auto steady = [&](uint32_t pick) {
-          return pick != kTrimPickNone && pick != kTrimPickCap && pick - 1 < moved.size() && !moved[pick - 1];
-        };
-        for (size_t p = 0; p < dyn.size(); ++p) {
-          if (steady(prevDyn[p])) {
-            ++f.steadyDynamic;
-            f.flipsDynamic += dyn[p] != prevDyn[p] ? 1 : 0;
-          }
-          if (steady(prevStat[p])) {
-            ++f.steadyStatic;
-            f.flipsStatic += stat[p] != prevStat[p] ? 1 : 0;
-          }
-        }
+        coherenceFlips(prevDyn, dyn, moved, f.steadyDynamic, f.flipsDynamic, prevCap, cap);
+        for (uint32_t k = 0; k < 3; ++k)
+          coherenceFlips(prevStat[k], stat[k], moved, f.steadyStaticRule[k], f.flipsStaticRule[k], prevCap, cap);
+        f.steadyStatic = f.steadyStaticRule[static_cast<uint32_t>(job.staticRule)];
+        f.flipsStatic = f.flipsStaticRule[static_cast<uint32_t>(job.staticRule)];
       }
       previous = cur;
       prevDyn = dyn;
-      prevStat = stat;
+      prevCap = cap;
+      for (uint32_t k = 0; k < 3; ++k) prevStat[k] = stat[k];
     }
     out.push_back(f);
   }

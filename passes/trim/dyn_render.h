@@ -5,6 +5,7 @@
 // figures; the command only parses options and wires the vertex sources.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -45,10 +46,15 @@ struct DynRenderFrame {
   DynFrameKind kind = DynFrameKind::First;
   double gpuMs = 0.0;
   uint64_t shown = 0, flagged = 0, violations = 0, open = 0, lost = 0;
-  // Temporal coherence (with `coherence`, from the second frame): pixels whose shown surface
-  // was a triangle that did not move since the previous frame, and of those, the ones whose
-  // pick changed: with the dynamic rule and with the static rule.
+  // Temporal coherence (with `coherence`, from the second frame; coherenceFlips): pixels
+  // whose shown surface was unmoved geometry (a triangle that did not move since the
+  // previous frame, or the cap), and of those the flips: the pick changed to something that
+  // is not moving geometry either (another unmoved triangle, the cap, the background), so
+  // the change is a reclassification away from moving geometry, not moving geometry coming
+  // into view. With the dynamic rule, with `staticRule`, and with each static rule
+  // (indexed by TrimRule: parity, positive, border).
   uint64_t steadyDynamic = 0, flipsDynamic = 0, steadyStatic = 0, flipsStatic = 0;
+  uint64_t steadyStaticRule[3] = {0, 0, 0}, flipsStaticRule[3] = {0, 0, 0};
   uint64_t differ = 0;  // pixels where the dynamic and the static rule show different surfaces
 };
 
@@ -67,6 +73,17 @@ struct TrimTimingRow {
 TrimTimingRow timeStaticVsDynamic(gpu::Context& ctx, const Mesh& reference, const Mesh& current, const Scene& base,
                                   uint32_t width, uint32_t height, const std::string& method,
                                   const MethodParams& params, DynamicRule rule, uint32_t runs = 5);
+
+/// One step of the temporal-coherence measure (DynRenderFrame): picks as S_t's triangle + 1
+/// (or kTrimPickNone / kTrimPickCap) in two consecutive frames, `moved` per triangle between
+/// them; adds the steady pixels and their flips.
+/// `capPrevious` / `capCurrent` (may be empty: no clip plane): per pixel the triangles (+ 1, 0:
+/// none) of the nearest fragments in front of and behind the clip plane, the surfaces whose
+/// cross-section the cap is; a cap bounded by a moved triangle is moving geometry.
+void coherenceFlips(const std::vector<uint32_t>& previous, const std::vector<uint32_t>& current,
+                    const std::vector<bool>& moved, uint64_t& steady, uint64_t& flips,
+                    const std::vector<std::array<uint32_t, 2>>& capPrevious = {},
+                    const std::vector<std::array<uint32_t, 2>>& capCurrent = {});
 
 /// Runs the job; throws InputError for a method without a dynamic trim variant.
 std::vector<DynRenderFrame> renderDynTrim(gpu::Context& ctx, const DynRenderJob& job);

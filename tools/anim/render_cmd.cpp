@@ -61,7 +61,7 @@ std::vector<float> numbers(const std::string& opt, const std::string& v, size_t 
 
 struct RenderOptions {
   FitSetup fitSetup;
-  std::string meshSpec, strokesPath, outDir, writeAnim, referenceSpec = "every", mesh2Spec, strokes2Path;
+  std::string meshSpec, strokesPath, outDir, writeAnim, referenceSpec = "every", mesh2Spec, strokes2Path, coherenceCsv;
   glm::vec3 offset2{0.8f, 0.1f, 0.0f};
   passes::DynRenderJob job;
   int first = 0, last = -1;
@@ -111,7 +111,13 @@ std::function<int()> defineRender(CLI::App& cmd) {
   cmd.add_option("--reference", o->referenceSpec, "frames that start a sequence: every (default), first, strokes")
       ->type_name("every|first|strokes")
       ->group(g);
-  cmd.add_flag("--coherence", o->job.coherence, "also measure pick flips vs the static border rule")->group(g);
+  cmd.add_flag("--coherence", o->job.coherence,
+               "also measure pick flips away from moving geometry, dynamic vs each static rule")
+      ->group(g);
+  cmd.add_option("--coherence-csv", o->coherenceCsv,
+                 "--coherence: per-frame flips as CSV (tools/anim/plot_coherence.py draws the figure)")
+      ->type_name("FILE")
+      ->group(g);
   cmd.add_flag("--table", o->table, "time static vs dynamic trimming (ab_fixed, ab_linked), first vs last frame")
       ->group(g);
   cmd.add_option_function<std::string>(
@@ -197,6 +203,8 @@ int runRender(RenderOptions& o) {
     throw UsageError(kCmd, "give either --anim DIR (skinned) or --mesh FILE|builtin:sphere");
   if (!skinned && strokesPath.empty()) throw UsageError(kCmd, "--mesh needs --strokes FILE (what deforms it)");
   if (outDir.empty()) throw UsageError(kCmd, "--out DIR is required (the PNG frames go there)");
+  if (!o.coherenceCsv.empty() && !job.coherence) throw UsageError(kCmd, "--coherence-csv needs --coherence");
+  if (!o.coherenceCsv.empty()) prepareOutputFile(o.coherenceCsv, {".csv"}, "coherence CSV (--coherence-csv)");
   if (skinned) checkFitSetup(kCmd, fitSetup);
   prepareOutputDir(outDir, "output folder (--out)");
   job.outDir = outDir;
@@ -348,13 +356,38 @@ int runRender(RenderOptions& o) {
   }
   std::printf("  render          %8.3f s  %zu frames, %.2f ms GPU per frame (whole graph), lost fragments %llu\n",
               sw.lap(), frames.size(), frames.empty() ? 0.0 : ms / double(frames.size()), (unsigned long long)lost);
-  if (job.coherence)
+  if (job.coherence) {
     std::printf(
-        "  coherence: pick flips on unmoved shown surfaces: dynamic %llu of %llu (%.3f %%), static %s %llu of %llu "
+        "  coherence: pick flips away from moving geometry: dynamic %llu of %llu (%.3f %%), static %s %llu of %llu "
         "(%.3f %%)\n",
         (unsigned long long)fd, (unsigned long long)sd, sd ? 100.0 * double(fd) / double(sd) : 0.0,
         trimRuleName(job.staticRule), (unsigned long long)fs, (unsigned long long)ss,
         ss ? 100.0 * double(fs) / double(ss) : 0.0);
+    uint64_t rs[3] = {0, 0, 0}, rf[3] = {0, 0, 0};
+    for (const auto& f : frames)
+      for (int k = 0; k < 3; ++k) {
+        rs[k] += f.steadyStaticRule[k];
+        rf[k] += f.flipsStaticRule[k];
+      }
+    std::printf("  coherence, static rules: parity %llu of %llu, positive %llu of %llu, border %llu of %llu\n",
+                (unsigned long long)rf[0], (unsigned long long)rs[0], (unsigned long long)rf[1],
+                (unsigned long long)rs[1], (unsigned long long)rf[2], (unsigned long long)rs[2]);
+  }
+  if (!o.coherenceCsv.empty()) {
+    std::FILE* csvFile = std::fopen(o.coherenceCsv.c_str(), "w");
+    if (!csvFile) throw InputError(o.coherenceCsv, "cannot write the coherence CSV");
+    std::fprintf(csvFile,
+                 "frame,rule,steady_dynamic,flips_dynamic,steady_parity,flips_parity,steady_positive,flips_positive,"
+                 "steady_border,flips_border\n");
+    for (const auto& f : frames)
+      std::fprintf(csvFile, "%u,%s,%llu,%llu,%llu,%llu,%llu,%llu,%llu,%llu\n", f.frame, dynamicRuleName(job.rule),
+                   (unsigned long long)f.steadyDynamic, (unsigned long long)f.flipsDynamic,
+                   (unsigned long long)f.steadyStaticRule[0], (unsigned long long)f.flipsStaticRule[0],
+                   (unsigned long long)f.steadyStaticRule[1], (unsigned long long)f.flipsStaticRule[1],
+                   (unsigned long long)f.steadyStaticRule[2], (unsigned long long)f.flipsStaticRule[2]);
+    std::fclose(csvFile);
+    std::printf("coherence -> %s\n", o.coherenceCsv.c_str());
+  }
   if (job.coherence)
     std::printf("  dynamic vs static border: %llu of %llu pixel-frames show a different surface (%.3f %%)\n",
                 (unsigned long long)differ, (unsigned long long)pixels,

@@ -11,10 +11,32 @@
 #include "run.h"
 #include "sweep.h"
 #include "tables.h"
+#include "trim/dyn_table.h"
+#include "trim/dyn_table_models.h"
 
 namespace strata::bench {
 
 using nlohmann::json;
+
+// vkbench --trim-dynamic: the table of passes/trim/dyn_table.h (the one strata-anim render
+// --table prints); exit 1 where a variant is wrong on unflagged pixels.
+int runTrimDynamicTable(gpu::Context& ctx, const Options& o) {
+  passes::DynTableOptions to;
+  to.width = o.width;
+  to.height = o.height;
+  to.params = o.params;
+  to.runs = o.frames;
+  if (!(o.methods.size() == 1 && o.methods[0] == "zbuffer")) to.methods = o.methods;  // the default: the table's
+  const auto models = passes::dynTableModels(o.trimDynamic, STRATA_ASSETS_DIR "/strokes",
+                                             STRATA_ASSETS_DIR "/../../shared/data/anim/horse-gallop.obj");
+  const auto rows = passes::runDynTable(ctx, models, to);
+  passes::printDynTable(stdout, rows, to);
+  if (!o.csv.empty()) passes::writeDynTableCsv(o.csv, rows);
+  int rc = 0;
+  for (const auto& r : rows) rc = r.staticWrong || r.dynamicWrong ? 1 : rc;
+  if (o.validation) std::printf("validation: %u warnings/errors\n", ctx.problemCount());
+  return ctx.problemCount() ? 1 : rc;
+}
 
 int runVkbench(Options o) {
   prepareOutputs(o);
@@ -26,6 +48,7 @@ int runVkbench(Options o) {
   co.deviceSubstring = o.device;
   gpu::Context ctx(co);
   if (o.list) return listMethods(ctx);
+  if (!o.trimDynamic.empty()) return runTrimDynamicTable(ctx, o);  // issue 12: passes/trim/dyn_table.h
 
   // The plan: one configuration, or one per sweep point (the scene decides which sweeps apply).
   const Scene scene = loadSceneFor(o, o.width, o.height, "", "");

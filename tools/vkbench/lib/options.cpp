@@ -183,6 +183,12 @@ ParsedCommandLine parseCommandLine(int argc, const char* const* argv) {
                "build the scene-driven frame (passes/frame) and a fixed-method frame; the capture is auto or "
                "the one method of --methods")
       ->group(run);
+  app.add_option("--trim-dynamic", o.trimDynamic,
+                 "static vs dynamic trimming, Table 8.3 style (passes/trim/dyn_table.h): 'table' (sphere, torus "
+                 "levels 1-3, horse) or MESH@STROKES[;MESH@STROKES...]; --methods (default its list), --size, "
+                 "--frames (runs), --pool, --slots, --csv")
+      ->type_name("SPEC")
+      ->group(run);
   const char* params = "Method parameters";
   app.add_option("--k", r.k, "k-buffer depth (default 8)")->type_name("K")->group(params);
   app.add_option("--slots", r.slots, "ab_fixed: slots per pixel (default 16)")->type_name("N")->group(params);

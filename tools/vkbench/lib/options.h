@@ -36,6 +36,9 @@ struct Options {
   std::optional<AccuracyRequirement> accuracyReq;
   std::optional<uint64_t> budget;
   bool sceneFrame = false;
+  // Issue 12: --trim-dynamic table|MESH@STROKES[;...]: the static-vs-dynamic trim table
+  // (passes/trim/dyn_table.h) instead of a scene run.
+  std::string trimDynamic;
   /// The command line as given (argv[0] first), recorded in the JSON.
   std::vector<std::string> commandLine;
 };
