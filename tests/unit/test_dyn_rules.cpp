@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "trim/dyn_reference.h"
+#include "trim/dyn_render.h"
 
 using namespace strata;
 using namespace strata::passes;
@@ -300,4 +301,29 @@ TEST(DynRules, BookkeepingMismatchAndTooManyLayersAreFlagged) {
   EXPECT_NE(
       d.frame(frameOf(deep, 130), std::vector<bool>(130, false), DynFrameKind::Follow)[0].flags & kTrimFlagOverflow,
       0u);
+}
+
+// The temporal-coherence measure (passes/trim/dyn_render.h, coherenceFlips): steady = the
+// previous pick is unmoved geometry (an unmoved triangle, or a cap whose bracketing triangles
+// did not move); a flip = the pick changed to something that is not moving geometry.
+TEST(DynRules, CoherenceCountsFlipsAwayFromMovingGeometryOnly) {
+  const std::vector<bool> moved = {false, true, false};  // triangle 2 (id 2) moved
+  const uint32_t none = kTrimPickNone, cap = kTrimPickCap;
+  // pixel: 0 unmoved -> other unmoved (flip), 1 unmoved -> moved (motion, no flip),
+  // 2 moved -> unmoved (not steady), 3 background -> unmoved (not steady), 4 unmoved -> same,
+  // 5 unmoved cap -> background (flip), 6 cap bounded by the moved triangle -> unmoved (not
+  // steady), 7 unmoved -> cap bounded by the moved triangle (motion, no flip).
+  const std::vector<uint32_t> prev = {1, 1, 2, none, 3, cap, cap, 3};
+  const std::vector<uint32_t> cur = {3, 2, 1, 1, 3, none, 1, cap};
+  const std::vector<std::array<uint32_t, 2>> capPrev = {{0, 0}, {0, 0}, {0, 0}, {0, 0}, {0, 0}, {1, 3}, {2, 3}, {0, 0}};
+  const std::vector<std::array<uint32_t, 2>> capCur = {{0, 0}, {0, 0}, {0, 0}, {0, 0}, {0, 0}, {1, 3}, {1, 3}, {1, 2}};
+  uint64_t steady = 0, flips = 0;
+  passes::coherenceFlips(prev, cur, moved, steady, flips, capPrev, capCur);
+  EXPECT_EQ(steady, 5u);  // pixels 0, 1, 4, 5, 7
+  EXPECT_EQ(flips, 2u);   // pixels 0, 5
+  // Without the plane's brackets a cap counts as unmoved: pixel 6 is steady and flips to 1.
+  steady = flips = 0;
+  passes::coherenceFlips(prev, cur, moved, steady, flips);
+  EXPECT_EQ(steady, 6u);
+  EXPECT_EQ(flips, 4u);  // pixels 0, 5, 6, 7
 }
