@@ -3,6 +3,7 @@
 // --anim] -> [the deformation tool's passes of --strokes] -> frame.class -> capture ->
 // trimdyn resolve -> reference-frame bookkeeping -> PNG. Option parsing only; the work is
 // passes/trim/dyn_render.h (renderDynTrim) and engine/anim/deform_tool.h.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -34,32 +35,13 @@
 #include "skinning/skinning_pass.h"
 #include "skinning_input.h"
 #include "trim/dyn_render.h"
+#include "trim/dyn_table.h"
 
 namespace {
 using namespace strata;
 using namespace strata::anim;
 using namespace strata::tools;
 const char* kCmd = "strata-anim render";
-
-Mesh loadMeshArg(const std::string& spec) {
-  if (spec.rfind("builtin:torus", 0) == 0) {  // the subdivided B-spline torus of builtin:nurbs
-    uint32_t level = 2;
-    const size_t q = spec.find("?level=");
-    if (q != std::string::npos) level = static_cast<uint32_t>(parseInt(kCmd, "--mesh", spec.substr(q + 7), 0));
-    if (level > 6) throw InputError(spec, "level must be in 0..6");
-    return makeBSplineTorus(level);
-  }
-  if (spec.rfind("builtin:sphere", 0) == 0) {
-    uint32_t seg = 48;
-    const size_t q = spec.find("?segments=");
-    if (q != std::string::npos) seg = static_cast<uint32_t>(parseInt(kCmd, "--mesh", spec.substr(q + 10), 4));
-    return makeDeformedSphere(seg, seg / 2, [](const glm::vec3& p) { return p; });
-  }
-  const std::string ext = std::filesystem::path(spec).extension().string();
-  Mesh m = ext == ".ply" ? loadPly(spec) : loadObj(spec);
-  validateMesh(m, spec);
-  return m;
-}
 
 std::vector<float> numbers(const std::string& opt, const std::string& v, size_t n) {
   std::vector<float> f;
@@ -77,32 +59,9 @@ std::vector<float> numbers(const std::string& opt, const std::string& v, size_t 
   return f;
 }
 
-// A camera that frames the bounds of every frame, looking across the wider horizontal axis.
-Camera frameCamera(const std::vector<std::vector<glm::vec3>>& frames, float aspect) {
-  glm::vec3 lo(1e30f), hi(-1e30f);
-  for (const auto& f : frames)
-    for (const glm::vec3& p : f) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
-  const glm::vec3 ext = hi - lo, centre = 0.5f * (lo + hi);
-  const glm::vec3 right = ext.x >= ext.z ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, -1);
-  const glm::vec3 back = glm::cross(right, glm::vec3(0, 1, 0));
-  Camera c;
-  c.fovyDegrees = 35.0f;
-  const float r = 0.5f * glm::length(ext);
-  const float tanY = std::tan(glm::radians(c.fovyDegrees) * 0.5f);
-  const float dist = r / std::min(tanY, tanY * aspect) * 1.05f;
-  c.target = centre;
-  c.eye = centre + glm::normalize(back + glm::vec3(0.35f, 0.3f, 0.0f)) * dist;
-  c.nearPlane = std::max(dist - 2.0f * r, dist * 0.01f);
-  c.farPlane = dist + 2.0f * r;
-  return c;
-}
-
 struct RenderOptions {
   FitSetup fitSetup;
-  std::string meshSpec, strokesPath, outDir, writeAnim, referenceSpec = "every", mesh2Spec, strokes2Path;
+  std::string meshSpec, strokesPath, outDir, writeAnim, referenceSpec = "every", mesh2Spec, strokes2Path, coherenceCsv;
   glm::vec3 offset2{0.8f, 0.1f, 0.0f};
   passes::DynRenderJob job;
   int first = 0, last = -1;
@@ -152,7 +111,13 @@ std::function<int()> defineRender(CLI::App& cmd) {
   cmd.add_option("--reference", o->referenceSpec, "frames that start a sequence: every (default), first, strokes")
       ->type_name("every|first|strokes")
       ->group(g);
-  cmd.add_flag("--coherence", o->job.coherence, "also measure pick flips vs the static border rule")->group(g);
+  cmd.add_flag("--coherence", o->job.coherence,
+               "also measure pick flips away from moving geometry, dynamic vs each static rule")
+      ->group(g);
+  cmd.add_option("--coherence-csv", o->coherenceCsv,
+                 "--coherence: per-frame flips as CSV (tools/anim/plot_coherence.py draws the figure)")
+      ->type_name("FILE")
+      ->group(g);
   cmd.add_flag("--table", o->table, "time static vs dynamic trimming (ab_fixed, ab_linked), first vs last frame")
       ->group(g);
   cmd.add_option_function<std::string>(
@@ -238,6 +203,8 @@ int runRender(RenderOptions& o) {
     throw UsageError(kCmd, "give either --anim DIR (skinned) or --mesh FILE|builtin:sphere");
   if (!skinned && strokesPath.empty()) throw UsageError(kCmd, "--mesh needs --strokes FILE (what deforms it)");
   if (outDir.empty()) throw UsageError(kCmd, "--out DIR is required (the PNG frames go there)");
+  if (!o.coherenceCsv.empty() && !job.coherence) throw UsageError(kCmd, "--coherence-csv needs --coherence");
+  if (!o.coherenceCsv.empty()) prepareOutputFile(o.coherenceCsv, {".csv"}, "coherence CSV (--coherence-csv)");
   if (skinned) checkFitSetup(kCmd, fitSetup);
   prepareOutputDir(outDir, "output folder (--out)");
   job.outDir = outDir;
@@ -254,7 +221,7 @@ int runRender(RenderOptions& o) {
     if (fa->fit.method == FitMethod::PoseToPose && first != 0)
       throw InputError(kCmd, "--frames: a pose-to-pose fit plays from pose 0 (use --method rest for A > 0)");
   } else {
-    mesh = loadMeshArg(meshSpec);
+    mesh = passes::loadDynMesh(meshSpec);
   }
   if (mesh.normals.size() != mesh.positions.size()) computeNormals(mesh);
   const bool csg = job.csg != passes::DynCsg::None;
@@ -264,7 +231,7 @@ int runRender(RenderOptions& o) {
   std::vector<StrokeField> fields2;
   if (csg) {
     if (skinned) throw InputError("--csg", "combines two meshes (--mesh), not a skinned animation");
-    Mesh b = mesh2Spec.empty() ? mesh : loadMeshArg(mesh2Spec);
+    Mesh b = mesh2Spec.empty() ? mesh : passes::loadDynMesh(mesh2Spec);
     if (b.normals.size() != b.positions.size()) computeNormals(b);
     job.meshB = b;
     job.transformB = glm::translate(glm::mat4(1.0f), offset2);
@@ -321,7 +288,7 @@ int runRender(RenderOptions& o) {
       view.push_back(v);
     }
   job.base.source = skinned ? fitSetup.dir : meshSpec;
-  job.base.camera = frameCamera(view, float(job.width) / float(job.height));
+  job.base.camera = passes::dynFrameCamera(view, float(job.width) / float(job.height));
   job.base.objects.push_back({});
   job.base.objects[0].color = {0.75f, 0.8f, 0.9f, 1.0f};
   job.mesh = mesh;
@@ -389,13 +356,38 @@ int runRender(RenderOptions& o) {
   }
   std::printf("  render          %8.3f s  %zu frames, %.2f ms GPU per frame (whole graph), lost fragments %llu\n",
               sw.lap(), frames.size(), frames.empty() ? 0.0 : ms / double(frames.size()), (unsigned long long)lost);
-  if (job.coherence)
+  if (job.coherence) {
     std::printf(
-        "  coherence: pick flips on unmoved shown surfaces: dynamic %llu of %llu (%.3f %%), static %s %llu of %llu "
+        "  coherence: pick flips away from moving geometry: dynamic %llu of %llu (%.3f %%), static %s %llu of %llu "
         "(%.3f %%)\n",
         (unsigned long long)fd, (unsigned long long)sd, sd ? 100.0 * double(fd) / double(sd) : 0.0,
         trimRuleName(job.staticRule), (unsigned long long)fs, (unsigned long long)ss,
         ss ? 100.0 * double(fs) / double(ss) : 0.0);
+    uint64_t rs[3] = {0, 0, 0}, rf[3] = {0, 0, 0};
+    for (const auto& f : frames)
+      for (int k = 0; k < 3; ++k) {
+        rs[k] += f.steadyStaticRule[k];
+        rf[k] += f.flipsStaticRule[k];
+      }
+    std::printf("  coherence, static rules: parity %llu of %llu, positive %llu of %llu, border %llu of %llu\n",
+                (unsigned long long)rf[0], (unsigned long long)rs[0], (unsigned long long)rf[1],
+                (unsigned long long)rs[1], (unsigned long long)rf[2], (unsigned long long)rs[2]);
+  }
+  if (!o.coherenceCsv.empty()) {
+    std::FILE* csvFile = std::fopen(o.coherenceCsv.c_str(), "w");
+    if (!csvFile) throw InputError(o.coherenceCsv, "cannot write the coherence CSV");
+    std::fprintf(csvFile,
+                 "frame,rule,steady_dynamic,flips_dynamic,steady_parity,flips_parity,steady_positive,flips_positive,"
+                 "steady_border,flips_border\n");
+    for (const auto& f : frames)
+      std::fprintf(csvFile, "%u,%s,%llu,%llu,%llu,%llu,%llu,%llu,%llu,%llu\n", f.frame, dynamicRuleName(job.rule),
+                   (unsigned long long)f.steadyDynamic, (unsigned long long)f.flipsDynamic,
+                   (unsigned long long)f.steadyStaticRule[0], (unsigned long long)f.flipsStaticRule[0],
+                   (unsigned long long)f.steadyStaticRule[1], (unsigned long long)f.flipsStaticRule[1],
+                   (unsigned long long)f.steadyStaticRule[2], (unsigned long long)f.flipsStaticRule[2]);
+    std::fclose(csvFile);
+    std::printf("coherence -> %s\n", o.coherenceCsv.c_str());
+  }
   if (job.coherence)
     std::printf("  dynamic vs static border: %llu of %llu pixel-frames show a different surface (%.3f %%)\n",
                 (unsigned long long)differ, (unsigned long long)pixels,
@@ -405,30 +397,41 @@ int runRender(RenderOptions& o) {
                 (unsigned long long)violations);
   std::printf("frames -> %s/frame_NNNN.png\n", outDir.c_str());
   if (table && csg) std::printf("  --table: not with --csg (skipped)\n");
+  bool tableWrong = false;
   if (table && !csg && view.size() >= 2) {
-    // Table 8.3 style: static (border rule, S_t alone) against the dynamic rule, first frame as S_r, last as S_t.
+    // Table 8.3 style (passes/trim/dyn_table.h, the one vkbench --trim-dynamic runs): the
+    // first frame as S_r, the last as S_t.
     auto meshOf = [&](const std::vector<glm::vec3>& p) {
       Mesh m = mesh;
       m.positions = p;
       computeNormals(m);
       return m;
     };
-    const Mesh refMesh = meshOf(view.front()), curMesh = meshOf(view.back());
-    std::printf("\n  trim time, static (border) vs dynamic (%s), %ux%u, median of 5 (whole graph, GPU ms):\n",
-                dynamicRuleName(job.rule), job.width, job.height);
-    std::printf("  %-10s %9s %10s %10s %7s %10s %10s %7s %9s\n", "method", "facets", "fragments", "dyn frags", "layers",
-                "static ms", "dynamic ms", "ratio", "flagged");
-    for (const char* m : {"ab_fixed", "ab_linked"}) {
-      passes::MethodParams p = job.params;
-      const passes::TrimTimingRow r =
-          passes::timeStaticVsDynamic(ctx, refMesh, curMesh, job.base, job.width, job.height, m, p, job.rule);
-      std::printf("  %-10s %9llu %10llu %10llu %7u %10.2f %10.2f %7.2f %4llu/%llu\n", m, (unsigned long long)r.facets,
-                  (unsigned long long)r.fragments, (unsigned long long)r.dynamicFragments, r.layers, r.staticMs,
-                  r.dynamicMs, r.staticMs > 0 ? r.dynamicMs / r.staticMs : 0.0, (unsigned long long)r.staticFlagged,
-                  (unsigned long long)r.dynamicFlagged);
+    passes::DynTableOptions to;
+    to.width = job.width;
+    to.height = job.height;
+    to.params = job.params;
+    to.rule = job.rule;
+    const passes::DynTableModel model{job.base.source, meshOf(view.front()), meshOf(view.back())};
+    const std::vector<passes::DynTableRow> rows = passes::runDynTable(ctx, {model}, job.base, to);
+    std::printf("\n");
+    passes::printDynTable(stdout, rows, to);
+    for (const passes::DynTableRow& r : rows)
+      if (r.staticWrong || r.dynamicWrong) {
+        std::printf("error: %s: pixels unlike the CPU reference\n", r.method.c_str());
+        tableWrong = true;
+      }
+    if (skinned && !frames.empty()) {
+      std::vector<double> per;
+      for (const auto& f : frames) per.push_back(f.gpuMs);
+      std::sort(per.begin(), per.end());
+      std::printf(
+          "  skinned graph (skinning -> deformation -> frame.class -> %s capture -> trimdyn -> S_r update): "
+          "median %.2f ms per frame (%.2f..%.2f) over %zu frames\n",
+          job.method.c_str(), per[per.size() / 2], per.front(), per.back(), per.size());
     }
   }
-  int rc = 0;
+  int rc = tableWrong ? 1 : 0;
   if (validation) {
     const uint32_t n = ctx.problemCount();
     std::printf("validation: %u warnings/errors\n", n);
