@@ -22,6 +22,7 @@ add_library(strata_passes STATIC
   peel/variants/coplanar_arrays.cpp
   peel/variants/ll.cpp
   peel/variants/trim.cpp
+  peel/variants/trimdyn.cpp
   peel/trim_peel.cpp
   reference/reference.cpp
   trim/trim_setup.cpp

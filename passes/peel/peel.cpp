@@ -151,8 +151,11 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   sharedCounters =
       g.createBuffer(name_ + ".counters", {uint64_t(kPredicateBase + maxIterations_ + 2 + layout_.buckets) * 4});
   lockWords = g.createBuffer(name_ + ".state", {checked("per-pixel state", pixels * layout_.stateWords * 4)});
-  fillWords = g.createBuffer(name_ + ".slots",
-                             {checked("extraction slots", pixels * std::max(layout_.slotFragments, 1u) * 16)});
+  fillWords =
+      layout_.dynTrim
+          ? g.createBuffer(name_ + ".dyn_input", {checked("dynamic trim input", kDynInputBytes + dynStateBytes_)})
+          : g.createBuffer(name_ + ".slots",
+                           {checked("extraction slots", pixels * std::max(layout_.slotFragments, 1u) * 16)});
   createStats(g);
   if (zbuffer()) depth_ = g.createImage(name_ + ".depth", {w, ht, VK_FORMAT_D32_SFLOAT});
   if (row_.colourTarget) target_ = g.createImage(name_ + ".peeled", {w, ht, VK_FORMAT_R32G32B32A32_UINT});
@@ -162,6 +165,7 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
   objects_ = static_cast<uint32_t>(scene.draws().size());
   if (culling_) setUpCulling(g, scene, fills);
   addClearPass(g, name_ + ".clear", fills);
+  if (layout_.dynTrim) addDynInputPass(g);
 
   if (trim_) {
     // Spec constants of trim_peel_state.glsl: the rule, the clip / cap plane in window space,
@@ -191,7 +195,8 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
 
 bool PeelMethod::buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, const TrimSetup& setup,
                            TrimOutputs& out) {
-  if (!trim_ || setup.program.mode != TrimMode::Trim || setup.program.operandRule.size() != 1) return false;
+  if (!trim_ || layout_.dynTrim || setup.program.mode != TrimMode::Trim || setup.program.operandRule.size() != 1)
+    return false;
   trimRule_ = setup.program.operandRule[0];
   trimClip_ = setup.clip;
   trimSet_ = true;
@@ -201,6 +206,9 @@ bool PeelMethod::buildTrim(graph::Graph& g, const SceneGpu& scene, const SceneGp
 }
 
 graph::ImageHandle PeelMethod::build(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
+  if (layout_.dynTrim)
+    throw InputError(name_, "renders the dynamic-rule trim of S_t + S_r only (strata-anim render --capture " + name_ +
+                                ", passes/trim/dyn_run.h)");
   if (!composite_ && !trim_) return FragmentCapture::build(g, scene, h);
   capture(g, scene, h);
   // Composite mode: the frame from the pass-by-pass composite; trim: the image and the pick

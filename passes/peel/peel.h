@@ -53,10 +53,20 @@ class PeelMethod final : public FragmentCapture {
   /// build() writes beside the image; invalid for the other variants.
   bool isTrim() const { return trim_; }
   graph::BufferHandle trimPicks;
+  /// Dynamic-rule trim variants (trimdyn_f2b; variants/trimdyn.cpp, passes/trim/dyn_trim.h):
+  /// the capture of S_t + S_r peeled with the dynamic rule of `params` (the host-written
+  /// packDynTrimParams words) and `state` (DynTrimState's buffer of `stateBytes`: frame
+  /// classes and kept bit vectors, read at the frame's start, rewritten on frames that start
+  /// a sequence): the image and the pick buffer, as FragmentCapture::resolveDynTrim gives.
+  bool isDynTrim() const { return layout_.dynTrim; }
+  ResolveOutputs buildDynTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h,
+                              const gpu::Buffer& params, graph::BufferHandle state, uint64_t stateBytes);
 
  private:
   static constexpr uint32_t kPredicateBase = 4;  // peel_state.glsl: sharedCounters[4 + i] = iteration i's predicate
   static constexpr uint32_t kNone = 0xffffffffu;
+  static constexpr uint64_t kDynInputBytes =
+      32 * 4;  // trimdyn_peel_state.glsl: the state's copy at word kDynInputState
   // The descriptor sets every pass of the loop binds, allocated and written by the loop's
   // first pass (the reset) in every recording, so a loop of any length needs four sets; the
   // layer target's set (F2B) and the culling set are written by their first user.
@@ -86,6 +96,8 @@ class PeelMethod final : public FragmentCapture {
   void addCullPasses(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h, uint32_t iteration,
                      const std::shared_ptr<LoopSets>& sets);
   void recordScene(VkCommandBuffer cmd, const SceneGpu& scene, bool culled, VkBuffer objectPredicates) const;
+  /// Dynamic trim: the parameter words and the state copied into fillWords before the loop.
+  void addDynInputPass(graph::Graph& g);
 
   const PeelRow& row_;
   PeelLayout layout_;
@@ -105,6 +117,9 @@ class PeelMethod final : public FragmentCapture {
   std::unique_ptr<gpu::QueryPool> boxQueries_;            // one occlusion query per object (culling)
   graph::BufferHandle objectPredicates_[2], boxResults_;  // iteration i's predicates: [i % 2]
   uint32_t objects_ = 0;
+  const gpu::Buffer* dynParams_ = nullptr;  // buildDynTrim's inputs
+  graph::BufferHandle dynState_;
+  uint64_t dynStateBytes_ = 0;
   std::vector<uint32_t> cullableHost_;
   gpu::MemoryAccount own_;
 };

@@ -260,6 +260,25 @@ const std::vector<PeelRow> kRows = {
      false,
      0,
      configureTrim2pass},
+    // The dynamic rules (Alg. 8.11-8.13, CSG 8.14) on F2B peeling of S_t + S_r: one depth
+    // group of the merged list per iteration; runs only in the dynamic trim's graph
+    // (passes/trim/dyn_run.h, PeelMethod::buildDynTrim).
+    {PeelVariant::TrimDynF2b,
+     "trimdyn_f2b",
+     "trim",
+     "8.1.2, Alg. 8.11-8.13 (F2B)",
+     "1 + one per layer of S_t + S_r up to the boundary (reference frames: every layer) + 1 (shade)",
+     "272 B",
+     Capabilities{.exact = true, .coplanarityAware = true},
+     {{"trimdyn_init.frag", D::None}},
+     "trimdyn_step_init.comp",
+     {{"trimdyn_layer.frag", D::None}},
+     "trimdyn_step_walk.comp",
+     {{"trim_shade.frag", D::None}},
+     false,
+     false,
+     0,
+     configureTrimDyn},
 };
 
 }  // namespace

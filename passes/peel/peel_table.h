@@ -20,7 +20,8 @@
 namespace strata::passes {
 
 // Trim variants (thesis 8.1.2; passes/peel/trim_peel.h says what they compute): TrimF2b,
-// TrimDual peel until every pixel has its answer; Trim2pass is Alg. 8.9 + 8.10.
+// TrimDual peel until every pixel has its answer; Trim2pass is Alg. 8.9 + 8.10; TrimDynF2b
+// is the dynamic rules' walk (Alg. 8.11-8.13, 8.14) on F2B peeling (variants/trimdyn.cpp).
 enum class PeelVariant {
   F2b,
   Dual,
@@ -36,7 +37,8 @@ enum class PeelVariant {
   F2bKb,
   TrimF2b,
   TrimDual,
-  Trim2pass
+  Trim2pass,
+  TrimDynF2b
 };
 
 /// The depth attachment of a geometry pass: none (storage atomics find the layer), LESS with
@@ -61,6 +63,7 @@ struct PeelLayout {
   bool keepsPool = true;            // false: no kept layers (trim)
   bool compositeUsesPool = false;   // LL: with --peel-composite the pool holds one iteration's layer
   bool trim = false;                // a trim variant (pick buffer, trim spec constants)
+  bool dynTrim = false;             // a dynamic-rule trim variant (PeelMethod::buildDynTrim only)
   uint32_t maxIterations = 0;       // 0: from --max-passes
   std::string fetch = "ab_linked";  // the capture include of its resolves
 };
@@ -101,5 +104,6 @@ void configureF2bKb(const MethodParams& p, PeelLayout& l);
 void configureLl(const MethodParams& p, PeelLayout& l);
 void configureTrim(const MethodParams& p, PeelLayout& l);
 void configureTrim2pass(const MethodParams& p, PeelLayout& l);
+void configureTrimDyn(const MethodParams& p, PeelLayout& l);
 
 }  // namespace strata::passes

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "peel/peel.h"
 #include "trim/trim_reference.h"
 
 namespace strata::passes {
@@ -21,8 +22,12 @@ void DynTrimRunner::rebuild() {
   const MethodInfo& info = findMethod(method_);
   m_ = info.create(ctx_, params_);
   auto* capture = dynamic_cast<FragmentCapture*>(m_.get());
-  if (!capture || !capture->keepsFragments() || !capture->keepsPrimitiveIds())
-    throw InputError(method_, "no dynamic trim variant (needs a capture that keeps fragment lists with primitive ids)");
+  auto* peel = dynamic_cast<PeelMethod*>(m_.get());
+  const bool peeling = peel && peel->isDynTrim();  // trimdyn_f2b: the dynamic rules on peeling
+  if (!capture || (!peeling && (!capture->keepsFragments() || !capture->keepsPrimitiveIds())))
+    throw InputError(method_,
+                     "no dynamic trim variant (needs a capture that keeps fragment lists with primitive ids, or "
+                     "trimdyn_f2b)");
   m_->prepare(scene_);
   g_ = std::make_unique<graph::Graph>();
   graph::Graph& g = *g_;
@@ -30,8 +35,12 @@ void DynTrimRunner::rebuild() {
   const DynTrimState::Handles dh = state_.importInto(g);
   if (source_.build) source_.build(g, scene_, sh);
   state_.addClassifyPass(g, sh, dh);
-  capture->capture(g, scene_, sh);
-  out_ = state_.addResolve(g, *capture, scene_, dh);
+  if (peeling) {
+    out_ = peel->buildDynTrim(g, scene_, sh, state_.paramsBuffer(), dh.state, state_.stateBytes());
+  } else {
+    capture->capture(g, scene_, sh);
+    out_ = state_.addResolve(g, *capture, scene_, dh);
+  }
   state_.addReferenceUpdatePass(g, sh, dh);
   readback_ = std::make_unique<Readback>(ctx_, g, out_.image);
   g.markOutput(out_.picks);

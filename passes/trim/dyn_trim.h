@@ -99,6 +99,7 @@ class DynTrimState {
   DynFrameKind frameKind() const { return kind_; }
   const DynTrimSetup& setup() const { return setup_; }
   const gpu::Buffer& paramsBuffer() const { return params_; }
+  uint64_t stateBytes() const { return state_.size(); }
   VkDeviceSize bytesHeld() const { return memory_.current(); }
 
  private:

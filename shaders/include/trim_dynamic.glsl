@@ -28,72 +28,32 @@
 // group count or kDynInvalid][1 word per triangle: frame class 2 / 1].
 #ifndef STRATA_TRIM_DYNAMIC_GLSL
 #define STRATA_TRIM_DYNAMIC_GLSL
-#include "trim_rules.glsl"
-
-const uint kDynSkip = 3u;  // the reference copy of an unmoved triangle
-const uint kDynMaxGroups = 127u;
-const uint kDynInvalid = 0xffffffffu;
-const uint kTrimFlagViolation = 16u;
-
-// Alg. 8.11 line 1: the dynamic rule on (pc.index, pr.index, pr.class).
-bool dynamicRuleInside(int wc, int wr, bool inRef, uint rule) {
-  bool changed = wc != wr;
-  if (rule == 0u) return inRef || changed;
-  if (rule == 1u) return inRef && changed;
-  if (rule == 2u) return inRef && !changed;
-  return changed ? wc > wr : inRef;  // confluent, homogeneous
-}
-
-// frame.class of a fragment and its surface (kDynSkip: not drawn in effect).
-uint dynFrameClass(Fragment f, out uint surface) {
-  uint o = fragmentObject(f);
-  surface = o >> 1;
-  if (surface >= tp[12]) return kDynSkip;
-  uint tri = fragmentPrimitive(f) - 1u - tp[17u + 4u * surface + (o & 1u)];
-  if (tri >= tp[16u + 4u * surface]) return kDynSkip;
-  bool moved = ds[tp[19u + 4u * surface] + tri] == 1u;
-  if ((o & 1u) == 0u) return moved ? 1u : 2u;
-  return moved ? 0u : kDynSkip;
-}
-
-bool dynBit(uint base, uint k) { return ((ds[base + (k >> 5)] >> (k & 31u)) & 1u) != 0u; }
-
-// The pixel's class from the surfaces' (Alg. 8.14 LOGIC_OP).
-bool dynCombine(bool a, bool b) {
-  if (tp[12] < 2u) return a;
-  if (tp[13] == 1u) return a || b;
-  if (tp[13] == 2u) return a && b;
-  return a && !b;
-}
+// The rules and the per-group walk are shared with the peeling variants (trim_dynamic_rules.glsl).
+#define DYN_TP(i) tp[i]
+#define DYN_DS(i) ds[i]
+#include "trim_dynamic_rules.glsl"
 
 vec4 applyEffect(uint n, uint stored) {
   const uint rule = tp[0], kind = tp[2], clipMode = tp[3], S = tp[12], P = tp[15];
   const bool cap = tp[4] != 0u;
   uint flags = 0u;
 
-  precise float ax = uintBitsToFloat(tp[5]) * (float(pixel % rp.width) + 0.5);
-  precise float by = uintBitsToFloat(tp[6]) * (float(pixel / rp.width) + 0.5);
-  precise float sxy = ax + by;
-  precise float zc = sxy + uintBitsToFloat(tp[7]);
+  float zc = dynClipDepth(pixel % rp.width, pixel / rp.width);
   bool planeOnRay = clipMode != 0u && zc >= 0.0 && zc <= 1.0;
 
-  // Per surface: pc.index, pr.index (Alg. 8.12: ADD blending of +-1 per fragment), the
-  // reference groups passed (pr.count), the current groups passed, pr.class, pc.class.
-  int wc[2] = int[2](0, 0), wr[2] = int[2](0, 0), totalC[2] = int[2](0, 0), totalR[2] = int[2](0, 0);
-  uint rk[2] = uint[2](0u, 0u), nc[2] = uint[2](0u, 0u), kept[2], bitsAt[2];
-  bool inRef[2], inCur[2], newOverflow[2] = bool[2](false, false);
-  uvec4 newBits[2];
+  // Per surface: the walk (Alg. 8.12-8.13, trim_dynamic_rules.glsl) and the whole counts.
+  int totalC[2] = int[2](0, 0), totalR[2] = int[2](0, 0);
+  uint kept[2], bitsAt[2];
+  DynWalk sw[2];
   // Without a whole list (or a kept bit vector) no gap can be classified.
   bool trusted = gListComplete;
   for (uint s = 0u; s < 2u; ++s) {
     bitsAt[s] = 4u * (s * P + pixel);
     kept[s] = s < S ? ds[4u * S * P + s * P + pixel] : 0u;
     if (s < S && kind != 0u && kept[s] == kDynInvalid) trusted = false;
-    inRef[s] = kind == 0u ? staticRuleInside(0, tp[1]) : (s < S && trusted && dynBit(bitsAt[s], 0u));
-    inCur[s] = dynamicRuleInside(0, 0, inRef[s], rule);
-    newBits[s] = uvec4(inCur[s] ? 1u : 0u, 0u, 0u, 0u);
+    sw[s] = dynWalkStart(s < S, kind, trusted, bitsAt[s], rule);
   }
-  bool inAll = dynCombine(inCur[0], inCur[1]);
+  bool inAll = dynCombine(sw[0].inCur, sw[1].inCur);
   uint pick = kTrimPickNone;
   int pickIndex = -1;
   bool found = false, pastPlane = false, capChecked = clipMode != 1u;
@@ -120,6 +80,7 @@ vec4 applyEffect(uint n, uint stored) {
       }
     }
     bool hasCur[2] = bool[2](false, false), hasRef[2] = bool[2](false, false), hasRefOnly[2] = bool[2](false, false);
+    int dwc[2] = int[2](0, 0), dwr[2] = int[2](0, 0);
     int firstCur = -1;
     for (uint k = i; k < end; ++k) {
       uint s;
@@ -127,13 +88,13 @@ vec4 applyEffect(uint n, uint stored) {
       if (c == kDynSkip) continue;
       int w = fragmentFrontFacing(list[k]) ? 1 : -1;
       if (c != 1u) {  // in S_r (Alg. 8.13 lines 6-9)
-        wr[s] += w;
+        dwr[s] += w;
         totalR[s] += w;
         hasRef[s] = true;
         hasRefOnly[s] = hasRefOnly[s] || c == 0u;
       }
       if (c != 0u) {  // in S_t (lines 10-17)
-        wc[s] += w;
+        dwc[s] += w;
         totalC[s] += w;
         hasCur[s] = true;
         if (firstCur < 0) firstCur = int(k);
@@ -141,28 +102,10 @@ vec4 applyEffect(uint n, uint stored) {
     }
     i = end;
     bool before = inAll;
-    for (uint s = 0u; s < S; ++s) {
-      if (!hasCur[s] && !hasRef[s]) continue;
-      bool classBefore = inCur[s];
-      if (hasRef[s]) {
-        bool prevRef = inRef[s];
-        ++rk[s];  // pr.class := BC_r[++pr.count]
-        if (kind == 0u) inRef[s] = staticRuleInside(wr[s], tp[1]);
-        else if (rk[s] > kDynMaxGroups || rk[s] > kept[s]) trusted = false;
-        else inRef[s] = dynBit(bitsAt[s], rk[s]);
-        // Homogeneous rule: a trimmed-off part (not on the reference border) was moved.
-        if (rule == 4u && hasRefOnly[s] && prevRef == inRef[s]) flags |= kTrimFlagViolation;
-      }
-      inCur[s] = dynamicRuleInside(wc[s], wr[s], inRef[s], rule);  // CL_a
-      if (hasCur[s]) {
-        ++nc[s];
-        if (nc[s] > kDynMaxGroups) newOverflow[s] = true;
-        else if (inCur[s]) newBits[s][nc[s] >> 5] |= 1u << (nc[s] & 31u);
-      } else if (rule == 4u && inCur[s] != classBefore) {
-        flags |= kTrimFlagViolation;  // the class changes where no current surface passes
-      }
-    }
-    inAll = dynCombine(inCur[0], inCur[1]);
+    for (uint s = 0u; s < S; ++s)
+      dynWalkGroup(sw[s], dwc[s], dwr[s], hasCur[s], hasRef[s], hasRefOnly[s], kind, kept[s], bitsAt[s], rule, trusted,
+                   flags);
+    inAll = dynCombine(sw[0].inCur, sw[1].inCur);
     bool candidate = (clipMode != 1u || depth > zc) && (clipMode != 2u || depth < zc);
     if (firstCur >= 0 && candidate && !found && inAll != before) {  // CL_a != CL_b: the trim
       pick = fragmentPrimitive(list[firstCur]);
@@ -176,16 +119,16 @@ vec4 applyEffect(uint n, uint stored) {
   }
   if (clipMode == 2u && !pastPlane && cap && inAll && planeOnRay && !found) pick = kTrimPickCap;
   for (uint s = 0u; s < S; ++s) {
-    if (kind != 0u && kept[s] != kDynInvalid && rk[s] != kept[s]) trusted = false;  // bookkeeping lost
+    if (!dynWalkConsistent(sw[s], kind, kept[s])) trusted = false;  // bookkeeping lost
     if (gListComplete && (totalC[s] != 0 || totalR[s] != 0)) flags |= kTrimFlagOpen;
   }
   if (!trusted) flags |= kTrimFlagOverflow;
   // A new reference frame keeps its classification (Alg. 8.11 lines 2-5), once.
   if (kind != 1u)
     for (uint s = 0u; s < S; ++s) {
-      bool ok = trusted && !newOverflow[s];
-      for (uint k = 0u; k < 4u; ++k) ds[bitsAt[s] + k] = ok ? newBits[s][k] : 0u;
-      ds[4u * S * P + s * P + pixel] = ok ? nc[s] : kDynInvalid;
+      bool ok = trusted && !sw[s].newOverflow;
+      for (uint k = 0u; k < 4u; ++k) ds[bitsAt[s] + k] = ok ? sw[s].newBits[k] : 0u;
+      ds[4u * S * P + s * P + pixel] = ok ? sw[s].nc : kDynInvalid;
     }
   picks[pixel] = uvec2(pick, flags);
 

@@ -100,9 +100,11 @@ struct SeqRun {
   std::vector<std::vector<std::array<uint32_t, 2>>> picks;  // pick as original triangle + 1
   uint64_t shown = 0, violations = 0;
   std::vector<uint64_t> violationsPerFrame;
+  std::vector<uint32_t> iterations;  // peeling: the loop's iterations that peeled, per frame
+  uint64_t unresolved = 0;           // peeling with a bound: pixels flagged kTrimFlagUnresolved
 };
 SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& method, DynamicRule rule,
-                   bool shuffle = false, const ClipPlane* clip = nullptr, int frames = -1) {
+                   bool shuffle = false, const ClipPlane* clip = nullptr, int frames = -1, uint32_t maxPasses = 0) {
   Mesh mesh = q.mesh;
   std::vector<uint32_t> perm(mesh.triangleCount());
   std::iota(perm.begin(), perm.end(), 0u);
@@ -120,7 +122,9 @@ SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& meth
   const passes::DynTrimSetup setup = passes::dynTrimSetupFor(s, sg, rule, order, clip);
   passes::DynTrimState state(ctx, sg, mesh, setup);
   passes::DynTrimReference cpu(kW, kH, setup);
-  passes::DynTrimRunner runner(ctx, sg, state, method, params());
+  passes::MethodParams mp = params();
+  if (maxPasses) mp.maxPasses = maxPasses;
+  passes::DynTrimRunner runner(ctx, sg, state, method, mp);
   std::vector<glm::vec3> refPos = vec3s(q.frames[0]);
   SeqRun out;
   for (int t = 0; t < (frames < 0 ? q.script.frames : frames); ++t) {
@@ -135,10 +139,30 @@ SeqRun runSequence(gpu::Context& ctx, const Sequence& q, const std::string& meth
     if (t > 0) runner.rebuild();  // exact A-buffers size their pool for this frame
     const passes::DynFrameResult r = runner.run();
     EXPECT_EQ(r.stats.geometryOverflow, 0u);
+    out.iterations.push_back(r.stats.iterationsPeeled);
+    if (maxPasses) {
+      // Bounded peeling: a pixel still walking at the bound is flagged unresolved (pick none,
+      // counted as left at the bound), every other pixel equals the CPU reference.
+      uint64_t unresolved = 0, wrong = 0;
+      for (size_t p = 0; p < r.picks.size(); ++p) {
+        const auto [pick, flags] = r.picks[p];
+        if (flags & kTrimFlagUnresolved) {
+          ++unresolved;
+          wrong += pick != kTrimPickNone || (flags & ~kTrimFlagUnresolved) != want[p].flags ? 1 : 0;
+        } else {
+          wrong += pick != want[p].pick || flags != want[p].flags ? 1 : 0;
+        }
+      }
+      EXPECT_EQ(wrong, 0u);
+      EXPECT_EQ(unresolved, r.stats.pixelsLeftAtBound);
+      out.unresolved += unresolved;
+    } else {
+      const passes::DynCompare c = passes::compareDynTrim(r.picks, want);
+      EXPECT_EQ(c.wrong, 0u);
+      EXPECT_EQ(c.flagged, 0u);
+      EXPECT_EQ(c.exact, c.pixels);
+    }
     const passes::DynCompare c = passes::compareDynTrim(r.picks, want);
-    EXPECT_EQ(c.wrong, 0u);
-    EXPECT_EQ(c.flagged, 0u);
-    EXPECT_EQ(c.exact, c.pixels);
     out.shown += c.shown;
     out.violations += c.violations;
     out.violationsPerFrame.push_back(c.violations);
@@ -237,17 +261,19 @@ TEST_F(TrimDynamic, HomogeneousRuleReportsMovingTheTrimmedOffCap) {
   EXPECT_EQ(runSequence(ctx(), q, "ab_linked", DynamicRule::Confluent).violations, 0u);
 }
 
-TEST_F(TrimDynamic, OneGraphDeformationToolToTrimEqualsTheCpuReference) {
-  // The whole frame in one graph: deformation passes -> frame.class -> capture -> trimdyn
-  // resolve -> S_r update, run frame after frame. The CPU reference sees the same frames
-  // through a mirror scene holding the vertices the GPU produced (read back after each run).
+namespace {
+// The whole frame in one graph: deformation passes -> frame.class -> capture -> trimdyn
+// resolve (or the peeling variant's walk) -> S_r update, run frame after frame. The CPU
+// reference sees the same frames through a mirror scene holding the vertices the GPU
+// produced (read back after each run).
+void oneGraphSequence(gpu::Context& ctx, const std::string& method) {
   const Sequence q = sequence();
   const Scene s = passes::dynTrimScene(q.mesh, baseScene());
-  passes::SceneGpu sg(ctx(), s, kW, kH), mirror(ctx(), s, kW, kH);
+  passes::SceneGpu sg(ctx, s, kW, kH), mirror(ctx, s, kW, kH);
   const passes::DynTrimSetup setup = passes::dynTrimSetupFor(s, sg, DynamicRule::Confluent);
-  passes::DynTrimState state(ctx(), sg, q.mesh, setup);
+  passes::DynTrimState state(ctx, sg, q.mesh, setup);
   passes::DynTrimReference cpu(kW, kH, setup);
-  passes::DeformPass deform(ctx(), passes::deformInputOf(q.mesh, q.script, q.fields));
+  passes::DeformPass deform(ctx, passes::deformInputOf(q.mesh, q.script, q.fields));
   passes::DeformPass::Handles dh;
   passes::DynVertexSource src;
   src.build = [&](graph::Graph& g, const passes::SceneGpu&, const passes::SceneGpu::Handles& h) {
@@ -255,7 +281,7 @@ TEST_F(TrimDynamic, OneGraphDeformationToolToTrimEqualsTheCpuReference) {
     deform.build(g, dh, h.vertices, sg.meshFirstVertex(0));
   };
   src.bind = [&](gpu::GraphExecutor& ex) { deform.bind(ex, dh); };
-  passes::DynTrimRunner runner(ctx(), sg, state, "ab_linked", params(), src);
+  passes::DynTrimRunner runner(ctx, sg, state, method, params(), src);
   auto download = [&](uint32_t mesh) {
     const auto bytes = sg.vertexBuffer().download();
     std::vector<float> w(bytes.size() / 4), out;
@@ -280,7 +306,7 @@ TEST_F(TrimDynamic, OneGraphDeformationToolToTrimEqualsTheCpuReference) {
       for (size_t v = 0; v < p.size(); ++v) p[v] = {pn[6 * v], pn[6 * v + 1], pn[6 * v + 2]};
       return p;
     };
-    const auto want = cpu.frame(passes::captureReference(ctx(), mirror),
+    const auto want = cpu.frame(passes::captureReference(ctx, mirror),
                                 passes::movedTriangles(pos(cur), pos(refBefore), q.mesh.indices), kind);
     const passes::DynCompare c = passes::compareDynTrim(r.picks, want);
     EXPECT_EQ(c.wrong, 0u);
@@ -295,8 +321,12 @@ TEST_F(TrimDynamic, OneGraphDeformationToolToTrimEqualsTheCpuReference) {
   }
   EXPECT_GT(shown, 2000u);
 }
+}  // namespace
 
-TEST_F(TrimDynamic, CsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) {
+TEST_F(TrimDynamic, OneGraphDeformationToolToTrimEqualsTheCpuReference) { oneGraphSequence(ctx(), "ab_linked"); }
+
+namespace {
+void csgSequence(gpu::Context& ctx, const std::string& method) {
   // Alg. 8.14 (thesis Fig. 8.15 in kind): A, a sphere pushed through itself by the strokes,
   // and B, a second sphere beside it deformed by the same strokes, each classified by the
   // dynamic rule with its own reference bit vector, combined by union, intersection and
@@ -306,11 +336,11 @@ TEST_F(TrimDynamic, CsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) {
   for (passes::DynCsg op : {passes::DynCsg::Union, passes::DynCsg::Intersection, passes::DynCsg::Difference}) {
     SCOPED_TRACE(passes::dynCsgName(op));
     const Scene s = passes::dynTrimCsgScene(q.mesh, q.mesh, baseScene(), toB, {0.9f, 0.6f, 0.4f, 1.0f});
-    passes::SceneGpu sg(ctx(), s, kW, kH);
+    passes::SceneGpu sg(ctx, s, kW, kH);
     const passes::DynTrimSetup setup = passes::dynTrimSetupFor(s, sg, DynamicRule::Confluent, {}, nullptr, op);
-    passes::DynTrimState state(ctx(), sg, q.mesh, setup, &q.mesh);
+    passes::DynTrimState state(ctx, sg, q.mesh, setup, &q.mesh);
     passes::DynTrimReference cpu(kW, kH, setup);
-    passes::DynTrimRunner runner(ctx(), sg, state, "ab_linked", params());
+    passes::DynTrimRunner runner(ctx, sg, state, method, params());
     std::vector<glm::vec3> refA = vec3s(q.frames[0]), refB = refA;
     uint64_t shown = 0, fromB = 0;
     for (int t = 0; t < q.script.frames; ++t) {
@@ -322,7 +352,7 @@ TEST_F(TrimDynamic, CsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) {
       sg.updateMeshVertices(2, positionNormal(b, q.mesh.indices));
       const passes::DynFrameKind kind = kindOf(q.script, t);
       state.setFrame(kind);
-      const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+      const passes::ReferenceFrame ref = passes::captureReference(ctx, sg);
       std::vector<bool> moved = passes::movedTriangles(vec3s(a), refA, q.mesh.indices);
       const std::vector<bool> movedB = passes::movedTriangles(vec3s(b), refB, q.mesh.indices);
       moved.insert(moved.end(), movedB.begin(), movedB.end());
@@ -343,6 +373,9 @@ TEST_F(TrimDynamic, CsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) {
     if (op != passes::DynCsg::Difference) EXPECT_GT(fromB, 100u);  // B's surface takes part
   }
 }
+}  // namespace
+
+TEST_F(TrimDynamic, CsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) { csgSequence(ctx(), "ab_linked"); }
 
 TEST_F(TrimDynamic, DeformationPassesMatchTheCpuWarp) {
   const Sequence q = sequence();
@@ -387,4 +420,89 @@ TEST_F(TrimDynamic, DeformationPassesMatchTheCpuWarp) {
       for (int k = 0; k < 3; ++k) worstN = std::max(worstN, std::abs(w[6 * v + 3 + k] - n[3 * v + k]));
     EXPECT_LT(worstN, 1e-4f) << "frame " << t;
   }
+}
+
+// The dynamic rules on multi-pass peeling (trimdyn_f2b: Alg. 8.11-8.13 walked one depth
+// layer of S_t + S_r per iteration, no fragment kept): every frame of the sequences above,
+// every rule, clipping and capping, shuffled draw and triangle order, CSG of two deforming
+// surfaces and the one-graph deformation run, each equal to the CPU reference on every pixel.
+DYN_EXACT_TEST(ConfluentTrimdynF2b, "trimdyn_f2b")
+
+TEST_F(TrimDynamic, PeelingEveryRuleEqualsTheCpuReference) {
+  const Sequence q = sequence();
+  for (DynamicRule rule : {DynamicRule::ConstructiveOr, DynamicRule::ConstructiveAnd, DynamicRule::ConstructiveAndNot,
+                           DynamicRule::Homogeneous})
+    runSequence(ctx(), q, "trimdyn_f2b", rule);
+}
+
+TEST_F(TrimDynamic, PeelingClippedAndCappedEqualsTheCpuReference) {
+  const Sequence q = sequence();
+  const ClipPlane near{{0.0f, 0.0f, 0.2f}, {0.3f, 0.2f, 1.0f}, true};
+  const ClipPlane far{{0.0f, 0.0f, -0.1f}, {0.0f, 0.0f, -1.0f}, true};
+  for (DynamicRule rule : {DynamicRule::Confluent, DynamicRule::ConstructiveOr}) {
+    runSequence(ctx(), q, "trimdyn_f2b", rule, false, &near);
+    runSequence(ctx(), q, "trimdyn_f2b", rule, false, &far);
+  }
+}
+
+TEST_F(TrimDynamic, PeelingIndependentOfDrawAndTriangleOrder) {
+  const Sequence q = sequence();
+  for (DynamicRule rule : {DynamicRule::Confluent, DynamicRule::Homogeneous}) {
+    const SeqRun a = runSequence(ctx(), q, "trimdyn_f2b", rule);
+    const SeqRun b = runSequence(ctx(), q, "trimdyn_f2b", rule, true);
+    ASSERT_EQ(a.picks.size(), b.picks.size());
+    for (size_t t = 0; t < a.picks.size(); ++t) EXPECT_TRUE(a.picks[t] == b.picks[t]) << "frame " << t;
+  }
+}
+
+TEST_F(TrimDynamic, PeelingHomogeneousRuleReportsMovingTheTrimmedOffCap) {
+  const Sequence q = sequence(R"({"vertex":0,"displacement":[0.6,0,0],"radius":0.5,"frames":[5,7]})");
+  const SeqRun r = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous);
+  const SeqRun buffer = runSequence(ctx(), q, "ab_linked", DynamicRule::Homogeneous);
+  EXPECT_EQ(r.violationsPerFrame, buffer.violationsPerFrame);
+  uint64_t later = 0;
+  for (int t = 5; t <= 7; ++t) later += r.violationsPerFrame[static_cast<size_t>(t)];
+  EXPECT_GT(later, 10u);
+}
+
+TEST_F(TrimDynamic, PeelingCsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) {
+  csgSequence(ctx(), "trimdyn_f2b");
+}
+
+TEST_F(TrimDynamic, PeelingOneGraphDeformationToolToTrimEqualsTheCpuReference) {
+  oneGraphSequence(ctx(), "trimdyn_f2b");
+}
+
+TEST_F(TrimDynamic, PeelingStopsAtTheBoundaryOnFramesOfASequence) {
+  // GPU-side termination: on a frame of a sequence (not a reference frame) the confluent
+  // rule's pixels stop at their boundary fragment, so the loop runs fewer iterations than
+  // the homogeneous rule, which walks every layer (its violations may lie behind it); on
+  // the first frame (kept: every layer walked) both run the same.
+  const Sequence q = sequence();
+  const SeqRun stop = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Confluent);
+  const SeqRun all = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous);
+  ASSERT_EQ(stop.iterations.size(), all.iterations.size());
+  EXPECT_EQ(stop.iterations[0], all.iterations[0]);
+  uint32_t fewer = 0;
+  for (size_t t = 0; t < stop.iterations.size(); ++t) {
+    EXPECT_LE(stop.iterations[t], all.iterations[t]) << "frame " << t;
+    fewer += stop.iterations[t] < all.iterations[t] ? 1 : 0;
+  }
+  EXPECT_GT(fewer, 0u);
+}
+
+TEST_F(TrimDynamic, PeelingFlagsAndCountsPixelsUnresolvedAtTheBound) {
+  // A pixel still walking at --max-passes is flagged unresolved (never a wrong pick) and
+  // counted as left at the bound; every other pixel equals the CPU reference. (1) The first
+  // frame (the undeformed sphere: two layers, all walked to keep its classes) with
+  // --max-passes 3 (the init pass, one layer, the shade pass). (2) The homogeneous rule
+  // (every layer walked) over frames 0-3 with --max-passes 4 (two layers): frame 0 is whole,
+  // so its classes are kept everywhere, and the deeper pixels of frames 1-3 are unresolved.
+  // (A reference frame's unresolved pixels keep no classes, so the frames after it flag
+  // them overflow where the CPU reference kept classes: not compared here.)
+  const Sequence q = sequence();
+  const SeqRun first = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Confluent, false, nullptr, 1, 3);
+  EXPECT_GT(first.unresolved, 50u);
+  const SeqRun follow = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous, false, nullptr, 4, 4);
+  EXPECT_GT(follow.unresolved, 50u);
 }
