@@ -258,6 +258,14 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
   strata_cli_test(anim_render_csg 0 "frame +14 +reference .*flagged +0 .*validation: 0 warnings/errors"
     $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
     --csg difference --strokes2 ${STROKES}/sphere_pull_left.json --size 96x72 --validation --out ${CMAKE_BINARY_DIR}/cli/render_csg)
+  # The dynamic rules on multi-pass peeling (trimdyn_f2b), and its bound flagged (exit 1).
+  strata_cli_test(anim_render_peel 0 "frame +14 +reference .*flagged +0 .*validation: 0 warnings/errors"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
+    --capture trimdyn_f2b --rule homogeneous --clip 0,0,0.2,0.3,0.2,1 --cap --size 96x72 --validation
+    --out ${CMAKE_BINARY_DIR}/cli/render_peel)
+  strata_cli_test(anim_render_peel_bound 1 "pixel-frames flagged .*--max-passes"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
+    --capture trimdyn_f2b --max-passes 3 --size 96x72 --out ${CMAKE_BINARY_DIR}/cli/render_peel_bound)
   strata_cli_test(anim_render_bad_csg 2 "error: --csg: unknown CSG operation 'xor'"
     $<TARGET_FILE:strata-anim> render --mesh builtin:sphere --strokes ${STROKES}/sphere_push.json --csg xor --out ${CMAKE_BINARY_DIR}/cli/r)
   strata_cli_test(anim_render_bad_rule 2 "error: --rule: unknown dynamic trim rule 'sticky'"

@@ -158,7 +158,7 @@ std::vector<DynRenderFrame> renderDynTrim(gpu::Context& ctx, const DynRenderJob&
     f.lost = r.stats.geometryOverflow;
     for (const auto& [pick, flags] : r.picks) {
       f.shown += pick != kTrimPickNone ? 1 : 0;
-      f.flagged += (flags & kTrimFlagOverflow) ? 1 : 0;
+      f.flagged += (flags & (kTrimFlagOverflow | kTrimFlagUnresolved)) ? 1 : 0;  // unresolved: peeling's bound
       f.violations += (flags & kTrimFlagViolation) ? 1 : 0;
       f.open += (flags & kTrimFlagOpen) ? 1 : 0;
     }

@@ -141,7 +141,8 @@ std::function<int()> defineRender(CLI::App& cmd) {
   cmd.add_option("--write-anim", o->writeAnim, "write the tool's animation (CPU evaluation) as an OBJ sequence")
       ->type_name("DIR")
       ->group(g);
-  cmd.add_option("--capture", o->job.method, "the capture (ab_linked default; any method that keeps lists)")
+  cmd.add_option("--capture", o->job.method,
+                 "the capture (ab_linked default; any method that keeps lists, or trimdyn_f2b: multi-pass peeling)")
       ->type_name("M")
       ->group(g);
   cmd.add_option_function<std::string>(
@@ -189,6 +190,14 @@ std::function<int()> defineRender(CLI::App& cmd) {
            o->job.params.poolPerPixel = static_cast<uint32_t>(parseInt(kCmd, "--pool", v, 1));
          },
          "node pool for N fragments per pixel (default 24)")
+      ->type_name("N")
+      ->group(g);
+  cmd.add_option_function<std::string>(
+         "--max-passes",
+         [o](const std::string& v) {
+           o->job.params.maxPasses = static_cast<uint32_t>(parseInt(kCmd, "--max-passes", v, 1));
+         },
+         "peeling captures (trimdyn_f2b): the bound on geometry passes (default 64; pixels left are flagged)")
       ->type_name("N")
       ->group(g);
   cmd.add_option_function<std::string>(
@@ -435,8 +444,10 @@ int runRender(RenderOptions& o) {
     if (n) rc = 1;
   }
   if (flagged) {
-    std::printf("error: %llu pixel-frames flagged (capture too small or reference bookkeeping lost); raise --pool\n",
-                (unsigned long long)flagged);
+    std::printf(
+        "error: %llu pixel-frames flagged (capture too small, reference bookkeeping lost or peeling bound reached); "
+        "raise --pool or --max-passes\n",
+        (unsigned long long)flagged);
     rc = 1;
   }
   return rc;
