@@ -279,6 +279,24 @@ const std::vector<PeelRow> kRows = {
      false,
      0,
      configureTrimDyn},
+    // DUAL: on a frame of a sequence a back end walks from the far end too (two layers per
+    // iteration); frames that keep their classes walk front to back.
+    {PeelVariant::TrimDynDual,
+     "trimdyn_dual",
+     "trim",
+     "8.1.2, Alg. 8.11-8.13 (DUAL)",
+     "1 + one per 2 layers of S_t + S_r up to the boundary (reference frames: one per layer) + 1 (shade)",
+     "352 B",
+     Capabilities{.exact = true, .coplanarityAware = true},
+     {{"trimdyn_init_dual.frag", D::None}},
+     "trimdyn_step_init_dual.comp",
+     {{"trimdyn_layer_dual.frag", D::None}},
+     "trimdyn_step_walk_dual.comp",
+     {{"trim_shade.frag", D::None}},
+     false,
+     false,
+     0,
+     configureTrimDynDual},
 };
 
 }  // namespace

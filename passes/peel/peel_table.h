@@ -38,7 +38,8 @@ enum class PeelVariant {
   TrimF2b,
   TrimDual,
   Trim2pass,
-  TrimDynF2b
+  TrimDynF2b,
+  TrimDynDual
 };
 
 /// The depth attachment of a geometry pass: none (storage atomics find the layer), LESS with
@@ -105,5 +106,6 @@ void configureLl(const MethodParams& p, PeelLayout& l);
 void configureTrim(const MethodParams& p, PeelLayout& l);
 void configureTrim2pass(const MethodParams& p, PeelLayout& l);
 void configureTrimDyn(const MethodParams& p, PeelLayout& l);
+void configureTrimDynDual(const MethodParams& p, PeelLayout& l);
 
 }  // namespace strata::passes

@@ -122,6 +122,30 @@ void dynWalkGroup(inout DynWalk w, int dwc, int dwr, bool hasCur, bool hasRef, b
   }
 }
 
+// The same group walked from behind (DUAL's back end, frames of a sequence only: kind 1):
+// `w` holds the surface's state behind the group (at the far end: the whole counts and
+// pr.count = the kept group count) and becomes the state in front of it. The classes on
+// both sides are the rule's on (wc, wr, pr.class), so they equal the front walk's; the new
+// reference classes are not kept (a frame of a sequence keeps none). w.inCur is then the
+// class in front of the group; the homogeneous rule's violations are raised as dynWalkGroup's.
+void dynWalkGroupBack(inout DynWalk w, int dwc, int dwr, bool hasCur, bool hasRef, bool hasRefOnly, uint bitsAt,
+                      uint rule, inout bool trusted, inout uint flags) {
+  if (!hasCur && !hasRef) return;
+  bool classBehind = w.inCur, refBehind = w.inRef;
+  w.wc -= dwc;
+  w.wr -= dwr;
+  if (hasRef) {
+    if (w.rk == 0u) trusted = false;  // more reference groups than were kept
+    else {
+      --w.rk;
+      w.inRef = dynBit(bitsAt, w.rk);
+    }
+    if (rule == kDynRuleHomogeneous && hasRefOnly && refBehind == w.inRef) flags |= kTrimFlagViolation;
+  }
+  w.inCur = dynamicRuleInside(w.wc, w.wr, w.inRef, rule);
+  if (!hasCur && rule == kDynRuleHomogeneous && w.inCur != classBehind) flags |= kTrimFlagViolation;
+}
+
 // After the last group: every kept reference group must have been passed.
 bool dynWalkConsistent(DynWalk w, uint kind, uint kept) { return kind == 0u || kept == kDynInvalid || w.rk == kept; }
 

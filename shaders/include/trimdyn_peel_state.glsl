@@ -37,6 +37,20 @@ const uint D_WALK = 62u;     // bit 0 the combined class in front of the layer, 
 const uint D_LCUR = 63u;     // the layer: the smallest primitive id of its S_t fragments (kNone: none)
 const uint D_ZC = 64u;       // the clip plane's depth at the pixel (float bits)
 const uint kTrimDynStateWords = 68u;
+// DUAL (trimdyn_dual, kTrimDynDualStateWords): the back end B = T_B walks from the far end on
+// frames of a sequence. Per surface at D_BACK + 8 s: its state behind B (pc.index,
+// pr.index, pr.count) and what layer B's fragments of the surface add.
+const uint D_BACK = 68u;
+const uint D_WCB = 0u, D_WRB = 1u, D_RKB = 2u, D_LWCB = 3u, D_LWRB = 4u, D_LHASB = 5u;
+const uint D_LCURB = 84u;  // layer B: the smallest primitive id of its S_t fragments
+const uint D_CAND = 85u, D_CANDZ = 86u;  // the nearest boundary the back end found (0: none), its depth
+const uint D_BWALK = 87u;  // bit 0 the combined class behind B, 1 the back end reached the near plane,
+                           // 2 the class at the near plane (then), 3 the class in front of the nearest
+                           // layer at or behind the far plane it walked (the far end's class before)
+const uint kTrimDynDualStateWords = 88u;
+const uint kBackInAll = 1u, kBackNearCrossed = 2u, kBackNearClass = 4u, kBackFarClass = 8u;
+uint bWord(uint p, uint s, uint w) { return stateIndex(p, D_BACK + 8u * s + w); }
+#define BSTATE(p, s, w) lockWords[bWord(p, s, w)]
 
 uint dWord(uint p, uint s, uint w) { return stateIndex(p, D_SURF + 16u * s + w); }
 #define DSTATE(p, s, w) lockWords[dWord(p, s, w)]

@@ -506,3 +506,103 @@ TEST_F(TrimDynamic, PeelingFlagsAndCountsPixelsUnresolvedAtTheBound) {
   const SeqRun follow = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous, false, nullptr, 4, 4);
   EXPECT_GT(follow.unresolved, 50u);
 }
+
+// trimdyn_dual: the same checks; on the frames of a sequence the back end walks from the far
+// end (two layers per iteration).
+DYN_EXACT_TEST(ConfluentTrimdynDual, "trimdyn_dual")
+
+TEST_F(TrimDynamic, PeelingDualEveryRuleEqualsTheCpuReference) {
+  const Sequence q = sequence();
+  for (DynamicRule rule : {DynamicRule::ConstructiveOr, DynamicRule::ConstructiveAnd, DynamicRule::ConstructiveAndNot,
+                           DynamicRule::Homogeneous})
+    runSequence(ctx(), q, "trimdyn_dual", rule);
+}
+
+TEST_F(TrimDynamic, PeelingDualClippedAndCappedEqualsTheCpuReference) {
+  const Sequence q = sequence();
+  const ClipPlane near{{0.0f, 0.0f, 0.2f}, {0.3f, 0.2f, 1.0f}, true};
+  const ClipPlane far{{0.0f, 0.0f, -0.1f}, {0.0f, 0.0f, -1.0f}, true};
+  for (DynamicRule rule : {DynamicRule::Confluent, DynamicRule::ConstructiveOr}) {
+    runSequence(ctx(), q, "trimdyn_dual", rule, false, &near);
+    runSequence(ctx(), q, "trimdyn_dual", rule, false, &far);
+  }
+}
+
+TEST_F(TrimDynamic, PeelingDualIndependentOfDrawAndTriangleOrder) {
+  const Sequence q = sequence();
+  for (DynamicRule rule : {DynamicRule::Confluent, DynamicRule::Homogeneous}) {
+    const SeqRun a = runSequence(ctx(), q, "trimdyn_dual", rule);
+    const SeqRun b = runSequence(ctx(), q, "trimdyn_dual", rule, true);
+    ASSERT_EQ(a.picks.size(), b.picks.size());
+    for (size_t t = 0; t < a.picks.size(); ++t) EXPECT_TRUE(a.picks[t] == b.picks[t]) << "frame " << t;
+  }
+}
+
+TEST_F(TrimDynamic, PeelingDualHomogeneousRuleReportsMovingTheTrimmedOffCap) {
+  const Sequence q = sequence(R"({"vertex":0,"displacement":[0.6,0,0],"radius":0.5,"frames":[5,7]})");
+  const SeqRun r = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Homogeneous);
+  const SeqRun buffer = runSequence(ctx(), q, "ab_linked", DynamicRule::Homogeneous);
+  EXPECT_EQ(r.violationsPerFrame, buffer.violationsPerFrame);
+  uint64_t later = 0;
+  for (int t = 5; t <= 7; ++t) later += r.violationsPerFrame[static_cast<size_t>(t)];
+  EXPECT_GT(later, 10u);
+}
+
+TEST_F(TrimDynamic, PeelingDualCsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) {
+  csgSequence(ctx(), "trimdyn_dual");
+}
+
+TEST_F(TrimDynamic, PeelingDualOneGraphDeformationToolToTrimEqualsTheCpuReference) {
+  oneGraphSequence(ctx(), "trimdyn_dual");
+}
+
+TEST_F(TrimDynamic, PeelingDualStopsAtTheBoundaryOnFramesOfASequence) {
+  // GPU-side termination: on a frame of a sequence (not a reference frame) the confluent
+  // rule's pixels stop at their boundary fragment, so the loop runs fewer iterations than
+  // the homogeneous rule, which walks every layer (its violations may lie behind it); on
+  // the first frame (kept: every layer walked) both run the same.
+  const Sequence q = sequence();
+  const SeqRun stop = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Confluent);
+  const SeqRun all = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Homogeneous);
+  ASSERT_EQ(stop.iterations.size(), all.iterations.size());
+  EXPECT_EQ(stop.iterations[0], all.iterations[0]);
+  uint32_t fewer = 0;
+  for (size_t t = 0; t < stop.iterations.size(); ++t) {
+    EXPECT_LE(stop.iterations[t], all.iterations[t]) << "frame " << t;
+    fewer += stop.iterations[t] < all.iterations[t] ? 1 : 0;
+  }
+  EXPECT_GT(fewer, 0u);
+}
+
+TEST_F(TrimDynamic, PeelingDualFlagsAndCountsPixelsUnresolvedAtTheBound) {
+  // A pixel still walking at --max-passes is flagged unresolved (never a wrong pick) and
+  // counted as left at the bound; every other pixel equals the CPU reference. (1) The first
+  // frame (the undeformed sphere: two layers, all walked to keep its classes) with
+  // --max-passes 3 (the init pass, one layer, the shade pass). (2) The homogeneous rule
+  // (every layer walked) over frames 0-3 with --max-passes 4 (two layers): frame 0 is whole,
+  // so its classes are kept everywhere, and the deeper pixels of frames 1-3 are unresolved.
+  // (A reference frame's unresolved pixels keep no classes, so the frames after it flag
+  // them overflow where the CPU reference kept classes: not compared here.)
+  const Sequence q = sequence();
+  const SeqRun first = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Confluent, false, nullptr, 1, 3);
+  EXPECT_GT(first.unresolved, 50u);
+  const SeqRun follow = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Homogeneous, false, nullptr, 4, 4);
+  EXPECT_GT(follow.unresolved, 50u);
+}
+
+TEST_F(TrimDynamic, PeelingDualWalksTwoLayersPerIterationOnFramesOfASequence) {
+  // The homogeneous rule walks every layer: trimdyn_dual needs no more iterations than
+  // trimdyn_f2b on any frame and fewer on the frames of a sequence (both ends walk); the
+  // frames that keep their classes (0 and 4) walk front to back in both.
+  const Sequence q = sequence();
+  const SeqRun f2b = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous);
+  const SeqRun dual = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Homogeneous);
+  ASSERT_EQ(f2b.iterations.size(), dual.iterations.size());
+  uint32_t fewer = 0;
+  for (size_t t = 0; t < f2b.iterations.size(); ++t) {
+    EXPECT_LE(dual.iterations[t], f2b.iterations[t]) << "frame " << t;
+    if (t == 0 || t == 4) EXPECT_EQ(dual.iterations[t], f2b.iterations[t]) << "frame " << t;
+    fewer += dual.iterations[t] < f2b.iterations[t] ? 1 : 0;
+  }
+  EXPECT_GT(fewer, 0u);
+}

@@ -51,5 +51,5 @@ TEST(PeelTable, TheRegistryHoldsEveryRowOnceWithItsCapabilities) {
     EXPECT_EQ(m.caps.exact, r.caps.exact);
     EXPECT_EQ(&peelRow(r.variant), &r);
   }
-  EXPECT_EQ(seen.size(), 16u);
+  EXPECT_EQ(seen.size(), 17u);
 }

@@ -1,4 +1,4 @@
-// trimdyn_f2b (thesis 8.1.2 "Rendering using Dynamic Rules", Alg. 8.11-8.13; CSG of
+// trimdyn_f2b, trimdyn_dual (thesis 8.1.2 "Rendering using Dynamic Rules", Alg. 8.11-8.13; CSG of
 // self-trimmed surfaces, Alg. 8.14): the dynamic rules on multi-pass peeling. The capture
 // draws S_t + S_r (passes/trim/dyn_trim.h: one scene, one viewport) layer by layer, front
 // to back, with no fragment kept: each iteration's pass counts one depth group of the merged
@@ -7,7 +7,11 @@
 // the same GLSL), so the pixel stops at its boundary fragment (GPU-side termination by the
 // peeling loop's conditional rendering) on the frames of a sequence, and walks every layer
 // on the frames that start one (their classes are kept: Alg. 8.11 lines 2-5) or with the
-// homogeneous rule (its violations may lie behind the answer). Pixels still walking at
+// homogeneous rule (its violations may lie behind the answer). trimdyn_dual adds, on the
+// frames of a sequence, a back end walking from the far end (DUAL, 2.4.2): the classes
+// behind a layer follow from the whole counts and the kept group count (dynWalkGroupBack),
+// the pixel ends at the front walk's answer, where the back end reaches a near plane, or
+// where the ends meet (the back end's nearest boundary). Pixels still walking at
 // --max-passes are flagged kTrimFlagUnresolved and counted (stats.pixelsLeftAtBound).
 //
 // Passes: `<m>.dyn_input` copies the parameter words and the dynamic trim state (frame
@@ -34,6 +38,11 @@ void configureTrimDyn(const MethodParams& p, PeelLayout& l) {
   l.keepsPool = false;
   l.trim = true;
   l.dynTrim = true;
+}
+
+void configureTrimDynDual(const MethodParams& p, PeelLayout& l) {
+  configureTrimDyn(p, l);
+  l.stateWords = 88;  // kTrimDynDualStateWords: the back end's words
 }
 
 void PeelMethod::addDynInputPass(graph::Graph& g) {
