@@ -263,6 +263,10 @@ if(STRATA_BUILD_TOOLS AND STRATA_BUILD_GPU)
     $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
     --capture trimdyn_f2b --rule homogeneous --clip 0,0,0.2,0.3,0.2,1 --cap --size 96x72 --validation
     --out ${CMAKE_BINARY_DIR}/cli/render_peel)
+  strata_cli_test(anim_render_peel_dual 0 "frame +14 +follow .*flagged +0 .*validation: 0 warnings/errors"
+    $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
+    --capture trimdyn_dual --reference strokes --clip 0,0,-0.1,0,0,-1 --cap --size 96x72 --validation
+    --out ${CMAKE_BINARY_DIR}/cli/render_peel_dual)
   strata_cli_test(anim_render_peel_bound 1 "pixel-frames flagged .*--max-passes"
     $<TARGET_FILE:strata-anim> render --mesh "builtin:sphere?segments=24" --strokes ${STROKES}/sphere_push.json
     --capture trimdyn_f2b --max-passes 3 --size 96x72 --out ${CMAKE_BINARY_DIR}/cli/render_peel_bound)

@@ -142,7 +142,7 @@ std::function<int()> defineRender(CLI::App& cmd) {
       ->type_name("DIR")
       ->group(g);
   cmd.add_option("--capture", o->job.method,
-                 "the capture (ab_linked default; any method that keeps lists, or trimdyn_f2b: multi-pass peeling)")
+                 "the capture (ab_linked default; any method that keeps lists, or trimdyn_f2b / trimdyn_dual: peeling)")
       ->type_name("M")
       ->group(g);
   cmd.add_option_function<std::string>(
@@ -197,7 +197,7 @@ std::function<int()> defineRender(CLI::App& cmd) {
          [o](const std::string& v) {
            o->job.params.maxPasses = static_cast<uint32_t>(parseInt(kCmd, "--max-passes", v, 1));
          },
-         "peeling captures (trimdyn_f2b): the bound on geometry passes (default 64; pixels left are flagged)")
+         "peeling captures (trimdyn_*): the bound on geometry passes (default 64; pixels left are flagged)")
       ->type_name("N")
       ->group(g);
   cmd.add_option_function<std::string>(
