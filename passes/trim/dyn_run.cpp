@@ -23,11 +23,11 @@ void DynTrimRunner::rebuild() {
   m_ = info.create(ctx_, params_);
   auto* capture = dynamic_cast<FragmentCapture*>(m_.get());
   auto* peel = dynamic_cast<PeelMethod*>(m_.get());
-  const bool peeling = peel && peel->isDynTrim();  // trimdyn_f2b: the dynamic rules on peeling
+  const bool peeling = peel && peel->isDynTrim();  // trimdyn_f2b / trimdyn_dual: the dynamic rules on peeling
   if (!capture || (!peeling && (!capture->keepsFragments() || !capture->keepsPrimitiveIds())))
     throw InputError(method_,
                      "no dynamic trim variant (needs a capture that keeps fragment lists with primitive ids, or "
-                     "trimdyn_f2b)");
+                     "trimdyn_f2b / trimdyn_dual)");
   m_->prepare(scene_);
   g_ = std::make_unique<graph::Graph>();
   graph::Graph& g = *g_;

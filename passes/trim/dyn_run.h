@@ -37,7 +37,9 @@ struct DynFrameResult {
 
 class DynTrimRunner {
  public:
-  /// Throws InputError naming the method when it has no dynamic trim variant (no lists).
+  /// Throws InputError naming the method when it has no dynamic trim variant (no lists). The
+  /// peeling variants trimdyn_f2b / trimdyn_dual build their own walk instead of capture +
+  /// trimdyn resolve (PeelMethod::buildDynTrim, passes/peel/variants/trimdyn.cpp).
   DynTrimRunner(gpu::Context& ctx, const SceneGpu& scene, DynTrimState& state, const std::string& method,
                 const MethodParams& params, DynVertexSource source = {});
   void rebuild();

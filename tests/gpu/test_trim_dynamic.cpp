@@ -6,6 +6,7 @@
 // frame equals the static alternating border rule; the answer does not depend on the draw
 // or triangle order; the deformation tool's GPU passes match its CPU evaluation.
 #include <algorithm>
+#include <cstdio>
 #include <numeric>
 #include <random>
 
@@ -482,6 +483,9 @@ TEST_F(TrimDynamic, PeelingStopsAtTheBoundaryOnFramesOfASequence) {
   const SeqRun stop = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Confluent);
   const SeqRun all = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous);
   ASSERT_EQ(stop.iterations.size(), all.iterations.size());
+  std::printf("loop iterations per frame (confluent / homogeneous):");
+  for (size_t t = 0; t < stop.iterations.size(); ++t) std::printf(" %u/%u", stop.iterations[t], all.iterations[t]);
+  std::printf("\n");
   EXPECT_EQ(stop.iterations[0], all.iterations[0]);
   uint32_t fewer = 0;
   for (size_t t = 0; t < stop.iterations.size(); ++t) {
@@ -565,6 +569,9 @@ TEST_F(TrimDynamic, PeelingDualStopsAtTheBoundaryOnFramesOfASequence) {
   const SeqRun stop = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Confluent);
   const SeqRun all = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Homogeneous);
   ASSERT_EQ(stop.iterations.size(), all.iterations.size());
+  std::printf("loop iterations per frame (confluent / homogeneous):");
+  for (size_t t = 0; t < stop.iterations.size(); ++t) std::printf(" %u/%u", stop.iterations[t], all.iterations[t]);
+  std::printf("\n");
   EXPECT_EQ(stop.iterations[0], all.iterations[0]);
   uint32_t fewer = 0;
   for (size_t t = 0; t < stop.iterations.size(); ++t) {
@@ -598,6 +605,9 @@ TEST_F(TrimDynamic, PeelingDualWalksTwoLayersPerIterationOnFramesOfASequence) {
   const SeqRun f2b = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous);
   const SeqRun dual = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Homogeneous);
   ASSERT_EQ(f2b.iterations.size(), dual.iterations.size());
+  std::printf("loop iterations per frame, homogeneous rule (f2b / dual):");
+  for (size_t t = 0; t < f2b.iterations.size(); ++t) std::printf(" %u/%u", f2b.iterations[t], dual.iterations[t]);
+  std::printf("\n");
   uint32_t fewer = 0;
   for (size_t t = 0; t < f2b.iterations.size(); ++t) {
     EXPECT_LE(dual.iterations[t], f2b.iterations[t]) << "frame " << t;

@@ -70,7 +70,7 @@ void PeelMethod::addDynInputPass(graph::Graph& g) {
 
 ResolveOutputs PeelMethod::buildDynTrim(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h,
                                         const gpu::Buffer& params, graph::BufferHandle state, uint64_t stateBytes) {
-  if (!layout_.dynTrim) throw InputError(name_, "no dynamic-rule trim variant (trimdyn_f2b)");
+  if (!layout_.dynTrim) throw InputError(name_, "no dynamic-rule trim variant (trimdyn_f2b, trimdyn_dual)");
   if (params.size() > kDynInputBytes) throw Error(name_ + ": the dynamic trim's parameter words outgrew their copy");
   dynParams_ = &params;
   dynState_ = state;
