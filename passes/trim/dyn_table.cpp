@@ -54,6 +54,17 @@ double runMs(gpu::GraphExecutor& ex) {
   return t;
 }
 
+// The dynamic part of a row: the method itself for the captures that keep lists; for the
+// static trim peeling rows (trim_f2b, trim_dual) their dynamic-rule peeling counterpart
+// (trimdyn_f2b, trimdyn_dual), so a row compares static and dynamic trimming of one family.
+std::string dynamicVariantOf(const std::string& method) {
+  if (method.rfind("trim_", 0) != 0) return method;
+  const std::string dyn = "trimdyn_" + method.substr(5);
+  for (const MethodInfo& m : methodRegistry())
+    if (m.name == dyn) return dyn;
+  return method;
+}
+
 // The static part: S_t alone through the method's trim variant (Method::buildTrim).
 struct StaticRun {
   Scene scene;
@@ -231,8 +242,8 @@ std::vector<DynTableRow> runDynTable(gpu::Context& ctx, const std::vector<DynTab
           row.staticWhy = "no trim variant";
         }
         try {
-          culled = makeDynamic(ctx, dynScene, model, o, params, method, true);
-          uncull = makeDynamic(ctx, dynScene, model, o, params, method, false);
+          culled = makeDynamic(ctx, dynScene, model, o, params, dynamicVariantOf(method), true);
+          uncull = makeDynamic(ctx, dynScene, model, o, params, dynamicVariantOf(method), false);
           row.hasDynamic = true;
         } catch (const InputError& e) {  // DynTrimRunner: the method has no dynamic trim variant
           row.dynamicWhy = e.what();

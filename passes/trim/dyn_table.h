@@ -19,8 +19,9 @@
 namespace strata::passes {
 
 /// The methods of the table, in order: a row's static part runs where the method has a trim
-/// variant (Method::buildTrim), its dynamic part where DynTrimRunner accepts it (a capture
-/// that keeps lists; the multi-pass peeling variants of the dynamic rules plug in there).
+/// variant (Method::buildTrim), its dynamic part where DynTrimRunner accepts it: the capture
+/// itself where it keeps lists, and for the static peeling rows trim_f2b / trim_dual their
+/// dynamic-rule peeling counterparts trimdyn_f2b / trimdyn_dual.
 /// Adding a method to the table is one entry here.
 inline const std::vector<std::string>& dynTableMethods() {
   static const std::vector<std::string> m = {"ab_fixed", "ab_linked", "trim_f2b", "trim_dual"};
