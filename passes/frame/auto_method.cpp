@@ -67,6 +67,10 @@ std::string mib(uint64_t bytes) {
 }
 
 bool isKPlus(const std::string& m) { return m == "kplus_array" || m == "kplus_heap" || m == "kplus_sb"; }
+bool isPeel(const std::string& m) { return m == "f2b" || m == "dual"; }
+
+// The cost model's file format; a cached model of another version is calibrated again.
+constexpr const char* kModelVersion = "2";
 
 // What a method keeps per pixel at most with these parameters (UINT32_MAX: every fragment).
 uint32_t keptOf(const std::string& m, const MethodParams& p) {
@@ -76,6 +80,12 @@ uint32_t keptOf(const std::string& m, const MethodParams& p) {
 }
 
 std::array<double, 4> featuresOf(const std::string& m, const MethodParams& p, const SceneStats& s) {
+  if (isPeel(m)) {
+    // Each geometry pass draws every fragment of the scene (the untested count) and its step
+    // visits every pixel; the loop is unrolled to maxPasses (skipped iterations are cheap).
+    const double passes = p.maxPasses;
+    return {1.0, passes * double(s.pixels()) / 1e6, passes * double(s.untested) / 1e6, 0.0};
+  }
   return {1.0, double(s.pixels()) / 1e6, double(s.fragments) / 1e6, s.sumMinSquared(keptOf(m, p)) / 1e6};
 }
 
@@ -150,6 +160,35 @@ bool paramsFor(const std::string& m, const AccuracyRequirement& req, const Scene
     return false;
   }
   p.maxResolve = std::clamp<uint32_t>(std::max(maxF, 256u), 1, 1024);
+  if (isPeel(m)) {
+    // Peeling composited pass by pass (--peel-composite): no lists, constant memory per
+    // pixel, one layer (F2B) or two (DUAL) per geometry pass. It peels one fragment per
+    // distinct depth, so a coplanar fragment is lost: exact only where Cp = 0 (thesis 6.1),
+    // and a Cp of 0 on a sample does not prove that (chooseMethodFor measures every pixel).
+    p.peelComposite = true;
+    p.effect = "oit";
+    if (req.kind == AccuracyRequirement::Kind::KNearest) {
+      why = "composites pass by pass and keeps no lists: cannot deliver the k nearest";
+      return false;
+    }
+    if (s.cp > 0.0) {
+      char b[96];
+      std::snprintf(b, sizeof b, "loses coplanar fragments (Cp %.3f > 0)", s.cp);
+      why = b;
+      return false;
+    }
+    // Approximate with F2B: the `need` nearest layers composited front to back (the bound
+    // leaves the rest, at most T_k of any colour); DUAL peels both ends, so all of them.
+    const bool front = m == "f2b" && need < maxF;
+    p.maxPasses = front ? need : peelPassesFor(m, maxF);
+    if (p.maxPasses > 1024) {
+      why = "needs " + std::to_string(p.maxPasses) + " geometry passes, more than 1024";
+      return false;
+    }
+    why = std::to_string(p.maxPasses) + " geometry passes (" + needWhy + (front ? ", front to back" : "") + ", Cp " +
+          (s.cpFullResolution() ? "0 on every pixel)" : "0 on a sample)");
+    return true;
+  }
   if (m == "ab_fixed") {
     p.slots = maxF;
     why = "slots = " + std::to_string(maxF) + " (" + needWhy + ", every fragment kept)";
@@ -234,9 +273,21 @@ SceneStats measureSceneStats(gpu::Context& ctx, const Scene& scene, uint32_t wid
 }
 
 const std::vector<std::string>& autoCandidates() {
-  static const std::vector<std::string> c{"ab_fixed",    "ab_linked",  "ab_prefix", "sbuffer",
-                                          "kplus_array", "kplus_heap", "kplus_sb"};
+  static const std::vector<std::string> c{"ab_fixed",   "ab_linked", "ab_prefix", "sbuffer", "kplus_array",
+                                          "kplus_heap", "kplus_sb",  "f2b",       "dual"};
   return c;
+}
+
+const std::vector<std::string>& peelingCandidates() {
+  static const std::vector<std::string> c{"f2b", "dual"};
+  return c;
+}
+
+uint32_t peelPassesFor(const std::string& m, uint32_t layers) {
+  // passes/peel/peel_table.cpp: f2b "one per layer (+1)", dual "1 + one per 2 layers".
+  if (m == "f2b") return layers + 1;
+  if (m == "dual") return 1 + (layers + 1) / 2;
+  throw Error("peelPassesFor: " + m + " is not a peeling candidate");
 }
 
 uint64_t methodBytes(const std::string& m, const MethodParams& p, const SceneStats& s) {
@@ -256,6 +307,13 @@ uint64_t methodBytes(const std::string& m, const MethodParams& p, const SceneSta
     b = P * (8 + 16ull * p.k);  // 8 + 16k B
   else if (m == "kplus_sb")
     b = P * 16 + std::min<uint64_t>(s.untested, P * p.k) * 16 + (2ull * p.counters + 1) * 4;  // 16 B + 16 B x min(f, k)
+  else if (m == "f2b")
+    // "64 + 20 B" composited (passes/peel/peel.cpp): 16 + 8 state words, one extraction slot,
+    // list head, depth, the RGBA32UI layer target; a one-node pool; the loop's predicates.
+    b = P * (96 + 16 + 4 + 4 + 16) + 40 + (64ull + p.maxPasses) * 4;
+  else if (m == "dual")
+    // "64 + 32 B" composited: 16 + 8 state words, two extraction slots, list head.
+    b = P * (96 + 32 + 4) + 40 + (64ull + p.maxPasses) * 4;
   else
     throw Error("methodBytes: no formula for " + m);
   return b + image + stats;
@@ -281,7 +339,7 @@ CostModel calibrateCostModel(gpu::Context& ctx) {
                             {256, 192, 12, 1.0f}, {256, 192, 24, 0.3f}, {192, 144, 8, 0.75f}};
   CostModel model;
   model.device = ctx.deviceName();
-  model.version = "1";
+  model.version = kModelVersion;
   std::map<std::string, std::vector<std::array<double, 4>>> xs;
   std::map<std::string, std::vector<double>> ys;
   for (const Config& c : configs) {
@@ -293,6 +351,11 @@ CostModel calibrateCostModel(gpu::Context& ctx) {
       p.k = 16;
       p.slots = 32;
       p.poolPerPixel = 32;
+      if (isPeel(m)) {
+        // Peeling as auto runs it: composited, unrolled to the passes this scene needs.
+        p.peelComposite = true;
+        p.maxPasses = peelPassesFor(m, st.maxPerPixel);
+      }
       auto method = findMethod(m).create(ctx, p);
       method->prepare(sg);
       graph::Graph g;
@@ -336,7 +399,9 @@ std::string costModelJson(const CostModel& m) {
   nlohmann::json j;
   j["device"] = m.device;
   j["version"] = m.version;
-  j["model"] = "ms = c0 + c1 * Mpixels + c2 * Mfragments + c3 * sum(min(f, kept)^2) / 1e6";
+  j["model"] =
+      "ms = c0 + c1 * Mpixels + c2 * Mfragments + c3 * sum(min(f, kept)^2) / 1e6; peeling: c1 * passes * Mpixels + "
+      "c2 * passes * Mfragments";
   for (const auto& [name, c] : m.coefficients) j["methods"][name] = {c[0], c[1], c[2], c[3]};
   return j.dump(2) + "\n";
 }
@@ -372,7 +437,7 @@ CostModel loadOrCalibrateCostModel(gpu::Context& ctx, bool* calibrated) {
     std::ostringstream ss;
     ss << in.rdbuf();
     CostModel m = parseCostModel(ss.str(), path);
-    bool complete = m.device == ctx.deviceName() && m.version == "1";
+    bool complete = m.device == ctx.deviceName() && m.version == kModelVersion;
     for (const auto& c : autoCandidates()) complete = complete && m.has(c);
     if (complete) return m;
   }
@@ -461,10 +526,35 @@ AutoChoice chooseMethod(const SceneStats& s, const AccuracyRequirement& req, uin
   return out;
 }
 
+bool measureFullCoplanarity(gpu::Context& ctx, const Scene& scene, SceneStats& st) {
+  if (st.cpFullResolution()) return true;
+  try {
+    SceneGpu full(ctx, scene, st.width, st.height);
+    st.cp = coplanarityOf(captureReference(ctx, full)).cp();
+  } catch (const DeviceLimitError&) {
+    return false;  // too many fragments for one exact capture of the whole frame
+  }
+  st.cpSampleWidth = st.width;
+  st.cpSampleHeight = st.height;
+  return true;
+}
+
 AutoChoice chooseMethodFor(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32_t height,
-                           const AccuracyRequirement& req, uint64_t budget, const CostModel& model) {
-  const SceneStats s = measureSceneStats(ctx, scene, width, height);
-  return chooseMethod(s, req, budget, model, ctx.features(), gpu::Buffer::rangeBytes(ctx, 16), scene.source);
+                           const AccuracyRequirement& req, uint64_t budget, const CostModel& model,
+                           const std::vector<std::string>& exclude) {
+  SceneStats s = measureSceneStats(ctx, scene, width, height);
+  const auto choose = [&](const std::vector<std::string>& ex) {
+    return chooseMethod(s, req, budget, model, ctx.features(), gpu::Buffer::rangeBytes(ctx, 16), scene.source, ex);
+  };
+  AutoChoice c = choose(exclude);
+  if (isPeel(c.chosen.method) && !s.cpFullResolution()) {
+    // A sampled Cp of 0 does not prove that no pixel has coplanar fragments, which f2b and
+    // dual would lose: measure every pixel, or leave peeling out when that does not fit.
+    std::vector<std::string> ex = exclude;
+    if (!measureFullCoplanarity(ctx, scene, s)) ex.insert(ex.end(), {"f2b", "dual"});
+    c = choose(ex);
+  }
+  return c;
 }
 
 }  // namespace strata::passes

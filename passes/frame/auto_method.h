@@ -29,6 +29,9 @@ struct SceneStats {
   std::vector<uint64_t> histogram;  // histogram[c]: pixels with c captured fragments, c <= maxPerPixel
   double cp = 0.0;                  // coplanarity (thesis 6.5) at the sampled resolution
   uint32_t cpSampleWidth = 0, cpSampleHeight = 0;
+  /// Cp measured on every pixel (not a sample): what the peeling candidates that lose
+  /// coplanar fragments (f2b, dual) need before they can be trusted to be exact.
+  bool cpFullResolution() const { return cpSampleWidth == width && cpSampleHeight == height; }
   float minAlpha = 1.0f;  // the smallest object alpha (the approximate bound's)
   /// Sum over pixels of min(f(p), k), and of min(f(p), k)^2 (the resolve's sort work).
   uint64_t sumMin(uint32_t k) const;
@@ -56,9 +59,13 @@ struct Candidate {
 /// (passes/method.cpp "memory") as numbers, plus the resolve's RGBA8 image.
 uint64_t methodBytes(const std::string& method, const MethodParams& p, const SceneStats& s);
 
-/// The cost model: per method, GPU ms = c0 + c1 * Mpixels + c2 * Mfragments + c3 * Msort,
-/// where Msort = sum over pixels of min(f, kept)^2 / 1e6 (the resolve's sorting). The
-/// constants are fitted to timings of a short calibration run on this device.
+/// The cost model: per method, GPU ms = c0 + c1 * x1 + c2 * x2 + c3 * x3, fitted to timings
+/// of a short calibration run on this device. Buffer methods: x1 = Mpixels, x2 = Mfragments,
+/// x3 = Msort = sum over pixels of min(f, kept)^2 / 1e6 (the resolve's sorting). Peeling
+/// (f2b, dual, composited pass by pass): every geometry pass rasterizes the whole scene and
+/// its step visits every pixel, so x1 = passes x Mpixels, x2 = passes x Mfragments, x3 = 0,
+/// with passes = the geometry passes the loop is unrolled to (from the max fragments per
+/// pixel of the count pass: F2B L + 1, DUAL 1 + ceil(L / 2), thesis 2.4.2).
 struct CostModel {
   std::string device;  // the device name the constants were measured on
   std::string version;
@@ -67,9 +74,16 @@ struct CostModel {
   bool has(const std::string& method) const { return coefficients.count(method) != 0; }
 };
 
-/// The methods auto chooses among (A-buffers and k+-buffers: coplanarity-safe, exact where
-/// sized for it).
+/// The methods auto chooses among: A-buffers and k+-buffers (coplanarity-safe, exact where
+/// sized for it) and the peeling methods f2b and dual composited pass by pass (memory
+/// independent of the depth complexity; exact where Cp = 0, measured on every pixel).
 const std::vector<std::string>& autoCandidates();
+/// The peeling candidates: they keep no lists and draw the scene themselves, so a caller that
+/// needs lists (effects, k-nearest), or tests against an opaque depth, excludes them.
+const std::vector<std::string>& peelingCandidates();
+/// The geometry passes a peeling candidate needs to peel every layer of a pixel with
+/// `layers` fragments (F2B: L + 1, the last finding nothing; DUAL: 1 + ceil(L / 2)).
+uint32_t peelPassesFor(const std::string& method, uint32_t layers);
 
 /// Runs the calibration (a few synthetic scenes per candidate, warmup + 3 frames each).
 CostModel calibrateCostModel(gpu::Context& ctx);
@@ -97,7 +111,13 @@ AutoChoice chooseMethod(const SceneStats& stats, const AccuracyRequirement& req,
                         const CostModel& model, const gpu::DeviceFeatures& features, uint64_t bindingLimit,
                         const std::string& source, const std::vector<std::string>& exclude = {});
 /// Measures the whole scene (every object captured, as vkbench's methods do) and chooses.
+/// When the choice is a peeling method that loses coplanar fragments and Cp was measured on a
+/// sample, Cp is measured again on every pixel and the choice made again with it.
 AutoChoice chooseMethodFor(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32_t height,
-                           const AccuracyRequirement& req, uint64_t budget, const CostModel& model);
+                           const AccuracyRequirement& req, uint64_t budget, const CostModel& model,
+                           const std::vector<std::string>& exclude = {});
+/// Cp of `scene` on every pixel (an exact capture at full resolution) into `stats`; false
+/// (stats unchanged) when that capture does not fit the device.
+bool measureFullCoplanarity(gpu::Context& ctx, const Scene& scene, SceneStats& stats);
 
 }  // namespace strata::passes

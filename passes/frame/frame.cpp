@@ -203,8 +203,11 @@ void Frame::build() {
       if (isUsed(name)) throw Error("frame: no exact capture left for another part of the graph");
     } else {
       const SceneStats st = measureSceneStats(ctx_, sub, w, h, nullptr, 0);
+      // The effects read whole lists: peeling (composited, no lists) is not a candidate.
+      std::vector<std::string> ex = used;
+      ex.insert(ex.end(), peelingCandidates().begin(), peelingCandidates().end());
       const AutoChoice c = chooseMethod(st, AccuracyRequirement{}, budget, costModel(), ctx_.features(),
-                                        gpu::Buffer::rangeBytes(ctx_, 16), s.source, used);
+                                        gpu::Buffer::rangeBytes(ctx_, 16), s.source, ex);
       name = c.chosen.method;
       p = c.chosen.params;
     }
@@ -267,9 +270,22 @@ void Frame::build() {
     std::string name = opt_.method;
     MethodParams p = opt_.params;
     if (name == "auto") {
-      const SceneStats st = measureSceneStats(ctx_, sub, w, h, plan_.opaque.empty() ? nullptr : &opaqueScene);
-      plan_.choice =
-          chooseMethod(st, req, budget, costModel(), ctx_.features(), gpu::Buffer::rangeBytes(ctx_, 16), s.source);
+      SceneStats st = measureSceneStats(ctx_, sub, w, h, plan_.opaque.empty() ? nullptr : &opaqueScene);
+      // Peeling draws the objects itself, without the opaque depth test: a candidate only
+      // when nothing else is in the frame's depth.
+      std::vector<std::string> ex = used;
+      if (opaqueDepth.valid()) ex.insert(ex.end(), peelingCandidates().begin(), peelingCandidates().end());
+      const auto choose = [&] {
+        return chooseMethod(st, req, budget, costModel(), ctx_.features(), gpu::Buffer::rangeBytes(ctx_, 16), s.source,
+                            ex);
+      };
+      plan_.choice = choose();
+      const auto& peel = peelingCandidates();
+      if (std::find(peel.begin(), peel.end(), plan_.choice->chosen.method) != peel.end() && !st.cpFullResolution()) {
+        // f2b / dual lose coplanar fragments: a sampled Cp of 0 is not enough (auto_method.h).
+        if (!measureFullCoplanarity(ctx_, sub, st)) ex.insert(ex.end(), peel.begin(), peel.end());
+        plan_.choice = choose();
+      }
       name = plan_.choice->chosen.method;
       p = plan_.choice->chosen.params;
     }
@@ -283,17 +299,23 @@ void Frame::build() {
     if (!why.empty()) throw InputError(s.source, name + ": " + why);
     auto m = info.create(ctx_, p);
     auto* cap = dynamic_cast<FragmentCapture*>(m.get());
-    if (!cap || !cap->keepsFragments())
+    // Peeling composited pass by pass (no lists, auto's peeling candidates) is the frame
+    // itself when nothing else is: its own image.
+    const bool peelComposite = info.family == "depth peeling" && p.peelComposite && !frameColor.valid();
+    if (!peelComposite && (!cap || !cap->keepsFragments()))
       throw InputError(s.source,
                        name + " keeps no fragment lists; the frame resolves the transparent objects' capture");
     auto [sg, hd] = upload(sub);
     m->prepare(*sg);
-    if (opaqueDepth.valid()) cap->testAgainstDepth(opaqueDepth);
-    cap->capture(g, *sg, hd);
-    if (frameColor.valid()) {
+    if (peelComposite) {
+      frameColor = m->build(g, *sg, hd);
+    } else if (frameColor.valid()) {
+      if (opaqueDepth.valid()) cap->testAgainstDepth(opaqueDepth);
+      cap->capture(g, *sg, hd);
       const graph::ImageHandle over = cap->resolve(g, *sg, Effect::Over).image;
       computePass("frame.composite", "frame_composite.comp", frameColor, over, {});
     } else {
+      cap->capture(g, *sg, hd);
       frameColor = cap->resolve(g, *sg, Effect::Transparency).image;
     }
     plan_.transparentMethod = name;

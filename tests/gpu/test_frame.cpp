@@ -254,14 +254,25 @@ TEST_F(FrameTest, AutoNeverMissesTheRequirement) {
   struct Case {
     std::string scene;
     std::string req;
+    uint64_t budgetPerPixel = 0;  // bytes per pixel (0: none); 150 B: only peeling fits a deep scene
   };
-  const Case cases[] = {{"default", "exact"},         {"cubes", "exact"},         {"threecubes", "exact"},
-                        {"synthetic?n=24", "exact"},  {"default", "k-nearest:3"}, {"quads", "k-nearest:5"},
-                        {"default", "approximate:8"}, {"quads", "approximate:30"}};
+  const Case cases[] = {{"default", "exact"},
+                        {"cubes", "exact"},
+                        {"threecubes", "exact"},
+                        {"synthetic?n=24", "exact"},
+                        {"synthetic?n=24", "exact", 150},
+                        {"synthetic?n=12&pd=0.5", "exact", 150},
+                        {"peelstack?slices=24&layers=6", "exact", 150},
+                        {"default", "k-nearest:3"},
+                        {"quads", "k-nearest:5"},
+                        {"default", "approximate:8"},
+                        {"quads", "approximate:30"},
+                        {"synthetic?n=24", "approximate:40", 150}};
   for (const Case& c : cases) {
     const Scene s = builtinScene(c.scene, float(kW) / kH);
     const AccuracyRequirement req = parseAccuracy(c.req, "test", "req");
-    const auto choice = passes::chooseMethodFor(ctx(), s, kW, kH, req, 0, m);
+    const auto choice = passes::chooseMethodFor(ctx(), s, kW, kH, req, c.budgetPerPixel * kW * kH, m);
+    if (c.budgetPerPixel) EXPECT_LE(choice.chosen.bytes, c.budgetPerPixel * kW * kH) << choice.line;
     tools::BenchOptions bo;
     bo.width = kW;
     bo.height = kH;
@@ -276,6 +287,11 @@ TEST_F(FrameTest, AutoNeverMissesTheRequirement) {
     EXPECT_EQ(a.resolveOverflow, 0u) << choice.line;
     if (req.kind == AccuracyRequirement::Kind::Approximate) {
       EXPECT_LE(a.transparencyError.maxChannelDifference, int(req.maxImageError)) << choice.line;
+    } else if (!a.listsCompared) {
+      // Peeling composited pass by pass: every fragment composited, the image the reference's.
+      EXPECT_EQ(a.captured, ref.total()) << c.scene << " " << choice.line;
+      EXPECT_LE(a.transparencyError.maxChannelDifference, 1) << c.scene << " " << choice.line;
+      EXPECT_EQ(r.pixelsLeftAtBound, 0u) << choice.line;
     } else {
       // Exact: every list right; k-nearest: the k (<= K when the max is smaller) nearest right.
       EXPECT_EQ(a.exactPixels, a.pixels) << c.scene << " " << c.req << " " << choice.line;
@@ -283,6 +299,70 @@ TEST_F(FrameTest, AutoNeverMissesTheRequirement) {
         EXPECT_EQ(choice.chosen.params.k, std::min(req.k, ref.maxPerPixel));
     }
   }
+}
+
+TEST_F(FrameTest, AutoTakesPeelingWhenOnlyItFitsTheBudget) {
+  const auto& m = model(ctx());
+  for (const auto& name : passes::peelingCandidates()) EXPECT_TRUE(m.has(name)) << name;
+  // 24 fragments on every pixel: an exact A-buffer needs >= 8 + 16 x 24 B per pixel, a k+-buffer
+  // 8 + 16 x 24; peeling composited pass by pass ~140 B whatever the depth complexity.
+  const Scene deep = builtinScene("synthetic?n=24", float(kW) / kH);
+  const uint64_t budget = 200ull * kW * kH;
+  const auto c = passes::chooseMethodFor(ctx(), deep, kW, kH, AccuracyRequirement{}, budget, m);
+  EXPECT_TRUE(c.chosen.method == "f2b" || c.chosen.method == "dual") << c.line;
+  EXPECT_TRUE(c.chosen.params.peelComposite);
+  EXPECT_EQ(c.chosen.params.maxPasses, passes::peelPassesFor(c.chosen.method, c.stats.maxPerPixel));
+  EXPECT_TRUE(c.stats.cpFullResolution()) << "a peeling choice must rest on Cp of every pixel";
+  EXPECT_NE(c.line.find("geometry passes"), std::string::npos) << c.line;
+  for (const auto& cand : c.considered)
+    if (cand.method.rfind("ab_", 0) == 0 || cand.method.rfind("kplus", 0) == 0)
+      EXPECT_LT(cand.predictedMs, 0) << cand.method << " fits " << cand.bytes << " B: " << cand.why;
+  // The bytes the policy predicts are what the method allocates.
+  tools::BenchOptions bo;
+  bo.width = kW;
+  bo.height = kH;
+  bo.frames = 1;
+  bo.warmup = 0;
+  bo.params = c.chosen.params;
+  const auto r = tools::runMethod(ctx(), deep, c.chosen.method, bo, nullptr);
+  EXPECT_NEAR(double(r.bytesHeld), double(c.chosen.bytes), 0.01 * double(c.chosen.bytes)) << c.line;
+  // The frame builder on the same (all transparent) scene: peeling is its frame, the
+  // reference's composite.
+  passes::FrameOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.costModel = &m;
+  o.memoryBudget = budget;
+  o.drawOrder = shuffled(deep.objects.size(), 5);
+  passes::Frame f(ctx(), deep, o);
+  EXPECT_EQ(f.plan().transparentMethod, c.chosen.method) << f.plan().summary();
+  f.run();
+  passes::SceneGpu all(ctx(), deep, kW, kH, o.drawOrder);
+  EXPECT_LE(maxDiff(f.image(), passes::captureReference(ctx(), all).transparency), 1);
+  // Peeling loses coplanar fragments: on a coplanar scene the same budget is refused, with
+  // the reason named, rather than met by peeling.
+  const Scene cop = builtinScene("synthetic?n=24&cp=0.5&dup=2", float(kW) / kH);
+  try {
+    const auto bad = passes::chooseMethodFor(ctx(), cop, kW, kH, AccuracyRequirement{}, budget, m);
+    ADD_FAILURE() << "a coplanar scene met within a budget only peeling fits: " << bad.line;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("loses coplanar fragments"), std::string::npos) << e.what();
+  }
+  // k-nearest needs lists: never peeling.
+  AccuracyRequirement k4;
+  k4.kind = AccuracyRequirement::Kind::KNearest;
+  k4.k = 4;
+  const auto kn = passes::chooseMethodFor(ctx(), deep, kW, kH, k4, 0, m);
+  EXPECT_TRUE(kn.chosen.method != "f2b" && kn.chosen.method != "dual") << kn.line;
+  // With opaque objects the frame tests the transparent ones against their depth, which the
+  // peeling passes do not: the mixed scene under a tight budget never takes peeling.
+  passes::FrameOptions mo;
+  mo.width = kW;
+  mo.height = kH;
+  mo.costModel = &m;
+  passes::Frame mf(ctx(), mixed(), mo);
+  for (const auto& cand : mf.plan().choice->considered)
+    EXPECT_TRUE(cand.method != "f2b" && cand.method != "dual") << cand.method;
 }
 
 TEST_F(FrameTest, AdoptsAnExternalDevice) {

@@ -15,7 +15,10 @@ AutoRun runAuto(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt, 
   const passes::CostModel model = passes::loadOrCalibrateCostModel(ctx, calibrated);
   AutoRun r;
   const auto t0 = std::chrono::steady_clock::now();
-  r.choice = passes::chooseMethodFor(ctx, scene, opt.width, opt.height, req, budget, model);
+  // Peeling composites transparency only: another effect needs lists.
+  const std::vector<std::string> exclude =
+      opt.params.effect == "oit" ? std::vector<std::string>{} : passes::peelingCandidates();
+  r.choice = passes::chooseMethodFor(ctx, scene, opt.width, opt.height, req, budget, model, exclude);
   r.chooseMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   BenchOptions o = opt;
   // The choice's parameters; the effect and the run's other settings stay the command line's.
@@ -25,6 +28,8 @@ AutoRun runAuto(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt, 
   o.params.poolPerPixel = c.poolPerPixel;
   o.params.counters = c.counters;
   o.params.maxResolve = c.maxResolve;
+  o.params.maxPasses = c.maxPasses;
+  o.params.peelComposite = c.peelComposite;
   r.result = runMethod(ctx, scene, r.choice.chosen.method, o, reference);
   return r;
 }
@@ -50,7 +55,9 @@ nlohmann::json toJson(const AutoRun& r) {
                  {"slots", p.slots},
                  {"pool_per_pixel", p.poolPerPixel},
                  {"counters", p.counters},
-                 {"max_resolve", p.maxResolve}}},
+                 {"max_resolve", p.maxResolve},
+                 {"max_passes", p.maxPasses},
+                 {"peel_composite", p.peelComposite}}},
                {"predicted_ms", r.choice.chosen.predictedMs},
                {"predicted_bytes", r.choice.chosen.bytes},
                {"choose_ms", r.chooseMs},
