@@ -200,6 +200,26 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   strata_cli_test(vkbench_version 0 "vkbench 0\\.[0-9]+\\.[0-9]+ \\(" ${VKB} --version)
   strata_cli_test(vkbench_opt_equals_value 0 "zbuffer +total" ${VKB} --size=32x24 --frames=1 --warmup=0 --no-accuracy)
   strata_cli_test(vkbench_last_value_wins 0 "64x48, 1 frames" ${VKB} --size 10x10 --size=64x48 --frames 1 --warmup 0 --no-accuracy)
+  # Issue 13: auto's requirement and budget refused by name; the interleaved regret run (its
+  # cost model the build tree's, as the GPU tests'); a budget only peeling fits picks peeling.
+  strata_cli_test(vkbench_bad_accuracy 1 "error: --accuracy: requirement: 'k-nearest:0': K must be an integer in 1..1024"
+    ${VKB} --methods auto --accuracy k-nearest:0 --size 32x24 --frames 1)
+  strata_cli_test(vkbench_bad_accuracy_kind 1 "error: --accuracy: requirement: 'fast': unknown accuracy requirement"
+    ${VKB} --methods auto --accuracy fast --size 32x24 --frames 1)
+  strata_cli_test(vkbench_bad_budget 2 "error: --budget: expected MiB in \\(0, 1048576\\], got '0'"
+    ${VKB} --methods auto --budget 0 --size 32x24 --frames 1)
+  strata_cli_test(vkbench_regret_bad_rounds 2 "error: --regret: "
+    ${VKB} --regret 1 --size 32x24)
+  strata_cli_test(vkbench_regret 0 "regret: auto exact met; regret [0-9.]+ \\[95% [0-9.]+\\.\\.[0-9.]+\\] over 3 interleaved rounds"
+    ${VKB} --validation --scene builtin:quads --size 64x48 --warmup 1 --regret 3)
+  strata_cli_test(vkbench_regret_peeling_budget 0 "auto -> (f2b|dual): exact required"
+    ${VKB} --scene "builtin:synthetic?n=24" --size 64x48 --warmup 1 --regret 3 --budget 0.5)
+  strata_cli_test(vkbench_auto_budget_none_fits 1 "no method meets 'exact' within 0.1 MiB on this scene:"
+    ${VKB} --scene "builtin:synthetic?n=24&cp=0.5" --size 64x48 --frames 1 --methods auto --budget 0.1)
+  foreach(t vkbench_regret vkbench_regret_peeling_budget vkbench_auto_budget_none_fits)
+    set_tests_properties(cli.${t} PROPERTIES
+      ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;STRATA_COST_MODEL=${CMAKE_BINARY_DIR}/cost_model.json")
+  endforeach()
   strata_cli_test(vkbench_missing_value 2 "error: command line: --size: 1 required WxH missing" ${VKB} --size)
   strata_cli_test(vkbench_bad_sweep_value 2 "error: --sweep k: expected an integer in 1..1024, got 'x'" ${VKB} --sweep k:x)
   strata_cli_test(vkbench_unknown_sweep 2 "error: --sweep: unknown sweep 'colour'" ${VKB} --sweep colour)

@@ -10,6 +10,7 @@
 #include "common/readback.h"
 #include "common/scene_gpu.h"
 #include "core/error.h"
+#include "gpu/shader_names.h"
 #include "trim/trim_setup.h"
 #include "zbuffer/zbuffer_pass.h"
 
@@ -265,6 +266,118 @@ void Frame::build() {
         });
   };
 
+  // frame.effect_depth (shaders/frame/frame_effect_depth.frag): the effect's objects drawn
+  // again into the frame's colour and depth, each pixel keeping only what the effect shows
+  // (its picked primitive's fragment, the cap at the plane's depth, or the nearest fragment
+  // of a flagged pixel), depth-tested against what is there. Without opaque objects it
+  // creates both, cleared to the background and the far plane.
+  const auto effectDepthPass = [&](const SceneGpu& sg, const SceneGpu::Handles& hd, const ClipDepth& clip,
+                                   graph::ImageHandle effectImage, graph::BufferHandle picks, graph::ImageHandle& color,
+                                   graph::ImageHandle& depth) {
+    setLayouts_.push_back(std::make_unique<gpu::DescriptorSetLayout>(
+        ctx_, SceneGpu::bindings(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT)));
+    const gpu::DescriptorSetLayout* sceneSet = setLayouts_.back().get();
+    setLayouts_.push_back(std::make_unique<gpu::DescriptorSetLayout>(
+        ctx_, std::vector<gpu::Binding>{
+                  {abi::kBindingFrameOther, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_FRAGMENT_BIT},
+                  {abi::kBindingFramePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}}));
+    const gpu::DescriptorSetLayout* effectSet = setLayouts_.back().get();
+    layouts_.push_back(std::make_unique<gpu::PipelineLayout>(
+        ctx_, std::vector<VkDescriptorSetLayout>{sceneSet->handle(), effectSet->handle()}, sizeof(uint32_t)));
+    const VkPipelineLayout layout = layouts_.back()->handle();
+    gpu::GraphicsPipelineDesc d;
+    d.vertexShader = gpu::shader("zbuffer.vert");
+    d.fragmentShader = gpu::shader("frame_effect_depth.frag");
+    d.fragmentSpec.set(abi::kSpecTrimClip, static_cast<uint32_t>(clip.mode))
+        .set(abi::kSpecClipA, clip.a)
+        .set(abi::kSpecClipB, clip.b)
+        .set(abi::kSpecClipC, clip.c);
+    d.layout = layout;
+    d.colorFormats = {ZBufferMethod::kColorFormat};
+    d.depthFormat = ZBufferMethod::kDepthFormat;
+    d.depthTest = true;
+    d.depthWrite = true;
+    d.depthCompare = VK_COMPARE_OP_LESS;
+    d.vertexStride = SceneGpu::kVertexStride;
+    d.attributes = {{0, VK_FORMAT_R32G32B32_SFLOAT, 0}, {1, VK_FORMAT_R32G32B32_SFLOAT, 12}};
+    pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, d));
+    const VkPipeline pipeline = pipelines_.back()->handle();
+    const bool load = color.valid();
+    struct Data {
+      graph::ImageHandle color, depth;
+    };
+    const auto& data = g.addPass<Data>(
+        "frame.effect_depth",
+        [&](graph::PassBuilder& b, Data& dd) {
+          sg.declareReads(b, hd);
+          dd.color = load ? b.write(color, graph::Access::ColorAttachmentReadWrite)
+                          : b.write(b.createImage("frame.color", {w, h, ZBufferMethod::kColorFormat}),
+                                    graph::Access::ColorAttachmentWrite);
+          dd.depth = b.write(load ? depth : b.createImage("frame.depth", {w, h, ZBufferMethod::kDepthFormat}),
+                             graph::Access::DepthAttachmentWrite);
+          b.read(effectImage, graph::Access::StorageReadFragment);
+          b.read(picks, graph::Access::StorageReadFragment);
+        },
+        [this, &sg, sceneSet, effectSet, layout, pipeline, load, effectImage, picks, w, h](const Data& dd,
+                                                                                           graph::PassContext& pc) {
+          auto& vk = gpu::vulkan(pc);
+          const VkDescriptorSet sets[2] = {vk.allocateSet(*sceneSet), vk.allocateSet(*effectSet)};
+          sg.writeDescriptors(ctx_, sets[0]);
+          gpu::DescriptorWriter wr;
+          wr.storageImage(abi::kBindingFrameOther, pc.view(effectImage));
+          wr.buffer(abi::kBindingFramePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(picks));
+          wr.update(ctx_, sets[1]);
+          const VkCommandBuffer cmd = pc.cmd();
+          VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+          ca.imageView = pc.view(dd.color);
+          ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+          ca.loadOp = load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR;
+          ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+          const glm::vec4 bg = sg.background();
+          ca.clearValue.color = {{bg.r, bg.g, bg.b, 1.0f}};
+          VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+          da.imageView = pc.view(dd.depth);
+          da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+          da.loadOp = load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR;
+          da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // the transparent capture tests against it
+          da.clearValue.depthStencil = {1.0f, 0};
+          VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+          ri.renderArea = {{0, 0}, {w, h}};
+          ri.layerCount = 1;
+          ri.colorAttachmentCount = 1;
+          ri.pColorAttachments = &ca;
+          ri.pDepthAttachment = &da;
+          vkCmdBeginRendering(cmd, &ri);
+          setViewport(cmd, w, h);
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 2, sets, 0, nullptr);
+          sg.recordDraws(cmd, layout);
+          vkCmdEndRendering(cmd);
+        });
+    color = data.color;
+    depth = data.depth;
+  };
+
+  // The effect first: its surfaces enter the frame's colour and depth (depth-tested against
+  // the opaque objects'), so the transparent capture after it keeps only the fragments in
+  // front of both, and composites over both.
+  // A fixed method is the transparent objects' capture: the effect, built first, leaves it.
+  if (opt_.method != "auto" && !plan_.transparent.empty()) used.push_back(opt_.method);
+  if (!plan_.effect.empty()) {
+    const Scene sub = subScene(s, plan_.effect);
+    auto m = exactCapture(sub, plan_.effectMethod);
+    auto [sg, hd] = upload(sub);
+    m->prepare(*sg);
+    const TrimSetup setup = trimSetupFor(sub, *sg, *plan_.effectMode);
+    TrimOutputs out;
+    if (!m->buildTrim(g, *sg, hd, setup, out))
+      throw InputError(s.source, plan_.effectMethod + ": no trim variant for the scene's trim / csg / collide request");
+    picks_ = out.picks;
+    g.markOutput(picks_);
+    effectDepthPass(*sg, hd, setup.clip, out.image, out.picks, frameColor, opaqueDepth);
+    methods_.push_back(std::move(m));
+  }
+
   if (!plan_.transparent.empty()) {
     const Scene sub = subScene(s, plan_.transparent);
     std::string name = opt_.method;
@@ -321,24 +434,6 @@ void Frame::build() {
     plan_.transparentMethod = name;
     plan_.transparentParams = p;
     used.push_back(name);
-    methods_.push_back(std::move(m));
-  }
-
-  if (!plan_.effect.empty()) {
-    const Scene sub = subScene(s, plan_.effect);
-    auto m = exactCapture(sub, plan_.effectMethod);
-    auto [sg, hd] = upload(sub);
-    m->prepare(*sg);
-    const TrimSetup setup = trimSetupFor(sub, *sg, *plan_.effectMode);
-    TrimOutputs out;
-    if (!m->buildTrim(g, *sg, hd, setup, out))
-      throw InputError(s.source, plan_.effectMethod + ": no trim variant for the scene's trim / csg / collide request");
-    picks_ = out.picks;
-    g.markOutput(picks_);
-    if (frameColor.valid())
-      computePass("frame.effect", "frame_effect.comp", frameColor, out.image, out.picks);
-    else
-      frameColor = out.image;
     methods_.push_back(std::move(m));
   }
 

@@ -47,7 +47,8 @@ graph::ImageHandle ZBufferMethod::build(graph::Graph& g, const SceneGpu& scene, 
         scene.writeDescriptors(ctx_, set);
         const VkCommandBuffer cmd = pc.cmd();
         beginColorDepthRendering(cmd, pc.view(d.color), pc.view(d.depth), w, hgt,
-                                 {scene.background().r, scene.background().g, scene.background().b, 1.0f});
+                                 {scene.background().r, scene.background().g, scene.background().b, 1.0f},
+                                 /*keepDepth=*/true);  // `depth` is read by later passes (the frame builder's)
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.handle());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.handle(), 0, 1, &set, 0, nullptr);
         scene.recordDraws(cmd, layout_.handle());

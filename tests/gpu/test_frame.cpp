@@ -13,7 +13,10 @@
 #include "frame/frame.h"
 #include "gpu_test.h"
 #include "reference/reference.h"
+#include "scene/generators.h"
 #include "scene/scene.h"
+
+#include <glm/gtc/matrix_transform.hpp>
 
 using namespace strata;
 using strata::testing::GpuTest;
@@ -205,6 +208,106 @@ TEST_F(FrameTest, EffectsOnlyWhereAsked) {
     EXPECT_EQ(f.plan().effectMode, TrimMode::Csg);
     EXPECT_TRUE(hasPass(f.livePasses(), "resolve_csg"));
   }
+}
+
+TEST_F(FrameTest, EffectIsCompositedByDepth) {
+  // The self-crossing surface trimmed (the effect), with an opaque ball between the camera and
+  // part of it (the effect must be hidden there), a glass ball in front of another part (the
+  // glass must show over the effect), a glass ball behind it (hidden where the effect is) and
+  // an opaque ball far behind (the effect shows over it). Under the earlier compositing (the
+  // effect's image laid over the frame) the occluded and the glazed parts showed the bare effect.
+  Scene s = builtinScene("selfcross", float(kW) / kH);
+  for (auto& ob : s.objects) ob.trim = true;
+  const uint32_t effectObjects = static_cast<uint32_t>(s.objects.size());
+  const glm::vec3 eye = s.camera.eye, dir = glm::normalize(s.camera.target - s.camera.eye);
+  const glm::vec3 right = glm::normalize(glm::cross(dir, s.camera.up));
+  s.meshes.push_back(makeSphere(32, 16));
+  const uint32_t ball = static_cast<uint32_t>(s.meshes.size() - 1);
+  const auto add = [&](const char* name, glm::vec3 at, float radius, glm::vec4 color) {
+    SceneObject o;
+    o.name = name;
+    o.mesh = ball;
+    o.transform = glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(radius));
+    o.color = color;
+    s.objects.push_back(o);
+    return static_cast<uint32_t>(s.objects.size() - 1);
+  };
+  const uint32_t occluder = add("occluder", eye + 1.6f * dir + 0.35f * right, 0.25f, {0.1f, 0.8f, 0.2f, 1.0f});
+  const uint32_t glassFront = add("glass_front", eye + 1.6f * dir - 0.35f * right, 0.25f, {0.2f, 0.3f, 0.9f, 0.5f});
+  add("glass_back", s.camera.target + 2.4f * dir, 0.5f, {0.9f, 0.9f, 0.1f, 0.5f});
+  add("wall", s.camera.target + 6.0f * dir, 2.5f, {0.6f, 0.6f, 0.6f, 1.0f});
+
+  passes::FrameOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.method = "ab_linked";
+  o.params.poolPerPixel = 16;
+  o.drawOrder = shuffled(s.objects.size(), 7);
+  passes::Frame f(ctx(), s, o);
+  EXPECT_TRUE(hasPass(f.livePasses(), "frame.effect_depth")) << f.dot();
+  EXPECT_TRUE(hasPass(f.livePasses(), "frame.composite"));
+  f.run();
+  const ImageRGBA8 frame = f.image();
+
+  // The parts on their own: the effect alone (its image and picks), the occluder alone, the
+  // front glass alone (where it covers), the scene without the effect.
+  const auto only = [&](const std::vector<uint32_t>& objects) {
+    passes::FrameOptions oo = o;
+    oo.drawOrder.clear();
+    passes::Frame p(ctx(), passes::subScene(s, objects), oo);
+    p.run();
+    return std::make_pair(p.image(), p.picks());
+  };
+  std::vector<uint32_t> effectIds(effectObjects), rest;
+  std::iota(effectIds.begin(), effectIds.end(), 0u);
+  for (uint32_t i = effectObjects; i < s.objects.size(); ++i) rest.push_back(i);
+  const auto [effect, picks] = only(effectIds);
+  const ImageRGBA8 occ = only({occluder}).first, glass = only({glassFront}).first;
+  const ImageRGBA8 withoutEffect = only(rest).first;
+  ASSERT_EQ(picks.size(), size_t(kW) * kH);
+  EXPECT_EQ(f.picks(), picks);  // the effect computes over its own objects only
+
+  const glm::vec4 bg = s.background;
+  const auto isBackground = [&](const ImageRGBA8& im, size_t px) {
+    return std::abs(int(im.pixels[px * 4]) - int(bg.r * 255.0f + 0.5f)) <= 1 &&
+           std::abs(int(im.pixels[px * 4 + 1]) - int(bg.g * 255.0f + 0.5f)) <= 1 &&
+           std::abs(int(im.pixels[px * 4 + 2]) - int(bg.b * 255.0f + 0.5f)) <= 1;
+  };
+  const auto diff = [&](const ImageRGBA8& a, const ImageRGBA8& b, size_t px) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.pixels[px * 4 + c]) - int(b.pixels[px * 4 + c])));
+    return d;
+  };
+  uint64_t hidden = 0, shown = 0, glazed = 0, elsewhere = 0;
+  uint64_t wrongHidden = 0, wrongShown = 0, wrongGlazed = 0, wrongElsewhere = 0;
+  for (size_t px = 0; px < size_t(kW) * kH; ++px) {
+    const bool effectHere = picks[px][0] != kTrimPickNone;
+    if (!isBackground(occ, px)) {
+      // The occluder is nearer than everything: the frame is the occluder.
+      wrongHidden += diff(frame, occ, px) > 1 ? 1 : 0;
+      hidden += effectHere ? 1 : 0;
+    } else if (effectHere && !isBackground(glass, px)) {
+      // The glass in front of the effect: composited over it, so not the bare effect.
+      wrongGlazed += diff(frame, effect, px) <= 8 ? 1 : 0;
+      ++glazed;
+    } else if (effectHere) {
+      // The effect in front of the far glass and the wall: the effect's own colour.
+      wrongShown += diff(frame, effect, px) > 1 ? 1 : 0;
+      ++shown;
+    } else {
+      wrongElsewhere += diff(frame, withoutEffect, px) > 2 ? 1 : 0;
+      ++elsewhere;
+    }
+  }
+  EXPECT_EQ(wrongHidden, 0u) << "pixels under the occluder that are not the occluder";
+  EXPECT_EQ(wrongGlazed, 0u) << "effect pixels behind the front glass that show the bare effect";
+  EXPECT_EQ(wrongShown, 0u) << "effect pixels in front of everything that are not the effect";
+  EXPECT_EQ(wrongElsewhere, 0u) << "pixels without the effect that are not the frame without it";
+  // The scene exercises every case.
+  EXPECT_GT(hidden, 50u);
+  EXPECT_GT(glazed, 50u);
+  EXPECT_GT(shown, 200u);
+  EXPECT_GT(elsewhere, 200u);
 }
 
 TEST_F(FrameTest, AutoChoosesPerScene) {

@@ -46,6 +46,19 @@ int runVkbench(Options o) {
     return ctx.problemCount() ? 1 : 0;
   }
 
+  if (o.regret) {  // issue 13: auto's regret, its candidates timed interleaved
+    bool met = false;
+    json rj =
+        tools::runRegret(ctx, scene, benchOptionsAt(o, plan.front()), o.accuracyReq.value_or(scene.frame.accuracy),
+                         o.budget.value_or(scene.frame.memoryBudget), o.regret, met);
+    if (!o.json.empty()) {
+      json rout = provenanceJson(o, ctx, scene);
+      rout["regret"] = std::move(rj);
+      std::ofstream(o.json) << rout.dump(2) << "\n";
+    }
+    return ctx.problemCount() || !met ? 1 : 0;
+  }
+
   json out = provenanceJson(o, ctx, scene);
   CsvWriter csv(o);
   std::vector<ChartPoint> chartPoints;

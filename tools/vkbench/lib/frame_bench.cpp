@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <random>
 
 #include "frame/frame.h"
 
@@ -122,6 +124,170 @@ std::string autoRegret(const std::vector<MethodResult>& results, const AccuracyR
                 req.text().c_str(), met ? "met" : "MISSED", regret, autoRun->totalGpuMs.median, fastest->method.c_str(),
                 fastest->totalGpuMs.median);
   return b;
+}
+
+std::vector<std::vector<double>> timeInterleaved(gpu::Context& ctx, const passes::SceneGpu& scene,
+                                                 const std::vector<TimedConfig>& configs, uint32_t warmup,
+                                                 uint32_t rounds) {
+  struct Built {
+    std::unique_ptr<passes::Method> method;
+    std::unique_ptr<graph::Graph> graph;
+    std::unique_ptr<gpu::GraphExecutor> ex;
+  };
+  std::vector<Built> built;
+  for (const TimedConfig& c : configs) {
+    Built b;
+    b.method = passes::findMethod(c.method).create(ctx, c.params);
+    b.method->prepare(scene);
+    b.graph = std::make_unique<graph::Graph>();
+    const auto h = scene.importInto(*b.graph);
+    b.graph->markOutput(b.method->build(*b.graph, scene, h));
+    b.ex = std::make_unique<gpu::GraphExecutor>(ctx, *b.graph);
+    scene.bind(*b.ex, h);
+    b.ex->record();
+    built.push_back(std::move(b));
+  }
+  std::vector<std::vector<double>> ms(configs.size());
+  const size_t n = configs.size();
+  for (uint32_t r = 0; r < warmup + rounds; ++r)
+    for (size_t i = 0; i < n; ++i) {
+      const size_t c = (i + r) % n;  // rotated: each configuration takes every position in turn
+      double total = 0;
+      for (const auto& t : built[c].ex->run()) total += t.gpuMs;
+      if (r >= warmup) ms[c].push_back(total);
+    }
+  return ms;
+}
+
+namespace {
+double medianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+}  // namespace
+
+RegretEstimate regretOf(const std::vector<double>& autoMs, const std::vector<std::vector<double>>& fixedMs, double goal,
+                        uint32_t resamples, uint64_t seed) {
+  RegretEstimate e;
+  if (autoMs.empty() || fixedMs.empty()) return e;
+  const auto ratio = [&](const std::vector<double>& a, const std::vector<std::vector<double>>& f, size_t* fastest) {
+    double best = 0;
+    for (size_t i = 0; i < f.size(); ++i) {
+      const double m = medianOf(f[i]);
+      if (i == 0 || m < best) {
+        best = m;
+        if (fastest) *fastest = i;
+      }
+    }
+    return medianOf(a) / best;
+  };
+  e.regret = ratio(autoMs, fixedMs, &e.fastest);
+  std::mt19937_64 rng(seed);
+  const auto resample = [&](const std::vector<double>& v) {
+    std::uniform_int_distribution<size_t> pick(0, v.size() - 1);
+    std::vector<double> out(v.size());
+    for (double& x : out) x = v[pick(rng)];
+    return out;
+  };
+  std::vector<double> rs;
+  uint32_t within = 0;
+  for (uint32_t b = 0; b < resamples; ++b) {
+    std::vector<std::vector<double>> f;
+    for (const auto& v : fixedMs) f.push_back(resample(v));
+    const double r = ratio(resample(autoMs), f, nullptr);
+    rs.push_back(r);
+    within += r <= goal ? 1 : 0;
+  }
+  std::sort(rs.begin(), rs.end());
+  e.lo = rs[size_t(0.025 * (rs.size() - 1))];
+  e.hi = rs[size_t(0.975 * (rs.size() - 1))];
+  e.pWithinGoal = double(within) / resamples;
+  e.verdict = e.hi <= goal ? "meets" : e.lo > goal ? "misses" : "within noise";
+  return e;
+}
+
+nlohmann::json runRegret(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt, const AccuracyRequirement& req,
+                         uint64_t budget, uint32_t rounds, bool& met) {
+  bool calibrated = false;
+  const passes::CostModel model = passes::loadOrCalibrateCostModel(ctx, &calibrated);
+  if (calibrated)
+    std::printf("cost model calibrated on %s -> %s\n", ctx.deviceName().c_str(), passes::costModelPath(ctx).c_str());
+  const std::vector<std::string> exclude =
+      opt.params.effect == "oit" ? std::vector<std::string>{} : passes::peelingCandidates();
+  const passes::AutoChoice choice =
+      passes::chooseMethodFor(ctx, scene, opt.width, opt.height, req, budget, model, exclude);
+  std::printf("%s\n", choice.line.c_str());
+  // The configurations: auto's choice, then every candidate the policy found meeting (with
+  // the parameters that make it meet), each checked against the exact reference first.
+  const passes::ReferenceFrame ref = referenceFor(ctx, scene, opt);
+  std::vector<TimedConfig> configs{{"auto", choice.chosen.method, choice.chosen.params}};
+  std::vector<const passes::Candidate*> fixed;
+  std::vector<bool> meets{true};
+  for (const auto& c : choice.considered) {
+    if (c.predictedMs < 0) continue;  // misses by the policy's own reckoning (or the budget)
+    configs.push_back({c.method, c.method, c.params});
+    fixed.push_back(&c);
+  }
+  BenchOptions once = opt;
+  once.frames = 1;
+  once.warmup = 0;
+  nlohmann::json rows = nlohmann::json::array();
+  for (size_t i = 0; i < configs.size(); ++i) {
+    once.params = configs[i].params;
+    const MethodResult r = runMethod(ctx, scene, configs[i].method, once, &ref);
+    const bool ok = r.supported && meetsRequirement(r.accuracy, req, ref);
+    if (i == 0)
+      met = ok;
+    else
+      meets.push_back(ok);
+  }
+  passes::SceneGpu sg(ctx, scene, opt.width, opt.height);
+  const auto ms = timeInterleaved(ctx, sg, configs, std::max(opt.warmup, 1u), rounds);
+  std::vector<std::vector<double>> fixedMs;
+  std::vector<size_t> fixedIndex;
+  for (size_t i = 1; i < configs.size(); ++i)
+    if (meets[i]) {
+      fixedMs.push_back(ms[i]);
+      fixedIndex.push_back(i);
+    }
+  std::printf("%-12s %12s %12s %22s  %s\n", "config", "predicted", "median ms", "(min..max)", "meets");
+  for (size_t i = 0; i < configs.size(); ++i) {
+    const Stats st = statsOf(ms[i]);
+    const double predicted = i == 0 ? choice.chosen.predictedMs : fixed[i - 1]->predictedMs;
+    std::printf("%-12s %12.3f %12.3f %10.3f..%-10.3f  %s\n", configs[i].label.c_str(), predicted, st.median, st.min,
+                st.max, (i == 0 ? met : bool(meets[i])) ? "yes" : "NO");
+    rows.push_back({{"config", configs[i].label},
+                    {"method", configs[i].method},
+                    {"predicted_ms", predicted},
+                    {"ms", ms[i]},
+                    {"median_ms", st.median},
+                    {"meets", i == 0 ? met : bool(meets[i])}});
+  }
+  nlohmann::json j{{"requirement", req.text()},
+                   {"met", met},
+                   {"chosen", choice.chosen.method},
+                   {"reason", choice.line},
+                   {"rounds", rounds},
+                   {"warmup", std::max(opt.warmup, 1u)},
+                   {"configs", rows}};
+  if (fixedMs.empty()) {
+    std::printf("regret: auto %s %s; no other candidate meets it\n", req.text().c_str(), met ? "met" : "MISSED");
+    return j;
+  }
+  const RegretEstimate e = regretOf(ms[0], fixedMs);
+  const std::string& fastest = configs[fixedIndex[e.fastest]].label;
+  // Whether the model ranked the candidates as measured: auto's choice against the fastest.
+  std::printf(
+      "regret: auto %s %s; regret %.2f [95%% %.2f..%.2f] over %u interleaved rounds (auto %s %.3f ms, fastest "
+      "meeting it: %s %.3f ms); goal 1.15: %s (p %.2f)\n",
+      req.text().c_str(), met ? "met" : "MISSED", e.regret, e.lo, e.hi, rounds, choice.chosen.method.c_str(),
+      medianOf(ms[0]), fastest.c_str(), medianOf(fixedMs[e.fastest]), e.verdict.c_str(), e.pWithinGoal);
+  j["regret"] = {{"value", e.regret},         {"ci95", {e.lo, e.hi}},
+                 {"verdict", e.verdict},      {"p_within_goal", e.pWithinGoal},
+                 {"fastest", fastest},        {"fastest_ms", medianOf(fixedMs[e.fastest])},
+                 {"auto_ms", medianOf(ms[0])}};
+  return j;
 }
 
 namespace {

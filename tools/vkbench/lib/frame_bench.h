@@ -35,6 +35,42 @@ bool meetsRequirement(const Accuracy& a, const AccuracyRequirement& req, const p
 std::string autoRegret(const std::vector<MethodResult>& results, const AccuracyRequirement& req,
                        const passes::ReferenceFrame& ref, nlohmann::json& out);
 
+/// One configuration of an interleaved timing: a registry method with its parameters.
+struct TimedConfig {
+  std::string label;  // "auto" or the method's name
+  std::string method;
+  passes::MethodParams params;
+};
+/// Builds every configuration's graph on one upload of the scene (the same draw order for
+/// all) and times them interleaved: `warmup` rounds, then `rounds` rounds in which every graph
+/// runs once, the order rotated by one each round, so load that comes and goes on a shared
+/// machine falls on every configuration alike instead of on whichever ran during it. Returns
+/// each configuration's total GPU ms per measured round.
+std::vector<std::vector<double>> timeInterleaved(gpu::Context& ctx, const passes::SceneGpu& scene,
+                                                 const std::vector<TimedConfig>& configs, uint32_t warmup,
+                                                 uint32_t rounds);
+
+/// Regret with its uncertainty: median(auto) / min over `fixed` of median, and a 95 %
+/// percentile bootstrap interval (every series resampled with replacement, the fastest chosen
+/// again in each resample, so a near tie between fixed methods widens the interval).
+struct RegretEstimate {
+  double regret = 0, lo = 0, hi = 0;
+  size_t fastest = 0;      // index into `fixed` of the fastest by median
+  double pWithinGoal = 0;  // share of the resamples with regret <= goal
+  std::string verdict;     // "meets" (hi <= goal), "misses" (lo > goal), "within noise" (the rest)
+};
+RegretEstimate regretOf(const std::vector<double>& autoMs, const std::vector<std::vector<double>>& fixedMs,
+                        double goal = 1.15, uint32_t resamples = 2000, uint64_t seed = 1);
+
+/// `vkbench --regret N`: auto's choice and every candidate with the parameters that make it
+/// meet the requirement (the ones the policy considered meeting), each run once against the
+/// exact reference (does it meet it?), then all of them and auto's choice (its own instance)
+/// timed interleaved (`opt.warmup` rounds, N rounds); prints a row per configuration
+/// (predicted and measured ms) and the regret line with its interval and verdict; returns the
+/// same as JSON. `met` is whether auto met the requirement.
+nlohmann::json runRegret(gpu::Context& ctx, const Scene& scene, const BenchOptions& opt, const AccuracyRequirement& req,
+                         uint64_t budget, uint32_t rounds, bool& met);
+
 /// `--scene-frame`: the scene-driven frame (method "auto" or a fixed capture) and the fixed-method
 /// frame (every object through the same capture): passes built and live, GPU ms, bytes, and
 /// the largest channel difference between their images. Writes frame.dot / frame_fixed.dot

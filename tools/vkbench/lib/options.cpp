@@ -29,7 +29,7 @@ namespace {
 // The options CLI11 reads as text; finishOptions() turns them into Options (and checks them).
 struct Raw {
   std::string methods, size, frames, warmup, k, slots, counters, counterTile, accuracy, budget, pool, maxResolve,
-      maxPasses, coplanarSlots, buckets;
+      maxPasses, coplanarSlots, buckets, regret;
   std::string clip, ghost;
 };
 
@@ -99,6 +99,10 @@ void finishOptions(const Raw& r, Options& o) {
   }
   if (o.sceneFrame && o.methods.size() > 1)
     throw UsageError("--scene-frame", "takes one capture method or auto, not a list");
+  if (!r.regret.empty()) {
+    o.regret = parseCount("--regret", r.regret, 3, 1000);
+    if (o.sceneFrame) throw UsageError("--regret", "times auto's candidates; it does not combine with --scene-frame");
+  }
   if (!r.counterTile.empty())  // sbuffer's tile hash: the tile side; 0 = eq. 5.1 (p mod S)
     o.params.tileHash = (o.params.counterTile = parseCount("--counter-tile", r.counterTile, 0, 64)) != 0;
   count("--pool", r.pool, 1, 4096, o.params.poolPerPixel);
@@ -178,6 +182,11 @@ ParsedCommandLine parseCommandLine(int argc, const char* const* argv) {
       ->group(run);
   app.add_option("--budget", r.budget, "auto's memory budget in MiB (default: the scene's, else none)")
       ->type_name("MIB")
+      ->group(run);
+  app.add_option("--regret", r.regret,
+                 "time auto against every candidate that meets the requirement, interleaved over N rounds "
+                 "(after --warmup rounds); prints the regret with a 95% interval (--methods is not used)")
+      ->type_name("N")
       ->group(run);
   app.add_flag("--scene-frame", o.sceneFrame,
                "build the scene-driven frame (passes/frame) and a fixed-method frame; the capture is auto or "

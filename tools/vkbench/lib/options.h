@@ -36,6 +36,9 @@ struct Options {
   std::optional<AccuracyRequirement> accuracyReq;
   std::optional<uint64_t> budget;
   bool sceneFrame = false;
+  /// --regret N: auto against every candidate that meets the requirement, timed interleaved
+  /// over N rounds (tools/vkbench/lib/frame_bench.h runRegret); 0: off.
+  uint32_t regret = 0;
   /// The command line as given (argv[0] first), recorded in the JSON.
   std::vector<std::string> commandLine;
 };

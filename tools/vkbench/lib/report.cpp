@@ -44,6 +44,7 @@ json parametersJson(const Options& o) {
           {"accuracy_requirement", o.accuracyReq ? json(o.accuracyReq->text()) : json("scene")},
           {"budget_bytes", o.budget ? json(*o.budget) : json("scene")},
           {"scene_frame", o.sceneFrame},
+          {"regret_rounds", o.regret},
           {"pool_per_pixel", p.poolPerPixel},
           {"max_resolve", p.maxResolve},
           {"max_passes", p.maxPasses},
