@@ -202,9 +202,9 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   strata_cli_test(vkbench_last_value_wins 0 "64x48, 1 frames" ${VKB} --size 10x10 --size=64x48 --frames 1 --warmup 0 --no-accuracy)
   # Issue 13: auto's requirement and budget refused by name; the interleaved regret run (its
   # cost model the build tree's, as the GPU tests'); a budget only peeling fits picks peeling.
-  strata_cli_test(vkbench_bad_accuracy 1 "error: --accuracy: requirement: 'k-nearest:0': K must be an integer in 1..1024"
+  strata_cli_test(vkbench_bad_accuracy 2 "error: --accuracy: requirement: 'k-nearest:0': K must be an integer in 1..1024"
     ${VKB} --methods auto --accuracy k-nearest:0 --size 32x24 --frames 1)
-  strata_cli_test(vkbench_bad_accuracy_kind 1 "error: --accuracy: requirement: 'fast': unknown accuracy requirement"
+  strata_cli_test(vkbench_bad_accuracy_kind 2 "error: --accuracy: requirement: 'fast': unknown accuracy requirement"
     ${VKB} --methods auto --accuracy fast --size 32x24 --frames 1)
   strata_cli_test(vkbench_bad_budget 2 "error: --budget: expected MiB in \\(0, 1048576\\], got '0'"
     ${VKB} --methods auto --budget 0 --size 32x24 --frames 1)
@@ -214,7 +214,7 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
     ${VKB} --validation --scene builtin:quads --size 64x48 --warmup 1 --regret 3)
   strata_cli_test(vkbench_regret_peeling_budget 0 "auto -> (f2b|dual): exact required"
     ${VKB} --scene "builtin:synthetic?n=24" --size 64x48 --warmup 1 --regret 3 --budget 0.5)
-  strata_cli_test(vkbench_auto_budget_none_fits 1 "no method meets 'exact' within 0.1 MiB on this scene:"
+  strata_cli_test(vkbench_auto_budget_none_fits 1 "no method meets 'exact' within 0.1 MiB on this scene: ab_fixed: .* \\| f2b: loses coplanar fragments \\(Cp 0.500 > 0\\)"
     ${VKB} --scene "builtin:synthetic?n=24&cp=0.5" --size 64x48 --frames 1 --methods auto --budget 0.1)
   foreach(t vkbench_regret vkbench_regret_peeling_budget vkbench_auto_budget_none_fits)
     set_tests_properties(cli.${t} PROPERTIES

@@ -505,7 +505,7 @@ AutoChoice chooseMethod(const SceneStats& s, const AccuracyRequirement& req, uin
   }
   if (!best) {
     std::string why;
-    for (const Candidate& c : out.considered) why += "\n  " + c.method + ": " + c.why;
+    for (const Candidate& c : out.considered) why += std::string(why.empty() ? " " : " | ") + c.method + ": " + c.why;
     throw InputError(source, "no method meets '" + req.text() + "'" + (budget ? " within " + mib(budget) : "") +
                                  " on this scene:" + why);
   }
