@@ -70,7 +70,7 @@ bool isKPlus(const std::string& m) { return m == "kplus_array" || m == "kplus_he
 bool isPeel(const std::string& m) { return m == "f2b" || m == "dual"; }
 
 // The cost model's file format; a cached model of another version is calibrated again.
-constexpr const char* kModelVersion = "2";
+constexpr const char* kModelVersion = "4";
 
 // What a method keeps per pixel at most with these parameters (UINT32_MAX: every fragment).
 uint32_t keptOf(const std::string& m, const MethodParams& p) {
@@ -79,23 +79,31 @@ uint32_t keptOf(const std::string& m, const MethodParams& p) {
   return UINT32_MAX;
 }
 
-std::array<double, 4> featuresOf(const std::string& m, const MethodParams& p, const SceneStats& s) {
+using Features = std::array<double, kCostTerms>;
+
+Features featuresOf(const std::string& m, const MethodParams& p, const SceneStats& s) {
+  const double tri = double(s.triangles) / 1e6;
   if (isPeel(m)) {
-    // Each geometry pass draws every fragment of the scene (the untested count) and its step
-    // visits every pixel; the loop is unrolled to maxPasses (skipped iterations are cheap).
+    // Each geometry pass draws every triangle and every fragment of the scene (the untested
+    // count) and its step visits every pixel; the loop is unrolled to maxPasses.
     const double passes = p.maxPasses;
-    return {1.0, passes * double(s.pixels()) / 1e6, passes * double(s.untested) / 1e6, 0.0};
+    return {1.0, passes * double(s.pixels()) / 1e6, passes * double(s.untested) / 1e6, 0.0, passes * tri};
   }
-  return {1.0, double(s.pixels()) / 1e6, double(s.fragments) / 1e6, s.sumMinSquared(keptOf(m, p)) / 1e6};
+  // The buffer methods draw the scene once or twice: their triangle work is small beside the
+  // fragments' on the scenes measured (a fit with it there, on a loaded machine, made their
+  // choice worse), so they have no triangle term; peeling draws it once per pass.
+  return {1.0, double(s.pixels()) / 1e6, double(s.fragments) / 1e6, s.sumMinSquared(keptOf(m, p)) / 1e6, 0.0};
 }
 
 // Least squares with non-negative coefficients (drop the most negative and refit): times
 // cannot fall as pixels or fragments grow.
-std::array<double, 4> fitNonNegative(const std::vector<std::array<double, 4>>& x, const std::vector<double>& y) {
-  std::array<bool, 4> active{true, true, true, true};
-  for (int round = 0; round < 4; ++round) {
+Features fitNonNegative(const std::vector<Features>& x, const std::vector<double>& y) {
+  constexpr int N = kCostTerms;
+  std::array<bool, N> active;
+  active.fill(true);
+  for (int round = 0; round < N; ++round) {
     std::vector<int> idx;
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < N; ++i)
       if (active[i]) idx.push_back(i);
     const size_t n = idx.size();
     std::vector<double> a(n * n, 0.0), b(n, 0.0);
@@ -119,7 +127,7 @@ std::array<double, 4> fitNonNegative(const std::vector<std::array<double, 4>>& x
         b[r] -= f * b[c];
       }
     }
-    std::array<double, 4> coef{0, 0, 0, 0};
+    Features coef{};
     int worst = -1;
     for (size_t i = 0; i < n; ++i) {
       coef[idx[i]] = a[i * n + i] != 0.0 ? b[i] / a[i * n + i] : 0.0;
@@ -128,7 +136,7 @@ std::array<double, 4> fitNonNegative(const std::vector<std::array<double, 4>>& x
     if (worst < 0) return coef;
     active[worst] = false;
   }
-  return {0, 0, 0, 0};
+  return Features{};
 }
 
 // The parameters that make `m` meet `req` on these statistics, or why it cannot.
@@ -231,6 +239,7 @@ SceneStats measureSceneStats(gpu::Context& ctx, const Scene& scene, uint32_t wid
   st.height = height;
   for (const auto& o : scene.objects) st.minAlpha = std::min(st.minAlpha, o.color.a);
   SceneGpu sg(ctx, scene, width, height);
+  st.triangles = sg.triangleCount();
   std::unique_ptr<SceneGpu> og = opaque ? std::make_unique<SceneGpu>(ctx, *opaque, width, height) : nullptr;
   graph::Graph g;
   const auto h = sg.importInto(g);
@@ -324,29 +333,35 @@ double CostModel::predict(const std::string& m, const MethodParams& p, const Sce
   if (it == coefficients.end()) throw Error("cost model of " + device + " has no constants for " + m);
   const auto x = featuresOf(m, p, s);
   double t = 0;
-  for (int i = 0; i < 4; ++i) t += it->second[i] * x[i];
+  for (int i = 0; i < kCostTerms; ++i) t += it->second[i] * x[i];
   return t;
 }
 
 CostModel calibrateCostModel(gpu::Context& ctx) {
   // Synthetic scenes of thesis 7.2 (n fragments on a share pd of the pixels, random order)
   // at two sizes: pixels, fragments and the per-pixel list length vary independently.
+  // Two of them tessellated (thesis Fig. 7.8: the same fragments from more, smaller triangles),
+  // so the triangle term is not confounded with the fragment terms.
   struct Config {
     uint32_t w, h, n;
     float pd;
+    uint32_t tess;
   };
-  const Config configs[] = {{128, 96, 2, 1.0f},   {128, 96, 16, 1.0f},  {256, 192, 4, 0.5f},
-                            {256, 192, 12, 1.0f}, {256, 192, 24, 0.3f}, {192, 144, 8, 0.75f}};
+  const Config configs[] = {{128, 96, 2, 1.0f, 1},   {128, 96, 16, 1.0f, 1},  {256, 192, 4, 0.5f, 1},
+                            {256, 192, 12, 1.0f, 1}, {256, 192, 24, 0.3f, 1}, {192, 144, 8, 0.75f, 1},
+                            {192, 144, 4, 1.0f, 64}, {128, 96, 2, 0.5f, 128}};
   CostModel model;
   model.device = ctx.deviceName();
   model.version = kModelVersion;
-  std::map<std::string, std::vector<std::array<double, 4>>> xs;
+  std::map<std::string, std::vector<Features>> xs;
   std::map<std::string, std::vector<double>> ys;
   for (const Config& c : configs) {
-    const Scene scene = makeSyntheticScene(c.n, c.pd, float(c.w) / float(c.h), 7);
+    const Scene scene = makeSyntheticScene(c.n, c.pd, float(c.w) / float(c.h), 7, Arrival::Random, c.tess);
     SceneGpu sg(ctx, scene, c.w, c.h);
     SceneStats st = measureSceneStats(ctx, scene, c.w, c.h, nullptr, 0);
     for (const std::string& m : autoCandidates()) {
+      // The tessellated scenes calibrate peeling's triangle term; the others have none.
+      if (c.tess > 1 && !isPeel(m)) continue;
       MethodParams p;
       p.k = 16;
       p.slots = 32;
@@ -400,9 +415,9 @@ std::string costModelJson(const CostModel& m) {
   j["device"] = m.device;
   j["version"] = m.version;
   j["model"] =
-      "ms = c0 + c1 * Mpixels + c2 * Mfragments + c3 * sum(min(f, kept)^2) / 1e6; peeling: c1 * passes * Mpixels + "
-      "c2 * passes * Mfragments";
-  for (const auto& [name, c] : m.coefficients) j["methods"][name] = {c[0], c[1], c[2], c[3]};
+      "ms = c0 + c1 * Mpixels + c2 * Mfragments + c3 * sum(min(f, kept)^2) / 1e6; peeling: c0 + "
+      "passes * (c1 * Mpixels + c2 * Mfragments + c4 * Mtriangles)";
+  for (const auto& [name, c] : m.coefficients) j["methods"][name] = c;
   return j.dump(2) + "\n";
 }
 
@@ -414,9 +429,10 @@ CostModel parseCostModel(const std::string& text, const std::string& source) {
     m.version = j.at("version").get<std::string>();
     for (auto it = j.at("methods").begin(); it != j.at("methods").end(); ++it) {
       const auto& a = it.value();
-      if (!a.is_array() || a.size() != 4) throw InputError(source, "methods." + it.key() + ": expected 4 numbers");
-      std::array<double, 4> c{};
-      for (int i = 0; i < 4; ++i) {
+      if (!a.is_array() || a.size() != kCostTerms)
+        throw InputError(source, "methods." + it.key() + ": expected " + std::to_string(kCostTerms) + " numbers");
+      Features c{};
+      for (int i = 0; i < kCostTerms; ++i) {
         c[i] = a[i].get<double>();
         if (!std::isfinite(c[i]) || c[i] < 0)
           throw InputError(source, "methods." + it.key() + ": negative or not finite");

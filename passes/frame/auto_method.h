@@ -32,7 +32,8 @@ struct SceneStats {
   /// Cp measured on every pixel (not a sample): what the peeling candidates that lose
   /// coplanar fragments (f2b, dual) need before they can be trusted to be exact.
   bool cpFullResolution() const { return cpSampleWidth == width && cpSampleHeight == height; }
-  float minAlpha = 1.0f;  // the smallest object alpha (the approximate bound's)
+  float minAlpha = 1.0f;   // the smallest object alpha (the approximate bound's)
+  uint64_t triangles = 0;  // what every geometry pass draws (vertex and set-up work)
   /// Sum over pixels of min(f(p), k), and of min(f(p), k)^2 (the resolve's sort work).
   uint64_t sumMin(uint32_t k) const;
   double sumMinSquared(uint32_t k) const;
@@ -59,17 +60,20 @@ struct Candidate {
 /// (passes/method.cpp "memory") as numbers, plus the resolve's RGBA8 image.
 uint64_t methodBytes(const std::string& method, const MethodParams& p, const SceneStats& s);
 
-/// The cost model: per method, GPU ms = c0 + c1 * x1 + c2 * x2 + c3 * x3, fitted to timings
-/// of a short calibration run on this device. Buffer methods: x1 = Mpixels, x2 = Mfragments,
-/// x3 = Msort = sum over pixels of min(f, kept)^2 / 1e6 (the resolve's sorting). Peeling
-/// (f2b, dual, composited pass by pass): every geometry pass rasterizes the whole scene and
-/// its step visits every pixel, so x1 = passes x Mpixels, x2 = passes x Mfragments, x3 = 0,
-/// with passes = the geometry passes the loop is unrolled to (from the max fragments per
-/// pixel of the count pass: F2B L + 1, DUAL 1 + ceil(L / 2), thesis 2.4.2).
+/// The cost model: per method, GPU ms = c0 + c1 * x1 + c2 * x2 + c3 * x3 + c4 * x4, fitted to
+/// timings of a short calibration run on this device. Buffer methods: x1 = Mpixels, x2 =
+/// Mfragments, x3 = Msort = sum over pixels of min(f, kept)^2 / 1e6 (the resolve's sorting),
+/// x4 = 0 (one or two geometry passes: their triangle work is not modelled). Peeling (f2b,
+/// dual, composited pass by pass): every geometry pass draws the whole scene and its step
+/// visits every pixel, so x1 = passes x Mpixels, x2 = passes x Mfragments, x3 = 0, x4 = passes
+/// x Mtriangles (calibrated on tessellated scenes), with passes = the geometry passes the loop
+/// is unrolled to (from the max fragments per pixel of the count pass: F2B L + 1, DUAL
+/// 1 + ceil(L / 2), thesis 2.4.2).
+constexpr int kCostTerms = 5;
 struct CostModel {
   std::string device;  // the device name the constants were measured on
   std::string version;
-  std::map<std::string, std::array<double, 4>> coefficients;
+  std::map<std::string, std::array<double, kCostTerms>> coefficients;
   double predict(const std::string& method, const MethodParams& p, const SceneStats& s) const;
   bool has(const std::string& method) const { return coefficients.count(method) != 0; }
 };

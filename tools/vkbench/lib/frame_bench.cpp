@@ -183,19 +183,31 @@ RegretEstimate regretOf(const std::vector<double>& autoMs, const std::vector<std
     return medianOf(a) / best;
   };
   e.regret = ratio(autoMs, fixedMs, &e.fastest);
+  // Resampled by round: one draw of round indices for every series, since the rounds ran
+  // interleaved, a round's load falls on all of them alike (a paired bootstrap; series of
+  // unequal length are resampled each on its own).
   std::mt19937_64 rng(seed);
-  const auto resample = [&](const std::vector<double>& v) {
-    std::uniform_int_distribution<size_t> pick(0, v.size() - 1);
+  bool paired = true;
+  for (const auto& v : fixedMs) paired = paired && v.size() == autoMs.size();
+  const auto resample = [&](const std::vector<double>& v, const std::vector<size_t>& idx) {
     std::vector<double> out(v.size());
-    for (double& x : out) x = v[pick(rng)];
+    if (paired) {
+      for (size_t i = 0; i < v.size(); ++i) out[i] = v[idx[i]];
+    } else {
+      std::uniform_int_distribution<size_t> pick(0, v.size() - 1);
+      for (double& x : out) x = v[pick(rng)];
+    }
     return out;
   };
   std::vector<double> rs;
   uint32_t within = 0;
+  std::uniform_int_distribution<size_t> round(0, autoMs.size() - 1);
   for (uint32_t b = 0; b < resamples; ++b) {
+    std::vector<size_t> idx(autoMs.size());
+    for (size_t& i : idx) i = round(rng);
     std::vector<std::vector<double>> f;
-    for (const auto& v : fixedMs) f.push_back(resample(v));
-    const double r = ratio(resample(autoMs), f, nullptr);
+    for (const auto& v : fixedMs) f.push_back(resample(v, idx));
+    const double r = ratio(resample(autoMs, idx), f, nullptr);
     rs.push_back(r);
     within += r <= goal ? 1 : 0;
   }
@@ -243,7 +255,25 @@ nlohmann::json runRegret(gpu::Context& ctx, const Scene& scene, const BenchOptio
       meets.push_back(ok);
   }
   passes::SceneGpu sg(ctx, scene, opt.width, opt.height);
-  const auto ms = timeInterleaved(ctx, sg, configs, std::max(opt.warmup, 1u), rounds);
+  auto ms = timeInterleaved(ctx, sg, configs, std::max(opt.warmup, 1u), rounds);
+  // Auto's choice is also one of the fixed rows (the same method and parameters): both
+  // instances time the same configuration, so their per-round mean stands for it in both
+  // roles, and a regret above 1 can then only come from another candidate being faster.
+  const auto same = [](const TimedConfig& a, const TimedConfig& b) {
+    const auto& p = a.params;
+    const auto& q = b.params;
+    return a.method == b.method && p.k == q.k && p.slots == q.slots && p.poolPerPixel == q.poolPerPixel &&
+           p.counters == q.counters && p.maxResolve == q.maxResolve && p.maxPasses == q.maxPasses &&
+           p.peelComposite == q.peelComposite;
+  };
+  std::vector<double> autoMs = ms[0];
+  std::string pooled;
+  for (size_t i = 1; i < configs.size(); ++i)
+    if (meets[i] && same(configs[0], configs[i]) && ms[i].size() == ms[0].size()) {
+      for (size_t r = 0; r < autoMs.size(); ++r) autoMs[r] = 0.5 * (ms[0][r] + ms[i][r]);
+      ms[i] = autoMs;
+      pooled = configs[i].label;
+    }
   std::vector<std::vector<double>> fixedMs;
   std::vector<size_t> fixedIndex;
   for (size_t i = 1; i < configs.size(); ++i)
@@ -275,18 +305,22 @@ nlohmann::json runRegret(gpu::Context& ctx, const Scene& scene, const BenchOptio
     std::printf("regret: auto %s %s; no other candidate meets it\n", req.text().c_str(), met ? "met" : "MISSED");
     return j;
   }
-  const RegretEstimate e = regretOf(ms[0], fixedMs);
+  if (!pooled.empty())
+    std::printf("auto's choice is the %s row's configuration: the two instances' per-round mean times it\n",
+                pooled.c_str());
+  j["pooled_with"] = pooled;
+  const RegretEstimate e = regretOf(autoMs, fixedMs);
   const std::string& fastest = configs[fixedIndex[e.fastest]].label;
   // Whether the model ranked the candidates as measured: auto's choice against the fastest.
   std::printf(
       "regret: auto %s %s; regret %.2f [95%% %.2f..%.2f] over %u interleaved rounds (auto %s %.3f ms, fastest "
       "meeting it: %s %.3f ms); goal 1.15: %s (p %.2f)\n",
       req.text().c_str(), met ? "met" : "MISSED", e.regret, e.lo, e.hi, rounds, choice.chosen.method.c_str(),
-      medianOf(ms[0]), fastest.c_str(), medianOf(fixedMs[e.fastest]), e.verdict.c_str(), e.pWithinGoal);
-  j["regret"] = {{"value", e.regret},         {"ci95", {e.lo, e.hi}},
-                 {"verdict", e.verdict},      {"p_within_goal", e.pWithinGoal},
-                 {"fastest", fastest},        {"fastest_ms", medianOf(fixedMs[e.fastest])},
-                 {"auto_ms", medianOf(ms[0])}};
+      medianOf(autoMs), fastest.c_str(), medianOf(fixedMs[e.fastest]), e.verdict.c_str(), e.pWithinGoal);
+  j["regret"] = {{"value", e.regret},          {"ci95", {e.lo, e.hi}},
+                 {"verdict", e.verdict},       {"p_within_goal", e.pWithinGoal},
+                 {"fastest", fastest},         {"fastest_ms", medianOf(fixedMs[e.fastest])},
+                 {"auto_ms", medianOf(autoMs)}};
   return j;
 }
 

@@ -51,8 +51,9 @@ std::vector<std::vector<double>> timeInterleaved(gpu::Context& ctx, const passes
                                                  uint32_t rounds);
 
 /// Regret with its uncertainty: median(auto) / min over `fixed` of median, and a 95 %
-/// percentile bootstrap interval (every series resampled with replacement, the fastest chosen
-/// again in each resample, so a near tie between fixed methods widens the interval).
+/// percentile bootstrap interval: the rounds resampled with replacement (the same rounds for
+/// every series, which ran interleaved: paired), the fastest chosen again in each resample, so
+/// a near tie between fixed methods widens the interval.
 struct RegretEstimate {
   double regret = 0, lo = 0, hi = 0;
   size_t fastest = 0;      // index into `fixed` of the fastest by median
