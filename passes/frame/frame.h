@@ -3,9 +3,10 @@
 // transparent ones through a fragment capture tested against the opaque depth (only their
 // fragments in front of it are stored), resolved premultiplied and composited over the
 // Z-buffer image; the trim / CSG / collide effect runs over the objects that ask for it and
-// replaces the frame where it shows something; the coplanarity detector runs over the
-// objects that ask for it as a second image. No transparent object: no capture pass; no
-// request: no effect pass. The graph's culling removes whatever nobody reads.
+// what it shows enters the frame's colour and depth by a depth test against the opaque
+// objects (before the transparent capture, which is then tested against both and composited
+// over both); the coplanarity detector runs over the objects that ask for it as a second
+// image. No transparent object: no capture pass; no request: no effect pass. The graph's culling removes whatever nobody reads.
 #pragma once
 
 #include <array>
