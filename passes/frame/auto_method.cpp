@@ -407,7 +407,8 @@ std::string costModelPath(const gpu::Context& ctx) {
   std::string name = ctx.deviceName();
   for (char& ch : name)
     if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return dir + "/cost_model_" + name + ".json";
+  // The version in the name: builds of another version sharing the cache keep their own.
+  return dir + "/cost_model_" + name + "_v" + kModelVersion + ".json";
 }
 
 std::string costModelJson(const CostModel& m) {
@@ -427,6 +428,9 @@ CostModel parseCostModel(const std::string& text, const std::string& source) {
     const auto j = nlohmann::json::parse(text);
     m.device = j.at("device").get<std::string>();
     m.version = j.at("version").get<std::string>();
+    // Another version's model (another layout of the constants) is not read: it is stale,
+    // and the caller calibrates again.
+    if (m.version != kModelVersion) return m;
     for (auto it = j.at("methods").begin(); it != j.at("methods").end(); ++it) {
       const auto& a = it.value();
       if (!a.is_array() || a.size() != kCostTerms)

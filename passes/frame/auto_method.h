@@ -92,7 +92,8 @@ uint32_t peelPassesFor(const std::string& method, uint32_t layers);
 /// Runs the calibration (a few synthetic scenes per candidate, warmup + 3 frames each).
 CostModel calibrateCostModel(gpu::Context& ctx);
 /// The cache file for this device: $STRATA_COST_MODEL, else $XDG_CACHE_HOME/strata/ (or
-/// ~/.cache/strata/) cost_model_<device>.json.
+/// ~/.cache/strata/) cost_model_<device>_v<version>.json. A file of another version is stale
+/// (calibrated again), not an error.
 std::string costModelPath(const gpu::Context& ctx);
 /// Loads the cached model of this device, or calibrates and stores it. Throws InputError
 /// naming the file when it exists but is malformed.
