@@ -16,7 +16,7 @@ add_executable(strata_unit_tests
 target_link_libraries(strata_unit_tests PRIVATE strata_core GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE
   STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_TEST_DATA_DIR="${STRATA_TEST_DATA_DIR}")
-gtest_discover_tests(strata_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(strata_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anim/CMakeLists.txt)
   add_subdirectory(anim)
@@ -41,15 +41,15 @@ if(STRATA_BUILD_GPU)
   # vkbench's command line and plan (the library strata_bench, no device).
   add_executable(strata_bench_unit_tests unit/test_vkbench_options.cpp)
   target_link_libraries(strata_bench_unit_tests PRIVATE strata_bench GTest::gtest_main)
-  gtest_discover_tests(strata_bench_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(strata_bench_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
   add_executable(strata_trim_unit_tests unit/test_trim_reference.cpp unit/test_peel_table.cpp)
   target_link_libraries(strata_trim_unit_tests PRIVATE strata_passes GTest::gtest_main)
-  gtest_discover_tests(strata_trim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(strata_trim_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   # Dynamic trim rules and the deformation tool (issue 12): CPU only.
   add_executable(strata_dyntrim_unit_tests unit/test_dyn_rules.cpp unit/test_deform_tool.cpp)
   target_link_libraries(strata_dyntrim_unit_tests PRIVATE strata_passes strata_anim GTest::gtest_main)
-  gtest_discover_tests(strata_dyntrim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(strata_dyntrim_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
   add_executable(strata_gpu_tests
     gpu/test_gpu_core.cpp
@@ -71,7 +71,7 @@ if(STRATA_BUILD_GPU)
   target_compile_definitions(strata_gpu_tests PRIVATE
     STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_TEST_DATA_DIR="${STRATA_TEST_DATA_DIR}")
   # STRATA_COST_MODEL: the auto method choice's cost model, calibrated once per build tree.
-  gtest_discover_tests(strata_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(strata_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gpu
     ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;STRATA_COST_MODEL=${CMAKE_BINARY_DIR}/cost_model.json")
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/xdg)
 
@@ -96,7 +96,7 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   target_include_directories(strata_image_tests PRIVATE gpu)
   target_link_libraries(strata_image_tests PRIVATE strata_bench GTest::gtest_main)
   target_compile_definitions(strata_image_tests PRIVATE STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(strata_image_tests PROPERTIES LABELS image DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(strata_image_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS image
     ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
 endif()
 
@@ -242,6 +242,26 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   strata_cli_test(vkbench_version 0 "vkbench 0\\.[0-9]+\\.[0-9]+ \\(" ${VKB} --version)
   strata_cli_test(vkbench_opt_equals_value 0 "zbuffer +total" ${VKB} --size=32x24 --frames=1 --warmup=0 --no-accuracy)
   strata_cli_test(vkbench_last_value_wins 0 "64x48, 1 frames" ${VKB} --size 10x10 --size=64x48 --frames 1 --warmup 0 --no-accuracy)
+  # Issue 13: auto's requirement and budget refused by name; the interleaved regret run (its
+  # cost model the build tree's, as the GPU tests'); a budget only peeling fits picks peeling.
+  strata_cli_test(vkbench_bad_accuracy 2 "error: --accuracy: requirement: 'k-nearest:0': K must be an integer in 1..1024"
+    ${VKB} --methods auto --accuracy k-nearest:0 --size 32x24 --frames 1)
+  strata_cli_test(vkbench_bad_accuracy_kind 2 "error: --accuracy: requirement: 'fast': unknown accuracy requirement"
+    ${VKB} --methods auto --accuracy fast --size 32x24 --frames 1)
+  strata_cli_test(vkbench_bad_budget 2 "error: --budget: expected MiB in \\(0, 1048576\\], got '0'"
+    ${VKB} --methods auto --budget 0 --size 32x24 --frames 1)
+  strata_cli_test(vkbench_regret_bad_rounds 2 "error: --regret: "
+    ${VKB} --regret 1 --size 32x24)
+  strata_cli_test(vkbench_regret 0 "regret: auto exact met; regret [0-9.]+ \\[95% [0-9.]+\\.\\.[0-9.]+\\] over 3 interleaved rounds"
+    ${VKB} --validation --scene builtin:quads --size 64x48 --warmup 1 --regret 3)
+  strata_cli_test(vkbench_regret_peeling_budget 0 "auto -> (f2b|dual): exact required"
+    ${VKB} --scene "builtin:synthetic?n=24" --size 64x48 --warmup 1 --regret 3 --budget 0.5)
+  strata_cli_test(vkbench_auto_budget_none_fits 1 "no method meets 'exact' within 0.1 MiB on this scene: ab_fixed: .* \\| f2b: loses coplanar fragments \\(Cp 0.500 > 0\\)"
+    ${VKB} --scene "builtin:synthetic?n=24&cp=0.5" --size 64x48 --frames 1 --methods auto --budget 0.1)
+  foreach(t vkbench_regret vkbench_regret_peeling_budget vkbench_auto_budget_none_fits)
+    set_tests_properties(cli.${t} PROPERTIES
+      ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;STRATA_COST_MODEL=${CMAKE_BINARY_DIR}/cost_model.json")
+  endforeach()
   strata_cli_test(vkbench_missing_value 2 "error: command line: --size: 1 required WxH missing" ${VKB} --size)
   strata_cli_test(vkbench_bad_sweep_value 2 "error: --sweep k: expected an integer in 1..1024, got 'x'" ${VKB} --sweep k:x)
   strata_cli_test(vkbench_unknown_sweep 2 "error: --sweep: unknown sweep 'colour'" ${VKB} --sweep colour)

@@ -67,6 +67,10 @@ std::string mib(uint64_t bytes) {
 }
 
 bool isKPlus(const std::string& m) { return m == "kplus_array" || m == "kplus_heap" || m == "kplus_sb"; }
+bool isPeel(const std::string& m) { return m == "f2b" || m == "dual"; }
+
+// The cost model's file format; a cached model of another version is calibrated again.
+constexpr const char* kModelVersion = "4";
 
 // What a method keeps per pixel at most with these parameters (UINT32_MAX: every fragment).
 uint32_t keptOf(const std::string& m, const MethodParams& p) {
@@ -75,17 +79,31 @@ uint32_t keptOf(const std::string& m, const MethodParams& p) {
   return UINT32_MAX;
 }
 
-std::array<double, 4> featuresOf(const std::string& m, const MethodParams& p, const SceneStats& s) {
-  return {1.0, double(s.pixels()) / 1e6, double(s.fragments) / 1e6, s.sumMinSquared(keptOf(m, p)) / 1e6};
+using Features = std::array<double, kCostTerms>;
+
+Features featuresOf(const std::string& m, const MethodParams& p, const SceneStats& s) {
+  const double tri = double(s.triangles) / 1e6;
+  if (isPeel(m)) {
+    // Each geometry pass draws every triangle and every fragment of the scene (the untested
+    // count) and its step visits every pixel; the loop is unrolled to maxPasses.
+    const double passes = p.maxPasses;
+    return {1.0, passes * double(s.pixels()) / 1e6, passes * double(s.untested) / 1e6, 0.0, passes * tri};
+  }
+  // The buffer methods draw the scene once or twice: their triangle work is small beside the
+  // fragments' on the scenes measured (a fit with it there, on a loaded machine, made their
+  // choice worse), so they have no triangle term; peeling draws it once per pass.
+  return {1.0, double(s.pixels()) / 1e6, double(s.fragments) / 1e6, s.sumMinSquared(keptOf(m, p)) / 1e6, 0.0};
 }
 
 // Least squares with non-negative coefficients (drop the most negative and refit): times
 // cannot fall as pixels or fragments grow.
-std::array<double, 4> fitNonNegative(const std::vector<std::array<double, 4>>& x, const std::vector<double>& y) {
-  std::array<bool, 4> active{true, true, true, true};
-  for (int round = 0; round < 4; ++round) {
+Features fitNonNegative(const std::vector<Features>& x, const std::vector<double>& y) {
+  constexpr int N = kCostTerms;
+  std::array<bool, N> active;
+  active.fill(true);
+  for (int round = 0; round < N; ++round) {
     std::vector<int> idx;
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < N; ++i)
       if (active[i]) idx.push_back(i);
     const size_t n = idx.size();
     std::vector<double> a(n * n, 0.0), b(n, 0.0);
@@ -109,7 +127,7 @@ std::array<double, 4> fitNonNegative(const std::vector<std::array<double, 4>>& x
         b[r] -= f * b[c];
       }
     }
-    std::array<double, 4> coef{0, 0, 0, 0};
+    Features coef{};
     int worst = -1;
     for (size_t i = 0; i < n; ++i) {
       coef[idx[i]] = a[i * n + i] != 0.0 ? b[i] / a[i * n + i] : 0.0;
@@ -118,7 +136,7 @@ std::array<double, 4> fitNonNegative(const std::vector<std::array<double, 4>>& x
     if (worst < 0) return coef;
     active[worst] = false;
   }
-  return {0, 0, 0, 0};
+  return Features{};
 }
 
 // The parameters that make `m` meet `req` on these statistics, or why it cannot.
@@ -150,6 +168,35 @@ bool paramsFor(const std::string& m, const AccuracyRequirement& req, const Scene
     return false;
   }
   p.maxResolve = std::clamp<uint32_t>(std::max(maxF, 256u), 1, 1024);
+  if (isPeel(m)) {
+    // Peeling composited pass by pass (--peel-composite): no lists, constant memory per
+    // pixel, one layer (F2B) or two (DUAL) per geometry pass. It peels one fragment per
+    // distinct depth, so a coplanar fragment is lost: exact only where Cp = 0 (thesis 6.1),
+    // and a Cp of 0 on a sample does not prove that (chooseMethodFor measures every pixel).
+    p.peelComposite = true;
+    p.effect = "oit";
+    if (req.kind == AccuracyRequirement::Kind::KNearest) {
+      why = "composites pass by pass and keeps no lists: cannot deliver the k nearest";
+      return false;
+    }
+    if (s.cp > 0.0) {
+      char b[96];
+      std::snprintf(b, sizeof b, "loses coplanar fragments (Cp %.3f > 0)", s.cp);
+      why = b;
+      return false;
+    }
+    // Approximate with F2B: the `need` nearest layers composited front to back (the bound
+    // leaves the rest, at most T_k of any colour); DUAL peels both ends, so all of them.
+    const bool front = m == "f2b" && need < maxF;
+    p.maxPasses = front ? need : peelPassesFor(m, maxF);
+    if (p.maxPasses > 1024) {
+      why = "needs " + std::to_string(p.maxPasses) + " geometry passes, more than 1024";
+      return false;
+    }
+    why = std::to_string(p.maxPasses) + " geometry passes (" + needWhy + (front ? ", front to back" : "") + ", Cp " +
+          (s.cpFullResolution() ? "0 on every pixel)" : "0 on a sample)");
+    return true;
+  }
   if (m == "ab_fixed") {
     p.slots = maxF;
     why = "slots = " + std::to_string(maxF) + " (" + needWhy + ", every fragment kept)";
@@ -192,6 +239,7 @@ SceneStats measureSceneStats(gpu::Context& ctx, const Scene& scene, uint32_t wid
   st.height = height;
   for (const auto& o : scene.objects) st.minAlpha = std::min(st.minAlpha, o.color.a);
   SceneGpu sg(ctx, scene, width, height);
+  st.triangles = sg.triangleCount();
   std::unique_ptr<SceneGpu> og = opaque ? std::make_unique<SceneGpu>(ctx, *opaque, width, height) : nullptr;
   graph::Graph g;
   const auto h = sg.importInto(g);
@@ -234,9 +282,21 @@ SceneStats measureSceneStats(gpu::Context& ctx, const Scene& scene, uint32_t wid
 }
 
 const std::vector<std::string>& autoCandidates() {
-  static const std::vector<std::string> c{"ab_fixed",    "ab_linked",  "ab_prefix", "sbuffer",
-                                          "kplus_array", "kplus_heap", "kplus_sb"};
+  static const std::vector<std::string> c{"ab_fixed",   "ab_linked", "ab_prefix", "sbuffer", "kplus_array",
+                                          "kplus_heap", "kplus_sb",  "f2b",       "dual"};
   return c;
+}
+
+const std::vector<std::string>& peelingCandidates() {
+  static const std::vector<std::string> c{"f2b", "dual"};
+  return c;
+}
+
+uint32_t peelPassesFor(const std::string& m, uint32_t layers) {
+  // passes/peel/peel_table.cpp: f2b "one per layer (+1)", dual "1 + one per 2 layers".
+  if (m == "f2b") return layers + 1;
+  if (m == "dual") return 1 + (layers + 1) / 2;
+  throw Error("peelPassesFor: " + m + " is not a peeling candidate");
 }
 
 uint64_t methodBytes(const std::string& m, const MethodParams& p, const SceneStats& s) {
@@ -256,6 +316,13 @@ uint64_t methodBytes(const std::string& m, const MethodParams& p, const SceneSta
     b = P * (8 + 16ull * p.k);  // 8 + 16k B
   else if (m == "kplus_sb")
     b = P * 16 + std::min<uint64_t>(s.untested, P * p.k) * 16 + (2ull * p.counters + 1) * 4;  // 16 B + 16 B x min(f, k)
+  else if (m == "f2b")
+    // "64 + 20 B" composited (passes/peel/peel.cpp): 16 + 8 state words, one extraction slot,
+    // list head, depth, the RGBA32UI layer target; a one-node pool; the loop's predicates.
+    b = P * (96 + 16 + 4 + 4 + 16) + 40 + (64ull + p.maxPasses) * 4;
+  else if (m == "dual")
+    // "64 + 32 B" composited: 16 + 8 state words, two extraction slots, list head.
+    b = P * (96 + 32 + 4) + 40 + (64ull + p.maxPasses) * 4;
   else
     throw Error("methodBytes: no formula for " + m);
   return b + image + stats;
@@ -266,33 +333,44 @@ double CostModel::predict(const std::string& m, const MethodParams& p, const Sce
   if (it == coefficients.end()) throw Error("cost model of " + device + " has no constants for " + m);
   const auto x = featuresOf(m, p, s);
   double t = 0;
-  for (int i = 0; i < 4; ++i) t += it->second[i] * x[i];
+  for (int i = 0; i < kCostTerms; ++i) t += it->second[i] * x[i];
   return t;
 }
 
 CostModel calibrateCostModel(gpu::Context& ctx) {
   // Synthetic scenes of thesis 7.2 (n fragments on a share pd of the pixels, random order)
   // at two sizes: pixels, fragments and the per-pixel list length vary independently.
+  // Two of them tessellated (thesis Fig. 7.8: the same fragments from more, smaller triangles),
+  // so the triangle term is not confounded with the fragment terms.
   struct Config {
     uint32_t w, h, n;
     float pd;
+    uint32_t tess;
   };
-  const Config configs[] = {{128, 96, 2, 1.0f},   {128, 96, 16, 1.0f},  {256, 192, 4, 0.5f},
-                            {256, 192, 12, 1.0f}, {256, 192, 24, 0.3f}, {192, 144, 8, 0.75f}};
+  const Config configs[] = {{128, 96, 2, 1.0f, 1},   {128, 96, 16, 1.0f, 1},  {256, 192, 4, 0.5f, 1},
+                            {256, 192, 12, 1.0f, 1}, {256, 192, 24, 0.3f, 1}, {192, 144, 8, 0.75f, 1},
+                            {192, 144, 4, 1.0f, 64}, {128, 96, 2, 0.5f, 128}};
   CostModel model;
   model.device = ctx.deviceName();
-  model.version = "1";
-  std::map<std::string, std::vector<std::array<double, 4>>> xs;
+  model.version = kModelVersion;
+  std::map<std::string, std::vector<Features>> xs;
   std::map<std::string, std::vector<double>> ys;
   for (const Config& c : configs) {
-    const Scene scene = makeSyntheticScene(c.n, c.pd, float(c.w) / float(c.h), 7);
+    const Scene scene = makeSyntheticScene(c.n, c.pd, float(c.w) / float(c.h), 7, Arrival::Random, c.tess);
     SceneGpu sg(ctx, scene, c.w, c.h);
     SceneStats st = measureSceneStats(ctx, scene, c.w, c.h, nullptr, 0);
     for (const std::string& m : autoCandidates()) {
+      // The tessellated scenes calibrate peeling's triangle term; the others have none.
+      if (c.tess > 1 && !isPeel(m)) continue;
       MethodParams p;
       p.k = 16;
       p.slots = 32;
       p.poolPerPixel = 32;
+      if (isPeel(m)) {
+        // Peeling as auto runs it: composited, unrolled to the passes this scene needs.
+        p.peelComposite = true;
+        p.maxPasses = peelPassesFor(m, st.maxPerPixel);
+      }
       auto method = findMethod(m).create(ctx, p);
       method->prepare(sg);
       graph::Graph g;
@@ -329,15 +407,18 @@ std::string costModelPath(const gpu::Context& ctx) {
   std::string name = ctx.deviceName();
   for (char& ch : name)
     if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return dir + "/cost_model_" + name + ".json";
+  // The version in the name: builds of another version sharing the cache keep their own.
+  return dir + "/cost_model_" + name + "_v" + kModelVersion + ".json";
 }
 
 std::string costModelJson(const CostModel& m) {
   nlohmann::json j;
   j["device"] = m.device;
   j["version"] = m.version;
-  j["model"] = "ms = c0 + c1 * Mpixels + c2 * Mfragments + c3 * sum(min(f, kept)^2) / 1e6";
-  for (const auto& [name, c] : m.coefficients) j["methods"][name] = {c[0], c[1], c[2], c[3]};
+  j["model"] =
+      "ms = c0 + c1 * Mpixels + c2 * Mfragments + c3 * sum(min(f, kept)^2) / 1e6; peeling: c0 + "
+      "passes * (c1 * Mpixels + c2 * Mfragments + c4 * Mtriangles)";
+  for (const auto& [name, c] : m.coefficients) j["methods"][name] = c;
   return j.dump(2) + "\n";
 }
 
@@ -347,11 +428,15 @@ CostModel parseCostModel(const std::string& text, const std::string& source) {
     const auto j = nlohmann::json::parse(text);
     m.device = j.at("device").get<std::string>();
     m.version = j.at("version").get<std::string>();
+    // Another version's model (another layout of the constants) is not read: it is stale,
+    // and the caller calibrates again.
+    if (m.version != kModelVersion) return m;
     for (auto it = j.at("methods").begin(); it != j.at("methods").end(); ++it) {
       const auto& a = it.value();
-      if (!a.is_array() || a.size() != 4) throw InputError(source, "methods." + it.key() + ": expected 4 numbers");
-      std::array<double, 4> c{};
-      for (int i = 0; i < 4; ++i) {
+      if (!a.is_array() || a.size() != kCostTerms)
+        throw InputError(source, "methods." + it.key() + ": expected " + std::to_string(kCostTerms) + " numbers");
+      Features c{};
+      for (int i = 0; i < kCostTerms; ++i) {
         c[i] = a[i].get<double>();
         if (!std::isfinite(c[i]) || c[i] < 0)
           throw InputError(source, "methods." + it.key() + ": negative or not finite");
@@ -372,7 +457,7 @@ CostModel loadOrCalibrateCostModel(gpu::Context& ctx, bool* calibrated) {
     std::ostringstream ss;
     ss << in.rdbuf();
     CostModel m = parseCostModel(ss.str(), path);
-    bool complete = m.device == ctx.deviceName() && m.version == "1";
+    bool complete = m.device == ctx.deviceName() && m.version == kModelVersion;
     for (const auto& c : autoCandidates()) complete = complete && m.has(c);
     if (complete) return m;
   }
@@ -440,7 +525,7 @@ AutoChoice chooseMethod(const SceneStats& s, const AccuracyRequirement& req, uin
   }
   if (!best) {
     std::string why;
-    for (const Candidate& c : out.considered) why += "\n  " + c.method + ": " + c.why;
+    for (const Candidate& c : out.considered) why += std::string(why.empty() ? " " : " | ") + c.method + ": " + c.why;
     throw InputError(source, "no method meets '" + req.text() + "'" + (budget ? " within " + mib(budget) : "") +
                                  " on this scene:" + why);
   }
@@ -461,10 +546,35 @@ AutoChoice chooseMethod(const SceneStats& s, const AccuracyRequirement& req, uin
   return out;
 }
 
+bool measureFullCoplanarity(gpu::Context& ctx, const Scene& scene, SceneStats& st) {
+  if (st.cpFullResolution()) return true;
+  try {
+    SceneGpu full(ctx, scene, st.width, st.height);
+    st.cp = coplanarityOf(captureReference(ctx, full)).cp();
+  } catch (const DeviceLimitError&) {
+    return false;  // too many fragments for one exact capture of the whole frame
+  }
+  st.cpSampleWidth = st.width;
+  st.cpSampleHeight = st.height;
+  return true;
+}
+
 AutoChoice chooseMethodFor(gpu::Context& ctx, const Scene& scene, uint32_t width, uint32_t height,
-                           const AccuracyRequirement& req, uint64_t budget, const CostModel& model) {
-  const SceneStats s = measureSceneStats(ctx, scene, width, height);
-  return chooseMethod(s, req, budget, model, ctx.features(), gpu::Buffer::rangeBytes(ctx, 16), scene.source);
+                           const AccuracyRequirement& req, uint64_t budget, const CostModel& model,
+                           const std::vector<std::string>& exclude) {
+  SceneStats s = measureSceneStats(ctx, scene, width, height);
+  const auto choose = [&](const std::vector<std::string>& ex) {
+    return chooseMethod(s, req, budget, model, ctx.features(), gpu::Buffer::rangeBytes(ctx, 16), scene.source, ex);
+  };
+  AutoChoice c = choose(exclude);
+  if (isPeel(c.chosen.method) && !s.cpFullResolution()) {
+    // A sampled Cp of 0 does not prove that no pixel has coplanar fragments, which f2b and
+    // dual would lose: measure every pixel, or leave peeling out when that does not fit.
+    std::vector<std::string> ex = exclude;
+    if (!measureFullCoplanarity(ctx, scene, s)) ex.insert(ex.end(), {"f2b", "dual"});
+    c = choose(ex);
+  }
+  return c;
 }
 
 }  // namespace strata::passes

@@ -39,6 +39,9 @@ struct Options {
   // Issue 12: --trim-dynamic table|MESH@STROKES[;...]: the static-vs-dynamic trim table
   // (passes/trim/dyn_table.h) instead of a scene run.
   std::string trimDynamic;
+  /// --regret N: auto against every candidate that meets the requirement, timed interleaved
+  /// over N rounds (tools/vkbench/lib/frame_bench.h runRegret); 0: off.
+  uint32_t regret = 0;
   /// The command line as given (argv[0] first), recorded in the JSON.
   std::vector<std::string> commandLine;
 };

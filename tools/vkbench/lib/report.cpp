@@ -45,6 +45,7 @@ json parametersJson(const Options& o) {
           {"budget_bytes", o.budget ? json(*o.budget) : json("scene")},
           {"scene_frame", o.sceneFrame},
           {"trim_dynamic", o.trimDynamic},
+          {"regret_rounds", o.regret},
           {"pool_per_pixel", p.poolPerPixel},
           {"max_resolve", p.maxResolve},
           {"max_passes", p.maxPasses},
