@@ -15,6 +15,46 @@ namespace strata::passes {
 
 using graph::Access;
 
+namespace {
+// Dynamic rendering into the depth target (and the GENERAL colour target when given) with
+// both loaded, for a pass that clears them itself (clearInPass).
+void beginLoadedRendering(VkCommandBuffer cmd, VkImageView colourView, VkImageView depthView, uint32_t w, uint32_t h,
+                          bool keepDepth) {
+  VkRenderingAttachmentInfo colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  colour.imageView = colourView;
+  colour.imageLayout = VK_IMAGE_LAYOUT_GENERAL;
+  colour.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+  colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  depth.imageView = depthView;
+  depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+  depth.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+  depth.storeOp =
+      colourView == VK_NULL_HANDLE || keepDepth ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {w, h}};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = colourView == VK_NULL_HANDLE ? 0 : 1;
+  ri.pColorAttachments = colourView == VK_NULL_HANDLE ? nullptr : &colour;
+  ri.pDepthAttachment = &depth;
+  vkCmdBeginRendering(cmd, &ri);
+  setViewport(cmd, w, h);
+}
+
+// What the load-op clears did, as commands that conditional rendering skips: depth 1.0 and,
+// with `colour`, colour attachment 0 to zero.
+void clearInPass(VkCommandBuffer cmd, bool colour, uint32_t w, uint32_t h) {
+  VkClearAttachment clears[2]{};
+  clears[0].aspectMask = VK_IMAGE_ASPECT_DEPTH_BIT;
+  clears[0].clearValue.depthStencil = {1.0f, 0};
+  clears[1].aspectMask = VK_IMAGE_ASPECT_COLOR_BIT;
+  clears[1].colorAttachment = 0;
+  clears[1].clearValue.color = VkClearColorValue{};
+  const VkClearRect rect{{{0, 0}, {w, h}}, 0, 1};
+  vkCmdClearAttachments(cmd, colour ? 2u : 1u, clears, 1, &rect);
+}
+}  // namespace
+
 void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h) {
   const uint32_t w = scene.width(), ht = scene.height();
   const uint64_t pixels = uint64_t(w) * ht;
@@ -59,7 +99,9 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
             sets->step[1] = sets->geometry[1];
           }
           if (row_.colourTarget && !first && !sets->stepImageWritten && iter != kNone) {
-            gpu::DescriptorWriter().storageImage(abi::kBindingPeeledImage, pc.view(target_)).update(ctx_, sets->step[0]);
+            gpu::DescriptorWriter()
+                .storageImage(abi::kBindingPeeledImage, pc.view(target_))
+                .update(ctx_, sets->step[0]);
             sets->stepImageWritten = true;
           }
           const VkCommandBuffer cmd = pc.cmd();
@@ -75,9 +117,18 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
   // A geometry pass: the scene drawn with `gp` into the storage (and the depth / layer
   // target it needs). `clearDepth`: the iteration's first depth pass starts from 1.0;
   // `perObject`: culling, every object's draws on its own predicate; `predicate`: the word
-  // the whole pass is conditional on (kNone: none).
+  // the whole pass is conditional on (kNone: none); `clearOn`: the iteration's predicate
+  // word when the iteration is conditional (kNone: it always runs).
+  //
+  // A skipped iteration must cost about nothing (issue 17): attachment load-op clears are not
+  // subject to conditional rendering, and a 1024x768 depth clear cost ~1.3 ms per skipped
+  // iteration on lavapipe (49 skipped iterations on the default scene: ~65 ms). So the
+  // attachments of a conditional iteration are loaded and cleared inside the pass with
+  // vkCmdClearAttachments, which conditional rendering does skip: the pass's own predicate,
+  // or with culling (per-object predicates, no nesting) a conditional block on clearOn
+  // around the clear alone.
   auto addGeometry = [&](const std::string& pass, const GeometryPipeline& gp, bool clearDepth, bool perObject,
-                         uint32_t predicate, uint32_t iter) {
+                         uint32_t predicate, uint32_t iter, uint32_t clearOn) {
     const graph::BufferHandle objects = perObject ? objectPredicates_[iter % 2] : graph::BufferHandle{};
     struct Data {};
     g.addPass<Data>(
@@ -91,13 +142,28 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
           declareUses(b, uses, Access::StorageReadWriteFragment);
           if (predicate != kNone) b.conditionalOn(sharedCounters, predicateWord(predicate));
         },
-        [this, &scene, sets, gp, clearDepth, perObject, objects, w, ht](const Data&, graph::PassContext& pc) {
+        [this, &scene, sets, gp, clearDepth, perObject, objects, w, ht, predicate, clearOn, predicateWord](
+            const Data&, graph::PassContext& pc) {
           const VkCommandBuffer cmd = pc.cmd();
-          if (row_.colourTarget) {
+          const bool colour = row_.colourTarget, depth = colour || gp.depth != PeelDepth::None;
+          const bool clears = colour || (depth && clearDepth);
+          if (clears && clearOn != kNone) {
+            beginLoadedRendering(cmd, colour ? pc.view(target_) : VK_NULL_HANDLE, pc.view(depth_), w, ht,
+                                 culling_);  // culling tests boxes against this depth
+            const bool ownBlock = predicate == kNone && ctx_.features().conditionalRendering;
+            if (ownBlock) {
+              VkConditionalRenderingBeginInfoEXT ci{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
+              ci.buffer = pc.buffer(sharedCounters);
+              ci.offset = predicateWord(clearOn);
+              ctx_.cmdBeginConditionalRendering(cmd, &ci);
+            }
+            clearInPass(cmd, colour, w, ht);  // colour: primitive id 0, no fragment; depth 1.0
+            if (ownBlock) ctx_.cmdEndConditionalRendering(cmd);
+          } else if (colour) {
             const VkClearColorValue empty{};  // primitive id 0: no fragment
             beginColorDepthRendering(cmd, pc.view(target_), VK_IMAGE_LAYOUT_GENERAL, pc.view(depth_), w, ht, empty,
                                      culling_);  // culling tests boxes against this depth
-          } else if (gp.depth != PeelDepth::None) {
+          } else if (depth) {
             beginDepthRendering(cmd, pc.view(depth_), w, ht, clearDepth);
           } else {
             beginNoAttachments(cmd, w, ht);
@@ -111,7 +177,8 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
   };
 
   addStep(name_ + ".reset", reset, 0, kNone, true);
-  for (size_t j = 0; j < init.size(); ++j) addGeometry(name_ + "." + init[j].kind, init[j], j == 0, false, kNone, 0);
+  for (size_t j = 0; j < init.size(); ++j)
+    addGeometry(name_ + "." + init[j].kind, init[j], j == 0, false, kNone, 0, kNone);
   // The loop's init step is iteration "-1": it sets predicate 0.
   if (initStep) addStep(name_ + ".init_step", initStep, loops() ? kNone : 0u, kNone, false);
   for (uint32_t i = 0; loops() && i < maxIterations_; ++i) {
@@ -122,11 +189,11 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
     const uint32_t predicate = i > 0 || !zbuffer() ? i : kNone;
     const std::string it = name_ + ".it" + std::to_string(i) + ".";
     for (size_t j = 0; j < iteration.size(); ++j)
-      addGeometry(it + iteration[j].kind, iteration[j], j == 0, culling_, culling_ ? kNone : predicate, i);
+      addGeometry(it + iteration[j].kind, iteration[j], j == 0, culling_, culling_ ? kNone : predicate, i, predicate);
     addStep(it + "step", iterationStep, i, predicate, false);
     if (culling_ && i + 1 < maxIterations_) addCullPasses(g, scene, h, i, sets);
   }
-  for (const GeometryPipeline& gp : final) addGeometry(name_ + "." + gp.kind, gp, false, false, kNone, 0);
+  for (const GeometryPipeline& gp : final) addGeometry(name_ + "." + gp.kind, gp, false, false, kNone, 0, kNone);
 }
 
 }  // namespace strata::passes
