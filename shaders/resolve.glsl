@@ -48,6 +48,16 @@ bool gListNearest = true;
 
 #include "capture_fetch.glsl"
 #include "sort.glsl"
+// The effects that walk the sorted list once, in order, read each fragment from the capture
+// (sortedFragment) instead of a copy in list[] (issue 17: the copy was a 4-word scatter and
+// gather per fragment through scratch memory on lavapipe); the others get list[].
+#if defined(STRATA_SORT_NODES) && (defined(EFFECT_OIT) || defined(EFFECT_OVER) || defined(EFFECT_DIGEST))
+const bool kEffectReadsSorted = true;
+#define SORTED_FRAGMENT(i) sortedFragment(i)
+#else
+const bool kEffectReadsSorted = false;
+#define SORTED_FRAGMENT(i) list[i]
+#endif
 #include "effects.glsl"
 
 void main() {
@@ -55,10 +65,19 @@ void main() {
   if (xy.x >= rp.width || xy.y >= rp.height) return;
   pixel = xy.y * rp.width + xy.x;
   uint stored;
-#if defined(CAPTURE_SPAN)
-  uint base;
-  uint n = fetchSpan(pixel, base, stored);
-  sortSpan(base, n);  // nodes [base, base + n) sorted into list[0..n)
+#if defined(STRATA_FLOOR_RESOLVE_COUNT) && defined(STRATA_SORT_NODES)
+  // Measurement floor: the pixel's count (its node indices) only; shown as empty.
+  uint n = fetchNodes(pixel, stored) & 0u;
+  stored = n;
+#elif defined(STRATA_FLOOR_RESOLVE_READ) && defined(STRATA_SORT_NODES)
+  // Measurement floor: each fragment read once, in fetch order, no sort.
+  uint n = fetchNodes(pixel, stored);
+  for (uint i = 0u; i < n; ++i) sortKeys[i] = i;
+  if (!kEffectReadsSorted)
+    for (uint i = 0u; i < n; ++i) list[i] = loadNode(nodeOf(i));
+#elif defined(STRATA_SORT_NODES)
+  uint n = fetchNodes(pixel, stored);
+  sortNodes(n, !kEffectReadsSorted);  // the capture's fragments sorted by key (sort.glsl)
 #else
   uint n = fetchFragments(pixel, stored);
   sortFragments(n);

@@ -1,22 +1,37 @@
-// How each A-buffer capture hands a pixel's fragments to a resolve (the "capture include"
-// of ARCHITECTURE.md). fetchFragments(p, stored) copies at most kMaxFragments of pixel p's
-// stored fragments into list[] and returns how many it copied; `stored` is how many the
-// capture holds for p (more than copied: the resolve counts the rest as overflow). The
-// captures whose pixel lists are contiguous (CAPTURE_SPAN) also give fetchSpan(p, base,
-// stored): the same n fragments as nodes [base, base + n), which the resolve sorts without
-// copying them first.
+// How each capture hands a pixel's fragments to a resolve (the "capture include" of
+// ARCHITECTURE.md). fetchNodes(p, stored) names at most kMaxFragments of pixel p's stored
+// fragments, fragment i being node nodeOf(i) of the capture's pool, and returns how many it
+// named; `stored` is how many the capture holds for p (more than named: the resolve counts
+// the rest as overflow). The resolve sorts them by key without copying them first
+// (sort.glsl sortNodes). fetchFragments(p, stored) copies the same fragments into list[]
+// (kb_mdt64, whose 64-bit keys are not nodes, has only this one). The captures whose pixel
+// lists are contiguous (CAPTURE_SPAN) give fetchSpan(p, base, stored): nodes [base, base + n).
 #ifndef STRATA_CAPTURE_FETCH_GLSL
 #define STRATA_CAPTURE_FETCH_GLSL
 #include "capture_storage.glsl"
 
-// Shared by the list captures: appends the linked list starting at `node` to list[] (from
-// n on; at most kMaxFragments kept, every node counted in `stored`). The walk is bounded
-// (LAVAPIPE.md: loops stop silently after 65,535 iterations): a list longer than kMaxWalk
-// counts kMaxWalk, and the resolve counts the excess it saw.
+#if !defined(CAPTURE_KB_MDT64)
+#define STRATA_SORT_NODES
+#endif
+#if defined(CAPTURE_AB_FIXED) || defined(CAPTURE_AB_PREFIX) || defined(CAPTURE_SBUFFER) || defined(CAPTURE_KBUFFER) || defined(CAPTURE_KPLUS_SB)
+#define CAPTURE_SPAN
+uint gSpanBase;
+uint nodeOf(uint i) { return gSpanBase + i; }
+#elif defined(STRATA_SORT_NODES)
+uint nodeIndex[kMaxFragments];  // the list and slot captures: fragment i is node nodeIndex[i]
+uint nodeOf(uint i) { return nodeIndex[i]; }
+#endif
+uint loadNodeDepth(uint i) { return loadNode(i).x; }
+
+// Shared by the list captures: appends the linked list starting at `node` to nodeIndex[]
+// (from n on; at most kMaxFragments kept, every node counted in `stored`). The walk is
+// bounded (LAVAPIPE.md: loops stop silently after 65,535 iterations): a list longer than
+// kMaxWalk counts kMaxWalk, and the resolve counts the excess it saw.
 const uint kMaxWalk = 16384u;
+#if defined(STRATA_SORT_NODES) && !defined(CAPTURE_SPAN)
 void walkList(uint node, inout uint n, inout uint stored) {
   for (uint i = 0u; i < kMaxWalk && node != kNoFragment; ++i) {
-    if (n < kMaxFragments) list[n++] = loadNode(node);
+    if (n < kMaxFragments) nodeIndex[n++] = node;
     ++stored;
     node = linkWords[node];
   }
@@ -24,28 +39,26 @@ void walkList(uint node, inout uint n, inout uint stored) {
 // Shared by the slot captures: keeps node i if a fragment was stored there (primitive id 0
 // marks an empty slot).
 void takeIfStored(uint i, inout uint n, inout uint stored) {
-  Fragment f = loadNode(i);
-  if (fragmentPrimitive(f) == 0u) return;
+  if (fragmentPrimitive(loadNode(i)) == 0u) return;
   ++stored;
-  if (n < kMaxFragments) list[n++] = f;
+  if (n < kMaxFragments) nodeIndex[n++] = i;
 }
+#endif
 
 #if defined(CAPTURE_AB_FIXED)
-#define CAPTURE_SPAN
 uint fetchSpan(uint p, out uint base, out uint stored) {
   stored = min(pixelWords[p], kSlots);
   base = p * kSlots;
   return min(stored, kMaxFragments);
 }
 #elif defined(CAPTURE_AB_LINKED)
-uint fetchFragments(uint p, out uint stored) {
+uint fetchNodes(uint p, out uint stored) {
   uint n = 0u;
   stored = 0u;
   walkList(pixelWords[p], n, stored);
   return n;
 }
 #elif defined(CAPTURE_AB_PREFIX)
-#define CAPTURE_SPAN
 uint fetchSpan(uint p, out uint base, out uint stored) {
   uint count = pixelWords[p];
   uint start = linkWords[p] - count;  // the store pass advanced the offset past the bin
@@ -55,7 +68,6 @@ uint fetchSpan(uint p, out uint base, out uint stored) {
   return min(stored, kMaxFragments);
 }
 #elif defined(CAPTURE_SBUFFER)
-#define CAPTURE_SPAN
 #include "sbuffer_hash.glsl"
 // f(p) and the pixel's first address A(p) (without Cpr); eq. 5.1: the store pass advanced
 // p.address past the bin; tile hash: the local offset, advanced past the bin, that starts
@@ -88,7 +100,7 @@ uint fetchSpan(uint p, out uint base, out uint stored) {
 // BUN (thesis 2.4.2): two slots per bucket (min, max), in the node pool at p * 2B; empty
 // slots have primitive id 0.
 #include "peel_state.glsl"
-uint fetchFragments(uint p, out uint stored) {
+uint fetchNodes(uint p, out uint stored) {
   uint n = 0u;
   stored = 0u;
   for (uint i = 0u; i < 2u * kBuckets; ++i) takeIfStored(p * 2u * kBuckets + i, n, stored);
@@ -98,7 +110,7 @@ uint fetchFragments(uint p, out uint stored) {
 // BUN-LL (thesis 6.2.4): one list per depth bucket, heads at pixelWords[p * kBuckets + b];
 // the buckets in depth order (the resolve sorts, so each bucket ends up sorted).
 #include "peel_state.glsl"
-uint fetchFragments(uint p, out uint stored) {
+uint fetchNodes(uint p, out uint stored) {
   uint n = 0u;
   stored = 0u;
   for (uint b = 0u; b < kBuckets; ++b) walkList(pixelWords[p * kBuckets + b], n, stored);
@@ -106,7 +118,6 @@ uint fetchFragments(uint p, out uint stored) {
 }
 #elif defined(CAPTURE_KBUFFER)
 // kplus_array, kplus_heap and the classic k-buffer: k slots per pixel, fill in pixelWords.
-#define CAPTURE_SPAN
 uint fetchSpan(uint p, out uint base, out uint stored) {
   stored = min(pixelWords[p], kK);
   base = p * kK;
@@ -114,7 +125,7 @@ uint fetchSpan(uint p, out uint base, out uint stored) {
 }
 #elif defined(CAPTURE_KB_MDT)
 // Slots whose key survived pass 1 and whose payload pass 2 wrote (primitive id != 0).
-uint fetchFragments(uint p, out uint stored) {
+uint fetchNodes(uint p, out uint stored) {
   uint n = 0u;
   stored = 0u;
   for (uint i = 0u; i < kK; ++i) {
@@ -138,7 +149,6 @@ uint fetchFragments(uint p, out uint stored) {
   return n;
 }
 #elif defined(CAPTURE_KPLUS_SB)
-#define CAPTURE_SPAN
 uint fetchSpan(uint p, out uint base, out uint stored) {
   uint cap = min(pixelWords[p], kK);
   uint h = p % kCounters;
@@ -153,16 +163,20 @@ uint fetchSpan(uint p, out uint base, out uint stored) {
 #endif
 
 #if defined(CAPTURE_SPAN)
-// The contiguous captures keep a pixel's fragments as one span of nodes [base, base + n):
-// fetchSpan gives it (resolve.glsl sorts it straight from the nodes: sort.glsl sortSpan);
-// fetchFragments copies it into list[] for any other use.
-uint fetchFragments(uint p, out uint stored) {
+// The contiguous captures: fragment i is node base + i.
+uint fetchNodes(uint p, out uint stored) {
   uint base;
   uint n = fetchSpan(p, base, stored);
-  for (uint i = 0u; i < n; ++i) list[i] = loadNode(base + i);
+  gSpanBase = base;
   return n;
 }
-#define STRATA_SORT_SPAN
+#endif
+#if defined(STRATA_SORT_NODES)
+uint fetchFragments(uint p, out uint stored) {
+  uint n = fetchNodes(p, stored);
+  for (uint i = 0u; i < n; ++i) list[i] = loadNode(nodeOf(i));
+  return n;
+}
 #endif
 
 // For the effects that must know whether a pixel's list is whole (trim, CSG, collide):

@@ -1,19 +1,27 @@
-// The one sort path of every resolve (and so of every capture): list[0..n) into the
-// reference order (depth bits, then primitive id; fragment.glsl): insertion sort up to 32
-// fragments, heapsort (O(n log n), no recursion) above. Every loop is bounded by
+// The one sort path of every resolve (and so of every capture): list[0..n) in the reference
+// order (depth bits, then primitive id; fragment.glsl). Every loop is bounded by
 // n <= kMaxFragments, inside lavapipe's per-invocation loop budget.
 //
 // On lavapipe (issue 17) an invocation is one lane of an 8-wide SIMD batch of neighbouring
-// pixels, list[] lives in scratch memory (every dynamically indexed access is a per-lane
-// gather or scatter of four words), a data-dependent loop runs as long as its slowest lane
-// and both sides of an if run masked. Measured there on the default scene: the resolve
+// pixels, local arrays live in scratch memory (every dynamically indexed access is a per-lane
+// gather or scatter, one per 32-bit word), a data-dependent loop runs as long as its slowest
+// lane and both sides of an if run masked. Measured there on the default scene: the resolve
 // without any sort costs 0.35-0.45x its capture's store pass, the sort the rest. Register
 // sorting networks (Batcher, 5 / 19 / 63 compare-exchanges for 4 / 8 / 16 fragments) and
-// register rank sorts (keys only, each fragment written once at its rank) were 3-7x slower
-// than insertion sort there: 16 uvec4 or uvec2 keys per lane do not fit the 16 AVX2
-// registers, and the straight-line code runs every tier masked. What is kept: the
-// contiguous captures (CAPTURE_SPAN) insert each node into list[] as it is read
-// (sortSpan), so no fragment is written unsorted and read back.
+// register rank sorts were 3-7x slower than insertion sort there: 16 keys per lane do not
+// fit the 16 AVX2 registers, and the straight-line code runs every tier masked.
+//
+// What is kept (sortNodes): the sort moves one 32-bit key per fragment, not the 16-byte
+// fragment. A key is the fragment's depth bits with the low kIndexBits replaced by its
+// index i in the fetch order (i < kMaxFragments <= 2^kIndexBits): sorting the keys sorts by
+// the truncated depth, and the fragments whose truncated depths are equal (a tie: coplanar
+// fragments, or depths within 2^kIndexBits ulps) end up in fetch order, side by side. Those
+// groups alone are then re-sorted by the full order (depth bits, primitive id), reading the
+// two words from the capture; the lanes of a batch without a tie skip that loop. Then each
+// fragment is read once, in order, into list[]. Only the fetch reads depth (one word per
+// fragment); the insertion moves one word per step instead of four. The captures give a
+// fragment by its index (capture_fetch.glsl nodeOf); kb_mdt64, whose fragments are not
+// nodes, copies them into list[] and keeps the fragment sort (sortFragments).
 #ifndef STRATA_SORT_GLSL
 #define STRATA_SORT_GLSL
 #include "fragment.glsl"
@@ -55,22 +63,94 @@ void heapSort(uint n) {
   }
 }
 
-// Sorts list[0..n) in place.
+// Sorts list[0..n) in place (the fragments themselves: kb_mdt64).
 void sortFragments(uint n) {
   if (n <= 32u) insertionSort(n);
   else heapSort(n);
 }
 
-#if defined(STRATA_SORT_SPAN)
-// The contiguous captures: nodes [base, base + n) are inserted into list[] as they are
-// read (short lists), so no fragment is written unsorted and read back.
-void sortSpan(uint base, uint n) {
-  if (n <= 32u) {
-    for (uint i = 0u; i < n; ++i) insertSorted(loadNode(base + i), i);
-  } else {
-    for (uint i = 0u; i < n; ++i) list[i] = loadNode(base + i);
-    heapSort(n);
+#if defined(STRATA_SORT_NODES)
+// Keys: kIndexBits low bits hold the fetch index (kMaxFragments <= 1024, a spec constant,
+// so this folds to a constant when the pipeline is compiled).
+const uint kIndexBits = kMaxFragments <= 16u ? 4u : kMaxFragments <= 32u ? 5u : kMaxFragments <= 64u ? 6u
+                      : kMaxFragments <= 128u ? 7u : kMaxFragments <= 256u ? 8u : kMaxFragments <= 512u ? 9u : 10u;
+const uint kIndexMask = (1u << kIndexBits) - 1u;
+uint sortKeys[kMaxFragments];
+
+uint keyOf(uint depthBits, uint i) { return (depthBits & ~kIndexMask) | i; }
+
+// Inserts key k (whose index is the largest so far) into the sorted sortKeys[0..n); returns
+// whether a key with the same truncated depth is already there (it is then k's neighbour:
+// the equal truncated depths with smaller indices sort just below k).
+bool insertKey(uint k, uint n) {
+  uint j = n;
+  while (j > 0u && k < sortKeys[j - 1u]) {
+    sortKeys[j] = sortKeys[j - 1u];
+    --j;
   }
+  sortKeys[j] = k;
+  return j > 0u && (sortKeys[j - 1u] & ~kIndexMask) == (k & ~kIndexMask);
+}
+
+void siftDownKeys(uint root, uint n) {
+  for (uint guard = 0u; guard < 32u; ++guard) {
+    uint child = 2u * root + 1u;
+    if (child >= n) return;
+    if (child + 1u < n && sortKeys[child] < sortKeys[child + 1u]) ++child;
+    if (sortKeys[root] >= sortKeys[child]) return;
+    uint t = sortKeys[root];
+    sortKeys[root] = sortKeys[child];
+    sortKeys[child] = t;
+    root = child;
+  }
+}
+
+// (depth bits, primitive id) of the fragment whose key is k.
+uvec2 fullOrder(uint k) {
+  Fragment f = loadNode(nodeOf(k & kIndexMask));
+  return f.xz;
+}
+bool orderLess(uvec2 a, uvec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+
+// The groups of equal truncated depth re-sorted by the full order (insertion within a
+// group; the groups are contiguous and in order already).
+void sortTies(uint n) {
+  for (uint i = 1u; i < n; ++i) {
+    uint k = sortKeys[i];
+    uvec2 o = fullOrder(k);
+    uint j = i;
+    while (j > 0u && (sortKeys[j - 1u] & ~kIndexMask) == (k & ~kIndexMask) && orderLess(o, fullOrder(sortKeys[j - 1u]))) {
+      sortKeys[j] = sortKeys[j - 1u];
+      --j;
+    }
+    sortKeys[j] = k;
+  }
+}
+
+// The i-th fragment of the sorted order, read from the capture (after sortNodes).
+Fragment sortedFragment(uint i) { return loadNode(nodeOf(sortKeys[i] & kIndexMask)); }
+
+// The capture's fragments 0..n (nodeOf) in sorted order: sortKeys[0..n) (with
+// `materialise` also copied into list[0..n); without it, the effect reads each fragment once
+// from the capture: sortedFragment).
+void sortNodes(uint n, bool materialise) {
+  bool tie = false;
+  if (n <= 32u) {
+    for (uint i = 0u; i < n; ++i) tie = insertKey(keyOf(loadNodeDepth(nodeOf(i)), i), i) || tie;
+  } else {
+    for (uint i = 0u; i < n; ++i) sortKeys[i] = keyOf(loadNodeDepth(nodeOf(i)), i);
+    for (uint i = n / 2u; i > 0u; --i) siftDownKeys(i - 1u, n);
+    for (uint end = n; end > 1u; --end) {
+      uint t = sortKeys[0];
+      sortKeys[0] = sortKeys[end - 1u];
+      sortKeys[end - 1u] = t;
+      siftDownKeys(0u, end - 1u);
+    }
+    for (uint i = 1u; i < n; ++i) tie = tie || (sortKeys[i - 1u] & ~kIndexMask) == (sortKeys[i] & ~kIndexMask);
+  }
+  if (tie) sortTies(n);
+  if (materialise)
+    for (uint i = 0u; i < n; ++i) list[i] = sortedFragment(i);
 }
 #endif
 #endif
