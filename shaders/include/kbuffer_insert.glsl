@@ -75,6 +75,47 @@ uint heapInsert(uint base, uint cap, uint n, Fragment f) {
   return n;
 }
 
+// Arranges a full region [base, base + cap) filled in any order for the full-phase insertion:
+// the max-array's maximum to slot 0, or the max-heap built bottom-up (Floyd, O(cap)).
+void readyFullRegion(bool heap, uint base, uint cap) {
+  if (!heap) {
+    uint best = 0u;
+    Fragment bestF = loadNode(base);
+    for (uint i = 1u; i < cap; ++i) {
+      Fragment g = loadNode(base + i);
+      if (fragmentLess(bestF, g)) {
+        best = i;
+        bestF = g;
+      }
+    }
+    if (best != 0u) {
+      storeNode(base + best, loadNode(base));
+      storeNode(base, bestF);
+    }
+    return;
+  }
+  for (uint r = cap / 2u; r > 0u; --r) {
+    uint i = r - 1u;
+    Fragment f = loadNode(base + i);
+    for (uint guard = 0u; guard < 32u; ++guard) {
+      uint child = 2u * i + 1u;
+      if (child >= cap) break;
+      Fragment c = loadNode(base + child);
+      if (child + 1u < cap) {
+        Fragment c2 = loadNode(base + child + 1u);
+        if (fragmentLess(c, c2)) {
+          child += 1u;
+          c = c2;
+        }
+      }
+      if (!fragmentLess(f, c)) break;
+      storeNode(base + i, c);
+      i = child;
+    }
+    storeNode(base + i, f);
+  }
+}
+
 uint kInsert(bool heap, uint base, uint cap, uint n, Fragment f) {
   return heap ? heapInsert(base, cap, n, f) : arrayInsert(base, cap, n, f);
 }

@@ -1,7 +1,8 @@
 #version 460
 // k+-buffer store pass (thesis 7.1.1-7.1.2, Alg. 7.6): the k nearest fragments per pixel in
-// one geometry pass. A fragment at or behind the pixel's current maximum (slot 0) is culled
-// before taking the lock. The per-pixel semaphore is taken with an atomic exchange in the
+// one geometry pass. Until a pixel's k slots are taken a fragment takes one with an atomic
+// counter and no lock (every fragment is kept then); after that, a fragment at or behind the
+// pixel's current maximum (slot 0) is culled before taking the lock. The per-pixel semaphore is taken with an atomic exchange in the
 // acquire-and-release-in-one-branch form (the other form deadlocks on GPUs without forward
 // progress guarantees, and exits at lavapipe's loop cap with a wrong result: LAVAPIPE.md);
 // spinning is bounded, and a fragment that gives up is counted, never lost silently.
@@ -27,20 +28,53 @@ void main() {
   endInvocationInterlockARB();
   return;
 #endif
-  // Cull before the lock: once full, slot 0 only ever decreases, so a stale read can only
-  // fail to cull, never cull wrongly.
+#if defined(NOLOCK)
+  // Cull first: once full, slot 0 only ever decreases, so a stale read can only fail to
+  // cull, never cull wrongly.
   if (pixelWords[p] >= kK && !fragmentLess(f, loadNode(base))) return;
-#if defined(INTERLOCK)
-#elif defined(NOLOCK)
   pixelWords[p] = kInsert(heap, base, kK, pixelWords[p], f);
 #else
+  // Fill phase without the lock (issue 17): while a pixel holds fewer than k fragments every
+  // fragment is kept, so a fragment takes the next slot with one atomic, as ab_fixed does
+  // (pixelWords counts the fragments that took or asked for a slot; the resolve reads
+  // min(count, k)), and reports its slot written (lockWords += kWrittenOne). The fragments
+  // that find the k slots taken go through the lock (Alg. 7.6); the first of them waits for
+  // the k writes, brings the region into max-array / max-heap order and sets kReady, so the
+  // full-phase insertion (Alg. 7.7) and the cull find the maximum at slot 0 as before. At
+  // k >= the deepest pixel no fragment takes the lock. lockWords: bit 0 the lock, bits
+  // 1..30 the slots written, bit 31 ready.
+  const uint kLocked = 1u, kWrittenOne = 2u, kReady = 0x80000000u;
+  // Cull before the lock: once ready, slot 0 only ever decreases, so a stale read can only
+  // fail to cull, never cull wrongly.
+  bool ready = (lockWords[p] & kReady) != 0u;
+  if (ready && !fragmentLess(f, loadNode(base))) return;
+  uint slot = ready ? kK : atomicAdd(pixelWords[p], 1u);
+  if (slot < kK) {
+    storeNode(base + slot, f);
+    memoryBarrierBuffer();
+    atomicAdd(lockWords[p], kWrittenOne);
+  }
+  // Converged here: a fragment spinning below never waits on a lane that has yet to write.
+  if (slot < kK) return;
   bool done = false;
   for (uint spin = 0u; spin < kSpinLimit; ++spin) {
-    if (atomicExchange(lockWords[p], 1u) == 0u) {
-      pixelWords[p] = kInsert(heap, base, kK, pixelWords[p], f);
+    if ((atomicOr(lockWords[p], kLocked) & kLocked) == 0u) {
+      bool inserted = true;
+      if ((atomicOr(lockWords[p], 0u) & kReady) == 0u) {
+        // Every slot taken; wait (bounded) for their writes.
+        uint written = 0u;
+        for (uint w = 0u; w < kSpinLimit && written < kK; ++w) written = (atomicOr(lockWords[p], 0u) & ~kReady) >> 1;
+        inserted = written >= kK;
+        if (inserted) {
+          readyFullRegion(heap, base, kK);
+          memoryBarrierBuffer();
+          atomicOr(lockWords[p], kReady);
+        }
+      }
+      if (inserted) kInsert(heap, base, kK, kK, f);
       memoryBarrierBuffer();
-      atomicExchange(lockWords[p], 0u);
-      done = true;
+      atomicAnd(lockWords[p], ~kLocked);
+      done = inserted;
       break;
     }
   }
