@@ -10,6 +10,9 @@ set(headers)
 set(entries)
 set(includes)
 set(shader_names)
+# Measurement builds only (docs/PERFORMANCE.md, tools/setup/bench_floors.sh): floor variants of
+# the store and resolve shaders that do less than the method needs (their images are wrong).
+set(STRATA_SHADER_FLOOR "" CACHE STRING "measurement only: STORE_ATOMIC;RESOLVE_READ;RESOLVE_COUNT")
 # strata_shader(NAME SOURCE [DEFINES...]): compiles SOURCE as the embedded shader NAME.
 macro(strata_shader name src)
   string(MAKE_C_IDENTIFIER "spv_${name}" var)
@@ -22,6 +25,9 @@ macro(strata_shader name src)
   set(defs)
   foreach(d ${ARGN})
     list(APPEND defs -D${d})
+  endforeach()
+  foreach(f ${STRATA_SHADER_FLOOR})
+    list(APPEND defs -DSTRATA_FLOOR_${f})
   endforeach()
   add_custom_command(OUTPUT ${out}
     COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -S ${stage} -I${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -8,6 +8,10 @@
 
 void main() {
   uint p = pixelIndex();
+#if defined(STRATA_FLOOR_STORE_ATOMIC)
+  atomicAdd(pixelWords[p], 1u);  // measurement floor: one atomic per fragment, nothing stored
+  return;
+#endif
   uint i = atomicAdd(pixelWords[p], 1u);
   if (i < kSlots) storeNode(p * kSlots + i, makeFragment());
   else atomicAdd(stats.geometryOverflow, 1u);
