@@ -201,6 +201,33 @@ TEST_F(ABuffer, HeavyPixelsAreSortedWithTheHeapPath) {
   EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1);
 }
 
+TEST_F(ABuffer, NearTiesInTheSortKeysAreOrderedByTheFullDepthAndPrimitive) {
+  // The resolve sorts 32-bit keys whose low bits are the fetch index (sort.glsl), so depths
+  // closer than 2^8 ulps tie in the key and must be re-sorted from the capture. 24 quads
+  // 2e-5 apart (a few ulps of depth each) and each one twice (exact ties, ordered by
+  // primitive id), in shuffled order: every node-sorting capture equals the reference.
+  Scene scene;
+  scene.source = "<test:near-tie quads>";
+  scene.meshes.push_back(makeParallelQuads(24, 2e-5f));
+  scene.objects.push_back(SceneObject{"quads", 0, glm::mat4(1.0f), {0.9f, 0.5f, 0.2f, 0.1f}});
+  scene.objects.push_back(SceneObject{"twins", 0, glm::mat4(1.0f), {0.2f, 0.5f, 0.9f, 0.1f}});
+  scene.camera.eye = {0, 0, 4};
+  scene.camera.nearPlane = 0.5f;
+  scene = shuffledTriangles(scene, 11);
+  passes::SceneGpu sg(ctx(), scene, 64, 48);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  ASSERT_EQ(ref.maxPerPixel, 48u);
+  for (const char* m : {"ab_fixed", "ab_linked", "ab_prefix", "sbuffer", "kplus_array", "kplus_heap", "kb_ab_linked"}) {
+    tools::BenchOptions o = options(48, 48);
+    o.width = 64;
+    o.height = 48;
+    o.params.k = 48;
+    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, o, &ref);
+    EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m;
+    EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1) << m;
+  }
+}
+
 TEST_F(ABuffer, NodePoolsSplitAcrossBindingRangesStayExact) {
   // The same code path that binds pools over lavapipe's 128 MiB limit, with the range capped
   // at 160 KiB so a small frame spans all four ranges.
