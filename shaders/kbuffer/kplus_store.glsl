@@ -1,10 +1,11 @@
 #version 460
 // k+-buffer store pass (thesis 7.1.1-7.1.2, Alg. 7.6): the k nearest fragments per pixel in
-// one geometry pass. Until a pixel's k slots are taken a fragment takes one with an atomic
-// counter and no lock (every fragment is kept then); after that, a fragment at or behind the
-// pixel's current maximum (slot 0) is culled before taking the lock. The per-pixel semaphore is taken with an atomic exchange in the
-// acquire-and-release-in-one-branch form (the other form deadlocks on GPUs without forward
-// progress guarantees, and exits at lavapipe's loop cap with a wrong result: LAVAPIPE.md);
+// one geometry pass. A fragment at or behind the pixel's current maximum (slot 0) is culled
+// before taking the lock. The max-heap's fill phase takes no lock: until a pixel's k slots are
+// taken a fragment takes one with an atomic counter (every fragment is kept then). The
+// per-pixel semaphore is taken in the acquire-and-release-in-one-branch form (the other form
+// deadlocks on GPUs without forward progress guarantees, and exits at lavapipe's loop cap with
+// a wrong result: LAVAPIPE.md);
 // spinning is bounded, and a fragment that gives up is counted, never lost silently.
 // Compiled three ways: KPLUS (lock), INTERLOCK (fragment shader pixel interlock, no lock),
 // NOLOCK (the classic k-buffer's unsynchronized read-modify-write, 1.3.3).
@@ -34,7 +35,28 @@ void main() {
   if (pixelWords[p] >= kK && !fragmentLess(f, loadNode(base))) return;
   pixelWords[p] = kInsert(heap, base, kK, pixelWords[p], f);
 #else
-  // Fill phase without the lock (issue 17): while a pixel holds fewer than k fragments every
+  if (!heap) {
+    // Max-array: the lock for every fragment (Alg. 7.6). The lock-free fill phase below
+    // measured 13 % more instructions for the array on lavapipe (llvmpipe runs the masked
+    // full-phase code for every batch, and the array's not-full insertion is short), so the
+    // array keeps this form; kUseHeap is a spec constant, so only one of the two is compiled.
+    // Cull before the lock: once full, slot 0 only ever decreases, so a stale read can only
+    // fail to cull, never cull wrongly.
+    if (pixelWords[p] >= kK && !fragmentLess(f, loadNode(base))) return;
+    bool stored = false;
+    for (uint spin = 0u; spin < kSpinLimit; ++spin) {
+      if (atomicExchange(lockWords[p], 1u) == 0u) {
+        pixelWords[p] = kInsert(false, base, kK, pixelWords[p], f);
+        memoryBarrierBuffer();
+        atomicExchange(lockWords[p], 0u);
+        stored = true;
+        break;
+      }
+    }
+    if (!stored) atomicAdd(stats.geometryOverflow, 1u);
+    return;
+  }
+  // Max-heap: fill phase without the lock (issue 17): while a pixel holds fewer than k fragments every
   // fragment is kept, so a fragment takes the next slot with one atomic, as ab_fixed does
   // (pixelWords counts the fragments that took or asked for a slot; the resolve reads
   // min(count, k)), and reports its slot written (lockWords += kWrittenOne). The fragments
