@@ -1,7 +1,6 @@
 #include "anim/oversegmentation.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <string>
 
 #include "core/error.h"
@@ -66,43 +65,22 @@ struct VertexSets {
 OverSegmentation overSegmentLevels(const MeshGraph& g, const std::vector<Partition>& posePartitions) {
   for (const Partition& p : posePartitions) checkSize(g, p, "over-segmentation");
   // Alg. 3.1 for every prefix at once. Level i's segments are the connected components of
-  // the edges whose two ends have equal labels in poses 0 .. i-1 (Def. 3.2-3.3), so the edge
-  // set only shrinks with i. An edge lives up to the level of the first pose whose labels
-  // differ at its ends (its last level). So the levels are built from the last one back to
-  // level 0, each adding the edges whose last level it is to one union-find (issue 17: every
-  // edge united once in all, instead of a fresh union-find over the live edges per level).
-  // The union keeps the smaller vertex as the root, so labels are numbered in order of each
-  // segment's smallest vertex, as the BFS of equalLabelComponents numbers them (identical
-  // partitions).
+  // the edges whose two ends have equal labels in poses 0 .. i-1 (Def. 3.2-3.3); an edge
+  // of level i is an edge of level i-1 whose ends agree in pose i-1, so the edge set only
+  // shrinks: each level filters the previous level's edges (O(live edges)) and labels the
+  // components by union-find. Labels are numbered in order of each segment's smallest
+  // vertex, as the BFS of equalLabelComponents numbers them (identical partitions).
   OverSegmentation os;
-  const std::size_t poses = posePartitions.size();
-  os.levels.resize(poses + 1);
+  os.levels.reserve(posePartitions.size() + 1);
   const auto n = static_cast<std::size_t>(g.vertexCount);
-  // Edges bucketed by their last level (counting sort, stable in edge order).
-  std::vector<uint32_t> lastLevel(g.edges.size());
-  std::vector<std::size_t> bucketStart(poses + 2, 0);
-  for (std::size_t e = 0; e < g.edges.size(); ++e) {
-    const auto u = static_cast<std::size_t>(g.edges[e].first), v = static_cast<std::size_t>(g.edges[e].second);
-    std::size_t level = 0;
-    while (level < poses && posePartitions[level][u] == posePartitions[level][v]) ++level;
-    lastLevel[e] = static_cast<uint32_t>(level);
-    ++bucketStart[level + 1];
-  }
-  for (std::size_t l = 0; l <= poses; ++l) bucketStart[l + 1] += bucketStart[l];
-  std::vector<std::pair<int, int>> byLevel(g.edges.size());
-  {
-    std::vector<std::size_t> at(bucketStart.begin(), bucketStart.end() - 1);
-    for (std::size_t e = 0; e < g.edges.size(); ++e) byLevel[at[lastLevel[e]]++] = g.edges[e];
-  }
+  std::vector<std::pair<int, int>> live = g.edges;
   VertexSets sets;
-  sets.parent.resize(n);
-  for (std::size_t v = 0; v < n; ++v) sets.parent[v] = static_cast<int>(v);
   std::vector<int> label(n, -1);
-  for (std::size_t level = poses + 1; level-- > 0;) {
-    for (std::size_t e = bucketStart[level]; e < bucketStart[level + 1]; ++e)
-      sets.unite(byLevel[e].first, byLevel[e].second);
-    Partition& out = os.levels[level];
-    out.resize(n);
+  const auto components = [&] {
+    sets.parent.resize(n);
+    for (std::size_t v = 0; v < n; ++v) sets.parent[v] = static_cast<int>(v);
+    for (const auto& [u, v] : live) sets.unite(u, v);
+    Partition out(n);
     int next = 0;
     for (std::size_t v = 0; v < n; ++v) {
       const int r = sets.find(static_cast<int>(v));  // r <= v: its label is set first
@@ -110,6 +88,16 @@ OverSegmentation overSegmentLevels(const MeshGraph& g, const std::vector<Partiti
       if (static_cast<std::size_t>(r) == v) l = next++;
       out[v] = l;
     }
+    return out;
+  };
+  os.levels.push_back(components());
+  for (const Partition& p : posePartitions) {
+    live.erase(std::remove_if(live.begin(), live.end(),
+                              [&](const std::pair<int, int>& e) {
+                                return p[static_cast<std::size_t>(e.first)] != p[static_cast<std::size_t>(e.second)];
+                              }),
+               live.end());
+    os.levels.push_back(components());
   }
   return os;
 }
