@@ -4,8 +4,8 @@
 # /work/shared/data (DATA=...), RUNS runs each (default 3); prints the over-segmentation and
 # p2p-cleaning wall seconds of every run and their minimum, with the load. Goals (issue 17,
 # 2 cores): horse-gallop over-segmentation + cleaning <= 10 ms, samba <= 100 ms.
-# CALLGRIND=1 also prints the load-independent instruction counts of the two steps (one run,
-# --threads 1, valgrind --tool=callgrind; minutes).
+# CALLGRIND=1 also prints the load-independent instruction counts of the two steps (one
+# valgrind --tool=callgrind run per step, --threads 1; minutes).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${STRATA_BUILD_DIR:-$root/build}"
@@ -25,13 +25,14 @@ for anim in horse-gallop samba; do
   mo=$(printf '%s\n' "${over[@]}" | sort -g | head -1); mc=$(printf '%s\n' "${clean[@]}" | sort -g | head -1)
   echo "$anim minimum: over-segmentation $mo s + p2p-cleaning $mc s = $(echo "$mo + $mc" | bc -l) s"
   if [ "${CALLGRIND:-0}" = 1 ]; then
-    cg=$(mktemp)
-    valgrind --tool=callgrind --callgrind-out-file="$cg" "$build/tools/anim/strata-anim" segment \
-      --anim "$data/anim/$anim" --threads 1 >/dev/null 2>&1
-    callgrind_annotate --inclusive=yes --threshold=100 "$cg" 2>/dev/null |
-      grep -E "strata::anim::(overSegmentLevels|prepareCleaning|p2pClean)\(" | sed 's/(strata.*//' |
-      sed "s/^/$anim instructions (inclusive): /"
-    rm -f "$cg"
+    # One run per step, collecting only inside it (--toggle-collect): load-independent counts.
+    for fn in overSegmentLevels p2pClean; do
+      cg=$(mktemp)
+      valgrind --tool=callgrind --callgrind-out-file="$cg" --toggle-collect="strata::anim::$fn*" \
+        "$build/tools/anim/strata-anim" segment --anim "$data/anim/$anim" --threads 1 >/dev/null 2>&1
+      echo "$anim $fn: $(sed -n 's/^summary: //p' "$cg") instructions (callgrind, --threads 1)"
+      rm -f "$cg"
+    done
   fi
 done
 echo "load: $(uptime)"
