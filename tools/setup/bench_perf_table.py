@@ -58,7 +58,8 @@ def main():
             b, a = med["before"].get(m), med["after"][m]
             if not b:
                 continue
-            fb, fa = med["before"]["ab_fixed"]["total"], med["after"]["ab_fixed"]["total"]
+            nan = {"total": float("nan")}
+            fb, fa = med["before"].get("ab_fixed", nan)["total"], med["after"].get("ab_fixed", nan)["total"]
             ratio = lambda r: f"{r['resolve'] / r['store']:.2f}" if r["resolve"] else "-"
             print(f"| {m} | {b['store']:.1f} | {a['store']:.1f} | {b['resolve']:.1f} | {a['resolve']:.1f} | "
                   f"{ratio(b)} | {ratio(a)} | {b['total']:.1f} | {a['total']:.1f} | {b['total'] / fb:.2f} | "
