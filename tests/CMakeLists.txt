@@ -65,14 +65,16 @@ if(STRATA_BUILD_GPU)
     gpu/test_trim_dynamic.cpp
     gpu/test_loss.cpp
     gpu/test_frame.cpp
+    gpu/test_env.cpp
   )
   target_include_directories(strata_gpu_tests PRIVATE gpu)
   target_link_libraries(strata_gpu_tests PRIVATE strata_bench strata_anim GTest::gtest_main)
   target_compile_definitions(strata_gpu_tests PRIVATE
-    STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_TEST_DATA_DIR="${STRATA_TEST_DATA_DIR}")
-  # STRATA_COST_MODEL: the auto method choice's cost model, calibrated once per build tree.
+    STRATA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" STRATA_TEST_DATA_DIR="${STRATA_TEST_DATA_DIR}"
+    STRATA_TEST_COST_MODEL="${CMAKE_BINARY_DIR}/cost_model.json")
+  # The cost model's file is set by gpu/test_env.cpp: ENVIRONMENT here carries one variable.
   gtest_discover_tests(strata_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gpu
-    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg;STRATA_COST_MODEL=${CMAKE_BINARY_DIR}/cost_model.json")
+    ENVIRONMENT "XDG_RUNTIME_DIR=${CMAKE_BINARY_DIR}/xdg")
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/xdg)
 
   # Shader names are checked at build time: gpu::shader() with a name shaders/CMakeLists.txt

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -70,7 +71,7 @@ bool isKPlus(const std::string& m) { return m == "kplus_array" || m == "kplus_he
 bool isPeel(const std::string& m) { return m == "f2b" || m == "dual"; }
 
 // The cost model's file format; a cached model of another version is calibrated again.
-constexpr const char* kModelVersion = "4";
+constexpr const char* kModelVersion = "5";
 
 // What a method keeps per pixel at most with these parameters (UINT32_MAX: every fragment).
 uint32_t keptOf(const std::string& m, const MethodParams& p) {
@@ -87,12 +88,14 @@ Features featuresOf(const std::string& m, const MethodParams& p, const SceneStat
     // Each geometry pass draws every triangle and every fragment of the scene (the untested
     // count) and its step visits every pixel; the loop is unrolled to maxPasses.
     const double passes = p.maxPasses;
-    return {1.0, passes * double(s.pixels()) / 1e6, passes * double(s.untested) / 1e6, 0.0, passes * tri};
+    return {1.0, passes * double(s.pixels()) / 1e6, passes * double(s.untested) / 1e6, 0.0, passes * tri, 0.0};
   }
   // The buffer methods draw the scene once or twice: their triangle work is small beside the
   // fragments' on the scenes measured (a fit with it there, on a loaded machine, made their
   // choice worse), so they have no triangle term; peeling draws it once per pass.
-  return {1.0, double(s.pixels()) / 1e6, double(s.fragments) / 1e6, s.sumMinSquared(keptOf(m, p)) / 1e6, 0.0};
+  const uint32_t kept = keptOf(m, p);
+  const double slotTerm = kept == UINT32_MAX ? 0.0 : double(s.pixels()) * double(kept) / 1e6;
+  return {1.0, double(s.pixels()) / 1e6, double(s.fragments) / 1e6, s.sumMinSquared(kept) / 1e6, 0.0, slotTerm};
 }
 
 // Least squares with non-negative coefficients (drop the most negative and refit): times
@@ -355,16 +358,21 @@ CostModel calibrateCostModel(gpu::Context& ctx) {
   model.version = kModelVersion;
   std::map<std::string, std::vector<Features>> xs;
   std::map<std::string, std::vector<double>> ys;
-  for (const Config& c : configs) {
+  for (size_t ci = 0; ci < std::size(configs); ++ci) {
+    const Config& c = configs[ci];
     const Scene scene = makeSyntheticScene(c.n, c.pd, float(c.w) / float(c.h), 7, Arrival::Random, c.tess);
     SceneGpu sg(ctx, scene, c.w, c.h);
     SceneStats st = measureSceneStats(ctx, scene, c.w, c.h, nullptr, 0);
     for (const std::string& m : autoCandidates()) {
       // The tessellated scenes calibrate peeling's triangle term; the others have none.
       if (c.tess > 1 && !isPeel(m)) continue;
+      // Kept slots (ab_fixed's slots, the k+-buffers' k) alternate between what an exact
+      // auto choice would take here (the max fragments per pixel) and a fixed 32, so their
+      // per-pixel cost (x5) is fitted apart from the pixel term.
+      const uint32_t kept = ci % 2 == 0 ? std::max<uint32_t>(st.maxPerPixel, 1) : 32u;
       MethodParams p;
-      p.k = 16;
-      p.slots = 32;
+      p.k = kept;
+      p.slots = kept;
       p.poolPerPixel = 32;
       if (isPeel(m)) {
         // Peeling as auto runs it: composited, unrolled to the passes this scene needs.
@@ -416,8 +424,8 @@ std::string costModelJson(const CostModel& m) {
   j["device"] = m.device;
   j["version"] = m.version;
   j["model"] =
-      "ms = c0 + c1 * Mpixels + c2 * Mfragments + c3 * sum(min(f, kept)^2) / 1e6; peeling: c0 + "
-      "passes * (c1 * Mpixels + c2 * Mfragments + c4 * Mtriangles)";
+      "ms = c0 + c1 * Mpixels + c2 * Mfragments + c3 * sum(min(f, kept)^2) / 1e6 + c5 * Mpixels * kept; "
+      "peeling: c0 + passes * (c1 * Mpixels + c2 * Mfragments + c4 * Mtriangles)";
   for (const auto& [name, c] : m.coefficients) j["methods"][name] = c;
   return j.dump(2) + "\n";
 }

@@ -60,16 +60,19 @@ struct Candidate {
 /// (passes/method.cpp "memory") as numbers, plus the resolve's RGBA8 image.
 uint64_t methodBytes(const std::string& method, const MethodParams& p, const SceneStats& s);
 
-/// The cost model: per method, GPU ms = c0 + c1 * x1 + c2 * x2 + c3 * x3 + c4 * x4, fitted to
-/// timings of a short calibration run on this device. Buffer methods: x1 = Mpixels, x2 =
-/// Mfragments, x3 = Msort = sum over pixels of min(f, kept)^2 / 1e6 (the resolve's sorting),
-/// x4 = 0 (one or two geometry passes: their triangle work is not modelled). Peeling (f2b,
+/// The cost model: per method, GPU ms = c0 + c1 * x1 + c2 * x2 + c3 * x3 + c4 * x4 + c5 * x5,
+/// fitted to timings of a short calibration run on this device. Buffer methods: x1 = Mpixels,
+/// x2 = Mfragments, x3 = Msort = sum over pixels of min(f, kept)^2 / 1e6 (the resolve's
+/// sorting), x4 = 0 (one or two geometry passes: their triangle work is not modelled), x5 =
+/// Mpixels x the slots a pixel keeps (ab_fixed's slots, the k+-buffers' k: storage cleared
+/// and walked whatever the scene puts there; 0 for the exactly sized captures). The
+/// calibration runs every kept-slot method at two slot counts, so x5 is not confounded with x1. Peeling (f2b,
 /// dual, composited pass by pass): every geometry pass draws the whole scene and its step
 /// visits every pixel, so x1 = passes x Mpixels, x2 = passes x Mfragments, x3 = 0, x4 = passes
 /// x Mtriangles (calibrated on tessellated scenes), with passes = the geometry passes the loop
 /// is unrolled to (from the max fragments per pixel of the count pass: F2B L + 1, DUAL
-/// 1 + ceil(L / 2), thesis 2.4.2).
-constexpr int kCostTerms = 5;
+/// 1 + ceil(L / 2), thesis 2.4.2), x5 = 0.
+constexpr int kCostTerms = 6;
 struct CostModel {
   std::string device;  // the device name the constants were measured on
   std::string version;
