@@ -350,9 +350,19 @@ CostModel calibrateCostModel(gpu::Context& ctx) {
     float pd;
     uint32_t tess;
   };
-  const Config configs[] = {{128, 96, 2, 1.0f, 1},   {128, 96, 16, 1.0f, 1},  {256, 192, 4, 0.5f, 1},
-                            {256, 192, 12, 1.0f, 1}, {256, 192, 24, 0.3f, 1}, {192, 144, 8, 0.75f, 1},
-                            {192, 144, 4, 1.0f, 64}, {128, 96, 2, 0.5f, 128}};
+  const Config configs[] = {{128, 96, 2, 1.0f, 1},
+                            {128, 96, 16, 1.0f, 1},
+                            {256, 192, 4, 0.5f, 1},
+                            {256, 192, 12, 1.0f, 1},
+                            {256, 192, 24, 0.3f, 1},
+                            {192, 144, 8, 0.75f, 1},
+                            {192, 144, 4, 1.0f, 64},
+                            {128, 96, 2, 0.5f, 128},
+                            // Sparse: few fragments over many pixels, so the per-pixel work
+                            // (clears, the resolve's visit, kept slots) is fitted apart from
+                            // the per-fragment work (on the dense scenes the two move together).
+                            {256, 192, 1, 0.05f, 1},
+                            {256, 192, 2, 0.15f, 1}};
   CostModel model;
   model.device = ctx.deviceName();
   model.version = kModelVersion;
