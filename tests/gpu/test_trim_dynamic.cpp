@@ -466,128 +466,47 @@ TEST_F(TrimDynamic, DeformationPassesMatchTheCpuWarp) {
   }
 }
 
-// The dynamic rules on multi-pass peeling (trimdyn_f2b: Alg. 8.11-8.13 walked one depth
-// layer of S_t + S_r per iteration, no fragment kept): every frame of the sequences above,
-// every rule, clipping and capping, shuffled draw and triangle order, CSG of two deforming
-// surfaces and the one-graph deformation run, each equal to the CPU reference on every pixel.
+// The dynamic rules on multi-pass peeling: trimdyn_f2b (Alg. 8.11-8.13 walked one depth
+// layer of S_t + S_r per iteration, no fragment kept) and trimdyn_dual (the same; on the
+// frames of a sequence a back end walks from the far end too, two layers per iteration):
+// every frame of the sequences above, every rule, clipping and capping, shuffled draw and
+// triangle order, CSG of two deforming surfaces and the one-graph deformation run, each equal
+// to the CPU reference on every pixel; one suite, instantiated for both variants below.
 DYN_EXACT_TEST(ConfluentTrimdynF2b, "trimdyn_f2b")
-
-TEST_F(TrimDynamic, PeelingEveryRuleEqualsTheCpuReference) {
-  const Sequence q = sequence();
-  for (DynamicRule rule : {DynamicRule::ConstructiveOr, DynamicRule::ConstructiveAnd, DynamicRule::ConstructiveAndNot,
-                           DynamicRule::Homogeneous})
-    runSequence(ctx(), q, "trimdyn_f2b", rule);
-}
-
-TEST_F(TrimDynamic, PeelingClippedAndCappedEqualsTheCpuReference) {
-  const Sequence q = sequence();
-  const ClipPlane near{{0.0f, 0.0f, 0.2f}, {0.3f, 0.2f, 1.0f}, true};
-  const ClipPlane far{{0.0f, 0.0f, -0.1f}, {0.0f, 0.0f, -1.0f}, true};
-  for (DynamicRule rule : {DynamicRule::Confluent, DynamicRule::ConstructiveOr}) {
-    runSequence(ctx(), q, "trimdyn_f2b", rule, false, &near);
-    runSequence(ctx(), q, "trimdyn_f2b", rule, false, &far);
-  }
-}
-
-TEST_F(TrimDynamic, PeelingIndependentOfDrawAndTriangleOrder) {
-  const Sequence q = sequence();
-  for (DynamicRule rule : {DynamicRule::Confluent, DynamicRule::Homogeneous}) {
-    const SeqRun a = runSequence(ctx(), q, "trimdyn_f2b", rule);
-    const SeqRun b = runSequence(ctx(), q, "trimdyn_f2b", rule, true);
-    ASSERT_EQ(a.picks.size(), b.picks.size());
-    for (size_t t = 0; t < a.picks.size(); ++t) EXPECT_TRUE(a.picks[t] == b.picks[t]) << "frame " << t;
-  }
-}
-
-TEST_F(TrimDynamic, PeelingHomogeneousRuleReportsMovingTheTrimmedOffCap) {
-  const Sequence q = sequence(R"({"vertex":0,"displacement":[0.6,0,0],"radius":0.5,"frames":[5,7]})");
-  const SeqRun r = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous);
-  const SeqRun buffer = runSequence(ctx(), q, "ab_linked", DynamicRule::Homogeneous);
-  EXPECT_EQ(r.violationsPerFrame, buffer.violationsPerFrame);
-  uint64_t later = 0;
-  for (int t = 5; t <= 7; ++t) later += r.violationsPerFrame[static_cast<size_t>(t)];
-  EXPECT_GT(later, 10u);
-}
-
-TEST_F(TrimDynamic, PeelingCsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) {
-  csgSequence(ctx(), "trimdyn_f2b");
-}
-
-TEST_F(TrimDynamic, PeelingOneGraphDeformationToolToTrimEqualsTheCpuReference) {
-  oneGraphSequence(ctx(), "trimdyn_f2b");
-}
-
-TEST_F(TrimDynamic, PeelingStopsAtTheBoundaryOnFramesOfASequence) {
-  // GPU-side termination: on a frame of a sequence (not a reference frame) the confluent
-  // rule's pixels stop at their boundary fragment, so the loop runs fewer iterations than
-  // the homogeneous rule, which walks every layer (its violations may lie behind it); on
-  // the first frame (kept: every layer walked) both run the same.
-  const Sequence q = sequence();
-  const SeqRun stop = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Confluent);
-  const SeqRun all = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous);
-  ASSERT_EQ(stop.iterations.size(), all.iterations.size());
-  std::printf("loop iterations per frame (confluent / homogeneous):");
-  for (size_t t = 0; t < stop.iterations.size(); ++t) std::printf(" %u/%u", stop.iterations[t], all.iterations[t]);
-  std::printf("\n");
-  EXPECT_EQ(stop.iterations[0], all.iterations[0]);
-  uint32_t fewer = 0;
-  for (size_t t = 0; t < stop.iterations.size(); ++t) {
-    EXPECT_LE(stop.iterations[t], all.iterations[t]) << "frame " << t;
-    fewer += stop.iterations[t] < all.iterations[t] ? 1 : 0;
-  }
-  EXPECT_GT(fewer, 0u);
-}
-
-TEST_F(TrimDynamic, PeelingFlagsAndCountsPixelsUnresolvedAtTheBound) {
-  // A pixel still walking at --max-passes is flagged unresolved (never a wrong pick) and
-  // counted as left at the bound; every other pixel equals the CPU reference. (1) The first
-  // frame (the undeformed sphere: two layers, all walked to keep its classes) with
-  // --max-passes 3 (the init pass, one layer, the shade pass). (2) The homogeneous rule
-  // (every layer walked) over frames 0-3 with --max-passes 4 (two layers): frame 0 is whole,
-  // so its classes are kept everywhere, and the deeper pixels of frames 1-3 are unresolved.
-  // (A reference frame's unresolved pixels keep no classes, so the frames after it flag
-  // them overflow where the CPU reference kept classes: not compared here.)
-  const Sequence q = sequence();
-  const SeqRun first = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Confluent, false, nullptr, 1, 3);
-  EXPECT_GT(first.unresolved, 50u);
-  const SeqRun follow = runSequence(ctx(), q, "trimdyn_f2b", DynamicRule::Homogeneous, false, nullptr, 4, 4);
-  EXPECT_GT(follow.unresolved, 50u);
-}
-
-// trimdyn_dual: the same checks; on the frames of a sequence the back end walks from the far
-// end (two layers per iteration).
 DYN_EXACT_TEST(ConfluentTrimdynDual, "trimdyn_dual")
 
-TEST_F(TrimDynamic, PeelingDualEveryRuleEqualsTheCpuReference) {
+class TrimDynamicPeel : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(TrimDynamicPeel, EveryRuleEqualsTheCpuReference) {
   const Sequence q = sequence();
   for (DynamicRule rule : {DynamicRule::ConstructiveOr, DynamicRule::ConstructiveAnd, DynamicRule::ConstructiveAndNot,
                            DynamicRule::Homogeneous})
-    runSequence(ctx(), q, "trimdyn_dual", rule);
+    runSequence(ctx(), q, GetParam(), rule);
 }
 
-TEST_F(TrimDynamic, PeelingDualClippedAndCappedEqualsTheCpuReference) {
+TEST_P(TrimDynamicPeel, ClippedAndCappedEqualsTheCpuReference) {
   const Sequence q = sequence();
   const ClipPlane near{{0.0f, 0.0f, 0.2f}, {0.3f, 0.2f, 1.0f}, true};
   const ClipPlane far{{0.0f, 0.0f, -0.1f}, {0.0f, 0.0f, -1.0f}, true};
   for (DynamicRule rule : {DynamicRule::Confluent, DynamicRule::ConstructiveOr}) {
-    runSequence(ctx(), q, "trimdyn_dual", rule, false, &near);
-    runSequence(ctx(), q, "trimdyn_dual", rule, false, &far);
+    runSequence(ctx(), q, GetParam(), rule, false, &near);
+    runSequence(ctx(), q, GetParam(), rule, false, &far);
   }
 }
 
-TEST_F(TrimDynamic, PeelingDualIndependentOfDrawAndTriangleOrder) {
+TEST_P(TrimDynamicPeel, IndependentOfDrawAndTriangleOrder) {
   const Sequence q = sequence();
   for (DynamicRule rule : {DynamicRule::Confluent, DynamicRule::Homogeneous}) {
-    const SeqRun a = runSequence(ctx(), q, "trimdyn_dual", rule);
-    const SeqRun b = runSequence(ctx(), q, "trimdyn_dual", rule, true);
+    const SeqRun a = runSequence(ctx(), q, GetParam(), rule);
+    const SeqRun b = runSequence(ctx(), q, GetParam(), rule, true);
     ASSERT_EQ(a.picks.size(), b.picks.size());
     for (size_t t = 0; t < a.picks.size(); ++t) EXPECT_TRUE(a.picks[t] == b.picks[t]) << "frame " << t;
   }
 }
 
-TEST_F(TrimDynamic, PeelingDualHomogeneousRuleReportsMovingTheTrimmedOffCap) {
+TEST_P(TrimDynamicPeel, HomogeneousRuleReportsMovingTheTrimmedOffCap) {
   const Sequence q = sequence(R"({"vertex":0,"displacement":[0.6,0,0],"radius":0.5,"frames":[5,7]})");
-  const SeqRun r = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Homogeneous);
+  const SeqRun r = runSequence(ctx(), q, GetParam(), DynamicRule::Homogeneous);
   const SeqRun buffer = runSequence(ctx(), q, "ab_linked", DynamicRule::Homogeneous);
   EXPECT_EQ(r.violationsPerFrame, buffer.violationsPerFrame);
   uint64_t later = 0;
@@ -595,22 +514,18 @@ TEST_F(TrimDynamic, PeelingDualHomogeneousRuleReportsMovingTheTrimmedOffCap) {
   EXPECT_GT(later, 10u);
 }
 
-TEST_F(TrimDynamic, PeelingDualCsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) {
-  csgSequence(ctx(), "trimdyn_dual");
-}
+TEST_P(TrimDynamicPeel, CsgOfTwoDeformingSelfTrimmedSpheresEqualsTheCpuReference) { csgSequence(ctx(), GetParam()); }
 
-TEST_F(TrimDynamic, PeelingDualOneGraphDeformationToolToTrimEqualsTheCpuReference) {
-  oneGraphSequence(ctx(), "trimdyn_dual");
-}
+TEST_P(TrimDynamicPeel, OneGraphDeformationToolToTrimEqualsTheCpuReference) { oneGraphSequence(ctx(), GetParam()); }
 
-TEST_F(TrimDynamic, PeelingDualStopsAtTheBoundaryOnFramesOfASequence) {
+TEST_P(TrimDynamicPeel, StopsAtTheBoundaryOnFramesOfASequence) {
   // GPU-side termination: on a frame of a sequence (not a reference frame) the confluent
   // rule's pixels stop at their boundary fragment, so the loop runs fewer iterations than
   // the homogeneous rule, which walks every layer (its violations may lie behind it); on
   // the first frame (kept: every layer walked) both run the same.
   const Sequence q = sequence();
-  const SeqRun stop = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Confluent);
-  const SeqRun all = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Homogeneous);
+  const SeqRun stop = runSequence(ctx(), q, GetParam(), DynamicRule::Confluent);
+  const SeqRun all = runSequence(ctx(), q, GetParam(), DynamicRule::Homogeneous);
   ASSERT_EQ(stop.iterations.size(), all.iterations.size());
   std::printf("loop iterations per frame (confluent / homogeneous):");
   for (size_t t = 0; t < stop.iterations.size(); ++t) std::printf(" %u/%u", stop.iterations[t], all.iterations[t]);
@@ -624,7 +539,7 @@ TEST_F(TrimDynamic, PeelingDualStopsAtTheBoundaryOnFramesOfASequence) {
   EXPECT_GT(fewer, 0u);
 }
 
-TEST_F(TrimDynamic, PeelingDualFlagsAndCountsPixelsUnresolvedAtTheBound) {
+TEST_P(TrimDynamicPeel, FlagsAndCountsPixelsUnresolvedAtTheBound) {
   // A pixel still walking at --max-passes is flagged unresolved (never a wrong pick) and
   // counted as left at the bound; every other pixel equals the CPU reference. (1) The first
   // frame (the undeformed sphere: two layers, all walked to keep its classes) with
@@ -634,11 +549,14 @@ TEST_F(TrimDynamic, PeelingDualFlagsAndCountsPixelsUnresolvedAtTheBound) {
   // (A reference frame's unresolved pixels keep no classes, so the frames after it flag
   // them overflow where the CPU reference kept classes: not compared here.)
   const Sequence q = sequence();
-  const SeqRun first = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Confluent, false, nullptr, 1, 3);
+  const SeqRun first = runSequence(ctx(), q, GetParam(), DynamicRule::Confluent, false, nullptr, 1, 3);
   EXPECT_GT(first.unresolved, 50u);
-  const SeqRun follow = runSequence(ctx(), q, "trimdyn_dual", DynamicRule::Homogeneous, false, nullptr, 4, 4);
+  const SeqRun follow = runSequence(ctx(), q, GetParam(), DynamicRule::Homogeneous, false, nullptr, 4, 4);
   EXPECT_GT(follow.unresolved, 50u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Peeling, TrimDynamicPeel, ::testing::Values("trimdyn_f2b", "trimdyn_dual"),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 TEST_F(TrimDynamic, PeelingDualWalksTwoLayersPerIterationOnFramesOfASequence) {
   // The homogeneous rule walks every layer: trimdyn_dual needs no more iterations than
