@@ -41,6 +41,27 @@ uint arrayInsert(uint base, uint cap, uint n, Fragment f) {
   return n;
 }
 
+// Max-heap sift-down in [base, base + cap): f goes to slot i, whose children are heaps, and
+// moves down past every larger child (32 levels bound any cap a pixel can have).
+void heapSiftDown(uint base, uint cap, uint i, Fragment f) {
+    for (uint guard = 0u; guard < 32u; ++guard) {
+      uint child = 2u * i + 1u;
+      if (child >= cap) break;
+      Fragment c = loadNode(base + child);
+      if (child + 1u < cap) {
+        Fragment c2 = loadNode(base + child + 1u);
+        if (fragmentLess(c, c2)) {
+          child += 1u;
+          c = c2;
+        }
+      }
+      if (!fragmentLess(f, c)) break;
+      storeNode(base + i, c);
+      i = child;
+    }
+    storeNode(base + i, f);
+}
+
 uint heapInsert(uint base, uint cap, uint n, Fragment f) {
   if (n < cap) {
     uint i = n;
@@ -55,23 +76,7 @@ uint heapInsert(uint base, uint cap, uint n, Fragment f) {
     return n + 1u;
   }
   if (!fragmentLess(f, loadNode(base))) return n;
-  uint i = 0u;
-  for (uint guard = 0u; guard < 32u; ++guard) {
-    uint child = 2u * i + 1u;
-    if (child >= cap) break;
-    Fragment c = loadNode(base + child);
-    if (child + 1u < cap) {
-      Fragment c2 = loadNode(base + child + 1u);
-      if (fragmentLess(c, c2)) {
-        child += 1u;
-        c = c2;
-      }
-    }
-    if (!fragmentLess(f, c)) break;
-    storeNode(base + i, c);
-    i = child;
-  }
-  storeNode(base + i, f);
+  heapSiftDown(base, cap, 0u, f);  // f replaces the maximum at the root
   return n;
 }
 
@@ -94,26 +99,7 @@ void readyFullRegion(bool heap, uint base, uint cap) {
     }
     return;
   }
-  for (uint r = cap / 2u; r > 0u; --r) {
-    uint i = r - 1u;
-    Fragment f = loadNode(base + i);
-    for (uint guard = 0u; guard < 32u; ++guard) {
-      uint child = 2u * i + 1u;
-      if (child >= cap) break;
-      Fragment c = loadNode(base + child);
-      if (child + 1u < cap) {
-        Fragment c2 = loadNode(base + child + 1u);
-        if (fragmentLess(c, c2)) {
-          child += 1u;
-          c = c2;
-        }
-      }
-      if (!fragmentLess(f, c)) break;
-      storeNode(base + i, c);
-      i = child;
-    }
-    storeNode(base + i, f);
-  }
+  for (uint r = cap / 2u; r > 0u; --r) heapSiftDown(base, cap, r - 1u, loadNode(base + r - 1u));
 }
 
 uint kInsert(bool heap, uint base, uint cap, uint n, Fragment f) {
