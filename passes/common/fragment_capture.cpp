@@ -329,8 +329,7 @@ ResolveOutputs FragmentCapture::addResolve(graph::Graph& g, const SceneGpu& scen
       },
       [this, &scene, pipeline, w, hgt, layer, trimParams](const Data& d, graph::PassContext& pc) {
         auto& vk = gpu::vulkan(pc);
-        const VkDescriptorSet sets[2] = {vk.allocateSet(resolveLayout_), vk.allocateSet(storageLayout_)};
-        writeStorage(ctx_, sets[1], pc);
+        const VkDescriptorSet set0 = vk.allocateSet(resolveLayout_);
         // The digest variant writes no image and the others no digests: bind what exists,
         // and the stats buffer / a transient image stand-in never used by that variant.
         gpu::DescriptorWriter wr;
@@ -345,19 +344,25 @@ ResolveOutputs FragmentCapture::addResolve(graph::Graph& g, const SceneGpu& scen
         wr.buffer(abi::kBindingResolvePairs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                   pc.buffer(d.pairs.valid() ? d.pairs : statsBuffer));
         if (d.image.valid()) wr.storageImage(abi::kBindingResolveImage, pc.view(d.image));
-        wr.update(ctx_, sets[0]);
-        const VkCommandBuffer cmd = pc.cmd();
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, resolveLayoutPipe_.handle(), 0, 2, sets, 0,
-                                nullptr);
-        struct {
-          float bg[4];
-          uint32_t width, height, layer, pad;
-        } push{{scene.background().r, scene.background().g, scene.background().b, 1.0f}, w, hgt, layer, 0};
-        vkCmdPushConstants(cmd, resolveLayoutPipe_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
-        vkCmdDispatch(cmd, (w + 7) / 8, (hgt + 7) / 8, 1);
+        wr.update(ctx_, set0);
+        recordResolveDispatch(pc, pipeline, set0, glm::vec4(glm::vec3(scene.background()), 1.0f), w, hgt, layer);
       });
   return {out.image, out.digests, out.picks, out.pairs};
+}
+
+void FragmentCapture::recordResolveDispatch(graph::PassContext& pc, VkPipeline pipeline, VkDescriptorSet set0,
+                                            const glm::vec4& background, uint32_t w, uint32_t h, uint32_t layer) const {
+  const VkDescriptorSet sets[2] = {set0, gpu::vulkan(pc).allocateSet(storageLayout_)};
+  writeStorage(ctx_, sets[1], pc);
+  const VkCommandBuffer cmd = pc.cmd();
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, resolveLayoutPipe_.handle(), 0, 2, sets, 0, nullptr);
+  struct {
+    glm::vec4 background;
+    uint32_t width, height, layer, pad;
+  } push{background, w, h, layer, 0};
+  vkCmdPushConstants(cmd, resolveLayoutPipe_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+  vkCmdDispatch(cmd, (w + 7) / 8, (h + 7) / 8, 1);
 }
 
 bool FragmentCapture::captureStats(const gpu::GraphExecutor& ex, CaptureStats& out) const {

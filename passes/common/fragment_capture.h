@@ -120,6 +120,10 @@ class FragmentCapture : public Method {
                       uint32_t groups, std::vector<uint32_t> pushWords);
   void declareUses(graph::PassBuilder& b, const std::vector<Use>& uses, graph::Access statsAccess) const;
   void writeStorage(gpu::Context& ctx, VkDescriptorSet set, graph::PassContext& pc) const;
+  /// One dispatch of a resolve-layout compute shader over the w x h image: set 0 as the
+  /// caller wrote it, set 1 the storage, the push constants (background, size, layer).
+  void recordResolveDispatch(graph::PassContext& pc, VkPipeline pipeline, VkDescriptorSet set0,
+                             const glm::vec4& background, uint32_t w, uint32_t h, uint32_t layer) const;
   graph::BufferHandle createStats(graph::Graph& g);
   /// The node pool of `count` fragments, bound as up to four ranges of one binding's limit
   /// each; larger pools are refused with a DeviceLimitError naming the limit.

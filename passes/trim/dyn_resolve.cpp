@@ -36,25 +36,15 @@ ResolveOutputs FragmentCapture::resolveDynTrim(graph::Graph& g, const SceneGpu& 
       },
       [this, &scene, &params, pipeline, w, hgt](const Data& d, graph::PassContext& pc) {
         auto& vk = gpu::vulkan(pc);
-        const VkDescriptorSet sets[2] = {vk.allocateSet(resolveLayout_), vk.allocateSet(storageLayout_)};
-        writeStorage(ctx_, sets[1], pc);
+        const VkDescriptorSet set0 = vk.allocateSet(resolveLayout_);
         gpu::DescriptorWriter wr;
         wr.storageImage(abi::kBindingResolveImage, pc.view(d.image));
         wr.buffer(abi::kBindingResolvePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.picks));
         // Host-written between runs (visible at submission), so the graph does not track it.
         wr.buffer(abi::kBindingResolveTrimParams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, params.handle());
         wr.buffer(abi::kBindingResolveDynState, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.state));
-        wr.update(ctx_, sets[0]);
-        const VkCommandBuffer cmd = pc.cmd();
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, resolveLayoutPipe_.handle(), 0, 2, sets, 0,
-                                nullptr);
-        struct {
-          float bg[4];
-          uint32_t width, height, layer, pad;
-        } push{{scene.background().r, scene.background().g, scene.background().b, 1.0f}, w, hgt, 0, 0};
-        vkCmdPushConstants(cmd, resolveLayoutPipe_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
-        vkCmdDispatch(cmd, (w + 7) / 8, (hgt + 7) / 8, 1);
+        wr.update(ctx_, set0);
+        recordResolveDispatch(pc, pipeline, set0, glm::vec4(glm::vec3(scene.background()), 1.0f), w, hgt, 0);
       });
   return {out.image, {}, out.picks, {}};
 }

@@ -94,26 +94,16 @@ ResolveOutputs PeelMethod::buildDynTrim(graph::Graph& g, const SceneGpu& scene, 
         d.image =
             b.write(b.createImage(name_ + ".frame", {w, ht, VK_FORMAT_R8G8B8A8_UNORM}), Access::StorageWriteCompute);
       },
-      [this, &scene, &params, pipeline, w, ht](const Data& d, graph::PassContext& pc) {
+      [this, &scene, &params, pipeline](const Data& d, graph::PassContext& pc) {
         auto& vk = gpu::vulkan(pc);
-        const VkDescriptorSet sets[2] = {vk.allocateSet(resolveLayout_), vk.allocateSet(storageLayout_)};
+        const VkDescriptorSet set0 = vk.allocateSet(resolveLayout_);
         gpu::DescriptorWriter()
             .storageImage(abi::kBindingResolveImage, pc.view(d.image))
             .buffer(abi::kBindingResolvePicks, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(trimPicks))
             .buffer(abi::kBindingResolveTrimParams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, params.handle())
             .buffer(abi::kBindingResolveDynState, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pc.buffer(d.state))
-            .update(ctx_, sets[0]);
-        writeStorage(ctx_, sets[1], pc);
-        const VkCommandBuffer cmd = pc.cmd();
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, resolveLayoutPipe_.handle(), 0, 2, sets, 0,
-                                nullptr);
-        struct {
-          glm::vec4 background;
-          uint32_t width, height, layer, pad;
-        } push{scene.background(), w, ht, 0, 0};
-        vkCmdPushConstants(cmd, resolveLayoutPipe_.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
-        vkCmdDispatch(cmd, (w + 7) / 8, (ht + 7) / 8, 1);
+            .update(ctx_, set0);
+        recordResolveDispatch(pc, pipeline, set0, scene.background(), scene.width(), scene.height(), 0);
       });
   return {out.image, {}, trimPicks, {}};
 }
