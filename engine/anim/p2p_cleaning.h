@@ -12,13 +12,24 @@ namespace strata::anim {
 
 /// What the cleaning needs besides h, computed once for any number of h values: per pose
 /// the area of each cluster C_p (eq. 3.1) and of each segment of the prefix
-/// over-segmentation segment(., p-1) (eq. 3.2).
+/// over-segmentation segment(., p-1) (eq. 3.2), and OS(A)'s segments with what the cleaning
+/// reads of them (it only ever merges whole OS(A) segments).
 struct CleaningContext {
   const MeshGraph* graph = nullptr;
-  std::vector<Partition> poses;  // the pose partitions, relabelled 0..n-1
   const OverSegmentation* os = nullptr;
-  std::vector<std::vector<double>> clusterArea;  // [pose][cluster]
+  int poseCount = 0;
+  std::vector<std::vector<double>> clusterArea;  // [pose][cluster label of that pose's partition]
   std::vector<std::vector<double>> levelArea;    // [pose][segment of levels[pose]]
+  // OS(A) = os->segments(), canonical (labels in order of their first vertex).
+  Partition base;
+  int segments = 0;
+  std::vector<int> firstVertex;                   // [segment]
+  std::vector<double> segmentArea;                // [segment]: its vertices' areas summed in vertex order
+  std::vector<std::pair<int, int>> segmentPairs;  // labelAdjacency(graph, base)
+  std::vector<std::pair<int, int>> runs;  // (first vertex, segment) of each run of consecutive vertices of one segment
+  // [pose][segment]: the cluster label (cav[pose]) and the levels[pose] segment of the
+  // segment's first vertex (uniform over the segment).
+  std::vector<std::vector<int>> segmentCluster, segmentLevel;
 };
 
 /// `threads`: workers over the poses (0: all cores); the result does not depend on it.
