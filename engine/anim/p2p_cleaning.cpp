@@ -40,6 +40,7 @@ CleaningContext prepareCleaning(const MeshGraph& g, const std::vector<Partition>
     if (v == 0 || c.base[v] != c.base[v - 1]) c.runs.emplace_back(static_cast<int>(v), c.base[v]);
   }
   c.segmentArea = labelAreas(g, c.base, c.segments);
+  c.totalArea = g.vertexArea.sum();
   c.segmentPairs = labelAdjacency(g, c.base);
   c.clusterArea.resize(n);
   c.levelArea.resize(n);
@@ -63,27 +64,49 @@ CleaningContext prepareCleaning(const MeshGraph& g, const std::vector<Partition>
     }
     // The per-label areas, in vertex order as labelAreas sums them. Cluster labels are used as
     // given (eq. 3.1 only compares them and sums per label). Every vertex shares its OS(A)
-    // segment's labels (Def. 3.3), so the labels at the first vertices bound them all; a
-    // label outside the table (an over-segmentation that does not belong to these poses, a
-    // negative or very sparse label) takes the general path below.
+    // segment's labels (Def. 3.3), so the labels at the first vertices bound them all and the
+    // sums can run along the runs of OS(A) segments, each label's sum still in vertex order.
+    // A vertex whose labels are not its segment's (an over-segmentation that does not belong
+    // to these poses) or a label outside the table (negative, very sparse) takes the general
+    // path below.
     std::vector<double>& ca = c.clusterArea[p];
     std::vector<double>& la = c.levelArea[p];
-    const auto sums = [&](const Partition& clusters, int clusterHi) {
-      ca.assign(static_cast<std::size_t>(clusterHi) + 1, 0.0);
+    const double* va = g.vertexArea.data();
+    const auto runSums = [&] {
+      ca.assign(static_cast<std::size_t>(hi) + 1, 0.0);
       la.assign(static_cast<std::size_t>(levHi) + 1, 0.0);
-      const int *cl = clusters.data(), *lv = lev.data();
-      const double* va = g.vertexArea.data();
-      double *cs = ca.data(), *ls = la.data();
-      const unsigned cn = static_cast<unsigned>(ca.size()), ln = static_cast<unsigned>(la.size());
-      for (std::size_t v = 0; v < V; ++v) {
-        const auto l = static_cast<unsigned>(cl[v]), m = static_cast<unsigned>(lv[v]);
-        if ((l >= cn) | (m >= ln)) return false;
-        cs[l] += va[v];
-        ls[m] += va[v];
+      const int *cl = lab.data(), *lv = lev.data();
+      for (std::size_t k = 0; k < c.runs.size(); ++k) {
+        const auto b = static_cast<std::size_t>(c.runs[k].second);
+        const int l = sc[b], m = sl[b];
+        const auto v0 = static_cast<std::size_t>(c.runs[k].first);
+        const std::size_t v1 = k + 1 < c.runs.size() ? static_cast<std::size_t>(c.runs[k + 1].first) : V;
+        double sumC = ca[static_cast<std::size_t>(l)], sumL = la[static_cast<std::size_t>(m)];
+        bool same = true;
+        for (std::size_t v = v0; v < v1; ++v) {
+          same &= (cl[v] == l) & (lv[v] == m);
+          sumC += va[v];
+          sumL += va[v];
+        }
+        if (!same) return false;
+        ca[static_cast<std::size_t>(l)] = sumC;
+        la[static_cast<std::size_t>(m)] = sumL;
       }
       return true;
     };
-    if (hi >= 0 && levHi >= 0 && static_cast<std::size_t>(hi) <= 4 * V + 16 && sums(lab, hi)) return;
+    const auto sums = [&](const Partition& clusters, int clusterHi) {
+      ca.assign(static_cast<std::size_t>(clusterHi) + 1, 0.0);
+      la.assign(static_cast<std::size_t>(levHi) + 1, 0.0);
+      for (std::size_t v = 0; v < V; ++v) {
+        const auto l = static_cast<std::size_t>(static_cast<unsigned>(clusters[v]));
+        const auto m = static_cast<std::size_t>(static_cast<unsigned>(lev[v]));
+        if (l >= ca.size() || m >= la.size()) return false;
+        ca[l] += va[v];
+        la[m] += va[v];
+      }
+      return true;
+    };
+    if (hi >= 0 && levHi >= 0 && static_cast<std::size_t>(hi) <= 4 * V + 16 && (runSums() || sums(lab, hi))) return;
     for (int l : lev)
       if (l < 0)
         throw InputError("p2p-cleaning", "over-segmentation level " + std::to_string(p) + " has a negative label");
@@ -131,26 +154,6 @@ void sortUniquePairs(std::vector<std::pair<int, int>>& pairs, int count, std::ve
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
 }
 
-// Drops repeated pairs (a < b, both < count), keeping them grouped by a: one counting pass
-// by a, then a stamp per b. O(pairs + count).
-void uniquePairs(std::vector<std::pair<int, int>>& pairs, int count, std::vector<std::pair<int, int>>& scratch,
-                 std::vector<int>& counts, std::vector<int>& stamp) {
-  scratch.resize(pairs.size());
-  counts.assign(static_cast<std::size_t>(count) + 1, 0);
-  for (const auto& e : pairs) ++counts[static_cast<std::size_t>(e.first) + 1];
-  for (int i = 0; i < count; ++i) counts[static_cast<std::size_t>(i) + 1] += counts[static_cast<std::size_t>(i)];
-  for (const auto& e : pairs) scratch[static_cast<std::size_t>(counts[static_cast<std::size_t>(e.first)]++)] = e;
-  stamp.assign(static_cast<std::size_t>(count), -1);
-  std::size_t kept = 0;
-  for (const auto& e : scratch) {
-    int& st = stamp[static_cast<std::size_t>(e.second)];
-    if (st == e.first) continue;
-    st = e.first;
-    pairs[kept++] = e;
-  }
-  pairs.resize(kept);
-}
-
 }  // namespace
 
 Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& o, CleaningStats* stats) {
@@ -181,7 +184,11 @@ Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& o, Cleanin
   std::iota(groupFirst.begin(), groupFirst.end(), 0);
   // The pairs of groups that share a mesh edge, sorted and unique: labelAdjacency(g, cur).
   std::vector<std::pair<int, int>> pairs = ctx.segmentPairs, adj, scratch;
-  std::vector<int> counts, stamp, oldToNew, members, newFirst;
+  // A group larger than h times the whole mesh is larger than h times any cluster (eq. 3.1
+  // fails) at every pose to come, and groups only grow: it is never S_A again. `limit` has a
+  // margin far above the rounding of the area sums (a relative 1e-6 against n * 2^-53).
+  const double limit = o.h * ctx.totalArea * (1.0 + 1e-6);
+  std::vector<int> counts, oldToNew, members, newFirst;
   std::vector<double> newArea;
   std::vector<char> dirty;
   std::vector<int> segLab(S), segLev(S), key(S), identity(S), best(S), order(S);
@@ -308,18 +315,21 @@ Partition p2pClean(const CleaningContext& ctx, const CleaningOptions& o, Cleanin
       area[ng] = newArea[ng];
       groupFirst[ng] = newFirst[ng];
     }
-    // The pairs' image: pairs inside one group are dropped, repeats merged.
+    // The pairs' image: pairs inside one group are dropped, and without shuffling the pairs
+    // of two groups that can never be S_A again (see `limit`); repeats are harmless (a maximum
+    // under a strict order). With a shuffle seed the list is made exactly
+    // labelAdjacency(g, cur) (sorted, unique), so the shuffled visiting order stays what it was.
     std::size_t kept = 0;
     for (const auto& [a, b] : pairs) {
       const int na = oldToNew[static_cast<std::size_t>(a)], nb = oldToNew[static_cast<std::size_t>(b)];
-      if (na != nb) pairs[kept++] = {std::min(na, nb), std::max(na, nb)};
+      if (na == nb) continue;
+      if (o.shuffleSeed == 0 && area[static_cast<std::size_t>(na)] > limit &&
+          area[static_cast<std::size_t>(nb)] > limit)
+        continue;
+      pairs[kept++] = {std::min(na, nb), std::max(na, nb)};
     }
     pairs.resize(kept);
-    if (o.shuffleSeed != 0)
-      sortUniquePairs(pairs, next, scratch,
-                      counts);  // exactly labelAdjacency(g, cur): the shuffled order is what it was
-    else
-      uniquePairs(pairs, next, scratch, counts, stamp);
+    if (o.shuffleSeed != 0) sortUniquePairs(pairs, next, scratch, counts);
     r = next;
   }
   Partition cur(ctx.base.size());

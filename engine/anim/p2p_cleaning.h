@@ -25,6 +25,7 @@ struct CleaningContext {
   int segments = 0;
   std::vector<int> firstVertex;                   // [segment]
   std::vector<double> segmentArea;                // [segment]: its vertices' areas summed in vertex order
+  double totalArea = 0;                           // of all vertices
   std::vector<std::pair<int, int>> segmentPairs;  // labelAdjacency(graph, base)
   std::vector<std::pair<int, int>> runs;  // (first vertex, segment) of each run of consecutive vertices of one segment
   // [pose][segment]: the cluster label (cav[pose]) and the levels[pose] segment of the
