@@ -39,10 +39,18 @@ SegmentationResult segmentAnimation(const MeshAnimation& anim, const MeshGraph& 
   r.timings.clustering = sw.lap();
   r.overSegmentation = overSegmentLevels(g, r.posePartitions);
   r.timings.overSegmentation = sw.lap();
-  const CleaningContext ctx = prepareCleaning(g, r.posePartitions, r.overSegmentation, o.partition.threads);
-  // The resolutions are independent (3.2.4): one per worker (o.partition.threads, 0 = all cores).
+  // The per-pose tables and the resolutions are independent (3.2.4): workers
+  // (o.partition.threads, 0 = all cores) when the work pays for them. A resolution costs about
+  // 175 instructions per OS(A) segment and pose (measured on horse-gallop and samba, issue 17);
+  // below kParallelSegmentPoses (horse-gallop: 738 x 48, about 0.6 ms a resolution) starting a
+  // thread and waiting for a core under load costs more than the split saves (SEGMENTATION.md).
+  constexpr long long kParallelSegmentPoses = 100'000;
+  const long long segmentPoses =
+      static_cast<long long>(r.overSegmentation.segmentCount()) * static_cast<long long>(r.posePartitions.size());
+  const int cleaningThreads = segmentPoses < kParallelSegmentPoses ? 1 : o.partition.threads;
+  const CleaningContext ctx = prepareCleaning(g, r.posePartitions, r.overSegmentation, cleaningThreads);
   r.resolutions.resize(o.h.size());
-  parallelFor(static_cast<int>(o.h.size()), o.partition.threads, [&](int i) {
+  parallelFor(static_cast<int>(o.h.size()), cleaningThreads, [&](int i) {
     Resolution& res = r.resolutions[static_cast<std::size_t>(i)];
     res.h = o.h[static_cast<std::size_t>(i)];
     res.segments = p2pClean(ctx, {res.h, 0, o.cleaningRounds}, &res.stats);
