@@ -165,6 +165,11 @@ if(STRATA_BUILD_GPU AND STRATA_BUILD_TOOLS)
   set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad)
   strata_cli_test(vkbench_default 0 "zbuffer +total.*validation: 0 warnings/errors.*results ->"
     ${VKB} --validation --size 320x240 --frames 2 --json ${CMAKE_BINARY_DIR}/cli/default.json --png ${CMAKE_BINARY_DIR}/cli)
+  # Issue 17: a method's storage against its exact need, without the frame's output image
+  # (every method makes one): the exactly sized captures hold exactly what they need.
+  strata_cli_test(vkbench_storage_exact 0
+    "storage +needed +x need\nzbuffer [^\n]* 1\\.000\nab_prefix [^\n]* 1\\.000\nsbuffer [^\n]* 1\\.000\nsbuffer_eq51 [^\n]* 1\\.000\n"
+    ${VKB} --methods zbuffer,ab_prefix,sbuffer,sbuffer_eq51 --size 320x240 --frames 1 --warmup 0)
   strata_cli_test(vkbench_list 0 "zbuffer +z-buffer.*supported.*shaderBufferInt64Atomics" ${VKB} --list)
   # Issue 12: the static-vs-dynamic trim table (passes/trim/dyn_table.h), every variant checked
   # against the CPU references; a malformed spec is a usage error.

@@ -221,6 +221,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   // The digest buffer is the benchmark's, not the method's.
   r.bytesHeld =
       ex.transientBytes() + method->ownBytes() - (digests.valid() ? ex.transientBuffer(digests).allocatedBytes() : 0);
+  r.outputBytes = ex.transientImage(color).allocatedBytes();
   r.sceneBytes = sceneGpu.bytesHeld();
   if (const auto* peel = dynamic_cast<const passes::PeelMethod*>(capture);
       peel && capture->keepsFragments() && name != "bun") {  // BUN's pool is its own bucket slots
@@ -326,7 +327,7 @@ MethodResult runMethodOn(gpu::Context& ctx, const passes::SceneGpu& sceneGpu, co
   } else {
     // A single-layer method: it keeps the nearest fragment of every covered pixel, so it
     // is exact exactly where the reference has at most one fragment.
-    a.bytesNeeded = r.bytesHeld;
+    a.bytesNeeded = r.storageBytes();
     for (uint64_t p = 0; p < a.pixels; ++p) {
       const uint32_t n = ref->count(static_cast<uint32_t>(p));
       a.captured += n > 0 ? 1 : 0;
@@ -463,7 +464,8 @@ nlohmann::json toJson(const MethodResult& r) {
   j["bytes_held"] = r.bytesHeld;
   j["scene_bytes"] = r.sceneBytes;
   j["kept_layer_bytes"] = r.keptLayerBytes;         // vkbench's pool of peeled layers (in bytes_held)
-  j["own_bytes"] = r.bytesHeld - r.keptLayerBytes;  // the method's own storage
+  j["output_bytes"] = r.outputBytes;                // the frame's output image (in bytes_held)
+  j["own_bytes"] = r.storageBytes();                // the method's own storage, without both
   if (r.geometryPassesRun) {
     j["geometry_passes_run"] = r.geometryPassesRun;
     j["iterations_run"] = r.layersPeeled;

@@ -89,6 +89,11 @@ struct MethodResult {
   // that the effects and the accuracy check can read them: the benchmark's, not the method's
   // (a peeling method itself needs only bytesNeeded). 0 for every other method.
   uint64_t keptLayerBytes = 0;
+  // Of bytesHeld, the frame's output image (RGBA8, width x height x 4), which every method
+  // makes, the Z-buffer too: not part of a method's storage, nor of its exact need.
+  uint64_t outputBytes = 0;
+  // The method's own storage, compared with the exact need (Accuracy::bytesNeeded).
+  uint64_t storageBytes() const { return bytesHeld - keptLayerBytes - outputBytes; }
   uint64_t sceneBytes = 0;  // the scene's buffers (shared by all methods)
   std::string dot;          // the compiled graph
   ImageRGBA8 frame;

@@ -133,7 +133,7 @@ std::string writeCharts(const Options& o, const std::string& sceneName, const st
             << double(a.exactPixels) / px;
         else
           f << ",,";
-        f << "," << r.bytesHeld << "," << (r.bytesHeld - r.keptLayerBytes) << "," << r.keptLayerBytes << ","
+        f << "," << r.bytesHeld << "," << r.storageBytes() << "," << r.keptLayerBytes << ","
           << (a.computed ? std::to_string(a.bytesNeeded) : std::string()) << "\n";
       }
     }

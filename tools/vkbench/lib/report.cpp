@@ -142,7 +142,7 @@ void CsvWriter::write(const std::string& sweep, const SweepPoint& p, const Confi
           << "," << r.culledObjectIterations << "," << c.coplanarity.cp() << "," << c.coplanarity.coplanarFragments
           << "," << c.coplanarity.f2bHitRatio() << "," << (acc.listsCompared ? acc.rightRatio : -1.0) << "," << mp.slots
           << "," << mp.maxPasses << "," << passes::findMethod(r.method).family << ","
-          << (r.bytesHeld - r.keptLayerBytes) << "," << r.keptLayerBytes << ","
+          << r.storageBytes() << "," << r.keptLayerBytes << ","
           << (acc.computed && acc.listsCompared ? double(acc.fullExactPixels) / px : -1.0) << ","
           << acc.fullTransparencyError.rmse << "\n";
   }

@@ -106,8 +106,8 @@ void printMethodRows(const MethodResult& r, const Options& o) {
 void printAccuracyTable(const std::vector<MethodResult>& results, uint64_t referenceFragments, const Options& o) {
   std::printf("\naccuracy against the exact reference (%llu fragments):\n",
               static_cast<unsigned long long>(referenceFragments));
-  std::printf("%-14s %8s %8s %10s %10s %11s %8s %9s %10s %12s %12s\n", "method", "Rh", "Rr", "exact px", "geom ovf",
-              "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "allocated", "needed");
+  std::printf("%-14s %8s %8s %10s %10s %11s %8s %9s %10s %12s %12s %7s\n", "method", "Rh", "Rr", "exact px", "geom ovf",
+              "resolve ovf", "OIT max", "OIT RMSE", "OIT PSNR", "storage", "needed", "x need");
   for (const auto& r : results) {
     if (!r.supported) continue;
     const auto& acc = r.accuracy;
@@ -132,10 +132,13 @@ void printAccuracyTable(const std::vector<MethodResult>& results, uint64_t refer
       std::snprintf(right, sizeof right, "%.4f", acc.rightRatio);
     else
       std::snprintf(right, sizeof right, "-");
-    std::printf("%-14s %8.4f %8s %10s %10llu %11llu %8s %9s %10s %12s %12s\n", r.method.c_str(), acc.hitRatio, right,
+    char ratio[16];
+    std::snprintf(ratio, sizeof ratio, "%.3f", acc.bytesNeeded ? double(r.storageBytes()) / double(acc.bytesNeeded) : 0.0);
+    std::printf("%-14s %8.4f %8s %10s %10llu %11llu %8s %9s %10s %12s %12s %7s\n", r.method.c_str(), acc.hitRatio, right,
                 exact, static_cast<unsigned long long>(acc.geometryOverflow),
                 static_cast<unsigned long long>(acc.resolveOverflow), oit ? maxDiff : "-", oit ? rmse : "-",
-                oit ? psnr : "-", humanBytes(r.bytesHeld).c_str(), humanBytes(acc.bytesNeeded).c_str());
+                oit ? psnr : "-", humanBytes(r.storageBytes()).c_str(), humanBytes(acc.bytesNeeded).c_str(),
+                acc.bytesNeeded ? ratio : "-");
   }
 }
 
