@@ -12,7 +12,7 @@ set(includes)
 set(shader_names)
 # Measurement builds only (docs/PERFORMANCE.md, tools/setup/bench_floors.sh): floor variants of
 # the store and resolve shaders that do less than the method needs (their images are wrong).
-set(STRATA_SHADER_FLOOR "" CACHE STRING "measurement only: STORE_ATOMIC;RESOLVE_READ;RESOLVE_COUNT")
+set(STRATA_SHADER_FLOOR "" CACHE STRING "measurement only: STORE_ATOMIC;RESOLVE_READ;RESOLVE_COUNT;RESOLVE_KEYS")
 # strata_shader(NAME SOURCE [DEFINES...]): compiles SOURCE as the embedded shader NAME.
 macro(strata_shader name src)
   string(MAKE_C_IDENTIFIER "spv_${name}" var)

@@ -136,7 +136,13 @@ Fragment sortedFragment(uint i) { return loadNode(nodeOf(sortKeys[i] & kIndexMas
 void sortNodes(uint n, bool materialise) {
   bool tie = false;
   if (n <= 32u) {
+#if defined(STRATA_FLOOR_RESOLVE_KEYS)
+    // Measurement floor (bench_floors.sh): the keys fetched, left in fetch order (no
+    // insertion, no tie re-sort); the effect then reads the fragments in that order.
+    for (uint i = 0u; i < n; ++i) sortKeys[i] = keyOf(loadNodeDepth(nodeOf(i)), i);
+#else
     for (uint i = 0u; i < n; ++i) tie = insertKey(keyOf(loadNodeDepth(nodeOf(i)), i), i) || tie;
+#endif
   } else {
     for (uint i = 0u; i < n; ++i) sortKeys[i] = keyOf(loadNodeDepth(nodeOf(i)), i);
     for (uint i = n / 2u; i > 0u; --i) siftDownKeys(i - 1u, n);

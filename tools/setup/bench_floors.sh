@@ -4,7 +4,9 @@
 # images are wrong, so accuracy is off), run beside the normal build on the default scene:
 #   build-floor-a: ab_fixed's store = one atomic per fragment (STORE_ATOMIC), every resolve
 #                  reads each fragment once in fetch order, no sort (RESOLVE_READ);
-#   build-floor-b: every resolve reads the pixel's count / node indices only (RESOLVE_COUNT).
+#   build-floor-b: every resolve reads the pixel's count / node indices only (RESOLVE_COUNT);
+#   build-floor-c: every resolve fetches the sort keys (one depth word per fragment) but does
+#                  not sort them (RESOLVE_KEYS): normal - c is the insertion sort's cost.
 # The normal build adds zbuffer (the geometry floor) and kbuffer (the k+ array without the
 # lock) at k 16. REPS repetitions (default 2), interleaved; prints each pass's median.
 set -euo pipefail
@@ -14,20 +16,25 @@ out="${OUT_DIR:-$root/out/floors}"
 reps="${REPS:-2}"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$root/build/xdg}"
 mkdir -p "$XDG_RUNTIME_DIR" "$out"
-for v in a b; do
+for v in a b c; do
   dir="$root/build-floor-$v"
   floor="STORE_ATOMIC;RESOLVE_READ"
   [ "$v" = b ] && floor="RESOLVE_COUNT"
-  if [ ! -x "$dir/tools/vkbench/vkbench" ]; then
-    STRATA_BUILD_DIR="$dir" bash "$root/tools/setup/build.sh" -DSTRATA_SHADER_FLOOR="$floor" >/dev/null 2>&1 ||
-      cmake --build "$dir" -j "${STRATA_JOBS:-2}" --target vkbench >/dev/null
+  [ "$v" = c ] && floor="RESOLVE_KEYS"
+  # Configured once; brought up to date with the checkout on every run (only vkbench).
+  if [ ! -f "$dir/CMakeCache.txt" ]; then
+    launcher=(); command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+    gen=(); command -v ninja >/dev/null && gen=(-G Ninja)
+    cmake -S "$root" -B "$dir" "${gen[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DSTRATA_SHADER_FLOOR="$floor" >/dev/null
   fi
+  cmake --build "$dir" -j "${STRATA_JOBS:-2}" --target vkbench >/dev/null
 done
-[ -x "$normal/tools/vkbench/vkbench" ] || bash "$root/tools/setup/build.sh" >/dev/null
+cmake --build "$normal" -j "${STRATA_JOBS:-2}" --target vkbench >/dev/null
 methods="zbuffer,ab_fixed,ab_linked,ab_prefix,sbuffer,kplus_array,kplus_heap,kbuffer"
 echo "load: $(uptime)"
 for r in $(seq "$reps"); do
-  for v in normal a b; do
+  for v in normal a b c; do
     bin="$normal/tools/vkbench/vkbench"
     [ "$v" != normal ] && bin="$root/build-floor-$v/tools/vkbench/vkbench"
     (cd "$root" && "$bin" --methods "$methods" --k 16 --slots 16 --frames 3 --no-accuracy \
@@ -39,15 +46,15 @@ python3 - "$out" "$reps" <<'PY'
 import json, statistics, sys
 out, reps = sys.argv[1], int(sys.argv[2])
 table = {}
-for v in ("normal", "a", "b"):
+for v in ("normal", "a", "b", "c"):
     for r in range(1, reps + 1):
         for m in json.load(open(f"{out}/floor_{v}_{r}.json"))["methods"]:
             for p in m["passes"]:
                 if p["pass"].endswith((".store", ".resolve_oit", ".zbuffer", ".depth")) or m["method"] == "zbuffer":
                     table.setdefault((m["method"], p["pass"]), {}).setdefault(v, []).append(p["gpu_ms"]["median"])
-print("| method | pass | normal ms | floor-a ms (store: 1 atomic; resolve: read once, no sort) | floor-b ms (resolve: count only) |")
-print("|---|---|---|---|---|")
+print("| method | pass | normal ms | floor-a ms (store: 1 atomic; resolve: read once, no sort) | floor-b ms (resolve: count only) | floor-c ms (resolve: keys fetched, not sorted) |")
+print("|---|---|---|---|---|---|")
 for (m, p), vals in table.items():
     cell = lambda v: f"{statistics.median(vals[v]):.1f}" if v in vals else "-"
-    print(f"| {m} | {p} | {cell('normal')} | {cell('a')} | {cell('b')} |")
+    print(f"| {m} | {p} | {cell('normal')} | {cell('a')} | {cell('b')} | {cell('c')} |")
 PY
