@@ -1,8 +1,9 @@
 #version 460
 // k+-buffer store pass (thesis 7.1.1-7.1.2, Alg. 7.6): the k nearest fragments per pixel in
 // one geometry pass. A fragment at or behind the pixel's current maximum (slot 0) is culled
-// before taking the lock. The max-heap's fill phase takes no lock: until a pixel's k slots are
-// taken a fragment takes one with an atomic counter (every fragment is kept then). The
+// before taking the lock. The fill phase (max-array and max-heap) takes no lock: until a
+// pixel's k slots are taken a fragment takes one with an atomic counter (every fragment is
+// kept then). The
 // per-pixel semaphore is taken in the acquire-and-release-in-one-branch form (the other form
 // deadlocks on GPUs without forward progress guarantees, and exits at lavapipe's loop cap with
 // a wrong result: LAVAPIPE.md);
@@ -35,41 +36,24 @@ void main() {
   if (pixelWords[p] >= kK && !fragmentLess(f, loadNode(base))) return;
   pixelWords[p] = kInsert(heap, base, kK, pixelWords[p], f);
 #else
-  if (!heap) {
-    // Max-array: the lock for every fragment (Alg. 7.6). The lock-free fill phase below
-    // measured 13 % more instructions for the array on lavapipe (llvmpipe runs the masked
-    // full-phase code for every batch, and the array's not-full insertion is short), so the
-    // array keeps this form; kUseHeap is a spec constant, so only one of the two is compiled.
-    // Cull before the lock: once full, slot 0 only ever decreases, so a stale read can only
-    // fail to cull, never cull wrongly.
-    if (pixelWords[p] >= kK && !fragmentLess(f, loadNode(base))) return;
-    bool stored = false;
-    for (uint spin = 0u; spin < kSpinLimit; ++spin) {
-      if (atomicExchange(lockWords[p], 1u) == 0u) {
-        pixelWords[p] = kInsert(false, base, kK, pixelWords[p], f);
-        memoryBarrierBuffer();
-        atomicExchange(lockWords[p], 0u);
-        stored = true;
-        break;
-      }
-    }
-    if (!stored) atomicAdd(stats.geometryOverflow, 1u);
-    return;
-  }
-  // Max-heap: fill phase without the lock (issue 17): while a pixel holds fewer than k fragments every
-  // fragment is kept, so a fragment takes the next slot with one atomic, as ab_fixed does
-  // (pixelWords counts the fragments that took or asked for a slot; the resolve reads
-  // min(count, k)), and reports its slot written (lockWords += kWrittenOne). The fragments
-  // that find the k slots taken go through the lock (Alg. 7.6); the first of them waits for
-  // the k writes, brings the region into max-array / max-heap order and sets kReady, so the
-  // full-phase insertion (Alg. 7.7) and the cull find the maximum at slot 0 as before. At
-  // k >= the deepest pixel no fragment takes the lock. lockWords: bit 0 the lock, bits
-  // 1..30 the slots written, bit 31 ready.
+  // Spin lock (Alg. 7.6) with a lock-free fill phase (issue 17), max-array and max-heap alike:
+  // while a pixel holds fewer than k fragments every fragment is kept, so a fragment takes the
+  // next slot with one atomic, as ab_fixed does (pixelWords counts the fragments that took or
+  // asked for a slot; the resolve reads min(count, k)), and reports its slot written
+  // (lockWords += kWrittenOne, after a barrier that orders its node store first). The
+  // fragments that find the k slots taken go through the lock; the first of them to hold it
+  // with all k writes reported brings the region into max-array / max-heap order and sets
+  // kReady as it releases, so the full-phase insertion (Alg. 7.7) and the cull find the
+  // maximum at slot 0. At k >= the deepest pixel no fragment takes the lock.
+  // lockWords: bit 0 the lock, bits 1..30 the slots written, bit 31 ready.
   const uint kLocked = 1u, kWrittenOne = 2u, kReady = 0x80000000u;
-  // Cull before the lock: once ready, slot 0 only ever decreases, so a stale read can only
-  // fail to cull, never cull wrongly.
+  // Cull before the lock, on the depth word only: once ready, slot 0's fragment only ever
+  // decreases, so any value read there is at or behind the current maximum, and a fragment
+  // strictly behind it in depth is not among the k nearest. One 32-bit word cannot be read
+  // torn while a lock holder rewrites slot 0 (a depth and primitive id read as two words
+  // could pair an old depth with a new id and cull wrongly); equal depths go through the lock.
   bool ready = (lockWords[p] & kReady) != 0u;
-  if (ready && !fragmentLess(f, loadNode(base))) return;
+  if (ready && f.x > kSlotDepth(base)) return;
   uint slot = ready ? kK : atomicAdd(pixelWords[p], 1u);
   if (slot < kK) {
     storeNode(base + slot, f);
@@ -80,24 +64,19 @@ void main() {
   if (slot < kK) return;
   bool done = false;
   for (uint spin = 0u; spin < kSpinLimit; ++spin) {
-    if ((atomicOr(lockWords[p], kLocked) & kLocked) == 0u) {
-      bool inserted = true;
-      if ((atomicOr(lockWords[p], 0u) & kReady) == 0u) {
-        // Every slot taken; wait (bounded) for their writes.
-        uint written = 0u;
-        for (uint w = 0u; w < kSpinLimit && written < kK; ++w) written = (atomicOr(lockWords[p], 0u) & ~kReady) >> 1;
-        inserted = written >= kK;
-        if (inserted) {
-          readyFullRegion(heap, base, kK);
-          memoryBarrierBuffer();
-          atomicOr(lockWords[p], kReady);
-        }
-      }
-      if (inserted) kInsert(heap, base, kK, kK, f);
-      memoryBarrierBuffer();
-      atomicAnd(lockWords[p], ~kLocked);
-      done = inserted;
-      break;
+    // One atomic takes the lock and reads ready and the slots written.
+    uint w = atomicOr(lockWords[p], kLocked);
+    if ((w & kLocked) == 0u) {
+      memoryBarrierBuffer();  // acquire: the region's reads after the lock (and the k writes)
+      bool ordered = (w & kReady) != 0u;
+      // Not ready and some fill write not yet reported: release and spin again (bounded).
+      done = ordered || (w >> 1) >= kK;
+      if (done) kFullInsert(heap, base, kK, ordered, f);
+      memoryBarrierBuffer();  // release: the region's writes before the lock is seen free
+      // Release; the fragment that ordered the region also sets kReady (bit 31 is 0 then,
+      // the count bits below it are never carried into).
+      atomicXor(lockWords[p], done && !ordered ? kLocked | kReady : kLocked);
+      if (done) break;
     }
   }
   if (!done) atomicAdd(stats.geometryOverflow, 1u);
