@@ -38,8 +38,8 @@ void main() {
 #else
   // Spin lock (Alg. 7.6) with a lock-free fill phase (issue 17), max-array and max-heap alike:
   // while a pixel holds fewer than k fragments every fragment is kept, so a fragment takes the
-  // next slot with one atomic, as ab_fixed does (pixelWords counts the fragments that took or
-  // asked for a slot; the resolve reads min(count, k)), and reports its slot written
+  // next slot with one atomic, as ab_fixed does (pixelWords counts every fragment of the
+  // pixel that is not depth-tested away; the resolve reads min(count, k)), and reports its slot written
   // (lockWords += kWrittenOne, after a barrier that orders its node store first). The
   // fragments that find the k slots taken go through the lock; the first of them to hold it
   // with all k writes reported brings the region into max-array / max-heap order and sets
@@ -47,14 +47,12 @@ void main() {
   // maximum at slot 0. At k >= the deepest pixel no fragment takes the lock.
   // lockWords: bit 0 the lock, bits 1..30 the slots written, bit 31 ready.
   const uint kLocked = 1u, kWrittenOne = 2u, kReady = 0x80000000u;
-  // Cull before the lock, on the depth word only: once ready, slot 0's fragment only ever
-  // decreases, so any value read there is at or behind the current maximum, and a fragment
-  // strictly behind it in depth is not among the k nearest. One 32-bit word cannot be read
-  // torn while a lock holder rewrites slot 0 (a depth and primitive id read as two words
-  // could pair an old depth with a new id and cull wrongly); equal depths go through the lock.
-  bool ready = (lockWords[p] & kReady) != 0u;
-  if (ready && f.x > kSlotDepth(base)) return;
-  uint slot = ready ? kK : atomicAdd(pixelWords[p], 1u);
+  // The slot first: while the pixel is filling (and at k >= its depth, always) a fragment
+  // costs one atomic, its store and one atomic to report it, and nothing of the full phase
+  // is taken (llvmpipe runs that code masked, at no memory access: issue 17). A fragment
+  // that finds the k slots taken has counted itself too: the count keeps growing, the
+  // resolve reads min(count, k).
+  uint slot = atomicAdd(pixelWords[p], 1u);
   if (slot < kK) {
     storeNode(base + slot, f);
     memoryBarrierBuffer();
@@ -62,6 +60,18 @@ void main() {
   }
   // Converged here: a fragment spinning below never waits on a lane that has yet to write.
   if (slot < kK) return;
+  // Cull before the lock, on the depth word only: once ready, slot 0's fragment only ever
+  // decreases, so any value read there is at or behind the current maximum, and a fragment
+  // strictly behind it in depth is not among the k nearest. One 32-bit word cannot be read
+  // torn while a lock holder rewrites slot 0 (a depth and primitive id read as two words
+  // could pair an old depth with a new id and cull wrongly); equal depths go through the
+  // lock. The barrier orders the slot read after the ready read (the ordering fragment
+  // wrote the region, then a barrier, then kReady).
+  bool ready = (lockWords[p] & kReady) != 0u;
+  if (ready) {
+    memoryBarrierBuffer();
+    if (f.x > kSlotDepth(base)) return;
+  }
   bool done = false;
   for (uint spin = 0u; spin < kSpinLimit; ++spin) {
     // One atomic takes the lock and reads ready and the slots written.
