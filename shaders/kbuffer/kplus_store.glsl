@@ -1,10 +1,9 @@
 #version 460
 // k+-buffer store pass (thesis 7.1.1-7.1.2, Alg. 7.6): the k nearest fragments per pixel in
-// one geometry pass. A fragment at or behind the pixel's current maximum (slot 0) is culled
-// before taking the lock. The fill phase (max-array and max-heap) takes no lock: until a
-// pixel's k slots are taken a fragment takes one with an atomic counter (every fragment is
-// kept then). The
-// per-pixel semaphore is taken in the acquire-and-release-in-one-branch form (the other form
+// one geometry pass. A fragment that finds the pixel full and lies behind its current
+// maximum (slot 0) in depth is culled before taking the lock. The fill phase (max-array and
+// max-heap) takes no lock: until a pixel's k slots are taken a fragment takes one with an
+// atomic counter (every fragment is kept then). The per-pixel semaphore is taken in the acquire-and-release-in-one-branch form (the other form
 // deadlocks on GPUs without forward progress guarantees, and exits at lavapipe's loop cap with
 // a wrong result: LAVAPIPE.md);
 // spinning is bounded, and a fragment that gives up is counted, never lost silently.
