@@ -51,6 +51,8 @@ strata_shader(kplus_store_interlock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kpl
 strata_shader(kbuffer_store.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl NOLOCK)
 # Peeling passes (passes/peel): one .frag per geometry pass and one .comp per step in
 # shaders/peel/, compiled by the glob above (passes/peel/peel_table.cpp names them).
+# F2B's first iteration: peel_f2b.frag without the test against the last layer (early-z).
+strata_shader(peel_f2b_first.frag ${CMAKE_CURRENT_SOURCE_DIR}/peel/peel_f2b.frag PEEL_FIRST_LAYER)
 # Trim variants that are their own pass nodes (passes/peel: trim_f2b, trim_dual, trim_2pass):
 # one .frag per geometry pass and one .comp per step in shaders/trim/, compiled by the glob.
 # Resolve variants: every capture x every effect from one template (resolve.glsl).

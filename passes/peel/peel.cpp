@@ -50,10 +50,23 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
       .set(abi::kSpecBunLayout, layout_.bunLayout ? 1u : 0u);
   fetchName_ = layout_.fetch;
   claimsAll_ = true;  // every method here claims all fragments; what it loses is counted
+  // F2B: the step reads the layer target and writes the last layer's depth image, which the
+  // next geometry pass reads through set 2 (kSetPeelLast) of its own pipeline layout.
   imageLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
-      ctx, row_.colourTarget ? std::vector<gpu::Binding>{{abi::kBindingPeeledImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-                                                          VK_SHADER_STAGE_COMPUTE_BIT}}
-                             : std::vector<gpu::Binding>{});
+      ctx, row_.colourTarget
+               ? std::vector<gpu::Binding>{{abi::kBindingPeeledImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                            VK_SHADER_STAGE_COMPUTE_BIT},
+                                           {abi::kBindingPeelLastImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                            VK_SHADER_STAGE_COMPUTE_BIT}}
+               : std::vector<gpu::Binding>{});
+  if (row_.colourTarget) {
+    lastLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
+        ctx, std::vector<gpu::Binding>{
+                 {abi::kBindingPeelLastImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_FRAGMENT_BIT}});
+    f2bGeometryLayout_ = std::make_unique<gpu::PipelineLayout>(
+        ctx, std::vector<VkDescriptorSetLayout>{sceneLayout_.handle(), storageLayout_.handle(), lastLayout_->handle()},
+        static_cast<uint32_t>(sizeof(uint32_t)));
+  }
   stepLayout_ = std::make_unique<gpu::PipelineLayout>(
       ctx, std::vector<VkDescriptorSetLayout>{imageLayout_->handle(), storageLayout_.handle()}, 16,
       VK_SHADER_STAGE_COMPUTE_BIT);
@@ -95,7 +108,7 @@ uint64_t PeelMethod::bytesNeeded(uint64_t, uint32_t w, uint32_t h) const {
   uint64_t perPixel = uint64_t(layout_.stateWords) * 4 + uint64_t(layout_.slotFragments) * 16;
   if (layout_.poolIsSlots) perPixel += uint64_t(layout_.buckets) * 2 * 16;  // BUN's slots
   if (zbuffer()) perPixel += 4;
-  if (row_.colourTarget) perPixel += 16;
+  if (row_.colourTarget) perPixel += 16 + 4;  // the layer target, the last layer's depth
   return pixels * perPixel;
 }
 
@@ -104,12 +117,16 @@ VkPipeline PeelMethod::stepPipeline(const std::string& shader) {
   return pipelines_.back()->handle();
 }
 
-PeelMethod::GeometryPipeline PeelMethod::geometryPipeline(const PeelGeometryPass& gp) {
+PeelMethod::GeometryPipeline PeelMethod::geometryPipeline(const PeelGeometryPass& gp, bool firstLayer) {
   gpu::GraphicsPipelineDesc d;
-  d.vertexShader = "zbuffer.vert";
-  d.fragmentShader = gp.shader;
+  // F2B's pass reads the draw's words from flat inputs (peel_f2b.vert) and the last layer's
+  // depth from its own set 2.
+  d.vertexShader = row_.colourTarget ? "peel_f2b.vert" : "zbuffer.vert";
+  std::string shader = gp.shader;
+  if (firstLayer) shader = shader.substr(0, shader.rfind('.')) + "_first.frag";
+  d.fragmentShader = shader;
   d.fragmentSpec = storageSpec_;
-  d.layout = geometryLayout_.handle();
+  d.layout = row_.colourTarget ? f2bGeometryLayout_->handle() : geometryLayout_.handle();
   if (row_.colourTarget) d.colorFormats = {VK_FORMAT_R32G32B32A32_UINT};
   d.depthFormat = gp.depth == PeelDepth::None ? VK_FORMAT_UNDEFINED : VK_FORMAT_D32_SFLOAT;
   d.depthTest = gp.depth != PeelDepth::None;
@@ -158,7 +175,10 @@ void PeelMethod::capture(graph::Graph& g, const SceneGpu& scene, const SceneGpu:
                            {checked("extraction slots", pixels * std::max(layout_.slotFragments, 1u) * 16)});
   createStats(g);
   if (zbuffer()) depth_ = g.createImage(name_ + ".depth", {w, ht, VK_FORMAT_D32_SFLOAT});
-  if (row_.colourTarget) target_ = g.createImage(name_ + ".peeled", {w, ht, VK_FORMAT_R32G32B32A32_UINT});
+  if (row_.colourTarget) {
+    target_ = g.createImage(name_ + ".peeled", {w, ht, VK_FORMAT_R32G32B32A32_UINT});
+    last_ = g.createImage(name_ + ".last", {w, ht, VK_FORMAT_R32_UINT});
+  }
   std::vector<std::pair<graph::BufferHandle, uint32_t>> fills = {
       {pixelWords, kNone}, {sharedCounters, 0u}, {fillWords, 0u}, {statsBuffer, 0u}};
   if (layout_.poolIsSlots) fills.push_back({nodes, 0u});  // empty slots: primitive id 0

@@ -68,13 +68,15 @@ class PeelMethod final : public FragmentCapture {
   static constexpr uint64_t kDynInputBytes =
       32 * 4;  // trimdyn_peel_state.glsl: the state's copy at word kDynInputState
   // The descriptor sets every pass of the loop binds, allocated and written by the loop's
-  // first pass (the reset) in every recording, so a loop of any length needs four sets; the
-  // layer target's set (F2B) and the culling set are written by their first user.
+  // first pass (the reset) in every recording, so a loop of any length needs four sets (F2B
+  // five); the layer target's set, F2B's last-layer set and the culling set are written by
+  // their first user.
   struct LoopSets {
     VkDescriptorSet geometry[2] = {};  // scene, storage
     VkDescriptorSet step[2] = {};      // layer target (F2B) or empty, storage
     VkDescriptorSet cull[2][2] = {};   // per parity: box samples / predicates i, i + 1 / cullable, storage
-    bool stepImageWritten = false, cullWritten[2] = {false, false};
+    VkDescriptorSet last = {};         // F2B geometry passes' set 2: the last layer's depth image
+    bool stepImageWritten = false, lastWritten = false, cullWritten[2] = {false, false};
   };
   struct GeometryPipeline {
     VkPipeline pipeline;
@@ -85,7 +87,8 @@ class PeelMethod final : public FragmentCapture {
   bool loops() const { return row_.iterationStep[0] != 0; }
   bool zbuffer() const;  // a hardware depth test finds the next layer (the F2B family)
   VkPipeline stepPipeline(const std::string& shader);
-  GeometryPipeline geometryPipeline(const PeelGeometryPass& gp);
+  /// `firstLayer`: F2B's first iteration (peel_f2b_first.frag: nothing peeled, no test).
+  GeometryPipeline geometryPipeline(const PeelGeometryPass& gp, bool firstLayer = false);
   /// The unrolled loop (peel_loop.cpp): reset, init passes and step, every iteration's
   /// geometry passes, step and (culling) box test and combine, the final passes.
   void addLoopPasses(graph::Graph& g, const SceneGpu& scene, const SceneGpu::Handles& h);
@@ -102,6 +105,7 @@ class PeelMethod final : public FragmentCapture {
   const PeelRow& row_;
   PeelLayout layout_;
   graph::ImageHandle depth_, target_;  // Z-buffer variants' depth, F2B's layer target
+  graph::ImageHandle last_;            // F2B: the last layer's depth bits (R32UI), step -> geometry pass
   VkPipeline boxPipeline_ = VK_NULL_HANDLE, combinePipeline_ = VK_NULL_HANDLE;
   PeelVariant variant_;
   uint32_t maxIterations_ = 1;
@@ -111,8 +115,9 @@ class PeelMethod final : public FragmentCapture {
   bool trimSet_ = false;  // rule and plane given by buildTrim (else from the parameters)
   TrimRule trimRule_ = TrimRule::Parity;
   ClipDepth trimClip_;
-  std::unique_ptr<gpu::DescriptorSetLayout> imageLayout_, cullLayout_;
+  std::unique_ptr<gpu::DescriptorSetLayout> imageLayout_, cullLayout_, lastLayout_;
   std::unique_ptr<gpu::PipelineLayout> stepLayout_, cullCombineLayout_;
+  std::unique_ptr<gpu::PipelineLayout> f2bGeometryLayout_;  // scene, storage, the last layer's image (F2B)
   std::unique_ptr<gpu::Buffer> boxes_, cullable_;
   std::unique_ptr<gpu::QueryPool> boxQueries_;            // one occlusion query per object (culling)
   graph::BufferHandle objectPredicates_[2], boxResults_;  // iteration i's predicates: [i % 2]

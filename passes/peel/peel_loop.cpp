@@ -61,9 +61,13 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
   const uint32_t groups = static_cast<uint32_t>((pixels + 63) / 64);
   auto sets = std::make_shared<LoopSets>();
 
-  std::vector<GeometryPipeline> init, iteration, final;
+  std::vector<GeometryPipeline> init, iteration, firstIteration, final;
   for (const PeelGeometryPass& gp : row_.init) init.push_back(geometryPipeline(gp));
   for (const PeelGeometryPass& gp : row_.iteration) iteration.push_back(geometryPipeline(gp));
+  // F2B's first iteration has nothing peeled to test against: its own pipeline without the
+  // test (and so without the discard: early depth test, as the Z-buffer pass).
+  for (const PeelGeometryPass& gp : row_.iteration)
+    firstIteration.push_back(row_.colourTarget ? geometryPipeline(gp, true) : iteration[firstIteration.size()]);
   for (const PeelGeometryPass& gp : row_.final) final.push_back(geometryPipeline(gp));
   const VkPipeline reset = stepPipeline(trim_ ? "trim_step_reset.comp" : "peel_step_reset.comp");
   const VkPipeline initStep = row_.initStep[0] ? stepPipeline(row_.initStep) : VK_NULL_HANDLE;
@@ -84,7 +88,10 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
         [&](graph::PassBuilder& b, Data&) {
           declareUses(b, storageUses(Access::StorageReadWriteCompute, Access::StoragePredicateCompute),
                       Access::StorageReadWriteCompute);
-          if (row_.colourTarget && !first && iter != kNone) b.read(target_, Access::StorageReadCompute);
+          if (row_.colourTarget && !first && iter != kNone) {
+            b.read(target_, Access::StorageReadCompute);
+            b.write(last_, Access::StorageWriteCompute);
+          }
           if (predicate != kNone) b.conditionalOn(sharedCounters, predicateWord(predicate));
         },
         [this, &scene, sets, pipeline, iter, first, groups, w, ht](const Data&, graph::PassContext& pc) {
@@ -97,10 +104,12 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
             writeStorage(ctx_, sets->geometry[1], pc);
             sets->step[0] = vk.allocateSet(*imageLayout_);
             sets->step[1] = sets->geometry[1];
+            if (row_.colourTarget) sets->last = vk.allocateSet(*lastLayout_);
           }
           if (row_.colourTarget && !first && !sets->stepImageWritten && iter != kNone) {
             gpu::DescriptorWriter()
                 .storageImage(abi::kBindingPeeledImage, pc.view(target_))
+                .storageImage(abi::kBindingPeelLastImage, pc.view(last_))
                 .update(ctx_, sets->step[0]);
             sets->stepImageWritten = true;
           }
@@ -135,14 +144,17 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
         pass,
         [&](graph::PassBuilder& b, Data&) {
           scene.declareReads(b, h);
-          if (row_.colourTarget) b.write(target_, Access::ColorAttachmentStorageGeneral);
+          if (row_.colourTarget) {
+            b.write(target_, Access::ColorAttachmentStorageGeneral);
+            if (iter > 0) b.read(last_, Access::StorageReadFragment);  // the first iteration does not test
+          }
           if (gp.depth != PeelDepth::None || row_.colourTarget) b.write(depth_, Access::DepthAttachmentWrite);
           std::vector<Use> uses = storageUses(Access::StorageReadWriteFragment, Access::StoragePredicateFragment);
           if (perObject) uses.push_back({objects, Access::ConditionalRenderingRead});
           declareUses(b, uses, Access::StorageReadWriteFragment);
           if (predicate != kNone) b.conditionalOn(sharedCounters, predicateWord(predicate));
         },
-        [this, &scene, sets, gp, clearDepth, perObject, objects, w, ht, predicate, clearOn, predicateWord](
+        [this, &scene, sets, gp, clearDepth, perObject, objects, w, ht, predicate, clearOn, predicateWord, iter](
             const Data&, graph::PassContext& pc) {
           const VkCommandBuffer cmd = pc.cmd();
           const bool colour = row_.colourTarget, depth = colour || gp.depth != PeelDepth::None;
@@ -169,8 +181,19 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
             beginNoAttachments(cmd, w, ht);
           }
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, gp.pipeline);
-          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometryLayout_.handle(), 0, 2, sets->geometry,
-                                  0, nullptr);
+          if (colour && iter > 0) {  // F2B: set 2, the last layer's depth, written before its first bind
+            if (!sets->lastWritten) {
+              gpu::DescriptorWriter().storageImage(abi::kBindingPeelLastImage, pc.view(last_)).update(ctx_, sets->last);
+              sets->lastWritten = true;
+            }
+            const VkDescriptorSet all[3] = {sets->geometry[0], sets->geometry[1], sets->last};
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, f2bGeometryLayout_->handle(), 0, 3, all, 0,
+                                    nullptr);
+          } else {
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                                    colour ? f2bGeometryLayout_->handle() : geometryLayout_.handle(), 0, 2,
+                                    sets->geometry, 0, nullptr);
+          }
           recordScene(cmd, scene, perObject, perObject ? pc.buffer(objects) : VK_NULL_HANDLE);
           vkCmdEndRendering(cmd);
         });
@@ -189,7 +212,8 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
     const uint32_t predicate = i > 0 || !zbuffer() ? i : kNone;
     const std::string it = name_ + ".it" + std::to_string(i) + ".";
     for (size_t j = 0; j < iteration.size(); ++j)
-      addGeometry(it + iteration[j].kind, iteration[j], j == 0, culling_, culling_ ? kNone : predicate, i, predicate);
+      addGeometry(it + iteration[j].kind, i == 0 ? firstIteration[j] : iteration[j], j == 0, culling_,
+                  culling_ ? kNone : predicate, i, predicate);
     addStep(it + "step", iterationStep, i, predicate, false);
     if (culling_ && i + 1 < maxIterations_) addCullPasses(g, scene, h, i, sets);
   }
