@@ -320,9 +320,10 @@ uint64_t methodBytes(const std::string& m, const MethodParams& p, const SceneSta
   else if (m == "kplus_sb")
     b = P * 16 + std::min<uint64_t>(s.untested, P * p.k) * 16 + (2ull * p.counters + 1) * 4;  // 16 B + 16 B x min(f, k)
   else if (m == "f2b")
-    // "64 + 20 B" composited (passes/peel/peel.cpp): 16 + 8 state words, one extraction slot,
-    // list head, depth, the RGBA32UI layer target; a one-node pool; the loop's predicates.
-    b = P * (96 + 16 + 4 + 4 + 16) + 40 + (64ull + p.maxPasses) * 4;
+    // "64 + 24 B" composited (passes/peel/peel.cpp): 16 + 8 state words, one extraction slot,
+    // list head, depth, the RGBA32UI layer target, the last layer's depth; a one-node pool;
+    // the loop's predicates.
+    b = P * (96 + 16 + 4 + 4 + 16 + 4) + 40 + (64ull + p.maxPasses) * 4;
   else if (m == "dual")
     // "64 + 32 B" composited: 16 + 8 state words, two extraction slots, list head.
     b = P * (96 + 32 + 4) + 40 + (64ull + p.maxPasses) * 4;

@@ -41,17 +41,16 @@ void beginLoadedRendering(VkCommandBuffer cmd, VkImageView colourView, VkImageVi
   setViewport(cmd, w, h);
 }
 
-// What the load-op clears did, as commands that conditional rendering skips: depth 1.0 and,
-// with `colour`, colour attachment 0 to zero.
-void clearInPass(VkCommandBuffer cmd, bool colour, uint32_t w, uint32_t h) {
-  VkClearAttachment clears[2]{};
-  clears[0].aspectMask = VK_IMAGE_ASPECT_DEPTH_BIT;
-  clears[0].clearValue.depthStencil = {1.0f, 0};
-  clears[1].aspectMask = VK_IMAGE_ASPECT_COLOR_BIT;
-  clears[1].colorAttachment = 0;
-  clears[1].clearValue.color = VkClearColorValue{};
+// What the load-op clear of the depth did, as a command that conditional rendering skips:
+// depth 1.0. F2B's layer target is cleared by the first iteration only: its step tells a
+// fragment that landed from an earlier layer left in the target by its depth
+// (peel_step_f2b.comp), so a later iteration does not write 16 bytes per pixel to clear it.
+void clearInPass(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
+  VkClearAttachment clear{};
+  clear.aspectMask = VK_IMAGE_ASPECT_DEPTH_BIT;
+  clear.clearValue.depthStencil = {1.0f, 0};
   const VkClearRect rect{{{0, 0}, {w, h}}, 0, 1};
-  vkCmdClearAttachments(cmd, colour ? 2u : 1u, clears, 1, &rect);
+  vkCmdClearAttachments(cmd, 1, &clear, 1, &rect);
 }
 }  // namespace
 
@@ -90,7 +89,8 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
                       Access::StorageReadWriteCompute);
           if (row_.colourTarget && !first && iter != kNone) {
             b.read(target_, Access::StorageReadCompute);
-            b.write(last_, Access::StorageWriteCompute);
+            // the first step writes the last layer's depth, the later ones compare with it
+            b.write(last_, iter == 0 ? Access::StorageWriteCompute : Access::StorageReadWriteCompute);
           }
           if (predicate != kNone) b.conditionalOn(sharedCounters, predicateWord(predicate));
         },
@@ -169,7 +169,7 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
               ci.offset = predicateWord(clearOn);
               ctx_.cmdBeginConditionalRendering(cmd, &ci);
             }
-            clearInPass(cmd, colour, w, ht);  // colour: primitive id 0, no fragment; depth 1.0
+            clearInPass(cmd, w, ht);  // depth 1.0 (F2B's target: see clearInPass)
             if (ownBlock) ctx_.cmdEndConditionalRendering(cmd);
           } else if (colour) {
             const VkClearColorValue empty{};  // primitive id 0: no fragment

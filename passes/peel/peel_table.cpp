@@ -21,7 +21,7 @@ const std::vector<PeelRow> kRows = {
      "depth peeling",
      "2.4.2",
      "one per layer (+1)",
-     "64 + 20 B",
+     "64 + 24 B",
      Capabilities{.bounded = true, .culls = true},
      {},
      "",

@@ -8,6 +8,7 @@
 # (vkbench exits non-zero if a method is wrong). About 8 minutes on an idle 2-core machine.
 #   bash tools/setup/bench_perf.sh                 # builds what is missing, then runs
 #   REPS=3 SCENES="builtin:default" bash tools/setup/bench_perf.sh
+#   METHODS=zbuffer,f2b BEFORE_DIR=../f2b-before BEFORE_REV=c022c15 bash tools/setup/bench_perf.sh  # f2b only
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 before_rev="${BEFORE_REV:-d16e819}"
@@ -16,7 +17,7 @@ after_build="${STRATA_BUILD_DIR:-$root/build}"
 out="${OUT_DIR:-$root/out/perf}"
 reps="${REPS:-2}"
 scenes="${SCENES:-builtin:default assets/scenes/engine.json assets/scenes/bunny_cube.json}"
-methods="zbuffer,ab_fixed,ab_linked,ab_prefix,sbuffer,kplus_array,kplus_heap,kb_mdt,f2b"
+methods="${METHODS:-zbuffer,ab_fixed,ab_linked,ab_prefix,sbuffer,kplus_array,kplus_heap,kb_mdt,f2b}"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$root/build/xdg}"
 mkdir -p "$XDG_RUNTIME_DIR" "$out"
 
