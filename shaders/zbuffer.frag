@@ -7,11 +7,11 @@
 
 layout(location = 0) in vec3 vNormal;
 layout(location = 1) in vec3 vWorld;
+layout(location = 2) flat in vec4 vColor;  // the draw's colour (scene_flat.vert)
 layout(location = 0) out vec4 outColor;
 
 layout(constant_id = kSpecAmbient) const float kAmbient = 0.25;
 
 void main() {
-  DrawRecord d = draws[pc.drawIndex];
-  outColor = vec4(headlight(d.color.rgb, vNormal, vWorld, frame.eye.xyz, kAmbient), 1.0);
+  outColor = vec4(headlight(vColor.rgb, vNormal, vWorld, frame.eye.xyz, kAmbient), 1.0);
 }

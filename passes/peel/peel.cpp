@@ -53,12 +53,11 @@ PeelMethod::PeelMethod(gpu::Context& ctx, const MethodParams& p, PeelVariant v)
   // F2B: the step reads the layer target and writes the last layer's depth image, which the
   // next geometry pass reads through set 2 (kSetPeelLast) of its own pipeline layout.
   imageLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
-      ctx, row_.colourTarget
-               ? std::vector<gpu::Binding>{{abi::kBindingPeeledImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-                                            VK_SHADER_STAGE_COMPUTE_BIT},
-                                           {abi::kBindingPeelLastImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
-                                            VK_SHADER_STAGE_COMPUTE_BIT}}
-               : std::vector<gpu::Binding>{});
+      ctx, row_.colourTarget ? std::vector<gpu::Binding>{{abi::kBindingPeeledImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                                          VK_SHADER_STAGE_COMPUTE_BIT},
+                                                         {abi::kBindingPeelLastImage, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                                                          VK_SHADER_STAGE_COMPUTE_BIT}}
+                             : std::vector<gpu::Binding>{});
   if (row_.colourTarget) {
     lastLayout_ = std::make_unique<gpu::DescriptorSetLayout>(
         ctx, std::vector<gpu::Binding>{
@@ -119,9 +118,9 @@ VkPipeline PeelMethod::stepPipeline(const std::string& shader) {
 
 PeelMethod::GeometryPipeline PeelMethod::geometryPipeline(const PeelGeometryPass& gp, bool firstLayer) {
   gpu::GraphicsPipelineDesc d;
-  // F2B's pass reads the draw's words from flat inputs (peel_f2b.vert) and the last layer's
+  // F2B's pass reads the draw's words from flat inputs (scene_flat.vert) and the last layer's
   // depth from its own set 2.
-  d.vertexShader = row_.colourTarget ? "peel_f2b.vert" : "zbuffer.vert";
+  d.vertexShader = row_.colourTarget ? "scene_flat.vert" : "zbuffer.vert";
   std::string shader = gp.shader;
   if (firstLayer) shader = shader.substr(0, shader.rfind('.')) + "_first.frag";
   d.fragmentShader = shader;

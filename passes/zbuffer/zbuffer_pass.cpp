@@ -8,7 +8,7 @@ namespace {
 
 gpu::GraphicsPipelineDesc zbufferPipeline(VkPipelineLayout layout) {
   gpu::GraphicsPipelineDesc d;
-  d.vertexShader = gpu::shader("zbuffer.vert");
+  d.vertexShader = gpu::shader("scene_flat.vert");
   d.fragmentShader = gpu::shader("zbuffer.frag");
   d.layout = layout;
   d.colorFormats = {ZBufferMethod::kColorFormat};

@@ -1,7 +1,7 @@
 #version 460
 // Geometry pass `peel_f2b` of the peeling family (passes/peel/peel_table.cpp lists which
 // variants draw it; shaders/include/peel_state.glsl documents the state words). Vertex
-// shader: peel_f2b.vert (the draw's colour and ids as flat inputs).
+// shader: scene_flat.vert (the draw's colour and ids as flat inputs).
 #extension GL_GOOGLE_include_directive : require
 // Peeling picks its own fragment tests (a discard before a depth write must stay late).
 #define STRATA_LATE_FRAGMENT_TESTS

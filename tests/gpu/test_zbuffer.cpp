@@ -99,7 +99,7 @@ TEST_F(ZBuffer, OcclusionQueriesCountEveryFragmentWithoutDepthTestAndTheNearestW
       ctx(), passes::SceneGpu::bindings(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT));
   gpu::PipelineLayout layout(ctx(), {setLayout.handle()}, 4);
   gpu::GraphicsPipelineDesc d;
-  d.vertexShader = gpu::shader("zbuffer.vert");
+  d.vertexShader = gpu::shader("scene_flat.vert");
   d.fragmentShader = gpu::shader("zbuffer.frag");
   d.layout = layout.handle();
   d.colorFormats = {VK_FORMAT_R8G8B8A8_UNORM};

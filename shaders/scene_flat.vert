@@ -1,9 +1,10 @@
 #version 460
-// Vertex shader of the F2B geometry pass (peel_f2b.frag): zbuffer.vert's transforms plus the
-// draw's colour and ids as flat outputs. On lavapipe a fragment shader's storage-buffer read
-// runs a per-lane loop even for a uniform index (draws[pc.drawIndex]), and the F2B pass
-// shades every fragment behind the last layer, so the per-draw words are read here, once per
-// vertex, instead of once per fragment (issue 17).
+// Vertex shader of the Z-buffer pass (zbuffer.frag) and of the F2B geometry pass
+// (peel/peel_f2b.frag): zbuffer.vert's transforms plus the draw's colour and ids as flat
+// outputs. On lavapipe a fragment shader's storage-buffer read runs a per-lane loop even for
+// a uniform index (draws[pc.drawIndex]), so the per-draw words are read here, once per
+// vertex, instead of once per fragment (issue 17); both passes read them the same way, so
+// their times compare like with like.
 #extension GL_GOOGLE_include_directive : require
 #include "scene_draw.glsl"
 
