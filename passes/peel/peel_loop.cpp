@@ -69,21 +69,6 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
     firstIteration.push_back(row_.colourTarget ? geometryPipeline(gp, true) : iteration[firstIteration.size()]);
   for (const PeelGeometryPass& gp : row_.final) final.push_back(geometryPipeline(gp));
   const VkPipeline reset = stepPipeline(trim_ ? "trim_step_reset.comp" : "peel_step_reset.comp");
-  // F2B after the first iteration: the per-pixel start depth (peel_f2b_depth.frag), drawn
-  // where the other variants clear: 1.0 where the pixel peels, 0.0 where it is finished.
-  VkPipeline depthStart = VK_NULL_HANDLE;
-  if (row_.colourTarget) {
-    gpu::GraphicsPipelineDesc d;
-    d.vertexShader = "peel_fullscreen.vert";
-    d.fragmentShader = "peel_f2b_depth.frag";
-    d.layout = f2bGeometryLayout_->handle();
-    d.colorFormats = {VK_FORMAT_R32G32B32A32_UINT};
-    d.colorWriteMask = 0;  // the layer target keeps what the step tells layers apart by
-    d.depthFormat = VK_FORMAT_D32_SFLOAT;
-    d.depthCompare = VK_COMPARE_OP_ALWAYS;
-    pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, d));
-    depthStart = pipelines_.back()->handle();
-  }
   const VkPipeline initStep = row_.initStep[0] ? stepPipeline(row_.initStep) : VK_NULL_HANDLE;
   const VkPipeline iterationStep = loops() ? stepPipeline(row_.iterationStep) : VK_NULL_HANDLE;
 
@@ -169,31 +154,11 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
           declareUses(b, uses, Access::StorageReadWriteFragment);
           if (predicate != kNone) b.conditionalOn(sharedCounters, predicateWord(predicate));
         },
-        [this, &scene, sets, gp, clearDepth, perObject, objects, w, ht, predicate, clearOn, predicateWord, iter,
-         depthStart](const Data&, graph::PassContext& pc) {
+        [this, &scene, sets, gp, clearDepth, perObject, objects, w, ht, predicate, clearOn, predicateWord, iter](
+            const Data&, graph::PassContext& pc) {
           const VkCommandBuffer cmd = pc.cmd();
           const bool colour = row_.colourTarget, depth = colour || gp.depth != PeelDepth::None;
           const bool clears = colour || (depth && clearDepth);
-          // F2B after the first iteration: set 2 (the last layer's depth), written before its
-          // first bind, for the start depth and the scene alike.
-          const bool testsLast = colour && iter > 0;
-          auto bindSets = [&] {
-            if (testsLast) {
-              if (!sets->lastWritten) {
-                gpu::DescriptorWriter()
-                    .storageImage(abi::kBindingPeelLastImage, pc.view(last_))
-                    .update(ctx_, sets->last);
-                sets->lastWritten = true;
-              }
-              const VkDescriptorSet all[3] = {sets->geometry[0], sets->geometry[1], sets->last};
-              vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, f2bGeometryLayout_->handle(), 0, 3, all, 0,
-                                      nullptr);
-            } else {
-              vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                                      colour ? f2bGeometryLayout_->handle() : geometryLayout_.handle(), 0, 2,
-                                      sets->geometry, 0, nullptr);
-            }
-          };
           if (clears && clearOn != kNone) {
             beginLoadedRendering(cmd, colour ? pc.view(target_) : VK_NULL_HANDLE, pc.view(depth_), w, ht,
                                  culling_);  // culling tests boxes against this depth
@@ -204,13 +169,7 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
               ci.offset = predicateWord(clearOn);
               ctx_.cmdBeginConditionalRendering(cmd, &ci);
             }
-            if (testsLast) {  // the per-pixel start depth: 1.0 where peeling, 0.0 where finished
-              bindSets();
-              vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, depthStart);
-              vkCmdDraw(cmd, 3, 1, 0, 0);
-            } else {
-              clearInPass(cmd, w, ht);  // depth 1.0 (F2B's target: see clearInPass)
-            }
+            clearInPass(cmd, w, ht);  // depth 1.0 (F2B's target: see clearInPass)
             if (ownBlock) ctx_.cmdEndConditionalRendering(cmd);
           } else if (colour) {
             const VkClearColorValue empty{};  // primitive id 0: no fragment
@@ -222,7 +181,19 @@ void PeelMethod::addLoopPasses(graph::Graph& g, const SceneGpu& scene, const Sce
             beginNoAttachments(cmd, w, ht);
           }
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, gp.pipeline);
-          bindSets();
+          if (colour && iter > 0) {  // F2B: set 2, the last layer's depth, written before its first bind
+            if (!sets->lastWritten) {
+              gpu::DescriptorWriter().storageImage(abi::kBindingPeelLastImage, pc.view(last_)).update(ctx_, sets->last);
+              sets->lastWritten = true;
+            }
+            const VkDescriptorSet all[3] = {sets->geometry[0], sets->geometry[1], sets->last};
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, f2bGeometryLayout_->handle(), 0, 3, all, 0,
+                                    nullptr);
+          } else {
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                                    colour ? f2bGeometryLayout_->handle() : geometryLayout_.handle(), 0, 2,
+                                    sets->geometry, 0, nullptr);
+          }
           recordScene(cmd, scene, perObject, perObject ? pc.buffer(objects) : VK_NULL_HANDLE);
           vkCmdEndRendering(cmd);
         });
