@@ -9,6 +9,7 @@
 #   bash tools/setup/bench_perf.sh                 # builds what is missing, then runs
 #   REPS=3 SCENES="builtin:default" bash tools/setup/bench_perf.sh
 #   METHODS=ab_fixed,kplus_array,kplus_heap BEFORE_DIR=../kplus-base bash tools/setup/bench_perf.sh  # a subset
+#   METHODS=zbuffer,f2b BEFORE_DIR=../f2b-before BEFORE_REV=c022c15 bash tools/setup/bench_perf.sh  # f2b only
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 before_rev="${BEFORE_REV:-d16e819}"
