@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """The before/after table of tools/setup/bench_perf.sh from its vkbench JSON files
-(<scene>_<before|after>_<rep>.json): medians over the repetitions of each pass's median."""
+(<scene>_<before|after>_<rep>.json): medians over the repetitions of each pass's median, or with
+STAT=min the smallest of them (on a shared machine another process only ever adds time to a run,
+so the least of the repetitions is the estimate least disturbed by it)."""
 import glob
 import json
 import os
@@ -37,6 +39,10 @@ def method_rows(doc):
 
 def main():
     folder = sys.argv[1]
+    stat = os.environ.get("STAT", "median")
+    if stat not in ("median", "min"):
+        sys.exit(f"STAT={stat}: expected median or min")
+    pick = statistics.median if stat == "median" else min
     runs = {}
     for path in sorted(glob.glob(os.path.join(folder, "*_*_*.json"))):
         name = os.path.basename(path)[:-5]
@@ -45,7 +51,7 @@ def main():
             continue
         runs.setdefault((scene, build), []).append(method_rows(json.load(open(path))))
     for scene in sorted({s for s, _ in runs}):
-        print(f"\n### {scene} (GPU ms, median of {len(runs.get((scene, 'after'), []))} runs of 3 frames)\n")
+        print(f"\n### {scene} (GPU ms, {stat} of {len(runs.get((scene, 'after'), []))} runs' medians of 3 frames)\n")
         print("| method | store before | after | resolve before | after | resolve/store before | after |"
               " total before | after | x ab_fixed before | after |")
         print("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -53,7 +59,7 @@ def main():
         for build in ("before", "after"):
             reps = runs.get((scene, build), [])
             keys = reps[0].keys() if reps else []
-            med[build] = {m: {f: statistics.median(r[m][f] for r in reps if m in r) for f in reps[0][m]} for m in keys}
+            med[build] = {m: {f: pick([r[m][f] for r in reps if m in r]) for f in reps[0][m]} for m in keys}
         for m in med["after"]:
             b, a = med["before"].get(m), med["after"][m]
             if not b:
