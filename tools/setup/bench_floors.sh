@@ -9,6 +9,7 @@
 #                  not sort them (RESOLVE_KEYS): normal - c is the insertion sort's cost.
 # The normal build adds zbuffer (the geometry floor) and kbuffer (the k+ array without the
 # lock) at k 16. REPS repetitions (default 2), interleaved; prints each pass's median.
+#   SCENE=assets/scenes/bunny_cube.json K=12 bash tools/setup/bench_floors.sh   # another scene
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 normal="${STRATA_BUILD_DIR:-$root/build}"
@@ -31,13 +32,16 @@ for v in a b c; do
   cmake --build "$dir" -j "${STRATA_JOBS:-2}" --target vkbench >/dev/null
 done
 cmake --build "$normal" -j "${STRATA_JOBS:-2}" --target vkbench >/dev/null
+# SCENE (default builtin:default) and K (default 16: k = slots, at least the scene's deepest pixel).
+scene="${SCENE:-builtin:default}"
+k="${K:-16}"
 methods="zbuffer,ab_fixed,ab_linked,ab_prefix,sbuffer,kplus_array,kplus_heap,kbuffer"
 echo "load: $(uptime)"
 for r in $(seq "$reps"); do
   for v in normal a b c; do
     bin="$normal/tools/vkbench/vkbench"
     [ "$v" != normal ] && bin="$root/build-floor-$v/tools/vkbench/vkbench"
-    (cd "$root" && "$bin" --methods "$methods" --k 16 --slots 16 --frames 3 --no-accuracy \
+    (cd "$root" && "$bin" --scene "$scene" --methods "$methods" --k "$k" --slots "$k" --frames 3 --no-accuracy \
        --json "$out/floor_${v}_$r.json" >/dev/null)
   done
 done
