@@ -21,7 +21,6 @@ uint nodeOf(uint i) { return gSpanBase + i; }
 uint nodeIndex[kMaxFragments];  // the list and slot captures: fragment i is node nodeIndex[i]
 uint nodeOf(uint i) { return nodeIndex[i]; }
 #endif
-uint loadNodeDepth(uint i) { return loadNode(i).x; }
 
 // Shared by the list captures: appends the linked list starting at `node` to nodeIndex[]
 // (from n on; at most kMaxFragments kept, every node counted in `stored`). The walk is

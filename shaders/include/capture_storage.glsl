@@ -48,6 +48,17 @@ Fragment loadNode(uint i) {
   return nodes3[j];
 }
 
+// The depth word of node i: one aligned 32-bit load (the k+ store's unlocked cull reads it
+// while a lock holder may rewrite the node: one word is never torn; the resolves' sort keys).
+uint loadNodeDepth(uint i) {
+  if (kNodeRanges == 1u) return nodes0[i].x;
+  uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;
+  if (r == 0u) return nodes0[j].x;
+  if (r == 1u) return nodes1[j].x;
+  if (r == 2u) return nodes2[j].x;
+  return nodes3[j].x;
+}
+
 void storeNode(uint i, Fragment f) {
   if (kNodeRanges == 1u) {
     nodes0[i] = f;

@@ -15,17 +15,6 @@
 #define STRATA_KBUFFER_INSERT_GLSL
 #include "capture_storage.glsl"
 
-// The depth word of node i: one aligned 32-bit load, never torn by a concurrent writer of
-// the node (the unlocked cull reads it; see kplus_store.glsl).
-uint kSlotDepth(uint i) {
-  if (kNodeRanges == 1u) return nodes0[i].x;
-  uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;
-  if (r == 0u) return nodes0[j].x;
-  if (r == 1u) return nodes1[j].x;
-  if (r == 2u) return nodes2[j].x;
-  return nodes3[j].x;
-}
-
 // Max-heap sift-down in [base, base + cap): g goes to slot i, whose children are heaps, and
 // moves down past every larger child. Each level stores once: the larger child moved up, or
 // g where it stops. A heap of cap < 2^32 nodes has at most 32 levels, so the guard never cuts

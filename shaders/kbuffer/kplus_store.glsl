@@ -69,7 +69,7 @@ void main() {
   bool ready = (lockWords[p] & kReady) != 0u;
   if (ready) {
     memoryBarrierBuffer();
-    if (f.x > kSlotDepth(base)) return;
+    if (f.x > loadNodeDepth(base)) return;
   }
   bool done = false;
   for (uint spin = 0u; spin < kSpinLimit; ++spin) {

@@ -22,16 +22,12 @@ for v in a b c; do
   floor="STORE_ATOMIC;RESOLVE_READ"
   [ "$v" = b ] && floor="RESOLVE_COUNT"
   [ "$v" = c ] && floor="RESOLVE_KEYS"
-  # Configured once; brought up to date with the checkout on every run (only vkbench).
-  if [ ! -f "$dir/CMakeCache.txt" ]; then
-    launcher=(); command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-    gen=(); command -v ninja >/dev/null && gen=(-G Ninja)
-    cmake -S "$root" -B "$dir" "${gen[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DSTRATA_SHADER_FLOOR="$floor" >/dev/null
-  fi
-  cmake --build "$dir" -j "${STRATA_JOBS:-2}" --target vkbench >/dev/null
+  # Configured once (as build.sh configures every build); brought up to date with the
+  # checkout on every run (only vkbench).
+  STRATA_BUILD_DIR="$dir" STRATA_BUILD_TARGET=vkbench bash "$root/tools/setup/build.sh" \
+    -DSTRATA_SHADER_FLOOR="$floor" >/dev/null
 done
-cmake --build "$normal" -j "${STRATA_JOBS:-2}" --target vkbench >/dev/null
+STRATA_BUILD_DIR="$normal" STRATA_BUILD_TARGET=vkbench bash "$root/tools/setup/build.sh" >/dev/null
 # SCENE (default builtin:default) and K (default 16: k = slots, at least the scene's deepest pixel).
 scene="${SCENE:-builtin:default}"
 k="${K:-16}"

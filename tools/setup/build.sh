@@ -16,4 +16,5 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 else
   cmake -S "$root" -B "$build" "$@" >/dev/null
 fi
-cmake --build "$build" -j "${STRATA_JOBS:-2}"
+# STRATA_BUILD_TARGET: build only that target (e.g. vkbench) instead of everything.
+cmake --build "$build" -j "${STRATA_JOBS:-2}" ${STRATA_BUILD_TARGET:+--target "$STRATA_BUILD_TARGET"}
