@@ -51,12 +51,16 @@ bool gListNearest = true;
 // The effects that walk the sorted list once, in order, read each fragment from the capture
 // (sortedFragment) instead of a copy in list[] (issue 17: the copy was a 4-word scatter and
 // gather per fragment through scratch memory on lavapipe); the others get list[].
+// SORTED_COLOR(i) is the colour word and SORTED_ORDER(i) the (depth, primitive id) words of
+// the i-th sorted fragment: those effects read only the words they use.
 #if defined(STRATA_SORT_NODES) && (defined(EFFECT_OIT) || defined(EFFECT_OVER) || defined(EFFECT_DIGEST))
 const bool kEffectReadsSorted = true;
-#define SORTED_FRAGMENT(i) sortedFragment(i)
+#define SORTED_COLOR(i) sortedWord(i, 1u)
+#define SORTED_ORDER(i) uvec2(sortedWord(i, 0u), sortedWord(i, 2u))
 #else
 const bool kEffectReadsSorted = false;
-#define SORTED_FRAGMENT(i) list[i]
+#define SORTED_COLOR(i) list[i].y
+#define SORTED_ORDER(i) list[i].xz
 #endif
 #include "effects.glsl"
 

@@ -161,6 +161,14 @@ uint fetchSpan(uint p, out uint base, out uint stored) {
 #error "no capture selected"
 #endif
 
+// Whether fetchNodes names a pixel's fragments newest first (the linked lists prepend), not
+// in the order they were drawn: the resolve's insertion sort takes them in draw order.
+#if defined(CAPTURE_AB_LINKED)
+const bool kFetchNewestFirst = true;
+#else
+const bool kFetchNewestFirst = false;
+#endif
+
 #if defined(CAPTURE_SPAN)
 // The contiguous captures: fragment i is node base + i.
 uint fetchNodes(uint p, out uint stored) {

@@ -48,16 +48,20 @@ Fragment loadNode(uint i) {
   return nodes3[j];
 }
 
-// The depth word of node i: one aligned 32-bit load (the k+ store's unlocked cull reads it
-// while a lock holder may rewrite the node: one word is never torn; the resolves' sort keys).
-uint loadNodeDepth(uint i) {
-  if (kNodeRanges == 1u) return nodes0[i].x;
+// Word w (a constant: 0 depth, 1 colour, 2 primitive id, 3 meta) of node i: one aligned
+// 32-bit load. The k+ store's unlocked cull reads the depth word while a lock holder may
+// rewrite the node (one word is never torn); the resolves read the sort keys (depth) and,
+// in sorted order, only the words their effect uses (issue 17: each word of a per-lane
+// storage load is its own per-lane loop on lavapipe).
+uint loadNodeWord(uint i, uint w) {
+  if (kNodeRanges == 1u) return nodes0[i][w];
   uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;
-  if (r == 0u) return nodes0[j].x;
-  if (r == 1u) return nodes1[j].x;
-  if (r == 2u) return nodes2[j].x;
-  return nodes3[j].x;
+  if (r == 0u) return nodes0[j][w];
+  if (r == 1u) return nodes1[j][w];
+  if (r == 2u) return nodes2[j][w];
+  return nodes3[j][w];
 }
+uint loadNodeDepth(uint i) { return loadNodeWord(i, 0u); }
 
 void storeNode(uint i, Fragment f) {
   if (kNodeRanges == 1u) {

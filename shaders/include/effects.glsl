@@ -12,7 +12,7 @@ vec4 applyEffect(uint n, uint stored) {
   vec3 c = vec3(0.0);
   float t = 1.0;
   for (uint i = 0u; i < n; ++i) {
-    vec4 f = fragmentColor(SORTED_FRAGMENT(i));
+    vec4 f = unpackUnorm4x8(SORTED_COLOR(i));
     c += t * f.a * f.rgb;
     t *= 1.0 - f.a;
   }
@@ -26,7 +26,7 @@ vec4 applyEffect(uint n, uint stored) {
   vec3 c = vec3(0.0);
   float t = 1.0;
   for (uint i = 0u; i < n; ++i) {
-    vec4 f = fragmentColor(SORTED_FRAGMENT(i));
+    vec4 f = unpackUnorm4x8(SORTED_COLOR(i));
     c += t * f.a * f.rgb;
     t *= 1.0 - f.a;
   }
@@ -75,7 +75,10 @@ vec4 applyEffect(uint n, uint stored) {
 // Not an image: the per-pixel digest of the sorted list, for the accuracy columns.
 vec4 applyEffect(uint n, uint stored) {
   uvec2 h = kDigestSeed;
-  for (uint i = 0u; i < n; ++i) h = digestStep(h, SORTED_FRAGMENT(i));
+  for (uint i = 0u; i < n; ++i) {
+    uvec2 o = SORTED_ORDER(i);
+    h = digestStep(h, Fragment(o.x, 0u, o.y, 0u));
+  }
   digests[pixel] = uvec4(h, n, stored);
   return vec4(0.0);
 }

@@ -79,9 +79,11 @@ uint sortKeys[kMaxFragments];
 
 uint keyOf(uint depthBits, uint i) { return (depthBits & ~kIndexMask) | i; }
 
-// Inserts key k (whose index is the largest so far) into the sorted sortKeys[0..n); returns
-// whether a key with the same truncated depth is already there (it is then k's neighbour:
-// the equal truncated depths with smaller indices sort just below k).
+// Inserts key k into the sorted sortKeys[0..n); returns whether a key with the same
+// truncated depth is already there. It is then k's neighbour: the keys are inserted in
+// draw order (kFetchNewestFirst: capture_fetch.glsl), so k's index is the largest so far
+// (equal truncated depths sort just below k) or, for the linked lists, the smallest (just
+// above k).
 bool insertKey(uint k, uint n) {
   uint j = n;
   while (j > 0u && k < sortKeys[j - 1u]) {
@@ -89,6 +91,7 @@ bool insertKey(uint k, uint n) {
     --j;
   }
   sortKeys[j] = k;
+  if (kFetchNewestFirst) return j < n && (sortKeys[j + 1u] & ~kIndexMask) == (k & ~kIndexMask);
   return j > 0u && (sortKeys[j - 1u] & ~kIndexMask) == (k & ~kIndexMask);
 }
 
@@ -129,6 +132,9 @@ void sortTies(uint n) {
 
 // The i-th fragment of the sorted order, read from the capture (after sortNodes).
 Fragment sortedFragment(uint i) { return loadNode(nodeOf(sortKeys[i] & kIndexMask)); }
+// Its word w alone (loadNodeWord): the effects that use one or two words of a fragment read
+// only those (each word is a per-lane loop on lavapipe).
+uint sortedWord(uint i, uint w) { return loadNodeWord(nodeOf(sortKeys[i] & kIndexMask), w); }
 
 // The capture's fragments 0..n (nodeOf) in sorted order: sortKeys[0..n) (with
 // `materialise` also copied into list[0..n); without it, the effect reads each fragment once
@@ -141,7 +147,12 @@ void sortNodes(uint n, bool materialise) {
     // insertion, no tie re-sort); the effect then reads the fragments in that order.
     for (uint i = 0u; i < n; ++i) sortKeys[i] = keyOf(loadNodeDepth(nodeOf(i)), i);
 #else
-    for (uint i = 0u; i < n; ++i) tie = insertKey(keyOf(loadNodeDepth(nodeOf(i)), i), i) || tie;
+    // In draw order (issue 17): the fragments of most scenes arrive nearly sorted in it, so
+    // the insertion moves few keys; a linked list is fetched newest first, so from its end.
+    for (uint r = 0u; r < n; ++r) {
+      uint i = kFetchNewestFirst ? n - 1u - r : r;
+      tie = insertKey(keyOf(loadNodeDepth(nodeOf(i)), i), r) || tie;
+    }
 #endif
   } else {
     for (uint i = 0u; i < n; ++i) sortKeys[i] = keyOf(loadNodeDepth(nodeOf(i)), i);
