@@ -65,7 +65,11 @@ const bool kEffectReadsSorted = false;
 #include "effects.glsl"
 
 void main() {
-  uvec2 xy = gl_GlobalInvocationID.xy;
+  // Each 8-lane batch of lavapipe (subgroup) takes a 4 x 2 block of the 8 x 8 tile instead
+  // of a row of 8: neighbouring pixels' lists are alike, and the batch's loops run as long
+  // as its longest list (issue 17).
+  uint l = gl_LocalInvocationIndex, b = l >> 3u;
+  uvec2 xy = gl_WorkGroupID.xy * 8u + uvec2((b & 3u) * 2u + (l & 1u), (b >> 2u) * 4u + ((l >> 1u) & 3u));
   if (xy.x >= rp.width || xy.y >= rp.height) return;
   pixel = xy.y * rp.width + xy.x;
   uint stored;

@@ -161,6 +161,16 @@ uint fetchSpan(uint p, out uint base, out uint stored) {
 #error "no capture selected"
 #endif
 
+// The longest list fetchNodes can name: the slot captures hold at most their slots (a
+// spec constant, so the sort's branch for long lists folds away where it cannot run).
+#if defined(CAPTURE_AB_FIXED)
+const uint kListBound = kSlots < kMaxFragments ? kSlots : kMaxFragments;
+#elif defined(CAPTURE_KBUFFER) || defined(CAPTURE_KPLUS_SB) || defined(CAPTURE_KB_MDT)
+const uint kListBound = kK < kMaxFragments ? kK : kMaxFragments;
+#else
+const uint kListBound = kMaxFragments;
+#endif
+
 // Whether fetchNodes names a pixel's fragments newest first (the linked lists prepend), not
 // in the order they were drawn: the resolve's insertion sort takes them in draw order.
 #if defined(CAPTURE_AB_LINKED)

@@ -86,13 +86,20 @@ uint keyOf(uint depthBits, uint i) { return (depthBits & ~kIndexMask) | i; }
 // above k).
 bool insertKey(uint k, uint n) {
   uint j = n;
-  while (j > 0u && k < sortKeys[j - 1u]) {
-    sortKeys[j] = sortKeys[j - 1u];
+  uint above = 0xffffffffu, below = 0u;  // the keys k ends up between (compared already)
+  while (j > 0u) {
+    uint s = sortKeys[j - 1u];
+    if (k >= s) {
+      below = s;
+      break;
+    }
+    above = s;
+    sortKeys[j] = s;
     --j;
   }
   sortKeys[j] = k;
-  if (kFetchNewestFirst) return j < n && (sortKeys[j + 1u] & ~kIndexMask) == (k & ~kIndexMask);
-  return j > 0u && (sortKeys[j - 1u] & ~kIndexMask) == (k & ~kIndexMask);
+  if (kFetchNewestFirst) return j < n && (above & ~kIndexMask) == (k & ~kIndexMask);
+  return j > 0u && (below & ~kIndexMask) == (k & ~kIndexMask);
 }
 
 void siftDownKeys(uint root, uint n) {
@@ -141,7 +148,7 @@ uint sortedWord(uint i, uint w) { return loadNodeWord(nodeOf(sortKeys[i] & kInde
 // from the capture: sortedFragment).
 void sortNodes(uint n, bool materialise) {
   bool tie = false;
-  if (n <= 32u) {
+  if (kListBound <= 32u || n <= 32u) {
 #if defined(STRATA_FLOOR_RESOLVE_KEYS)
     // Measurement floor (bench_floors.sh): the keys fetched, left in fetch order (no
     // insertion, no tie re-sort); the effect then reads the fragments in that order.
