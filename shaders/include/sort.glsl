@@ -18,10 +18,13 @@
 // fragments, or depths within 2^kIndexBits ulps) end up in fetch order, side by side. Those
 // groups alone are then re-sorted by the full order (depth bits, primitive id), reading the
 // two words from the capture; the lanes of a batch without a tie skip that loop. Then each
-// fragment is read once, in order, into list[]. Only the fetch reads depth (one word per
-// fragment); the insertion moves one word per step instead of four. The captures give a
-// fragment by its index (capture_fetch.glsl nodeOf); kb_mdt64, whose fragments are not
-// nodes, copies them into list[] and keeps the fragment sort (sortFragments).
+// fragment is read once, in order, into list[], or the effect reads from the capture only
+// the words it uses (sortedWord: OIT the colour word). Only the fetch reads depth (one word
+// per fragment); the insertion moves one word per step instead of four, and takes the keys
+// in draw order (a linked list from its end), in which most scenes' fragments arrive nearly
+// sorted. The captures give a fragment by its index (capture_fetch.glsl nodeOf); kb_mdt64,
+// whose fragments are not nodes, copies them into list[] and keeps the fragment sort
+// (sortFragments).
 #ifndef STRATA_SORT_GLSL
 #define STRATA_SORT_GLSL
 #include "fragment.glsl"
