@@ -13,6 +13,14 @@ set(shader_names)
 # Measurement builds only (docs/PERFORMANCE.md, tools/setup/bench_floors.sh): floor variants of
 # the store and resolve shaders that do less than the method needs (their images are wrong).
 set(STRATA_SHADER_FLOOR "" CACHE STRING "measurement only: STORE_ATOMIC;RESOLVE_READ;RESOLVE_COUNT;RESOLVE_KEYS")
+# Measurement builds only (docs/PERFORMANCE.md "Subgroup-cooperative resolve"): the resolves of
+# the contiguous captures with oit / over / digest sort each list across the 8 lanes of a
+# subgroup (shaders/include/resolve_subgroup.glsl) instead of one pixel per lane.
+option(STRATA_RESOLVE_SUBGROUP "measurement only: subgroup-cooperative resolve" OFF)
+set(resolve_defs)
+if(STRATA_RESOLVE_SUBGROUP)
+  set(resolve_defs STRATA_RESOLVE_SUBGROUP)
+endif()
 # strata_shader(NAME SOURCE [DEFINES...]): compiles SOURCE as the embedded shader NAME.
 macro(strata_shader name src)
   string(MAKE_C_IDENTIFIER "spv_${name}" var)
@@ -60,7 +68,7 @@ foreach(capture ab_fixed ab_linked ab_prefix sbuffer kbuffer kb_mdt kb_mdt64 kpl
   string(TOUPPER ${capture} CAP)
   foreach(effect oit over layer heat coplanar digest trim csg collide trimdyn)
     string(TOUPPER ${effect} EFF)
-    strata_shader(resolve_${capture}_${effect}.comp ${CMAKE_CURRENT_SOURCE_DIR}/resolve.glsl CAPTURE_${CAP} EFFECT_${EFF})
+    strata_shader(resolve_${capture}_${effect}.comp ${CMAKE_CURRENT_SOURCE_DIR}/resolve.glsl CAPTURE_${CAP} EFFECT_${EFF} ${resolve_defs})
   endforeach()
 endforeach()
 configure_file(shader_registry.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shader_registry.cpp @ONLY)

@@ -7,6 +7,12 @@
 #if defined(CAPTURE_KB_MDT64)
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #endif
+#if defined(STRATA_RESOLVE_SUBGROUP)
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_vote : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#endif
 #include "strata_abi.glsl"  // binding and constant ids (shaders/abi/storage_abi.json)
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -60,6 +66,9 @@ const bool kEffectReadsSorted = false;
 #endif
 #include "effects.glsl"
 
+#if defined(STRATA_RESOLVE_SUBGROUP) && defined(CAPTURE_SPAN) && (defined(EFFECT_OIT) || defined(EFFECT_OVER) || defined(EFFECT_DIGEST))
+#include "resolve_subgroup.glsl"  // measurement variant: the 8 lanes of a subgroup sort one list at a time
+#else
 void main() {
   uvec2 xy = gl_GlobalInvocationID.xy;
   if (xy.x >= rp.width || xy.y >= rp.height) return;
@@ -98,3 +107,4 @@ void main() {
   imageStore(outImage, ivec2(xy), c);
 #endif
 }
+#endif

@@ -1,0 +1,261 @@
+// Subgroup-cooperative resolve (issue 17; a measurement variant, off by default: CMake
+// -DSTRATA_RESOLVE_SUBGROUP=ON compiles every resolve of a contiguous capture (CAPTURE_SPAN)
+// with the effects oit, over and digest through this main() instead of resolve.glsl's).
+//
+// Why: on lavapipe an invocation is one lane of an 8-wide SIMD batch of neighbouring pixels
+// (subgroupSize 8); the per-pixel resolve keeps each pixel's sort keys in a local array, which
+// llvmpipe puts in scratch memory (every dynamically indexed access a per-lane gather or
+// scatter), and every loop runs as long as the batch's longest list. Here the 8 lanes of a
+// subgroup work on ONE pixel's list at a time, looping over the subgroup's non-empty pixels:
+// lane l holds fragment l's 32-bit key (the same key as sort.glsl: depth bits with the low
+// kIndexBits replaced by the fetch index), the keys are sorted across the lanes by a bitonic
+// network of subgroupShuffleXor compare-exchanges (Batcher 1968; log2(m)(log2(m)+1)/2 steps
+// for a list padded to m = 2, 4, 8 lanes), in registers, without any scratch array; lane i
+// then holds the i-th nearest fragment and the effect walks the list in order by reading lane
+// i (subgroupShuffle with a uniform i). The loops' trip counts are uniform over the subgroup
+// (the pixel's count), so no lane waits on another pixel's list.
+//
+// Exactness: a list longer than the subgroup (n > 8), or one whose sorted keys hold two equal
+// truncated depths (a tie the key cannot order: sort.glsl), is resolved afterwards by the
+// per-pixel path of resolve.glsl (sortNodes, applyEffect) in its own lane, so the order stays
+// (depth bits, primitive id) for every list length up to kMaxFragments.
+#ifndef STRATA_RESOLVE_SUBGROUP_GLSL
+#define STRATA_RESOLVE_SUBGROUP_GLSL
+
+#ifndef SG_PROBE
+#define SG_PROBE 0
+#endif
+const uint kSubgroupList = 8u;  // the longest list sorted across a subgroup (one key per lane)
+// The keys sorted across the lanes: depth bits with the low 4 bits replaced by the fetch index
+// (< 16): fewer truncated-depth ties than sort.glsl's kIndexBits of kMaxFragments.
+const uint kLaneBits = 4u;
+const uint kLaneMask = (1u << kLaneBits) - 1u;
+
+// The colour word of node i (the only word the compositing effects read).
+uint subgroupNodeColour(uint i) {
+  if (kNodeRanges == 1u) return nodes0[i].y;
+  uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;
+  if (r == 0u) return nodes0[j].y;
+  if (r == 1u) return nodes1[j].y;
+  if (r == 2u) return nodes2[j].y;
+  return nodes3[j].y;
+}
+
+// Bitonic network over one key per lane (Batcher 1968): the phases k = kFirst, 2 kFirst, .., m
+// (powers of two <= 8, the same in every lane), each of the steps j = k/2, .., 1. Step (k, j)
+// compares lane l with lane l ^ j; lane l keeps the smaller key when it is the lower lane of
+// the pair in an ascending block (l & k == 0) or the upper lane in a descending one, all
+// reversed with `descending`. kFirst = 2: lanes [0, m) end sorted; kFirst = 8: the merge of a
+// bitonic sequence of 8. `tie` is set when the lane compared two fragments whose truncated
+// depths are equal: a sorting network compares every two keys that end up neighbours, so a
+// tie of the sorted list is always seen by one of its lanes.
+uint subgroupBitonic(uint key, uint kFirst, uint m, bool descending, inout bool tie) {
+  uint l = gl_SubgroupInvocationID;
+  for (uint k = kFirst; k <= m; k <<= 1u) {
+    for (uint j = k >> 1u; j > 0u; j >>= 1u) {
+      uint other = subgroupShuffleXor(key, j);
+      tie = tie || (key != 0xffffffffu && ((key ^ other) & ~kLaneMask) == 0u);
+      bool keepMin = (((l & j) == 0u) == ((l & k) == 0u)) != descending;
+      key = keepMin ? min(key, other) : max(key, other);
+    }
+  }
+  return key;
+}
+
+// resolve.glsl's per-pixel path, for the lists this variant does not sort across lanes when
+// they may be too long for the selection walk below (kListBound > kSelectionMax).
+vec4 resolvePixelAlone(uint n, uint stored) {
+  sortNodes(n, !kEffectReadsSorted);
+  gListComplete = n == stored && stored >= fragmentsReceived(pixel, stored);
+  gListNearest = gListComplete || kCaptureKeepsNearest;
+  if (n > kKeepNearest) {
+    stored = kKeepNearest + (stored - n);
+    n = kKeepNearest;
+    gListComplete = false;
+  }
+  return applyEffect(n, stored);
+}
+
+// One fragment of the in-order walk (effects.glsl): front-to-back under-compositing (thesis
+// 5.1.3), C += T_i a_i c_i, T_{i+1} = T_i (1 - a_i), or the digest step.
+void compositeStep(inout vec3 c, inout float t, uint colourWord) {
+  vec4 f = unpackUnorm4x8(colourWord);
+  c += t * f.a * f.rgb;
+  t *= 1.0 - f.a;
+}
+
+// The lists the subgroup does not sort (longer than 8, or with a tie of truncated depths),
+// walked in their own lane in the full order (depth bits, primitive id) by selection: the
+// next fragment is the least one after the previous, so the walk needs no local array (no
+// scratch memory) and its code, masked in every batch without such a list, stays small.
+// n * walk iterations, so only where that fits the loop budget (LAVAPIPE.md: 65,535
+// iterations per invocation): lists of at most kSelectionMax; beyond, resolvePixelAlone.
+const uint kSelectionMax = 128u;
+#if defined(CAPTURE_AB_FIXED)
+const uint kListBound = kSlots < kMaxFragments ? kSlots : kMaxFragments;  // the longest list fetchSpan gives
+#elif defined(CAPTURE_KBUFFER) || defined(CAPTURE_KPLUS_SB)
+const uint kListBound = kK < kMaxFragments ? kK : kMaxFragments;
+#else
+const uint kListBound = kMaxFragments;
+#endif
+bool orderBefore(uvec2 a, uvec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+#if defined(EFFECT_DIGEST)
+uvec2 selectionWalk(uint base, uint n, uint walk) {
+  uvec2 h = kDigestSeed;
+#else
+vec4 selectionWalk(uint base, uint n, uint walk) {
+  vec3 c = vec3(0.0);
+  float t = 1.0;
+#endif
+  uvec2 previous = uvec2(0u);  // before every fragment: primitive ids are never 0
+  for (uint o = 0u; o < walk; ++o) {
+    uvec2 best = uvec2(0xffffffffu);
+    uint bestNode = base;
+    for (uint i = 0u; i < n; ++i) {
+      uvec2 order = loadNode(base + i).xz;
+      if (orderBefore(previous, order) && orderBefore(order, best)) {
+        best = order;
+        bestNode = base + i;
+      }
+    }
+    previous = best;
+#if defined(EFFECT_DIGEST)
+    h = digestStep(h, uvec4(best.x, 0u, best.y, 0u));
+#else
+    compositeStep(c, t, subgroupNodeColour(bestNode));
+#endif
+  }
+#if defined(EFFECT_DIGEST)
+  return h;
+#else
+  return vec4(c, t);
+#endif
+}
+
+void main() {
+  uvec2 xy = gl_GlobalInvocationID.xy;
+  // No early return: every lane of the subgroup takes part in the shuffles.
+  bool inside = xy.x < rp.width && xy.y < rp.height;
+  pixel = inside ? xy.y * rp.width + xy.x : 0u;
+  uint base = 0u, stored = 0u;
+  uint n = inside ? fetchSpan(pixel, base, stored) : 0u;
+  if (inside && stored > n) atomicAdd(stats.resolveOverflow, stored - n);
+  if (SG_PROBE == 6 && inside && n > 8u) atomicAdd(stats.resolveOverflow, 1u);
+  if (SG_PROBE == 7 && inside && n > 0u) atomicAdd(stats.resolveOverflow, 1u);
+  if (SG_PROBE == 8 && inside && n > 4u) atomicAdd(stats.resolveOverflow, 1u);
+  // The effect's list: the kKeepNearest nearest (kb_ab_*), the rest counted as dropped.
+  uint walkN = min(n, kKeepNearest);
+  uint walkStored = n > kKeepNearest ? kKeepNearest + (stored - n) : stored;
+  bool alone = n > 2u * kSubgroupList;  // resolved per pixel below (also set on a key tie)
+
+  uint l = gl_SubgroupInvocationID;
+#if defined(EFFECT_DIGEST)
+  uvec2 hash = kDigestSeed;
+#else
+  vec3 colour = vec3(0.0);
+  float transmit = 1.0;
+#endif
+  // The subgroup's pixels with a list to sort across the lanes, one at a time (a uniform
+  // loop). A list of up to 8 takes one pass: load, sort, walk. A list of 9..16 takes four
+  // (the 16-key bitonic sort): its first 8 keys sorted ascending (kept in `held`), the rest
+  // sorted descending, the two halves split lane by lane into the 8 nearest (min) and the 8
+  // farthest (max), each a bitonic sequence, then each merged and walked in turn.
+  uint tieBits = 0u;  // bit p: this lane saw a tie in pixel p's list
+  uint todo = subgroupBallot(inside && n > 0u && !alone).x;
+  uint phase = 0u;  // of a list of 9..16: 0 first half, 1 second half, 2 nearest 8, 3 farthest
+  uint held = 0xffffffffu, key = 0xffffffffu;
+  vec3 c = vec3(0.0);
+  float t = 1.0;
+  uvec2 h = kDigestSeed;
+  if (SG_PROBE == 3) todo = 0u;
+  while (todo != 0u) {
+    uint p = findLSB(todo);
+    uint pn = subgroupBroadcast(n, p);  // a uniform index: one lane's value, no per-lane shuffle
+    uint pBase = subgroupBroadcast(base, p);
+    uint pWalk = SG_PROBE == 1 ? 0u : min(pn, kKeepNearest);
+    bool longList = pn > kSubgroupList;
+    // This pass's keys: loaded (a short list, or a half of a long one), or the split halves.
+    uint first = phase == 1u ? kSubgroupList : 0u;
+    uint count = longList ? (phase == 0u ? kSubgroupList : phase == 1u ? pn - kSubgroupList : 0u) : pn;
+    uint loaded = l < count ? (loadNodeDepth(pBase + first + l) & ~kLaneMask) | (first + l) : 0xffffffffu;
+    key = phase <= 1u ? loaded : phase == 2u ? key : held;
+    uint m = SG_PROBE == 2 ? 1u : longList ? kSubgroupList : pn <= 2u ? pn : pn <= 4u ? 4u : kSubgroupList;
+    bool tie = false;
+    key = subgroupBitonic(key, phase >= 2u ? kSubgroupList : 2u, m, phase == 1u, tie);
+    if (tie) tieBits |= 1u << p;
+    if (phase == 0u) {
+      held = key;
+    } else if (phase == 1u) {
+      uint nearest = min(held, key);  // the half-cleaner of the bitonic sequence (held, key)
+      held = max(held, key);
+      key = nearest;
+    }
+    // The walk: fragment i of this pass read from lane i (effects.glsl's in-order rule).
+    uint walk = !longList ? pWalk : phase == 2u ? min(pWalk, kSubgroupList) : phase == 3u && pWalk > kSubgroupList ? pWalk - kSubgroupList : 0u;
+    if (!longList || phase == 0u) {
+      c = vec3(0.0);
+      t = 1.0;
+      h = kDigestSeed;
+    }
+    uint node = pBase + (key & kLaneMask);
+#if defined(EFFECT_DIGEST)
+    // The digest of the sorted list (fragment.glsl digestStep: depth bits and primitive id).
+    uvec2 dz = l < walk ? loadNode(node).xz : uvec2(0u);
+    for (uint i = 0u; i < walk; ++i) h = digestStep(h, uvec4(subgroupBroadcast(dz.x, i), 0u, subgroupBroadcast(dz.y, i), 0u));
+#else
+    // The under-compositing of this pass's fragments as subgroup scans (lane i holds fragment
+    // i; the lanes past the walk hold a = 0, which leaves both sums unchanged):
+    // T_i = prod_{j<i} (1 - a_j) (exclusive product), C' = sum_i T_i a_i c_i, T' = prod (1 - a_i);
+    // appended to the passes before: C += T C', T *= T' (effects.glsl, thesis 5.1.3).
+    vec4 f = l < walk ? unpackUnorm4x8(subgroupNodeColour(node)) : vec4(0.0);
+    float keep = 1.0 - f.a;
+    float before = subgroupExclusiveMul(keep);
+    vec3 passColour = subgroupAdd(before * f.a * f.rgb);
+    c += t * passColour;
+    t *= subgroupMul(keep);
+#endif
+    if (!longList || phase == 3u) {
+      if (l == p) {
+#if defined(EFFECT_DIGEST)
+        hash = h;
+#else
+        colour = c;
+        transmit = t;
+#endif
+      }
+      todo &= todo - 1u;
+      phase = 0u;
+    } else {
+      ++phase;
+    }
+  }
+
+  // The lists with a tie go alone (the per-pixel path re-sorts ties by the full order).
+  alone = alone || (SG_PROBE != 5 && ((subgroupOr(tieBits) >> l) & 1u) != 0u);
+  if (!inside) return;
+  if (kListBound > kSelectionMax && alone) {
+    gSpanBase = base;
+    vec4 r = resolvePixelAlone(n, stored);
+#if !defined(EFFECT_DIGEST)
+    imageStore(outImage, ivec2(xy), r);
+#endif
+    return;
+  }
+  if (SG_PROBE != 4 && alone) {
+#if defined(EFFECT_DIGEST)
+    hash = selectionWalk(base, n, walkN);
+#else
+    vec4 r = selectionWalk(base, n, walkN);
+    colour = r.rgb;
+    transmit = r.a;
+#endif
+  }
+#if defined(EFFECT_DIGEST)
+  digests[pixel] = uvec4(hash, walkN, walkStored);
+#elif defined(EFFECT_OIT)
+  imageStore(outImage, ivec2(xy), vec4(colour + transmit * rp.background.rgb, 1.0));
+#else  // EFFECT_OVER: premultiplied, a = 1 - T_n
+  imageStore(outImage, ivec2(xy), vec4(colour, 1.0 - transmit));
+#endif
+}
+#endif
