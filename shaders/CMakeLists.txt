@@ -17,9 +17,10 @@ set(STRATA_SHADER_FLOOR "" CACHE STRING "measurement only: STORE_ATOMIC;RESOLVE_
 # the contiguous captures with oit / over / digest sort each list across the 8 lanes of a
 # subgroup (shaders/include/resolve_subgroup.glsl) instead of one pixel per lane.
 option(STRATA_RESOLVE_SUBGROUP "measurement only: subgroup-cooperative resolve" OFF)
+set(STRATA_RESOLVE_SUBGROUP_PROBE "0" CACHE STRING "measurement only: cost probe of the subgroup resolve (resolve_subgroup.glsl SG_PROBE)")
 set(resolve_defs)
 if(STRATA_RESOLVE_SUBGROUP)
-  set(resolve_defs STRATA_RESOLVE_SUBGROUP)
+  set(resolve_defs STRATA_RESOLVE_SUBGROUP SG_PROBE=${STRATA_RESOLVE_SUBGROUP_PROBE})
 endif()
 # strata_shader(NAME SOURCE [DEFINES...]): compiles SOURCE as the embedded shader NAME.
 macro(strata_shader name src)

@@ -1,27 +1,39 @@
-// Subgroup-cooperative resolve (issue 17; a measurement variant, off by default: CMake
-// -DSTRATA_RESOLVE_SUBGROUP=ON compiles every resolve of a contiguous capture (CAPTURE_SPAN)
-// with the effects oit, over and digest through this main() instead of resolve.glsl's).
+// Subgroup-cooperative resolve (issue 17): a MEASUREMENT VARIANT, off by default. CMake
+// -DSTRATA_RESOLVE_SUBGROUP=ON compiles every resolve of a contiguous capture (CAPTURE_SPAN:
+// ab_fixed, ab_prefix, sbuffer, the k-buffers, kplus_sb) with the effects oit, over and digest
+// through this main() instead of resolve.glsl's. Measured slower than the per-pixel resolve
+// on lavapipe (docs/PERFORMANCE.md "Subgroup-cooperative resolve"), so it stays an option.
 //
-// Why: on lavapipe an invocation is one lane of an 8-wide SIMD batch of neighbouring pixels
-// (subgroupSize 8); the per-pixel resolve keeps each pixel's sort keys in a local array, which
-// llvmpipe puts in scratch memory (every dynamically indexed access a per-lane gather or
-// scatter), and every loop runs as long as the batch's longest list. Here the 8 lanes of a
-// subgroup work on ONE pixel's list at a time, looping over the subgroup's non-empty pixels:
-// lane l holds fragment l's 32-bit key (the same key as sort.glsl: depth bits with the low
-// kIndexBits replaced by the fetch index), the keys are sorted across the lanes by a bitonic
-// network of subgroupShuffleXor compare-exchanges (Batcher 1968; log2(m)(log2(m)+1)/2 steps
-// for a list padded to m = 2, 4, 8 lanes), in registers, without any scratch array; lane i
-// then holds the i-th nearest fragment and the effect walks the list in order by reading lane
-// i (subgroupShuffle with a uniform i). The loops' trip counts are uniform over the subgroup
-// (the pixel's count), so no lane waits on another pixel's list.
+// The idea: on lavapipe an invocation is one lane of an 8-wide SIMD batch of neighbouring
+// pixels (subgroupSize 8); the per-pixel resolve keeps each pixel's sort keys in a local array
+// in scratch memory (every dynamically indexed access a per-lane gather or scatter), and every
+// loop runs as long as the batch's longest list. Here the 8 lanes of a subgroup work on ONE
+// pixel's list at a time, looping over the subgroup's non-empty pixels (a loop whose trip
+// counts are uniform over the subgroup): lane l holds fragment l's 32-bit key (as sort.glsl:
+// depth bits with the low kLaneBits replaced by the fetch index), the keys are sorted across
+// the lanes by a bitonic network of subgroupShuffleXor compare-exchanges (Batcher 1968;
+// log2(m)(log2(m)+1)/2 steps for a list padded to m = 2, 4, 8 lanes; the 16-key network in
+// four passes for lists of 9..16), in registers, without any scratch array. Lane i then holds
+// the i-th nearest fragment: OIT / OVER composite it with subgroup scans, the digest walks
+// the lanes in order (subgroupBroadcast with a uniform index).
 //
-// Exactness: a list longer than the subgroup (n > 8), or one whose sorted keys hold two equal
-// truncated depths (a tie the key cannot order: sort.glsl), is resolved afterwards by the
-// per-pixel path of resolve.glsl (sortNodes, applyEffect) in its own lane, so the order stays
-// (depth bits, primitive id) for every list length up to kMaxFragments.
+// What it costs there: each subgroup operation (shuffle, broadcast, vote, scan) is a scalar
+// loop over the 8 lanes in llvmpipe, so one pixel's pass costs more than the per-pixel
+// resolve spends on a whole batch of 8.
+//
+// Exactness: a list longer than 16, or one whose network compared two equal truncated depths
+// (a tie the key cannot order; a sorting network compares every two keys that end up
+// neighbours, so every tie is seen), is walked afterwards in its own lane in the full order
+// (depth bits, primitive id): selectionWalk, or resolve.glsl's per-pixel path where lists may
+// be longer than kSelectionMax. The tie flag is taken per pixel with subgroupAny: gathering
+// the flags of all 8 pixels into one subgroupOr after the loop (SG_PROBE 17) lost ties on the
+// engine scene with Mesa 22.3 (not exact there), the per-pixel vote did not.
 #ifndef STRATA_RESOLVE_SUBGROUP_GLSL
 #define STRATA_RESOLVE_SUBGROUP_GLSL
 
+// Cost probes (docs/PERFORMANCE.md; CMake STRATA_RESOLVE_SUBGROUP_PROBE, wrong images): 1 no
+// compositing, 2 no sort, 3 no pixel loop, 4 no walk of the lists left alone, 17 the tie
+// flags through one subgroupOr.
 #ifndef SG_PROBE
 #define SG_PROBE 0
 #endif
@@ -62,8 +74,8 @@ uint subgroupBitonic(uint key, uint kFirst, uint m, bool descending, inout bool 
   return key;
 }
 
-// resolve.glsl's per-pixel path, for the lists this variant does not sort across lanes when
-// they may be too long for the selection walk below (kListBound > kSelectionMax).
+// resolve.glsl's per-pixel path, for the lists not sorted across the lanes where they may be
+// too long for the selection walk below (kListBound > kSelectionMax).
 vec4 resolvePixelAlone(uint n, uint stored) {
   sortNodes(n, !kEffectReadsSorted);
   gListComplete = n == stored && stored >= fragmentsReceived(pixel, stored);
@@ -77,14 +89,14 @@ vec4 resolvePixelAlone(uint n, uint stored) {
 }
 
 // One fragment of the in-order walk (effects.glsl): front-to-back under-compositing (thesis
-// 5.1.3), C += T_i a_i c_i, T_{i+1} = T_i (1 - a_i), or the digest step.
+// 5.1.3), C += T_i a_i c_i, T_{i+1} = T_i (1 - a_i).
 void compositeStep(inout vec3 c, inout float t, uint colourWord) {
   vec4 f = unpackUnorm4x8(colourWord);
   c += t * f.a * f.rgb;
   t *= 1.0 - f.a;
 }
 
-// The lists the subgroup does not sort (longer than 8, or with a tie of truncated depths),
+// The lists the subgroup does not sort (longer than 16, or with a tie of truncated depths),
 // walked in their own lane in the full order (depth bits, primitive id) by selection: the
 // next fragment is the least one after the previous, so the walk needs no local array (no
 // scratch memory) and its code, masked in every batch without such a list, stays small.
@@ -140,9 +152,6 @@ void main() {
   uint base = 0u, stored = 0u;
   uint n = inside ? fetchSpan(pixel, base, stored) : 0u;
   if (inside && stored > n) atomicAdd(stats.resolveOverflow, stored - n);
-  if (SG_PROBE == 6 && inside && n > 8u) atomicAdd(stats.resolveOverflow, 1u);
-  if (SG_PROBE == 7 && inside && n > 0u) atomicAdd(stats.resolveOverflow, 1u);
-  if (SG_PROBE == 8 && inside && n > 4u) atomicAdd(stats.resolveOverflow, 1u);
   // The effect's list: the kKeepNearest nearest (kb_ab_*), the rest counted as dropped.
   uint walkN = min(n, kKeepNearest);
   uint walkStored = n > kKeepNearest ? kKeepNearest + (stored - n) : stored;
@@ -160,7 +169,7 @@ void main() {
   // (the 16-key bitonic sort): its first 8 keys sorted ascending (kept in `held`), the rest
   // sorted descending, the two halves split lane by lane into the 8 nearest (min) and the 8
   // farthest (max), each a bitonic sequence, then each merged and walked in turn.
-  uint tieBits = 0u;  // bit p: this lane saw a tie in pixel p's list
+  uint tieBits = 0u;  // SG_PROBE 17 only
   uint todo = subgroupBallot(inside && n > 0u && !alone).x;
   uint phase = 0u;  // of a list of 9..16: 0 first half, 1 second half, 2 nearest 8, 3 farthest
   uint held = 0xffffffffu, key = 0xffffffffu;
@@ -182,15 +191,22 @@ void main() {
     uint m = SG_PROBE == 2 ? 1u : longList ? kSubgroupList : pn <= 2u ? pn : pn <= 4u ? 4u : kSubgroupList;
     bool tie = false;
     key = subgroupBitonic(key, phase >= 2u ? kSubgroupList : 2u, m, phase == 1u, tie);
-    if (tie) tieBits |= 1u << p;
+    if (SG_PROBE == 17) {
+      if (tie) tieBits |= 1u << p;  // the same flag through one subgroupOr after the loop
+    } else if (subgroupAny(tie) && l == p) {
+      alone = true;
+    }
     if (phase == 0u) {
       held = key;
     } else if (phase == 1u) {
-      uint nearest = min(held, key);  // the half-cleaner of the bitonic sequence (held, key)
+      // The half-cleaner of the bitonic sequence (held, key): a compare-exchange of the
+      // network too, so it checks for a tie like the others.
+      if (subgroupAny(key != 0xffffffffu && ((held ^ key) & ~kLaneMask) == 0u) && l == p) alone = true;
+      uint nearest = min(held, key);
       held = max(held, key);
       key = nearest;
     }
-    // The walk: fragment i of this pass read from lane i (effects.glsl's in-order rule).
+    // The effect over this pass's fragments, fragment i in lane i (effects.glsl's in-order rule).
     uint walk = !longList ? pWalk : phase == 2u ? min(pWalk, kSubgroupList) : phase == 3u && pWalk > kSubgroupList ? pWalk - kSubgroupList : 0u;
     if (!longList || phase == 0u) {
       c = vec3(0.0);
@@ -230,8 +246,7 @@ void main() {
     }
   }
 
-  // The lists with a tie go alone (the per-pixel path re-sorts ties by the full order).
-  alone = alone || (SG_PROBE != 5 && ((subgroupOr(tieBits) >> l) & 1u) != 0u);
+  if (SG_PROBE == 17) alone = alone || ((subgroupOr(tieBits) >> l) & 1u) != 0u;
   if (!inside) return;
   if (kListBound > kSelectionMax && alone) {
     gSpanBase = base;
