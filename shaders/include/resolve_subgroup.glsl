@@ -25,15 +25,16 @@
 // (a tie the key cannot order; a sorting network compares every two keys that end up
 // neighbours, so every tie is seen), is walked afterwards in its own lane in the full order
 // (depth bits, primitive id): selectionWalk, or resolve.glsl's per-pixel path where lists may
-// be longer than kSelectionMax. The tie flag is taken per pixel with subgroupAny: gathering
-// the flags of all 8 pixels into one subgroupOr after the loop (SG_PROBE 17) lost ties on the
-// engine scene with Mesa 22.3 (not exact there), the per-pixel vote did not.
+// be longer than kSelectionMax. The tie flag is taken per pixel with subgroupAny. Lavapipe
+// trap (Mesa 22.3): the 8 pixels' flags gathered as bits and OR-ed by one subgroupOr after
+// the loop (SG_PROBE 17) lost ties on the engine scene (not exact there), while the same bits
+// OR-ed from 8 constant-index subgroupBroadcasts (SG_PROBE 18) were exact.
 #ifndef STRATA_RESOLVE_SUBGROUP_GLSL
 #define STRATA_RESOLVE_SUBGROUP_GLSL
 
 // Cost probes (docs/PERFORMANCE.md; CMake STRATA_RESOLVE_SUBGROUP_PROBE, wrong images): 1 no
 // compositing, 2 no sort, 3 no pixel loop, 4 no walk of the lists left alone, 17 the tie
-// flags through one subgroupOr.
+// flags through one subgroupOr (not exact), 18 the same through 8 broadcasts.
 #ifndef SG_PROBE
 #define SG_PROBE 0
 #endif
@@ -169,7 +170,7 @@ void main() {
   // (the 16-key bitonic sort): its first 8 keys sorted ascending (kept in `held`), the rest
   // sorted descending, the two halves split lane by lane into the 8 nearest (min) and the 8
   // farthest (max), each a bitonic sequence, then each merged and walked in turn.
-  uint tieBits = 0u;  // SG_PROBE 17 only
+  uint tieBits = 0u;  // SG_PROBE 17, 18 only
   uint todo = subgroupBallot(inside && n > 0u && !alone).x;
   uint phase = 0u;  // of a list of 9..16: 0 first half, 1 second half, 2 nearest 8, 3 farthest
   uint held = 0xffffffffu, key = 0xffffffffu;
@@ -191,7 +192,7 @@ void main() {
     uint m = SG_PROBE == 2 ? 1u : longList ? kSubgroupList : pn <= 2u ? pn : pn <= 4u ? 4u : kSubgroupList;
     bool tie = false;
     key = subgroupBitonic(key, phase >= 2u ? kSubgroupList : 2u, m, phase == 1u, tie);
-    if (SG_PROBE == 17) {
+    if (SG_PROBE == 17 || SG_PROBE == 18) {
       if (tie) tieBits |= 1u << p;  // the same flag through one subgroupOr after the loop
     } else if (subgroupAny(tie) && l == p) {
       alone = true;
@@ -247,6 +248,11 @@ void main() {
   }
 
   if (SG_PROBE == 17) alone = alone || ((subgroupOr(tieBits) >> l) & 1u) != 0u;
+  if (SG_PROBE == 18) {
+    uint all = 0u;
+    for (uint i = 0u; i < 8u; ++i) all |= subgroupBroadcast(tieBits, i);
+    alone = alone || ((all >> l) & 1u) != 0u;
+  }
   if (!inside) return;
   if (kListBound > kSelectionMax && alone) {
     gSpanBase = base;
