@@ -7,6 +7,12 @@
 #if defined(CAPTURE_KB_MDT64)
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #endif
+#if defined(STRATA_RESOLVE_SUBGROUP)
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_vote : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#endif
 #include "strata_abi.glsl"  // binding and constant ids (shaders/abi/storage_abi.json)
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -64,6 +70,9 @@ const bool kEffectReadsSorted = false;
 #endif
 #include "effects.glsl"
 
+#if defined(STRATA_RESOLVE_SUBGROUP) && defined(CAPTURE_SPAN) && (defined(EFFECT_OIT) || defined(EFFECT_OVER) || defined(EFFECT_DIGEST))
+#include "resolve_subgroup.glsl"  // measurement variant: the 8 lanes of a subgroup sort one list at a time
+#else
 void main() {
   // Each 8-lane batch of lavapipe (subgroup) takes a 4 x 2 block of the 8 x 8 tile instead
   // of a row of 8: neighbouring pixels' lists are alike, and the batch's loops run as long
@@ -106,3 +115,4 @@ void main() {
   imageStore(outImage, ivec2(xy), c);
 #endif
 }
+#endif
