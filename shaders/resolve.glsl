@@ -74,9 +74,9 @@ const bool kEffectReadsSorted = false;
 #include "resolve_subgroup.glsl"  // measurement variant: the 8 lanes of a subgroup sort one list at a time
 #else
 void main() {
-  // Each 8-lane batch of lavapipe (subgroup) takes a 4 x 2 block of the 8 x 8 tile instead
-  // of a row of 8: neighbouring pixels' lists are alike, and the batch's loops run as long
-  // as its longest list (issue 17).
+  // Each 8-lane batch of lavapipe (subgroup) takes a 2 x 4 block of the 8 x 8 tile instead
+  // of a row of 8 (issue 17: the same instruction count under callgrind, 3-10 % less time
+  // in interleaved runs on the default scene; docs/PERFORMANCE.md).
   uint l = gl_LocalInvocationIndex, b = l >> 3u;
   uvec2 xy = gl_WorkGroupID.xy * 8u + uvec2((b & 3u) * 2u + (l & 1u), (b >> 2u) * 4u + ((l >> 1u) & 3u));
   if (xy.x >= rp.width || xy.y >= rp.height) return;

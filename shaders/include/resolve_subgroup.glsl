@@ -44,16 +44,6 @@ const uint kSubgroupList = 8u;  // the longest list sorted across a subgroup (on
 const uint kLaneBits = 4u;
 const uint kLaneMask = (1u << kLaneBits) - 1u;
 
-// The colour word of node i (the only word the compositing effects read).
-uint subgroupNodeColour(uint i) {
-  if (kNodeRanges == 1u) return nodes0[i].y;
-  uint r = i / kNodesPerRange, j = i - r * kNodesPerRange;
-  if (r == 0u) return nodes0[j].y;
-  if (r == 1u) return nodes1[j].y;
-  if (r == 2u) return nodes2[j].y;
-  return nodes3[j].y;
-}
-
 // Bitonic network over one key per lane (Batcher 1968): the phases k = kFirst, 2 kFirst, .., m
 // (powers of two <= 8, the same in every lane), each of the steps j = k/2, .., 1. Step (k, j)
 // compares lane l with lane l ^ j; lane l keeps the smaller key when it is the lower lane of
@@ -104,13 +94,7 @@ void compositeStep(inout vec3 c, inout float t, uint colourWord) {
 // n * walk iterations, so only where that fits the loop budget (LAVAPIPE.md: 65,535
 // iterations per invocation): lists of at most kSelectionMax; beyond, resolvePixelAlone.
 const uint kSelectionMax = 128u;
-#if defined(CAPTURE_AB_FIXED)
-const uint kListBound = kSlots < kMaxFragments ? kSlots : kMaxFragments;  // the longest list fetchSpan gives
-#elif defined(CAPTURE_KBUFFER) || defined(CAPTURE_KPLUS_SB)
-const uint kListBound = kK < kMaxFragments ? kK : kMaxFragments;
-#else
-const uint kListBound = kMaxFragments;
-#endif
+// kListBound (capture_fetch.glsl): the longest list fetchSpan gives.
 bool orderBefore(uvec2 a, uvec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
 #if defined(EFFECT_DIGEST)
 uvec2 selectionWalk(uint base, uint n, uint walk) {
@@ -135,7 +119,7 @@ vec4 selectionWalk(uint base, uint n, uint walk) {
 #if defined(EFFECT_DIGEST)
     h = digestStep(h, uvec4(best.x, 0u, best.y, 0u));
 #else
-    compositeStep(c, t, subgroupNodeColour(bestNode));
+    compositeStep(c, t, loadNodeWord(bestNode, 1u));
 #endif
   }
 #if defined(EFFECT_DIGEST)
@@ -224,7 +208,7 @@ void main() {
     // i; the lanes past the walk hold a = 0, which leaves both sums unchanged):
     // T_i = prod_{j<i} (1 - a_j) (exclusive product), C' = sum_i T_i a_i c_i, T' = prod (1 - a_i);
     // appended to the passes before: C += T C', T *= T' (effects.glsl, thesis 5.1.3).
-    vec4 f = l < walk ? unpackUnorm4x8(subgroupNodeColour(node)) : vec4(0.0);
+    vec4 f = l < walk ? unpackUnorm4x8(loadNodeWord(node, 1u)) : vec4(0.0);
     float keep = 1.0 - f.a;
     float before = subgroupExclusiveMul(keep);
     vec3 passColour = subgroupAdd(before * f.a * f.rgb);

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The subgroup-cooperative resolve (measurement variant, shaders/include/resolve_subgroup.glsl)
 # against the per-pixel resolve, interleaved in one run (docs/PERFORMANCE.md "Subgroup-
-# cooperative resolve"). Builds vkbench with -DSTRATA_RESOLVE_SUBGROUP=ON in $SG_DIR when
-# missing; the per-pixel build is $BUILD (the normal build). Prints the load, then per method
+# cooperative resolve"). Builds vkbench with -DSTRATA_RESOLVE_SUBGROUP=ON in $SG_DIR (brought
+# up to date on every run); the per-pixel build is $BUILD (the normal build). Prints the load, then per method
 # the resolve_oit and store medians of REPS runs of each build, alternating.
 #   SCENE (builtin:default), K (16), REPS (5), METHODS (ab_fixed,ab_linked: ab_linked does not
 #   take the variant, so it is the run's noise control)
@@ -20,10 +20,9 @@ out="${OUT:-$root/out/subgroup}"
 mkdir -p "$out"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp/xdg-$(id -u)}"
 mkdir -p "$XDG_RUNTIME_DIR"
-if [ ! -x "$SG_DIR/tools/vkbench/vkbench" ]; then
-  STRATA_BUILD_DIR="$SG_DIR" STRATA_BUILD_TARGET=vkbench bash "$root/tools/setup/build.sh" -DSTRATA_RESOLVE_SUBGROUP=ON
-fi
-[ -x "$BUILD/tools/vkbench/vkbench" ] || STRATA_BUILD_DIR="$BUILD" STRATA_BUILD_TARGET=vkbench bash "$root/tools/setup/build.sh"
+# Both builds brought up to date with the checkout on every run (only vkbench).
+STRATA_BUILD_DIR="$SG_DIR" STRATA_BUILD_TARGET=vkbench bash "$root/tools/setup/build.sh" -DSTRATA_RESOLVE_SUBGROUP=ON >/dev/null
+STRATA_BUILD_DIR="$BUILD" STRATA_BUILD_TARGET=vkbench bash "$root/tools/setup/build.sh" >/dev/null
 echo "load before: $(uptime)"
 for r in $(seq 1 "$REPS"); do
   for b in per_pixel subgroup; do
