@@ -12,7 +12,7 @@ set(includes)
 set(shader_names)
 # Measurement builds only (docs/PERFORMANCE.md, tools/setup/bench_floors.sh): floor variants of
 # the store and resolve shaders that do less than the method needs (their images are wrong).
-set(STRATA_SHADER_FLOOR "" CACHE STRING "measurement only: STORE_ATOMIC;RESOLVE_READ;RESOLVE_COUNT;RESOLVE_KEYS")
+set(STRATA_SHADER_FLOOR "" CACHE STRING "measurement only: STORE_ATOMIC;RESOLVE_READ;RESOLVE_COUNT;RESOLVE_KEYS;PEEL_TEST")
 # Measurement builds only (docs/PERFORMANCE.md "Subgroup-cooperative resolve"): the resolves of
 # the contiguous captures with oit / over / digest sort each list across the 8 lanes of a
 # subgroup (shaders/include/resolve_subgroup.glsl) instead of one pixel per lane.

@@ -28,7 +28,14 @@ void main() {
   if (floatBitsToUint(gl_FragCoord.z) <= imageLoad(lastLayer, ivec2(gl_FragCoord.xy)).x) discard;
 #endif
   // makeFragment() (capture_frag.glsl) with the draw's words from the flat inputs.
+#if defined(STRATA_FLOOR_PEEL_TEST)
+  // Measurement floor (docs/PERFORMANCE.md): the test, the discard, the late depth test and
+  // the 16-byte output, without the shading (the colour is the draw's: the image is wrong,
+  // the layers' depths and ids, and so the iterations, are the method's).
+  vec3 c = vColor.rgb;
+#else
   vec3 c = headlight(vColor.rgb, vNormal, vWorld, frame.eye.xyz, 0.25);
+#endif
   outFragment = uvec4(floatBitsToUint(gl_FragCoord.z), packUnorm4x8(vec4(c, vColor.a)), vIds.x + uint(gl_PrimitiveID) + 1u,
                       (gl_FrontFacing ? 1u : 0u) | (vIds.y << 8));
 }

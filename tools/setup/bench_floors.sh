@@ -6,7 +6,9 @@
 #                  reads each fragment once in fetch order, no sort (RESOLVE_READ);
 #   build-floor-b: every resolve reads the pixel's count / node indices only (RESOLVE_COUNT);
 #   build-floor-c: every resolve fetches the sort keys (one depth word per fragment) but does
-#                  not sort them (RESOLVE_KEYS): normal - c is the insertion sort's cost.
+#                  not sort them (RESOLVE_KEYS): normal - c is the insertion sort's cost;
+#   build-floor-d: the f2b peel pass without shading (PEEL_TEST: the test, the discard, the
+#                  late depth test and the output), beside zbuffer, per iteration that ran.
 # The normal build adds zbuffer (the geometry floor) and kbuffer (the k+ array without the
 # lock) at k 16. REPS repetitions (default 2), interleaved; prints each pass's median.
 #   SCENE=assets/scenes/bunny_cube.json K=12 bash tools/setup/bench_floors.sh   # another scene
@@ -17,11 +19,12 @@ out="${OUT_DIR:-$root/out/floors}"
 reps="${REPS:-2}"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$root/build/xdg}"
 mkdir -p "$XDG_RUNTIME_DIR" "$out"
-for v in a b c; do
+for v in a b c d; do
   dir="$root/build-floor-$v"
   floor="STORE_ATOMIC;RESOLVE_READ"
   [ "$v" = b ] && floor="RESOLVE_COUNT"
   [ "$v" = c ] && floor="RESOLVE_KEYS"
+  [ "$v" = d ] && floor="PEEL_TEST"
   # Configured once (as build.sh configures every build); brought up to date with the
   # checkout on every run (only vkbench).
   STRATA_BUILD_DIR="$dir" STRATA_BUILD_TARGET=vkbench bash "$root/tools/setup/build.sh" \
@@ -41,7 +44,45 @@ for r in $(seq "$reps"); do
        --json "$out/floor_${v}_$r.json" >/dev/null)
   done
 done
+# The f2b floor: zbuffer and f2b, normal and floor-d, interleaved.
+for r in $(seq "$reps"); do
+  for v in normal d; do
+    bin="$normal/tools/vkbench/vkbench"
+    [ "$v" = d ] && bin="$root/build-floor-d/tools/vkbench/vkbench"
+    (cd "$root" && "$bin" --scene "$scene" --methods zbuffer,f2b --pool "$k" --max-passes 64 --frames 3 --no-accuracy \
+       --json "$out/f2b_${v}_$r.json" >/dev/null)
+  done
+done
 echo "load: $(uptime)"
+python3 - "$out" "$reps" <<'PY'
+import json, statistics, sys
+out, reps = sys.argv[1], int(sys.argv[2])
+# Per run: the zbuffer pass, and the mean f2b geometry pass over the iterations that ran
+# (vkbench's geometry_passes_run, as bench_perf_table.py counts them).
+rows = {}
+for v in ("normal", "d"):
+    for r in range(1, reps + 1):
+        z = per = None
+        for m in json.load(open(f"{out}/f2b_{v}_{r}.json"))["methods"]:
+            ms = {p["pass"]: p["gpu_ms"]["median"] for p in m["passes"]}
+            if m["method"] == "zbuffer":
+                z = ms["zbuffer"]
+            else:
+                ran = m.get("geometry_passes_run", 0)
+                geo = [t for k, t in ms.items()
+                       if ".it" in k and k.endswith(".f2b") and int(k.split(".it")[1].split(".")[0]) < ran]
+                per = sum(geo) / len(geo)
+        rows.setdefault(v, []).append((z, per))
+print("| f2b build | zbuffer ms | f2b geometry ms per iteration that ran | x zbuffer |")
+print("|---|---|---|---|")
+for v, vals in rows.items():
+    z = statistics.median(x[0] for x in vals)
+    per = statistics.median(x[1] for x in vals)
+    name = "normal" if v == "normal" else "floor-d (no shading)"
+    print(f"| {name} (median of {reps}) | {z:.1f} | {per:.1f} | {per / z:.2f} |")
+    zl, pl = min(x[0] for x in vals), min(x[1] for x in vals)
+    print(f"| {name} (least of {reps}) | {zl:.1f} | {pl:.1f} | {pl / zl:.2f} |")
+PY
 python3 - "$out" "$reps" <<'PY'
 import json, statistics, sys
 out, reps = sys.argv[1], int(sys.argv[2])
