@@ -58,6 +58,8 @@ endforeach()
 strata_shader(kplus_store_lock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl KPLUS)
 strata_shader(kplus_store_interlock.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl INTERLOCK)
 strata_shader(kbuffer_store.frag ${CMAKE_CURRENT_SOURCE_DIR}/kbuffer/kplus_store.glsl NOLOCK)
+# ab_prefix's scan with subgroup arithmetic (where the device has it in compute shaders).
+strata_shader(prefix_sum_subgroup.comp ${CMAKE_CURRENT_SOURCE_DIR}/prefix_sum.comp SUBGROUP_SCAN)
 # Peeling passes (passes/peel): one .frag per geometry pass and one .comp per step in
 # shaders/peel/, compiled by the glob above (passes/peel/peel_table.cpp names them).
 # F2B's first iteration: peel_f2b.frag without the test against the last layer (early-z).

@@ -13,6 +13,46 @@ layout(set = kSetFrame, binding = kBindingPrefixOutput, std430) buffer Output { 
 layout(set = kSetFrame, binding = kBindingPrefixBlocks, std430) buffer Blocks { uint blocks[]; };
 layout(push_constant) uniform Params { uint n; uint blockCount; } params;
 
+#if defined(SUBGROUP_SCAN)
+// prefix_sum_subgroup.comp (ab_prefix.cpp picks it where compute shaders have subgroup
+// arithmetic): the workgroup scan from subgroup scans, two barriers instead of the
+// Hillis-Steele scan's 17 (issue 17: on lavapipe a barrier switches all 32 of the
+// workgroup's 8-lane batches, and the 17 of them were most of the pass).
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+shared uint subgroupBase[256];
+shared uint groupTotal;
+
+// Scans 4 consecutive values per thread; returns the thread's exclusive base and the total.
+uint scanWorkgroup(inout uint v[4], out uint total) {
+  uint sum = 0u;
+  for (int k = 0; k < 4; ++k) {
+    uint x = v[k];
+    v[k] = sum;
+    sum += x;
+  }
+  // Within the subgroup, then the subgroups' sums scanned by subgroup 0 (in chunks of its
+  // size: any subgroup size, full or not).
+  uint inclusive = subgroupInclusiveAdd(sum);
+  uint subgroupSum = subgroupAdd(sum);
+  if (subgroupElect()) subgroupBase[gl_SubgroupID] = subgroupSum;
+  barrier();
+  if (gl_SubgroupID == 0u) {
+    uint lanes = subgroupAdd(1u), rank = subgroupExclusiveAdd(1u), carry = 0u;
+    for (uint c = 0u; c < gl_NumSubgroups; c += lanes) {
+      uint i = c + rank;
+      uint x = i < gl_NumSubgroups ? subgroupBase[i] : 0u;
+      uint before = subgroupExclusiveAdd(x);
+      if (i < gl_NumSubgroups) subgroupBase[i] = carry + before;
+      carry += subgroupAdd(x);
+    }
+    if (subgroupElect()) groupTotal = carry;
+  }
+  barrier();
+  total = groupTotal;
+  return subgroupBase[gl_SubgroupID] + inclusive - sum;
+}
+#else
 shared uint partial[256];
 
 // Scans 4 consecutive values per thread; returns the thread's exclusive base and the total.
@@ -36,6 +76,7 @@ uint scanWorkgroup(inout uint v[4], out uint total) {
   total = partial[255];
   return partial[t] - sum;
 }
+#endif
 
 void main() {
   uint t = gl_LocalInvocationID.x;

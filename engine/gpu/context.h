@@ -104,6 +104,9 @@ class Context {
   const DeviceFeatures& features() const { return features_; }
   std::string deviceName() const { return props_.deviceName; }
   std::string driverInfo() const { return driverInfo_; }
+  /// Whether compute shaders have subgroup arithmetic (VkPhysicalDeviceSubgroupProperties:
+  /// the compute stage, the basic and arithmetic operations).
+  bool subgroupArithmeticInCompute() const;
   bool validationEnabled() const { return validation_; }
   /// Validation with synchronization validation (ContextOptions::synchronizationValidation).
   bool synchronizationValidationEnabled() const { return syncValidation_; }

@@ -54,9 +54,12 @@ void AbPrefixMethod::capture(graph::Graph& g, const SceneGpu& scene, const Scene
       {"ab_prefix.scan_sums", 1, Access::Count, Access::Count, Access::StorageReadWriteCompute},
       {"ab_prefix.add_bases", blocks, Access::Count, Access::StorageReadWriteCompute, Access::StorageReadCompute}};
   const graph::BufferHandle counts = pixelWords, offsets = linkWords;
+  // The workgroup scan from subgroup scans where compute shaders have subgroup arithmetic
+  // (two barriers per block instead of 17), else the Hillis-Steele scan in shared memory.
+  const auto scanShader =
+      ctx_.subgroupArithmeticInCompute() ? gpu::shader("prefix_sum_subgroup.comp") : gpu::shader("prefix_sum.comp");
   for (uint32_t phase = 0; phase < 3; ++phase) {
-    pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, gpu::shader("prefix_sum.comp"),
-                                                         scanPipelineLayout_->handle(),
+    pipelines_.push_back(std::make_unique<gpu::Pipeline>(ctx_, scanShader, scanPipelineLayout_->handle(),
                                                          gpu::SpecConstants().set(abi::kSpecPhase, phase)));
     const VkPipeline pipeline = pipelines_.back()->handle();
     const Phase ph = phases[phase];

@@ -181,6 +181,12 @@ ReferenceFrame captureReference(gpu::Context& ctx, const SceneGpu& scene) {
     const uint32_t start = ends[p] - n;  // the store pass advanced the offset past the bin
     if (uint64_t(start) + n > counted)
       throw Error("reference capture: pixel " + std::to_string(p) + " points past the pool");
+    // The bins must be the exclusive prefix sum of the counts (checked here on the CPU, so the
+    // reference does not rest on the GPU scan it shares with ab_prefix).
+    if (start != at)
+      throw Error("reference capture: pixel " + std::to_string(p) + "'s fragments start at node " +
+                  std::to_string(start) + ", after " + std::to_string(at) +
+                  " fragments of the pixels before it: the prefix sum of the counts is wrong");
     for (uint32_t i = 0; i < n; ++i) std::memcpy(ref.fragments[at + i].data(), &nodes[size_t(start + i) * 4], 16);
     std::sort(ref.fragments.begin() + at, ref.fragments.begin() + at + n, fragmentLess);
     ref.digests[p] = digestOf(ref.fragments.data() + at, n);

@@ -8,6 +8,7 @@
 #include <random>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "bench.h"
 #include "common/fragment_capture.h"
@@ -226,6 +227,62 @@ TEST_F(ABuffer, NearTiesInTheSortKeysAreOrderedByTheFullDepthAndPrimitive) {
     EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m;
     EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1) << m;
   }
+}
+
+TEST_F(ABuffer, NearTiesInShortListsAreOrderedByTheFullDepthAndPrimitive) {
+  // The same near and exact ties in lists of 24 (the insertion sort's path, not the heap's):
+  // the keys are inserted in draw order, the linked list's from its end (sort.glsl), and the
+  // tie groups found by the insertion must be the same either way.
+  Scene scene;
+  scene.source = "<test:near-tie quads, short lists>";
+  scene.meshes.push_back(makeParallelQuads(12, 2e-5f));
+  scene.objects.push_back(SceneObject{"quads", 0, glm::mat4(1.0f), {0.9f, 0.5f, 0.2f, 0.1f}});
+  scene.objects.push_back(SceneObject{"twins", 0, glm::mat4(1.0f), {0.2f, 0.5f, 0.9f, 0.1f}});
+  scene.camera.eye = {0, 0, 4};
+  scene.camera.nearPlane = 0.5f;
+  scene = shuffledTriangles(scene, 13);
+  passes::SceneGpu sg(ctx(), scene, 64, 48);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  ASSERT_EQ(ref.maxPerPixel, 24u);
+  for (const char* m : {"ab_fixed", "ab_linked", "ab_prefix", "sbuffer", "kplus_array", "kplus_heap", "kb_ab_linked"}) {
+    tools::BenchOptions o = options(24, 24);
+    o.width = 64;
+    o.height = 48;
+    o.params.k = 24;
+    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, o, &ref);
+    EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m;
+    EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1) << m;
+  }
+}
+
+TEST_F(ABuffer, PrefixOffsetsOverMoreThanOneChunkOfBlocksAreExact) {
+  // ab_prefix's scan (prefix_sum.comp): blocks of 1024 counts, the block totals scanned by one
+  // workgroup in chunks of 1024. 1100 x 1000 pixels are 1075 blocks: two chunks, so the carry
+  // between chunks is used; every pixel's list must still be the reference's.
+  // Three quads over the whole frame and a triangle soup in front of them: every pixel's
+  // count is at least 3, and the soup's make them differ.
+  Scene scene;
+  scene.source = "<test:full-frame quads and a soup>";
+  scene.meshes.push_back(makeParallelQuads(3, 0.1f));
+  scene.meshes.push_back(makeTriangleSoup(3000, 0.4f, 7));
+  scene.objects.push_back(
+      SceneObject{"quads", 0, glm::scale(glm::mat4(1.0f), glm::vec3(20.0f, 20.0f, 1.0f)), {0.9f, 0.5f, 0.2f, 0.3f}});
+  scene.objects.push_back(SceneObject{"soup", 1, glm::mat4(1.0f), {0.2f, 0.5f, 0.9f, 0.3f}});
+  scene.camera.eye = {0, 0, 4};
+  scene.camera.nearPlane = 0.5f;
+  constexpr uint32_t w = 1100, h = 1000;
+  passes::SceneGpu sg(ctx(), scene, w, h);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
+  // Fragments in every pixel of the second chunk's blocks (pixels from 1024 x 1024 on), so a
+  // wrong carry between the chunks moves their lists.
+  for (uint32_t p = 1024u * 1024u; p < w * h; ++p) ASSERT_GE(ref.count(p), 3u) << "pixel " << p;
+  tools::BenchOptions o = options(ref.maxPerPixel);
+  o.width = w;
+  o.height = h;
+  const tools::MethodResult r = tools::runMethodOn(ctx(), sg, "ab_prefix", o, &ref);
+  EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels);
+  EXPECT_EQ(r.accuracy.captured, ref.total());
+  EXPECT_EQ(r.accuracy.geometryOverflow, 0u);
 }
 
 TEST_F(ABuffer, NodePoolsSplitAcrossBindingRangesStayExact) {
