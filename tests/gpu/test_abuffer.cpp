@@ -202,57 +202,47 @@ TEST_F(ABuffer, HeavyPixelsAreSortedWithTheHeapPath) {
   EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1);
 }
 
-TEST_F(ABuffer, NearTiesInTheSortKeysAreOrderedByTheFullDepthAndPrimitive) {
-  // The resolve sorts 32-bit keys whose low bits are the fetch index (sort.glsl), so depths
-  // closer than 2^8 ulps tie in the key and must be re-sorted from the capture. 24 quads
-  // 2e-5 apart (a few ulps of depth each) and each one twice (exact ties, ordered by
-  // primitive id), in shuffled order: every node-sorting capture equals the reference.
+namespace {
+// `quads` parallel quads 2e-5 apart (a few ulps of depth each) and each one twice (exact
+// ties, ordered by primitive id), in shuffled order: every node-sorting capture must equal the
+// reference, lists of 2 x quads fragments.
+void expectNearTiesExact(gpu::Context& ctx, uint32_t quads, uint64_t seed) {
   Scene scene;
   scene.source = "<test:near-tie quads>";
-  scene.meshes.push_back(makeParallelQuads(24, 2e-5f));
+  scene.meshes.push_back(makeParallelQuads(quads, 2e-5f));
   scene.objects.push_back(SceneObject{"quads", 0, glm::mat4(1.0f), {0.9f, 0.5f, 0.2f, 0.1f}});
   scene.objects.push_back(SceneObject{"twins", 0, glm::mat4(1.0f), {0.2f, 0.5f, 0.9f, 0.1f}});
   scene.camera.eye = {0, 0, 4};
   scene.camera.nearPlane = 0.5f;
-  scene = shuffledTriangles(scene, 11);
-  passes::SceneGpu sg(ctx(), scene, 64, 48);
-  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
-  ASSERT_EQ(ref.maxPerPixel, 48u);
+  scene = shuffledTriangles(scene, seed);
+  passes::SceneGpu sg(ctx, scene, 64, 48);
+  const passes::ReferenceFrame ref = passes::captureReference(ctx, sg);
+  const uint32_t depth = 2 * quads;
+  ASSERT_EQ(ref.maxPerPixel, depth);
   for (const char* m : {"ab_fixed", "ab_linked", "ab_prefix", "sbuffer", "kplus_array", "kplus_heap", "kb_ab_linked"}) {
-    tools::BenchOptions o = options(48, 48);
+    tools::BenchOptions o = options(depth, depth);
     o.width = 64;
     o.height = 48;
-    o.params.k = 48;
-    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, o, &ref);
-    EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m;
-    EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1) << m;
+    o.params.k = depth;
+    const tools::MethodResult r = tools::runMethodOn(ctx, sg, m, o, &ref);
+    EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m << " with lists of " << depth;
+    EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1) << m << " with lists of " << depth;
   }
+}
+}  // namespace
+
+TEST_F(ABuffer, NearTiesInTheSortKeysAreOrderedByTheFullDepthAndPrimitive) {
+  // The resolve sorts 32-bit keys whose low bits are the fetch index (sort.glsl), so depths
+  // closer than 2^8 ulps tie in the key and must be re-sorted from the capture. Lists of 48:
+  // the heap sort's path.
+  expectNearTiesExact(ctx(), 24, 11);
 }
 
 TEST_F(ABuffer, NearTiesInShortListsAreOrderedByTheFullDepthAndPrimitive) {
-  // The same near and exact ties in lists of 24 (the insertion sort's path, not the heap's):
-  // the keys are inserted in draw order, the linked list's from its end (sort.glsl), and the
-  // tie groups found by the insertion must be the same either way.
-  Scene scene;
-  scene.source = "<test:near-tie quads, short lists>";
-  scene.meshes.push_back(makeParallelQuads(12, 2e-5f));
-  scene.objects.push_back(SceneObject{"quads", 0, glm::mat4(1.0f), {0.9f, 0.5f, 0.2f, 0.1f}});
-  scene.objects.push_back(SceneObject{"twins", 0, glm::mat4(1.0f), {0.2f, 0.5f, 0.9f, 0.1f}});
-  scene.camera.eye = {0, 0, 4};
-  scene.camera.nearPlane = 0.5f;
-  scene = shuffledTriangles(scene, 13);
-  passes::SceneGpu sg(ctx(), scene, 64, 48);
-  const passes::ReferenceFrame ref = passes::captureReference(ctx(), sg);
-  ASSERT_EQ(ref.maxPerPixel, 24u);
-  for (const char* m : {"ab_fixed", "ab_linked", "ab_prefix", "sbuffer", "kplus_array", "kplus_heap", "kb_ab_linked"}) {
-    tools::BenchOptions o = options(24, 24);
-    o.width = 64;
-    o.height = 48;
-    o.params.k = 24;
-    const tools::MethodResult r = tools::runMethodOn(ctx(), sg, m, o, &ref);
-    EXPECT_EQ(r.accuracy.exactPixels, r.accuracy.pixels) << m;
-    EXPECT_LE(r.accuracy.transparencyError.maxChannelDifference, 1) << m;
-  }
+  // The same in lists of 24 (the insertion sort's path): the keys are inserted in draw order,
+  // the linked list's from its end (sort.glsl), and the tie groups the insertion finds must be
+  // the same either way.
+  expectNearTiesExact(ctx(), 12, 13);
 }
 
 TEST_F(ABuffer, PrefixOffsetsOverMoreThanOneChunkOfBlocksAreExact) {
