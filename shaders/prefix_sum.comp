@@ -17,20 +17,14 @@ layout(push_constant) uniform Params { uint n; uint blockCount; } params;
 // prefix_sum_subgroup.comp (ab_prefix.cpp picks it where compute shaders have subgroup
 // arithmetic): the workgroup scan from subgroup scans, two barriers instead of the
 // Hillis-Steele scan's 17 (issue 17: on lavapipe a barrier switches all 32 of the
-// workgroup's 8-lane batches, and the 17 of them were most of the pass).
+// workgroup's 8-lane batches: 7.7 -> 3.2 ms for 786 k counts with two).
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 shared uint subgroupBase[256];
 shared uint groupTotal;
 
-// Scans 4 consecutive values per thread; returns the thread's exclusive base and the total.
-uint scanWorkgroup(inout uint v[4], out uint total) {
-  uint sum = 0u;
-  for (int k = 0; k < 4; ++k) {
-    uint x = v[k];
-    v[k] = sum;
-    sum += x;
-  }
+// The exclusive scan of the 256 threads' sums: the thread's base, and the workgroup's total.
+uint scanThreadSums(uint sum, out uint total) {
   // Within the subgroup, then the subgroups' sums scanned by subgroup 0 (in chunks of its
   // size: any subgroup size, full or not).
   uint inclusive = subgroupInclusiveAdd(sum);
@@ -55,15 +49,9 @@ uint scanWorkgroup(inout uint v[4], out uint total) {
 #else
 shared uint partial[256];
 
-// Scans 4 consecutive values per thread; returns the thread's exclusive base and the total.
-uint scanWorkgroup(inout uint v[4], out uint total) {
+// The exclusive scan of the 256 threads' sums: the thread's base, and the workgroup's total.
+uint scanThreadSums(uint sum, out uint total) {
   uint t = gl_LocalInvocationID.x;
-  uint sum = 0u;
-  for (int k = 0; k < 4; ++k) {
-    uint x = v[k];
-    v[k] = sum;
-    sum += x;
-  }
   partial[t] = sum;
   barrier();
   // Hillis-Steele inclusive scan over the 256 thread sums (8 steps).
@@ -77,6 +65,17 @@ uint scanWorkgroup(inout uint v[4], out uint total) {
   return partial[t] - sum;
 }
 #endif
+
+// Scans 4 consecutive values per thread; returns the thread's exclusive base and the total.
+uint scanWorkgroup(inout uint v[4], out uint total) {
+  uint sum = 0u;
+  for (int k = 0; k < 4; ++k) {
+    uint x = v[k];
+    v[k] = sum;
+    sum += x;
+  }
+  return scanThreadSums(sum, total);
+}
 
 void main() {
   uint t = gl_LocalInvocationID.x;

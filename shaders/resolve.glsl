@@ -54,11 +54,11 @@ bool gListNearest = true;
 
 #include "capture_fetch.glsl"
 #include "sort.glsl"
-// The effects that walk the sorted list once, in order, read each fragment from the capture
-// (sortedFragment) instead of a copy in list[] (issue 17: the copy was a 4-word scatter and
-// gather per fragment through scratch memory on lavapipe); the others get list[].
-// SORTED_COLOR(i) is the colour word and SORTED_ORDER(i) the (depth, primitive id) words of
-// the i-th sorted fragment: those effects read only the words they use.
+// The effects that walk the sorted list once, in order, read from the capture only the words
+// of each fragment they use (sortedWord) instead of a copy in list[] (issue 17: the copy was a
+// 4-word scatter and gather per fragment through scratch memory on lavapipe); the others get
+// list[]. SORTED_COLOR(i) is the colour word and SORTED_ORDER(i) the (depth, primitive id)
+// words of the i-th sorted fragment.
 #if defined(STRATA_SORT_NODES) && (defined(EFFECT_OIT) || defined(EFFECT_OVER) || defined(EFFECT_DIGEST))
 const bool kEffectReadsSorted = true;
 #define SORTED_COLOR(i) sortedWord(i, 1u)
@@ -69,6 +69,24 @@ const bool kEffectReadsSorted = false;
 #define SORTED_ORDER(i) list[i].xz
 #endif
 #include "effects.glsl"
+
+// A k-buffer reports the k nearest: the rest of a complete A-buffer list is dropped by
+// design. A list cut at kMaxFragments (stored > n) may lack some of the k nearest: the cut
+// stays counted (stored - n) so that the digest reports it as resolve overflow (issue 18).
+// Returns the list the effect gets: (n, stored) with the k nearest kept.
+uvec2 keepNearest(uint n, uint stored) {
+  return n > kKeepNearest ? uvec2(kKeepNearest, kKeepNearest + (stored - n)) : uvec2(n, stored);
+}
+
+// The effect over pixel `pixel`'s sorted list of n fragments (`stored` in the capture): sets
+// whether the list is whole and whether it is the nearest ones, then applies the effect.
+vec4 effectOfSortedList(uint n, uint stored) {
+  gListComplete = n == stored && stored >= fragmentsReceived(pixel, stored);
+  gListNearest = gListComplete || kCaptureKeepsNearest;
+  uvec2 kept = keepNearest(n, stored);
+  if (kept.x < n) gListComplete = false;  // still the nearest k when the list was whole
+  return applyEffect(kept.x, kept.y);
+}
 
 #if defined(STRATA_RESOLVE_SUBGROUP) && defined(CAPTURE_SPAN) && (defined(EFFECT_OIT) || defined(EFFECT_OVER) || defined(EFFECT_DIGEST))
 #include "resolve_subgroup.glsl"  // measurement variant: the 8 lanes of a subgroup sort one list at a time
@@ -100,17 +118,7 @@ void main() {
   sortFragments(n);
 #endif
   if (stored > n) atomicAdd(stats.resolveOverflow, stored - n);
-  gListComplete = n == stored && stored >= fragmentsReceived(pixel, stored);
-  gListNearest = gListComplete || kCaptureKeepsNearest;
-  // A k-buffer reports the k nearest: the rest of a complete A-buffer list is dropped by
-  // design. A list cut at kMaxFragments (stored > n) may lack some of the k nearest: the cut
-  // stays counted (stored - n) so that the digest reports it as resolve overflow (issue 18).
-  if (n > kKeepNearest) {
-    stored = kKeepNearest + (stored - n);
-    n = kKeepNearest;
-    gListComplete = false;  // still the nearest k when the list was whole
-  }
-  vec4 c = applyEffect(n, stored);
+  vec4 c = effectOfSortedList(n, stored);
 #if !defined(EFFECT_DIGEST)
   imageStore(outImage, ivec2(xy), c);
 #endif

@@ -179,10 +179,9 @@ ReferenceFrame captureReference(gpu::Context& ctx, const SceneGpu& scene) {
     ref.begin[p] = at;
     const uint32_t n = counts[p];
     const uint32_t start = ends[p] - n;  // the store pass advanced the offset past the bin
-    if (uint64_t(start) + n > counted)
-      throw Error("reference capture: pixel " + std::to_string(p) + " points past the pool");
     // The bins must be the exclusive prefix sum of the counts (checked here on the CPU, so the
-    // reference does not rest on the GPU scan it shares with ab_prefix).
+    // reference does not rest on the GPU scan it shares with ab_prefix); so they also lie
+    // inside the pool (the counts sum to its size).
     if (start != at)
       throw Error("reference capture: pixel " + std::to_string(p) + "'s fragments start at node " +
                   std::to_string(start) + ", after " + std::to_string(at) +

@@ -4,6 +4,15 @@
 #define STRATA_EFFECTS_GLSL
 #include "fragment.glsl"
 
+// One fragment of the front-to-back "under" compositing (thesis 5.1.3): its straight RGBA8
+// colour word adds T a c to C, and T becomes T (1 - a). OIT and OVER walk the sorted list
+// with it (and the subgroup resolve variant, resolve_subgroup.glsl).
+void compositeStep(inout vec3 c, inout float t, uint colourWord) {
+  vec4 f = unpackUnorm4x8(colourWord);
+  c += t * f.a * f.rgb;
+  t *= 1.0 - f.a;
+}
+
 #if defined(EFFECT_OIT)
 // Order-independent transparency (thesis 5.1.3, 7.2): front-to-back "under" compositing of
 // premultiplied colours, C = sum_i T_i a_i c_i with T_0 = 1, T_{i+1} = T_i (1 - a_i), then the
@@ -11,11 +20,7 @@
 vec4 applyEffect(uint n, uint stored) {
   vec3 c = vec3(0.0);
   float t = 1.0;
-  for (uint i = 0u; i < n; ++i) {
-    vec4 f = unpackUnorm4x8(SORTED_COLOR(i));
-    c += t * f.a * f.rgb;
-    t *= 1.0 - f.a;
-  }
+  for (uint i = 0u; i < n; ++i) compositeStep(c, t, SORTED_COLOR(i));
   return vec4(c + t * rp.background.rgb, 1.0);
 }
 #elif defined(EFFECT_OVER)
@@ -25,11 +30,7 @@ vec4 applyEffect(uint n, uint stored) {
 vec4 applyEffect(uint n, uint stored) {
   vec3 c = vec3(0.0);
   float t = 1.0;
-  for (uint i = 0u; i < n; ++i) {
-    vec4 f = unpackUnorm4x8(SORTED_COLOR(i));
-    c += t * f.a * f.rgb;
-    t *= 1.0 - f.a;
-  }
+  for (uint i = 0u; i < n; ++i) compositeStep(c, t, SORTED_COLOR(i));
   return vec4(c, 1.0 - t);
 }
 #elif defined(EFFECT_LAYER)

@@ -69,22 +69,7 @@ uint subgroupBitonic(uint key, uint kFirst, uint m, bool descending, inout bool 
 // too long for the selection walk below (kListBound > kSelectionMax).
 vec4 resolvePixelAlone(uint n, uint stored) {
   sortNodes(n, !kEffectReadsSorted);
-  gListComplete = n == stored && stored >= fragmentsReceived(pixel, stored);
-  gListNearest = gListComplete || kCaptureKeepsNearest;
-  if (n > kKeepNearest) {
-    stored = kKeepNearest + (stored - n);
-    n = kKeepNearest;
-    gListComplete = false;
-  }
-  return applyEffect(n, stored);
-}
-
-// One fragment of the in-order walk (effects.glsl): front-to-back under-compositing (thesis
-// 5.1.3), C += T_i a_i c_i, T_{i+1} = T_i (1 - a_i).
-void compositeStep(inout vec3 c, inout float t, uint colourWord) {
-  vec4 f = unpackUnorm4x8(colourWord);
-  c += t * f.a * f.rgb;
-  t *= 1.0 - f.a;
+  return effectOfSortedList(n, stored);
 }
 
 // The lists the subgroup does not sort (longer than 16, or with a tie of truncated depths),
@@ -95,7 +80,6 @@ void compositeStep(inout vec3 c, inout float t, uint colourWord) {
 // iterations per invocation): lists of at most kSelectionMax; beyond, resolvePixelAlone.
 const uint kSelectionMax = 128u;
 // kListBound (capture_fetch.glsl): the longest list fetchSpan gives.
-bool orderBefore(uvec2 a, uvec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
 #if defined(EFFECT_DIGEST)
 uvec2 selectionWalk(uint base, uint n, uint walk) {
   uvec2 h = kDigestSeed;
@@ -110,7 +94,7 @@ vec4 selectionWalk(uint base, uint n, uint walk) {
     uint bestNode = base;
     for (uint i = 0u; i < n; ++i) {
       uvec2 order = loadNode(base + i).xz;
-      if (orderBefore(previous, order) && orderBefore(order, best)) {
+      if (orderLess(previous, order) && orderLess(order, best)) {
         best = order;
         bestNode = base + i;
       }
@@ -138,8 +122,8 @@ void main() {
   uint n = inside ? fetchSpan(pixel, base, stored) : 0u;
   if (inside && stored > n) atomicAdd(stats.resolveOverflow, stored - n);
   // The effect's list: the kKeepNearest nearest (kb_ab_*), the rest counted as dropped.
-  uint walkN = min(n, kKeepNearest);
-  uint walkStored = n > kKeepNearest ? kKeepNearest + (stored - n) : stored;
+  uvec2 kept = keepNearest(n, stored);
+  uint walkN = kept.x, walkStored = kept.y;
   bool alone = n > 2u * kSubgroupList;  // resolved per pixel below (also set on a key tie)
 
   uint l = gl_SubgroupInvocationID;

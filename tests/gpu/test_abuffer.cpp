@@ -248,7 +248,8 @@ TEST_F(ABuffer, NearTiesInShortListsAreOrderedByTheFullDepthAndPrimitive) {
 TEST_F(ABuffer, PrefixOffsetsOverMoreThanOneChunkOfBlocksAreExact) {
   // ab_prefix's scan (prefix_sum.comp): blocks of 1024 counts, the block totals scanned by one
   // workgroup in chunks of 1024. 1100 x 1000 pixels are 1075 blocks: two chunks, so the carry
-  // between chunks is used; every pixel's list must still be the reference's.
+  // between chunks is used. The reference (which shares the scan) checks its bins against a
+  // CPU prefix sum and throws if they differ; ab_prefix must then equal it in every pixel.
   // Three quads over the whole frame and a triangle soup in front of them: every pixel's
   // count is at least 3, and the soup's make them differ.
   Scene scene;

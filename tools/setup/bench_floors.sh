@@ -54,34 +54,23 @@ for r in $(seq "$reps"); do
   done
 done
 echo "load: $(uptime)"
-python3 - "$out" "$reps" <<'PY'
+python3 - "$out" "$reps" "$root/tools/setup" <<'PY'
 import json, statistics, sys
 out, reps = sys.argv[1], int(sys.argv[2])
-# Per run: the zbuffer pass, and the mean f2b geometry pass over the iterations that ran
-# (vkbench's geometry_passes_run, as bench_perf_table.py counts them).
+sys.path.insert(0, sys.argv[3])
+from bench_perf_table import method_rows  # the f2b geometry pass per iteration that ran, as bench_perf.sh counts it
 rows = {}
 for v in ("normal", "d"):
     for r in range(1, reps + 1):
-        z = per = None
-        for m in json.load(open(f"{out}/f2b_{v}_{r}.json"))["methods"]:
-            ms = {p["pass"]: p["gpu_ms"]["median"] for p in m["passes"]}
-            if m["method"] == "zbuffer":
-                z = ms["zbuffer"]
-            else:
-                ran = m.get("geometry_passes_run", 0)
-                geo = [t for k, t in ms.items()
-                       if ".it" in k and k.endswith(".f2b") and int(k.split(".it")[1].split(".")[0]) < ran]
-                per = sum(geo) / len(geo)
-        rows.setdefault(v, []).append((z, per))
+        m = method_rows(json.load(open(f"{out}/f2b_{v}_{r}.json")))
+        rows.setdefault(v, []).append((m["zbuffer"]["total"], m["f2b"]["per_iteration"]))
 print("| f2b build | zbuffer ms | f2b geometry ms per iteration that ran | x zbuffer |")
 print("|---|---|---|---|")
 for v, vals in rows.items():
-    z = statistics.median(x[0] for x in vals)
-    per = statistics.median(x[1] for x in vals)
     name = "normal" if v == "normal" else "floor-d (no shading)"
-    print(f"| {name} (median of {reps}) | {z:.1f} | {per:.1f} | {per / z:.2f} |")
-    zl, pl = min(x[0] for x in vals), min(x[1] for x in vals)
-    print(f"| {name} (least of {reps}) | {zl:.1f} | {pl:.1f} | {pl / zl:.2f} |")
+    for stat, pick in ((f"median of {reps}", statistics.median), (f"least of {reps}", min)):
+        z, per = pick(x[0] for x in vals), pick(x[1] for x in vals)
+        print(f"| {name} ({stat}) | {z:.1f} | {per:.1f} | {per / z:.2f} |")
 PY
 python3 - "$out" "$reps" <<'PY'
 import json, statistics, sys
